@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.18)
+project(robosolve VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ROBOSOLVE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(ROBOSOLVE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ROBOSOLVE_STATIC_CAS "Link GiNaC/CLN/GMP statically (halves process start-up)" ON)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED ginac)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.70 REQUIRED)
+
+# GiNaC: static archives when present, since dynamic loading of libginac+libcln costs ~2 ms per process.
+find_library(GINAC_STATIC NAMES libginac.a)
+find_library(CLN_STATIC NAMES libcln.a)
+find_library(GMP_STATIC NAMES libgmp.a)
+add_library(robosolve_cas INTERFACE)
+target_include_directories(robosolve_cas INTERFACE ${GINAC_INCLUDE_DIRS})
+if(ROBOSOLVE_STATIC_CAS AND GINAC_STATIC AND CLN_STATIC AND GMP_STATIC)
+  target_link_libraries(robosolve_cas INTERFACE ${GINAC_STATIC} ${CLN_STATIC} ${GMP_STATIC})
+else()
+  target_link_libraries(robosolve_cas INTERFACE ${GINAC_LINK_LIBRARIES})
+endif()
+
+# The library: every source under src/ (one folder per layer / problem kind).
+file(GLOB_RECURSE ROBOSOLVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(robosolve_lib STATIC ${ROBOSOLVE_SOURCES})
+target_include_directories(robosolve_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(robosolve_lib PUBLIC ROBOSOLVE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                      Boost::boost)
+target_compile_options(robosolve_lib PRIVATE -Wall -Wextra)
+
+add_executable(robosolve ${CMAKE_SOURCE_DIR}/apps/robosolve/main.cpp)
+target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
+target_compile_options(robosolve PRIVATE -Wall -Wextra)
+
+if(ROBOSOLVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROBOSOLVE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,221 @@
+#include "robosolve/core/expr.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+
+namespace robosolve::core {
+namespace {
+
+std::string defaultTexName(const std::string& name) {
+  static const std::set<std::string> greek = {"alpha", "beta",  "gamma", "delta", "epsilon", "zeta",
+                                              "eta",   "theta", "iota",  "kappa", "lambda",  "mu",
+                                              "nu",    "xi",    "rho",   "sigma", "tau",     "phi",
+                                              "chi",   "psi",   "omega"};
+  size_t cut = name.size();
+  while (cut > 0 && std::isdigit(static_cast<unsigned char>(name[cut - 1]))) --cut;
+  std::string stem = name.substr(0, cut), digits = name.substr(cut);
+  if (greek.count(stem)) stem = "\\" + stem;
+  if (digits.empty() || stem.empty()) return stem.empty() ? name : stem;
+  return stem + "_{" + digits + "}";
+}
+
+std::unordered_map<std::string, symbol>& registry() {
+  static std::unordered_map<std::string, symbol> table;
+  return table;
+}
+
+const symbol& indexed(const char* stem, const char* tex, int i) {
+  std::string name = fmt::format("{}{}", stem, i + 1);
+  auto& table = registry();
+  auto it = table.find(name);
+  if (it != table.end()) return it->second;
+  return table.emplace(name, symbol(name, fmt::format("{}_{{{}}}", tex, i + 1))).first->second;
+}
+
+bool isIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool isIdentChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// Rewrites decimal literals as exact fractions ("0.95" -> "(95/100)") and collects the identifiers
+// that are not followed by '(' (those are symbols or constants, the rest are function names).
+std::string rewriteLiterals(const std::string& text, std::vector<std::string>& names) {
+  std::string out;
+  out.reserve(text.size() + 16);
+  for (size_t i = 0; i < text.size();) {
+    char c = text[i];
+    if (isIdentStart(c)) {
+      size_t j = i;
+      while (j < text.size() && isIdentChar(text[j])) ++j;
+      size_t k = j;
+      while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      if (k >= text.size() || text[k] != '(') names.push_back(text.substr(i, j - i));
+      out.append(text, i, j - i);
+      i = j;
+    } else if (std::isdigit(static_cast<unsigned char>(c)) || (c == '.' && i + 1 < text.size() &&
+                                                               std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
+      size_t j = i;
+      std::string intPart, fracPart, expPart;
+      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) intPart += text[j++];
+      bool decimal = false;
+      if (j < text.size() && text[j] == '.') {
+        decimal = true;
+        ++j;
+        while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) fracPart += text[j++];
+      }
+      if (j < text.size() && (text[j] == 'e' || text[j] == 'E')) {
+        size_t k = j + 1;
+        std::string sign;
+        if (k < text.size() && (text[k] == '+' || text[k] == '-')) sign = text[k++];
+        if (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) {
+          decimal = true;
+          while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) expPart += text[k++];
+          expPart = sign + expPart;
+          j = k;
+        }
+      }
+      if (!decimal) {
+        out += intPart;
+      } else {
+        std::string digits = (intPart.empty() ? "0" : intPart) + fracPart;
+        long long e10 = -static_cast<long long>(fracPart.size()) + (expPart.empty() ? 0 : std::stoll(expPart));
+        if (e10 >= 0)
+          out += fmt::format("({}*10^{})", digits, e10);
+        else
+          out += fmt::format("({}/10^{})", digits, -e10);
+      }
+      i = j;
+    } else {
+      out += c;
+      ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const symbol& sym(const std::string& name) {
+  auto& table = registry();
+  auto it = table.find(name);
+  if (it != table.end()) return it->second;
+  return table.emplace(name, symbol(name, defaultTexName(name))).first->second;
+}
+
+const symbol& q(int i) { return indexed("q", "q", i); }
+const symbol& dq(int i) { return indexed("dq", "\\dot{q}", i); }
+const symbol& th(int i) { return indexed("th", "\\theta", i); }
+const symbol& qd(int i) { return indexed("qd", "q_{d}", i); }
+
+static std::vector<symbol> symbols(int n, const symbol& (*f)(int)) {
+  std::vector<symbol> out;
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) out.push_back(f(i));
+  return out;
+}
+std::vector<symbol> qSymbols(int n) { return symbols(n, q); }
+std::vector<symbol> dqSymbols(int n) { return symbols(n, dq); }
+std::vector<symbol> thSymbols(int n) { return symbols(n, th); }
+
+ex parseExpression(const std::string& text, const std::string& where) {
+  std::vector<std::string> names;
+  std::string rewritten = rewriteLiterals(text, names);
+  GiNaC::symtab table;
+  for (const auto& name : names) {
+    if (name == "pi" || name == "Pi")
+      table[name] = GiNaC::Pi;
+    else
+      table[name] = sym(name);
+  }
+  GiNaC::parser reader(table, /*strict=*/true);
+  try {
+    ex e = reader(rewritten);
+    if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
+    if (GiNaC::has(e, GiNaC::I)) throw InputError(where, fmt::format("'{}' is not a real expression", text));
+    return e;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& err) {
+    std::string msg = err.what();
+    if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    throw InputError(where, fmt::format("cannot parse expression '{}': {}", text, msg));
+  }
+}
+
+ex exactNumber(long long value) { return GiNaC::numeric(static_cast<long>(value)); }
+
+ex exactNumber(double value) {
+  if (!std::isfinite(value)) throw std::invalid_argument("non-finite number");
+  if (value == std::floor(value) && std::fabs(value) < 9e15) return GiNaC::numeric(static_cast<long>(value));
+  std::vector<std::string> ignored;
+  std::string text = rewriteLiterals(fmt::format("{}", value), ignored);
+  GiNaC::symtab table;
+  return GiNaC::parser(table, true)(text);
+}
+
+ex Values::subs(const ex& e) const { return map.empty() ? e : e.subs(map, GiNaC::subs_options::no_pattern); }
+
+Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where) {
+  std::map<std::string, ex> byName(raw.begin(), raw.end());
+  std::map<std::string, ex> done;
+  std::vector<std::string> stack;
+  // Depth-first: a value's symbols are resolved before it; a name met again on the stack is a cycle.
+  std::function<ex(const std::string&)> resolve = [&](const std::string& name) -> ex {
+    if (auto it = done.find(name); it != done.end()) return it->second;
+    if (std::find(stack.begin(), stack.end(), name) != stack.end()) {
+      std::string cycle;
+      auto from = std::find(stack.begin(), stack.end(), name);
+      for (auto it = from; it != stack.end(); ++it) cycle += *it + " -> ";
+      throw InputError(where + "." + name, "values form a cycle: " + cycle + name);
+    }
+    stack.push_back(name);
+    ex value = byName.at(name);
+    exmap inner;
+    for (const auto& s : freeSymbols(value)) {
+      if (byName.count(s.get_name())) inner[s] = resolve(s.get_name());
+    }
+    if (!inner.empty()) value = value.subs(inner, GiNaC::subs_options::no_pattern);
+    stack.pop_back();
+    done[name] = value;
+    return value;
+  };
+  Values out;
+  for (const auto& [name, value] : raw) out.map[sym(name)] = resolve(name);
+  return out;
+}
+
+bool toDouble(const ex& e, double& out) {
+  ex v = e.evalf();
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
+  const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
+  if (!n.is_real()) return false;
+  out = n.to_double();
+  return std::isfinite(out);
+}
+
+std::string toString(const ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+std::vector<symbol> freeSymbols(const ex& e) {
+  std::vector<symbol> out;
+  for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+    if (GiNaC::is_a<symbol>(*it)) {
+      const auto& s = GiNaC::ex_to<symbol>(*it);
+      if (std::none_of(out.begin(), out.end(), [&](const symbol& t) { return t.is_equal(s); })) out.push_back(s);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+  return out;
+}
+
+}  // namespace robosolve::core

@@ -1,0 +1,57 @@
+#pragma once
+// GiNaC glue: one symbol per name, parsing of case-file expressions, values and their resolution.
+#include <ginac/ginac.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace robosolve::core {
+
+using GiNaC::ex;
+using GiNaC::exmap;
+using GiNaC::symbol;
+
+/// The process-wide symbol of that name (GiNaC symbols are compared by identity, so a name must map to
+/// one object). Names with trailing digits get a subscripted TeX name (dc2 -> dc_{2}).
+const symbol& sym(const std::string& name);
+
+/// Joint variable q_{i+1}, its rate dq_{i+1}, DH angle th_{i+1}, desired value qd_{i+1} (0-based i).
+const symbol& q(int i);
+const symbol& dq(int i);
+const symbol& th(int i);
+const symbol& qd(int i);
+std::vector<symbol> qSymbols(int n);
+std::vector<symbol> dqSymbols(int n);
+std::vector<symbol> thSymbols(int n);
+
+/// Parses a case-file expression: GiNaC syntax, `pi` the constant, every other name a free symbol,
+/// decimals exact ("0.95" is 19/20). Throws InputError(where, ...) when it is not an expression.
+ex parseExpression(const std::string& text, const std::string& where);
+
+/// A JSON number as an exact value: integers stay integers, a double is read as its shortest decimal.
+ex exactNumber(double value);
+ex exactNumber(long long value);
+
+/// Symbol -> value, each value fully resolved (it may still contain symbols that have no value).
+struct Values {
+  exmap map;
+  /// e with every known symbol replaced by its value.
+  ex subs(const ex& e) const;
+  bool has(const symbol& s) const { return map.count(s) > 0; }
+};
+
+/// Resolves values that are expressions of other values, in any order. `raw` maps names to
+/// expressions; `where` is the JSON path of the values object. A cycle is an InputError naming it.
+Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where);
+
+/// True when e evaluates to a real number; then `out` holds it.
+bool toDouble(const ex& e, double& out);
+
+/// e in GiNaC's default notation.
+std::string toString(const ex& e);
+
+/// The free symbols of e (no constants), sorted by name.
+std::vector<symbol> freeSymbols(const ex& e);
+
+}  // namespace robosolve::core

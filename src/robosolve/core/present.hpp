@@ -1,0 +1,20 @@
+#pragma once
+// Exam-style presentation of canonical results: the form an examiner writes, not a different value.
+#include <vector>
+
+#include "robosolve/core/trig.hpp"
+
+namespace robosolve::core {
+
+/// An expanded polynomial with its common monomial factor taken out and the rest collected on
+/// `groupBy` (in order):  l1*m2*dc2 + l1*l2*m3 + l1*l2*m4  ->  l1*(m2*dc2 + (m3 + m4)*l2).
+ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy);
+
+/// sum over trigonometric factors of presentPolynomial(coefficient) * cos/sin(angle . vars).
+ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy);
+
+/// Any expression in the joint variables brought to canonical trigonometric form, then presented;
+/// expressions that are not trigonometric polynomials are returned normalized.
+ex simplifyTrig(const ex& e, const std::vector<symbol>& vars, const GiNaC::lst& groupBy);
+
+}  // namespace robosolve::core

@@ -1,0 +1,372 @@
+#include "robosolve/core/trig.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace robosolve::core {
+namespace {
+
+bool isZeroAngle(const AngleCoeffs& a) {
+  for (int k : a)
+    if (k != 0) return false;
+  return true;
+}
+
+// Makes the last non-zero entry positive; returns the sign applied to a sine coefficient.
+int canonicalize(AngleCoeffs& a) {
+  for (auto it = a.rbegin(); it != a.rend(); ++it) {
+    if (*it == 0) continue;
+    if (*it > 0) return 1;
+    for (int& k : a) k = -k;
+    return -1;
+  }
+  return 1;
+}
+
+AngleCoeffs combine(const AngleCoeffs& a, const AngleCoeffs& b, int sign) {
+  AngleCoeffs out(a.size());
+  for (size_t i = 0; i < a.size(); ++i) out[i] = a[i] + sign * b[i];
+  return out;
+}
+
+}  // namespace
+
+bool TrigKey::isConstant() const { return wave == Wave::Cos && isZeroAngle(angle); }
+
+TrigKey TrigKey::timesRate(int k, int n) const {
+  TrigKey out = *this;
+  if (out.rates.empty()) out.rates.assign(n, 0);
+  ++out.rates[k];
+  return out;
+}
+
+namespace {
+RateExponents addRates(const RateExponents& a, const RateExponents& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  RateExponents out(a);
+  for (size_t i = 0; i < b.size(); ++i) out[i] += b[i];
+  return out;
+}
+ex rateMonomial(const RateExponents& r) {
+  ex m = 1;
+  for (size_t i = 0; i < r.size(); ++i)
+    if (r[i]) m *= GiNaC::pow(dq(static_cast<int>(i)), r[i]);
+  return m;
+}
+}  // namespace
+
+bool TrigKey::operator<(const TrigKey& o) const {
+  if (rates != o.rates) return rates < o.rates;
+  // Constants first, then by the angle (lower joints first), cos before sin.
+  if (angle != o.angle) {
+    int na = 0, nb = 0;
+    for (int k : angle) na += k != 0;
+    for (int k : o.angle) nb += k != 0;
+    if (na != nb) return na < nb;
+    for (size_t i = 0; i < angle.size(); ++i) {
+      int a = angle[i] != 0, b = o.angle[i] != 0;
+      if (a != b) return a > b;
+    }
+    return angle > o.angle;
+  }
+  return wave < o.wave;
+}
+
+void TrigPoly::Builder::add(const TrigKey& key, const ex& c) {
+  if (!c.is_zero()) pieces_[key].push_back(c);
+}
+
+void TrigPoly::Builder::addWave(AngleCoeffs angle, Wave w, const ex& c) {
+  if (c.is_zero()) return;
+  int s = canonicalize(angle);
+  if (isZeroAngle(angle)) {
+    if (w == Wave::Sin) return;
+  }
+  if (w == Wave::Sin && s < 0)
+    pieces_[TrigKey{std::move(angle), w, rates_}].push_back(-c);
+  else
+    pieces_[TrigKey{std::move(angle), w, rates_}].push_back(c);
+}
+
+void TrigPoly::Builder::addTimesRate(const TrigPoly& p, int k) {
+  for (const auto& [key, c] : p.terms()) pieces_[key.timesRate(k, n_)].push_back(c);
+}
+
+void TrigPoly::Builder::add(const TrigPoly& p, const ex& factor) {
+  bool unit = factor.is_equal(1);
+  for (const auto& [k, c] : p.terms()) add(k, unit ? c : (c * factor).expand());
+}
+
+TrigPoly TrigPoly::Builder::build() {
+  TrigPoly out(n_);
+  for (auto& [k, v] : pieces_) {
+    ex sum = v.size() == 1 ? v.front() : ex(GiNaC::add(v));
+    if (!sum.is_zero()) out.terms_.emplace_hint(out.terms_.end(), k, sum);
+  }
+  pieces_.clear();
+  return out;
+}
+
+TrigPoly TrigPoly::constant(int n, const ex& c) {
+  TrigPoly out(n);
+  ex e = c.expand();
+  if (!e.is_zero()) out.terms_.emplace(TrigKey{AngleCoeffs(n, 0), Wave::Cos}, e);
+  return out;
+}
+
+TrigPoly TrigPoly::rate(int n, int k) {
+  TrigPoly out(n);
+  out.terms_.emplace(TrigKey{AngleCoeffs(n, 0), Wave::Cos, {}}.timesRate(k, n), ex(1));
+  return out;
+}
+
+TrigPoly TrigPoly::wave(const AngleCoeffs& angle, Wave w, const ex& c) {
+  Builder b(static_cast<int>(angle.size()));
+  b.addWave(angle, w, c.expand());
+  return b.build();
+}
+
+TrigPoly TrigPoly::shiftedWave(const AngleCoeffs& angle, const ex& offset, Wave w, const ex& c) {
+  if (offset.is_zero()) return wave(angle, w, c);
+  ex co = GiNaC::cos(offset), so = GiNaC::sin(offset);
+  Builder b(static_cast<int>(angle.size()));
+  ex ce = c.expand();
+  if (w == Wave::Cos) {  // cos(a + o) = cos o cos a - sin o sin a
+    b.addWave(angle, Wave::Cos, (ce * co).expand());
+    b.addWave(angle, Wave::Sin, (-ce * so).expand());
+  } else {  // sin(a + o) = cos o sin a + sin o cos a
+    b.addWave(angle, Wave::Sin, (ce * co).expand());
+    b.addWave(angle, Wave::Cos, (ce * so).expand());
+  }
+  return b.build();
+}
+
+ex TrigPoly::coefficient(const TrigKey& key) const {
+  auto it = terms_.find(key);
+  return it == terms_.end() ? ex(0) : it->second;
+}
+
+TrigPoly& TrigPoly::operator+=(const TrigPoly& o) {
+  if (n_ == 0) n_ = o.n_;
+  for (const auto& [k, c] : o.terms_) {
+    auto it = terms_.find(k);
+    if (it == terms_.end()) {
+      terms_.emplace(k, c);
+    } else {
+      ex s = it->second + c;
+      if (s.is_zero())
+        terms_.erase(it);
+      else
+        it->second = s;
+    }
+  }
+  return *this;
+}
+
+TrigPoly& TrigPoly::operator-=(const TrigPoly& o) { return *this += -o; }
+TrigPoly TrigPoly::operator+(const TrigPoly& o) const { return TrigPoly(*this) += o; }
+TrigPoly TrigPoly::operator-(const TrigPoly& o) const { return TrigPoly(*this) += -o; }
+
+TrigPoly TrigPoly::operator-() const {
+  TrigPoly out(n_);
+  for (const auto& [k, c] : terms_) out.terms_.emplace_hint(out.terms_.end(), k, -c);
+  return out;
+}
+
+TrigPoly TrigPoly::scaled(const ex& factor) const {
+  if (factor.is_zero()) return TrigPoly(n_);
+  return mapCoefficients([&](const ex& c) { return (c * factor).expand(); });
+}
+
+TrigPoly TrigPoly::timesRate(int k) const {
+  TrigPoly out(n_);
+  for (const auto& [key, c] : terms_) out.terms_.emplace(key.timesRate(k, n_), c);
+  return out;
+}
+
+TrigPoly TrigPoly::operator*(const TrigPoly& o) const {
+  int n = n_ ? n_ : o.n_;
+  Builder b(n);
+  for (const auto& [ka, ca] : terms_) {
+    for (const auto& [kb, cb] : o.terms_) {
+      ex c = (ca * cb).expand();
+      RateExponents r = addRates(ka.rates, kb.rates);
+      if (ka.isConstant()) {
+        b.add(TrigKey{kb.angle, kb.wave, r}, c);
+        continue;
+      }
+      if (kb.isConstant()) {
+        b.add(TrigKey{ka.angle, ka.wave, r}, c);
+        continue;
+      }
+      b.setRates(r);
+      ex h = c / 2;
+      AngleCoeffs diff = combine(ka.angle, kb.angle, -1), sum = combine(ka.angle, kb.angle, +1);
+      if (ka.wave == Wave::Cos && kb.wave == Wave::Cos) {  // cos a cos b = (cos(a-b) + cos(a+b))/2
+        b.addWave(diff, Wave::Cos, h);
+        b.addWave(sum, Wave::Cos, h);
+      } else if (ka.wave == Wave::Sin && kb.wave == Wave::Sin) {  // sin a sin b = (cos(a-b) - cos(a+b))/2
+        b.addWave(diff, Wave::Cos, h);
+        b.addWave(sum, Wave::Cos, -h);
+      } else if (ka.wave == Wave::Sin) {  // sin a cos b = (sin(a+b) + sin(a-b))/2
+        b.addWave(sum, Wave::Sin, h);
+        b.addWave(diff, Wave::Sin, h);
+      } else {  // cos a sin b = (sin(a+b) - sin(a-b))/2
+        b.addWave(sum, Wave::Sin, h);
+        b.addWave(diff, Wave::Sin, -h);
+      }
+    }
+  }
+  return b.build();
+}
+
+TrigPoly TrigPoly::diff(int j, const symbol& var, bool inCoefficients) const {
+  Builder b(n_);
+  for (const auto& [k, c] : terms_) {
+    if (inCoefficients) {
+      ex dc = c.diff(var);
+      if (!dc.is_zero()) b.add(k, dc.expand());
+    }
+    int a = k.angle[j];
+    if (a == 0) continue;
+    // d/dx c cos(a x + ...) = -a c sin(...);  d/dx c sin(...) = a c cos(...)
+    if (k.wave == Wave::Cos)
+      b.add(TrigKey{k.angle, Wave::Sin, k.rates}, (-a) * c);
+    else
+      b.add(TrigKey{k.angle, Wave::Cos, k.rates}, a * c);
+  }
+  return b.build();
+}
+
+TrigPoly TrigPoly::diffCoefficients(const symbol& s) const {
+  return mapCoefficients([&](const ex& c) { return c.diff(s).expand(); });
+}
+
+TrigPoly TrigPoly::changeAngles(const Eigen::MatrixXi& T) const {
+  Builder b(static_cast<int>(T.cols()));
+  for (const auto& [k, c] : terms_) {
+    AngleCoeffs a(T.cols(), 0);
+    for (int col = 0; col < T.cols(); ++col)
+      for (int row = 0; row < T.rows(); ++row) a[col] += T(row, col) * k.angle[row];
+    b.setRates(k.rates);
+    b.addWave(std::move(a), k.wave, c);
+  }
+  return b.build();
+}
+
+ex TrigPoly::toEx(const std::vector<symbol>& vars) const {
+  GiNaC::exvector parts;
+  parts.reserve(terms_.size());
+  for (const auto& [k, c0] : terms_) {
+    ex c = k.rates.empty() ? c0 : c0 * rateMonomial(k.rates);
+    if (k.isConstant()) {
+      parts.push_back(c);
+      continue;
+    }
+    GiNaC::exvector lin;
+    for (size_t i = 0; i < k.angle.size(); ++i)
+      if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
+    ex arg = GiNaC::add(lin);
+    parts.push_back(c * (k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg)));
+  }
+  return GiNaC::add(parts);
+}
+
+ex TrigPoly::atAngles(const std::vector<ex>& values) const {
+  GiNaC::exvector parts;
+  for (const auto& [k, c] : terms_) {
+    ex arg = 0;
+    for (size_t i = 0; i < k.angle.size(); ++i)
+      if (k.angle[i] != 0) arg += k.angle[i] * values[i];
+    parts.push_back((c * rateMonomial(k.rates) * (k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg))).expand());
+  }
+  return GiNaC::add(parts);
+}
+
+std::map<TrigKey, ex> TrigPoly::byWave() const {
+  std::map<TrigKey, GiNaC::exvector> pieces;
+  for (const auto& [k, c] : terms_) {
+    ex part = k.rates.empty() ? c : (c * rateMonomial(k.rates)).expand();
+    pieces[TrigKey{k.angle, k.wave, {}}].push_back(part);
+  }
+  std::map<TrigKey, ex> out;
+  for (auto& [k, v] : pieces) out.emplace(k, GiNaC::add(v));
+  return out;
+}
+
+TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
+  int n = static_cast<int>(vars.size());
+  auto hasVar = [&](const ex& x) {
+    for (const auto& v : vars)
+      if (x.has(v)) return true;
+    return false;
+  };
+  if (!hasVar(e)) return constant(n, e);
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    Builder b(n);
+    for (size_t i = 0; i < e.nops(); ++i) b.add(fromEx(e.op(i), vars));
+    return b.build();
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    TrigPoly p = constant(n, 1);
+    for (size_t i = 0; i < e.nops(); ++i) p = p * fromEx(e.op(i), vars);
+    return p;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) {
+    ex expo = e.op(1);
+    if (expo.info(GiNaC::info_flags::posint)) {
+      TrigPoly base = fromEx(e.op(0), vars), p = constant(n, 1);
+      long k = GiNaC::ex_to<GiNaC::numeric>(expo).to_long();
+      for (long i = 0; i < k; ++i) p = p * base;
+      return p;
+    }
+    throw std::domain_error(toString(e) + " is not a polynomial in sines and cosines");
+  }
+  bool isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e), isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
+  if (isCos || isSin) {
+    ex arg = e.op(0).expand();
+    AngleCoeffs a(n, 0);
+    ex rest = arg;
+    for (int i = 0; i < n; ++i) {
+      ex k = arg.coeff(vars[i], 1);
+      if (k.is_zero()) continue;
+      if (!GiNaC::is_a<GiNaC::numeric>(k) || !k.info(GiNaC::info_flags::integer))
+        throw std::domain_error(toString(e) + ": the angle must be an integer combination of the variables");
+      a[i] = static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(k).to_int());
+      rest -= k * vars[i];
+    }
+    rest = rest.expand();
+    if (hasVar(rest)) throw std::domain_error(toString(e) + ": the angle is not linear in the variables");
+    return shiftedWave(a, rest, isCos ? Wave::Cos : Wave::Sin, 1);
+  }
+  throw std::domain_error(toString(e) + " is not a polynomial in sines and cosines of the joint angles");
+}
+
+std::string angleIndexLabel(const AngleCoeffs& a) {
+  bool plain = true;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] != 0 && (std::abs(a[i]) != 1 || i >= 9)) plain = false;
+  std::string pos, neg;
+  if (plain) {
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (a[i] > 0) pos += std::to_string(i + 1);
+      if (a[i] < 0) neg += std::to_string(i + 1);
+    }
+    return neg.empty() ? pos : pos + "-" + neg;
+  }
+  std::string out;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == 0) continue;
+    if (!out.empty()) out += ",";
+    if (a[i] == -1)
+      out += "-";
+    else if (a[i] != 1)
+      out += std::to_string(a[i]) + "*";
+    out += std::to_string(i + 1);
+  }
+  return out;
+}
+
+}  // namespace robosolve::core

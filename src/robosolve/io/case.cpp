@@ -1,0 +1,262 @@
+#include "robosolve/io/case.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+
+namespace robosolve::io {
+
+using nlohmann::json;
+
+std::string describe(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return j.get<bool>() ? "true" : "false";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return fmt::format("\"{}\"", j.get<std::string>());
+    default: return j.dump();
+  }
+}
+
+std::string Node::childPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+void Node::requireObject() const {
+  if (!j_->is_object()) throw InputError(path_, "expected an object, got " + describe(*j_));
+}
+void Node::requireArray() const {
+  if (!j_->is_array()) throw InputError(path_, "expected an array, got " + describe(*j_));
+}
+
+bool Node::has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
+
+Node Node::at(const std::string& key) const {
+  requireObject();
+  auto it = j_->find(key);
+  if (it == j_->end()) throw InputError(childPath(key), "missing field");
+  return Node(*it, childPath(key));
+}
+
+std::optional<Node> Node::find(const std::string& key) const {
+  requireObject();
+  auto it = j_->find(key);
+  if (it == j_->end()) return std::nullopt;
+  return Node(*it, childPath(key));
+}
+
+Node Node::at(size_t i) const {
+  requireArray();
+  return Node((*j_)[i], fmt::format("{}[{}]", path_, i));
+}
+
+size_t Node::size() const {
+  requireArray();
+  return j_->size();
+}
+
+void Node::allowOnly(const std::vector<std::string>& allowed) const {
+  requireObject();
+  for (auto it = j_->begin(); it != j_->end(); ++it) {
+    if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw InputError(childPath(it.key()), "unknown field (expected one of: " + list + ")");
+  }
+}
+
+ex Node::scalar() const {
+  if (j_->is_number_integer()) return core::exactNumber(static_cast<long long>(j_->get<long long>()));
+  if (j_->is_number_unsigned()) return core::exactNumber(static_cast<long long>(j_->get<unsigned long long>()));
+  if (j_->is_number_float()) return core::exactNumber(j_->get<double>());
+  if (j_->is_string()) {
+    const auto& s = j_->get_ref<const std::string&>();
+    if (s.find_first_not_of(" \t") == std::string::npos) throw InputError(path_, "empty expression");
+    return core::parseExpression(s, path_);
+  }
+  throw InputError(path_, "expected a number or expression, got " + describe(*j_));
+}
+
+double Node::number() const {
+  ex e = scalar();
+  double x;
+  if (!core::toDouble(e, x)) throw InputError(path_, "expected a number, got " + describe(*j_));
+  return x;
+}
+
+std::string Node::string() const {
+  if (!j_->is_string()) throw InputError(path_, "expected a string, got " + describe(*j_));
+  return j_->get<std::string>();
+}
+
+bool Node::boolean() const {
+  if (!j_->is_boolean()) throw InputError(path_, "expected true or false, got " + describe(*j_));
+  return j_->get<bool>();
+}
+
+long Node::integer() const {
+  if (!j_->is_number_integer() && !j_->is_number_unsigned())
+    throw InputError(path_, "expected an integer, got " + describe(*j_));
+  return j_->get<long>();
+}
+
+std::vector<ex> Node::scalars() const {
+  requireArray();
+  std::vector<ex> out;
+  for (size_t i = 0; i < j_->size(); ++i) out.push_back(at(i).scalar());
+  return out;
+}
+
+std::vector<std::vector<ex>> Node::scalarMatrix() const {
+  requireArray();
+  std::vector<std::vector<ex>> out;
+  for (size_t i = 0; i < j_->size(); ++i) {
+    Node row = at(i);
+    if (!row.json().is_array()) throw InputError(row.path(), "expected a row (an array), got " + describe(row.json()));
+    out.push_back(row.scalars());
+    if (out.back().size() != out.front().size())
+      throw InputError(row.path(), fmt::format("expected {} entries like row 0, got {}", out.front().size(), out.back().size()));
+  }
+  if (out.empty() || out.front().empty()) throw InputError(path_, "expected a non-empty matrix");
+  return out;
+}
+
+CaseCommon readCommon(const Node& root) {
+  CaseCommon c;
+  c.problem = root.at("problem").string();
+  if (auto n = root.find("name")) c.name = n->string();
+  if (auto v = root.find("values")) {
+    v->requireObject();
+    std::vector<std::pair<std::string, ex>> raw;
+    for (auto it = v->json().begin(); it != v->json().end(); ++it) {
+      static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
+      std::string where = v->childPath(it.key());
+      if (!std::regex_match(it.key(), ident) || it.key() == "pi" || it.key() == "Pi")
+        throw InputError(where, "not a symbol name");
+      raw.emplace_back(it.key(), Node(it.value(), where).scalar());
+    }
+    c.values = core::resolveValues(raw, v->path());
+  }
+  if (auto q = root.find("q")) c.q = q->scalars();
+  if (auto qd = root.find("qdot")) c.qdot = qd->scalars();
+  if (c.q && c.qdot && c.q->size() != c.qdot->size())
+    throw InputError(root.childPath("qdot"), fmt::format("expected {} entries like q, got {}", c.q->size(), c.qdot->size()));
+  return c;
+}
+
+model::Coordinates readCoordinates(const Node& root) {
+  auto n = root.find("coordinates");
+  if (!n) return model::Coordinates::DH;
+  std::string s = n->string();
+  if (s == "dh") return model::Coordinates::DH;
+  if (s == "absolute") return model::Coordinates::Absolute;
+  throw InputError(n->path(), "expected \"dh\" or \"absolute\", got \"" + s + "\"");
+}
+
+model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool needMasses) {
+  node.allowOnly({"joints", "gravity", "payload"});
+  model::Robot r;
+  r.coordinates = coordinates;
+  Node joints = node.at("joints");
+  joints.requireArray();
+  if (joints.size() == 0) throw InputError(joints.path(), "a robot needs at least one joint");
+  for (size_t i = 0; i < joints.size(); ++i) {
+    Node jn = joints.at(i);
+    jn.allowOnly({"type", "l", "offset", "m", "dc", "dcy", "I", "name"});
+    model::Joint j;
+    if (auto t = jn.find("type")) {
+      std::string s = t->string();
+      if (s == "R" || s == "r")
+        j.type = model::JointType::Revolute;
+      else if (s == "P" || s == "p")
+        j.type = model::JointType::Prismatic;
+      else
+        throw InputError(t->path(), "expected \"R\" or \"P\", got \"" + s + "\"");
+    }
+    if (auto v = jn.find("l")) j.l = v->scalar();
+    if (auto v = jn.find("offset")) j.offset = v->scalar();
+    if (auto v = jn.find("dc")) j.dc = v->scalar();
+    if (auto v = jn.find("dcy")) j.dcy = v->scalar();
+    if (auto v = jn.find("I")) j.I = v->scalar();
+    if (auto v = jn.find("m")) j.m = v->scalar();
+    if (needMasses && !j.m) throw InputError(jn.childPath("m"), "missing mass (the problem needs every link's mass)");
+    r.joints.push_back(j);
+  }
+  if (auto g = node.find("gravity")) {
+    auto v = g->scalars();
+    if (v.size() != 2) throw InputError(g->path(), fmt::format("expected 2 entries [gx, gy], got {}", v.size()));
+    r.gravity = std::array<ex, 2>{v[0], v[1]};
+  }
+  if (auto p = node.find("payload")) {
+    p->allowOnly({"m", "I"});
+    model::Payload pl;
+    pl.m = p->at("m").scalar();
+    if (auto v = p->find("I")) pl.I = v->scalar();
+    r.payload = pl;
+  }
+  return r;
+}
+
+std::optional<std::vector<double>> numbers(const std::vector<ex>& v, const core::Values& values) {
+  std::vector<double> out;
+  for (const auto& e : v) {
+    double x;
+    if (!core::toDouble(values.subs(e), x)) return std::nullopt;
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values) {
+  model::NumericRobot out;
+  out.coordinates = robot.coordinates;
+  auto num = [&](const ex& e, double& x) { return core::toDouble(values.subs(e), x); };
+  for (const auto& j : robot.joints) {
+    model::NumericJoint nj;
+    nj.type = j.type;
+    if (!num(j.l, nj.l) || !num(j.offset, nj.offset) || !num(j.dc, nj.dc) || !num(j.dcy, nj.dcy) || !num(j.I, nj.I))
+      return std::nullopt;
+    if (j.m && !num(*j.m, nj.m)) return std::nullopt;
+    out.joints.push_back(nj);
+  }
+  if (robot.gravity && (!num((*robot.gravity)[0], out.gravity[0]) || !num((*robot.gravity)[1], out.gravity[1])))
+    return std::nullopt;
+  if (robot.payload && (!num(robot.payload->m, out.payloadM) || !num(robot.payload->I, out.payloadI)))
+    return std::nullopt;
+  return out;
+}
+
+CaseFile loadCaseFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("", "cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CaseFile f{path, {}};
+  try {
+    f.json = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    if (auto p = msg.find("parse error"); p != std::string::npos) msg = msg.substr(p);
+    throw InputError("", "not valid JSON: " + msg);
+  }
+  if (!f.json.is_object() && !f.json.is_array())
+    throw InputError("", "expected a case object or an array of cases, got " + describe(f.json));
+  return f;
+}
+
+std::vector<Node> casesOf(const CaseFile& file) {
+  std::vector<Node> out;
+  if (file.json.is_object()) {
+    out.emplace_back(file.json, "");
+  } else {
+    for (size_t i = 0; i < file.json.size(); ++i) out.emplace_back(file.json[i], fmt::format("[{}]", i));
+    if (out.empty()) throw InputError("", "the file holds no case");
+  }
+  return out;
+}
+
+}  // namespace robosolve::io

@@ -1,0 +1,81 @@
+#pragma once
+// Case files: JSON reading with JSON-path errors, scalars and values, q, the robot block.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/expr.hpp"
+#include "robosolve/model/robot.hpp"
+
+namespace robosolve::io {
+
+using core::ex;
+
+/// A JSON value and its path in the case file ("robot.joints[2].m"). Every accessor throws
+/// InputError naming the path.
+class Node {
+ public:
+  Node(const nlohmann::json& j, std::string path) : j_(&j), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+  const nlohmann::json& json() const { return *j_; }
+
+  bool has(const std::string& key) const;
+  Node at(const std::string& key) const;                 // required field
+  std::optional<Node> find(const std::string& key) const;  // optional field
+  Node at(size_t i) const;
+  size_t size() const;  // array length (requires an array)
+  std::string childPath(const std::string& key) const;
+
+  /// Fails on any field not in `allowed` (typos must not be silently ignored).
+  void allowOnly(const std::vector<std::string>& allowed) const;
+  void requireObject() const;
+  void requireArray() const;
+
+  ex scalar() const;  // a number or an expression string
+  double number() const;  // a number, or an expression that evaluates to one (no free symbols)
+  std::string string() const;
+  bool boolean() const;
+  long integer() const;
+  std::vector<ex> scalars() const;                  // an array of scalars
+  std::vector<std::vector<ex>> scalarMatrix() const;  // an array of equal-length arrays of scalars
+
+ private:
+  const nlohmann::json* j_;
+  std::string path_;
+};
+
+/// "got true", "got an object", ... for messages.
+std::string describe(const nlohmann::json& j);
+
+/// The fields every problem kind shares.
+struct CaseCommon {
+  std::string problem, name;
+  core::Values values;
+  std::optional<std::vector<ex>> q, qdot;
+};
+
+/// Reads "problem", "name", "values", "q", "qdot" (other fields are the problem's).
+CaseCommon readCommon(const Node& root);
+
+/// Reads the "robot" block; `coordinates` comes from the case's "coordinates" field.
+/// `needMasses`: a missing m is an error naming the joint's path.
+model::Robot readRobot(const Node& robot, model::Coordinates coordinates, bool needMasses);
+model::Coordinates readCoordinates(const Node& root);
+
+/// The robot with every parameter evaluated; nullopt when some symbol has no value.
+std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
+
+/// Evaluates a vector of scalars to numbers with the case's values; nullopt when one is symbolic.
+std::optional<std::vector<double>> numbers(const std::vector<ex>& v, const core::Values& values);
+
+/// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
+struct CaseFile {
+  std::string path;
+  nlohmann::json json;
+};
+CaseFile loadCaseFile(const std::string& path);
+std::vector<Node> casesOf(const CaseFile& file);
+
+}  // namespace robosolve::io

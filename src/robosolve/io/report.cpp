@@ -1,0 +1,437 @@
+#include "robosolve/io/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/trig.hpp"
+
+namespace robosolve::io {
+
+// ---------------------------------------------------------------------------------------------- Value
+Value Value::expr(const ex& e) {
+  Value v;
+  v.exprs = {e};
+  return v;
+}
+Value Value::exprVector(const std::vector<ex>& e) {
+  Value v;
+  v.shape = Shape::Vector;
+  v.rows = static_cast<int>(e.size());
+  v.exprs = e;
+  return v;
+}
+Value Value::exprMatrix(int rows, int cols, const std::vector<ex>& rowMajor, bool symmetric) {
+  Value v;
+  v.shape = Shape::Matrix;
+  v.rows = rows;
+  v.cols = cols;
+  v.symmetric = symmetric && rows == cols && rows > 1;
+  v.exprs = rowMajor;
+  return v;
+}
+Value Value::number(double x) {
+  Value v;
+  v.kind = Kind::Number;
+  v.numbers = Eigen::MatrixXd::Constant(1, 1, x);
+  return v;
+}
+Value Value::numberVector(const Eigen::VectorXd& x) {
+  Value v;
+  v.kind = Kind::Number;
+  v.shape = Shape::Vector;
+  v.rows = static_cast<int>(x.size());
+  v.numbers = x;
+  return v;
+}
+Value Value::numberMatrix(const Eigen::MatrixXd& m, bool symmetric) {
+  Value v;
+  v.kind = Kind::Number;
+  v.shape = Shape::Matrix;
+  v.rows = static_cast<int>(m.rows());
+  v.cols = static_cast<int>(m.cols());
+  v.symmetric = symmetric && m.rows() == m.cols() && m.rows() > 1;
+  v.numbers = m;
+  return v;
+}
+Value Value::integer(long k) {
+  Value v;
+  v.kind = Kind::Integer;
+  v.numbers = Eigen::MatrixXd::Constant(1, 1, static_cast<double>(k));
+  return v;
+}
+Value Value::text(const std::string& s) {
+  Value v;
+  v.kind = Kind::Text;
+  v.texts = {s};
+  return v;
+}
+Value Value::textList(const std::vector<std::string>& items) {
+  Value v;
+  v.kind = Kind::Text;
+  v.shape = Shape::List;
+  v.rows = static_cast<int>(items.size());
+  v.texts = items;
+  return v;
+}
+
+Section& Report::section(const std::string& title) {
+  for (auto& s : sections)
+    if (s.title == title) return s;
+  sections.push_back(Section{title, {}, {}});
+  return sections.back();
+}
+
+void Report::add(const std::string& sectionTitle, Item item) { section(sectionTitle).items.push_back(std::move(item)); }
+
+// ------------------------------------------------------------------------------------------- notation
+namespace {
+
+// Index of a joint-variable symbol: q3 -> ("q", 3), th2 -> ("th", 2); 0 when it is not one.
+int variableIndex(const std::string& name, std::string& family) {
+  static const std::regex re("^(q|th)([0-9]+)$");
+  std::smatch m;
+  if (!std::regex_match(name, m, re)) return 0;
+  family = m[1];
+  return std::stoi(m[2]);
+}
+
+std::string readableAngle(const core::AngleCoeffs& a, const std::string& family, bool latex) {
+  std::string out;
+  for (size_t i = a.size(); i-- > 0;) {  // highest index first, as c_{2-1} = cos(q2 - q1)
+    int k = a[i];
+    if (k == 0) continue;
+    std::string var = latex ? fmt::format("{}_{{{}}}", family == "th" ? "\\theta" : family, i + 1)
+                            : fmt::format("{}{}", family, i + 1);
+    std::string mag = std::abs(k) == 1 ? "" : std::to_string(std::abs(k)) + (latex ? "" : "*");
+    if (out.empty())
+      out += (k < 0 ? "-" : "") + mag + var;
+    else
+      out += (k < 0 ? " - " : " + ") + mag + var;
+  }
+  return out;
+}
+
+struct Notation {
+  bool latex = false;
+  bool full = false;
+  std::map<std::string, core::symbol> symbols;            // display name -> symbol
+  std::vector<std::pair<std::string, std::string>> legend;  // display name -> meaning
+
+  struct Recurse : GiNaC::map_function {
+    Notation* nt;
+    explicit Recurse(Notation* n) : nt(n) {}
+    ex operator()(const ex& e) override { return nt->convert(e); }
+  };
+  ex mapChildren(const ex& e) {
+    Recurse r(this);
+    return e.map(r);
+  }
+
+  // cos/sin of an integer combination of q's (or th's) -> a display symbol c12, s_{2-1}.
+  ex convert(const ex& e) {
+    if (full) return e;
+    bool isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e), isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
+    if (!isCos && !isSin) {
+      if (e.nops() == 0) return e;
+      return mapChildren(e);
+    }
+    ex arg = e.op(0).expand();
+    std::string family;
+    core::AngleCoeffs a;
+    for (const auto& s : core::freeSymbols(arg)) {
+      std::string fam;
+      int idx = variableIndex(s.get_name(), fam);
+      ex k = arg.coeff(s, 1);
+      if (idx == 0 || (!family.empty() && fam != family) || !k.info(GiNaC::info_flags::integer))
+        return mapChildren(e);
+      family = fam;
+      if (static_cast<int>(a.size()) < idx) a.resize(idx, 0);
+      a[idx - 1] = GiNaC::ex_to<GiNaC::numeric>(k).to_int();
+    }
+    ex rest = arg;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i]) rest -= a[i] * core::sym(fmt::format("{}{}", family, i + 1));
+    if (family.empty() || !rest.expand().is_zero()) return mapChildren(e);
+    int sign = 1;
+    for (size_t i = a.size(); i-- > 0;) {
+      if (a[i] == 0) continue;
+      if (a[i] < 0) {
+        for (int& k : a) k = -k;
+        sign = isSin ? -1 : 1;
+      }
+      break;
+    }
+    std::string label = core::angleIndexLabel(a);
+    bool plain = label.find_first_of("-,*") == std::string::npos;
+    std::string stem = isCos ? "c" : "s";
+    std::string name = plain ? stem + label : stem + "_{" + label + "}";
+    std::string tex = stem + "_{" + label + "}";
+    auto it = symbols.find(name);
+    if (it == symbols.end()) {
+      it = symbols.emplace(name, core::symbol(name, tex)).first;
+      std::string fn = isCos ? (latex ? "\\cos" : "cos") : (latex ? "\\sin" : "sin");
+      legend.emplace_back(latex ? tex : name, fmt::format("{}({})", fn, readableAngle(a, family, latex)));
+    }
+    return sign * it->second;
+  }
+
+  std::string legendLine() const {
+    if (legend.empty()) return "";
+    auto sorted = legend;
+    std::sort(sorted.begin(), sorted.end());
+    std::string out;
+    for (const auto& [n, m] : sorted) out += (out.empty() ? "" : ", ") + n + " = " + m;
+    return out;
+  }
+};
+
+// Spaces around the top-level + and - of GiNaC's compact output: "a+b*(c-d)" -> "a + b*(c-d)".
+std::string spaced(const std::string& s) {
+  std::string out;
+  int depth = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    char c = s[i];
+    if (c == '(' || c == '[' || c == '{') ++depth;
+    if (c == ')' || c == ']' || c == '}') --depth;
+    bool binary = i > 0 && depth == 0 && (c == '+' || c == '-') &&
+                  (std::isalnum(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == ')' || s[i - 1] == '}') &&
+                  !(s[i - 1] == 'E' && i > 1 && std::isdigit(static_cast<unsigned char>(s[i - 2])));
+    if (binary)
+      out += std::string(" ") + c + " ";
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string textOf(const ex& e, Notation& nt) {
+  std::ostringstream os;
+  os << GiNaC::dflt << nt.convert(e);
+  return spaced(os.str());
+}
+
+std::string latexOf(const ex& e, Notation& nt) {
+  std::ostringstream os;
+  os << GiNaC::latex << nt.convert(e) << GiNaC::dflt;
+  return os.str();
+}
+
+std::string numberText(double x, int precision) {
+  if (std::isnan(x)) return "nan";
+  if (std::fabs(x) < 0.5 * std::pow(10.0, -precision)) x = 0.0;
+  return fmt::format("{:.{}f}", x, precision);
+}
+
+std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Notation& nt, bool latex) {
+  std::vector<std::string> cells;
+  if (v.kind == Value::Kind::Expr) {
+    for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt) : textOf(e, nt));
+  } else if (v.kind == Value::Kind::Text) {
+    cells = v.texts;
+  } else {
+    for (int i = 0; i < v.numbers.rows(); ++i)
+      for (int j = 0; j < v.numbers.cols(); ++j)
+        cells.push_back(v.kind == Value::Kind::Integer ? fmt::format("{}", static_cast<long>(v.numbers(i, j)))
+                                                       : numberText(v.numbers(i, j), opt.precision));
+  }
+  return cells;
+}
+
+// An aligned matrix; the lower half and "symm" for symmetric ones; one entry a line when too wide.
+std::string textMatrix(const std::string& label, int rows, int cols, const std::vector<std::string>& cells,
+                       bool symmetric, bool column) {
+  std::vector<size_t> width(cols, 0);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j)
+      if (!symmetric || j <= i) width[j] = std::max(width[j], cells[i * cols + j].size());
+  if (symmetric) width[cols - 1] = std::max<size_t>(width[cols - 1], 4);
+  size_t total = 4;
+  for (auto w : width) total += w + 2;
+  std::string out;
+  if (total > 110 || (column && total > 110)) {
+    out += label + ":\n";
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) {
+        if (symmetric && j > i) continue;
+        std::string idx = column ? fmt::format("{}", i + 1) : fmt::format("{},{}", i + 1, j + 1);
+        out += fmt::format("  [{}] = {}\n", idx, cells[i * cols + j]);
+      }
+    if (symmetric) out += "  (symmetric)\n";
+    return out;
+  }
+  out += label + " =\n";
+  for (int i = 0; i < rows; ++i) {
+    out += "  [ ";
+    for (int j = 0; j < cols; ++j) {
+      std::string c = (symmetric && j > i) ? ((i == 0 && j == cols - 1) ? "symm" : "") : cells[i * cols + j];
+      out += fmt::format("{:<{}}", c, width[j]);
+      out += j + 1 < cols ? "  " : " ]\n";
+    }
+  }
+  return out;
+}
+
+std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
+  const Value& v = item.value;
+  std::vector<std::string> cells = cellTexts(v, opt, nt, false);
+  switch (v.shape) {
+    case Value::Shape::Scalar:
+      return item.label + " = " + cells[0] + "\n";
+    case Value::Shape::List: {
+      if (cells.empty()) return item.label + ": none\n";
+      std::string out = item.label + ":\n";
+      for (const auto& c : cells) out += "  - " + c + "\n";
+      return out;
+    }
+    case Value::Shape::Vector:
+      if (v.kind != Value::Kind::Expr) {
+        std::string out;
+        for (const auto& c : cells) out += (out.empty() ? "" : ", ") + c;
+        return item.label + " = (" + out + ")\n";
+      }
+      return textMatrix(item.label, v.rows, 1, cells, false, true);
+    case Value::Shape::Matrix:
+      return textMatrix(item.label, v.rows, v.cols, cells, v.symmetric, false);
+  }
+  return "";
+}
+
+nlohmann::json jsonValue(const Value& v) {
+  using nlohmann::json;
+  auto cell = [&](int i, int j) -> json {
+    switch (v.kind) {
+      case Value::Kind::Expr:
+        return sympyString(v.exprs[i * v.cols + j]);
+      case Value::Kind::Number:
+        return v.numbers(i, j);
+      case Value::Kind::Integer:
+        return static_cast<long>(v.numbers(i, j));
+      case Value::Kind::Text:
+        return v.texts[i * v.cols + j];
+    }
+    return nullptr;
+  };
+  switch (v.shape) {
+    case Value::Shape::Scalar:
+      return cell(0, 0);
+    case Value::Shape::Vector:
+    case Value::Shape::List: {
+      json a = json::array();
+      for (int i = 0; i < v.rows; ++i) a.push_back(cell(i, 0));
+      return a;
+    }
+    case Value::Shape::Matrix: {
+      json a = json::array();
+      for (int i = 0; i < v.rows; ++i) {
+        json row = json::array();
+        for (int j = 0; j < v.cols; ++j) row.push_back(cell(i, j));
+        a.push_back(row);
+      }
+      return a;
+    }
+  }
+  return nullptr;
+}
+
+std::string latexEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '&' || c == '%' || c == '#') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string sympyString(const ex& e) {
+  std::ostringstream os;
+  os << GiNaC::python << e << GiNaC::dflt;
+  static const std::regex sqrtRe("([0-9]+)\\*\\*\\(1/2\\)"), piRe("\\bPi\\b");
+  std::string s = std::regex_replace(os.str(), sqrtRe, "sqrt($1)");
+  return std::regex_replace(s, piRe, "pi");
+}
+
+std::string toText(const Report& r, const PrintOptions& opt) {
+  std::string out = fmt::format("robosolve {}: {}", r.problem, r.name.empty() ? r.source : r.name);
+  if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", r.source);
+  out += "\n";
+  for (const auto& n : r.notes) out += "  " + n + "\n";
+  for (const auto& s : r.sections) {
+    out += "\n" + s.title + "\n" + std::string(s.title.size(), '-') + "\n";
+    for (const auto& item : s.items) {
+      Notation nt;
+      nt.full = opt.fullNotation;
+      out += textValue(item, opt, nt);
+      if (std::string legend = nt.legendLine(); !legend.empty()) out += "  where " + legend + "\n";
+      if (!item.note.empty()) out += "  " + item.note + "\n";
+    }
+    for (const auto& n : s.notes) out += "* " + n + "\n";
+  }
+  return out;
+}
+
+nlohmann::json toJson(const Report& r) {
+  using nlohmann::json;
+  json j = {{"problem", r.problem}, {"name", r.name}, {"symbolic", json::object()}, {"numeric", json::object()}};
+  if (!r.source.empty()) j["source"] = r.source;
+  std::vector<std::string> notes = r.notes;
+  for (const auto& s : r.sections) {
+    for (const auto& item : s.items) {
+      json& part = item.numeric ? j["numeric"] : j["symbolic"];
+      part[json::json_pointer(item.pointer)] = jsonValue(item.value);
+      if (!item.note.empty()) notes.push_back(item.label + ": " + item.note);
+    }
+    notes.insert(notes.end(), s.notes.begin(), s.notes.end());
+  }
+  if (j["numeric"].empty()) j.erase("numeric");
+  j["notes"] = notes;
+  return j;
+}
+
+std::string toLatex(const Report& r, const PrintOptions& opt) {
+  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, r.name.empty() ? r.source : r.name);
+  for (const auto& n : r.notes) out += latexEscape(n) + "\n\n";
+  for (const auto& s : r.sections) {
+    out += "\\subsection*{" + latexEscape(s.title) + "}\n";
+    for (const auto& item : s.items) {
+      Notation nt;
+      nt.latex = true;
+      nt.full = opt.fullNotation;
+      const Value& v = item.value;
+      std::vector<std::string> cells = cellTexts(v, opt, nt, true);
+      std::string body;
+      if (v.kind == Value::Kind::Text) {
+        for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexEscape(c);
+        out += latexEscape(item.label) + ": " + body + "\n\n";
+        continue;
+      }
+      if (v.shape == Value::Shape::Scalar) {
+        body = cells[0];
+      } else {
+        int rows = v.rows, cols = v.shape == Value::Shape::Matrix ? v.cols : 1;
+        body = "\\begin{pmatrix}\n";
+        for (int i = 0; i < rows; ++i) {
+          for (int j = 0; j < cols; ++j) {
+            std::string c = (v.symmetric && j > i) ? ((i == 0 && j == cols - 1) ? "\\text{symm}" : "") : cells[i * cols + j];
+            body += (j ? " & " : "  ") + c;
+          }
+          body += i + 1 < rows ? " \\\\\n" : "\n";
+        }
+        body += "\\end{pmatrix}";
+      }
+      out += "\\[\n" + item.label + " = " + body + "\n\\]\n";
+      if (std::string legend = nt.legendLine(); !legend.empty()) out += "where $" + legend + "$.\n\n";
+      if (!item.note.empty()) out += latexEscape(item.note) + "\n\n";
+    }
+    for (const auto& n : s.notes) out += latexEscape(n) + "\n\n";
+  }
+  return out;
+}
+
+}  // namespace robosolve::io

@@ -1,0 +1,76 @@
+#pragma once
+// One Report type for every problem kind: ordered sections of named results (symbolic or numeric),
+// and three printers that render any Report as text, JSON or LaTeX.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/expr.hpp"
+
+namespace robosolve::io {
+
+using core::ex;
+
+/// A scalar, vector or matrix of expressions or numbers, or text.
+struct Value {
+  enum class Kind { Expr, Number, Integer, Text };
+  enum class Shape { Scalar, Vector, Matrix, List };
+  Kind kind = Kind::Expr;
+  Shape shape = Shape::Scalar;
+  int rows = 1, cols = 1;
+  bool symmetric = false;  // text output prints the lower half and "symm"
+  std::vector<ex> exprs;   // row-major
+  Eigen::MatrixXd numbers;
+  std::vector<std::string> texts;
+
+  static Value expr(const ex& e);
+  static Value exprVector(const std::vector<ex>& v);
+  static Value exprMatrix(int rows, int cols, const std::vector<ex>& rowMajor, bool symmetric = false);
+  static Value number(double x);
+  static Value numberVector(const Eigen::VectorXd& v);
+  static Value numberMatrix(const Eigen::MatrixXd& m, bool symmetric = false);
+  static Value integer(long k);
+  static Value text(const std::string& s);
+  static Value textList(const std::vector<std::string>& items);
+};
+
+/// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric"
+/// ("/M", "/kinetic_energy/links/0"); `label` is what a person reads ("M(q)", "T_2").
+struct Item {
+  std::string pointer;
+  std::string label;
+  Value value;
+  bool numeric = false;
+  std::string note;  // printed after the value, e.g. "rank 3 < 4: algorithmic singularity"
+};
+
+struct Section {
+  std::string title;
+  std::vector<Item> items;
+  std::vector<std::string> notes;
+};
+
+struct Report {
+  std::string problem, name, source;
+  std::vector<Section> sections;
+  std::vector<std::string> notes;  // remarks about the whole case
+
+  Section& section(const std::string& title);
+  void add(const std::string& sectionTitle, Item item);
+};
+
+struct PrintOptions {
+  int precision = 4;          // decimals of numbers in text and LaTeX
+  bool fullNotation = false;  // cos(q2 - q1) instead of c_{2-1}
+};
+
+std::string toText(const Report& r, const PrintOptions& opt);
+nlohmann::json toJson(const Report& r);
+std::string toLatex(const Report& r, const PrintOptions& opt);
+
+/// An expression as a string that SymPy's sympify reads as it is (** powers, pi, sqrt(3)).
+std::string sympyString(const ex& e);
+
+}  // namespace robosolve::io

@@ -1,0 +1,185 @@
+#include "robosolve/problems/common.hpp"
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/present.hpp"
+
+namespace robosolve::problems {
+
+using io::Value;
+
+io::Report newReport(const std::string& problem, const io::CaseCommon& c) {
+  io::Report r;
+  r.problem = problem;
+  r.name = c.name;
+  return r;
+}
+
+void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root) {
+  auto check = [&](const std::optional<std::vector<ex>>& v, const char* key) {
+    if (v && static_cast<int>(v->size()) != dof)
+      throw InputError(root.childPath(key), fmt::format("expected {} entries (one per joint), got {}", dof, v->size()));
+  };
+  check(c.q, "q");
+  check(c.qdot, "qdot");
+}
+
+std::string jointTypes(const model::Robot& robot) {
+  std::string s;
+  for (const auto& j : robot.joints) s += j.type == model::JointType::Revolute ? 'R' : 'P';
+  return s;
+}
+
+std::string formatVector(const Eigen::VectorXd& v, int decimals) {
+  std::string out;
+  for (int i = 0; i < v.size(); ++i) {
+    double x = std::fabs(v[i]) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v[i];
+    out += (i ? ", " : "") + fmt::format("{:.{}f}", x, decimals);
+  }
+  return "(" + out + ")";
+}
+
+Value integerMatrix(const Eigen::MatrixXi& m) {
+  std::vector<ex> cells;
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j) cells.push_back(m(i, j));
+  return Value::exprMatrix(static_cast<int>(m.rows()), static_cast<int>(m.cols()), cells);
+}
+
+// ---------------------------------------------------------------------------------------- Presenter
+Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()) {
+  // Collect on lengths first (l_i, then dc_i, dcy_i): (m2 + m3 + m4) l1^2, (m3 + m4) l2.
+  std::vector<core::symbol> seen;
+  auto addSymbols = [&](const ex& e) {
+    for (const auto& s : core::freeSymbols(e)) {
+      bool dup = false;
+      for (const auto& t : seen) dup = dup || t.is_equal(s);
+      if (!dup) {
+        seen.push_back(s);
+        groupBy_.append(s);
+      }
+    }
+  };
+  for (const auto& j : robot.joints) addSymbols(j.l);
+  for (const auto& j : robot.joints) addSymbols(j.dc);
+  for (const auto& j : robot.joints) addSymbols(j.dcy);
+}
+
+Presenter::Presenter(int dof, GiNaC::lst groupBy) : n_(dof), groupBy_(std::move(groupBy)) {}
+
+ex Presenter::expr(const core::TrigPoly& p, bool dh) const {
+  return core::presentTrig(p, dh ? core::thSymbols(n_) : core::qSymbols(n_), groupBy_);
+}
+
+Value Presenter::scalar(const core::TrigPoly& p, bool dh) const { return Value::expr(expr(p, dh)); }
+
+Value Presenter::vector(const std::vector<core::TrigPoly>& v, bool dh) const {
+  std::vector<ex> out;
+  for (const auto& p : v) out.push_back(expr(p, dh));
+  return Value::exprVector(out);
+}
+
+Value Presenter::matrix(const core::TrigMatrix& m, bool symmetric, bool dh) const {
+  std::vector<ex> out;
+  for (const auto& p : m.data) out.push_back(expr(p, dh));
+  return Value::exprMatrix(m.rows, m.cols, out, symmetric);
+}
+
+Value Presenter::quadratic(const core::TrigMatrix& A) const {
+  GiNaC::exvector parts;
+  for (int i = 0; i < A.rows; ++i) {
+    if (!A(i, i).isZero()) parts.push_back(GiNaC::numeric(1, 2) * expr(A(i, i)) * GiNaC::pow(core::dq(i), 2));
+    for (int j = i + 1; j < A.cols; ++j)
+      if (!A(i, j).isZero()) parts.push_back(expr(A(i, j)) * core::dq(i) * core::dq(j));
+  }
+  return Value::expr(GiNaC::add(parts));
+}
+
+Value Presenter::matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, bool symmetric) const {
+  GiNaC::exmap at;
+  auto qs = core::qSymbols(n_);
+  for (int i = 0; i < n_; ++i) at[qs[i]] = q[i];
+  std::vector<ex> out;
+  for (const auto& p : m.data) out.push_back(core::presentPolynomial(p.toEx(qs).subs(at).expand(), groupBy_));
+  return Value::exprMatrix(m.rows, m.cols, out, symmetric);
+}
+
+// ---------------------------------------------------------------------------------------- Evaluator
+Evaluator::Evaluator(const io::CaseCommon& c, int dof) : n_(dof) {
+  subs_ = c.values.map;
+  if (c.q) {
+    hasQ_ = true;
+    for (int i = 0; i < dof; ++i) {
+      ex v = c.values.subs((*c.q)[i]);
+      double x;
+      hasQ_ = hasQ_ && core::toDouble(v, x);
+      qValues_.push_back(v);
+      subs_[core::q(i)] = v;
+    }
+  }
+  if (c.qdot) {
+    hasQdot_ = true;
+    for (int i = 0; i < dof; ++i) {
+      ex v = c.values.subs((*c.qdot)[i]);
+      double x;
+      hasQdot_ = hasQdot_ && core::toDouble(v, x);
+      subs_[core::dq(i)] = v;
+    }
+  }
+}
+
+Evaluator::Evaluator(const io::CaseCommon& c, int dof, const Eigen::VectorXd& theta) : Evaluator(c, dof) {
+  dh_ = true;
+  for (int i = 0; i < dof; ++i) subs_[core::th(i)] = theta[i];
+}
+
+std::optional<std::vector<double>> Evaluator::qNumbers() const {
+  if (!hasQ_) return std::nullopt;
+  std::vector<double> out;
+  for (const auto& v : qValues_) {
+    double x = 0;
+    core::toDouble(v, x);
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::string Evaluator::qNote() const {
+  std::string s;
+  for (const auto& v : qValues_) s += (s.empty() ? "" : ", ") + core::toString(v);
+  return "q = (" + s + ")";
+}
+
+std::optional<double> Evaluator::value(const ex& e) const {
+  double x;
+  if (!core::toDouble(e.subs(subs_, GiNaC::subs_options::no_pattern), x)) return std::nullopt;
+  return x;
+}
+
+std::optional<double> Evaluator::scalar(const core::TrigPoly& p) const {
+  return value(p.toEx(dh_ ? core::thSymbols(n_) : core::qSymbols(n_)));
+}
+
+std::optional<Eigen::VectorXd> Evaluator::vector(const std::vector<core::TrigPoly>& v) const {
+  Eigen::VectorXd out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    auto x = scalar(v[i]);
+    if (!x) return std::nullopt;
+    out[i] = *x;
+  }
+  return out;
+}
+
+std::optional<Eigen::MatrixXd> Evaluator::matrix(const core::TrigMatrix& m) const {
+  Eigen::MatrixXd out(m.rows, m.cols);
+  for (int i = 0; i < m.rows; ++i)
+    for (int j = 0; j < m.cols; ++j) {
+      auto x = scalar(m(i, j));
+      if (!x) return std::nullopt;
+      out(i, j) = *x;
+    }
+  return out;
+}
+
+}  // namespace robosolve::problems

@@ -1,0 +1,140 @@
+#include "robosolve/problems/inertia/inertia.hpp"
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/present.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/problems/common.hpp"
+
+namespace robosolve::inertia {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+InertiaCase readInertiaCase(const io::Node& root) {
+  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "dynamics"});
+  InertiaCase c;
+  c.common = io::readCommon(root);
+  c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
+  if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
+  problems::checkJointVectors(c.common, c.robot.dof(), root);
+  return c;
+}
+
+io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
+  const model::Robot& robot = c.robot;
+  const int n = robot.dof();
+  const bool absolute = robot.coordinates == model::Coordinates::Absolute;
+  const bool dynamics = opt.dynamics || c.dynamics;
+  io::Report rep = problems::newReport("inertia", c.common);
+  problems::Presenter pr(robot);
+  problems::Evaluator ev(c.common, n);
+
+  std::vector<TrigMatrix> Mi = model::linkInertiaMatrices(robot);
+  TrigMatrix M = model::sumMatrices(Mi);
+  const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
+  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot), qs));
+  if (robot.payload) rep.notes.push_back("the payload is rigidly attached at the tip of link " + std::to_string(n) +
+                                         ": its kinetic energy is part of T_" + std::to_string(n));
+
+  const std::string secM = "Inertia matrix";
+  rep.add(secM, Item{"/M", "M(q)", pr.matrix(M, true), false, ""});
+  if (ev.hasQ()) {
+    if (auto num = ev.matrix(M)) {
+      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
+    } else {
+      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(M, ev.qValues(), true), false, ev.qNote()});
+    }
+  }
+
+  if (opt.steps) {
+    const std::string sec = "Derivation, link by link";
+    const auto angles = model::linkAngles(robot);
+    for (int k = 0; k < n; ++k) {
+      std::string base = fmt::format("/steps/links/{}", k), idx = std::to_string(k + 1);
+      auto p = model::comPosition(robot, k);
+      auto pxy = model::components(p, angles);
+      rep.add(sec, Item{base + "/p_c", "p_c" + idx, pr.vector({pxy[0], pxy[1]}), false, ""});
+      TrigPoly::Builder vx(n), vy(n);
+      for (int j = 0; j < n; ++j) {
+        auto col = model::components(model::partial(p, angles, j), angles);
+        vx.add(col[0].timesRate(j));
+        vy.add(col[1].timesRate(j));
+      }
+      rep.add(sec, Item{base + "/v_c", "v_c" + idx, pr.vector({vx.build(), vy.build()}), false, ""});
+      TrigPoly::Builder w(n);
+      for (int j = 0; j < n; ++j)
+        if (angles[k].coeffs[j]) w.add(TrigPoly::rate(n, j), angles[k].coeffs[j]);
+      rep.add(sec, Item{base + "/omega", "omega" + idx, pr.scalar(w.build()), false, ""});
+      rep.add(sec, Item{base + "/T", "T" + idx, pr.quadratic(Mi[k]), false,
+                        k == n - 1 && robot.payload ? "(payload included)" : ""});
+    }
+  }
+
+  const std::string secT = "Kinetic energy";
+  for (int k = 0; k < n; ++k)
+    rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), pr.quadratic(Mi[k]), false,
+                       k == n - 1 && robot.payload ? "(payload included)" : ""});
+  rep.add(secT, Item{"/kinetic_energy/total", "T", pr.quadratic(M), false, "T = 1/2 qdot^T M(q) qdot"});
+  if (ev.hasQ() && ev.hasQdot()) {
+    for (int k = 0; k < n; ++k)
+      if (auto v = ev.scalar(model::quadraticForm(Mi[k])))
+        rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{} at (q, qdot)", k + 1),
+                           Value::number(*v), true, ""});
+    if (auto v = ev.scalar(model::quadraticForm(M)))
+      rep.add(secT, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
+  }
+
+  if (absolute) {
+    const std::string sec = "DH coordinates";
+    Eigen::MatrixXi T = model::absoluteFromDH(robot);
+    Eigen::MatrixXd Td = T.cast<double>(), Tinv = Td.inverse();
+    rep.add(sec, Item{"/T", "T (q = T theta)", problems::integerMatrix(T), false, ""});
+    rep.add(sec, Item{"/T_inv", "T^-1 (theta = T^-1 q)", problems::integerMatrix(Tinv.array().round().cast<int>().matrix()),
+                      false, ""});
+    TrigMatrix Mdh = model::congruence(M, T, robot);
+    rep.add(sec, Item{"/M_dh", "M_dh(theta) = T^T M(T theta) T", pr.matrix(Mdh, true, /*dh=*/true), false, ""});
+    if (ev.hasQ()) {
+      auto qn = ev.qNumbers();
+      if (qn) {
+        rep.add(sec, Item{"/T", "T", Value::numberMatrix(Td), true, ""});
+        Eigen::VectorXd theta = Tinv * Eigen::Map<const Eigen::VectorXd>(qn->data(), n);
+        problems::Evaluator evTh(c.common, n, theta);
+        if (auto num = evTh.matrix(Mdh))
+          rep.add(sec, Item{"/M_dh", "M_dh at theta = T^-1 q", Value::numberMatrix(*num, true), true,
+                            "theta = " + problems::formatVector(theta)});
+        rep.add(sec, Item{"/theta", "theta = T^-1 q", Value::numberVector(theta), true, ""});
+      }
+    }
+  }
+
+  if (dynamics) {
+    const std::string sec = "Dynamic model";
+    auto inCoef = model::coefficientVariables(robot);
+    model::CoriolisTerms cs = model::coriolisTerms(M, inCoef);
+    rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(cs.c), false, "from the Christoffel symbols of M(q)"});
+    rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(cs.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});
+    std::optional<std::vector<TrigPoly>> g;
+    if (robot.gravity) {
+      TrigPoly U = model::potentialEnergy(robot);
+      g = model::gradient(U, inCoef);
+      rep.add(sec, Item{"/U", "U(q)", pr.scalar(U), false, ""});
+      rep.add(sec, Item{"/g", "g(q)", pr.vector(*g), false, "g = (dU/dq)^T"});
+    } else {
+      rep.section(sec).notes.push_back("no \"gravity\" in the robot: g(q) is not computed");
+    }
+    if (ev.hasQ() && ev.hasQdot()) {
+      if (auto v = ev.vector(cs.c)) rep.add(sec, Item{"/c", "c at (q, qdot)", Value::numberVector(*v), true, ""});
+      if (auto v = ev.matrix(cs.S)) rep.add(sec, Item{"/S", "S at (q, qdot)", Value::numberMatrix(*v), true, ""});
+    }
+    if (g && ev.hasQ())
+      if (auto v = ev.vector(*g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
+  }
+  return rep;
+}
+
+}  // namespace robosolve::inertia

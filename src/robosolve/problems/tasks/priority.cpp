@@ -1,0 +1,296 @@
+#include "robosolve/problems/tasks/priority.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/linalg.hpp"
+
+namespace robosolve::tasks {
+
+namespace {
+
+bool isNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+bool isIdentifier(const std::string& s) {
+  return !s.empty() && isNameStart(s[0]) && std::all_of(s.begin(), s.end(), isNameChar);
+}
+
+std::string join(const std::vector<std::string>& parts, const char* sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+std::string schemeText(const std::vector<std::vector<std::string>>& levels) {
+  std::vector<std::string> parts;
+  parts.reserve(levels.size());
+  for (const auto& level : levels) parts.push_back(join(level, "+"));
+  return join(parts, ">");
+}
+
+/// Checks names and sizes; returns the number of joints n (columns of every J_i).
+Eigen::Index validateTasks(const std::vector<Task>& tasks) {
+  if (tasks.empty()) throw std::invalid_argument("no tasks given");
+  std::set<std::string> seen;
+  for (const Task& t : tasks) {
+    if (t.name.empty()) throw std::invalid_argument("a task has an empty name");
+    if (!seen.insert(t.name).second) throw std::invalid_argument(fmt::format("task '{}' is given twice", t.name));
+    if (t.J.rows() == 0 || t.J.cols() == 0)
+      throw std::invalid_argument(fmt::format("task '{}': J is empty ({}x{})", t.name, t.J.rows(), t.J.cols()));
+    if (t.J.rows() != t.v.size())
+      throw std::invalid_argument(
+          fmt::format("task '{}': J has {} rows but v has {} entries", t.name, t.J.rows(), t.v.size()));
+    if (t.J.cols() != tasks.front().J.cols())
+      throw std::invalid_argument(fmt::format("task '{}': J has {} columns but task '{}' has {} (one per joint)",
+                                              t.name, t.J.cols(), tasks.front().name, tasks.front().J.cols()));
+    if (!t.J.allFinite() || !t.v.allFinite())
+      throw std::invalid_argument(fmt::format("task '{}': J or v has non-finite entries", t.name));
+  }
+  return tasks.front().J.cols();
+}
+
+void checkTolerance(const std::optional<double>& tol) {
+  if (tol && (!(*tol >= 0.0) || !std::isfinite(*tol)))
+    throw std::invalid_argument(fmt::format("rank tolerance must be a finite non-negative number, got {}", *tol));
+}
+
+/// "J_e" for level 1, "J_t P_1" / "J_{b+c} P_2" below it.
+std::string projectedLabel(const std::vector<std::string>& names, std::size_t level) {
+  const std::string j = names.size() == 1 ? "J_" + names[0] : "J_{" + join(names, "+") + "}";
+  return level == 1 ? j : fmt::format("{} P_{}", j, level - 1);
+}
+
+}  // namespace
+
+Scheme parseScheme(const std::string& text, const std::vector<std::string>& knownTasks) {
+  const auto fail = [&](const std::string& what) {
+    throw std::invalid_argument(fmt::format("{} in scheme '{}'", what, text));
+  };
+  Scheme s;
+  std::vector<std::string> level;
+  std::set<std::string> used;
+  bool expectName = true;  // at the start of a level or after '+'
+  bool any = false;
+  for (std::size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
+    any = true;
+    if (isNameStart(c)) {
+      std::size_t j = i + 1;
+      while (j < text.size() && isNameChar(text[j])) ++j;
+      const std::string name = text.substr(i, j - i);
+      if (!expectName) fail(fmt::format("missing '+' or '>' between '{}' and '{}'", level.back(), name));
+      if (std::find(knownTasks.begin(), knownTasks.end(), name) == knownTasks.end())
+        fail(fmt::format("unknown task '{}'", name));
+      if (!used.insert(name).second) fail(fmt::format("task '{}' appears twice", name));
+      level.push_back(name);
+      expectName = false;
+      i = j;
+    } else if (c == '+') {
+      if (expectName) fail(level.empty() ? "missing task name before '+'" : "missing task name after '+'");
+      expectName = true;
+      ++i;
+    } else if (c == '>') {
+      if (level.empty()) fail("empty level");
+      if (expectName) fail("missing task name after '+'");
+      s.levels.push_back(std::move(level));
+      level.clear();
+      expectName = true;
+      ++i;
+    } else {
+      fail(fmt::format("unexpected character '{}'", c));
+    }
+  }
+  if (!any) throw std::invalid_argument(fmt::format("empty scheme '{}'", text));
+  if (level.empty()) fail("empty level");
+  if (expectName) fail("missing task name after '+'");
+  s.levels.push_back(std::move(level));
+  s.text = schemeText(s.levels);
+  return s;
+}
+
+std::vector<std::string> defaultSchemes(const std::vector<std::string>& names) {
+  std::set<std::string> seen;
+  for (const auto& name : names) {
+    if (!isIdentifier(name)) throw std::invalid_argument(fmt::format("task name '{}' is not an identifier", name));
+    if (!seen.insert(name).second) throw std::invalid_argument(fmt::format("task '{}' is given twice", name));
+  }
+  std::vector<std::string> out(names.begin(), names.end());
+  if (names.size() < 2) return out;
+  out.push_back(join(names, "+"));
+  std::vector<std::size_t> order(names.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto chain = [&](const std::vector<std::size_t>& o) {
+    std::vector<std::string> parts;
+    for (std::size_t i : o) parts.push_back(names[i]);
+    return join(parts, ">");
+  };
+  if (names.size() <= 4) {
+    do out.push_back(chain(order));
+    while (std::next_permutation(order.begin(), order.end()));
+  } else {
+    out.push_back(chain(order));
+    std::reverse(order.begin(), order.end());
+    out.push_back(chain(order));
+  }
+  return out;
+}
+
+double rankTolerance(const std::vector<Task>& tasks, const Options& options) {
+  checkTolerance(options.tolerance);
+  if (options.tolerance) return *options.tolerance;
+  double sigmaMax = 0.0;
+  for (const Task& t : tasks) sigmaMax = std::max(sigmaMax, core::largestSingularValue(t.J));
+  return core::defaultRankTolerance(sigmaMax);
+}
+
+Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme, const Options& options) {
+  const Eigen::Index n = validateTasks(tasks);
+  std::map<std::string, const Task*> byName;
+  for (const Task& t : tasks) byName[t.name] = &t;
+
+  if (scheme.levels.empty()) throw std::invalid_argument(fmt::format("empty scheme '{}'", scheme.text));
+  std::set<std::string> used;
+  for (const auto& level : scheme.levels) {
+    if (level.empty()) throw std::invalid_argument(fmt::format("empty level in scheme '{}'", scheme.text));
+    for (const auto& name : level) {
+      if (!byName.count(name))
+        throw std::invalid_argument(fmt::format("unknown task '{}' in scheme '{}'", name, scheme.text));
+      if (!used.insert(name).second)
+        throw std::invalid_argument(fmt::format("task '{}' appears twice in scheme '{}'", name, scheme.text));
+    }
+  }
+
+  const double lambda = options.damping.value_or(0.0);
+  if (!(lambda >= 0.0) || !std::isfinite(lambda))
+    throw std::invalid_argument(fmt::format("damping must be a finite non-negative number, got {}", lambda));
+  const bool damped = lambda * lambda > 0.0;  // lambda = 0 (or underflowing lambda^2) is the pseudoinverse
+  const double tol = rankTolerance(tasks, options);
+
+  const bool weighted = options.weights.has_value();
+  Eigen::MatrixXd Wih;  // W^-1/2
+  double tolW = tol;    // tolerance of the W^-1/2-scaled matrices
+  if (weighted) {
+    const Eigen::MatrixXd& W = *options.weights;
+    if (W.rows() != n || W.cols() != n)
+      throw std::invalid_argument(
+          fmt::format("weight matrix is {}x{} but the tasks have {} joints", W.rows(), W.cols(), n));
+    Wih = core::inverseSquareRoot(W);
+    if (!options.tolerance) {
+      double sigmaMax = 0.0;
+      for (const Task& t : tasks) sigmaMax = std::max(sigmaMax, core::largestSingularValue(t.J * Wih));
+      tolW = core::defaultRankTolerance(sigmaMax);
+    }
+  }
+  // The inverse used for a level update: (damped) pseudoinverse, possibly in the W^-1/2 metric.
+  const auto levelInverse = [&](const Eigen::MatrixXd& A) {
+    if (!weighted) return damped ? core::truncatedDampedPseudoInverse(A, lambda, tol) : core::pseudoInverse(A, tol);
+    const Eigen::MatrixXd AW = A * Wih;
+    core::Pinv inv = damped ? core::truncatedDampedPseudoInverse(AW, lambda, tolW) : core::pseudoInverse(AW, tolW);
+    inv.pinv = Wih * inv.pinv;
+    return inv;
+  };
+  // The exact (weighted) pseudoinverse used for the projectors.
+  const auto projectorInverse = [&](const Eigen::MatrixXd& A) {
+    if (!weighted) return core::pseudoInverse(A, tol);
+    core::Pinv inv = core::pseudoInverse(A * Wih, tolW);
+    inv.pinv = Wih * inv.pinv;
+    return inv;
+  };
+
+  Solution sol;
+  sol.scheme = scheme;
+  sol.qdot = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd Jstack(0, n);
+  for (std::size_t k = 0; k < scheme.levels.size(); ++k) {
+    const auto& names = scheme.levels[k];
+    LevelStep step;
+    step.tasks = names;
+    Eigen::Index rows = 0;
+    for (const auto& name : names) rows += byName[name]->J.rows();
+    step.J.resize(rows, n);
+    Eigen::VectorXd v(rows);
+    Eigen::Index r0 = 0;
+    for (const auto& name : names) {
+      const Task& t = *byName[name];
+      step.J.middleRows(r0, t.J.rows()) = t.J;
+      v.segment(r0, t.J.rows()) = t.v;
+      r0 += t.J.rows();
+    }
+
+    step.Jproj = step.J * P;
+    step.rankJ = core::numericalRank(step.J, tol);
+    core::Pinv inv = levelInverse(step.Jproj);
+    step.rankProj = inv.rank;
+    step.feasible = step.rankProj > 0;
+    step.fullyExecutable = step.rankProj == rows;
+    step.JprojPinv = std::move(inv.pinv);  // zero when the rank is 0
+    if (step.feasible) sol.qdot += step.JprojPinv * (v - step.J * sol.qdot);
+
+    Jstack.conservativeResize(Jstack.rows() + rows, Eigen::NoChange);
+    Jstack.bottomRows(rows) = step.J;
+    P = core::nullSpaceProjector(Jstack, projectorInverse(Jstack));
+    step.P = P;
+
+    const std::size_t level = k + 1;
+    const char* what = names.size() == 1 ? "task" : "tasks";
+    if (!step.feasible)
+      sol.notes.push_back(fmt::format("level {} ({}): {} has rank 0: {} infeasible at this priority level", level,
+                                      join(names, "+"), projectedLabel(names, level), what));
+    else if (!step.fullyExecutable)
+      sol.notes.push_back(fmt::format("level {} ({}): {} has rank {} < {}: {} only partially executable", level,
+                                      join(names, "+"), projectedLabel(names, level), step.rankProj, rows, what));
+    sol.levels.push_back(std::move(step));
+  }
+
+  double total2 = 0.0;
+  for (const Task& t : tasks) {
+    Eigen::VectorXd e = t.v - t.J * sol.qdot;
+    const double norm = e.norm();
+    sol.errorNorms[t.name] = norm;
+    total2 += norm * norm;
+    sol.errors[t.name] = std::move(e);
+  }
+  sol.totalErrorNorm = std::sqrt(total2);
+  return sol;
+}
+
+Analysis analyzeTasks(const std::vector<Task>& tasks, double tol) {
+  const Eigen::Index n = validateTasks(tasks);
+  checkTolerance(tol);
+  Analysis a;
+  Eigen::Index totalRows = 0;
+  for (const Task& t : tasks) totalRows += t.J.rows();
+  Eigen::MatrixXd stack(totalRows, n);
+  Eigen::Index r0 = 0;
+  bool allFullRowRank = true;
+  for (const Task& t : tasks) {
+    const int rank = core::numericalRank(t.J, tol);
+    a.ranks[t.name] = rank;
+    if (rank < t.J.rows()) {
+      allFullRowRank = false;
+      a.singularities.push_back(fmt::format("task '{}': rank J_{} = {} < {} rows: kinematic singularity", t.name,
+                                            t.name, rank, t.J.rows()));
+    }
+    stack.middleRows(r0, t.J.rows()) = t.J;
+    r0 += t.J.rows();
+  }
+  a.stackedRank = core::numericalRank(stack, tol);
+  if (tasks.size() > 1 && allFullRowRank && a.stackedRank < totalRows)
+    a.singularities.push_back(
+        fmt::format("rank of the stacked Jacobian = {} < {}: algorithmic singularity", a.stackedRank, totalRows));
+  return a;
+}
+
+}  // namespace robosolve::tasks

@@ -1,0 +1,11 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test program; test files mirror src/ (tests/core, tests/model, tests/io, tests/problems/...).
+file(GLOB_RECURSE ROBOSOLVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(robosolve_tests ${ROBOSOLVE_TEST_SOURCES})
+target_link_libraries(robosolve_tests PRIVATE robosolve_lib Catch2::Catch2)
+target_compile_definitions(robosolve_tests PRIVATE
+  ROBOSOLVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
+add_dependencies(robosolve_tests robosolve)
+catch_discover_tests(robosolve_tests)
