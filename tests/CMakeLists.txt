@@ -5,6 +5,7 @@ include(Catch)
 file(GLOB_RECURSE ROBOSOLVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(robosolve_tests ${ROBOSOLVE_TEST_SOURCES})
 target_link_libraries(robosolve_tests PRIVATE robosolve_lib Catch2::Catch2)
+target_include_directories(robosolve_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(robosolve_tests PRIVATE
   ROBOSOLVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)

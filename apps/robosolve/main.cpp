@@ -84,6 +84,17 @@ int main(int argc, char** argv) {
   common(inertia);
   inertia->add_flag("--dynamics", opt.dynamics, "also c(q, qdot), S(q, qdot) and g(q)");
 
+  auto* tasks = app.add_subcommand("tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority");
+  common(tasks);
+  tasks->add_option("--plot", opt.plot, "draw the robot at q with the task velocities into this SVG file");
+  tasks->add_option("--plot-scheme", opt.plotScheme, "with --plot: also draw the velocities that this scheme yields");
+
+  auto* pdgain = app.add_subcommand("pdgain", "PD + gravity compensation: g(q), alpha >= ||dg/dq||, minimum K_P");
+  common(pdgain);
+  pdgain->add_flag("--simulate", opt.simulate, "simulate the closed loop from the case's q0 (needs kp, kd)");
+  pdgain->add_option("--plot", opt.plot, "with --simulate: plot q(t) against qd into this SVG file");
+  pdgain->add_option("--csv", opt.csv, "with --simulate: write t, q(t) into this CSV file");
+
   auto* solve = app.add_subcommand("solve", "solve case files of any problem kind (batch)");
   common(solve);
   solve->add_flag("--dynamics", opt.dynamics, "inertia cases: also c(q, qdot), S(q, qdot) and g(q)");

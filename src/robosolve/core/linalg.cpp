@@ -105,8 +105,8 @@ Pinv weightedPseudoInverse(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, d
 Eigen::MatrixXd nullSpaceProjector(const Eigen::MatrixXd& A, const Pinv& Ainv) {
   if (Ainv.pinv.rows() != A.cols() || Ainv.pinv.cols() != A.rows())
     throw std::invalid_argument("nullSpaceProjector: the inverse is not the size of A^T");
-  Eigen::MatrixXd P = -Ainv.pinv * A;
-  P.diagonal().array() += 1.0;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(A.cols(), A.cols());
+  P.noalias() -= Ainv.pinv * A;
   return P;
 }
 

@@ -15,6 +15,7 @@ struct SolveOptions {
   std::string plot;        // an SVG file to draw into, where the kind has a picture
   std::string plotScheme;  // tasks: the scheme whose resulting velocities are drawn
   bool simulate = false;   // pdgain: closed-loop simulation
+  std::string csv;         // pdgain: a CSV file for the simulated q(t)
 };
 
 /// The problem kinds robosolve solves, in the order `--help` lists them.

@@ -211,7 +211,7 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
   Solution sol;
   sol.scheme = scheme;
   sol.qdot = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n);
+  sol.levels.reserve(scheme.levels.size());
   Eigen::MatrixXd Jstack(0, n);
   for (std::size_t k = 0; k < scheme.levels.size(); ++k) {
     const auto& names = scheme.levels[k];
@@ -229,7 +229,10 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
       r0 += t.J.rows();
     }
 
-    step.Jproj = step.J * P;
+    if (k == 0)
+      step.Jproj = step.J;  // P_0 = I
+    else
+      step.Jproj.noalias() = step.J * sol.levels.back().P;
     step.rankJ = core::numericalRank(step.J, tol);
     core::Pinv inv = levelInverse(step.Jproj);
     step.rankProj = inv.rank;
@@ -240,8 +243,7 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
 
     Jstack.conservativeResize(Jstack.rows() + rows, Eigen::NoChange);
     Jstack.bottomRows(rows) = step.J;
-    P = core::nullSpaceProjector(Jstack, projectorInverse(Jstack));
-    step.P = P;
+    step.P = core::nullSpaceProjector(Jstack, projectorInverse(Jstack));
 
     const std::size_t level = k + 1;
     const char* what = names.size() == 1 ? "task" : "tasks";

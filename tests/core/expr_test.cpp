@@ -1,0 +1,50 @@
+#include <catch2/catch.hpp>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/expr.hpp"
+
+using namespace robosolve;
+using core::ex;
+
+TEST_CASE("decimals in expression strings are exact rationals", "[expr]") {
+  CHECK((core::parseExpression("0.95", "x") - GiNaC::numeric(19, 20)).is_zero());
+  CHECK((core::parseExpression("1.5e-3*m1", "x") - GiNaC::numeric(3, 2000) * core::sym("m1")).is_zero());
+  CHECK((core::exactNumber(0.433) - GiNaC::numeric(433, 1000)).is_zero());
+  CHECK((core::exactNumber(2.0) - 2).is_zero());
+}
+
+TEST_CASE("pi is the constant and other names are free symbols", "[expr]") {
+  ex e = core::parseExpression("sqrt(3)/2 + cos(pi/3) + m2*dc2 + exp(1)", "x");
+  CHECK((e - (GiNaC::sqrt(ex(3)) / 2 + GiNaC::numeric(1, 2) + core::sym("m2") * core::sym("dc2") + GiNaC::exp(ex(1))))
+            .is_zero());
+  CHECK(core::parseExpression("q1", "x").is_equal(core::q(0)));
+}
+
+TEST_CASE("an unparsable expression names its JSON path", "[expr]") {
+  try {
+    core::parseExpression("m1 +* 2", "robot.joints[0].m");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).rfind("robot.joints[0].m: cannot parse expression 'm1 +* 2'", 0) == 0);
+    CHECK(std::string(e.what()).find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("values are resolved in any order", "[expr]") {
+  auto v = core::resolveValues({{"a2", core::parseExpression("m2*dc2 + mp", "")},
+                                {"m2", 2},
+                                {"dc2", core::parseExpression("l2/2", "")},
+                                {"l2", 1}},
+                               "values");
+  CHECK((v.subs(core::sym("a2")) - (1 + core::sym("mp"))).is_zero());
+  CHECK(v.has(core::sym("dc2")));
+}
+
+TEST_CASE("a cycle among values is an error naming it", "[expr]") {
+  try {
+    core::resolveValues({{"a", core::sym("b") + 1}, {"b", 2 * core::sym("a")}}, "values");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("values.a: values form a cycle: a -> b -> a"));
+  }
+}
