@@ -62,11 +62,19 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
   for (const auto& [s, k] : common) content *= GiNaC::pow(s, k);
   if (g.is_integer() && g > 1) content *= g;
   if (allNegative) content *= -1;
-  if (content.is_equal(1)) return GiNaC::collect(poly, groupBy);
   GiNaC::exvector rest;
   for (size_t i = 0; i < poly.nops(); ++i) rest.push_back(poly.op(i) / content);
-  ex inner = GiNaC::collect(GiNaC::add(rest), groupBy);
-  return content * inner;
+  ex inner = GiNaC::add(rest);
+  // A product of sums reads best factored: (m2 dc2 + mp)(2 dq1 + dq2); small polynomials only.
+  if (inner.nops() <= 12) {
+    ex f = GiNaC::factor(inner);
+    if (GiNaC::is_a<GiNaC::mul>(f)) {
+      GiNaC::exvector factors;
+      for (size_t i = 0; i < f.nops(); ++i) factors.push_back(GiNaC::collect(f.op(i), groupBy));
+      return content * GiNaC::mul(factors);
+    }
+  }
+  return content * GiNaC::collect(inner, groupBy);
 }
 
 ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/trig.hpp"
+#include "robosolve/io/format.hpp"
 
 namespace robosolve::io {
 
@@ -101,10 +102,15 @@ int variableIndex(const std::string& name, std::string& family) {
 }
 
 std::string readableAngle(const core::AngleCoeffs& a, const std::string& family, bool latex) {
+  // positive terms first, in joint order, then the negative ones: cos(q2 - q1), cos(th2 + th3)
+  std::vector<size_t> order;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] > 0) order.push_back(i);
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] < 0) order.push_back(i);
   std::string out;
-  for (size_t i = a.size(); i-- > 0;) {  // highest index first, as c_{2-1} = cos(q2 - q1)
+  for (size_t i : order) {
     int k = a[i];
-    if (k == 0) continue;
     std::string var = latex ? fmt::format("{}_{{{}}}", family == "th" ? "\\theta" : family, i + 1)
                             : fmt::format("{}{}", family, i + 1);
     std::string mag = std::abs(k) == 1 ? "" : std::to_string(std::abs(k)) + (latex ? "" : "*");
@@ -190,36 +196,8 @@ struct Notation {
   }
 };
 
-// Spaces around the top-level + and - of GiNaC's compact output: "a+b*(c-d)" -> "a + b*(c-d)".
-std::string spaced(const std::string& s) {
-  std::string out;
-  int depth = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    char c = s[i];
-    if (c == '(' || c == '[' || c == '{') ++depth;
-    if (c == ')' || c == ']' || c == '}') --depth;
-    bool binary = i > 0 && depth == 0 && (c == '+' || c == '-') &&
-                  (std::isalnum(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == ')' || s[i - 1] == '}') &&
-                  !(s[i - 1] == 'E' && i > 1 && std::isdigit(static_cast<unsigned char>(s[i - 2])));
-    if (binary)
-      out += std::string(" ") + c + " ";
-    else
-      out += c;
-  }
-  return out;
-}
-
-std::string textOf(const ex& e, Notation& nt) {
-  std::ostringstream os;
-  os << GiNaC::dflt << nt.convert(e);
-  return spaced(os.str());
-}
-
-std::string latexOf(const ex& e, Notation& nt) {
-  std::ostringstream os;
-  os << GiNaC::latex << nt.convert(e) << GiNaC::dflt;
-  return os.str();
-}
+std::string textOf(const ex& e, Notation& nt) { return formatText(nt.convert(e)); }
+std::string latexOf(const ex& e, Notation& nt) { return formatLatex(nt.convert(e)); }
 
 std::string numberText(double x, int precision) {
   if (std::isnan(x)) return "nan";

@@ -4,6 +4,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
+#include "robosolve/io/format.hpp"
 
 namespace robosolve::problems {
 
@@ -61,6 +62,8 @@ Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()) {
       }
     }
   };
+  for (int i = 0; i < robot.dof(); ++i)
+    if (robot.joints[i].type == model::JointType::Prismatic) addSymbols(core::q(i));
   for (const auto& j : robot.joints) addSymbols(j.l);
   for (const auto& j : robot.joints) addSymbols(j.dc);
   for (const auto& j : robot.joints) addSymbols(j.dcy);
@@ -147,7 +150,7 @@ std::optional<std::vector<double>> Evaluator::qNumbers() const {
 
 std::string Evaluator::qNote() const {
   std::string s;
-  for (const auto& v : qValues_) s += (s.empty() ? "" : ", ") + core::toString(v);
+  for (const auto& v : qValues_) s += (s.empty() ? "" : ", ") + io::formatText(v);
   return "q = (" + s + ")";
 }
 

@@ -1,0 +1,247 @@
+#include "robosolve/io/format.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+#include <vector>
+
+namespace robosolve::io {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::is_a;
+
+struct Style {
+  bool latex = false;
+};
+
+std::string print(const ex& e, const Style& st, bool inProduct = false);
+
+// Natural order of names: stem, then the number (l2 < l10).
+bool naturalLess(const std::string& a, const std::string& b) {
+  auto split = [](const std::string& s) {
+    size_t k = s.size();
+    while (k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1]))) --k;
+    long num = k < s.size() ? std::stol(s.substr(k, 12)) : -1;
+    return std::make_pair(s.substr(0, k), num);
+  };
+  return split(a) < split(b);
+}
+
+bool isTrigSymbol(const std::string& n) {
+  // display symbols of the exam notation: c1, s12, c_{2-1}
+  if (n.size() < 2 || (n[0] != 'c' && n[0] != 's')) return false;
+  return std::isdigit(static_cast<unsigned char>(n[1])) || n[1] == '_';
+}
+
+// Rank of a factor inside a product.
+int factorRank(const ex& f) {
+  ex base = is_a<GiNaC::power>(f) ? f.op(0) : f;
+  if (is_a<GiNaC::numeric>(f)) return 0;
+  if (is_a<GiNaC::add>(base)) return 1;
+  if (is_a<GiNaC::symbol>(base)) {
+    const std::string& n = GiNaC::ex_to<GiNaC::symbol>(base).get_name();
+    if (isTrigSymbol(n)) return 6;
+    if (n.rfind("dq", 0) == 0) return 5;
+    if (n[0] == 'm' || n[0] == 'I' || n[0] == 'M') return 2;
+    if (n[0] == 'q' || n.rfind("th", 0) == 0) return 4;
+    return 3;
+  }
+  if (is_a<GiNaC::function>(base)) return 7;
+  return 8;
+}
+
+std::string sortName(const ex& f) {
+  ex base = is_a<GiNaC::power>(f) ? f.op(0) : f;
+  if (is_a<GiNaC::symbol>(base)) return GiNaC::ex_to<GiNaC::symbol>(base).get_name();
+  std::ostringstream os;
+  os << base;
+  return os.str();
+}
+
+int degree(const ex& t) {
+  if (is_a<GiNaC::numeric>(t)) return 0;
+  if (is_a<GiNaC::symbol>(t)) return 1;
+  if (is_a<GiNaC::power>(t)) {
+    ex k = t.op(1);
+    return is_a<GiNaC::numeric>(k) ? std::max(1, static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(k).to_double())) * degree(t.op(0)) : 1;
+  }
+  if (is_a<GiNaC::mul>(t)) {
+    int d = 0;
+    for (size_t i = 0; i < t.nops(); ++i) d += degree(t.op(i));
+    return d;
+  }
+  if (is_a<GiNaC::add>(t)) {
+    int d = 0;
+    for (size_t i = 0; i < t.nops(); ++i) d = std::max(d, degree(t.op(i)));
+    return d;
+  }
+  return 1;
+}
+
+// Trig factors of a term, for ordering the terms of a sum (constants before c1 before c12 ...).
+std::string trigKey(const ex& t) {
+  std::string key;
+  auto visit = [&](const ex& f) {
+    ex b = is_a<GiNaC::power>(f) ? f.op(0) : f;
+    if (is_a<GiNaC::symbol>(b) && isTrigSymbol(GiNaC::ex_to<GiNaC::symbol>(b).get_name()))
+      key += GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(1) + GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(0, 1);
+    if (is_a<GiNaC::function>(b)) key += "~" + sortName(b);
+  };
+  if (is_a<GiNaC::mul>(t))
+    for (size_t i = 0; i < t.nops(); ++i) visit(t.op(i));
+  else
+    visit(t);
+  return key;
+}
+
+std::string str(const GiNaC::numeric& n) {
+  std::ostringstream os;
+  os << n;
+  return os.str();
+}
+
+std::string numberText(const GiNaC::numeric& n, const Style& st) {
+  if (n.is_integer()) return str(n);
+  if (n.is_rational()) {
+    std::string p = str(n.numer()), q = str(n.denom());
+    return st.latex ? "\\frac{" + p + "}{" + q + "}" : p + "/" + q;
+  }
+  std::ostringstream os;
+  os << ex(n);
+  return os.str();
+}
+
+std::string symbolText(const GiNaC::symbol& s, const Style& st) {
+  if (!st.latex) return s.get_name();
+  std::ostringstream os;
+  os << GiNaC::latex << ex(s) << GiNaC::dflt;
+  return os.str();
+}
+
+std::string powerText(const ex& e, const Style& st) {
+  ex b = e.op(0), k = e.op(1);
+  bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer());
+  if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
+  std::string base = simpleBase || is_a<GiNaC::function>(b) ? print(b, st) : "(" + print(b, st) + ")";
+  std::string expo = print(k, st);
+  bool simpleExpo = is_a<GiNaC::numeric>(k) && GiNaC::ex_to<GiNaC::numeric>(k).is_pos_integer();
+  if (st.latex) return base + "^{" + expo + "}";
+  return base + "^" + (simpleExpo ? expo : "(" + expo + ")");
+}
+
+std::string productText(const ex& e, const Style& st) {
+  GiNaC::numeric coeff = 1;
+  std::vector<ex> num, den;
+  for (size_t i = 0; i < e.nops(); ++i) {
+    ex f = e.op(i);
+    if (is_a<GiNaC::numeric>(f)) {
+      coeff *= GiNaC::ex_to<GiNaC::numeric>(f);
+    } else if (is_a<GiNaC::power>(f) && is_a<GiNaC::numeric>(f.op(1)) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+      den.push_back(GiNaC::pow(f.op(0), -f.op(1)));
+    } else {
+      num.push_back(f);
+    }
+  }
+  auto order = [](const ex& a, const ex& b) {
+    int ra = factorRank(a), rb = factorRank(b);
+    if (ra != rb) return ra < rb;
+    return naturalLess(sortName(a), sortName(b));
+  };
+  std::sort(num.begin(), num.end(), order);
+  std::sort(den.begin(), den.end(), order);
+  auto join = [&](const std::vector<ex>& fs) {
+    std::string s;
+    for (const auto& f : fs) {
+      std::string t = is_a<GiNaC::add>(f) ? "(" + print(f, st) + ")" : print(f, st, true);
+      s += (s.empty() ? "" : (st.latex ? " " : "*")) + t;
+    }
+    return s;
+  };
+  std::string sign = coeff.is_negative() ? "-" : "";
+  GiNaC::numeric a = GiNaC::abs(coeff);
+  std::string top = join(num);
+  if (!den.empty()) {
+    GiNaC::numeric p = a.numer(), q = a.denom();
+    std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
+    std::string d = join(den);
+    if (!q.is_equal(1)) d = str(q) + (st.latex ? " " : "*") + d;
+    if (st.latex) return sign + "\\frac{" + n + "}{" + d + "}";
+    bool multiDen = den.size() > 1 || !q.is_equal(1);
+    bool multiNum = num.size() > 1 || (!p.is_equal(1) && !top.empty());
+    return sign + (multiNum ? "(" + n + ")" : n) + "/" + (multiDen ? "(" + d + ")" : d);
+  }
+  if (a.is_equal(1)) return sign + (top.empty() ? "1" : top);
+  std::string c = numberText(a, st);
+  if (top.empty()) return sign + c;
+  return sign + c + (st.latex ? " " : "*") + top;
+}
+
+std::string sumText(const ex& e, const Style& st) {
+  std::vector<ex> terms(e.begin(), e.end());
+  std::stable_sort(terms.begin(), terms.end(), [](const ex& a, const ex& b) {
+    std::string ta = trigKey(a), tb = trigKey(b);
+    if (ta != tb) return ta.size() != tb.size() ? ta.size() < tb.size() : ta < tb;
+    int da = degree(a), db = degree(b);
+    if (da != db) return da < db;
+    std::ostringstream sa, sb;
+    sa << a;
+    sb << b;
+    return sa.str() < sb.str();
+  });
+  std::string out;
+  for (const auto& t : terms) {
+    std::string s = print(t, st);
+    bool neg = !s.empty() && s[0] == '-';
+    if (out.empty())
+      out = s;
+    else
+      out += neg ? " - " + s.substr(1) : " + " + s;
+  }
+  return out;
+}
+
+std::string functionText(const ex& e, const Style& st) {
+  const auto& f = GiNaC::ex_to<GiNaC::function>(e);
+  std::string name = f.get_name();
+  std::string args;
+  for (size_t i = 0; i < e.nops(); ++i) args += (i ? ", " : "") + print(e.op(i), st);
+  if (st.latex) {
+    if (name == "cos" || name == "sin" || name == "tan" || name == "exp" || name == "log")
+      return "\\" + name + "\\left(" + args + "\\right)";
+    if (name == "abs") return "\\left|" + args + "\\right|";
+    return "\\operatorname{" + name + "}\\left(" + args + "\\right)";
+  }
+  return name + "(" + args + ")";
+}
+
+std::string print(const ex& e, const Style& st, bool) {
+  if (is_a<GiNaC::numeric>(e)) return numberText(GiNaC::ex_to<GiNaC::numeric>(e), st);
+  if (is_a<GiNaC::symbol>(e)) return symbolText(GiNaC::ex_to<GiNaC::symbol>(e), st);
+  if (is_a<GiNaC::constant>(e)) {
+    std::ostringstream os;
+    if (st.latex)
+      os << GiNaC::latex << e << GiNaC::dflt;
+    else
+      os << e;
+    std::string s = os.str();
+    return s == "Pi" ? "pi" : s;
+  }
+  if (is_a<GiNaC::add>(e)) return sumText(e, st);
+  if (is_a<GiNaC::mul>(e)) return productText(e, st);
+  if (is_a<GiNaC::power>(e)) return powerText(e, st);
+  if (is_a<GiNaC::function>(e)) return functionText(e, st);
+  std::ostringstream os;
+  if (st.latex)
+    os << GiNaC::latex << e << GiNaC::dflt;
+  else
+    os << e;
+  return os.str();
+}
+
+}  // namespace
+
+std::string formatText(const core::ex& e) { return print(e, Style{false}); }
+std::string formatLatex(const core::ex& e) { return print(e, Style{true}); }
+
+}  // namespace robosolve::io

@@ -1,0 +1,75 @@
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run.hpp"
+
+using robosolve::testing::runRobosolve;
+using robosolve::testing::tempCase;
+
+static const std::string kEx1 = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/ex1-inertia.json";
+
+TEST_CASE("robosolve --help, --version and subcommand help exit 0", "[cli]") {
+  auto h = runRobosolve("--help");
+  CHECK(h.status == 0);
+  CHECK_THAT(h.out, Catch::Contains("inertia"));
+  auto v = runRobosolve("--version");
+  CHECK(v.status == 0);
+  CHECK_THAT(v.out, Catch::StartsWith("robosolve "));
+  CHECK(runRobosolve("inertia --help").status == 0);
+}
+
+TEST_CASE("a bad command line exits 2", "[cli]") {
+  CHECK(runRobosolve("").status == 2);
+  CHECK(runRobosolve("inertia").status == 2);
+  CHECK(runRobosolve("inertia " + kEx1 + " --precision nine").status == 2);
+  CHECK(runRobosolve("frobnicate " + kEx1).status == 2);
+  CHECK(runRobosolve("inertia " + kEx1 + " --json --latex").status == 2);
+}
+
+TEST_CASE("a bad case exits 1 with one line naming the file and the JSON path", "[cli]") {
+  std::string path = tempCase("badmass", R"({"problem": "inertia", "robot": {"joints": [{"m": 1}, {"m": 1}, {"m": true}]}})");
+  auto r = runRobosolve("inertia " + path);
+  CHECK(r.status == 1);
+  CHECK(r.err == path + ": robot.joints[2].m: expected a number or expression, got true\n");
+}
+
+TEST_CASE("a case of another kind is refused by a subcommand but accepted by solve", "[cli]") {
+  std::string path = tempCase("kind", R"({"problem": "inertia", "robot": {"joints": [{"m": 1, "l": 1}]}})");
+  CHECK(runRobosolve("solve " + path).status == 0);
+  CHECK(runRobosolve("tasks " + path).status == 1);
+}
+
+TEST_CASE("robosolve inertia --json prints one object with symbolic and numeric parts", "[cli]") {
+  auto r = runRobosolve("inertia --dynamics --json " + kEx1);
+  REQUIRE(r.status == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["problem"] == "inertia");
+  CHECK(j["symbolic"]["M"].size() == 4);
+  CHECK(j["symbolic"]["M"][0].size() == 4);
+  CHECK(j["symbolic"]["kinetic_energy"]["links"].size() == 4);
+  CHECK(j["symbolic"]["c"].size() == 4);
+  CHECK(j["symbolic"]["S"].size() == 4);
+  CHECK(j["symbolic"]["M_dh"].size() == 4);
+  CHECK(j["symbolic"]["T"][1][0] == "1");
+  // SymPy syntax: ** for powers, no ^
+  CHECK(j["symbolic"]["M"][0][0].get<std::string>().find("**2") != std::string::npos);
+  CHECK(j["symbolic"]["M"][0][0].get<std::string>().find('^') == std::string::npos);
+}
+
+TEST_CASE("several cases give a JSON array and an error does not stop the others", "[cli]") {
+  std::string bad = tempCase("bad2", R"({"problem": "inertia"})");
+  auto r = runRobosolve("solve --json " + kEx1 + " " + bad);
+  CHECK(r.status == 1);
+  auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.is_array());
+  CHECK(j.size() == 2);
+  CHECK(j[1]["error"] == "robot: missing field");
+}
+
+TEST_CASE("LaTeX output uses the exam notation", "[cli]") {
+  auto r = runRobosolve("inertia --latex " + kEx1);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("\\begin{pmatrix}"));
+  CHECK_THAT(r.out, Catch::Contains("c_{2-1}"));
+}

@@ -1,0 +1,94 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/problems/solve.hpp"
+
+using namespace robosolve;
+
+namespace {
+
+std::string errorOf(const std::string& json) {
+  nlohmann::json j = nlohmann::json::parse(json);
+  io::Node root(j, "");
+  try {
+    problems::solveCase(root, "", {});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* kTwoLinks = R"("joints": [{"l": 1, "m": 1, "dc": 0.5}, {"l": 1, "m": 1, "dc": 0.5}])";
+
+}  // namespace
+
+TEST_CASE("a wrong type names the JSON path and what was found", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"m": 1}, {"m": 1}, {"m": true}]}})") ==
+        "robot.joints[2].m: expected a number or expression, got true");
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": {"m": 1}}})") ==
+        "robot.joints: expected an array, got an object");
+}
+
+TEST_CASE("an unknown field is an error, not ignored", "[case]") {
+  CHECK_THAT(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"m": 1, "mass": 2}]}})"),
+             Catch::StartsWith("robot.joints[0].mass: unknown field (expected one of: type, l, offset, m, dc, dcy, I"));
+  CHECK_THAT(errorOf(std::string(R"({"problem": "inertia", "coordinate": "dh", "robot": {)") + kTwoLinks + "}}"),
+             Catch::StartsWith("coordinate: unknown field"));
+}
+
+TEST_CASE("a vector of the wrong length names its field", "[case]") {
+  CHECK(errorOf(std::string(R"({"problem": "inertia", "q": [0, 1, 2], "robot": {)") + kTwoLinks + "}}") ==
+        "q: expected 2 entries (one per joint), got 3");
+  CHECK(errorOf(std::string(R"({"problem": "inertia", "robot": {"gravity": [0, 1, 2], )") + kTwoLinks + "}}") ==
+        "robot.gravity: expected 2 entries [gx, gy], got 3");
+}
+
+TEST_CASE("an unparsable expression names its field", "[case]") {
+  CHECK_THAT(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"m": "2*(m1"}]}})"),
+             Catch::StartsWith("robot.joints[0].m: cannot parse expression '2*(m1'"));
+}
+
+TEST_CASE("an unknown problem kind lists the known ones", "[case]") {
+  CHECK_THAT(errorOf(R"({"problem": "kinematics"})"),
+             Catch::StartsWith("problem: unknown problem kind \"kinematics\" (expected one of: inertia"));
+}
+
+TEST_CASE("a missing mass is an error where the problem needs it", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": 1}]}})") ==
+        "robot.joints[0].m: missing mass (the problem needs every link's mass)");
+}
+
+TEST_CASE("bad joint types and coordinates are named", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"type": "S", "m": 1}]}})") ==
+        "robot.joints[0].type: expected \"R\" or \"P\", got \"S\"");
+  CHECK(errorOf(R"({"problem": "inertia", "coordinates": "relative", "robot": {"joints": [{"m": 1}]}})") ==
+        "coordinates: expected \"dh\" or \"absolute\", got \"relative\"");
+}
+
+TEST_CASE("cases in an array file carry their index in the path", "[case]") {
+  io::CaseFile f{"x.json", nlohmann::json::parse(R"([{"problem": "inertia"}, {"problem": 3}])")};
+  auto cases = io::casesOf(f);
+  REQUIRE(cases.size() == 2);
+  try {
+    problems::solveCase(cases[1], "", {});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == "[1].problem: expected a string, got 3");
+  }
+}
+
+TEST_CASE("a missing file and invalid JSON are one-line errors", "[case]") {
+  CHECK_THROWS_WITH(io::loadCaseFile("/nonexistent/case.json"), "cannot open the file");
+  std::string path = "/tmp/robosolve_bad_json.json";
+  std::ofstream(path) << "{\"problem\": ";
+  try {
+    io::loadCaseFile(path);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("not valid JSON: parse error"));
+    CHECK(std::string(e.what()).find('\n') == std::string::npos);
+  }
+}

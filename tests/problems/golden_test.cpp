@@ -1,0 +1,103 @@
+// Every bundled case has a golden result (tests/golden/<case>.json, written by scripts/update-golden.sh):
+// numbers must agree to 1e-9, symbolic strings must be the same expression (their difference is zero).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/trig.hpp"
+#include "support/run.hpp"
+
+namespace fs = std::filesystem;
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+// The JSON strings are SymPy syntax; GiNaC's parser wants ^ for powers.
+core::ex fromSympy(std::string s) {
+  for (size_t p; (p = s.find("**")) != std::string::npos;) s.replace(p, 2, "^");
+  return core::parseExpression(s, "");
+}
+
+bool sameExpression(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  try {
+    core::ex d = (fromSympy(a) - fromSympy(b)).expand();
+    std::vector<core::symbol> vars;
+    for (const auto& s : core::freeSymbols(d)) {
+      const std::string& n = s.get_name();
+      if ((n.rfind("q", 0) == 0 || n.rfind("th", 0) == 0) && n.find_first_not_of("qth0123456789") == std::string::npos)
+        vars.push_back(s);
+    }
+    try {
+      return core::TrigPoly::fromEx(d, vars).isZero();
+    } catch (const std::domain_error&) {
+      return GiNaC::normal(d).is_zero();
+    }
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void compare(const json& got, const json& want, const std::string& where, std::vector<std::string>& diffs) {
+  if (want.is_number() && got.is_number()) {
+    double a = got.get<double>(), b = want.get<double>();
+    if (std::fabs(a - b) > 1e-9 * std::max(1.0, std::fabs(b))) diffs.push_back(where + ": " + got.dump() + " != " + want.dump());
+    return;
+  }
+  if (want.type() != got.type()) {
+    diffs.push_back(where + ": type differs (" + got.dump().substr(0, 80) + " vs " + want.dump().substr(0, 80) + ")");
+    return;
+  }
+  if (want.is_string()) {
+    if (!sameExpression(got.get<std::string>(), want.get<std::string>()))
+      diffs.push_back(where + ": \"" + got.get<std::string>() + "\" != \"" + want.get<std::string>() + "\"");
+  } else if (want.is_array()) {
+    if (want.size() != got.size()) {
+      diffs.push_back(where + ": length differs");
+      return;
+    }
+    for (size_t i = 0; i < want.size(); ++i) compare(got[i], want[i], where + "[" + std::to_string(i) + "]", diffs);
+  } else if (want.is_object()) {
+    for (auto it = want.begin(); it != want.end(); ++it) {
+      if (!got.contains(it.key()))
+        diffs.push_back(where + "." + it.key() + ": missing");
+      else
+        compare(got[it.key()], it.value(), where + "." + it.key(), diffs);
+    }
+    for (auto it = got.begin(); it != got.end(); ++it)
+      if (!want.contains(it.key())) diffs.push_back(where + "." + it.key() + ": not in the golden file");
+  } else if (want != got) {
+    diffs.push_back(where + ": " + got.dump() + " != " + want.dump());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("every bundled case reproduces its golden result", "[golden]") {
+  fs::path root(ROBOSOLVE_SOURCE_DIR);
+  std::vector<fs::path> cases;
+  for (const auto& e : fs::recursive_directory_iterator(root / "cases"))
+    if (e.path().extension() == ".json") cases.push_back(e.path());
+  REQUIRE(!cases.empty());
+  for (const auto& c : cases) {
+    fs::path rel = fs::relative(c, root / "cases");
+    fs::path golden = root / "tests" / "golden" / rel;
+    INFO("case " << rel.string());
+    INFO("no golden file? run scripts/update-golden.sh and review the diff");
+    REQUIRE(fs::exists(golden));
+    auto r = testing::runRobosolve("solve --dynamics --json " + c.string());
+    REQUIRE(r.status == 0);
+    json got = json::parse(r.out), want = json::parse(testing::slurp(golden.string()));
+    got.erase("source");
+    want.erase("source");
+    std::vector<std::string> diffs;
+    compare(got, want, "", diffs);
+    std::string all;
+    for (size_t i = 0; i < diffs.size() && i < 10; ++i) all += diffs[i] + "\n";
+    INFO(all);
+    CHECK(diffs.empty());
+  }
+}
