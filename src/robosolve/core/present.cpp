@@ -1,5 +1,6 @@
 #include "robosolve/core/present.hpp"
 
+#include <cctype>
 #include <map>
 #include <stdexcept>
 
@@ -23,6 +24,82 @@ void splitTerm(const ex& term, GiNaC::numeric& coeff, std::map<symbol, int, GiNa
     for (size_t i = 0; i < term.nops(); ++i) addFactor(term.op(i));
   else
     addFactor(term);
+}
+
+bool isRate(const ex& f) {
+  ex b = GiNaC::is_a<GiNaC::power>(f) ? f.op(0) : f;
+  if (!GiNaC::is_a<symbol>(b)) return false;
+  const std::string& n = GiNaC::ex_to<symbol>(b).get_name();
+  return n.size() > 2 && n[0] == 'd' && n[1] == 'q' && std::isdigit(static_cast<unsigned char>(n[2]));
+}
+
+// inner = P(params) * R(rates) with R having two or more terms: returns the product P * R as a
+// 2-operand mul-like pair (P, R); 0 when it does not split so.
+ex splitRates(const ex& inner) {
+  std::map<ex, GiNaC::exvector, GiNaC::ex_is_less> byRate;  // rate monomial -> parameter terms
+  for (size_t i = 0; i < inner.nops(); ++i) {
+    ex t = inner.op(i), rate = 1, rest = 1;
+    if (GiNaC::is_a<GiNaC::mul>(t)) {
+      for (size_t j = 0; j < t.nops(); ++j) (isRate(t.op(j)) ? rate : rest) *= t.op(j);
+    } else {
+      (isRate(t) ? rate : rest) = t;
+    }
+    byRate[rate].push_back(rest);
+  }
+  if (byRate.size() < 2) return 0;
+  ex P = GiNaC::add(byRate.begin()->second);
+  GiNaC::exvector R;
+  for (const auto& [rate, terms] : byRate) {
+    ex p = GiNaC::add(terms), k;
+    if (!GiNaC::divide(p, P, k) || !GiNaC::is_a<GiNaC::numeric>(k)) return 0;
+    R.push_back(k * rate);
+  }
+  return GiNaC::lst{P, GiNaC::add(R)};
+}
+
+int exponentOf(const ex& t, const symbol& s) {
+  auto of = [&](const ex& f) -> int {
+    if (f.is_equal(s)) return 1;
+    if (GiNaC::is_a<GiNaC::power>(f) && f.op(0).is_equal(s) && f.op(1).info(GiNaC::info_flags::posint))
+      return GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_int();
+    return 0;
+  };
+  if (!GiNaC::is_a<GiNaC::mul>(t)) return of(t);
+  for (size_t i = 0; i < t.nops(); ++i)
+    if (int k = of(t.op(i))) return k;
+  return 0;
+}
+
+// Recursive collection of a flat sum on `by` (in order): terms sharing a power of by[i] are grouped,
+// s^k (t1 + t2 + ...). One pass per level; GiNaC's collect() re-scans the sum once per power and symbol.
+ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from) {
+  if (terms.size() < 2) return terms.empty() ? ex(0) : terms.front();
+  for (size_t i = from; i < by.size(); ++i) {
+    std::map<int, GiNaC::exvector> byPower;
+    size_t with = 0;
+    for (const auto& t : terms) {
+      int k = exponentOf(t, by[i]);
+      with += k > 0;
+      byPower[k].push_back(k ? t / GiNaC::pow(by[i], k) : t);
+    }
+    if (with < 2) continue;
+    GiNaC::exvector out;
+    for (auto& [k, group] : byPower) {
+      ex inner = groupTerms(group, by, i + 1);
+      out.push_back(k ? GiNaC::pow(by[i], k) * inner : inner);
+    }
+    return GiNaC::add(out);
+  }
+  return GiNaC::add(terms);
+}
+
+ex collectOn(const ex& poly, const GiNaC::lst& groupBy) {
+  if (!GiNaC::is_a<GiNaC::add>(poly)) return poly;
+  std::vector<symbol> by;
+  for (const auto& s : groupBy)
+    if (GiNaC::is_a<symbol>(s) && poly.has(s)) by.push_back(GiNaC::ex_to<symbol>(s));
+  GiNaC::exvector terms(poly.begin(), poly.end());
+  return groupTerms(terms, by, 0);
 }
 
 }  // namespace
@@ -65,16 +142,10 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
   GiNaC::exvector rest;
   for (size_t i = 0; i < poly.nops(); ++i) rest.push_back(poly.op(i) / content);
   ex inner = GiNaC::add(rest);
-  // A product of sums reads best factored: (m2 dc2 + mp)(2 dq1 + dq2); small polynomials only.
-  if (inner.nops() <= 12) {
-    ex f = GiNaC::factor(inner);
-    if (GiNaC::is_a<GiNaC::mul>(f)) {
-      GiNaC::exvector factors;
-      for (size_t i = 0; i < f.nops(); ++i) factors.push_back(GiNaC::collect(f.op(i), groupBy));
-      return content * GiNaC::mul(factors);
-    }
-  }
-  return content * GiNaC::collect(inner, groupBy);
+  // A parameter polynomial times a polynomial in the joint rates reads best factored:
+  // (m2 dc2 + mp)(2 dq1 + dq2). Full factorization is far too slow for every entry of an 8R model.
+  if (ex f = splitRates(inner); !f.is_zero()) return content * collectOn(f.op(0), groupBy) * f.op(1);
+  return content * collectOn(inner, groupBy);
 }
 
 ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy) {

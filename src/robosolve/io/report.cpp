@@ -330,9 +330,29 @@ std::string latexEscape(const std::string& s) {
 std::string sympyString(const ex& e) {
   std::ostringstream os;
   os << GiNaC::python << e << GiNaC::dflt;
-  static const std::regex sqrtRe("([0-9]+)\\*\\*\\(1/2\\)"), piRe("\\bPi\\b");
-  std::string s = std::regex_replace(os.str(), sqrtRe, "sqrt($1)");
-  return std::regex_replace(s, piRe, "pi");
+  // GiNaC writes 3**(1/2) and Pi; SymPy's spelling is sqrt(3) and pi.
+  std::string s = os.str(), out;
+  out.reserve(s.size());
+  for (size_t i = 0; i < s.size();) {
+    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1])))) {
+      size_t j = i;
+      while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+      if (s.compare(j, 7, "**(1/2)") == 0) {
+        out += "sqrt(" + s.substr(i, j - i) + ")";
+        i = j + 7;
+        continue;
+      }
+      out.append(s, i, j - i);
+      i = j;
+    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1]))) &&
+               (i + 2 >= s.size() || !std::isalnum(static_cast<unsigned char>(s[i + 2])))) {
+      out += "pi";
+      i += 2;
+    } else {
+      out += s[i++];
+    }
+  }
+  return out;
 }
 
 std::string toText(const Report& r, const PrintOptions& opt) {

@@ -89,12 +89,13 @@ Value Presenter::matrix(const core::TrigMatrix& m, bool symmetric, bool dh) cons
   return Value::exprMatrix(m.rows, m.cols, out, symmetric);
 }
 
-Value Presenter::quadratic(const core::TrigMatrix& A) const {
+Value Presenter::quadratic(const core::TrigMatrix& A, const Value* presented) const {
+  auto entry = [&](int i, int j) { return presented ? presented->exprs[i * A.cols + j] : expr(A(i, j)); };
   GiNaC::exvector parts;
   for (int i = 0; i < A.rows; ++i) {
-    if (!A(i, i).isZero()) parts.push_back(GiNaC::numeric(1, 2) * expr(A(i, i)) * GiNaC::pow(core::dq(i), 2));
+    if (!A(i, i).isZero()) parts.push_back(GiNaC::numeric(1, 2) * entry(i, i) * GiNaC::pow(core::dq(i), 2));
     for (int j = i + 1; j < A.cols; ++j)
-      if (!A(i, j).isZero()) parts.push_back(expr(A(i, j)) * core::dq(i) * core::dq(j));
+      if (!A(i, j).isZero()) parts.push_back(entry(i, j) * core::dq(i) * core::dq(j));
   }
   return Value::expr(GiNaC::add(parts));
 }

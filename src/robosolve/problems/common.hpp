@@ -36,8 +36,9 @@ class Presenter {
   io::Value scalar(const core::TrigPoly& p, bool dh = false) const;
   io::Value vector(const std::vector<core::TrigPoly>& v, bool dh = false) const;
   io::Value matrix(const core::TrigMatrix& m, bool symmetric, bool dh = false) const;
-  /// 1/2 sum_j A_jj dq_j^2 + sum_{j<k} A_jk dq_j dq_k with each A_jk presented.
-  io::Value quadratic(const core::TrigMatrix& A) const;
+  /// 1/2 sum_j A_jj dq_j^2 + sum_{j<k} A_jk dq_j dq_k with each A_jk presented (or taken from
+  /// `presented`, the matrix(A) value, when given).
+  io::Value quadratic(const core::TrigMatrix& A, const io::Value* presented = nullptr) const;
   /// The matrix at numeric angles, still symbolic in the parameters that have no value.
   io::Value matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, bool symmetric) const;
   const GiNaC::lst& groupBy() const { return groupBy_; }

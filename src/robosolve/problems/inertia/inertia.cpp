@@ -42,7 +42,10 @@ io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
                                          ": its kinetic energy is part of T_" + std::to_string(n));
 
   const std::string secM = "Inertia matrix";
-  rep.add(secM, Item{"/M", "M(q)", pr.matrix(M, true), false, ""});
+  const Value Mshown = pr.matrix(M, true);
+  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
+  std::vector<Value> Tshown;
+  for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
   if (ev.hasQ()) {
     if (auto num = ev.matrix(M)) {
       rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
@@ -70,16 +73,16 @@ io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
       for (int j = 0; j < n; ++j)
         if (angles[k].coeffs[j]) w.add(TrigPoly::rate(n, j), angles[k].coeffs[j]);
       rep.add(sec, Item{base + "/omega", "omega" + idx, pr.scalar(w.build()), false, ""});
-      rep.add(sec, Item{base + "/T", "T" + idx, pr.quadratic(Mi[k]), false,
+      rep.add(sec, Item{base + "/T", "T" + idx, Tshown[k], false,
                         k == n - 1 && robot.payload ? "(payload included)" : ""});
     }
   }
 
   const std::string secT = "Kinetic energy";
   for (int k = 0; k < n; ++k)
-    rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), pr.quadratic(Mi[k]), false,
+    rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), Tshown[k], false,
                        k == n - 1 && robot.payload ? "(payload included)" : ""});
-  rep.add(secT, Item{"/kinetic_energy/total", "T", pr.quadratic(M), false, "T = 1/2 qdot^T M(q) qdot"});
+  rep.add(secT, Item{"/kinetic_energy/total", "T", pr.quadratic(M, &Mshown), false, "T = 1/2 qdot^T M(q) qdot"});
   if (ev.hasQ() && ev.hasQdot()) {
     for (int k = 0; k < n; ++k)
       if (auto v = ev.scalar(model::quadraticForm(Mi[k])))
