@@ -1,0 +1,95 @@
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "robosolve/io/report.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/inertia/inertia.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+json solve(const std::string& text, inertia::InertiaOptions opt = {}) {
+  json j = json::parse(text);
+  io::Node root(j, "");
+  return io::toJson(inertia::solveInertia(inertia::readInertiaCase(root), opt));
+}
+
+const char* kTwoR = R"({"problem": "inertia", "values": {"l1": 1, "l2": 0.8, "m1": 2, "m2": 1.5, "g0": 9.81},
+  "q": ["pi/4", "-pi/6"], "qdot": [0.5, -1], "dynamics": true,
+  "robot": {"joints": [{"l": "l1", "dc": "l1/2", "m": "m1", "I": "m1*l1^2/12"},
+                       {"l": "l2", "dc": "l2/2", "m": "m2", "I": "m2*l2^2/12"}], "gravity": [0, "-g0"]}})";
+
+}  // namespace
+
+TEST_CASE("numeric results of a fully valued case agree with the CAS-free path", "[inertia]") {
+  json out = solve(kTwoR);
+  model::NumericRobot r;
+  r.joints = {{model::JointType::Revolute, 1.0, 0, 2.0, 0.5, 0, 2.0 / 12},
+              {model::JointType::Revolute, 0.8, 0, 1.5, 0.4, 0, 1.5 * 0.64 / 12}};
+  r.gravity = {0, -9.81};
+  Eigen::VectorXd q(2), qd(2);
+  q << M_PI / 4, -M_PI / 6;
+  qd << 0.5, -1;
+  model::NumericWorkspace ws(r);
+  Eigen::MatrixXd M;
+  Eigen::VectorXd c, g;
+  model::inertiaMatrix(r, q, ws, M);
+  model::coriolisVector(r, q, qd, ws, c);
+  model::gravityVector(r, q, ws, g);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) CHECK(out["numeric"]["M"][i][j].get<double>() == Approx(M(i, j)).epsilon(1e-12));
+    CHECK(out["numeric"]["c"][i].get<double>() == Approx(c[i]).margin(1e-12));
+    CHECK(out["numeric"]["g"][i].get<double>() == Approx(g[i]).epsilon(1e-12));
+  }
+  CHECK(out["numeric"]["kinetic_energy"]["total"].get<double>() == Approx(0.5 * qd.dot(M * qd)).epsilon(1e-12));
+}
+
+TEST_CASE("M at a numeric q stays symbolic in parameters without values", "[inertia]") {
+  json out = solve(R"({"problem": "inertia", "q": [0, "pi/2"],
+    "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1"}, {"l": "l2", "dc": "dc2", "m": "m2"}]}})");
+  CHECK_FALSE(out.contains("numeric"));
+  REQUIRE(out["symbolic"].contains("M_at_q"));
+  // cos(pi/2) = 0: the coupling term vanishes, M12 = m2 dc2^2
+  auto m12 = out["symbolic"]["M_at_q"][0][1].get<std::string>();
+  CHECK((m12 == "m2*dc2**2" || m12 == "dc2**2*m2"));
+}
+
+TEST_CASE("the derivation lists p_c, v_c, omega and T for every link", "[inertia]") {
+  json out = solve(kTwoR, {false, true});
+  auto& links = out["symbolic"]["steps"]["links"];
+  REQUIRE(links.size() == 2);
+  for (const auto& l : links) {
+    CHECK(l["p_c"].size() == 2);
+    CHECK(l["v_c"].size() == 2);
+    CHECK(l.contains("omega"));
+    CHECK(l.contains("T"));
+  }
+  auto w = links[1]["omega"].get<std::string>();
+  CHECK((w == "dq1+dq2" || w == "dq2+dq1"));
+}
+
+TEST_CASE("a payload is part of the last link's kinetic energy and the output says so", "[inertia]") {
+  json out = solve(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": "m1"}], "payload": {"m": "mp"}}})");
+  CHECK(out["symbolic"]["M"][0][0] == "mp");
+  bool said = false;
+  for (const auto& n : out["notes"]) said = said || n.get<std::string>().find("payload") != std::string::npos;
+  CHECK(said);
+}
+
+TEST_CASE("absolute coordinates give T, its inverse and M_dh evaluated at theta = T^-1 q", "[inertia]") {
+  json out = solve(R"({"problem": "inertia", "coordinates": "absolute", "q": [0.3, 0.5],
+    "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}]}})");
+  CHECK(out["symbolic"]["T"] == json::parse(R"([["1","0"],["1","1"]])"));
+  CHECK(out["numeric"]["theta"][1].get<double>() == Approx(0.2));
+  // M_dh = T^T M T at the same configuration
+  Eigen::Matrix2d M, T;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) M(i, j) = out["numeric"]["M"][i][j].get<double>();
+  T << 1, 0, 1, 1;
+  Eigen::Matrix2d Mdh = T.transpose() * M * T;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) CHECK(out["numeric"]["M_dh"][i][j].get<double>() == Approx(Mdh(i, j)).epsilon(1e-12));
+}
