@@ -5,6 +5,8 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
+#include "robosolve/problems/pdgain/pdgain.hpp"
+#include "robosolve/problems/tasks/tasks.hpp"
 
 namespace robosolve::problems {
 namespace {
@@ -16,6 +18,14 @@ const std::vector<std::pair<std::string, Solver>>& solvers() {
       {"inertia",
        [](const io::Node& root, const SolveOptions& o) {
          return inertia::solveInertia(inertia::readInertiaCase(root), {o.dynamics, o.steps});
+       }},
+      {"tasks",
+       [](const io::Node& root, const SolveOptions& o) {
+         return tasks::solveTasks(tasks::readTasksCase(root), {o.steps, o.plot, o.plotScheme});
+       }},
+      {"pdgain",
+       [](const io::Node& root, const SolveOptions& o) {
+         return pdgain::solvePdgain(pdgain::readPdgainCase(root), {o.simulate, o.plot, o.csv, {}});
        }},
   };
   return table;

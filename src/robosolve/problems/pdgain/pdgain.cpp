@@ -1,0 +1,458 @@
+#include "robosolve/problems/pdgain/pdgain.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/present.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/pdgain/simulate.hpp"
+#include "robosolve/problems/pdgain/structure.hpp"
+
+namespace robosolve::pdgain {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+std::string childPath(const std::string& root, const std::string& key) { return root.empty() ? key : root + "." + key; }
+
+/// The word "unbounded" as a symbol, so that it sits in expression vectors (JSON: "unbounded").
+const core::symbol& unboundedSymbol() {
+  static const core::symbol s("unbounded", "\\text{unbounded}");
+  return s;
+}
+
+std::string joinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string fmtNumber(double x) { return fmt::format("{:.6g}", x); }
+
+/// dg/dq with the case's values as a numeric trigonometric matrix; nullopt (and the symbols without a
+/// value in `missing`) when a coefficient is not a number once the prismatic positions are factored out.
+std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::Values& values,
+                                               const std::vector<bool>& inCoef, std::vector<std::string>& missing) {
+  const int n = H.rows;
+  std::map<std::tuple<core::AngleCoeffs, bool, std::vector<int>>, Eigen::MatrixXd> acc;
+  bool ok = true;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < H.cols; ++j)
+      for (const auto& [key, c] : H(i, j).terms()) {
+        ex v = values.subs(c).expand();
+        GiNaC::exvector terms;
+        if (GiNaC::is_a<GiNaC::add>(v))
+          for (size_t k = 0; k < v.nops(); ++k) terms.push_back(v.op(k));
+        else
+          terms.push_back(v);
+        for (const ex& t : terms) {
+          ex rest = t;
+          std::vector<int> powers(n, 0);
+          for (int p = 0; p < n; ++p) {
+            if (!inCoef[p]) continue;
+            int d = rest.degree(core::q(p));
+            if (d > 0) {
+              rest = rest.coeff(core::q(p), d);
+              powers[p] = d;
+            }
+          }
+          double x;
+          if (!core::toDouble(rest, x)) {
+            ok = false;
+            for (const auto& s : core::freeSymbols(rest))
+              if (std::find(missing.begin(), missing.end(), s.get_name()) == missing.end()) missing.push_back(s.get_name());
+            continue;
+          }
+          auto k = std::make_tuple(key.angle, key.wave == core::Wave::Sin, powers);
+          auto it = acc.find(k);
+          if (it == acc.end()) it = acc.emplace(k, Eigen::MatrixXd::Zero(n, H.cols)).first;
+          it->second(i, j) += x;
+        }
+      }
+  std::sort(missing.begin(), missing.end());
+  if (!ok) return std::nullopt;
+  NumericTrigMatrix out;
+  out.variables = n;
+  out.rows = n;
+  out.cols = H.cols;
+  for (auto& [k, C] : acc) out.terms.push_back({std::get<0>(k), std::get<1>(k), std::get<2>(k), C});
+  return out;
+}
+
+std::optional<double> numberOf(const ex& e, const core::Values& values) {
+  double x;
+  if (!core::toDouble(values.subs(e), x)) return std::nullopt;
+  return x;
+}
+
+std::optional<Eigen::VectorXd> numberVector(const std::vector<ex>& v, const core::Values& values) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) {
+    auto x = numberOf(v[i], values);
+    if (!x) return std::nullopt;
+    out[static_cast<Eigen::Index>(i)] = *x;
+  }
+  return out;
+}
+
+}  // namespace
+
+PdgainCase readPdgainCase(const io::Node& root) {
+  root.allowOnly({"problem", "name", "description", "values", "coordinates", "robot", "q", "qdot", "qd", "limits", "kp",
+                  "kd", "q0", "qdot0", "duration"});
+  PdgainCase c;
+  c.path = root.path();
+  c.common = io::readCommon(root);
+  io::Node rn = root.at("robot");
+  c.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
+  if (!c.robot.gravity)
+    throw InputError(rn.childPath("gravity"),
+                     "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
+  const int n = c.robot.dof();
+  problems::checkJointVectors(c.common, n, root);
+  auto jointVector = [&](const char* key, bool scalarForAll) -> std::optional<std::vector<ex>> {
+    auto node = root.find(key);
+    if (!node) return std::nullopt;
+    if (scalarForAll && !node->json().is_array()) return std::vector<ex>(static_cast<size_t>(n), node->scalar());
+    if (!node->json().is_array())
+      throw InputError(node->path(), fmt::format("expected an array of {} entries (one per joint), got {}", n,
+                                                 io::describe(node->json())));
+    auto v = node->scalars();
+    if (static_cast<int>(v.size()) != n)
+      throw InputError(node->path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
+    return v;
+  };
+  c.qd = jointVector("qd", false);
+  c.kp = jointVector("kp", true);
+  c.kd = jointVector("kd", true);
+  c.q0 = jointVector("q0", false);
+  c.qdot0 = jointVector("qdot0", false);
+  if (auto d = root.find("duration")) {
+    double T = d->number();
+    if (!(T > 0)) throw InputError(d->path(), "expected a positive duration in seconds, got " + io::describe(d->json()));
+    c.duration = T;
+  }
+  if (auto lim = root.find("limits")) {
+    lim->requireObject();
+    static const std::regex key("^q([1-9][0-9]*)$");
+    for (auto it = lim->json().begin(); it != lim->json().end(); ++it) {
+      io::Node ln(it.value(), lim->childPath(it.key()));
+      std::smatch m;
+      if (!std::regex_match(it.key(), m, key))
+        throw InputError(ln.path(), "expected a joint variable name q1..q" + std::to_string(n));
+      int j = std::stoi(m[1]) - 1;
+      if (j >= n) throw InputError(ln.path(), fmt::format("the robot has {} joints", n));
+      if (c.robot.joints[j].type != model::JointType::Prismatic)
+        throw InputError(ln.path(), fmt::format("joint {} is revolute: limits apply to prismatic joints (the angles "
+                                                "range over the whole circle)",
+                                                j + 1));
+      if (!ln.json().is_array() || ln.size() != 2)
+        throw InputError(ln.path(), "expected [lo, hi], got " + io::describe(ln.json()));
+      ex lo = ln.at(0).scalar(), hi = ln.at(1).scalar();
+      auto a = numberOf(lo, c.common.values), b = numberOf(hi, c.common.values);
+      if (a && b && !(*a < *b))
+        throw InputError(ln.path(), fmt::format("expected lo < hi, got [{}, {}]", fmtNumber(*a), fmtNumber(*b)));
+      c.limits[j] = {lo, hi};
+    }
+  }
+  return c;
+}
+
+io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+  const model::Robot& robot = c.robot;
+  const int n = robot.dof();
+  const core::Values& values = c.common.values;
+  io::Report rep = problems::newReport("pdgain", c.common);
+  problems::Presenter pr(robot);
+  problems::Evaluator ev(c.common, n);
+  const auto inCoef = model::coefficientVariables(robot);
+  const TrigPoly U = model::potentialEnergy(robot);
+  const std::vector<TrigPoly> g = model::gradient(U, inCoef);
+  const TrigMatrix H = model::jacobianOf(g, inCoef);
+  const auto qs = core::qSymbols(n);
+
+  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot),
+                                  robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
+                                                                                     : "q (DH joint variables)"));
+  rep.notes.push_back("control law tau = K_P (qd - q) - K_D qdot + g(qd), K_P and K_D diagonal and positive; qd is "
+                      "globally asymptotically stable when K_P,min > alpha >= ||dg/dq|| for all q");
+  if (robot.payload) rep.notes.push_back("the payload at the tip of link " + std::to_string(n) + " is part of U");
+
+  // ---- gravity ----
+  const std::string secG = "Gravity";
+  rep.add(secG, Item{"/U", "U(q)", pr.scalar(U), false, "U = -sum_i m_i g^T p_ci (payload included)"});
+  rep.add(secG, Item{"/g", "g(q)", pr.vector(g), false, "g = (dU/dq)^T"});
+  std::optional<std::vector<ex>> qdv;
+  if (c.qd) {
+    qdv.emplace();
+    for (const auto& e : *c.qd) qdv->push_back(values.subs(e));
+  }
+  {
+    std::vector<ex> gqd;
+    GiNaC::exmap prism;
+    for (int p = 0; p < n; ++p)
+      if (inCoef[p]) prism[core::q(p)] = qdv ? (*qdv)[p] : ex(core::qd(p));
+    std::vector<core::symbol> qdSyms;
+    for (int i = 0; i < n; ++i) qdSyms.push_back(core::qd(i));
+    for (const auto& gi : g) {
+      TrigPoly p = gi.mapCoefficients([&](const ex& x) { return x.subs(prism).expand(); });
+      if (!qdv)
+        gqd.push_back(core::presentTrig(p, qdSyms, pr.groupBy()));
+      else
+        gqd.push_back(core::presentPolynomial(p.atAngles(*qdv).expand(), pr.groupBy()));
+    }
+    rep.add(secG, Item{"/g_qd", "g(qd)", Value::exprVector(gqd), false,
+                       qdv ? "the feedforward at the case's qd" : "the feedforward, in the desired values qd1..qdn"});
+    if (qdv) {
+      GiNaC::exmap at = values.map;
+      for (int i = 0; i < n; ++i) at[qs[i]] = (*qdv)[i];
+      Eigen::VectorXd num(n);
+      bool ok = true;
+      for (int i = 0; i < n && ok; ++i) {
+        double x;
+        ok = core::toDouble(g[i].toEx(qs).subs(at, GiNaC::subs_options::no_pattern), x);
+        num[i] = x;
+      }
+      if (ok) rep.add(secG, Item{"/g_qd", "g(qd)", Value::numberVector(num), true, ""});
+    }
+  }
+  if (ev.hasQ())
+    if (auto v = ev.vector(g)) rep.add(secG, Item{"/g", "g at q", Value::numberVector(*v), true, ev.qNote()});
+
+  // ---- dg/dq ----
+  const std::string secH = "Hessian of the potential";
+  rep.add(secH, Item{"/dg_dq", "dg/dq", pr.matrix(H, true), false, "d^2U/dq^2, symmetric"});
+  if (ev.hasQ())
+    if (auto v = ev.matrix(H)) {
+      rep.add(secH, Item{"/dg_dq", "dg/dq at q", Value::numberMatrix(*v, true), true, ev.qNote()});
+      rep.add(secH, Item{"/dg_dq_norm", "||dg/dq|| at q", Value::number(spectralNorm(*v, true)), true, ""});
+    }
+
+  // ---- alpha ----
+  const std::string secA = "Bound alpha >= max_q ||dg/dq||";
+  SymbolicAlpha sa = symbolicAlpha(U, H, inCoef, c.limits, pr.groupBy(), &values);
+  const bool unbounded = sa.kind == AlphaKind::Unbounded;
+  rep.add(secA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
+  if (unbounded)
+    rep.add(secA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
+  else
+    rep.add(secA, Item{"/alpha", sa.kind == AlphaKind::Exact ? "alpha" : "alpha (upper bound)", Value::expr(sa.value), false,
+                       sa.method});
+  if (sa.assumesNonnegative) rep.section(secA).notes.push_back(
+        "signs of symbolic coefficients decided with the case's values, assuming nonnegative parameters (masses, "
+        "lengths, g0) where there is none");
+  if (sa.C) rep.add(secA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  std::vector<std::string> absent;  // joints whose variable does not enter dg/dq
+  for (int j = 0; j < n; ++j) {
+    bool in = false;
+    for (const auto& e : H.data)
+      for (const auto& [k, cf] : e.terms()) in = in || k.angle[j] != 0 || (inCoef[j] && cf.has(core::q(j)));
+    if (!in) absent.push_back(fmt::format("q{}", j + 1));
+  }
+  const std::string absentNote = absent.empty() ? "" : joinNames(absent) + " do not enter dg/dq (any value; 0 shown)";
+  if (sa.at) rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentNote});
+
+  std::optional<double> alphaNum;
+  if (!unbounded) {
+    std::vector<std::string> missing;
+    auto Hn = numericMatrix(H, values, inCoef, missing);
+    std::vector<std::optional<std::array<double, 2>>> ranges(static_cast<size_t>(n));
+    bool rangesOk = true;
+    for (int p : sa.prismaticInH) {
+      const auto& lim = c.limits.at(p);
+      auto lo = numberOf(lim[0], values), hi = numberOf(lim[1], values);
+      if (!lo || !hi) {
+        rangesOk = false;
+        for (const auto& e : {lim[0], lim[1]})
+          for (const auto& s : core::freeSymbols(values.subs(e))) missing.push_back(s.get_name());
+        continue;
+      }
+      ranges[p] = std::array<double, 2>{*lo, *hi};
+    }
+    if (Hn && rangesOk) {
+      TrigAlphaResult r = maximizeTrigNorm(*Hn, ranges, opt.alpha);
+      alphaNum = r.search.alpha;
+      std::vector<std::string> free;
+      for (int j = 0; j < n; ++j)
+        if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
+      rep.add(secA, Item{"/alpha", "alpha", Value::number(r.search.alpha), true,
+                         fmt::format("global maximum of ||dg/dq|| over {}{}", sa.prismaticInH.empty() ? "all q" : "q within the limits",
+                                     r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
+                                                               r.angleCoordinates ? ": the independent angles a_t.q" : "")
+                                                 : "")});
+      std::string atNote = free.empty() ? "" : joinNames(free) + " do not enter dg/dq (any value; 0 shown)";
+      if (r.blocks > 1)
+        atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
+                              "blocks are set to 0",
+                              atNote.empty() ? "" : "; ", r.blocks);
+      rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::numberVector(r.q), true, atNote});
+      rep.add(secA, Item{"/alpha_upper", "certified upper bound", Value::number(r.search.upperBound), true,
+                         fmt::format("||dg/dq|| <= this for every q: branch and bound, {} boxes{}", r.search.boxes,
+                                     r.search.converged ? "" : " (stopped at its evaluation budget)")});
+      rep.add(secA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
+      if (auto sv = numberOf(sa.value, values)) {
+        const double tol = 1e-7 * std::max(1.0, std::fabs(*alphaNum));
+        if (sa.kind == AlphaKind::Exact && std::fabs(*sv - *alphaNum) > tol)
+          rep.section(secA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
+                                                        "found {}",
+                                                        fmtNumber(*sv), fmtNumber(*alphaNum)));
+        if (sa.kind == AlphaKind::Bound)
+          rep.section(secA).notes.push_back(fmt::format("the closed-form bound evaluates to {} (the true maximum is {})",
+                                                        fmtNumber(*sv), fmtNumber(*alphaNum)));
+      }
+    } else {
+      rep.section(secA).notes.push_back("numeric alpha: needs a value for " + joinNames(missing));
+    }
+  }
+
+  // ---- gains ----
+  const std::string secK = "Proportional gains";
+  bool anySupport = false;
+  for (bool s : sa.support) anySupport = anySupport || s;
+  const ex alphaSym = unbounded ? ex(unboundedSymbol()) : sa.value;
+  std::vector<ex> condSym;
+  for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
+  if (unbounded)
+    rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
+  else
+    rep.add(secK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false,
+                       "the smallest diagonal element of K_P must exceed kp_min"});
+  rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
+  Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
+  if (alphaNum) {
+    for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *alphaNum : 0.0;
+    rep.add(secK, Item{"/kp_min", "kp_min", Value::number(anySupport ? *alphaNum : 0.0), true, ""});
+    rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::numberVector(condNum), true, ""});
+  }
+  for (int i = 0; i < n; ++i) {
+    std::string what = sa.support[i] ? (unbounded ? "unbounded: no global bound" : "alpha")
+                                     : fmt::format("0: row and column {} of dg/dq vanish identically", i + 1);
+    rep.section(secK).notes.push_back(fmt::format("K_P,{} > {}", i + 1, what));
+  }
+  if (!sa.prismaticInH.empty() && !unbounded)
+    rep.section(secK).notes.push_back("the conditions hold for q within the limits only");
+
+  if (c.kp) {
+    std::string verdict = "holds";
+    std::vector<std::string> details;
+    for (int i = 0; i < n; ++i) {
+      auto k = numberOf((*c.kp)[i], values);
+      std::optional<double> bound;
+      if (!sa.support[i])
+        bound = 0.0;
+      else if (alphaNum)
+        bound = *alphaNum;
+      else if (!unbounded)
+        bound = numberOf(sa.value, values);
+      if (sa.support[i] && unbounded) {
+        verdict = "fails";
+        details.push_back(fmt::format("K_P,{}: no global bound exists", i + 1));
+      } else if (!k || !bound) {
+        if (verdict == "holds") verdict = "undecided";
+        details.push_back(fmt::format("K_P,{}: {} (not a number)", i + 1, !k ? "the gain" : "the bound"));
+      } else if (!(*k > *bound)) {
+        verdict = "fails";
+        details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
+      }
+    }
+    if (auto kpv = numberVector(*c.kp, values)) rep.add(secK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
+    rep.add(secK, Item{"/kp_check", "the condition on K_P", Value::text(verdict), false, joinNames(details)});
+  }
+  if (c.kd) {
+    std::string verdict = "holds";
+    for (int i = 0; i < n; ++i) {
+      auto k = numberOf((*c.kd)[i], values);
+      if (!k) {
+        if (verdict == "holds") verdict = "undecided";
+      } else if (!(*k > 0)) {
+        verdict = "fails";
+      }
+    }
+    rep.add(secK, Item{"/kd_check", "K_D > 0", Value::text(verdict), false, ""});
+  }
+
+  // ---- simulation ----
+  if (opt.simulate || !opt.plot.empty() || !opt.csv.empty()) {
+    const std::string secS = "Closed-loop simulation";
+    auto need = [&](bool ok, const char* key, const std::string& what) {
+      if (!ok) throw InputError(childPath(c.path, key), "missing field: --simulate needs " + what);
+    };
+    need(c.kp.has_value(), "kp", "the gains kp and kd");
+    need(c.kd.has_value(), "kd", "the gains kp and kd");
+    need(c.qd.has_value(), "qd", "the desired configuration qd");
+    need(c.q0.has_value(), "q0", "the initial configuration q0");
+    auto nr = io::numericRobot(robot, values);
+    if (!nr) {
+      std::vector<std::string> names;
+      for (const auto& j : robot.joints)
+        for (const ex& e : {j.l, j.offset, j.dc, j.dcy, j.I, j.m.value_or(0)})
+          for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+      for (const ex& e : {(*robot.gravity)[0], (*robot.gravity)[1]})
+        for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+      if (robot.payload)
+        for (const ex& e : {robot.payload->m, robot.payload->I})
+          for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+      std::sort(names.begin(), names.end());
+      names.erase(std::unique(names.begin(), names.end()), names.end());
+      throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " + joinNames(names) + ")");
+    }
+    auto vec = [&](const std::optional<std::vector<ex>>& v, const char* key) {
+      auto x = numberVector(*v, values);
+      if (!x) throw InputError(childPath(c.path, key), "--simulate needs numbers");
+      return *x;
+    };
+    SimulationSpec spec;
+    spec.qd = vec(c.qd, "qd");
+    spec.kp = vec(c.kp, "kp");
+    spec.kd = vec(c.kd, "kd");
+    spec.q0 = vec(c.q0, "q0");
+    if (c.qdot0) spec.qdot0 = vec(c.qdot0, "qdot0");
+    if (c.duration) spec.duration = *c.duration;
+    Simulation sim;
+    try {
+      sim = simulatePdGravity(*nr, spec);
+    } catch (const std::domain_error& e) {
+      throw UnsolvableError(std::string("simulation: ") + e.what());
+    }
+    const double scale = std::max(1.0, spec.qd.norm());
+    const bool settled = sim.finalError <= 1e-6 * scale && sim.finalSpeed <= 1e-6 * scale;
+    rep.add(secS, Item{"/simulation/duration", "duration [s]", Value::number(spec.duration), true,
+                       fmt::format("{} samples, dopri5 (abs/rel tolerance {:g})", sim.t.size(), spec.absTol)});
+    rep.add(secS, Item{"/simulation/final_q", "q(T)", Value::numberVector(sim.q.back()), true, ""});
+    rep.add(secS, Item{"/simulation/final_error", "||q(T) - qd||", Value::number(sim.finalError), true,
+                       settled ? "converged to qd" : "not settled at qd within 1e-6 at the final time"});
+    rep.add(secS, Item{"/simulation/final_speed", "||qdot(T)||", Value::number(sim.finalSpeed), true, ""});
+    rep.add(secS, Item{"/simulation/max_error", "max_t ||q(t) - qd||", Value::number(sim.maxError), true, ""});
+    rep.add(secS, Item{"/simulation/rhs_evaluations", "forward-dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
+    if (!opt.csv.empty()) {
+      std::ofstream out(opt.csv);
+      out << trajectoryCsv(sim);
+      if (!out) throw InputError("", "cannot write the CSV file " + opt.csv);
+      rep.section(secS).notes.push_back(fmt::format("q(t) written to {} ({} samples)", opt.csv, sim.t.size()));
+    }
+    if (!opt.plot.empty()) {
+      std::vector<std::string> units;
+      for (const auto& j : robot.joints) units.push_back(j.type == model::JointType::Revolute ? "rad" : "m");
+      try {
+        writeTrajectoryPlot(sim, spec.qd, units, c.common.name.empty() ? "PD + gravity compensation" : c.common.name,
+                            opt.plot);
+      } catch (const std::runtime_error& e) {
+        throw InputError("", e.what());
+      }
+      rep.section(secS).notes.push_back("q(t) against qd plotted in " + opt.plot);
+    }
+  }
+  return rep;
+}
+
+}  // namespace robosolve::pdgain

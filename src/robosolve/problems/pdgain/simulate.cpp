@@ -1,0 +1,129 @@
+#include "robosolve/problems/pdgain/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <boost/numeric/odeint.hpp>
+#include <fmt/format.h>
+
+#include "robosolve/io/svg.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+
+namespace robosolve::pdgain {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::vector<double>;
+
+Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec) {
+  const int n = robot.dof();
+  auto check = [&](const Eigen::VectorXd& v, const char* name) {
+    if (v.size() != n)
+      throw std::invalid_argument(fmt::format("simulatePdGravity: {} has {} entries, the robot {} joints", name, v.size(), n));
+  };
+  check(spec.qd, "qd");
+  check(spec.kp, "kp");
+  check(spec.kd, "kd");
+  check(spec.q0, "q0");
+  Eigen::VectorXd qdot0 = spec.qdot0.size() ? spec.qdot0 : Eigen::VectorXd::Zero(n);
+  check(qdot0, "qdot0");
+  if (!(spec.duration > 0) || !std::isfinite(spec.duration))
+    throw std::invalid_argument("simulatePdGravity: the duration must be positive");
+  if (spec.samples < 2) throw std::invalid_argument("simulatePdGravity: at least 2 samples");
+
+  model::NumericWorkspace ws(robot);
+  Simulation sim;
+  sim.gqd.resize(n);
+  model::gravityVector(robot, spec.qd, ws, sim.gqd);
+  Eigen::VectorXd q(n), qdot(n), tau(n), qddot(n);
+  auto system = [&](const State& x, State& dxdt, double /*t*/) {
+    for (int i = 0; i < n; ++i) {
+      q[i] = x[i];
+      qdot[i] = x[n + i];
+    }
+    tau = spec.kp.cwiseProduct(spec.qd - q) - spec.kd.cwiseProduct(qdot) + sim.gqd;
+    model::forwardDynamics(robot, q, qdot, tau, ws, qddot);
+    ++sim.rhsEvaluations;
+    for (int i = 0; i < n; ++i) {
+      dxdt[i] = qdot[i];
+      dxdt[n + i] = qddot[i];
+    }
+  };
+  auto observer = [&](const State& x, double t) {
+    sim.t.push_back(t);
+    Eigen::VectorXd qs(n), vs(n);
+    for (int i = 0; i < n; ++i) {
+      qs[i] = x[i];
+      vs[i] = x[n + i];
+    }
+    sim.maxError = std::max(sim.maxError, (qs - spec.qd).norm());
+    sim.q.push_back(std::move(qs));
+    sim.qdot.push_back(std::move(vs));
+  };
+  State x(2 * static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    x[i] = spec.q0[i];
+    x[n + i] = qdot0[i];
+  }
+  const double dt = spec.duration / (spec.samples - 1);
+  auto stepper = odeint::make_dense_output(spec.absTol, spec.relTol, odeint::runge_kutta_dopri5<State>());
+  odeint::integrate_const(stepper, system, x, 0.0, spec.duration + 0.5 * dt, dt, observer);
+  while (sim.t.size() > static_cast<size_t>(spec.samples)) {  // guard against an extra sample from rounding
+    sim.t.pop_back();
+    sim.q.pop_back();
+    sim.qdot.pop_back();
+  }
+  sim.finalError = (sim.q.back() - spec.qd).norm();
+  sim.finalSpeed = sim.qdot.back().norm();
+  return sim;
+}
+
+std::string trajectoryCsv(const Simulation& sim) {
+  std::string out = "t";
+  const int n = sim.q.empty() ? 0 : static_cast<int>(sim.q.front().size());
+  for (int i = 0; i < n; ++i) out += fmt::format(",q{}", i + 1);
+  for (int i = 0; i < n; ++i) out += fmt::format(",dq{}", i + 1);
+  out += "\n";
+  for (size_t k = 0; k < sim.t.size(); ++k) {
+    out += fmt::format("{:.17g}", sim.t[k]);
+    for (int i = 0; i < n; ++i) out += fmt::format(",{:.17g}", sim.q[k][i]);
+    for (int i = 0; i < n; ++i) out += fmt::format(",{:.17g}", sim.qdot[k][i]);
+    out += "\n";
+  }
+  return out;
+}
+
+void writeTrajectoryPlot(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
+                         const std::string& title, const std::string& path) {
+  static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  const int n = static_cast<int>(qd.size());
+  double lo = qd.minCoeff(), hi = qd.maxCoeff();
+  for (const auto& q : sim.q) {
+    lo = std::min(lo, q.minCoeff());
+    hi = std::max(hi, q.maxCoeff());
+  }
+  const double pad = 0.06 * std::max(hi - lo, 1e-3);
+  io::svg::Canvas canvas(820, 480);
+  io::svg::Margins m;
+  m.right = 30;
+  canvas.setView(0.0, sim.t.empty() ? 1.0 : sim.t.back(), lo - pad, hi + pad, m);
+  canvas.axes({"t [s]", "q(t)", title, 8, 6, true});
+  std::vector<std::pair<io::svg::Style, std::string>> legend;
+  for (int i = 0; i < n; ++i) {
+    const std::string& colour = colours[static_cast<size_t>(i) % colours.size()];
+    io::svg::Style solid{colour, 2.0, "none", "", 1.0}, dashed{colour, 1.2, "none", "6 4", 1.0};
+    std::vector<Eigen::Vector2d> pts;
+    pts.reserve(sim.t.size());
+    for (size_t k = 0; k < sim.t.size(); ++k) pts.emplace_back(sim.t[k], sim.q[k][i]);
+    canvas.line(canvas.xmin(), qd[i], canvas.xmax(), qd[i], dashed);
+    canvas.polyline(pts, solid);
+    const std::string unit = static_cast<size_t>(i) < units.size() ? " [" + units[i] + "]" : "";
+    legend.push_back({solid, fmt::format("q{}{}", i + 1, unit)});
+    legend.push_back({dashed, fmt::format("qd{} = {:.4g}", i + 1, qd[i])});
+  }
+  canvas.legend(legend, 11.0);
+  canvas.save(path);
+}
+
+}  // namespace robosolve::pdgain

@@ -1,0 +1,45 @@
+#pragma once
+// Closed-loop simulation of PD + gravity compensation on the robot's own numeric dynamics:
+//   M(q) qddot + c(q, qdot) + g(q) = tau,   tau = K_P (qd - q) - K_D qdot + g(qd)
+// integrated by Boost.Odeint's runge_kutta_dopri5 (dense output, error-controlled), with q(t) sampled at
+// equally spaced times; plus the CSV and the SVG plot of q(t) against qd.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robosolve/model/robot.hpp"
+
+namespace robosolve::pdgain {
+
+struct SimulationSpec {
+  Eigen::VectorXd qd, kp, kd, q0, qdot0;  // kp, kd: the diagonals of K_P, K_D
+  double duration = 10.0;                 // seconds
+  int samples = 1001;                     // sample times 0, T/(samples-1), ..., T
+  double absTol = 1e-10, relTol = 1e-10;  // dopri5 error control
+};
+
+struct Simulation {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> q, qdot;
+  Eigen::VectorXd gqd;       // the feedforward g(qd)
+  double finalError = 0.0;   // ||q(T) - qd||
+  double finalSpeed = 0.0;   // ||qdot(T)||
+  double maxError = 0.0;     // max_t ||q(t) - qd||
+  long rhsEvaluations = 0;   // forward-dynamics calls
+};
+
+/// Integrates the closed loop. Throws std::invalid_argument for sizes that do not match the robot or a
+/// non-positive duration / fewer than 2 samples, std::domain_error when M(q) is not positive definite.
+Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec);
+
+/// "t,q1,...,qn,dq1,...,dqn" and one line per sample (17 significant digits).
+std::string trajectoryCsv(const Simulation& sim);
+
+/// q_i(t) (solid, one colour per joint) against qd_i (dashed, same colour), time on the x axis.
+/// `units[i]` ("rad" or "m") labels each joint in the legend. Throws std::runtime_error when the file
+/// cannot be written.
+void writeTrajectoryPlot(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
+                         const std::string& title, const std::string& path);
+
+}  // namespace robosolve::pdgain

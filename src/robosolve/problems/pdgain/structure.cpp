@@ -1,0 +1,536 @@
+#include "robosolve/problems/pdgain/structure.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "robosolve/core/present.hpp"
+
+namespace robosolve::pdgain {
+
+// Max(a, b): the larger of two values that no sign decides (SymPy's Max in JSON, \max in LaTeX).
+namespace {
+void maxPrint(const ex& a, const ex& b, const GiNaC::print_context& c) {
+  c.s << "Max(";
+  a.print(c);
+  c.s << ", ";
+  b.print(c);
+  c.s << ")";
+}
+void maxPrintLatex(const ex& a, const ex& b, const GiNaC::print_context& c) {
+  c.s << "\\max(";
+  a.print(c);
+  c.s << ", ";
+  b.print(c);
+  c.s << ")";
+}
+}  // namespace
+DECLARE_FUNCTION_2P(Max)
+REGISTER_FUNCTION(Max, print_func<GiNaC::print_context>(maxPrint).print_func<GiNaC::print_latex>(maxPrintLatex))
+
+using core::TrigKey;
+using core::TrigMatrix;
+using core::TrigPoly;
+using core::Wave;
+
+const char* alphaKindName(AlphaKind k) {
+  switch (k) {
+    case AlphaKind::Exact: return "exact";
+    case AlphaKind::Bound: return "bound";
+    case AlphaKind::Unbounded: return "unbounded";
+  }
+  return "";
+}
+
+namespace {
+
+int factorSign(const ex& f, const core::Values* values) {
+  if (GiNaC::is_a<GiNaC::numeric>(f)) {
+    const auto& x = GiNaC::ex_to<GiNaC::numeric>(f);
+    if (!x.is_real() || x.is_zero()) return 0;
+    return x.is_positive() ? 1 : -1;
+  }
+  if (GiNaC::is_a<GiNaC::symbol>(f)) {
+    double v;
+    if (values && values->has(GiNaC::ex_to<GiNaC::symbol>(f)) && core::toDouble(values->subs(f), v)) return v < 0 ? -1 : 1;
+    return 1;
+  }
+  if (GiNaC::is_a<GiNaC::power>(f)) {
+    const ex& e = f.op(1);
+    if (e.info(GiNaC::info_flags::even)) return 1;
+    if (e.info(GiNaC::info_flags::integer)) return factorSign(f.op(0), values);
+    if (e.info(GiNaC::info_flags::rational)) return factorSign(f.op(0), values) > 0 ? 1 : 0;
+    return 0;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(f)) {
+    int s = 1;
+    for (size_t i = 0; i < f.nops(); ++i) s *= factorSign(f.op(i), values);
+    return s;
+  }
+  if (GiNaC::is_a<GiNaC::add>(f)) return definiteSign(f, values);
+  double v;
+  if (core::toDouble(f, v) && v != 0.0) return v > 0 ? 1 : -1;
+  return 0;
+}
+
+bool hasSymbols(const ex& e) { return !core::freeSymbols(e).empty(); }
+
+ex present(const ex& e, const GiNaC::lst& groupBy) {
+  if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e)) {
+    bool polynomial = true;
+    for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it)
+      if (GiNaC::is_a<GiNaC::function>(*it) ||
+          (GiNaC::is_a<GiNaC::power>(*it) && !it->op(1).info(GiNaC::info_flags::integer)))
+        polynomial = false;
+    if (polynomial) return core::presentPolynomial(e.expand(), groupBy);
+    return e;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    // A polynomial product is presented as a whole (its common factors come out); otherwise factorwise.
+    bool polynomial = true;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      const ex& f = e.op(i);
+      if (GiNaC::is_a<GiNaC::function>(f) || (GiNaC::is_a<GiNaC::power>(f) && !f.op(1).info(GiNaC::info_flags::integer)))
+        polynomial = false;
+    }
+    if (polynomial) return core::presentPolynomial(e.expand(), groupBy);
+    ex out = 1, poly = 1;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      const ex& f = e.op(i);
+      if (GiNaC::is_a<GiNaC::function>(f) || (GiNaC::is_a<GiNaC::power>(f) && !f.op(1).info(GiNaC::info_flags::integer)))
+        out *= present(f, groupBy);
+      else
+        poly *= f;
+    }
+    return present(poly, groupBy) * out;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) return GiNaC::pow(present(e.op(0), groupBy), e.op(1));
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+    if (GiNaC::is_the_function<GiNaC::abs_SERIAL>(e)) return GiNaC::abs(present(e.op(0), groupBy));
+  }
+  return e;
+}
+
+/// The rank of integer vectors (as doubles: small integers, exact enough).
+int rankOf(const std::vector<core::AngleCoeffs>& rows, int n) {
+  if (rows.empty()) return 0;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), n);
+  for (size_t t = 0; t < rows.size(); ++t)
+    for (int j = 0; j < n; ++j) A(static_cast<Eigen::Index>(t), j) = rows[t][j];
+  return static_cast<int>(Eigen::FullPivLU<Eigen::MatrixXd>(A).rank());
+}
+
+ex wrapPi(const ex& angle) {
+  double v;
+  if (!core::toDouble(angle, v)) return angle;
+  const double k = std::floor((v + M_PI) / (2 * M_PI));
+  ex out = angle - 2 * k * GiNaC::Pi;
+  if (core::toDouble(out, v) && v <= -M_PI + 1e-12) out += 2 * GiNaC::Pi;
+  return out;
+}
+
+/// sum over the terms of a polynomial coefficient of |term| with each prismatic |q_p| <= L_p.
+ex absBound(const ex& c, const std::map<int, ex>& L, bool& assumed, const core::Values* values) {
+  ex e = c.expand();
+  GiNaC::exvector terms;
+  auto addTerm = [&](const ex& t) {
+    ex rest = t, scale = 1;
+    for (const auto& [p, Lp] : L) {
+      int d = rest.degree(core::q(p));
+      if (d > 0) {
+        rest = rest.coeff(core::q(p), d);
+        scale *= GiNaC::pow(Lp, d);
+      }
+    }
+    bool decided = false;
+    terms.push_back(absNonneg(rest, &decided, values) * scale);
+    assumed = assumed || (decided && hasSymbols(rest));
+  };
+  if (GiNaC::is_a<GiNaC::add>(e))
+    for (size_t i = 0; i < e.nops(); ++i) addTerm(e.op(i));
+  else if (!e.is_zero())
+    addTerm(e);
+  return GiNaC::add(terms);
+}
+
+}  // namespace
+
+int definiteSign(const ex& e0, const core::Values* values) {
+  ex e = e0.expand();
+  if (e.is_zero()) return 0;
+  if (!GiNaC::is_a<GiNaC::add>(e)) return factorSign(e, values);
+  int s = 0;
+  bool mixed = false;
+  for (size_t i = 0; i < e.nops(); ++i) {
+    int t = factorSign(e.op(i), values);
+    if (t == 0 || (s != 0 && t != s)) {
+      mixed = true;
+      break;
+    }
+    s = t;
+  }
+  if (!mixed) return s;
+  // e = m r with m the common monomial of the terms: decided when r is a number (or has one with the values).
+  ex m = 1;
+  for (const auto& sy : core::freeSymbols(e)) {
+    int d = e.ldegree(sy);
+    if (d > 0) m *= GiNaC::pow(sy, d);
+  }
+  ex r = (e / m).expand();
+  double v;
+  if (core::toDouble(values ? values->subs(r) : r, v) && v != 0.0) {
+    int sm = factorSign(m, values);
+    return sm == 0 ? 0 : (v > 0 ? sm : -sm);
+  }
+  return 0;
+}
+
+ex absNonneg(const ex& e, bool* decided, const core::Values* values) {
+  ex x = e.expand();
+  int s = definiteSign(x, values);
+  if (decided) *decided = s != 0 || x.is_zero();
+  if (x.is_zero()) return 0;
+  if (s > 0) return x;
+  if (s < 0) return (-x).expand();
+  return GiNaC::abs(x);
+}
+
+ex sqrtNonneg(const ex& e, const core::Values* values) {
+  ex x = e.expand();
+  if (x.is_zero()) return 0;
+  ex f = GiNaC::factor(x);
+  GiNaC::exvector factors;
+  if (GiNaC::is_a<GiNaC::mul>(f))
+    for (size_t i = 0; i < f.nops(); ++i) factors.push_back(f.op(i));
+  else
+    factors.push_back(f);
+  ex outside = 1, inside = 1;
+  for (const ex& g : factors) {
+    if (GiNaC::is_a<GiNaC::power>(g) && g.op(1).info(GiNaC::info_flags::posint)) {
+      long k = GiNaC::ex_to<GiNaC::numeric>(g.op(1)).to_long();
+      outside *= GiNaC::pow(absNonneg(g.op(0), nullptr, values), k / 2);
+      if (k % 2) inside *= g.op(0);
+    } else if (GiNaC::is_a<GiNaC::numeric>(g)) {
+      outside *= GiNaC::sqrt(g);
+    } else {
+      inside *= g;
+    }
+  }
+  inside = inside.expand();
+  return inside.is_equal(1) ? outside : outside * GiNaC::sqrt(inside);
+}
+
+SymbolicAlpha symbolicAlpha(const TrigPoly& U, const TrigMatrix& H, const std::vector<bool>& inCoefficients,
+                            const std::map<int, std::array<ex, 2>>& limits, const GiNaC::lst& groupBy,
+                            const core::Values* values) {
+  const int n = H.rows;
+  SymbolicAlpha out;
+  out.support.assign(n, false);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (!H(i, j).isZero()) out.support[i] = out.support[j] = true;
+  for (int p = 0; p < n; ++p) {
+    if (!inCoefficients[p]) continue;
+    bool in = false;
+    for (const auto& e : H.data)
+      for (const auto& [k, c] : e.terms()) in = in || c.has(core::q(p));
+    if (in) out.prismaticInH.push_back(p);
+  }
+  auto names = [&](const std::vector<int>& joints) {
+    std::string s;
+    for (int p : joints) s += (s.empty() ? "" : ", ") + fmt::format("q{}", p + 1);
+    return s;
+  };
+
+  // The general bound sqrt(sum_ij (sum_k |c_ijk|)^2), prismatic positions bounded by their limits.
+  auto generalBound = [&](const std::map<int, ex>& L, const std::string& why) {
+    out.kind = AlphaKind::Bound;
+    GiNaC::exvector squares;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        GiNaC::exvector parts;
+        for (const auto& [k, c] : H(i, j).terms()) parts.push_back(absBound(c, L, out.assumesNonnegative, values));
+        ex b = GiNaC::add(parts);
+        if (!b.is_zero()) squares.push_back(GiNaC::pow(b, 2));
+      }
+    ex sum = ex(GiNaC::add(squares)).expand();
+    bool polynomial = true;
+    for (auto it = sum.preorder_begin(); it != sum.preorder_end(); ++it)
+      if (GiNaC::is_a<GiNaC::function>(*it)) polynomial = false;
+    out.value = polynomial ? present(sqrtNonneg(sum, values), groupBy) : GiNaC::sqrt(sum);
+    out.method = why + "; bound sqrt(sum_ij (sum_k |c_ijk|)^2) over the terms c_ijk cos|sin(...) of each entry of dg/dq";
+  };
+
+  if (!out.prismaticInH.empty()) {
+    std::vector<int> missing;
+    std::map<int, ex> L;
+    for (int p : out.prismaticInH) {
+      auto it = limits.find(p);
+      if (it == limits.end()) {
+        missing.push_back(p);
+        continue;
+      }
+      const ex &lo = it->second[0], &hi = it->second[1];
+      double a, b;
+      if (core::toDouble(lo, a) && core::toDouble(hi, b))
+        L[p] = std::fabs(a) >= std::fabs(b) ? absNonneg(lo, nullptr, values) : absNonneg(hi, nullptr, values);
+      else if (lo.is_zero())
+        L[p] = absNonneg(hi, nullptr, values);
+      else if (hi.is_zero())
+        L[p] = absNonneg(lo, nullptr, values);
+      else
+        L[p] = absNonneg(lo, nullptr, values) + absNonneg(hi, nullptr, values);
+    }
+    if (!missing.empty()) {
+      out.kind = AlphaKind::Unbounded;
+      out.value = 0;
+      out.method = fmt::format("dg/dq depends on the prismatic position{} {}: ||dg/dq|| grows without bound, no global "
+                               "alpha exists (give \"limits\" for {})",
+                               out.prismaticInH.size() > 1 ? "s" : "", names(out.prismaticInH), names(missing));
+      return out;
+    }
+    generalBound(L, fmt::format("dg/dq depends on the prismatic position{} {}: bound valid within the limits",
+                                out.prismaticInH.size() > 1 ? "s" : "", names(out.prismaticInH)));
+    return out;
+  }
+
+  // Structure of U: angles, cos and sin coefficients.
+  std::vector<core::AngleCoeffs> angles;
+  std::vector<ex> cosC, sinC;
+  bool structured = true;
+  for (const auto& [k, c] : U.terms()) {
+    if (!k.rates.empty()) structured = false;
+    if (k.isConstant()) continue;
+    for (int p = 0; p < n; ++p)
+      if (inCoefficients[p] && c.has(core::q(p))) structured = false;
+    auto it = std::find(angles.begin(), angles.end(), k.angle);
+    size_t t = static_cast<size_t>(it - angles.begin());
+    if (it == angles.end()) {
+      angles.push_back(k.angle);
+      cosC.push_back(0);
+      sinC.push_back(0);
+    }
+    (k.wave == Wave::Cos ? cosC : sinC)[t] += c;
+  }
+  const int K = static_cast<int>(angles.size());
+  structured = structured && rankOf(angles, n) == K;
+  if (structured) {  // dg/dq must be -sum_t a a^T (c cos + s sin): checked term by term
+    TrigMatrix R(n, n, n);
+    for (int t = 0; t < K; ++t)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          int aa = angles[t][i] * angles[t][j];
+          if (!aa) continue;
+          R(i, j) += TrigPoly::wave(angles[t], Wave::Cos, -aa * cosC[t]) + TrigPoly::wave(angles[t], Wave::Sin, -aa * sinC[t]);
+        }
+    for (int e = 0; e < n * n && structured; ++e) {
+      TrigPoly d = (R.data[e] - H.data[e]).mapCoefficients([](const ex& c) { return c.expand(); });
+      structured = d.isZero();
+    }
+  }
+  if (!structured) {
+    generalBound({}, "dg/dq is not a sum of independent single-angle terms");
+    return out;
+  }
+
+  // R_t, C = sum_t R_t a a^T.
+  std::vector<ex> Rt(K);
+  for (int t = 0; t < K; ++t) {
+    bool decided = true;
+    if (cosC[t].expand().is_zero())
+      Rt[t] = absNonneg(sinC[t], &decided, values);
+    else if (sinC[t].expand().is_zero())
+      Rt[t] = absNonneg(cosC[t], &decided, values);
+    else
+      Rt[t] = sqrtNonneg(GiNaC::pow(cosC[t], 2) + GiNaC::pow(sinC[t], 2), values);
+    out.assumesNonnegative = out.assumesNonnegative || (decided && hasSymbols(Rt[t]));
+    if (!decided) out.assumesNonnegative = true;
+  }
+  std::vector<ex> C(static_cast<size_t>(n) * n, 0);
+  for (int t = 0; t < K; ++t)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) C[static_cast<size_t>(i) * n + j] += Rt[t] * (angles[t][i] * angles[t][j]);
+  std::vector<ex> Cp;
+  for (auto& c : C) Cp.push_back(present(c.expand(), groupBy));
+  out.C = Cp;
+  const std::string decomposition =
+      "dg/dq = -sum_t R_t w_t(q) a_t a_t^T over independent angles a_t.q (|w_t| <= 1, all = 1 together), so "
+      "alpha = max ||dg/dq|| = lambda_max(C), C = sum_t R_t a_t a_t^T";
+  if (K == 0) {
+    out.kind = AlphaKind::Exact;
+    out.value = 0;
+    out.method = "dg/dq = 0: gravity does not act on the angles";
+    out.at = std::vector<ex>(n, 0);
+    return out;
+  }
+
+  // Blocks of C: joints coupled by an angle. lambda_max(C) is the largest of the blocks' values.
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<bool> inSupport(n, false);
+  for (const auto& a : angles) {
+    int first = -1;
+    for (int i = 0; i < n; ++i) {
+      if (!a[i]) continue;
+      inSupport[i] = true;
+      if (first < 0)
+        first = i;
+      else
+        parent[root(i)] = root(first);
+    }
+  }
+  struct Block {
+    std::vector<int> joints, angles;
+    ex value;
+    bool exact = true;
+    std::string rule;
+  };
+  std::vector<Block> blocks;
+  for (int i = 0; i < n; ++i) {
+    if (!inSupport[i]) continue;
+    auto it = std::find_if(blocks.begin(), blocks.end(), [&](const Block& b) { return root(b.joints[0]) == root(i); });
+    if (it == blocks.end()) {
+      blocks.push_back({{i}, {}, 0, true, ""});
+    } else {
+      it->joints.push_back(i);
+    }
+  }
+  for (auto& b : blocks) {
+    for (int t = 0; t < K; ++t)
+      for (int i = 0; i < n; ++i)
+        if (angles[t][i] && root(i) == root(b.joints[0])) {
+          b.angles.push_back(t);
+          break;
+        }
+    auto Cb = [&](int i, int j) {  // C restricted to the block
+      ex v = 0;
+      for (int t : b.angles) v += Rt[t] * (angles[t][i] * angles[t][j]);
+      return v.expand();
+    };
+    if (b.angles.size() == 1) {
+      const int t = b.angles[0];
+      int a2 = 0;
+      for (int v : angles[t]) a2 += v * v;
+      b.value = present((Rt[t] * a2).expand(), groupBy);
+      b.rule = "R |a|^2";
+    } else if (b.joints.size() == 2) {
+      const int i = b.joints[0], j = b.joints[1];
+      ex tr = present((Cb(i, i) + Cb(j, j)).expand(), groupBy);
+      ex dE = (Cb(i, i) - Cb(j, j)).expand(), bE = Cb(i, j);
+      ex rootTerm;
+      if (bE.is_zero()) {
+        rootTerm = present(absNonneg(dE, nullptr, values), groupBy);
+      } else {
+        // sqrt(d^2 + 4 b^2) with the common polynomial factor of d and b taken out.
+        ex g = 1;
+        try {
+          g = dE.is_zero() ? bE : GiNaC::gcd(dE, bE);
+          if (definiteSign(g, values) < 0) g = -g;
+        } catch (const std::exception&) {
+          g = 1;
+        }
+        ex dq, bq;
+        if (!GiNaC::divide(dE, g, dq) || !GiNaC::divide(bE, g, bq)) {
+          g = 1;
+          dq = dE;
+          bq = bE;
+        }
+        ex inner = GiNaC::pow(present(dq, groupBy), 2) + 4 * GiNaC::pow(present(bq, groupBy), 2);
+        rootTerm = present(absNonneg(g, nullptr, values), groupBy) * GiNaC::sqrt(inner);
+      }
+      b.value = GiNaC::numeric(1, 2) * (tr + rootTerm);
+      b.rule = "(C11 + C22 + sqrt((C11 - C22)^2 + 4 C12^2)) / 2";
+    } else {
+      GiNaC::exvector sq;
+      for (int i : b.joints)
+        for (int j : b.joints) {
+          ex c = Cb(i, j);
+          if (!c.is_zero()) sq.push_back(GiNaC::pow(c, 2));
+        }
+      b.value = present(sqrtNonneg(GiNaC::add(sq), values), groupBy);
+      b.exact = false;
+      b.rule = fmt::format("lambda_max of {} x {} (no closed form given): bound ||C||_F (Frobenius norm)", b.joints.size(),
+                           b.joints.size());
+    }
+  }
+  // The largest block value: one that dominates every other (sign of the difference), else Max(...).
+  int top = -1;
+  for (size_t i = 0; i < blocks.size() && top < 0; ++i) {
+    bool dominates = true;
+    for (size_t j = 0; j < blocks.size() && dominates; ++j)
+      if (j != i) dominates = blocks[i].value.is_equal(blocks[j].value) || definiteSign(blocks[i].value - blocks[j].value, values) > 0;
+    if (dominates) top = static_cast<int>(i);
+  }
+  bool allExact = true;
+  for (const auto& b : blocks) allExact = allExact && b.exact;
+  out.kind = allExact ? AlphaKind::Exact : AlphaKind::Bound;
+  if (top >= 0) {
+    out.value = blocks[top].value;
+  } else {
+    out.value = blocks[0].value;
+    for (size_t i = 1; i < blocks.size(); ++i) out.value = Max(out.value, blocks[i].value);
+  }
+  auto jointList = [](const std::vector<int>& js) {
+    std::string s;
+    for (int j : js) s += (s.empty() ? "" : ",") + std::to_string(j + 1);
+    return s;
+  };
+  if (blocks.size() == 1) {
+    out.method = decomposition + (allExact ? "; " : " exactly; ") + blocks[0].rule;
+  } else {
+    std::string parts;
+    for (const auto& b : blocks)
+      parts += (parts.empty() ? "" : "; ") + fmt::format("joints {}: {}", jointList(b.joints), b.rule);
+    out.method = decomposition + fmt::format(" = the largest of {} independent blocks ({})", blocks.size(), parts);
+    if (top >= 0) out.method += fmt::format(", the largest being joints {}", jointList(blocks[top].joints));
+  }
+
+  // A maximiser: every w_t = 1 on the largest block (single waves), solved for its joints; the rest 0.
+  if (out.kind == AlphaKind::Exact && top >= 0) {
+    const Block& b = blocks[top];
+    const int Kb = static_cast<int>(b.angles.size());
+    std::vector<ex> theta(Kb);
+    bool ok = true;
+    for (int k = 0; k < Kb && ok; ++k) {
+      const int t = b.angles[k];
+      bool hasCos = !cosC[t].expand().is_zero(), hasSin = !sinC[t].expand().is_zero();
+      if (hasCos && hasSin) {
+        ok = false;
+        break;
+      }
+      int sg = definiteSign(hasSin ? sinC[t] : cosC[t], values);
+      if (sg == 0) ok = false;
+      theta[k] = hasSin ? ex(sg * GiNaC::Pi / 2) : ex(sg > 0 ? ex(0) : ex(GiNaC::Pi));
+    }
+    if (ok) {
+      std::vector<ex> qv(n, 0);
+      if (Kb == 1) {
+        const auto& a = angles[b.angles[0]];
+        for (int i : b.joints)
+          if (a[i]) {
+            qv[i] = wrapPi(theta[0] / a[i]);
+            break;
+          }
+        out.at = qv;
+      } else if (static_cast<int>(b.joints.size()) == Kb) {
+        GiNaC::matrix A(Kb, Kb), th(Kb, 1);
+        for (int k = 0; k < Kb; ++k) {
+          th(k, 0) = theta[k];
+          for (int c = 0; c < Kb; ++c) A(k, c) = angles[b.angles[k]][b.joints[c]];
+        }
+        GiNaC::matrix x = A.inverse().mul(th);
+        for (int c = 0; c < Kb; ++c) qv[b.joints[c]] = wrapPi(x(c, 0).expand());
+        out.at = qv;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace robosolve::pdgain

@@ -1,0 +1,294 @@
+#include "robosolve/problems/tasks/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "robosolve/io/svg.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/common.hpp"
+
+namespace robosolve::tasks {
+
+namespace svg = io::svg;
+using Eigen::Vector2d;
+
+namespace {
+
+const char* const kPalette[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+const char* color(std::size_t i) { return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))]; }
+
+constexpr double kWidth = 960, kHeight = 600, kPanel = 340;  // the legend panel on the right
+
+svg::Style st(const std::string& stroke, double width, const std::string& fill = "none", const std::string& dash = "") {
+  svg::Style s;
+  s.stroke = stroke;
+  s.width = width;
+  s.fill = fill;
+  s.dash = dash;
+  return s;
+}
+
+std::string px(double x) { return fmt::format("{:.2f}", x); }
+
+/// A polygon in pixel coordinates (the helper has polygons in world coordinates only).
+std::string polygonPx(const std::vector<Vector2d>& pts, const std::string& fill, const std::string& stroke) {
+  std::string p;
+  for (const auto& v : pts) p += (p.empty() ? "" : " ") + px(v.x()) + "," + px(v.y());
+  return fmt::format(R"(<polygon points="{}" fill="{}" stroke="{}" stroke-width="1"/>)", p, fill, stroke) + "\n";
+}
+
+/// An arc of radius r around c from angle a0 to a1 (radians, world frame) with an arrow head at a1.
+void arcArrow(svg::Canvas& cv, const Vector2d& c, double r, double a0, double a1, const svg::Style& s) {
+  const int steps = std::max(8, static_cast<int>(std::fabs(a1 - a0) / 0.05));
+  std::vector<Vector2d> pts;
+  for (int k = 0; k <= steps; ++k) {
+    double a = a0 + (a1 - a0) * k / steps;
+    pts.push_back(c + r * Vector2d(std::cos(a), std::sin(a)));
+  }
+  if (pts.size() < 3) return;
+  std::vector<Vector2d> body(pts.begin(), pts.end() - 1);
+  cv.polyline(body, s);
+  const Vector2d& from = pts[pts.size() - 2];
+  const Vector2d& to = pts.back();
+  cv.arrow(from.x(), from.y(), to.x(), to.y(), s, 10.0);
+}
+
+/// The largest 1, 2 or 5 times a power of ten that is at most x (x > 0).
+double niceBelow(double x) {
+  const double mag = std::pow(10.0, std::floor(std::log10(x)));
+  for (double k : {5.0, 2.0, 1.0})
+    if (k * mag <= x) return k * mag;
+  return mag;
+}
+
+struct Geometry {
+  std::vector<Vector2d> joints;  // p_1 .. p_{n+1}
+  std::vector<double> phi;
+  double reach = 1;
+};
+
+Geometry geometry(const PlotInput& in) {
+  Geometry g;
+  const int n = in.robot.dof();
+  Eigen::VectorXd phi = model::linkAngles(in.robot, in.q);
+  g.phi.assign(phi.data(), phi.data() + phi.size());
+  g.joints.push_back(Vector2d::Zero());
+  for (int k = 0; k < n; ++k)
+    g.joints.push_back(model::linkPoint(in.robot, in.q, k, in.robot.joints[static_cast<std::size_t>(k)].l));
+  double len = 0;
+  for (int k = 0; k < n; ++k) len += (g.joints[k + 1] - g.joints[k]).norm();
+  g.reach = std::max(len, 1e-3);
+  return g;
+}
+
+}  // namespace
+
+std::string tasksPlotSvg(const PlotInput& in) {
+  const Geometry g = geometry(in);
+  const int n = in.robot.dof();
+
+  // Task points and the arrow scale (velocities drawn as displacements over `scale` seconds).
+  std::vector<Vector2d> points(in.tasks.size(), Vector2d::Zero());
+  double vmax = 0;
+  for (std::size_t i = 0; i < in.tasks.size(); ++i) {
+    const PlotTask& t = in.tasks[i];
+    if (t.kind != TaskKind::LinkPoint) continue;
+    points[i] = model::linkPoint(in.robot, in.q, t.link, t.at);
+    vmax = std::max(vmax, t.v.head<2>().norm());
+    if (t.achieved) vmax = std::max(vmax, t.achieved->head<2>().norm());
+  }
+  double scale = 1.0;
+  if (vmax > 0 && (vmax < 0.15 * g.reach || vmax > 0.75 * g.reach)) scale = niceBelow(0.4 * g.reach / vmax);
+  // Angular rates: arcs of w * angleScale radians (1 rad per rad/s unless that is too small or too large).
+  double wmax = 0;
+  for (const auto& t : in.tasks)
+    if (t.kind == TaskKind::LinkAngle) {
+      wmax = std::max(wmax, std::fabs(t.v[0]));
+      if (t.achieved) wmax = std::max(wmax, std::fabs((*t.achieved)[0]));
+    }
+  double angleScale = 1.0;
+  if (wmax > 0 && (wmax < 0.6 || wmax > 4.0)) angleScale = niceBelow(1.5 / wmax);
+  const auto sweep = [&](double w) { return std::clamp(w * angleScale, -1.7 * M_PI, 1.7 * M_PI); };
+  const auto arcRadius = [&](int link) {
+    const double l = (g.joints[static_cast<std::size_t>(link) + 1] - g.joints[static_cast<std::size_t>(link)]).norm();
+    return std::clamp(0.6 * l, 0.06 * g.reach, 0.12 * g.reach);
+  };
+
+  // The world window: the robot, the base, the arrows and arcs.
+  double x0 = 0, x1 = 0, y0 = -0.12 * g.reach, y1 = 0;
+  auto grow = [&](const Vector2d& p) {
+    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  };
+  for (const auto& p : g.joints) grow(p);
+  grow(Vector2d(0.2 * g.reach, 0.2 * g.reach));  // the base frame
+  for (std::size_t i = 0; i < in.tasks.size(); ++i) {
+    const PlotTask& t = in.tasks[i];
+    if (t.kind == TaskKind::LinkPoint) {
+      grow(points[i] + scale * t.v.head<2>());
+      if (t.achieved) grow(points[i] + scale * t.achieved->head<2>());
+    } else if (t.kind == TaskKind::LinkAngle) {
+      const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
+      const double r = 1.4 * arcRadius(t.link);
+      grow(c + Vector2d(r, r));
+      grow(c - Vector2d(r, r));
+    }
+  }
+  const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-3});
+  svg::Canvas cv(kWidth, kHeight);
+  cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{20, kPanel + 20, 40, 20}, /*equalAspect=*/true);
+  {
+    const double fit = (kWidth - 24) / (0.56 * std::max<double>(1.0, static_cast<double>(in.title.size())));
+    cv.textPx(12, 22, in.title, {std::min(15.0, fit), "start"});
+  }
+
+  // Base: the x0, y0 axes, a ground triangle with hatching.
+  {
+    const Vector2d b = cv.toPixel(0, 0);
+    cv.raw("<g class=\"base\">\n");
+    cv.raw(polygonPx({b, b + Vector2d(-14, 22), b + Vector2d(14, 22)}, "#d9d9d9", "#404040"));
+    cv.linePx(b.x() - 22, b.y() + 22, b.x() + 22, b.y() + 22, st("#404040", 1.5));
+    for (int k = 0; k < 6; ++k) {
+      double xh = b.x() - 20 + 8 * k;
+      cv.linePx(xh, b.y() + 22, xh - 7, b.y() + 30, st("#404040", 1.0));
+    }
+    cv.raw("</g>\n");
+  }
+
+  // Links and joints.
+  cv.raw("<g class=\"robot\">\n");
+  for (int k = 0; k < n; ++k)
+    cv.line(g.joints[k].x(), g.joints[k].y(), g.joints[k + 1].x(), g.joints[k + 1].y(), st("#3a3a3a", 9.0));
+  for (int k = 0; k < n; ++k) {
+    const Vector2d& p = g.joints[static_cast<std::size_t>(k)];
+    if (in.robot.joints[static_cast<std::size_t>(k)].type == model::JointType::Prismatic) {
+      const Vector2d c = cv.toPixel(p);
+      cv.raw(polygonPx({c + Vector2d(-7, -7), c + Vector2d(7, -7), c + Vector2d(7, 7), c + Vector2d(-7, 7)}, "white",
+                       "black"));
+    } else {
+      cv.circle(p.x(), p.y(), 7.0, st("black", 2.0, "white"));
+    }
+  }
+  cv.circle(g.joints.back().x(), g.joints.back().y(), 4.5, st("black", 1.0, "black"));
+  cv.raw("</g>\n");
+
+  // The base frame x0, y0 (drawn over the links: a link along x0 must not hide it).
+  {
+    const double axis = 0.18 * g.reach;
+    const svg::Style axisStyle = st("#7a7a7a", 1.3);
+    cv.raw("<g class=\"frame\">\n");
+    cv.arrow(0, 0, axis, 0, axisStyle, 8);
+    cv.arrow(0, 0, 0, axis, axisStyle, 8);
+    const Vector2d xe = cv.toPixel(axis, 0), ye = cv.toPixel(0, axis);
+    cv.textPx(xe.x() - 2, xe.y() + 12, "x0", {12.0, "end", "#606060", "hanging"});
+    cv.textPx(ye.x() - 6, ye.y() + 2, "y0", {12.0, "end", "#606060", "hanging"});
+    cv.raw("</g>\n");
+  }
+
+  // Task points and arrows.
+  svg::Style desired = st("", 2.6), achieved = st("#111111", 1.8, "none", "6 4");
+  for (std::size_t i = 0; i < in.tasks.size(); ++i) {
+    const PlotTask& t = in.tasks[i];
+    if (t.kind == TaskKind::Explicit) continue;
+    desired.stroke = color(i);
+    if (t.kind == TaskKind::LinkPoint) {
+      const Vector2d p = points[i], d = p + scale * t.v.head<2>();
+      cv.circle(p.x(), p.y(), 5.0, st("white", 1.5, color(i)));
+      cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
+      cv.arrow(p.x(), p.y(), d.x(), d.y(), desired, 12.0);
+      cv.raw("</g>\n");
+      if (t.achieved) {
+        const Vector2d a = p + scale * t.achieved->head<2>();
+        cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
+        cv.arrow(p.x(), p.y(), a.x(), a.y(), achieved, 12.0);
+        cv.raw("</g>\n");
+      }
+      const Vector2d lp = cv.toPixel(p);
+      cv.textPx(lp.x() + 9, lp.y() - 9, t.name, {14.0, "start", color(i)});
+    } else {  // an angle task: arcs around the link's joint, from the link's direction
+      const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
+      const double a0 = g.phi[static_cast<std::size_t>(t.link)], r = arcRadius(t.link), a1 = a0 + sweep(t.v[0]);
+      cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
+      arcArrow(cv, c, r, a0, a1, desired);
+      cv.raw("</g>\n");
+      if (t.achieved) {
+        cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
+        arcArrow(cv, c, 1.3 * r, a0, a0 + sweep((*t.achieved)[0]), achieved);
+        cv.raw("</g>\n");
+      }
+      // The label outside the arc, at its middle.
+      const double am = 0.5 * (a0 + a1);
+      const Vector2d lp = cv.toPixel(c + 1.55 * r * Vector2d(std::cos(am), std::sin(am)));
+      cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
+    }
+  }
+
+  // Legend panel (to the right of the drawing, so that it never hides the robot).
+  const double lx = kWidth - kPanel + 12;
+  double ly = 62;
+  cv.textPx(lx, 52, "Legend", {13.0, "start", "black", "middle"});
+  ly += 8;
+  auto text = [&](const std::string& label, double indent = 38, const std::string& c = "black") {
+    cv.textPx(lx + indent, ly, label, {12.0, "start", c, "middle"});
+    ly += 19;
+  };
+  auto lineSample = [&](const svg::Style& s) { cv.linePx(lx, ly, lx + 30, ly, s); };
+  auto arrowSample = [&](const svg::Style& s) {
+    cv.linePx(lx, ly, lx + 21, ly, s);
+    cv.raw(polygonPx({Vector2d(lx + 31, ly), Vector2d(lx + 20, ly - 4.5), Vector2d(lx + 20, ly + 4.5)}, s.stroke, s.stroke));
+  };
+  lineSample(st("#3a3a3a", 9.0));
+  text("robot at q");
+  bool prismatic = false, revolute = false;
+  for (const auto& j : in.robot.joints) (j.type == model::JointType::Prismatic ? prismatic : revolute) = true;
+  if (revolute) {
+    cv.raw(fmt::format(R"(<circle cx="{}" cy="{}" r="7" stroke="black" stroke-width="2" fill="white"/>)", px(lx + 15), px(ly)) + "\n");
+    text("revolute joint");
+  }
+  if (prismatic) {
+    cv.raw(polygonPx({Vector2d(lx + 8, ly - 7), Vector2d(lx + 22, ly - 7), Vector2d(lx + 22, ly + 7), Vector2d(lx + 8, ly + 7)},
+                     "white", "black"));
+    text("prismatic joint");
+  }
+  ly += 6;
+  bool angles = false;
+  for (std::size_t i = 0; i < in.tasks.size(); ++i) {
+    const PlotTask& t = in.tasks[i];
+    desired.stroke = color(i);
+    if (t.kind == TaskKind::Explicit) {
+      text(fmt::format("{}: explicit Jacobian (no point)", t.name), 0, "#606060");
+      continue;
+    }
+    angles = angles || t.kind == TaskKind::LinkAngle;
+    arrowSample(desired);
+    text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
+    text(fmt::format("desired {} = {}", t.kind == TaskKind::LinkAngle ? "w" : "v", problems::formatVector(t.v, 3)));
+    if (t.achieved) {
+      arrowSample(achieved);
+      text(fmt::format("J_{} qdot = {}", t.name, problems::formatVector(*t.achieved, 3)));
+    }
+    ly += 4;
+  }
+  ly += 6;
+  if (!in.scheme.empty()) text("dashed: achieved with scheme " + in.scheme, 0);
+  text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", scale)), 0, "#404040");
+  if (angles) text(fmt::format("arc angle = angular velocity x {}", fmt::format("{:g}", angleScale)), 0, "#404040");
+  text("q = " + problems::formatVector(in.q, 3), 0, "#404040");
+  cv.raw(fmt::format(R"(<rect class="legend" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#808080" stroke-width="0.8"/>)",
+                     px(lx - 10), px(36), px(kPanel - 16), px(ly - 36)) +
+         "\n");
+  return cv.str();
+}
+
+void writeTasksPlot(const std::string& path, const PlotInput& in) {
+  std::string doc = tasksPlotSvg(in);
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << doc;
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace robosolve::tasks

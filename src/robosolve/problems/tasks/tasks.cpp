@@ -1,0 +1,620 @@
+#include "robosolve/problems/tasks/tasks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
+#include <stdexcept>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/linalg.hpp"
+#include "robosolve/core/present.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/kinematics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/tasks/plot.hpp"
+
+namespace robosolve::tasks {
+
+using core::ex;
+using io::Item;
+using io::Node;
+using io::Value;
+
+namespace {
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+/// "e" -> "J_e", "ee" -> "J_{ee}" (one subscript group, readable in text and valid in LaTeX).
+std::string sub(const std::string& stem, const std::string& name) {
+  return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
+}
+
+std::string symbolList(const ex& e) {
+  std::vector<std::string> names;
+  for (const auto& s : core::freeSymbols(e)) names.push_back(s.get_name());
+  return join(names, ", ");
+}
+
+/// A number, possibly an expression of the case's values.
+double numberWithValues(const Node& n, const core::Values& values) {
+  ex e = values.subs(n.scalar());
+  double x = 0;
+  if (core::toDouble(e, x)) return x;
+  std::string missing = symbolList(e);
+  throw InputError(n.path(), "expected a number, got " + io::describe(n.json()) +
+                                 (missing.empty() ? "" : " (no value for " + missing + " in \"values\")"));
+}
+
+Eigen::VectorXd numberVector(const Node& n, const core::Values& values) {
+  if (n.json().is_number() || n.json().is_string()) return Eigen::VectorXd::Constant(1, numberWithValues(n, values));
+  n.requireArray();
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n.size()));
+  for (std::size_t i = 0; i < n.size(); ++i) v[static_cast<Eigen::Index>(i)] = numberWithValues(n.at(i), values);
+  return v;
+}
+
+double nonNegative(const Node& n, const core::Values& values, const char* what) {
+  double x = numberWithValues(n, values);
+  if (!(x >= 0.0) || !std::isfinite(x))
+    throw InputError(n.path(), fmt::format("expected a non-negative {}, got {}", what, io::describe(n.json())));
+  return x;
+}
+
+Eigen::MatrixXd readWeights(const Node& w, const core::Values& values, int n) {
+  w.requireArray();
+  if (w.size() == 0) throw InputError(w.path(), "expected a list of positive weights or a matrix, got an empty array");
+  Eigen::MatrixXd W;
+  if (w.json()[0].is_array()) {
+    auto m = w.scalarMatrix();
+    if (static_cast<int>(m.size()) != n || static_cast<int>(m.front().size()) != n)
+      throw InputError(w.path(), fmt::format("expected a {} x {} matrix (one row and column per joint), got {} x {}", n, n,
+                                             m.size(), m.front().size()));
+    W.resize(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) W(i, j) = numberWithValues(w.at(i).at(j), values);
+    try {
+      core::inverseSquareRoot(W);
+    } catch (const std::invalid_argument& e) {
+      std::string msg = e.what();
+      if (msg.rfind("weight matrix ", 0) == 0) msg = msg.substr(14);
+      throw InputError(w.path(), "expected a symmetric positive definite matrix: the matrix " + msg);
+    }
+    return W;
+  }
+  if (static_cast<int>(w.size()) != n)
+    throw InputError(w.path(), fmt::format("expected {} weights (one per joint), got {}", n, w.size()));
+  W = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    Node wi = w.at(static_cast<std::size_t>(i));
+    double x = numberWithValues(wi, values);
+    if (!(x > 0.0) || !std::isfinite(x))
+      throw InputError(wi.path(), "expected a positive weight, got " + io::describe(wi.json()));
+    W(i, i) = x;
+  }
+  return W;
+}
+
+TaskSpec readTask(const Node& t, const TasksCase& c) {
+  t.requireObject();
+  t.allowOnly({"name", "v", "link", "at", "J", "angle"});
+  TaskSpec task;
+  task.path = t.path();
+  Node nameNode = t.at("name");
+  task.name = nameNode.string();
+  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
+  if (!std::regex_match(task.name, ident))
+    throw InputError(nameNode.path(), "expected a name made of letters, digits and '_' (not starting with a digit), got " +
+                                          io::describe(nameNode.json()));
+
+  const char* kinds[] = {"link", "angle", "J"};
+  std::vector<std::string> given;
+  for (const char* k : kinds)
+    if (t.has(k)) given.push_back(k);
+  if (given.empty()) throw InputError(t.path(), "a task needs one of \"link\", \"angle\" or \"J\"");
+  if (given.size() > 1)
+    throw InputError(t.childPath(given[1]), fmt::format("give only one of \"link\", \"angle\" and \"J\" (this task already has \"{}\")",
+                                                        given[0]));
+  if (t.has("at") && given[0] != "link") throw InputError(t.childPath("at"), "\"at\" is the distance along a \"link\"");
+
+  Node vNode = t.at("v");
+  task.v = numberVector(vNode, c.common.values);
+  if (given[0] == "J") {
+    task.kind = TaskKind::Explicit;
+    Node jn = t.at("J");
+    task.J = jn.scalarMatrix();
+    const int cols = static_cast<int>(task.J.front().size());
+    if (cols != c.dof)
+      throw InputError(jn.path(), fmt::format("expected {} columns (one per joint), got {}", c.dof, cols));
+    if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
+      throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
+    return task;
+  }
+
+  const bool point = given[0] == "link";
+  task.kind = point ? TaskKind::LinkPoint : TaskKind::LinkAngle;
+  Node ln = t.at(given[0]);
+  if (!c.robot) throw InputError(ln.path(), fmt::format("a \"{}\" task needs the case's \"robot\"", given[0]));
+  long k = ln.integer();
+  if (k < 1 || k > c.dof)
+    throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", c.dof, k));
+  task.link = static_cast<int>(k - 1);
+  if (point) {
+    if (auto at = t.find("at")) {
+      numberWithValues(*at, c.common.values);  // a distance: numeric once the values are in
+      task.at = at->scalar();
+    }
+    if (task.v.size() != 2)
+      throw InputError(vNode.path(), fmt::format("expected 2 entries (the point's velocity in the base frame), got {}", task.v.size()));
+  } else if (task.v.size() != 1) {
+    throw InputError(vNode.path(), fmt::format("expected 1 entry (the angular velocity of link {}), got {}", k, task.v.size()));
+  }
+  return task;
+}
+
+std::string describeTask(const TaskSpec& t) {
+  switch (t.kind) {
+    case TaskKind::LinkPoint:
+      if (!t.at) return fmt::format("tip of link {}", t.link + 1);
+      return fmt::format("point of link {} at {} from joint {}", t.link + 1, io::formatText(*t.at), t.link + 1);
+    case TaskKind::LinkAngle:
+      return fmt::format("angle phi_{} of link {}", t.link + 1, t.link + 1);
+    case TaskKind::Explicit:
+      return "explicit Jacobian";
+  }
+  return "";
+}
+
+/// J_e for one task, J_{b+c} for a level of several.
+std::string levelLabel(const std::string& stem, const std::vector<std::string>& names) {
+  return names.size() == 1 ? sub(stem, names[0]) : stem + "_{" + join(names, "+") + "}";
+}
+
+std::string schemeDescription(const Scheme& s) {
+  if (s.levels.size() == 1) {
+    const auto& l = s.levels[0];
+    if (l.size() == 1) return fmt::format("task {} alone, minimum-norm qdot", l[0]);
+    std::vector<std::string> head(l.begin(), l.end() - 1);
+    return fmt::format("tasks {} and {} stacked, least squares", join(head, ", "), l.back());
+  }
+  std::vector<std::string> levels;
+  for (const auto& l : s.levels) levels.push_back(join(l, "+"));
+  return "priority " + join(levels, ", then ");
+}
+
+/// qdot = pinv(J_e) v_e  /  qdot_1 = ...; qdot_2 = qdot_1 + pinv(J_t P_1) (v_t - J_t qdot_1)
+std::string solutionFormula(const Scheme& s, const std::string& inv, const std::string& projInv) {
+  auto vOf = [](const std::vector<std::string>& l) {
+    if (l.size() == 1) return sub("v", l[0]);
+    std::vector<std::string> vs;
+    for (const auto& n : l) vs.push_back(sub("v", n));
+    return "(" + join(vs, "; ") + ")";
+  };
+  if (s.levels.size() == 1) {
+    const auto& l = s.levels[0];
+    if (l.size() == 1) return fmt::format("qdot = {}({}) {}", inv, sub("J", l[0]), vOf(l));
+    std::vector<std::string> js;
+    for (const auto& n : l) js.push_back(sub("J", n));
+    return fmt::format("qdot = {}(J) {}, J = ({})", inv, vOf(l), join(js, "; "));
+  }
+  if (s.levels.size() == 2) {  // the exam's form: qdot = J_1^# v_1 + (J_2 P_1)^# (v_2 - J_2 J_1^# v_1)
+    const std::string J1 = levelLabel("J", s.levels[0]), J2 = levelLabel("J", s.levels[1]);
+    const std::string v1 = vOf(s.levels[0]), v2 = vOf(s.levels[1]);
+    return fmt::format("qdot = {0}({1}) {2} + {0}({3} P_1) ({4} - {3} {0}({1}) {2}), P_1 = I - {5}({1}) {1}", inv, J1, v1,
+                       J2, v2, projInv);
+  }
+  std::vector<std::string> parts;
+  for (std::size_t k = 0; k < s.levels.size(); ++k) {
+    const auto& l = s.levels[k];
+    std::string J = levelLabel("J", l);
+    if (k == 0)
+      parts.push_back(fmt::format("qdot_1 = {}({}) {}", inv, J, vOf(l)));
+    else
+      parts.push_back(fmt::format("qdot_{0} = qdot_{1} + {2}({3} P_{1}) ({4} - {3} qdot_{1})", k + 1, k, inv, J, vOf(l)));
+  }
+  parts.push_back(fmt::format("qdot = qdot_{}", s.levels.size()));
+  return join(parts, "; ");
+}
+
+std::string solutionTag(std::size_t i, std::size_t count) {
+  if (count <= 26) return std::string(1, static_cast<char>('a' + i));
+  return std::to_string(i + 1);
+}
+
+/// q_i -> the case's (exact) configuration, every symbol -> its value.
+GiNaC::exmap atQ(const TasksCase& c) {
+  GiNaC::exmap m = c.common.values.map;
+  for (int i = 0; i < c.dof; ++i) m[core::q(i)] = c.common.values.subs((*c.common.q)[static_cast<std::size_t>(i)]);
+  return m;
+}
+
+double evaluate(const ex& e, const GiNaC::exmap& at, const std::string& where, const std::string& what) {
+  ex v = e.subs(at, GiNaC::subs_options::no_pattern);
+  double x = 0;
+  if (core::toDouble(v, x)) return x;
+  std::string missing = symbolList(v);
+  throw InputError(where, what + " is not a number at q" +
+                              (missing.empty() ? "" : ": no value for " + missing + " (give it in \"values\")"));
+}
+
+Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& J, const GiNaC::exmap& at) {
+  Eigen::MatrixXd out(J.rows, J.cols);
+  for (int i = 0; i < J.rows; ++i)
+    for (int j = 0; j < J.cols; ++j) {
+      const bool expl = task.kind == TaskKind::Explicit;
+      std::string where = expl ? fmt::format("{}.J[{}][{}]", task.path, i, j) : task.path;
+      std::string what = expl ? "the entry" : "J_" + task.name;
+      out(i, j) = evaluate(J.entries[static_cast<std::size_t>(i * J.cols + j)], at, where, what);
+    }
+  return out;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------- reading
+TasksCase readTasksCase(const Node& root) {
+  root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
+                  "weights", "tolerance"});
+  TasksCase c;
+  c.common = io::readCommon(root);
+  const model::Coordinates coords = io::readCoordinates(root);
+  if (auto r = root.find("robot")) c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+
+  if (!c.common.q) throw InputError(root.childPath("q"), "missing field (the tasks are solved at a numeric configuration q)");
+  Node qn = root.at("q");
+  c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
+  if (c.robot) problems::checkJointVectors(c.common, c.dof, root);
+  if (c.dof == 0) throw InputError(qn.path(), "expected one entry per joint, got none");
+  c.q.resize(c.dof);
+  for (int i = 0; i < c.dof; ++i) {
+    Node qi = qn.at(static_cast<std::size_t>(i));
+    ex e = c.common.values.subs((*c.common.q)[static_cast<std::size_t>(i)]);
+    double x = 0;
+    if (!core::toDouble(e, x)) {
+      std::string missing = symbolList(e);
+      throw InputError(qi.path(), "expected a number (the tasks are solved at a numeric configuration), got " +
+                                      io::describe(qi.json()) +
+                                      (missing.empty() ? "" : " (no value for " + missing + " in \"values\")"));
+    }
+    c.q[i] = x;
+  }
+
+  Node tn = root.at("tasks");
+  tn.requireArray();
+  if (tn.size() == 0) throw InputError(tn.path(), "expected at least one task");
+  std::map<std::string, std::string> seen;  // name -> path
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < tn.size(); ++i) {
+    TaskSpec t = readTask(tn.at(i), c);
+    if (auto it = seen.find(t.name); it != seen.end())
+      throw InputError(t.path + ".name", fmt::format("task '{}' is given twice (also {})", t.name, it->second));
+    seen[t.name] = t.path;
+    names.push_back(t.name);
+    c.tasks.push_back(std::move(t));
+  }
+
+  auto parse = [&](const Node& s) {
+    try {
+      return parseScheme(s.string(), names);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(s.path(), e.what());
+    }
+  };
+  if (auto s = root.find("solve")) {
+    std::map<std::string, std::string> listed;
+    auto add = [&](const Node& sn) {
+      Scheme sch = parse(sn);
+      if (auto it = listed.find(sch.text); it != listed.end())
+        throw InputError(sn.path(), fmt::format("scheme '{}' is listed twice (also {})", sch.text, it->second));
+      listed[sch.text] = sn.path();
+      c.schemes.push_back(std::move(sch));
+    };
+    if (s->json().is_string()) {
+      add(*s);
+    } else {
+      s->requireArray();
+      if (s->size() == 0) throw InputError(s->path(), "expected at least one scheme");
+      for (std::size_t i = 0; i < s->size(); ++i) add(s->at(i));
+    }
+  } else {
+    for (const auto& text : defaultSchemes(names)) c.schemes.push_back(parseScheme(text, names));
+  }
+
+  if (auto d = root.find("damping")) {
+    double lambda = nonNegative(*d, c.common.values, "damping factor");
+    if (lambda > 0) c.options.damping = lambda;
+  }
+  if (auto tol = root.find("tolerance")) c.options.tolerance = nonNegative(*tol, c.common.values, "rank tolerance");
+  if (auto w = root.find("weights")) c.options.weights = readWeights(*w, c.common.values, c.dof);
+  return c;
+}
+
+// --------------------------------------------------------------------------------------- Jacobians
+SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task) {
+  SymbolicJacobian out;
+  const int n = c.dof;
+  out.cols = n;
+  if (task.kind == TaskKind::Explicit) {
+    out.rows = static_cast<int>(task.J.size());
+    for (const auto& row : task.J) out.entries.insert(out.entries.end(), row.begin(), row.end());
+    return out;
+  }
+  if (!c.robot) throw InputError(task.path, "a link task needs the case's \"robot\"");
+  const model::Robot& robot = *c.robot;
+  const auto angles = model::linkAngles(robot);
+  core::TrigMatrix J;
+  if (task.kind == TaskKind::LinkPoint) {
+    model::PlanarVector p = task.at ? model::linkPoint(robot, task.link, *task.at) : model::linkTip(robot, task.link);
+    J = model::pointJacobian(p, angles);
+  } else {
+    J = core::TrigMatrix(1, n, n);
+    for (int j = 0; j < n; ++j) J(0, j) = core::TrigPoly::constant(n, angles[static_cast<std::size_t>(task.link)].coeffs[j]);
+  }
+  out.rows = J.rows;
+  const auto qs = core::qSymbols(n);
+  for (const auto& p : J.data) out.entries.push_back(p.toEx(qs));
+  out.trig = std::move(J);
+  return out;
+}
+
+Eigen::MatrixXd numericJacobian(const TasksCase& c, const TaskSpec& task, const SymbolicJacobian& J) {
+  return numericJacobianAt(task, J, atQ(c));
+}
+
+std::vector<Task> numericTasks(const TasksCase& c) {
+  const GiNaC::exmap at = atQ(c);
+  std::vector<Task> out;
+  for (const auto& t : c.tasks) out.push_back({t.name, numericJacobianAt(t, symbolicJacobian(c, t), at), t.v});
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------- solving
+namespace {
+
+/// What every part of the report needs: the case, its numeric tasks and the inverses' conventions.
+struct Solved {
+  const TasksCase& c;
+  std::vector<std::string> names;
+  std::vector<SymbolicJacobian> symJ;
+  std::vector<Task> tasks;  // numeric, at q
+  double tol = 0;           // the rank tolerance of the original Jacobians
+  double tolW = 0;          // with weights: the tolerance of J_i W^-1/2
+  Eigen::MatrixXd Wih;      // with weights: W^-1/2
+  std::string inv = "pinv", projInv = "pinv";  // the inverse of the updates / of the projectors
+  Analysis analysis;
+  std::vector<Solution> solutions;
+
+  const TaskSpec& spec(const std::string& name) const {
+    return c.tasks[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
+  }
+};
+
+Solution solveScheme(const Solved& s, const Scheme& scheme) {
+  try {
+    return taskPrioritySolve(s.tasks, scheme, s.c.options);
+  } catch (const std::invalid_argument& e) {  // readTasksCase checks everything; kept a one-line error anyway
+    throw InputError("", e.what());
+  }
+}
+
+void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& ev) {
+  const TasksCase& c = s.c;
+  if (c.robot)
+    rep.notes.push_back(fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
+                                    c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles"
+                                                                                        : "DH joint variables"));
+  else
+    rep.notes.push_back(fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof));
+  rep.notes.push_back("configuration " + ev.qNote());
+  if (c.options.tolerance)
+    rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",
+                                    *c.options.tolerance));
+  else
+    rep.notes.push_back(
+        fmt::format("rank tolerance {:.3g} = 1e-9 max(1, largest singular value of the task Jacobians)", s.tol));
+  if (c.options.damping)
+    rep.notes.push_back(fmt::format("damped least squares in the level updates: lambda = {}", *c.options.damping));
+  if (c.options.weights) {
+    const Eigen::MatrixXd& W = *c.options.weights;
+    rep.notes.push_back(fmt::format("weighted norm: the solutions minimize qdot^T W qdot, W = {}",
+                                    W.isDiagonal() ? "diag" + problems::formatVector(W.diagonal())
+                                                   : "the case's \"weights\" matrix"));
+  }
+}
+
+void addTasksAndJacobians(io::Report& rep, const Solved& s) {
+  const TasksCase& c = s.c;
+  const std::string secT = "Tasks";
+  for (const auto& t : c.tasks)
+    rep.add(secT, Item{"/tasks/" + t.name + "/v", sub("v", t.name), Value::numberVector(t.v), true, describeTask(t)});
+  if (c.options.weights && !c.options.weights->isDiagonal())
+    rep.add(secT, Item{"/weights", "W", Value::numberMatrix(*c.options.weights, true), true, ""});
+
+  const std::string secJ = "Task Jacobians";
+  problems::Presenter pr = c.robot ? problems::Presenter(*c.robot) : problems::Presenter(c.dof, GiNaC::lst{});
+  const auto qs = core::qSymbols(c.dof);
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) {
+    const TaskSpec& t = c.tasks[i];
+    const SymbolicJacobian& J = s.symJ[i];
+    Value sym;
+    if (J.trig) {
+      sym = pr.matrix(*J.trig, false);
+    } else {
+      std::vector<ex> cells;
+      for (const auto& e : J.entries) cells.push_back(core::simplifyTrig(c.common.values.subs(e), qs, pr.groupBy()));
+      sym = Value::exprMatrix(J.rows, J.cols, cells);
+    }
+    const std::string label = sub("J", t.name);
+    rep.add(secJ, Item{"/jacobians/" + t.name, label + "(q)", sym, false, ""});
+    rep.add(secJ, Item{"/jacobians/" + t.name, label + " at q", Value::numberMatrix(s.tasks[i].J), true, ""});
+    rep.add(secJ, Item{"/ranks/" + t.name, "rank " + label, Value::integer(s.analysis.ranks.at(t.name)), true, ""});
+  }
+  Eigen::Index rows = 0;
+  std::vector<std::string> parts;
+  for (const auto& t : s.tasks) {
+    rows += t.J.rows();
+    parts.push_back(sub("J", t.name));
+  }
+  rep.add(secJ, Item{"/ranks/stacked", "rank J, J = (" + join(parts, "; ") + ")", Value::integer(s.analysis.stackedRank),
+                     true, fmt::format("{} rows, {} joints", rows, c.dof)});
+  rep.add(secJ, Item{"/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
+}
+
+/// --steps: per level J_k, J_k^#, J_k P_{k-1} and the inverse used in the update, qdot_k, P_k.
+void addSteps(io::Report& rep, const std::string& sec, const Solved& s, std::size_t i) {
+  const TasksCase& c = s.c;
+  const Solution& sol = s.solutions[i];
+  const bool weighted = c.options.weights.has_value();
+  std::string updateNote;
+  if (c.options.damping) updateNote = fmt::format("damped, lambda = {}", *c.options.damping);
+  if (weighted) updateNote += updateNote.empty() ? "W-weighted" : ", W-weighted";
+  Eigen::VectorXd qk = Eigen::VectorXd::Zero(c.dof);
+  for (std::size_t k = 0; k < sol.levels.size(); ++k) {
+    const LevelStep& L = sol.levels[k];
+    const std::string base = fmt::format("/steps/solutions/{}/levels/{}", i, k);
+    const std::string J = levelLabel("J", L.tasks), lv = std::to_string(k + 1);
+    rep.add(sec, Item{base + "/J", fmt::format("level {} ({}): {}", lv, join(L.tasks, "+"), J), Value::numberMatrix(L.J),
+                      true, fmt::format("rank {}", L.rankJ)});
+    const Eigen::MatrixXd own =
+        weighted ? Eigen::MatrixXd(s.Wih * core::pseudoInverse(L.J * s.Wih, s.tolW).pinv) : core::pseudoInverse(L.J, s.tol).pinv;
+    rep.add(sec, Item{base + "/J_pinv", s.projInv + "(" + J + ")", Value::numberMatrix(own), true, ""});
+    const std::string proj = k == 0 ? J : fmt::format("{} P_{}", J, k);
+    if (k > 0)
+      rep.add(sec, Item{base + "/J_proj", proj, Value::numberMatrix(L.Jproj), true, fmt::format("rank {}", L.rankProj)});
+    if (k > 0 || c.options.damping)
+      rep.add(sec, Item{base + "/J_proj_pinv", s.inv + "(" + proj + ")", Value::numberMatrix(L.JprojPinv), true, updateNote});
+    // qdot after this level: the solver's update with the inverse shown above.
+    Eigen::VectorXd v(L.J.rows());
+    Eigen::Index r0 = 0;
+    for (const auto& name : L.tasks) {
+      const Eigen::VectorXd& tv = s.spec(name).v;
+      v.segment(r0, tv.size()) = tv;
+      r0 += tv.size();
+    }
+    if (L.feasible) qk += L.JprojPinv * (v - L.J * qk);
+    if (sol.levels.size() > 1) rep.add(sec, Item{base + "/qdot", "qdot_" + lv, Value::numberVector(qk), true, ""});
+    const std::string P = k == 0 ? fmt::format("P_1 = I - {0}({1}) {1}", s.projInv, J)
+                                 : fmt::format("P_{0} = I - {1}(J_{{1..{0}}}) J_{{1..{0}}}", lv, s.projInv);
+    rep.add(sec, Item{base + "/P", P, Value::numberMatrix(L.P, !weighted), true, ""});
+  }
+}
+
+void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, const std::optional<Eigen::MatrixXd>& Tinv) {
+  const TasksCase& c = s.c;
+  const Solution& sol = s.solutions[i];
+  const std::string sec = fmt::format("{}. Scheme {}: {}", solutionTag(i, s.solutions.size()), sol.scheme.text,
+                                      schemeDescription(sol.scheme));
+  const std::string base = fmt::format("/solutions/{}", i);
+  rep.add(sec, Item{base + "/scheme", "scheme", Value::text(sol.scheme.text), true, ""});
+  if (steps) addSteps(rep, sec, s, i);
+  rep.add(sec, Item{base + "/qdot", "qdot", Value::numberVector(sol.qdot), true, solutionFormula(sol.scheme, s.inv, s.projInv)});
+  if (Tinv)
+    rep.add(sec, Item{base + "/thetadot", "thetadot = T^-1 qdot", Value::numberVector(*Tinv * sol.qdot), true, "DH joint rates"});
+  std::vector<std::string> all;
+  for (const auto& t : c.tasks) {
+    rep.add(sec, Item{base + "/errors/" + t.name, fmt::format("{} = {} - {} qdot", sub("e", t.name), sub("v", t.name), sub("J", t.name)),
+                      Value::numberVector(sol.errors.at(t.name)), true, ""});
+    all.push_back(sub("e", t.name));
+  }
+  for (const auto& t : c.tasks)
+    rep.add(sec, Item{base + "/error_norms/" + t.name, "||" + sub("e", t.name) + "||", Value::number(sol.errorNorms.at(t.name)),
+                      true, ""});
+  rep.add(sec, Item{base + "/total_error_norm", "||e||", Value::number(sol.totalErrorNorm), true,
+                    all.size() > 1 ? "e = (" + join(all, "; ") + ")" : ""});
+  for (const auto& note : sol.notes) rep.section(sec).notes.push_back(note);
+}
+
+void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
+  const TasksCase& c = s.c;
+  if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
+  auto nr = io::numericRobot(*c.robot, c.common.values);
+  if (!nr) throw InputError("robot", "--plot: every length and offset needs a value to draw the robot");
+  PlotInput in;
+  in.robot = *nr;
+  in.q = c.q;
+  in.title = c.common.name.empty() ? "tasks at q" : c.common.name;
+  std::optional<Solution> drawn;
+  if (!opt.plotScheme.empty()) {
+    Scheme scheme;
+    try {
+      scheme = parseScheme(opt.plotScheme, s.names);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", std::string("--plot-scheme: ") + e.what());
+    }
+    for (const auto& sol : s.solutions)
+      if (sol.scheme.text == scheme.text) drawn = sol;
+    if (!drawn) drawn = solveScheme(s, scheme);
+    in.scheme = scheme.text;
+  }
+  const GiNaC::exmap at = atQ(c);
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) {
+    const TaskSpec& t = c.tasks[i];
+    PlotTask p;
+    p.name = t.name;
+    p.description = describeTask(t);
+    p.kind = t.kind;
+    p.link = t.link;
+    p.v = t.v;
+    if (t.kind == TaskKind::LinkPoint)
+      p.at = t.at ? evaluate(*t.at, at, t.path + ".at", "the distance") : nr->joints[static_cast<std::size_t>(t.link)].l;
+    if (drawn) p.achieved = Eigen::VectorXd(s.tasks[i].J * drawn->qdot);
+    in.tasks.push_back(std::move(p));
+  }
+  try {
+    writeTasksPlot(opt.plot, in);
+  } catch (const std::runtime_error& e) {
+    throw InputError("", std::string("--plot: ") + e.what());
+  }
+  rep.notes.push_back("plot written to " + opt.plot + (in.scheme.empty() ? "" : " (achieved velocities of " + in.scheme + ")"));
+}
+
+}  // namespace
+
+io::Report solveTasks(const TasksCase& c, const TasksOptions& opt) {
+  if (!opt.plotScheme.empty() && opt.plot.empty()) throw InputError("", "--plot-scheme needs --plot FILE.svg");
+  Solved s{c, {}, {}, {}, 0, 0, {}, "pinv", "pinv", {}, {}};
+  const GiNaC::exmap at = atQ(c);
+  for (const auto& t : c.tasks) {
+    s.names.push_back(t.name);
+    s.symJ.push_back(symbolicJacobian(c, t));
+    s.tasks.push_back({t.name, numericJacobianAt(t, s.symJ.back(), at), t.v});
+  }
+  try {
+    s.tol = s.tolW = rankTolerance(s.tasks, c.options);
+    s.analysis = analyzeTasks(s.tasks, s.tol);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", e.what());
+  }
+  if (c.options.damping) s.inv = "dls";
+  if (c.options.weights) {
+    s.inv = c.options.damping ? "dls_W" : "pinv_W";
+    s.projInv = "pinv_W";
+    s.Wih = core::inverseSquareRoot(*c.options.weights);
+    if (!c.options.tolerance) {
+      double smax = 0;
+      for (const auto& t : s.tasks) smax = std::max(smax, core::largestSingularValue(t.J * s.Wih));
+      s.tolW = core::defaultRankTolerance(smax);
+    }
+  }
+  for (const auto& scheme : c.schemes) s.solutions.push_back(solveScheme(s, scheme));
+
+  io::Report rep = problems::newReport("tasks", c.common);
+  addCaseNotes(rep, s, problems::Evaluator(c.common, c.dof));
+  addTasksAndJacobians(rep, s);
+  std::optional<Eigen::MatrixXd> Tinv;
+  if (c.robot && c.robot->coordinates == model::Coordinates::Absolute)
+    Tinv = model::absoluteFromDH(*c.robot).cast<double>().inverse();
+  for (std::size_t i = 0; i < s.solutions.size(); ++i) addSolution(rep, s, i, opt.steps, Tinv);
+  if (!opt.plot.empty()) writePlot(rep, s, opt);
+  return rep;
+}
+
+}  // namespace robosolve::tasks

@@ -1,0 +1,73 @@
+#pragma once
+// `tasks`: joint-velocity redundancy resolution for several tasks J_i(q) qdot = v_i at a configuration q.
+// A case names its tasks (a point on a link, the angle of a link, or an explicit Jacobian), the desired
+// velocities and the schemes to compare (pseudoinverse of one task, stacking, task priority: see
+// priority.hpp for the scheme grammar and the recursive formula).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robosolve/core/trig.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
+#include "robosolve/model/robot.hpp"
+#include "robosolve/problems/tasks/priority.hpp"
+
+namespace robosolve::tasks {
+
+enum class TaskKind {
+  LinkPoint,  // the point at distance `at` along link `link` (default: its tip): J = d p / d q (2 x n)
+  LinkAngle,  // the direction angle phi_link of link `link`: J = d phi / d q (1 x n)
+  Explicit,   // J given entry by entry, expressions in q1..qn and the case's symbols
+};
+
+struct TaskSpec {
+  std::string name;
+  TaskKind kind = TaskKind::Explicit;
+  int link = 0;                     // 0-based (the case file counts from 1)
+  std::optional<core::ex> at;       // LinkPoint: distance from the link's joint (absent: l_link)
+  std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
+  Eigen::VectorXd v;                // desired task velocity
+  std::string path;                 // "tasks[2]": for messages about this task
+};
+
+struct TasksCase {
+  io::CaseCommon common;
+  std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
+  int dof = 0;                        // joints: the robot's, or the length of q without a robot
+  Eigen::VectorXd q;                  // the configuration (numeric)
+  std::vector<TaskSpec> tasks;
+  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names)
+  Options options;                    // damping, weights, tolerance
+};
+
+struct TasksOptions {
+  bool steps = false;      // J_i^#, P_i, J_k P_{k-1} and its inverse, level by level
+  std::string plot;        // SVG file: the robot at q with the task points and velocities
+  std::string plotScheme;  // with plot: also the velocities J_i qdot this scheme gives
+};
+
+/// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,
+/// weights; q must be numeric. Errors are InputError naming the JSON path.
+TasksCase readTasksCase(const io::Node& root);
+
+/// The symbolic Jacobian of a task, row-major expressions in q1..qn (and the robot's parameters),
+/// in canonical form (link points and angles: from model::pointJacobian / model::linkAngles).
+struct SymbolicJacobian {
+  int rows = 0, cols = 0;
+  std::vector<core::ex> entries;          // row-major
+  std::optional<core::TrigMatrix> trig;   // link points and angles: the canonical trigonometric form
+};
+SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task);
+
+/// The Jacobian at the case's q (and values); InputError naming the task when a symbol has no value.
+Eigen::MatrixXd numericJacobian(const TasksCase& c, const TaskSpec& task, const SymbolicJacobian& J);
+
+/// The numeric tasks at q, in the case's order (the input of taskPrioritySolve).
+std::vector<Task> numericTasks(const TasksCase& c);
+
+io::Report solveTasks(const TasksCase& c, const TasksOptions& opt);
+
+}  // namespace robosolve::tasks
