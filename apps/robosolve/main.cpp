@@ -47,6 +47,12 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
           std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << e.what() << "\n";
           if (out.json) all.push_back({{"source", path + root.path()}, {"error", e.what()}});
           status = 1;
+        } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
+          std::string msg = std::string("cannot solve this case: ") + e.what();
+          if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+          std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << msg << "\n";
+          if (out.json) all.push_back({{"source", path + root.path()}, {"error", msg}});
+          status = 1;
         }
       }
     } catch (const InputError& e) {

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <sstream>
+
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 
@@ -47,4 +49,10 @@ TEST_CASE("a cycle among values is an error naming it", "[expr]") {
   } catch (const InputError& e) {
     CHECK_THAT(e.what(), Catch::Contains("values.a: values form a cycle: a -> b -> a"));
   }
+}
+
+TEST_CASE("joint symbols have single-level TeX subscripts", "[expr]") {
+  std::ostringstream os;
+  os << GiNaC::latex << core::ex(core::qd(1)) << " " << core::ex(core::dq(0)) << " " << core::ex(core::th(2));
+  CHECK(os.str() == "q_{d,2} \\dot{q}_{1} \\theta_{3}");
 }

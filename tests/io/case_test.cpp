@@ -92,3 +92,14 @@ TEST_CASE("a missing file and invalid JSON are one-line errors", "[case]") {
     CHECK(std::string(e.what()).find('\n') == std::string::npos);
   }
 }
+
+TEST_CASE("a number too large for a double is a one-line error, not a crash", "[case]") {
+  std::string path = "/tmp/robosolve_huge_number.json";
+  std::ofstream(path) << R"({"problem": "inertia", "robot": {"joints": [{"m": 1e400}]}})";
+  try {
+    io::loadCaseFile(path);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("not valid JSON: number overflow"));
+  }
+}

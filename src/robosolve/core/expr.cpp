@@ -33,12 +33,12 @@ std::unordered_map<std::string, symbol>& registry() {
   return table;
 }
 
-const symbol& indexed(const char* stem, const char* tex, int i) {
+const symbol& indexed(const char* stem, const char* texPattern, int i) {
   std::string name = fmt::format("{}{}", stem, i + 1);
   auto& table = registry();
   auto it = table.find(name);
   if (it != table.end()) return it->second;
-  return table.emplace(name, symbol(name, fmt::format("{}_{{{}}}", tex, i + 1))).first->second;
+  return table.emplace(name, symbol(name, fmt::format(fmt::runtime(texPattern), i + 1))).first->second;
 }
 
 bool isIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
@@ -109,10 +109,10 @@ const symbol& sym(const std::string& name) {
   return table.emplace(name, symbol(name, defaultTexName(name))).first->second;
 }
 
-const symbol& q(int i) { return indexed("q", "q", i); }
-const symbol& dq(int i) { return indexed("dq", "\\dot{q}", i); }
-const symbol& th(int i) { return indexed("th", "\\theta", i); }
-const symbol& qd(int i) { return indexed("qd", "q_{d}", i); }
+const symbol& q(int i) { return indexed("q", "q_{{{}}}", i); }
+const symbol& dq(int i) { return indexed("dq", "\\dot{{q}}_{{{}}}", i); }
+const symbol& th(int i) { return indexed("th", "\\theta_{{{}}}", i); }
+const symbol& qd(int i) { return indexed("qd", "q_{{d,{}}}", i); }
 
 static std::vector<symbol> symbols(int n, const symbol& (*f)(int)) {
   std::vector<symbol> out;

@@ -238,9 +238,13 @@ CaseFile loadCaseFile(const std::string& path) {
   CaseFile f{path, {}};
   try {
     f.json = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
     std::string msg = e.what();
-    if (auto p = msg.find("parse error"); p != std::string::npos) msg = msg.substr(p);
+    for (const char* k : {"parse error", "number overflow"})
+      if (auto p = msg.find(k); p != std::string::npos) {
+        msg = msg.substr(p);
+        break;
+      }
     throw InputError("", "not valid JSON: " + msg);
   }
   if (!f.json.is_object() && !f.json.is_array())

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -235,7 +236,10 @@ class Search {
     }
     k0 = std::min(k0, bits_);
     const uint32_t cells = uint32_t{1} << k0;
-    std::priority_queue<Box> heap;
+    const double nCells = std::pow(static_cast<double>(cells), d_);
+    cache_.reserve(static_cast<size_t>(4.0 * std::pow(cells + 1.0, d_)));
+    std::vector<Box> initial;
+    initial.reserve(static_cast<size_t>(nCells));
     std::vector<uint32_t> cell(d_, 0);
     for (;;) {
       Box b;
@@ -244,14 +248,25 @@ class Search {
         b.lo[j] = cell[j] << (bits_ - k0);
       }
       bound(b);
-      heap.push(std::move(b));
+      initial.push_back(b);
       int j = 0;
       while (j < d_ && ++cell[j] == cells) cell[j++] = 0;
       if (j == d_) break;
     }
     vertexImproved_ = false;
     if (opt_.polish) polish(res.at);
+    // Only the cells that may hold a larger value enter the queue.
+    std::vector<Box> live;
+    live.reserve(initial.size());
     double discarded = -std::numeric_limits<double>::infinity(), floor = discarded;
+    for (const Box& b : initial) {
+      if (b.ub > res.alpha + tolerance())
+        live.push_back(b);
+      else
+        discarded = std::max(discarded, b.ub);
+    }
+    initial = std::vector<Box>();
+    std::priority_queue<Box> heap(std::less<Box>(), std::move(live));
     bool budget = false;
     while (!heap.empty()) {
       if (heap.top().ub <= res.alpha + tolerance()) break;
@@ -524,6 +539,13 @@ TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<
     }
   }
   for (auto& c : coords) c.curvature *= 1.0 + 1e-12;  // rounding in the norms
+  // Every term oscillating: shifting every theta_t by pi negates H, so theta_1 in [-pi, 0] suffices.
+  const bool halved = out.angleCoordinates && std::all_of(compiled.begin(), compiled.end(),
+                                                          [](const Compiled& c) { return c.trig >= 0; });
+  if (halved) {
+    coords[0].kind = SearchCoordinate::Kind::Interval;
+    coords[0].hi = 0.0;
+  }
   out.dimension = static_cast<int>(coords.size());
 
   AlphaOptions opt = optIn;
@@ -554,6 +576,18 @@ TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<
     }
   };
   out.search = maximizeSpectralNorm(f, coords, opt);
+  if (halved && out.search.at.size()) {
+    // Of the two points theta and theta + pi (1, ..., 1) report the one where H is negative semidefinite
+    // in its dominant direction (as U has a maximum there: the configuration "up", like the exam's).
+    Eigen::MatrixXd Hx;
+    f(out.search.at, Hx);
+    if (symmetric && Hx.size()) {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hx, Eigen::EigenvaluesOnly);
+      const auto& ev = es.eigenvalues();
+      if (ev(ev.size() - 1) > 0 && ev(ev.size() - 1) >= -ev(0))
+        for (int t = 0; t < K; ++t) out.search.at[t] = wrapAngle(out.search.at[t] + kPi);
+    }
+  }
 
   // Back to q.
   out.q = Eigen::VectorXd::Zero(n);

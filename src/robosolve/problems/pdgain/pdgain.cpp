@@ -262,7 +262,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   const std::string absentNote = absent.empty() ? "" : joinNames(absent) + " do not enter dg/dq (any value; 0 shown)";
   if (sa.at) rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentNote});
 
-  std::optional<double> alphaNum;
+  std::optional<double> alphaNum, alphaUpper;
   if (!unbounded) {
     std::vector<std::string> missing;
     auto Hn = numericMatrix(H, values, inCoef, missing);
@@ -282,6 +282,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     if (Hn && rangesOk) {
       TrigAlphaResult r = maximizeTrigNorm(*Hn, ranges, opt.alpha);
       alphaNum = r.search.alpha;
+      alphaUpper = r.search.upperBound;
       std::vector<std::string> free;
       for (int j = 0; j < n; ++j)
         if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
@@ -350,8 +351,8 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
       std::optional<double> bound;
       if (!sa.support[i])
         bound = 0.0;
-      else if (alphaNum)
-        bound = *alphaNum;
+      else if (alphaUpper)
+        bound = *alphaUpper;  // the certified bound (alpha to within the search tolerance)
       else if (!unbounded)
         bound = numberOf(sa.value, values);
       if (sa.support[i] && unbounded) {

@@ -155,6 +155,50 @@ ex absBound(const ex& c, const std::map<int, ex>& L, bool& assumed, const core::
   return GiNaC::add(terms);
 }
 
+/// sqrt(sum of the squares of `entries`) written as |g| sqrt(sum_k c_k P_k^2): g the common polynomial
+/// factor, equal entries P_k (up to sign) counted c_k times.
+ex frobenius(const std::vector<ex>& entries, const GiNaC::lst& groupBy, const core::Values* values) {
+  std::vector<ex> e;
+  for (const auto& x : entries) {
+    ex y = x.expand();
+    if (!y.is_zero()) e.push_back(y);
+  }
+  if (e.empty()) return 0;
+  ex g = e[0];
+  try {
+    for (size_t i = 1; i < e.size(); ++i) g = GiNaC::gcd(g, e[i]);
+    if (definiteSign(g, values) < 0) g = (-g).expand();
+  } catch (const std::exception&) {
+    g = 1;
+  }
+  std::vector<ex> quotients;
+  for (const auto& y : e) {
+    ex qt;
+    if (g.is_equal(1) || !GiNaC::divide(y, g, qt)) {
+      g = 1;
+      quotients = e;
+      break;
+    }
+    quotients.push_back(qt.expand());
+  }
+  std::vector<std::pair<ex, int>> uniq;
+  for (const auto& qt : quotients) {
+    auto it = std::find_if(uniq.begin(), uniq.end(), [&](const std::pair<ex, int>& u) {
+      return (u.first - qt).expand().is_zero() || (u.first + qt).expand().is_zero();
+    });
+    if (it == uniq.end())
+      uniq.emplace_back(qt, 1);
+    else
+      ++it->second;
+  }
+  if (uniq.size() == 1)
+    return present((absNonneg(g, nullptr, values) * absNonneg(uniq[0].first, nullptr, values)).expand(), groupBy) *
+           GiNaC::sqrt(ex(uniq[0].second));
+  GiNaC::exvector parts;
+  for (const auto& [qt, c] : uniq) parts.push_back(c * GiNaC::pow(present(qt, groupBy), 2));
+  return present(absNonneg(g, nullptr, values), groupBy) * GiNaC::sqrt(GiNaC::add(parts));
+}
+
 }  // namespace
 
 int definiteSign(const ex& e0, const core::Values* values) {
@@ -198,7 +242,9 @@ ex absNonneg(const ex& e, bool* decided, const core::Values* values) {
 }
 
 ex sqrtNonneg(const ex& e, const core::Values* values) {
-  ex x = e.expand();
+  // sin(o)^2 = 1 - cos(o)^2 (constant offsets), so that c^2 + s^2 of a phase-shifted wave simplifies
+  ex x = e.expand().subs(GiNaC::pow(GiNaC::sin(GiNaC::wild()), 2) == 1 - GiNaC::pow(GiNaC::cos(GiNaC::wild()), 2),
+                         GiNaC::subs_options::algebraic).expand();
   if (x.is_zero()) return 0;
   ex f = GiNaC::factor(x);
   GiNaC::exvector factors;
@@ -247,19 +293,14 @@ SymbolicAlpha symbolicAlpha(const TrigPoly& U, const TrigMatrix& H, const std::v
   // The general bound sqrt(sum_ij (sum_k |c_ijk|)^2), prismatic positions bounded by their limits.
   auto generalBound = [&](const std::map<int, ex>& L, const std::string& why) {
     out.kind = AlphaKind::Bound;
-    GiNaC::exvector squares;
+    std::vector<ex> B;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         GiNaC::exvector parts;
         for (const auto& [k, c] : H(i, j).terms()) parts.push_back(absBound(c, L, out.assumesNonnegative, values));
-        ex b = GiNaC::add(parts);
-        if (!b.is_zero()) squares.push_back(GiNaC::pow(b, 2));
+        B.push_back(GiNaC::add(parts));
       }
-    ex sum = ex(GiNaC::add(squares)).expand();
-    bool polynomial = true;
-    for (auto it = sum.preorder_begin(); it != sum.preorder_end(); ++it)
-      if (GiNaC::is_a<GiNaC::function>(*it)) polynomial = false;
-    out.value = polynomial ? present(sqrtNonneg(sum, values), groupBy) : GiNaC::sqrt(sum);
+    out.value = frobenius(B, groupBy, values);
     out.method = why + "; bound sqrt(sum_ij (sum_k |c_ijk|)^2) over the terms c_ijk cos|sin(...) of each entry of dg/dq";
   };
 
@@ -418,7 +459,7 @@ SymbolicAlpha symbolicAlpha(const TrigPoly& U, const TrigMatrix& H, const std::v
       int a2 = 0;
       for (int v : angles[t]) a2 += v * v;
       b.value = present((Rt[t] * a2).expand(), groupBy);
-      b.rule = "R |a|^2";
+      b.rule = "one angle: alpha = R |a|^2";
     } else if (b.joints.size() == 2) {
       const int i = b.joints[0], j = b.joints[1];
       ex tr = present((Cb(i, i) + Cb(j, j)).expand(), groupBy);
@@ -445,18 +486,16 @@ SymbolicAlpha symbolicAlpha(const TrigPoly& U, const TrigMatrix& H, const std::v
         rootTerm = present(absNonneg(g, nullptr, values), groupBy) * GiNaC::sqrt(inner);
       }
       b.value = GiNaC::numeric(1, 2) * (tr + rootTerm);
-      b.rule = "(C11 + C22 + sqrt((C11 - C22)^2 + 4 C12^2)) / 2";
+      b.rule = "two joints: alpha = (C11 + C22 + sqrt((C11 - C22)^2 + 4 C12^2)) / 2";
     } else {
-      GiNaC::exvector sq;
+      std::vector<ex> entries;
       for (int i : b.joints)
-        for (int j : b.joints) {
-          ex c = Cb(i, j);
-          if (!c.is_zero()) sq.push_back(GiNaC::pow(c, 2));
-        }
-      b.value = present(sqrtNonneg(GiNaC::add(sq), values), groupBy);
+        for (int j : b.joints) entries.push_back(Cb(i, j));
+      b.value = frobenius(entries, groupBy, values);
       b.exact = false;
-      b.rule = fmt::format("lambda_max of {} x {} (no closed form given): bound ||C||_F (Frobenius norm)", b.joints.size(),
-                           b.joints.size());
+      b.rule = fmt::format("{} joints: lambda_max of a {} x {} matrix has no closed form here, the bound given is its "
+                           "Frobenius norm ||C||_F",
+                           b.joints.size(), b.joints.size(), b.joints.size());
     }
   }
   // The largest block value: one that dominates every other (sign of the difference), else Max(...).
