@@ -11,6 +11,7 @@ endif()
 option(ROBOSOLVE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(ROBOSOLVE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ROBOSOLVE_STATIC_CAS "Link GiNaC/CLN/GMP statically (halves process start-up)" ON)
+option(ROBOSOLVE_STATIC_EXE "Link the robosolve executable fully statically (no dynamic symbol lookup at start-up)" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED ginac)
@@ -37,13 +38,18 @@ file(GLOB_RECURSE ROBOSOLVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.
 add_library(robosolve_lib STATIC ${ROBOSOLVE_SOURCES})
 target_include_directories(robosolve_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(robosolve_lib PUBLIC ROBOSOLVE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt-header-only nlohmann_json::nlohmann_json
                       Boost::boost)
 target_compile_options(robosolve_lib PRIVATE -Wall -Wextra)
 
 add_executable(robosolve ${CMAKE_SOURCE_DIR}/apps/robosolve/main.cpp)
 target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
 target_compile_options(robosolve PRIVATE -Wall -Wextra)
+# A single case must solve in milliseconds: with shared libraries the dynamic loader's symbol lookups
+# (libstdc++ above all) cost more than the whole 4R derivation.
+if(ROBOSOLVE_STATIC_EXE AND ROBOSOLVE_STATIC_CAS AND GINAC_STATIC)
+  target_link_options(robosolve PRIVATE -static)
+endif()
 
 if(ROBOSOLVE_BUILD_TESTS)
   enable_testing()

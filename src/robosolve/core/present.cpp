@@ -148,10 +148,68 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
   return content * collectOn(inner, groupBy);
 }
 
-ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy) {
+ex ExamForm::polynomial(const ex& poly) const {
+  auto it = memo_.find(poly);
+  if (it != memo_.end()) return it->second;
+  ex shown = presentPolynomial(poly, groupBy_);
+  memo_.emplace(poly, shown);
+  return shown;
+}
+
+namespace {
+
+ex rateMonomial(const RateExponents& r) {
+  GiNaC::exvector f;
+  for (size_t i = 0; i < r.size(); ++i)
+    if (r[i]) f.push_back(GiNaC::pow(dq(static_cast<int>(i)), r[i]));
+  return GiNaC::mul(f);
+}
+
+// k with c = k * P for a number k, or 0. Both are expanded, so their terms come in the same order.
+ex numericRatio(const ex& c, const ex& P) {
+  bool ca = GiNaC::is_a<GiNaC::add>(c), pa = GiNaC::is_a<GiNaC::add>(P);
+  if (ca != pa || (ca && c.nops() != P.nops())) return 0;
+  ex k = ca ? c.op(0) / P.op(0) : c / P;
+  if (!GiNaC::is_a<GiNaC::numeric>(k)) {
+    if (!ca) return 0;
+    // the orders may differ by the numeric factors: try every term of P against c's first
+    for (size_t i = 1; i < P.nops() && !GiNaC::is_a<GiNaC::numeric>(k); ++i) k = c.op(0) / P.op(i);
+    if (!GiNaC::is_a<GiNaC::numeric>(k)) return 0;
+  }
+  return (c - k * P).expand().is_zero() ? k : ex(0);
+}
+
+}  // namespace
+
+ex ExamForm::trig(const TrigPoly& p, const std::vector<symbol>& vars) const {
+  // Terms sharing a trigonometric factor, each with its rate monomial: c cos(a.q) = sum_r c_r dq^r cos(a.q).
+  std::map<TrigKey, std::vector<std::pair<const RateExponents*, const ex*>>> groups;
+  for (const auto& [k, c] : p.terms()) groups[TrigKey{k.angle, k.wave, {}}].emplace_back(&k.rates, &c);
   GiNaC::exvector parts;
-  for (const auto& [k, c] : p.byWave()) {
-    ex coeff = presentPolynomial(c, groupBy);
+  for (const auto& [k, entries] : groups) {
+    ex coeff;
+    if (entries.size() == 1) {
+      coeff = polynomial(*entries[0].second) * rateMonomial(*entries[0].first);
+    } else {
+      // (m2 dc2 + mp)(2 dq1 + dq2) dq2 when every c_r is a multiple of one parameter polynomial.
+      const ex& P = *entries[0].second;
+      GiNaC::exvector rates;
+      for (const auto& [r, c] : entries) {
+        ex k = numericRatio(*c, P);
+        if (k.is_zero()) {
+          rates.clear();
+          break;
+        }
+        rates.push_back(k * rateMonomial(*r));
+      }
+      if (!rates.empty()) {
+        coeff = polynomial(P) * presentPolynomial(GiNaC::add(rates), GiNaC::lst{});
+      } else {
+        GiNaC::exvector sum;
+        for (const auto& [r, c] : entries) sum.push_back(polynomial(*c) * rateMonomial(*r));
+        coeff = GiNaC::add(sum);
+      }
+    }
     if (k.isConstant()) {
       parts.push_back(coeff);
       continue;
@@ -163,6 +221,10 @@ ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::
     parts.push_back(coeff * (k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg)));
   }
   return GiNaC::add(parts);
+}
+
+ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy) {
+  return ExamForm(groupBy).trig(p, vars);
 }
 
 ex simplifyTrig(const ex& e, const std::vector<symbol>& vars, const GiNaC::lst& groupBy) {

@@ -1,5 +1,6 @@
 #pragma once
 // Exam-style presentation of canonical results: the form an examiner writes, not a different value.
+#include <map>
 #include <vector>
 
 #include "robosolve/core/trig.hpp"
@@ -12,6 +13,20 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy);
 
 /// sum over trigonometric factors of presentPolynomial(coefficient) * cos/sin(angle . vars).
 ex presentTrig(const TrigPoly& p, const std::vector<symbol>& vars, const GiNaC::lst& groupBy);
+
+/// presentPolynomial / presentTrig for many results of one problem: each distinct coefficient is worked
+/// out once (the entries of M, M_dh, c and S share most of theirs).
+class ExamForm {
+ public:
+  explicit ExamForm(GiNaC::lst groupBy) : groupBy_(std::move(groupBy)) {}
+  ex polynomial(const ex& poly) const;
+  ex trig(const TrigPoly& p, const std::vector<symbol>& vars) const;
+  const GiNaC::lst& groupBy() const { return groupBy_; }
+
+ private:
+  GiNaC::lst groupBy_;
+  mutable std::map<ex, ex, GiNaC::ex_is_less> memo_;
+};
 
 /// Any expression in the joint variables brought to canonical trigonometric form, then presented;
 /// expressions that are not trigonometric polynomials are returned normalized.

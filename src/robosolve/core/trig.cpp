@@ -58,20 +58,10 @@ ex rateMonomial(const RateExponents& r) {
 }  // namespace
 
 bool TrigKey::operator<(const TrigKey& o) const {
-  if (rates != o.rates) return rates < o.rates;
-  // Constants first, then by the angle (lower joints first), cos before sin.
-  if (angle != o.angle) {
-    int na = 0, nb = 0;
-    for (int k : angle) na += k != 0;
-    for (int k : o.angle) nb += k != 0;
-    if (na != nb) return na < nb;
-    for (size_t i = 0; i < angle.size(); ++i) {
-      int a = angle[i] != 0, b = o.angle[i] != 0;
-      if (a != b) return a > b;
-    }
-    return angle > o.angle;
-  }
-  return wave < o.wave;
+  // Plain lexicographic order: it only has to be a strict order (printers sort terms for people).
+  if (wave != o.wave) return wave < o.wave;
+  if (angle != o.angle) return angle < o.angle;
+  return rates < o.rates;
 }
 
 void TrigPoly::Builder::add(const TrigKey& key, const ex& c) {

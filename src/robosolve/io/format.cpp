@@ -178,20 +178,21 @@ std::string productText(const ex& e, const Style& st) {
 }
 
 std::string sumText(const ex& e, const Style& st) {
-  std::vector<ex> terms(e.begin(), e.end());
-  std::stable_sort(terms.begin(), terms.end(), [](const ex& a, const ex& b) {
-    std::string ta = trigKey(a), tb = trigKey(b);
-    if (ta != tb) return ta.size() != tb.size() ? ta.size() < tb.size() : ta < tb;
-    int da = degree(a), db = degree(b);
-    if (da != db) return da < db;
-    std::ostringstream sa, sb;
-    sa << a;
-    sb << b;
-    return sa.str() < sb.str();
+  struct Term {
+    std::string trig, text;
+    int degree;
+  };
+  std::vector<Term> terms;
+  for (const auto& t : e) terms.push_back({trigKey(t), print(t, st), degree(t)});
+  std::stable_sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
+    if (a.trig != b.trig) return a.trig.size() != b.trig.size() ? a.trig.size() < b.trig.size() : a.trig < b.trig;
+    if (a.degree != b.degree) return a.degree < b.degree;
+    std::string sa = a.text[0] == '-' ? a.text.substr(1) : a.text, sb = b.text[0] == '-' ? b.text.substr(1) : b.text;
+    return naturalLess(sa, sb);
   });
   std::string out;
   for (const auto& t : terms) {
-    std::string s = print(t, st);
+    const std::string& s = t.text;
     bool neg = !s.empty() && s[0] == '-';
     if (out.empty())
       out = s;

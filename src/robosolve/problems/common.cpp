@@ -49,7 +49,8 @@ Value integerMatrix(const Eigen::MatrixXi& m) {
 }
 
 // ---------------------------------------------------------------------------------------- Presenter
-Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()) {
+Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()), form_(GiNaC::lst{}) {
+  GiNaC::lst groupBy;
   // Collect on lengths first (l_i, then dc_i, dcy_i): (m2 + m3 + m4) l1^2, (m3 + m4) l2.
   std::vector<core::symbol> seen;
   auto addSymbols = [&](const ex& e) {
@@ -58,7 +59,7 @@ Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()) {
       for (const auto& t : seen) dup = dup || t.is_equal(s);
       if (!dup) {
         seen.push_back(s);
-        groupBy_.append(s);
+        groupBy.append(s);
       }
     }
   };
@@ -67,12 +68,13 @@ Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()) {
   for (const auto& j : robot.joints) addSymbols(j.l);
   for (const auto& j : robot.joints) addSymbols(j.dc);
   for (const auto& j : robot.joints) addSymbols(j.dcy);
+  form_ = core::ExamForm(groupBy);
 }
 
-Presenter::Presenter(int dof, GiNaC::lst groupBy) : n_(dof), groupBy_(std::move(groupBy)) {}
+Presenter::Presenter(int dof, GiNaC::lst groupBy) : n_(dof), form_(std::move(groupBy)) {}
 
 ex Presenter::expr(const core::TrigPoly& p, bool dh) const {
-  return core::presentTrig(p, dh ? core::thSymbols(n_) : core::qSymbols(n_), groupBy_);
+  return form_.trig(p, dh ? core::thSymbols(n_) : core::qSymbols(n_));
 }
 
 Value Presenter::scalar(const core::TrigPoly& p, bool dh) const { return Value::expr(expr(p, dh)); }
@@ -105,7 +107,7 @@ Value Presenter::matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, b
   auto qs = core::qSymbols(n_);
   for (int i = 0; i < n_; ++i) at[qs[i]] = q[i];
   std::vector<ex> out;
-  for (const auto& p : m.data) out.push_back(core::presentPolynomial(p.toEx(qs).subs(at).expand(), groupBy_));
+  for (const auto& p : m.data) out.push_back(form_.polynomial(p.toEx(qs).subs(at).expand()));
   return Value::exprMatrix(m.rows, m.cols, out, symmetric);
 }
 

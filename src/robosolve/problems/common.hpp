@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "robosolve/core/present.hpp"
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
@@ -41,11 +42,11 @@ class Presenter {
   io::Value quadratic(const core::TrigMatrix& A, const io::Value* presented = nullptr) const;
   /// The matrix at numeric angles, still symbolic in the parameters that have no value.
   io::Value matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, bool symmetric) const;
-  const GiNaC::lst& groupBy() const { return groupBy_; }
+  const GiNaC::lst& groupBy() const { return form_.groupBy(); }
 
  private:
   int n_;
-  GiNaC::lst groupBy_;
+  core::ExamForm form_;
 };
 
 /// Evaluates results at the case's values, q and qdot (or at given DH angles theta).
