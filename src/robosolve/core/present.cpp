@@ -1,6 +1,5 @@
 #include "robosolve/core/present.hpp"
 
-#include <cctype>
 #include <map>
 #include <stdexcept>
 
@@ -24,37 +23,6 @@ void splitTerm(const ex& term, GiNaC::numeric& coeff, std::map<symbol, int, GiNa
     for (size_t i = 0; i < term.nops(); ++i) addFactor(term.op(i));
   else
     addFactor(term);
-}
-
-bool isRate(const ex& f) {
-  ex b = GiNaC::is_a<GiNaC::power>(f) ? f.op(0) : f;
-  if (!GiNaC::is_a<symbol>(b)) return false;
-  const std::string& n = GiNaC::ex_to<symbol>(b).get_name();
-  return n.size() > 2 && n[0] == 'd' && n[1] == 'q' && std::isdigit(static_cast<unsigned char>(n[2]));
-}
-
-// inner = P(params) * R(rates) with R having two or more terms: returns the product P * R as a
-// 2-operand mul-like pair (P, R); 0 when it does not split so.
-ex splitRates(const ex& inner) {
-  std::map<ex, GiNaC::exvector, GiNaC::ex_is_less> byRate;  // rate monomial -> parameter terms
-  for (size_t i = 0; i < inner.nops(); ++i) {
-    ex t = inner.op(i), rate = 1, rest = 1;
-    if (GiNaC::is_a<GiNaC::mul>(t)) {
-      for (size_t j = 0; j < t.nops(); ++j) (isRate(t.op(j)) ? rate : rest) *= t.op(j);
-    } else {
-      (isRate(t) ? rate : rest) = t;
-    }
-    byRate[rate].push_back(rest);
-  }
-  if (byRate.size() < 2) return 0;
-  ex P = GiNaC::add(byRate.begin()->second);
-  GiNaC::exvector R;
-  for (const auto& [rate, terms] : byRate) {
-    ex p = GiNaC::add(terms), k;
-    if (!GiNaC::divide(p, P, k) || !GiNaC::is_a<GiNaC::numeric>(k)) return 0;
-    R.push_back(k * rate);
-  }
-  return GiNaC::lst{P, GiNaC::add(R)};
 }
 
 int exponentOf(const ex& t, const symbol& s) {
@@ -142,9 +110,6 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
   GiNaC::exvector rest;
   for (size_t i = 0; i < poly.nops(); ++i) rest.push_back(poly.op(i) / content);
   ex inner = GiNaC::add(rest);
-  // A parameter polynomial times a polynomial in the joint rates reads best factored:
-  // (m2 dc2 + mp)(2 dq1 + dq2). Full factorization is far too slow for every entry of an 8R model.
-  if (ex f = splitRates(inner); !f.is_zero()) return content * collectOn(f.op(0), groupBy) * f.op(1);
   return content * collectOn(inner, groupBy);
 }
 
