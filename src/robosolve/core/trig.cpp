@@ -59,9 +59,9 @@ ex rateMonomial(const RateExponents& r) {
 
 bool TrigKey::operator<(const TrigKey& o) const {
   // Plain lexicographic order: it only has to be a strict order (printers sort terms for people).
-  if (wave != o.wave) return wave < o.wave;
+  if (rates != o.rates) return rates < o.rates;
   if (angle != o.angle) return angle < o.angle;
-  return rates < o.rates;
+  return wave < o.wave;
 }
 
 void TrigPoly::Builder::add(const TrigKey& key, const ex& c) {
