@@ -2,9 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/trig.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
+#include "support/run.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
@@ -92,4 +95,67 @@ TEST_CASE("absolute coordinates give T, its inverse and M_dh evaluated at theta 
   Eigen::Matrix2d Mdh = T.transpose() * M * T;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) CHECK(out["numeric"]["M_dh"][i][j].get<double>() == Approx(Mdh(i, j)).epsilon(1e-12));
+}
+
+namespace {
+
+core::TrigPoly trigOf(const std::string& sympy, int n) {
+  std::string s = sympy;
+  for (size_t p; (p = s.find("**")) != std::string::npos;) s.replace(p, 2, "^");
+  return core::TrigPoly::fromEx(core::parseExpression(s, ""), core::qSymbols(n));
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    solve(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST_CASE("the exam's Exercise 4 c(q, qdot) follows from the parametrized M alone", "[inertia][seed]") {
+  json out = solve(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/ex4-model.json"));
+  auto c1 = trigOf(out["symbolic"]["c"][0], 2), c2 = trigOf(out["symbolic"]["c"][1], 2);
+  // exam: c = (-a2 s2 (2 dq1 + dq2) dq2, a2 s2 dq1^2); rates are ordinary symbols in the strings
+  auto expected1 = trigOf("-a2*sin(q2)*(2*dq1+dq2)*dq2", 2), expected2 = trigOf("a2*sin(q2)*dq1**2", 2);
+  CHECK((c1 - expected1).isZero());
+  CHECK((c2 - expected2).isZero());
+}
+
+TEST_CASE("the exam's Exercise 4 robot gives g = (a4 c1 + a5 c12, a5 c12)", "[inertia][seed]") {
+  json out = solve(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/ex4-2r-guide.json"));
+  auto g1 = trigOf(out["symbolic"]["g"][0], 2), g2 = trigOf(out["symbolic"]["g"][1], 2);
+  CHECK((g1 - trigOf("g0*(m1*dc1 + m2 + mp)*cos(q1) + g0*(m2*dc2 + mp)*cos(q1+q2)", 2)).isZero());
+  CHECK((g2 - trigOf("g0*(m2*dc2 + mp)*cos(q1+q2)", 2)).isZero());
+  // and its M has the exam's shape: M11 - 2 M12 = a1 - 2 a3 is constant
+  auto m11 = trigOf(out["symbolic"]["M"][0][0], 2), m12 = trigOf(out["symbolic"]["M"][0][1], 2);
+  CHECK((m11 - m12.scaled(2) - trigOf("I1 + m1*dc1^2 + m2 - I2 - m2*dc2^2", 2)).isZero());
+}
+
+TEST_CASE("a given model with a prismatic joint keeps its position in the coefficients", "[inertia]") {
+  json out = solve(R"({"problem": "inertia", "dynamics": true,
+    "model": {"M": [["m2*q2^2 + I1", 0], [0, "m2"]], "joints": "RP"}})");
+  // no angle appears in this M: the results are plain polynomials (angle variable q1 only)
+  auto q1 = std::vector<core::symbol>{core::q(0)};
+  auto poly = [&](std::string s) {
+    for (size_t p; (p = s.find("**")) != std::string::npos;) s.replace(p, 2, "^");
+    return core::TrigPoly::fromEx(core::parseExpression(s, ""), q1);
+  };
+  CHECK((poly(out["symbolic"]["c"][0]) - poly("2*m2*q2*dq1*dq2")).isZero());
+  CHECK((poly(out["symbolic"]["c"][1]) - poly("-m2*q2*dq1^2")).isZero());
+}
+
+TEST_CASE("a given model that is not a symmetric trigonometric polynomial is refused", "[inertia]") {
+  CHECK(errorOf(R"x({"problem": "inertia", "model": {"M": [["a1", "a2*cos(q2)"], ["a3", "a3"]]}})x") ==
+        "model.M: an inertia matrix is symmetric, but M[0][1] != M[1][0]");
+  CHECK_THAT(errorOf(R"x({"problem": "inertia", "model": {"M": [["a1*q2", 0], [0, 1]]}})x"),
+             Catch::StartsWith("model.M[0][0]: "));
+  CHECK(errorOf(R"x({"problem": "inertia", "model": {"M": [["a1", 0], [0, 1]], "joints": "RX"}})x") ==
+        "model.joints: expected 2 letters R or P (one per joint), got \"RX\"");
+  CHECK(errorOf(R"x({"problem": "inertia", "model": {"M": [["a1", 0]]}})x") ==
+        "model.M: expected a square matrix, got 1 x 2");
+  CHECK(errorOf(R"x({"problem": "inertia"})x") == "robot: missing field (or give a \"model\")");
 }

@@ -15,17 +15,131 @@ using core::TrigPoly;
 using io::Item;
 using io::Value;
 
+namespace {
+
+// Revolute variables must sit inside cos/sin; prismatic ones are ordinary polynomial symbols.
+std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic) {
+  std::vector<core::symbol> vars;
+  for (size_t j = 0; j < prismatic.size(); ++j)
+    vars.push_back(prismatic[j] ? core::symbol("(no angle)") : core::q(static_cast<int>(j)));
+  return vars;
+}
+
+core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars) {
+  try {
+    return core::TrigPoly::fromEx(node.scalar(), vars);
+  } catch (const std::domain_error& e) {
+    throw InputError(node.path(), e.what());
+  }
+}
+
+GivenModel readGivenModel(const io::Node& node) {
+  node.allowOnly({"M", "g", "joints"});
+  io::Node Mn = node.at("M");
+  auto rows = Mn.scalarMatrix();
+  const int n = static_cast<int>(rows.size());
+  if (static_cast<int>(rows[0].size()) != n)
+    throw InputError(Mn.path(), fmt::format("expected a square matrix, got {} x {}", n, rows[0].size()));
+  GivenModel g;
+  g.prismatic.assign(n, false);
+  if (auto j = node.find("joints")) {
+    std::string types = j->string();
+    if (static_cast<int>(types.size()) != n || types.find_first_not_of("RP") != std::string::npos)
+      throw InputError(j->path(), fmt::format("expected {} letters R or P (one per joint), got \"{}\"", n, types));
+    for (int k = 0; k < n; ++k) g.prismatic[k] = types[k] == 'P';
+  }
+  auto vars = angleVariables(g.prismatic);
+  g.M = core::TrigMatrix(n, n, n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) g.M(i, k) = readTrig(Mn.at(i).at(k), vars);
+  for (int i = 0; i < n; ++i)
+    for (int k = i + 1; k < n; ++k)
+      if (!(g.M(i, k) - g.M(k, i)).isZero())
+        throw InputError(Mn.path(), fmt::format("an inertia matrix is symmetric, but M[{0}][{1}] != M[{1}][{0}]", i, k));
+  if (auto gn = node.find("g")) {
+    gn->requireArray();
+    if (static_cast<int>(gn->size()) != n)
+      throw InputError(gn->path(), fmt::format("expected {} entries (one per joint), got {}", n, gn->size()));
+    std::vector<core::TrigPoly> gv;
+    for (int i = 0; i < n; ++i) gv.push_back(readTrig(gn->at(i), vars));
+    g.g = gv;
+  }
+  return g;
+}
+
+}  // namespace
+
 InertiaCase readInertiaCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "dynamics"});
+  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "model", "dynamics"});
   InertiaCase c;
   c.common = io::readCommon(root);
-  c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
+  bool hasRobot = root.has("robot"), hasModel = root.has("model");
+  if (hasRobot == hasModel)
+    throw InputError(root.childPath(hasRobot ? "model" : "robot"),
+                     hasRobot ? "give either \"robot\" or \"model\", not both" : "missing field (or give a \"model\")");
+  int dof;
+  if (hasRobot) {
+    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
+    dof = c.robot.dof();
+  } else {
+    if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
+    c.given = readGivenModel(root.at("model"));
+    dof = c.given->M.rows;
+  }
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
-  problems::checkJointVectors(c.common, c.robot.dof(), root);
+  problems::checkJointVectors(c.common, dof, root);
   return c;
 }
 
+namespace {
+
+// M(q) given as expressions: T = 1/2 qdot^T M qdot, and with dynamics c, S from the Christoffel symbols.
+io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
+  const GivenModel& gm = *c.given;
+  const int n = gm.M.rows;
+  io::Report rep = problems::newReport("inertia", c.common);
+  GiNaC::lst groupBy;
+  for (int j = 0; j < n; ++j)
+    if (gm.prismatic[j]) groupBy.append(core::q(j));
+  problems::Presenter pr(n, groupBy);
+  problems::Evaluator ev(c.common, n);
+  std::string types;
+  for (bool p : gm.prismatic) types += p ? 'P' : 'R';
+  rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, types));
+  const std::string secM = "Inertia matrix";
+  const Value Mshown = pr.matrix(gm.M, true);
+  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
+  if (ev.hasQ()) {
+    if (auto num = ev.matrix(gm.M))
+      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
+    else
+      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(gm.M, ev.qValues(), true), false, ev.qNote()});
+  }
+  rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T", pr.quadratic(gm.M, &Mshown), false,
+                                 "T = 1/2 qdot^T M(q) qdot"});
+  if (ev.hasQ() && ev.hasQdot())
+    if (auto v = ev.scalar(model::quadraticForm(gm.M)))
+      rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
+  if (opt.dynamics || c.dynamics) {
+    const std::string sec = "Dynamic model";
+    model::CoriolisTerms cs = model::coriolisTerms(gm.M, gm.prismatic);
+    rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(cs.c), false, "from the Christoffel symbols of M(q)"});
+    rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(cs.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});
+    if (gm.g) rep.add(sec, Item{"/g", "g(q)", pr.vector(*gm.g), false, "as given"});
+    if (ev.hasQ() && ev.hasQdot()) {
+      if (auto v = ev.vector(cs.c)) rep.add(sec, Item{"/c", "c at (q, qdot)", Value::numberVector(*v), true, ""});
+      if (auto v = ev.matrix(cs.S)) rep.add(sec, Item{"/S", "S at (q, qdot)", Value::numberMatrix(*v), true, ""});
+    }
+    if (gm.g && ev.hasQ())
+      if (auto v = ev.vector(*gm.g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
+  }
+  return rep;
+}
+
+}  // namespace
+
 io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
+  if (c.given) return solveGivenModel(c, opt);
   const model::Robot& robot = c.robot;
   const int n = robot.dof();
   const bool absolute = robot.coordinates == model::Coordinates::Absolute;

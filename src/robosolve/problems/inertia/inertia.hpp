@@ -1,15 +1,27 @@
 #pragma once
 // `inertia`: M(q) of a planar chain, kinetic energy per link, the DH <-> absolute change of
 // coordinates, and (with dynamics) c(q, qdot), S(q, qdot) and g(q).
+#include <optional>
+
+#include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/robot.hpp"
 
 namespace robosolve::inertia {
 
+/// A model written as expressions in q1..qn instead of a robot: "model": {"M": [[...]], "g": [...],
+/// "joints": "RRP"}. Revolute variables may appear only inside cos/sin, prismatic ones polynomially.
+struct GivenModel {
+  core::TrigMatrix M;
+  std::optional<std::vector<core::TrigPoly>> g;
+  std::vector<bool> prismatic;
+};
+
 struct InertiaCase {
   io::CaseCommon common;
-  model::Robot robot;
+  model::Robot robot;               // empty when the case gives a model
+  std::optional<GivenModel> given;  // "model" instead of "robot"
   bool dynamics = false;
 };
 

@@ -35,6 +35,41 @@ std::string schemeText(const std::vector<std::vector<std::string>>& levels) {
   return join(parts, ">");
 }
 
+/// Length of the valid UTF-8 sequence starting at s[i] (0 when s[i] does not start one).
+std::size_t utf8Length(const std::string& s, std::size_t i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  const std::size_t len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+  if (len == 0 || i + len > s.size()) return 0;
+  for (std::size_t k = 1; k < len; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
+  return len;
+}
+
+/// The text as it can be quoted in a one-line message: control characters and bytes that are not UTF-8
+/// written as escapes (\n, \t, \x00), every other character (also non-ASCII ones) as it is.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const std::size_t len = utf8Length(s, i);
+    if (b == '\n') {
+      out += "\\n";
+    } else if (b == '\t') {
+      out += "\\t";
+    } else if (b == '\r') {
+      out += "\\r";
+    } else if (len == 0 || b < 0x20 || b == 0x7F) {
+      out += fmt::format("\\x{:02X}", b);
+    } else {
+      out.append(s, i, len);
+      i += len;
+      continue;
+    }
+    ++i;
+  }
+  return out;
+}
+
 /// Checks names and sizes; returns the number of joints n (columns of every J_i).
 Eigen::Index validateTasks(const std::vector<Task>& tasks) {
   if (tasks.empty()) throw std::invalid_argument("no tasks given");
@@ -71,7 +106,7 @@ std::string projectedLabel(const std::vector<std::string>& names, std::size_t le
 
 Scheme parseScheme(const std::string& text, const std::vector<std::string>& knownTasks) {
   const auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(fmt::format("{} in scheme '{}'", what, text));
+    throw std::invalid_argument(fmt::format("{} in scheme '{}'", what, printable(text)));
   };
   Scheme s;
   std::vector<std::string> level;
@@ -108,10 +143,11 @@ Scheme parseScheme(const std::string& text, const std::vector<std::string>& know
       expectName = true;
       ++i;
     } else {
-      fail(fmt::format("unexpected character '{}'", c));
+      const std::size_t len = std::max<std::size_t>(1, utf8Length(text, i));  // the whole character
+      fail(fmt::format("unexpected character '{}'", printable(text.substr(i, len))));
     }
   }
-  if (!any) throw std::invalid_argument(fmt::format("empty scheme '{}'", text));
+  if (!any) throw std::invalid_argument(fmt::format("empty scheme '{}'", printable(text)));
   if (level.empty()) fail("empty level");
   if (expectName) fail("missing task name after '+'");
   s.levels.push_back(std::move(level));
@@ -256,15 +292,19 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
     sol.levels.push_back(std::move(step));
   }
 
-  double total2 = 0.0;
+  // Norms without overflow of the squares (stableNorm scales): large but finite errors keep finite norms.
+  Eigen::Index totalRows = 0;
+  for (const Task& t : tasks) totalRows += t.J.rows();
+  Eigen::VectorXd all(totalRows);
+  Eigen::Index r = 0;
   for (const Task& t : tasks) {
     Eigen::VectorXd e = t.v - t.J * sol.qdot;
-    const double norm = e.norm();
-    sol.errorNorms[t.name] = norm;
-    total2 += norm * norm;
+    sol.errorNorms[t.name] = e.stableNorm();
+    all.segment(r, e.size()) = e;
+    r += e.size();
     sol.errors[t.name] = std::move(e);
   }
-  sol.totalErrorNorm = std::sqrt(total2);
+  sol.totalErrorNorm = all.stableNorm();
   return sol;
 }
 

@@ -113,7 +113,7 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
   static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
   if (!std::regex_match(task.name, ident))
     throw InputError(nameNode.path(), "expected a name made of letters, digits and '_' (not starting with a digit), got " +
-                                          io::describe(nameNode.json()));
+                                          nameNode.json().dump());  // JSON-escaped: one line whatever the name holds
 
   const char* kinds[] = {"link", "angle", "J"};
   std::vector<std::string> given;
@@ -143,6 +143,9 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
   task.kind = point ? TaskKind::LinkPoint : TaskKind::LinkAngle;
   Node ln = t.at(given[0]);
   if (!c.robot) throw InputError(ln.path(), fmt::format("a \"{}\" task needs the case's \"robot\"", given[0]));
+  // An integer beyond the range of long (e.g. 18446744073709551615) is out of range, not its wrapped value.
+  if (ln.json().is_number_unsigned() && ln.json().get<unsigned long long>() > static_cast<unsigned long long>(c.dof))
+    throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", c.dof, ln.json().dump()));
   long k = ln.integer();
   if (k < 1 || k > c.dof)
     throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", c.dof, k));
@@ -237,9 +240,17 @@ GiNaC::exmap atQ(const TasksCase& c) {
 }
 
 double evaluate(const ex& e, const GiNaC::exmap& at, const std::string& where, const std::string& what) {
-  ex v = e.subs(at, GiNaC::subs_options::no_pattern);
+  ex v;
   double x = 0;
-  if (core::toDouble(v, x)) return x;
+  bool ok = false;
+  try {  // GiNaC throws on 1/0, log(0), ... once q is substituted
+    v = e.subs(at, GiNaC::subs_options::no_pattern);
+    ok = core::toDouble(v, x);
+  } catch (const std::exception& err) {
+    throw InputError(where, fmt::format("{} cannot be evaluated at q: {}", what, err.what()));
+  }
+  if (ok && !std::isfinite(x)) throw InputError(where, fmt::format("{} is not finite at q", what));
+  if (ok) return x;
   std::string missing = symbolList(v);
   throw InputError(where, what + " is not a number at q" +
                               (missing.empty() ? "" : ": no value for " + missing + " (give it in \"values\")"));
@@ -397,6 +408,17 @@ struct Solved {
   }
 };
 
+/// A solution whose numbers overflowed (huge v or J) is an input error, never printed as inf / nan.
+Solution checkedFinite(Solution sol) {
+  bool finite = sol.qdot.allFinite() && std::isfinite(sol.totalErrorNorm);
+  for (const auto& [name, e] : sol.errors) finite = finite && e.allFinite();
+  if (!finite)
+    throw InputError("tasks", fmt::format("scheme '{}': the solution is not finite (overflow): the task velocities "
+                                          "or Jacobians are too large for floating point",
+                                          sol.scheme.text));
+  return sol;
+}
+
 Solution solveScheme(const Solved& s, const Scheme& scheme) {
   try {
     return taskPrioritySolve(s.tasks, scheme, s.c.options);
@@ -516,8 +538,27 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
   rep.add(sec, Item{base + "/scheme", "scheme", Value::text(sol.scheme.text), true, ""});
   if (steps) addSteps(rep, sec, s, i);
   rep.add(sec, Item{base + "/qdot", "qdot", Value::numberVector(sol.qdot), true, solutionFormula(sol.scheme, s.inv, s.projInv)});
-  if (Tinv)
-    rep.add(sec, Item{base + "/thetadot", "thetadot = T^-1 qdot", Value::numberVector(*Tinv * sol.qdot), true, "DH joint rates"});
+  if (Tinv) {
+    const Eigen::VectorXd thetadot = *Tinv * sol.qdot;
+    if (!thetadot.allFinite())
+      throw InputError("tasks", fmt::format("scheme '{}': thetadot = T^-1 qdot is not finite (overflow): the task "
+                                            "velocities are too large for floating point",
+                                            sol.scheme.text));
+    rep.add(sec, Item{base + "/thetadot", "thetadot = T^-1 qdot", Value::numberVector(thetadot), true, "DH joint rates"});
+  }
+  {  // the rank of J_k P_{k-1} at every level (level 1: J_1 itself), whether or not it is deficient
+    std::vector<std::string> labels;
+    Eigen::VectorXd ranks(static_cast<Eigen::Index>(sol.levels.size()));
+    for (std::size_t k = 0; k < sol.levels.size(); ++k) {
+      const std::string J = levelLabel("J", sol.levels[k].tasks);
+      labels.push_back(k == 0 ? J : fmt::format("{} P_{}", J, k));
+      ranks[static_cast<Eigen::Index>(k)] = sol.levels[k].rankProj;
+    }
+    Value v = Value::numberVector(ranks);
+    v.kind = Value::Kind::Integer;
+    rep.add(sec, Item{base + "/projected_ranks", "rank per level (" + join(labels, ", ") + ")", v, true,
+                      sol.levels.size() > 1 ? "rank of J_k P_{k-1}, the part of level k left by the levels above" : ""});
+  }
   std::vector<std::string> all;
   for (const auto& t : c.tasks) {
     rep.add(sec, Item{base + "/errors/" + t.name, fmt::format("{} = {} - {} qdot", sub("e", t.name), sub("v", t.name), sub("J", t.name)),
@@ -551,7 +592,7 @@ void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
     }
     for (const auto& sol : s.solutions)
       if (sol.scheme.text == scheme.text) drawn = sol;
-    if (!drawn) drawn = solveScheme(s, scheme);
+    if (!drawn) drawn = checkedFinite(solveScheme(s, scheme));
     in.scheme = scheme.text;
   }
   const GiNaC::exmap at = atQ(c);
@@ -587,6 +628,12 @@ io::Report solveTasks(const TasksCase& c, const TasksOptions& opt) {
     s.symJ.push_back(symbolicJacobian(c, t));
     s.tasks.push_back({t.name, numericJacobianAt(t, s.symJ.back(), at), t.v});
   }
+  // Entries that are finite but so large that the SVD overflows (sigma_max = inf) cannot be solved.
+  for (std::size_t i = 0; i < c.tasks.size(); ++i)
+    if (!std::isfinite(core::largestSingularValue(s.tasks[i].J)))
+      throw InputError(c.tasks[i].kind == TaskKind::Explicit ? c.tasks[i].path + ".J" : c.tasks[i].path,
+                       fmt::format("{} at q is too large for floating point (its largest singular value overflows)",
+                                   sub("J", c.tasks[i].name)));
   try {
     s.tol = s.tolW = rankTolerance(s.tasks, c.options);
     s.analysis = analyzeTasks(s.tasks, s.tol);
@@ -604,7 +651,7 @@ io::Report solveTasks(const TasksCase& c, const TasksOptions& opt) {
       s.tolW = core::defaultRankTolerance(smax);
     }
   }
-  for (const auto& scheme : c.schemes) s.solutions.push_back(solveScheme(s, scheme));
+  for (const auto& scheme : c.schemes) s.solutions.push_back(checkedFinite(solveScheme(s, scheme)));
 
   io::Report rep = problems::newReport("tasks", c.common);
   addCaseNotes(rep, s, problems::Evaluator(c.common, c.dof));
