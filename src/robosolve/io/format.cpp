@@ -172,6 +172,11 @@ std::string productText(const ex& e, const Style& st) {
     return sign + (multiNum ? "(" + n + ")" : n) + "/" + (multiDen ? "(" + d + ")" : d);
   }
   if (a.is_equal(1)) return sign + (top.empty() ? "1" : top);
+  if (num.size() == 1 && a.is_rational() && !a.is_integer() && !is_a<GiNaC::add>(num[0])) {
+    // pi/6, 3*pi/4: a single factor reads better over the denominator than behind 1/6*
+    std::string p = a.numer().is_equal(1) ? top : str(a.numer()) + (st.latex ? " " : "*") + top;
+    return sign + (st.latex ? "\\frac{" + p + "}{" + str(a.denom()) + "}" : p + "/" + str(a.denom()));
+  }
   std::string c = numberText(a, st);
   if (top.empty()) return sign + c;
   return sign + c + (st.latex ? " " : "*") + top;
@@ -187,8 +192,13 @@ std::string sumText(const ex& e, const Style& st) {
   std::stable_sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
     if (a.trig != b.trig) return a.trig.size() != b.trig.size() ? a.trig.size() < b.trig.size() : a.trig < b.trig;
     if (a.degree != b.degree) return a.degree < b.degree;
-    std::string sa = a.text[0] == '-' ? a.text.substr(1) : a.text, sb = b.text[0] == '-' ? b.text.substr(1) : b.text;
-    return naturalLess(sa, sb);
+    // by the symbols, not the sign or the number in front: m1 + 3*m2
+    auto bare = [](const std::string& t) {
+      size_t i = 0;
+      while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
+      return t.substr(i);
+    };
+    return naturalLess(bare(a.text), bare(b.text));
   });
   std::string out;
   for (const auto& t : terms) {
