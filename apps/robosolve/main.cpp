@@ -42,23 +42,23 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
         } catch (const InputError& e) {
           std::cerr << path << ": " << e.what() << "\n";
           if (out.json) all.push_back({{"source", path + root.path()}, {"error", e.what()}});
-          status = 1;
+          status = static_cast<int>(ExitCode::BadInput);
         } catch (const UnsolvableError& e) {
           std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << e.what() << "\n";
           if (out.json) all.push_back({{"source", path + root.path()}, {"error", e.what()}});
-          status = 1;
+          status = static_cast<int>(ExitCode::BadInput);
         } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
           std::string msg = std::string("cannot solve this case: ") + e.what();
           if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
           std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << msg << "\n";
           if (out.json) all.push_back({{"source", path + root.path()}, {"error", msg}});
-          status = 1;
+          status = static_cast<int>(ExitCode::BadInput);
         }
       }
     } catch (const InputError& e) {
       std::cerr << path << ": " << e.what() << "\n";
       if (out.json) all.push_back({{"source", path}, {"error", e.what()}});
-      status = 1;
+      status = static_cast<int>(ExitCode::BadInput);
     }
   }
   if (out.json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   Output out;
   std::string notation = "exam";
   auto common = [&](CLI::App* sub) {
-    sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required()->check(CLI::ExistingFile);
+    sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
     sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")->check(CLI::Range(0, 17));

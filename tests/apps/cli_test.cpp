@@ -73,3 +73,22 @@ TEST_CASE("LaTeX output uses the exam notation", "[cli]") {
   CHECK_THAT(r.out, Catch::Contains("\\begin{pmatrix}"));
   CHECK_THAT(r.out, Catch::Contains("c_{2-1}"));
 }
+
+TEST_CASE("a missing file or a directory is a bad case, exit 1 with one line", "[cli]") {
+  auto r = runRobosolve("inertia /nonexistent/case.json");
+  CHECK(r.status == 1);
+  CHECK(r.err == "/nonexistent/case.json: no such file\n");
+  auto d = runRobosolve("inertia /tmp");
+  CHECK(d.status == 1);
+  CHECK(d.err == "/tmp: is a directory, not a case file\n");
+}
+
+TEST_CASE("the text output prints the exam's M(q) in exam notation", "[cli][seed]") {
+  auto r = runRobosolve("inertia " + kEx1);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("[1,1] = Ic1 + (m2 + m3 + m4)*l1^2 + m1*dc1^2"));
+  CHECK_THAT(r.out, Catch::Contains("[2,1] = ((m3 + m4)*l2 + m2*dc2)*l1*c_{2-1}"));
+  CHECK_THAT(r.out, Catch::Contains("[3,1] = (m3*dc3 + m4*l3)*l1*c_{3-1}"));
+  CHECK_THAT(r.out, Catch::Contains("[4,3] = m4*dc4*l3*c_{4-3}"));
+  CHECK_THAT(r.out, Catch::Contains("c_{2-1} = cos(q2 - q1)"));
+}

@@ -56,3 +56,28 @@ TEST_CASE("joint symbols have single-level TeX subscripts", "[expr]") {
   os << GiNaC::latex << core::ex(core::qd(1)) << " " << core::ex(core::dq(0)) << " " << core::ex(core::th(2));
   CHECK(os.str() == "q_{d,2} \\dot{q}_{1} \\theta_{3}");
 }
+
+TEST_CASE("expressions that would crash or hang the algebra are refused with their path", "[expr]") {
+  auto msg = [](const std::string& text) {
+    try {
+      core::parseExpression(text, "robot.joints[0].m");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  CHECK_THAT(msg(std::string(500, '(') + "1" + std::string(500, ')')), Catch::Contains("nested too deeply"));
+  CHECK_THAT(msg(std::string(30000, '1')), Catch::Contains("too long"));
+  CHECK_THAT(msg(std::string(1000, '-') + "1"), Catch::Contains("too many signs"));
+  CHECK_THAT(msg("2^(10^10)"), Catch::Contains("power of a power"));
+  CHECK_THAT(msg("(a+b+c)^300"), Catch::Contains("exponents larger than 64"));
+  CHECK_THAT(msg("1e999999999"), Catch::StartsWith("robot.joints[0].m: the number 1e999999999"));
+  CHECK_THAT(msg("1e99999999999999999999"), Catch::StartsWith("robot.joints[0].m: the number"));
+  CHECK_THAT(msg("lambda*2"), Catch::Contains("'lambda' cannot be a symbol"));
+  CHECK(msg("(a+b)^2") == "(no error)");
+}
+
+TEST_CASE("a value that divides by zero names the value", "[expr]") {
+  CHECK_THROWS_WITH(core::resolveValues({{"a", 1 / core::sym("b")}, {"b", 0}}, "values"),
+                    Catch::StartsWith("values.a: cannot be evaluated"));
+}

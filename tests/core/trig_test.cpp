@@ -98,3 +98,13 @@ TEST_CASE("angle labels follow the exam notation", "[trig]") {
   CHECK(core::angleIndexLabel({0, 1, 1, 1}) == "234");
   CHECK(core::angleIndexLabel({2, 1}) == "2*1,2");
 }
+
+TEST_CASE("equal constant phases are equal expressions", "[trig]") {
+  auto q = core::qSymbols(1);
+  ex a = core::sym("a");
+  // cos(q1 - a) and cos(a - q1) are the same polynomial; so are a quarter turn and the swapped wave
+  CHECK((TrigPoly::fromEx(GiNaC::cos(q[0] - a), q) - TrigPoly::fromEx(GiNaC::cos(a - q[0]), q)).isZero());
+  ex x = GiNaC::numeric(2, 5);
+  CHECK((TrigPoly::fromEx(GiNaC::cos(q[0] + GiNaC::Pi / 2 - x), q) - TrigPoly::fromEx(-GiNaC::sin(q[0] - x), q)).isZero());
+  CHECK((TrigPoly::fromEx(GiNaC::sin(q[0] + 3 * GiNaC::Pi / 2), q) + TrigPoly::fromEx(GiNaC::cos(q[0]), q)).isZero());
+}

@@ -81,7 +81,8 @@ TEST_CASE("cases in an array file carry their index in the path", "[case]") {
 }
 
 TEST_CASE("a missing file and invalid JSON are one-line errors", "[case]") {
-  CHECK_THROWS_WITH(io::loadCaseFile("/nonexistent/case.json"), "cannot open the file");
+  CHECK_THROWS_WITH(io::loadCaseFile("/nonexistent/case.json"), "no such file");
+  CHECK_THROWS_WITH(io::loadCaseFile("/tmp"), "is a directory, not a case file");
   std::string path = "/tmp/robosolve_bad_json.json";
   std::ofstream(path) << "{\"problem\": ";
   try {
@@ -102,4 +103,11 @@ TEST_CASE("a number too large for a double is a one-line error, not a crash", "[
   } catch (const InputError& e) {
     CHECK_THAT(e.what(), Catch::StartsWith("not valid JSON: number overflow"));
   }
+}
+
+TEST_CASE("joint variables cannot be robot parameters or values", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": "q2", "m": 1}, {"m": 1}]}})") ==
+        "robot.joints[0].l: q2 is a joint variable, not a parameter");
+  CHECK(errorOf(R"({"problem": "inertia", "values": {"q1": 0}, "robot": {"joints": [{"m": 1}]}})") ==
+        "values.q1: q1 is a joint variable: give it in \"q\" (or \"qdot\", \"qd\")");
 }

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -81,11 +82,15 @@ std::string rewriteLiterals(const std::string& text, std::vector<std::string>& n
           j = k;
         }
       }
+      if (intPart.size() + fracPart.size() > 60 || expPart.size() > 5)
+        throw std::range_error("the number " + text.substr(i, j - i) + " is too large to handle exactly");
       if (!decimal) {
         out += intPart;
       } else {
         std::string digits = (intPart.empty() ? "0" : intPart) + fracPart;
         long long e10 = -static_cast<long long>(fracPart.size()) + (expPart.empty() ? 0 : std::stoll(expPart));
+        if (e10 > 400 || e10 < -400)
+          throw std::range_error("the number " + text.substr(i, j - i) + " is out of range (exponents up to 400)");
         if (e10 >= 0)
           out += fmt::format("({}*10^{})", digits, e10);
         else
@@ -101,6 +106,21 @@ std::string rewriteLiterals(const std::string& text, std::vector<std::string>& n
 }
 
 }  // namespace
+
+bool isReservedName(const std::string& name) {
+  static const std::set<std::string> reserved = {
+      // Python keywords (sympify fails) and SymPy's one-letter objects (E, I, S, N, O, Q)
+      "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue", "def", "del",
+      "elif", "else", "except", "finally", "for", "from", "global", "if", "import", "in", "is", "lambda",
+      "nonlocal", "not", "or", "pass", "raise", "return", "try", "while", "with", "yield",
+      "E", "I", "S", "N", "O", "Q"};
+  return reserved.count(name) > 0;
+}
+
+bool isJointVariable(const std::string& name) {
+  static const std::regex re("^(q|dq|th|qd)[0-9]+$");
+  return std::regex_match(name, re);
+}
 
 const symbol& sym(const std::string& name) {
   auto& table = registry();
@@ -124,13 +144,63 @@ std::vector<symbol> qSymbols(int n) { return symbols(n, q); }
 std::vector<symbol> dqSymbols(int n) { return symbols(n, dq); }
 std::vector<symbol> thSymbols(int n) { return symbols(n, th); }
 
+// Guards against inputs that would crash or hang the CAS: deep nesting (the parser recurses) and
+// powers whose exponent is large or itself a power (2^(10^10), (a+b)^300 to expand).
+void checkShape(const std::string& text, const std::string& where) {
+  if (text.size() > 20000) throw InputError(where, "expression too long (more than 20000 characters)");
+  int depth = 0, maxDepth = 0;
+  for (char c : text) {
+    if (c == '(') maxDepth = std::max(maxDepth, ++depth);
+    if (c == ')') --depth;
+  }
+  if (maxDepth > 100) throw InputError(where, "expression nested too deeply (more than 100 parentheses)");
+  size_t unary = 0;
+  for (size_t i = 0; i + 1 < text.size(); ++i) unary = (text[i] == '-' || text[i] == '+') ? unary + 1 : 0;
+  if (unary > 100) throw InputError(where, "too many signs in a row");
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '^') continue;
+    size_t j = i + 1;
+    while (j < text.size() && text[j] == ' ') ++j;
+    std::string expo;
+    if (j < text.size() && text[j] == '(') {
+      int d = 0;
+      size_t k = j;
+      for (; k < text.size(); ++k) {
+        if (text[k] == '(') ++d;
+        if (text[k] == ')' && --d == 0) break;
+      }
+      expo = text.substr(j, k - j + 1);
+      if (expo.find('^') != std::string::npos) throw InputError(where, "a power of a power is not supported: " + text);
+    } else {
+      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '.' || text[j] == '-' ||
+                                 text[j] == '_'))
+        expo += text[j++];
+    }
+    for (size_t k = 0; k < expo.size();) {  // every integer in the exponent is at most 64
+      size_t e = k;
+      while (e < expo.size() && std::isdigit(static_cast<unsigned char>(expo[e]))) ++e;
+      if (e > k && (e - k > 2 || std::stoi(expo.substr(k, e - k)) > 64))
+        throw InputError(where, "exponents larger than 64 are not supported: " + text);
+      k = e > k ? e : k + 1;
+    }
+  }
+}
+
 ex parseExpression(const std::string& text, const std::string& where) {
+  checkShape(text, where);
   std::vector<std::string> names;
-  std::string rewritten = rewriteLiterals(text, names);
+  std::string rewritten;
+  try {
+    rewritten = rewriteLiterals(text, names);
+  } catch (const std::range_error& e) {
+    throw InputError(where, e.what());
+  }
   GiNaC::symtab table;
   for (const auto& name : names) {
     if (name == "pi" || name == "Pi")
       table[name] = GiNaC::Pi;
+    else if (isReservedName(name))
+      throw InputError(where, "'" + name + "' cannot be a symbol: SymPy, which reads the JSON output, gives it another meaning");
     else
       table[name] = sym(name);
   }
@@ -181,7 +251,13 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
     for (const auto& s : freeSymbols(value)) {
       if (byName.count(s.get_name())) inner[s] = resolve(s.get_name());
     }
-    if (!inner.empty()) value = value.subs(inner, GiNaC::subs_options::no_pattern);
+    if (!inner.empty()) {
+      try {
+        value = value.subs(inner, GiNaC::subs_options::no_pattern);
+      } catch (const std::exception& e) {
+        throw InputError(where + "." + name, std::string("cannot be evaluated: ") + e.what());
+      }
+    }
     stack.pop_back();
     done[name] = value;
     return value;

@@ -6,7 +6,7 @@
 namespace robosolve::core {
 namespace {
 
-// term = numeric * prod symbol^k * (other factors); returns false when the term has no such shape.
+// term = numeric * prod symbol^k * (other factors, left out of `powers`).
 void splitTerm(const ex& term, GiNaC::numeric& coeff, std::map<symbol, int, GiNaC::ex_is_less>& powers) {
   coeff = 1;
   auto addFactor = [&](const ex& f) {
@@ -78,7 +78,7 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
   // when every term shares them.
   std::map<symbol, int, GiNaC::ex_is_less> common;
   GiNaC::numeric g = 0;
-  bool first = true, allNegative = true;
+  bool first = true, allNegative = true, allInteger = true;
   for (size_t i = 0; i < poly.nops(); ++i) {
     GiNaC::numeric c;
     std::map<symbol, int, GiNaC::ex_is_less> pw;
@@ -100,12 +100,12 @@ ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
     if (c.is_integer())
       g = GiNaC::gcd(g, GiNaC::abs(c));
     else
-      g = -1;  // rational coefficients: leave the numbers inside
+      allInteger = false;  // rational coefficients: leave the numbers inside
     if (c.is_positive()) allNegative = false;
   }
   ex content = 1;
   for (const auto& [s, k] : common) content *= GiNaC::pow(s, k);
-  if (g.is_integer() && g > 1) content *= g;
+  if (allInteger && g > 1) content *= g;
   if (allNegative) content *= -1;
   GiNaC::exvector rest;
   for (size_t i = 0; i < poly.nops(); ++i) rest.push_back(poly.op(i) / content);
@@ -122,13 +122,6 @@ ex ExamForm::polynomial(const ex& poly) const {
 }
 
 namespace {
-
-ex rateMonomial(const RateExponents& r) {
-  GiNaC::exvector f;
-  for (size_t i = 0; i < r.size(); ++i)
-    if (r[i]) f.push_back(GiNaC::pow(dq(static_cast<int>(i)), r[i]));
-  return GiNaC::mul(f);
-}
 
 // k with c = k * P for a number k, or 0. Both are expanded, so their terms come in the same order.
 ex numericRatio(const ex& c, const ex& P) {

@@ -49,13 +49,14 @@ RateExponents addRates(const RateExponents& a, const RateExponents& b) {
   for (size_t i = 0; i < b.size(); ++i) out[i] += b[i];
   return out;
 }
-ex rateMonomial(const RateExponents& r) {
-  ex m = 1;
-  for (size_t i = 0; i < r.size(); ++i)
-    if (r[i]) m *= GiNaC::pow(dq(static_cast<int>(i)), r[i]);
-  return m;
-}
 }  // namespace
+
+ex rateMonomial(const RateExponents& r) {
+  GiNaC::exvector f;
+  for (size_t i = 0; i < r.size(); ++i)
+    if (r[i]) f.push_back(GiNaC::pow(dq(static_cast<int>(i)), r[i]));
+  return GiNaC::mul(f);
+}
 
 bool TrigKey::operator<(const TrigKey& o) const {
   // Plain lexicographic order: it only has to be a strict order (printers sort terms for people).
@@ -118,9 +119,35 @@ TrigPoly TrigPoly::wave(const AngleCoeffs& angle, Wave w, const ex& c) {
   return b.build();
 }
 
+std::pair<ex, ex> constantPhase(const ex& offset) {
+  // offset = k pi/2 + rest: turn the quarter turns into signs and swaps, so that cos(pi/2 - 2/5) and
+  // sin(2/5) are the same number; then give rest the sign GiNaC orders first (cos(-a) -> cos(a)).
+  ex off = offset.expand();
+  ex c1 = off.coeff(GiNaC::Pi, 1), rest = (off - c1 * GiNaC::Pi).expand();
+  int quarter = 0;
+  if (GiNaC::is_a<GiNaC::numeric>(c1) && (2 * c1).info(GiNaC::info_flags::integer)) {
+    long k = GiNaC::ex_to<GiNaC::numeric>(2 * c1).to_long();
+    quarter = static_cast<int>(((k % 4) + 4) % 4);
+  } else {
+    rest = off;
+  }
+  int sign = 1;
+  if (GiNaC::ex_is_less()(-rest, rest)) {
+    rest = (-rest).expand();
+    sign = -1;
+  }
+  ex cr = GiNaC::cos(rest), sr = sign * GiNaC::sin(rest);  // cos(rest), sin(rest) with the original sign
+  switch (quarter) {
+    case 1: return {-sr, cr};   // cos(x + pi/2) = -sin x, sin(x + pi/2) = cos x
+    case 2: return {-cr, -sr};
+    case 3: return {sr, -cr};
+    default: return {cr, sr};
+  }
+}
+
 TrigPoly TrigPoly::shiftedWave(const AngleCoeffs& angle, const ex& offset, Wave w, const ex& c) {
   if (offset.is_zero()) return wave(angle, w, c);
-  ex co = GiNaC::cos(offset), so = GiNaC::sin(offset);
+  auto [co, so] = constantPhase(offset);
   Builder b(static_cast<int>(angle.size()));
   ex ce = c.expand();
   if (w == Wave::Cos) {  // cos(a + o) = cos o cos a - sin o sin a
@@ -131,11 +158,6 @@ TrigPoly TrigPoly::shiftedWave(const AngleCoeffs& angle, const ex& offset, Wave 
     b.addWave(angle, Wave::Cos, (ce * so).expand());
   }
   return b.build();
-}
-
-ex TrigPoly::coefficient(const TrigKey& key) const {
-  auto it = terms_.find(key);
-  return it == terms_.end() ? ex(0) : it->second;
 }
 
 TrigPoly& TrigPoly::operator+=(const TrigPoly& o) {
@@ -230,10 +252,6 @@ TrigPoly TrigPoly::diff(int j, const symbol& var, bool inCoefficients) const {
   return b.build();
 }
 
-TrigPoly TrigPoly::diffCoefficients(const symbol& s) const {
-  return mapCoefficients([&](const ex& c) { return c.diff(s).expand(); });
-}
-
 TrigPoly TrigPoly::changeAngles(const Eigen::MatrixXi& T) const {
   Builder b(static_cast<int>(T.cols()));
   for (const auto& [k, c] : terms_) {
@@ -275,16 +293,6 @@ ex TrigPoly::atAngles(const std::vector<ex>& values) const {
   return GiNaC::add(parts);
 }
 
-std::map<TrigKey, ex> TrigPoly::byWave() const {
-  std::map<TrigKey, GiNaC::exvector> pieces;
-  for (const auto& [k, c] : terms_) {
-    ex part = k.rates.empty() ? c : (c * rateMonomial(k.rates)).expand();
-    pieces[TrigKey{k.angle, k.wave, {}}].push_back(part);
-  }
-  std::map<TrigKey, ex> out;
-  for (auto& [k, v] : pieces) out.emplace(k, GiNaC::add(v));
-  return out;
-}
 
 TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
   int n = static_cast<int>(vars.size());
@@ -306,7 +314,7 @@ TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
   }
   if (GiNaC::is_a<GiNaC::power>(e)) {
     ex expo = e.op(1);
-    if (expo.info(GiNaC::info_flags::posint)) {
+    if (expo.info(GiNaC::info_flags::posint) && GiNaC::ex_to<GiNaC::numeric>(expo) <= 64) {
       TrigPoly base = fromEx(e.op(0), vars), p = constant(n, 1);
       long k = GiNaC::ex_to<GiNaC::numeric>(expo).to_long();
       for (long i = 0; i < k; ++i) p = p * base;
@@ -322,8 +330,9 @@ TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
     for (int i = 0; i < n; ++i) {
       ex k = arg.coeff(vars[i], 1);
       if (k.is_zero()) continue;
-      if (!GiNaC::is_a<GiNaC::numeric>(k) || !k.info(GiNaC::info_flags::integer))
-        throw std::domain_error(toString(e) + ": the angle must be an integer combination of the variables");
+      if (!GiNaC::is_a<GiNaC::numeric>(k) || !k.info(GiNaC::info_flags::integer) ||
+          GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(k)) > 1000)
+        throw std::domain_error(toString(e) + ": the angle must be an integer combination of the variables (|k| <= 1000)");
       a[i] = static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(k).to_int());
       rest -= k * vars[i];
     }

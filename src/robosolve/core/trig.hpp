@@ -49,8 +49,6 @@ class TrigPoly {
   int angles() const { return n_; }
   const Terms& terms() const { return terms_; }
   bool isZero() const { return terms_.empty(); }
-  /// Coefficient of a canonical key (0 when absent).
-  ex coefficient(const TrigKey& key) const;
 
   TrigPoly& operator+=(const TrigPoly& o);
   TrigPoly& operator-=(const TrigPoly& o);
@@ -68,8 +66,6 @@ class TrigPoly {
   /// the keys), so coefficients are differentiated only when `inCoefficients` says var may be there
   /// (a prismatic joint position, say).
   TrigPoly diff(int j, const symbol& var, bool inCoefficients = true) const;
-  /// d/d(s) of the coefficients only, for a symbol that is not an angle (e.g. a prismatic q_j).
-  TrigPoly diffCoefficients(const symbol& s) const;
 
   /// Change of angle variables q = T theta: a.q = (T^T a).theta.
   TrigPoly changeAngles(const Eigen::MatrixXi& T) const;
@@ -86,8 +82,6 @@ class TrigPoly {
 
   /// The plain expression sum c dq^r cos(a.vars) ... in the given angle symbols.
   ex toEx(const std::vector<symbol>& vars) const;
-  /// Terms grouped by their trigonometric factor: (angle, wave) -> expanded coefficient including rates.
-  std::map<TrigKey, ex> byWave() const;
   /// Value of the angle part at numeric angles, coefficients kept symbolic: sum c * cos(a.values).
   ex atAngles(const std::vector<ex>& angleValues) const;
 
@@ -119,6 +113,13 @@ class TrigPoly {
   int n_ = 0;
   Terms terms_;
 };
+
+/// dq^r as an expression.
+ex rateMonomial(const RateExponents& r);
+
+/// (cos(offset), sin(offset)) in a canonical form: quarter turns of pi folded into signs, the remaining
+/// phase with a canonical sign, so that equal constants are equal expressions.
+std::pair<ex, ex> constantPhase(const ex& offset);
 
 /// The angle combination printed in exam notation: "1", "12", "2-1", "{1,10}".
 std::string angleIndexLabel(const AngleCoeffs& a);

@@ -1,6 +1,7 @@
 #include "robosolve/io/case.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -71,7 +72,7 @@ void Node::allowOnly(const std::vector<std::string>& allowed) const {
 
 ex Node::scalar() const {
   if (j_->is_number_integer()) return core::exactNumber(static_cast<long long>(j_->get<long long>()));
-  if (j_->is_number_unsigned()) return core::exactNumber(static_cast<long long>(j_->get<unsigned long long>()));
+  if (j_->is_number_unsigned()) return core::parseExpression(j_->dump(), path_);  // beyond long long
   if (j_->is_number_float()) return core::exactNumber(j_->get<double>());
   if (j_->is_string()) {
     const auto& s = j_->get_ref<const std::string&>();
@@ -125,6 +126,19 @@ std::vector<std::vector<ex>> Node::scalarMatrix() const {
   return out;
 }
 
+namespace {
+
+// A robot parameter or a value may not be a joint variable: its derivatives would be silently missed.
+ex parameter(const Node& n) {
+  ex e = n.scalar();
+  for (const auto& s : core::freeSymbols(e))
+    if (core::isJointVariable(s.get_name()))
+      throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
+  return e;
+}
+
+}  // namespace
+
 CaseCommon readCommon(const Node& root) {
   CaseCommon c;
   c.problem = root.at("problem").string();
@@ -135,9 +149,11 @@ CaseCommon readCommon(const Node& root) {
     for (auto it = v->json().begin(); it != v->json().end(); ++it) {
       static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
       std::string where = v->childPath(it.key());
-      if (!std::regex_match(it.key(), ident) || it.key() == "pi" || it.key() == "Pi")
+      if (!std::regex_match(it.key(), ident) || it.key() == "pi" || it.key() == "Pi" || core::isReservedName(it.key()))
         throw InputError(where, "not a symbol name");
-      raw.emplace_back(it.key(), Node(it.value(), where).scalar());
+      if (core::isJointVariable(it.key()))
+        throw InputError(where, it.key() + " is a joint variable: give it in \"q\" (or \"qdot\", \"qd\")");
+      raw.emplace_back(it.key(), parameter(Node(it.value(), where)));
     }
     c.values = core::resolveValues(raw, v->path());
   }
@@ -177,25 +193,27 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
       else
         throw InputError(t->path(), "expected \"R\" or \"P\", got \"" + s + "\"");
     }
-    if (auto v = jn.find("l")) j.l = v->scalar();
-    if (auto v = jn.find("offset")) j.offset = v->scalar();
-    if (auto v = jn.find("dc")) j.dc = v->scalar();
-    if (auto v = jn.find("dcy")) j.dcy = v->scalar();
-    if (auto v = jn.find("I")) j.I = v->scalar();
-    if (auto v = jn.find("m")) j.m = v->scalar();
+    if (auto v = jn.find("l")) j.l = parameter(*v);
+    if (auto v = jn.find("offset")) j.offset = parameter(*v);
+    if (auto v = jn.find("dc")) j.dc = parameter(*v);
+    if (auto v = jn.find("dcy")) j.dcy = parameter(*v);
+    if (auto v = jn.find("I")) j.I = parameter(*v);
+    if (auto v = jn.find("m")) j.m = parameter(*v);
     if (needMasses && !j.m) throw InputError(jn.childPath("m"), "missing mass (the problem needs every link's mass)");
     r.joints.push_back(j);
   }
   if (auto g = node.find("gravity")) {
-    auto v = g->scalars();
+    g->requireArray();
+    std::vector<ex> v;
+    for (size_t i = 0; i < g->size(); ++i) v.push_back(parameter(g->at(i)));
     if (v.size() != 2) throw InputError(g->path(), fmt::format("expected 2 entries [gx, gy], got {}", v.size()));
     r.gravity = std::array<ex, 2>{v[0], v[1]};
   }
   if (auto p = node.find("payload")) {
     p->allowOnly({"m", "I"});
     model::Payload pl;
-    pl.m = p->at("m").scalar();
-    if (auto v = p->find("I")) pl.I = v->scalar();
+    pl.m = parameter(p->at("m"));
+    if (auto v = p->find("I")) pl.I = parameter(*v);
     r.payload = pl;
   }
   return r;
@@ -231,6 +249,9 @@ std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const
 }
 
 CaseFile loadCaseFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError("", "is a directory, not a case file");
+  if (!std::filesystem::exists(path, ec)) throw InputError("", "no such file");
   std::ifstream in(path);
   if (!in) throw InputError("", "cannot open the file");
   std::stringstream ss;

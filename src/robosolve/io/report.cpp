@@ -172,6 +172,8 @@ struct Notation {
       }
       break;
     }
+    for (int k : a)
+      if (std::abs(k) > 1) return mapChildren(e);  // cos(2*q1) reads better than a label
     std::string label = core::angleIndexLabel(a);
     bool plain = label.find_first_of("-,*") == std::string::npos;
     std::string stem = isCos ? "c" : "s";
@@ -333,8 +335,9 @@ std::string sympyString(const ex& e) {
   // GiNaC writes 3**(1/2) and Pi; SymPy's spelling is sqrt(3) and pi.
   std::string s = os.str(), out;
   out.reserve(s.size());
+  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
   for (size_t i = 0; i < s.size();) {
-    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1])))) {
+    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !ident(s[i - 1]))) {
       size_t j = i;
       while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
       if (s.compare(j, 7, "**(1/2)") == 0) {
@@ -344,8 +347,7 @@ std::string sympyString(const ex& e) {
       }
       out.append(s, i, j - i);
       i = j;
-    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1]))) &&
-               (i + 2 >= s.size() || !std::isalnum(static_cast<unsigned char>(s[i + 2])))) {
+    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !ident(s[i - 1])) && (i + 2 >= s.size() || !ident(s[i + 2]))) {
       out += "pi";
       i += 2;
     } else {

@@ -102,12 +102,10 @@ Value Presenter::quadratic(const core::TrigMatrix& A, const Value* presented) co
   return Value::expr(GiNaC::add(parts));
 }
 
-Value Presenter::matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, bool symmetric) const {
-  GiNaC::exmap at;
+Value Presenter::matrixAt(const core::TrigMatrix& m, const Evaluator& at, bool symmetric) const {
   auto qs = core::qSymbols(n_);
-  for (int i = 0; i < n_; ++i) at[qs[i]] = q[i];
   std::vector<ex> out;
-  for (const auto& p : m.data) out.push_back(form_.polynomial(p.toEx(qs).subs(at).expand()));
+  for (const auto& p : m.data) out.push_back(form_.polynomial(at.substitute(p.toEx(qs)).expand()));
   return Value::exprMatrix(m.rows, m.cols, out, symmetric);
 }
 
@@ -155,6 +153,20 @@ std::string Evaluator::qNote() const {
   std::string s;
   for (const auto& v : qValues_) s += (s.empty() ? "" : ", ") + io::formatText(v);
   return "q = (" + s + ")";
+}
+
+namespace {
+struct EvalfConstantFunctions : GiNaC::map_function {
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_a<GiNaC::function>(e) && core::freeSymbols(e).empty()) return e.evalf();
+    return e.map(*this);
+  }
+};
+}  // namespace
+
+ex Evaluator::substitute(const ex& e) const {
+  EvalfConstantFunctions f;
+  return f(e.subs(subs_, GiNaC::subs_options::no_pattern));
 }
 
 std::optional<double> Evaluator::value(const ex& e) const {

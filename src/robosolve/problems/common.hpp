@@ -40,8 +40,8 @@ class Presenter {
   /// 1/2 sum_j A_jj dq_j^2 + sum_{j<k} A_jk dq_j dq_k with each A_jk presented (or taken from
   /// `presented`, the matrix(A) value, when given).
   io::Value quadratic(const core::TrigMatrix& A, const io::Value* presented = nullptr) const;
-  /// The matrix at numeric angles, still symbolic in the parameters that have no value.
-  io::Value matrixAt(const core::TrigMatrix& m, const std::vector<ex>& q, bool symmetric) const;
+  /// The matrix at the case's q (and values), still symbolic in whatever has no value.
+  io::Value matrixAt(const core::TrigMatrix& m, const class Evaluator& at, bool symmetric) const;
   const GiNaC::lst& groupBy() const { return form_.groupBy(); }
 
  private:
@@ -54,7 +54,11 @@ class Evaluator {
  public:
   Evaluator(const io::CaseCommon& c, int dof);
   Evaluator(const io::CaseCommon& c, int dof, const Eigen::VectorXd& theta);  // DH angles th1..thn
-  bool hasQ() const { return hasQ_; }
+  bool hasQ() const { return hasQ_; }  // q given and every entry a number
+  bool qGiven() const { return !qValues_.empty(); }
+  /// e with the values, q and qdot substituted; functions of numbers that have no exact value
+  /// (cos(7/10)) evaluated to floating point.
+  ex substitute(const ex& e) const;
   bool hasQdot() const { return hasQdot_; }
   std::vector<ex> qValues() const { return qValues_; }
   std::optional<std::vector<double>> qNumbers() const;

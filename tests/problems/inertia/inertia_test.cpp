@@ -159,3 +159,21 @@ TEST_CASE("a given model that is not a symmetric trigonometric polynomial is ref
         "model.M: expected a square matrix, got 1 x 2");
   CHECK(errorOf(R"x({"problem": "inertia"})x") == "robot: missing field (or give a \"model\")");
 }
+
+TEST_CASE("M at q uses the case's values and evaluates constants without exact values", "[inertia]") {
+  json out = solve(R"({"problem": "inertia", "values": {"m2": 3}, "q": [0, 0.7],
+    "robot": {"joints": [{"l": 1, "m": 1}, {"l": 1, "dc": "d", "m": "m2"}]}})");
+  std::string m22 = out["symbolic"]["M_at_q"][1][1];
+  CHECK((m22 == "3*d**2"));
+  std::string m12 = out["symbolic"]["M_at_q"][0][1];
+  CHECK(m12.find("m2") == std::string::npos);
+  CHECK(m12.find("cos") == std::string::npos);  // cos(7/10) evaluated
+}
+
+TEST_CASE("the derivation comes before the assembled inertia matrix", "[inertia]") {
+  json j = json::parse(kTwoR);
+  io::Node root(j, "");
+  io::Report rep = inertia::solveInertia(inertia::readInertiaCase(root), {false, true});
+  REQUIRE(rep.sections.size() > 1);
+  CHECK(rep.sections[0].title.find("Derivation") == 0);
+}

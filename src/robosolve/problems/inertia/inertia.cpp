@@ -10,6 +10,7 @@
 
 namespace robosolve::inertia {
 
+using core::ex;
 using core::TrigMatrix;
 using core::TrigPoly;
 using io::Item;
@@ -26,8 +27,16 @@ std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic) {
 }
 
 core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars) {
+  ex e = node.scalar();
+  for (const auto& s : core::freeSymbols(e)) {
+    const std::string& name = s.get_name();
+    bool ownQ = false;
+    for (int j = 0; j < static_cast<int>(vars.size()); ++j) ownQ = ownQ || s.is_equal(core::q(j));
+    if (core::isJointVariable(name) && !ownQ)
+      throw InputError(node.path(), name + " is not one of the model's joint variables q1..q" + std::to_string(vars.size()));
+  }
   try {
-    return core::TrigPoly::fromEx(node.scalar(), vars);
+    return core::TrigPoly::fromEx(e, vars);
   } catch (const std::domain_error& e) {
     throw InputError(node.path(), e.what());
   }
@@ -109,11 +118,11 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   const std::string secM = "Inertia matrix";
   const Value Mshown = pr.matrix(gm.M, true);
   rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
-  if (ev.hasQ()) {
-    if (auto num = ev.matrix(gm.M))
+  if (ev.qGiven()) {
+    if (auto num = ev.hasQ() ? ev.matrix(gm.M) : std::nullopt)
       rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
     else
-      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(gm.M, ev.qValues(), true), false, ev.qNote()});
+      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(gm.M, ev, true), false, ev.qNote()});
   }
   rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T", pr.quadratic(gm.M, &Mshown), false,
                                  "T = 1/2 qdot^T M(q) qdot"});
@@ -155,19 +164,8 @@ io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
   if (robot.payload) rep.notes.push_back("the payload is rigidly attached at the tip of link " + std::to_string(n) +
                                          ": its kinetic energy is part of T_" + std::to_string(n));
 
-  const std::string secM = "Inertia matrix";
-  const Value Mshown = pr.matrix(M, true);
-  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
   std::vector<Value> Tshown;
   for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
-  if (ev.hasQ()) {
-    if (auto num = ev.matrix(M)) {
-      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
-    } else {
-      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(M, ev.qValues(), true), false, ev.qNote()});
-    }
-  }
-
   if (opt.steps) {
     const std::string sec = "Derivation, link by link";
     const auto angles = model::linkAngles(robot);
@@ -192,18 +190,32 @@ io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
     }
   }
 
+  const std::string secM = "Inertia matrix";
+  const Value Mshown = pr.matrix(M, true);
+  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
+  if (ev.qGiven()) {
+    if (auto num = ev.hasQ() ? ev.matrix(M) : std::nullopt)
+      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
+    else
+      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(M, ev, true), false, ev.qNote()});
+  }
+
   const std::string secT = "Kinetic energy";
   for (int k = 0; k < n; ++k)
     rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), Tshown[k], false,
                        k == n - 1 && robot.payload ? "(payload included)" : ""});
   rep.add(secT, Item{"/kinetic_energy/total", "T", pr.quadratic(M, &Mshown), false, "T = 1/2 qdot^T M(q) qdot"});
   if (ev.hasQ() && ev.hasQdot()) {
+    std::vector<double> Tk;
     for (int k = 0; k < n; ++k)
-      if (auto v = ev.scalar(model::quadraticForm(Mi[k])))
+      if (auto v = ev.scalar(model::quadraticForm(Mi[k]))) Tk.push_back(*v);
+    if (static_cast<int>(Tk.size()) == n) {  // numbers only when every link has them
+      for (int k = 0; k < n; ++k)
         rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{} at (q, qdot)", k + 1),
-                           Value::number(*v), true, ""});
-    if (auto v = ev.scalar(model::quadraticForm(M)))
-      rep.add(secT, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
+                           Value::number(Tk[k]), true, ""});
+      if (auto v = ev.scalar(model::quadraticForm(M)))
+        rep.add(secT, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
+    }
   }
 
   if (absolute) {
@@ -215,15 +227,13 @@ io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
                       false, ""});
     TrigMatrix Mdh = model::congruence(M, T, robot);
     rep.add(sec, Item{"/M_dh", "M_dh(theta) = T^T M(T theta) T", pr.matrix(Mdh, true, /*dh=*/true), false, ""});
-    if (ev.hasQ()) {
-      auto qn = ev.qNumbers();
-      if (qn) {
+    if (auto qn = ev.qNumbers()) {
+      Eigen::VectorXd theta = Tinv * Eigen::Map<const Eigen::VectorXd>(qn->data(), n);
+      problems::Evaluator evTh(c.common, n, theta);
+      if (auto num = evTh.matrix(Mdh)) {  // the numeric part only when M_dh has numbers
         rep.add(sec, Item{"/T", "T", Value::numberMatrix(Td), true, ""});
-        Eigen::VectorXd theta = Tinv * Eigen::Map<const Eigen::VectorXd>(qn->data(), n);
-        problems::Evaluator evTh(c.common, n, theta);
-        if (auto num = evTh.matrix(Mdh))
-          rep.add(sec, Item{"/M_dh", "M_dh at theta = T^-1 q", Value::numberMatrix(*num, true), true,
-                            "theta = " + problems::formatVector(theta)});
+        rep.add(sec, Item{"/M_dh", "M_dh at theta = T^-1 q", Value::numberMatrix(*num, true), true,
+                          "theta = " + problems::formatVector(theta)});
         rep.add(sec, Item{"/theta", "theta = T^-1 q", Value::numberVector(theta), true, ""});
       }
     }

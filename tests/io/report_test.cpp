@@ -1,0 +1,23 @@
+#include <catch2/catch.hpp>
+
+#include "robosolve/io/format.hpp"
+#include "robosolve/io/report.hpp"
+
+using namespace robosolve;
+using core::ex;
+
+TEST_CASE("JSON strings use SymPy's spelling without touching names", "[report]") {
+  ex a2 = core::sym("a_2"), pi1 = core::sym("Pi_1");
+  auto s3 = io::sympyString(GiNaC::sqrt(ex(3)) * core::sym("x"));
+  CHECK((s3 == "x*sqrt(3)" || s3 == "sqrt(3)*x"));
+  CHECK(io::sympyString(GiNaC::sqrt(a2)) == "a_2**(1/2)");
+  CHECK(io::sympyString(GiNaC::Pi * pi1) == "pi*Pi_1");
+  CHECK(io::sympyString(GiNaC::pow(core::sym("x"), 2)) == "x**2");
+}
+
+TEST_CASE("text expressions read as an examiner writes them", "[report]") {
+  ex m1 = core::sym("m1"), m2 = core::sym("m2"), l1 = core::sym("l1");
+  CHECK(io::formatText(GiNaC::Pi / 6) == "pi/6");
+  CHECK(io::formatText((m1 + 3 * m2) * GiNaC::pow(l1, 2) / 3) == "1/3*(m1 + 3*m2)*l1^2");
+  CHECK(io::formatLatex(GiNaC::Pi / 6) == "\\frac{\\pi}{6}");
+}
