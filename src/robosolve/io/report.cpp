@@ -321,9 +321,32 @@ nlohmann::json jsonValue(const Value& v) {
 std::string latexEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
+    if (c == '^') {
+      out += "\\textasciicircum{}";
+      continue;
+    }
     if (c == '_' || c == '&' || c == '%' || c == '#') out += '\\';
     out += c;
   }
+  return out;
+}
+
+// A person's label as TeX: M_dh(theta) -> M_{dh}(\theta), T^-1 -> T^{-1}, T1 -> T_{1}, qdot -> \dot{q}.
+std::string texLabel(const std::string& label) {
+  static const std::vector<std::pair<std::regex, std::string>> rules = {
+      {std::regex("\\|\\|([^|]*)\\|\\|"), "\\|$1\\|"},
+      {std::regex("\\btheta\\b"), "\\theta"},
+      {std::regex("\\bthetadot\\b"), "\\dot{\\theta}"},
+      {std::regex("\\bqdot\\b"), "\\dot{q}"},
+      {std::regex("\\bomega([0-9]+)\\b"), "\\omega_{$1}"},
+      {std::regex("\\^(-?[0-9A-Za-z]+)"), "^{$1}"},
+      {std::regex("\\b([A-Za-z])([0-9]+)\\b"), "$1_{$2}"},  // T1; before subscripts, so p_c1 stays p_{c1}
+      {std::regex("_([A-Za-z0-9+>]+)"), "_{$1}"},
+      {std::regex(" at "), "\\text{ at }"},
+      {std::regex("#"), "^{\\#}"},
+  };
+  std::string out = label;
+  for (const auto& [re, rep] : rules) out = std::regex_replace(out, re, rep);
   return out;
 }
 
@@ -425,7 +448,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
         }
         body += "\\end{pmatrix}";
       }
-      out += "\\[\n" + item.label + " = " + body + "\n\\]\n";
+      out += "\\[\n" + texLabel(item.label) + " = " + body + "\n\\]\n";
       if (std::string legend = nt.legendLine(); !legend.empty()) out += "where $" + legend + "$.\n\n";
       if (!item.note.empty()) out += latexEscape(item.note) + "\n\n";
     }
