@@ -26,10 +26,16 @@ void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root) {
   check(c.qdot, "qdot");
 }
 
-std::string jointTypes(const model::Robot& robot) {
+std::string jointTypes(const std::vector<bool>& prismatic) {
   std::string s;
-  for (const auto& j : robot.joints) s += j.type == model::JointType::Revolute ? 'R' : 'P';
+  for (bool p : prismatic) s += p ? 'P' : 'R';
   return s;
+}
+
+std::string jointTypes(const model::Robot& robot) {
+  std::vector<bool> prismatic;
+  for (const auto& j : robot.joints) prismatic.push_back(j.type == model::JointType::Prismatic);
+  return jointTypes(prismatic);
 }
 
 std::string formatVector(const Eigen::VectorXd& v, int decimals) {

@@ -24,6 +24,7 @@ void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root);
 
 /// "RRPR".
 std::string jointTypes(const model::Robot& robot);
+std::string jointTypes(const std::vector<bool>& prismatic);
 std::string formatVector(const Eigen::VectorXd& v, int decimals = 4);
 io::Value integerMatrix(const Eigen::MatrixXi& m);
 

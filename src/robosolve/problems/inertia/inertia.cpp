@@ -112,9 +112,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
     if (gm.prismatic[j]) groupBy.append(core::q(j));
   problems::Presenter pr(n, groupBy);
   problems::Evaluator ev(c.common, n);
-  std::string types;
-  for (bool p : gm.prismatic) types += p ? 'P' : 'R';
-  rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, types));
+  rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
   const std::string secM = "Inertia matrix";
   const Value Mshown = pr.matrix(gm.M, true);
   rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
