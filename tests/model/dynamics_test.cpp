@@ -244,3 +244,25 @@ TEST_CASE("the potential of a vertical 2R arm gives the textbook gravity vector"
   CHECK((g[0] - TrigPoly::fromEx(P("g0*((m1*dc1 + m2*l1)*cos(q1) + m2*dc2*cos(q1+q2))"), q)).isZero());
   CHECK((g[1] - TrigPoly::fromEx(P("g0*m2*dc2*cos(q1+q2)"), q)).isZero());
 }
+
+TEST_CASE("symbolic joint offsets give the same model as their numbers", "[dynamics]") {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (bool absolute : {false, true}) {
+    auto rc = testing::randomChain(rng, 3, true, absolute, true, /*symbolicOffsets=*/true);
+    TrigMatrix M = model::sumMatrices(model::linkInertiaMatrices(rc.robot));
+    auto inCoef = model::coefficientVariables(rc.robot);
+    auto cs = model::coriolisTerms(M, inCoef);
+    Eigen::VectorXd q(3), qd(3);
+    for (int i = 0; i < 3; ++i) q[i] = u(rng), qd[i] = u(rng);
+    model::NumericWorkspace ws(rc.numeric);
+    Eigen::MatrixXd Mn;
+    Eigen::VectorXd cn;
+    model::inertiaMatrix(rc.numeric, q, ws, Mn);
+    model::coriolisVector(rc.numeric, q, qd, ws, cn);
+    CHECK((evaluate(M, rc.values, q) - Mn).norm() < 1e-9 * (1 + Mn.norm()));
+    for (int i = 0; i < 3; ++i) CHECK(evaluate(cs.c[i], rc.values, q, &qd) == Approx(cn[i]).margin(1e-9));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) CHECK((M(i, j) - M(j, i)).isZero());
+  }
+}

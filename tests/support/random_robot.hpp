@@ -15,7 +15,8 @@ struct RandomChain {
   model::NumericRobot numeric;
 };
 
-inline RandomChain randomChain(std::mt19937& rng, int n, bool allowPrismatic, bool absolute, bool withOffsets = true) {
+inline RandomChain randomChain(std::mt19937& rng, int n, bool allowPrismatic, bool absolute, bool withOffsets = true,
+                               bool symbolicOffsets = false) {
   std::uniform_real_distribution<double> len(0.3, 1.5), mass(0.5, 4.0), off(-1.0, 1.0);
   std::bernoulli_distribution coin(0.35);
   RandomChain rc;
@@ -39,7 +40,7 @@ inline RandomChain randomChain(std::mt19937& rng, int n, bool allowPrismatic, bo
     j.dcy = param("dcy" + k, dcy);
     j.m = param("m" + k, m);
     j.I = param("I" + k, I);
-    j.offset = core::exactNumber(o);
+    j.offset = symbolicOffsets ? param("o" + k, o) : core::exactNumber(o);
     nj.l = l, nj.dc = dc, nj.dcy = dcy, nj.m = m, nj.I = I, nj.offset = o;
     rc.robot.joints.push_back(j);
     rc.numeric.joints.push_back(nj);
