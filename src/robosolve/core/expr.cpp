@@ -16,6 +16,7 @@
 namespace robosolve::core {
 namespace {
 
+// TeX as exams write parameters: m1 -> m_{1}, dc2 -> d_{c2}, Ic1 -> I_{c1}, mp -> m_{p}, alpha2 -> \alpha_{2}.
 std::string defaultTexName(const std::string& name) {
   static const std::set<std::string> greek = {"alpha", "beta",  "gamma", "delta", "epsilon", "zeta",
                                               "eta",   "theta", "iota",  "kappa", "lambda",  "mu",
@@ -24,9 +25,9 @@ std::string defaultTexName(const std::string& name) {
   size_t cut = name.size();
   while (cut > 0 && std::isdigit(static_cast<unsigned char>(name[cut - 1]))) --cut;
   std::string stem = name.substr(0, cut), digits = name.substr(cut);
-  if (greek.count(stem)) stem = "\\" + stem;
-  if (digits.empty() || stem.empty()) return stem.empty() ? name : stem;
-  return stem + "_{" + digits + "}";
+  if (greek.count(stem)) return "\\" + stem + (digits.empty() ? "" : "_{" + digits + "}");
+  if (name.find('_') != std::string::npos || stem.empty() || name.size() == 1) return name;
+  return name.substr(0, 1) + "_{" + name.substr(1) + "}";
 }
 
 std::unordered_map<std::string, symbol>& registry() {
