@@ -7,6 +7,7 @@
 #include <regex>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "robosolve/core/error.hpp"
@@ -373,7 +374,7 @@ TEST_CASE("robosolve pdgain --simulate writes the CSV and the SVG plot", "[pdgai
   std::remove(csv.c_str());
 }
 
-TEST_CASE("robosolve pdgain --latex and text print the seed; bad cases exit 1 naming the path", "[pdgain][cli]") {
+TEST_CASE("robosolve pdgain --latex and text print the seed, and bad cases exit 1 naming the path", "[pdgain][cli]") {
   auto t = testing::runRobosolve("pdgain " + kSeed);
   REQUIRE(t.status == 0);
   CHECK_THAT(t.out, Catch::Contains("K_P,2 > alpha"));
@@ -382,4 +383,108 @@ TEST_CASE("robosolve pdgain --latex and text print the seed; bad cases exit 1 na
   auto b = testing::runRobosolve("pdgain " + path);
   CHECK(b.status == 1);
   CHECK_THAT(b.err, Catch::StartsWith(path + ": robot.gravity: missing field"));
+}
+
+// ------------------------------------------------------------------- review: odd and huge input
+TEST_CASE("negative masses and inertias are refused naming the joint, the payload too", "[pdgain][errors]") {
+  CHECK(readError(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1}, {"m": -5, "l": 1}]}})") ==
+        "robot.joints[1].m: expected a nonnegative finite mass, got -5");
+  CHECK(readError(R"({"problem": "pdgain", "values": {"m2": -2}, "robot": {"gravity": [0, -9.81],
+                      "joints": [{"m": 1, "l": 1}, {"m": "m2", "l": 1}]}})") ==
+        "robot.joints[1].m: expected a nonnegative finite mass, got -2");
+  CHECK(readError(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1, "I": -1}]}})") ==
+        "robot.joints[0].I: expected a nonnegative finite inertia, got -1");
+  CHECK(readError(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1}],
+                      "payload": {"m": -1}}})") == "robot.payload.m: expected a nonnegative finite mass, got -1");
+  CHECK(readError(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": "m1", "l": 1}]}})").empty());
+}
+
+TEST_CASE("odd limits keys get one-line errors naming them: a huge joint number, a newline", "[pdgain][errors]") {
+  const std::string robot = R"("robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1}, {"type": "P", "m": 1}]})";
+  CHECK(readError(R"({"problem": "pdgain", "limits": {"q99999999999999999999": [0, 1]}, )" + robot + "}") ==
+        "limits.q99999999999999999999: the robot has 2 joints");
+  CHECK(readError(R"({"problem": "pdgain", "limits": {"q\n2": [0, 1]}, )" + robot + "}") ==
+        "limits[\"q\\n2\"]: expected a joint variable name q1..q2");
+  CHECK(readError(R"({"problem": "pdgain", "limits": {"q2": [0, "1e400"]}, )" + robot + "}") ==
+        "limits.q2: expected finite limits, got [0,\"1e400\"]");
+}
+
+TEST_CASE("gains, qd and q0 that are not finite numbers are refused naming the entry", "[pdgain][errors]") {
+  const std::string robot = R"("robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1}, {"m": 1, "l": 1}]})";
+  CHECK(readError(R"({"problem": "pdgain", "kp": ["1e400", 1], )" + robot + "}") ==
+        "kp[0]: expected a finite real number, got \"1e400\"");
+  CHECK_THAT(readError(R"({"problem": "pdgain", "kd": "1e999", )" + robot + "}"), Catch::StartsWith("kd: "));  // refused as it is read, or here
+  CHECK(readError(R"x({"problem": "pdgain", "qd": [0, "exp(10000)"], )x" + robot + "}") ==
+        R"x(qd[1]: expected a finite real number, got "exp(10000)")x");
+  CHECK(readError(R"({"problem": "pdgain", "kp": ["k", 1], )" + robot + "}").empty());  // symbolic: undecided, no error
+}
+
+TEST_CASE("numbers too large for floating point stop the numeric alpha with an error, not a broken note", "[pdgain][errors]") {
+  auto err = [](const std::string& text) {
+    try {
+      solveText(text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(err(R"({"problem": "pdgain", "robot": {"gravity": [0, -1e308], "joints": [{"m": 10, "l": 1, "dc": 0.5}]}})") ==
+        "robot: the coefficients of dg/dq are not finite real numbers with the case's values (too large for floating point, "
+        "or not real)");
+  CHECK_THAT(err(R"({"problem": "pdgain", "limits": {"q2": [0, 1e308]}, "robot": {"gravity": [0, -9.81],
+                     "joints": [{"m": 1, "l": 0, "dc": 0.3}, {"type": "P", "m": 1}]}})"),
+             Catch::StartsWith("limits: the numeric search for alpha fails with these numbers"));
+}
+
+TEST_CASE("kp_min is stated as sufficient, naming the joints that need only K_P,i > 0", "[pdgain][exam]") {
+  io::Report r = solveFile(kSeed);
+  CHECK(item(r, "/kp_min").note ==
+        "sufficient: K_P,min > kp_min (K_P,min the smallest diagonal element of K_P); by the per-joint conditions "
+        "below, joints 1, 3 need only K_P,i > 0");
+}
+
+TEST_CASE("a simulation that needs too many steps stops with an error naming duration, quickly", "[pdgain][errors][simulate]") {
+  pdgain::PdgainOptions sim;
+  sim.simulate = true;
+  std::string e;
+  try {
+    solveText(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1, "dc": 0.5, "I": 0.1}]},
+                  "qd": [0.5], "q0": [0], "kp": 50, "kd": 5, "duration": 1e9})",
+              sim);
+  } catch (const InputError& err) {
+    e = err.what();
+  }
+  CHECK_THAT(e, Catch::StartsWith("duration: the closed loop needs more than 4000000 forward-dynamics evaluations"));
+}
+
+TEST_CASE("a simulation that blows up numerically is an error, not nan results", "[pdgain][simulate]") {
+  pdgain::PdgainOptions sim;
+  sim.simulate = true;
+  CHECK_THROWS_WITH(solveText(R"({"problem": "pdgain", "robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1, "dc": 0.5, "I": 0.1}]},
+                                  "qd": [1e308], "q0": [0], "kp": 50, "kd": 5})",
+                              sim),
+                    Catch::StartsWith("simulation: the state is not finite at t = "));
+}
+
+TEST_CASE("an arm with more angles than the search handles gets the exact alpha = lambda_max(C), not an error",
+          "[pdgain][numeric]") {
+  const int n = pdgain::kMaxSearchCoordinates + 1;
+  json j = {{"problem", "pdgain"}, {"robot", {{"gravity", {0, -9.81}}, {"joints", json::array()}}}};
+  for (int i = 0; i < n; ++i) j["robot"]["joints"].push_back({{"l", 1}, {"dc", 0.5}, {"m", 1}});
+  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {});
+  // DH chain: theta_t = q1 + ... + qt with R_t = g0 (dc + (n - t) l) m, C = sum_t R_t a_t a_t^T.
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (int t = 1; t <= n; ++t) C.topLeftCorner(t, t).array() += 9.81 * (0.5 + (n - t));
+  const double lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C).eigenvalues().maxCoeff();
+  const io::Item& a = item(r, "/alpha", true);
+  CHECK(a.value.numbers(0, 0) == Approx(lam).epsilon(1e-12));
+  CHECK_THAT(a.note, Catch::Contains("lambda_max(C)"));
+  CHECK(item(r, "/kp_min", true).value.numbers(0, 0) == Approx(lam).epsilon(1e-12));
+}
+
+TEST_CASE("with limits a prismatic position in dg/dq is still said to have no global bound", "[pdgain][prismatic]") {
+  io::Report r = solveFile(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/pdgain/rp-limits.json");
+  CHECK(item(r, "/alpha_kind").value.texts[0] == "bound");
+  CHECK_THAT(item(r, "/alpha").note, Catch::StartsWith("dg/dq depends on the prismatic position q2: no global bound exists"));
+  CHECK_THAT(item(r, "/alpha").note, Catch::Contains("bound valid within the limits"));
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <Eigen/Eigenvalues>
@@ -145,4 +146,19 @@ TEST_CASE("the SVG canvas maps the world window with y up and escapes text", "[p
   auto t = io::svg::niceTicks(0, 1, 5);
   REQUIRE(t.size() == 6);
   CHECK(t[1] == Approx(0.2));
+}
+
+TEST_CASE("the simulation stops at its budget of forward-dynamics evaluations", "[pdgain][simulate]") {
+  const model::NumericRobot robot = pendulum(1, 0.5);
+  pdgain::SimulationSpec s;
+  s.qd = Eigen::VectorXd::Constant(1, 0.5);
+  s.q0 = Eigen::VectorXd::Zero(1);
+  s.kp = Eigen::VectorXd::Constant(1, 50);
+  s.kd = Eigen::VectorXd::Constant(1, 5);
+  s.maxEvaluations = 1000;
+  CHECK_THROWS_AS(pdgain::simulatePdGravity(robot, s), pdgain::SimulationBudgetError);
+  s.maxEvaluations = 4000000;
+  CHECK(pdgain::simulatePdGravity(robot, s).rhsEvaluations <= 4000000);
+  s.kp(0) = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_AS(pdgain::simulatePdGravity(robot, s), std::invalid_argument);
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/solve.hpp"
+#include "robosolve/problems/tasks/plot.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/random_robot.hpp"
 #include "support/run.hpp"
@@ -105,7 +107,7 @@ std::size_t count(const std::string& hay, const std::string& needle) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------ the exam
-TEST_CASE("ex2-tasks.json gives J_e(q) = (-s1 -s2 -s3 -s4; c1 c2 c3 c4) and J_t(q) = (-s1 -s2 0 0; c1 c2 0 0)",
+TEST_CASE("ex2-tasks.json gives J_e(q) = (-s1 -s2 -s3 -s4 | c1 c2 c3 c4) and J_t(q) = (-s1 -s2 0 0 | c1 c2 0 0)",
           "[tasks][exam]") {
   const auto& c = exam().c;
   REQUIRE(c.tasks.size() == 2);
@@ -125,7 +127,7 @@ TEST_CASE("ex2-tasks.json gives J_e(q) = (-s1 -s2 -s3 -s4; c1 c2 c3 c4) and J_t(
   CHECK_THAT(exam().text, Catch::Contains("[ c1   c2   c3   c4  ]"));
 }
 
-TEST_CASE("ex2-tasks.json has J_e(q0) = (0 -0.5 0.8660 0.8660; 1 0.8660 0.5 0.5) and J_t(q0) = (0 -0.5 0 0; 1 0.8660 0 0)",
+TEST_CASE("ex2-tasks.json has J_e(q0) = (0 -0.5 0.8660 0.8660 | 1 0.8660 0.5 0.5) and J_t(q0) = (0 -0.5 0 0 | 1 0.8660 0 0)",
           "[tasks][exam]") {
   const json& num = exam().j["numeric"]["jacobians"];
   checkVector(num["e"][0], {0, -0.5, 0.8660, 0.8660});
@@ -438,4 +440,136 @@ TEST_CASE("An angle task is drawn as an arc arrow and an explicit-J task only in
   CHECK(count(doc, "data-task=\"phi\"") == 2);
   CHECK_THAT(doc, Catch::Contains("elbow: explicit Jacobian (no point)"));
   std::remove(svg.c_str());
+}
+
+// ------------------------------------------------------------------ review: ranks, odd input, plot
+TEST_CASE("Every scheme reports the rank of J_k P_{k-1} at each of its levels, deficient or not", "[tasks][exam]") {
+  const json& sols = exam().j["numeric"]["solutions"];
+  REQUIRE(sols.size() == 5);
+  CHECK(sols[0]["projected_ranks"] == json::array({2}));     // e
+  CHECK(sols[1]["projected_ranks"] == json::array({2}));     // t
+  CHECK(sols[2]["projected_ranks"] == json::array({3}));     // e+t: the algorithmic singularity
+  CHECK(sols[3]["projected_ranks"] == json::array({2, 1}));  // e>t: J_t P_1 has rank 1
+  CHECK(sols[4]["projected_ranks"] == json::array({2, 1}));  // t>e: J_e P_1 has rank 1
+  CHECK_THAT(exam().text, Catch::Contains("rank per level (J_e, J_t P_1) = (2, 1)"));
+  CHECK_THAT(exam().text, Catch::Contains("rank per level (J_e) = (2)"));
+}
+
+TEST_CASE("An explicit Jacobian entry that cannot be evaluated at q (1/0, log 0) is an error at its entry", "[tasks][errors]") {
+  CHECK(errorOf(fourR(R"x([{"name": "a", "J": [[1, 0, 0, "1/sin(q1)"]], "v": [1]}])x")) ==
+        "tasks[0].J[0][3]: the entry cannot be evaluated at q: power::eval(): division by zero");
+  CHECK_THAT(errorOf(fourR(R"x([{"name": "a", "J": [["log(q1)", 0, 0, 0]], "v": [1]}])x")),
+             Catch::StartsWith("tasks[0].J[0][0]: the entry cannot be evaluated at q: "));
+}
+
+TEST_CASE("Jacobians or velocities too large for floating point are errors, never inf or nan results", "[tasks][errors]") {
+  CHECK(errorOf(fourR(R"([{"name": "a", "J": [[1e308, 1e308, 1e308, 1e308]], "v": [1]}])")) ==
+        "tasks[0].J: J_a at q is too large for floating point (its largest singular value overflows)");
+  // qdot = v / 1e-8 = 1e309 overflows.
+  CHECK_THAT(errorOf(fourR(R"([{"name": "a", "J": [[1e-8, 0, 0, 0]], "v": [1e301]}])")),
+             Catch::StartsWith("tasks: scheme 'a': the solution is not finite (overflow)"));
+}
+
+TEST_CASE("Large but finite errors have finite norms", "[tasks]") {
+  // e_b = -2e200: its square overflows, its norm does not.
+  std::vector<tasks::Task> ts = {{"a", Eigen::MatrixXd::Identity(1, 2), Eigen::VectorXd::Constant(1, 1e200)},
+                                 {"b", Eigen::MatrixXd::Identity(1, 2), Eigen::VectorXd::Constant(1, -1e200)}};
+  tasks::Solution s = tasks::taskPrioritySolve(ts, tasks::parseScheme("a", {"a", "b"}));
+  CHECK(s.errorNorms.at("b") == Approx(2e200));
+  CHECK(s.totalErrorNorm == Approx(2e200));
+}
+
+TEST_CASE("A scheme with a control or non-ASCII character gets a one-line message with it escaped", "[tasks][errors]") {
+  CHECK(errorOf(fourR(kExamTasks, R"("solve": ["e\u0000t"])")) == "solve[0]: unexpected character '\\x00' in scheme 'e\\x00t'");
+  CHECK(errorOf(fourR(kExamTasks, R"("solve": ["e\u2192t"])")) == "solve[0]: unexpected character '\u2192' in scheme 'e\u2192t'");
+  CHECK(errorOf(fourR(kExamTasks, R"("solve": ["e\nt"])")) == "solve[0]: missing '+' or '>' between 'e' and 't' in scheme 'e\\nt'");
+  CHECK(errorOf(fourR(kExamTasks, R"("solve": ["e\n>\tt"])")) == "(no error)");  // white space between names is fine
+}
+
+TEST_CASE("A task name with a newline is quoted JSON-escaped on one line", "[tasks][errors]") {
+  CHECK(errorOf(fourR(R"([{"name": "a\nb", "link": 4, "v": [1, 0]}])")) ==
+        "tasks[0].name: expected a name made of letters, digits and '_' (not starting with a digit), got \"a\\nb\"");
+}
+
+TEST_CASE("A link number beyond the range of long is out of range as it was written", "[tasks][errors]") {
+  CHECK(errorOf(fourR(R"([{"name": "e", "link": 18446744073709551615, "v": [1, 0]}])")) ==
+        "tasks[0].link: expected a link number from 1 to 4, got 18446744073709551615");
+}
+
+namespace {
+
+/// The polygons (arrow heads) inside the arrow group of one task: their largest extent in pixels.
+double largestHeadPx(const std::string& doc, const std::string& group) {
+  const auto g = doc.find(group);
+  REQUIRE(g != std::string::npos);
+  const auto end = doc.find("</g>", g);
+  const std::string body = doc.substr(g, end - g);
+  const std::regex poly(R"re(<polygon points="([^"]*)")re");
+  double largest = 0;
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), poly); it != std::sregex_iterator(); ++it) {
+    std::vector<double> xs, ys;
+    std::string pts = (*it)[1];
+    for (auto& c : pts)
+      if (c == ',') c = ' ';
+    std::istringstream in(pts);
+    double x, y;
+    while (in >> x >> y) xs.push_back(x), ys.push_back(y);
+    REQUIRE(xs.size() == 3);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) largest = std::max(largest, std::hypot(xs[i] - xs[j], ys[i] - ys[j]));
+  }
+  return largest;
+}
+
+}  // namespace
+
+TEST_CASE("An angle task's arc arrows end in a full-size head however short the arc's last segment", "[tasks][plot]") {
+  const std::string svg = "/tmp/robosolve_tasks_test_arc_" + std::to_string(::getpid()) + ".svg";
+  auto r = testing::runRobosolve("tasks --plot " + svg + " --plot-scheme e " + casePath("tasks/3r-damped-near-singular.json"));
+  REQUIRE(r.status == 0);
+  const std::string doc = testing::slurp(svg);
+  // The achieved arc of phi (-1.35 rad/s): before, its head was scaled to its last 1.3 px segment.
+  CHECK(largestHeadPx(doc, "class=\"task-arrow achieved\" data-task=\"phi\"") >= 8.0);
+  std::remove(svg.c_str());
+  auto q = testing::runRobosolve("tasks --plot " + svg + " --plot-scheme 'p>phi>elbow' " + casePath("tasks/4r-three-levels.json"));
+  REQUIRE(q.status == 0);
+  const std::string levels = testing::slurp(svg);
+  CHECK(largestHeadPx(levels, "class=\"task-arrow desired\" data-task=\"phi\"") >= 8.0);
+  std::remove(svg.c_str());
+}
+
+TEST_CASE("A task point's name is drawn away from its velocity arrow and from the link it sits on", "[tasks][plot]") {
+  // One link along x0 with a tip velocity up and to the right: the old fixed place of the name (up-right
+  // of the point) was on the arrow.
+  tasks::PlotInput in;
+  model::NumericJoint j;
+  j.l = 1.0;
+  in.robot.joints.push_back(j);
+  in.q = Eigen::VectorXd::Zero(1);
+  tasks::PlotTask t;
+  t.name = "e";
+  t.kind = tasks::TaskKind::LinkPoint;
+  t.link = 0;
+  t.at = 1.0;
+  t.v = Eigen::Vector2d(0.3, 0.3);
+  in.tasks.push_back(t);
+  const std::string doc = tasks::tasksPlotSvg(in);
+  std::smatch c, l;
+  REQUIRE(std::regex_search(doc, c, std::regex(R"re(<circle cx="([-0-9.]+)" cy="([-0-9.]+)" r="5")re")));
+  REQUIRE(std::regex_search(doc, l, std::regex(R"re(<text x="([-0-9.]+)" y="([-0-9.]+)" [^>]*>e</text>)re")));
+  const double dx = std::stod(l[1]) - std::stod(c[1]), dy = -(std::stod(l[2]) - std::stod(c[2]));  // y up
+  const double a = std::atan2(dy, dx);
+  const auto gap = [&](double b) { return std::fabs(std::remainder(a - b, 2 * M_PI)); };
+  CHECK(gap(M_PI / 4) > M_PI / 6);  // the arrow
+  CHECK(gap(0.0) > M_PI / 6);       // the link beyond the tip would be x0 too
+  CHECK(gap(M_PI) > M_PI / 6);      // the link itself
+}
+
+TEST_CASE("A given tolerance below the round-off of the Jacobians comes with a warning, a sensible one without", "[tasks]") {
+  auto notesOf = [](const std::string& text) {
+    json j = json::parse(text);
+    return io::toJson(problems::solveCase(io::Node(j, ""), "tasks", {}))["notes"].dump();
+  };
+  CHECK_THAT(notesOf(fourR(kExamTasks, R"("tolerance": 0)")), Catch::Contains("WARNING: the given tolerance is below the round-off"));
+  CHECK_THAT(notesOf(fourR(kExamTasks, R"("tolerance": 1e-6)")), !Catch::Contains("WARNING"));
 }

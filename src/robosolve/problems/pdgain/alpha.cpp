@@ -19,7 +19,7 @@ namespace robosolve::pdgain {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxCoordinates = 16;  // every box has 2^d vertices
+constexpr int kMaxCoordinates = kMaxSearchCoordinates;  // every box has 2^d vertices
 
 /// ||H||_2 with a reusable eigen solver (no allocation once the size is known).
 class NormEvaluator {
@@ -346,7 +346,8 @@ double spectralNorm(const Eigen::MatrixXd& H, bool symmetric) {
 AlphaResult maximizeSpectralNorm(const MatrixFunction& H, const std::vector<SearchCoordinate>& coords,
                                  const AlphaOptions& opt) {
   if (static_cast<int>(coords.size()) > kMaxCoordinates)
-    throw std::invalid_argument("maximizeSpectralNorm: at most " + std::to_string(kMaxCoordinates) + " coordinates");
+    throw TooManyCoordinatesError("maximizeSpectralNorm: at most " + std::to_string(kMaxCoordinates) + " coordinates, got " +
+                                  std::to_string(coords.size()));
   for (size_t j = 0; j < coords.size(); ++j) {
     const auto& c = coords[j];
     if (!std::isfinite(c.lo) || !std::isfinite(c.hi) || !(c.hi > c.lo))

@@ -17,6 +17,7 @@
 #include <array>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,8 +53,18 @@ struct AlphaResult {
 
 using MatrixFunction = std::function<void(const Eigen::VectorXd& x, Eigen::MatrixXd& H)>;
 
+/// The largest number of search coordinates (every box has 2^d vertices).
+constexpr int kMaxSearchCoordinates = 16;
+
+/// More than kMaxSearchCoordinates coordinates: the search is not attempted.
+class TooManyCoordinatesError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 /// max_x ||H(x)||_2 over the box of `coords` (none: H is evaluated once). Throws std::invalid_argument
-/// for an empty or non-finite interval, a negative or non-finite curvature, or more than 60 coordinates.
+/// for an empty or non-finite interval or a negative or non-finite curvature, TooManyCoordinatesError for
+/// more than kMaxSearchCoordinates coordinates.
 AlphaResult maximizeSpectralNorm(const MatrixFunction& H, const std::vector<SearchCoordinate>& coords,
                                  const AlphaOptions& opt = {});
 

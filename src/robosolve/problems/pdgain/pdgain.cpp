@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
@@ -119,6 +121,22 @@ PdgainCase readPdgainCase(const io::Node& root) {
     throw InputError(rn.childPath("gravity"),
                      "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
   const int n = c.robot.dof();
+  // Masses and inertias are nonnegative: a negative one makes U and M meaningless (and sqrt(c^2 + s^2) complex).
+  auto nonnegative = [&](const ex& e, const std::string& where, const char* what) {
+    auto x = numberOf(e, c.common.values);
+    if (x && (!(*x >= 0) || !std::isfinite(*x)))
+      throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmtNumber(*x)));
+  };
+  for (int i = 0; i < n; ++i) {
+    const auto& j = c.robot.joints[static_cast<size_t>(i)];
+    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
+    if (j.m) nonnegative(*j.m, jp + ".m", "mass");
+    nonnegative(j.I, jp + ".I", "inertia");
+  }
+  if (c.robot.payload) {
+    nonnegative(c.robot.payload->m, rn.childPath("payload") + ".m", "mass");
+    nonnegative(c.robot.payload->I, rn.childPath("payload") + ".I", "inertia");
+  }
   problems::checkJointVectors(c.common, n, root);
   auto jointVector = [&](const char* key, bool scalarForAll) -> std::optional<std::vector<ex>> {
     auto node = root.find(key);
@@ -132,11 +150,31 @@ PdgainCase readPdgainCase(const io::Node& root) {
       throw InputError(node->path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
     return v;
   };
+  // An entry without symbols must be a finite double ("1e400" is not); symbolic entries stay symbolic.
+  auto finiteEntries = [&](const std::optional<std::vector<ex>>& v, const char* key) {
+    if (!v) return;
+    io::Node node = root.at(key);
+    for (size_t i = 0; i < v->size(); ++i) {
+      const ex e = c.common.values.subs((*v)[i]);
+      if (!core::freeSymbols(e).empty()) continue;
+      double x;
+      if (!core::toDouble(e, x) || !std::isfinite(x)) {
+        const bool scalar = !node.json().is_array();
+        throw InputError(scalar ? node.path() : node.at(i).path(),
+                         "expected a finite real number, got " + (scalar ? node.json() : node.json()[i]).dump());
+      }
+    }
+  };
   c.qd = jointVector("qd", false);
   c.kp = jointVector("kp", true);
   c.kd = jointVector("kd", true);
   c.q0 = jointVector("q0", false);
   c.qdot0 = jointVector("qdot0", false);
+  finiteEntries(c.qd, "qd");
+  finiteEntries(c.kp, "kp");
+  finiteEntries(c.kd, "kd");
+  finiteEntries(c.q0, "q0");
+  finiteEntries(c.qdot0, "qdot0");
   if (auto d = root.find("duration")) {
     double T = d->number();
     if (!(T > 0)) throw InputError(d->path(), "expected a positive duration in seconds, got " + io::describe(d->json()));
@@ -145,12 +183,17 @@ PdgainCase readPdgainCase(const io::Node& root) {
   if (auto lim = root.find("limits")) {
     lim->requireObject();
     static const std::regex key("^q([1-9][0-9]*)$");
+    static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
     for (auto it = lim->json().begin(); it != lim->json().end(); ++it) {
-      io::Node ln(it.value(), lim->childPath(it.key()));
+      // A key that is not a name is quoted (JSON-escaped) in the path, so the message stays on one line.
+      const std::string where = std::regex_match(it.key(), ident) ? lim->childPath(it.key())
+                                                                 : lim->path() + "[" + nlohmann::json(it.key()).dump() + "]";
+      io::Node ln(it.value(), where);
       std::smatch m;
       if (!std::regex_match(it.key(), m, key))
         throw InputError(ln.path(), "expected a joint variable name q1..q" + std::to_string(n));
-      int j = std::stoi(m[1]) - 1;
+      const std::string digits = m[1];
+      const long j = digits.size() > 9 ? std::numeric_limits<long>::max() : std::stol(digits) - 1;  // no stoi overflow
       if (j >= n) throw InputError(ln.path(), fmt::format("the robot has {} joints", n));
       if (c.robot.joints[j].type != model::JointType::Prismatic)
         throw InputError(ln.path(), fmt::format("joint {} is revolute: limits apply to prismatic joints (the angles "
@@ -160,6 +203,12 @@ PdgainCase readPdgainCase(const io::Node& root) {
         throw InputError(ln.path(), "expected [lo, hi], got " + io::describe(ln.json()));
       ex lo = ln.at(0).scalar(), hi = ln.at(1).scalar();
       auto a = numberOf(lo, c.common.values), b = numberOf(hi, c.common.values);
+      // Without symbols a limit must be a finite double ("1e400" is not one).
+      const auto notFinite = [&](const ex& e, const std::optional<double>& x) {
+        return x ? !std::isfinite(*x) : core::freeSymbols(c.common.values.subs(e)).empty();
+      };
+      if (notFinite(lo, a) || notFinite(hi, b))
+        throw InputError(ln.path(), "expected finite limits, got " + ln.json().dump());
       if (a && b && !(*a < *b))
         throw InputError(ln.path(), fmt::format("expected lo < hi, got [{}, {}]", fmtNumber(*a), fmtNumber(*b)));
       c.limits[j] = {lo, hi};
@@ -280,28 +329,62 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
       ranges[p] = std::array<double, 2>{*lo, *hi};
     }
     if (Hn && rangesOk) {
-      TrigAlphaResult r = maximizeTrigNorm(*Hn, ranges, opt.alpha);
-      alphaNum = r.search.alpha;
-      alphaUpper = r.search.upperBound;
-      std::vector<std::string> free;
-      for (int j = 0; j < n; ++j)
-        if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
-      rep.add(secA, Item{"/alpha", "alpha", Value::number(r.search.alpha), true,
-                         fmt::format("global maximum of ||dg/dq|| over {}{}", sa.prismaticInH.empty() ? "all q" : "q within the limits",
-                                     r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
-                                                               r.angleCoordinates ? ": the independent angles a_t.q" : "")
-                                                 : "")});
-      std::string atNote = free.empty() ? "" : joinNames(free) + " do not enter dg/dq (any value; 0 shown)";
-      if (r.blocks > 1)
-        atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
-                              "blocks are set to 0",
-                              atNote.empty() ? "" : "; ", r.blocks);
-      rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::numberVector(r.q), true, atNote});
-      rep.add(secA, Item{"/alpha_upper", "certified upper bound", Value::number(r.search.upperBound), true,
-                         fmt::format("||dg/dq|| <= this for every q: branch and bound, {} boxes{}", r.search.boxes,
-                                     r.search.converged ? "" : " (stopped at its evaluation budget)")});
-      rep.add(secA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
-      if (auto sv = numberOf(sa.value, values)) {
+      TrigAlphaResult r;
+      const std::string numbersPath = childPath(c.path, sa.prismaticInH.empty() ? "robot" : "limits");
+      std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
+      try {
+        r = maximizeTrigNorm(*Hn, ranges, opt.alpha);
+      } catch (const TooManyCoordinatesError& e) {
+        tooLarge = e.what();
+      } catch (const std::invalid_argument& e) {  // curvature bounds that overflow: numbers too large
+        throw InputError(numbersPath, std::string("the numeric search for alpha fails with these numbers: ") + e.what());
+      }
+      if (tooLarge) {
+        // The structure still gives the exact maximum: alpha = lambda_max(C) (see structure.hpp).
+        std::optional<Eigen::MatrixXd> Cn;
+        if (sa.C) {
+          Cn = Eigen::MatrixXd(n, n);
+          for (int i = 0; i < n && Cn; ++i)
+            for (int j = 0; j < n && Cn; ++j)
+              if (auto x = numberOf((*sa.C)[static_cast<size_t>(i * n + j)], values))
+                (*Cn)(i, j) = *x;
+              else
+                Cn.reset();
+        }
+        if (Cn && Cn->allFinite()) {
+          const double lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*Cn, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+          alphaNum = alphaUpper = lam;
+          rep.add(secA, Item{"/alpha", "alpha", Value::number(lam), true,
+                             "lambda_max(C) with the case's numbers, the exact maximum of ||dg/dq|| by the structure "
+                             "above (the branch and bound was not run: " + *tooLarge + ")"});
+        } else {
+          rep.section(secA).notes.push_back("numeric alpha: not computed (" + *tooLarge + "); the symbolic alpha holds");
+        }
+      } else {
+        if (!std::isfinite(r.search.alpha) || !std::isfinite(r.search.upperBound))
+          throw InputError(numbersPath, "||dg/dq|| overflows floating point with these numbers (they are too large)");
+        alphaNum = r.search.alpha;
+        alphaUpper = r.search.upperBound;
+        std::vector<std::string> free;
+        for (int j = 0; j < n; ++j)
+          if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
+        rep.add(secA, Item{"/alpha", "alpha", Value::number(r.search.alpha), true,
+                           fmt::format("global maximum of ||dg/dq|| over {}{}", sa.prismaticInH.empty() ? "all q" : "q within the limits",
+                                       r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
+                                                                 r.angleCoordinates ? ": the independent angles a_t.q" : "")
+                                                   : "")});
+        std::string atNote = free.empty() ? "" : joinNames(free) + " do not enter dg/dq (any value; 0 shown)";
+        if (r.blocks > 1)
+          atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
+                                "blocks are set to 0",
+                                atNote.empty() ? "" : "; ", r.blocks);
+        rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::numberVector(r.q), true, atNote});
+        rep.add(secA, Item{"/alpha_upper", "certified upper bound", Value::number(r.search.upperBound), true,
+                           fmt::format("||dg/dq|| <= this for every q: branch and bound, {} boxes{}", r.search.boxes,
+                                       r.search.converged ? "" : " (stopped at its evaluation budget)")});
+        rep.add(secA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
+      }
+      if (auto sv = numberOf(sa.value, values); sv && alphaNum) {
         const double tol = 1e-7 * std::max(1.0, std::fabs(*alphaNum));
         if (sa.kind == AlphaKind::Exact && std::fabs(*sv - *alphaNum) > tol)
           rep.section(secA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
@@ -311,7 +394,13 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
           rep.section(secA).notes.push_back(fmt::format("the closed-form bound evaluates to {} (the true maximum is {})",
                                                         fmtNumber(*sv), fmtNumber(*alphaNum)));
       }
+    } else if (missing.empty()) {  // every symbol has a value, yet a coefficient is not a finite number
+      throw InputError(childPath(c.path, "robot"),
+                       "the coefficients of dg/dq are not finite real numbers with the case's values (too large "
+                       "for floating point, or not real)");
     } else {
+      std::sort(missing.begin(), missing.end());
+      missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
       rep.section(secA).notes.push_back("numeric alpha: needs a value for " + joinNames(missing));
     }
   }
@@ -323,11 +412,18 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   const ex alphaSym = unbounded ? ex(unboundedSymbol()) : sa.value;
   std::vector<ex> condSym;
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
-  if (unbounded)
+  if (unbounded) {
     rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
-  else
-    rep.add(secK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false,
-                       "the smallest diagonal element of K_P must exceed kp_min"});
+  } else {
+    std::vector<std::string> relaxed;  // joints whose row and column of dg/dq vanish: K_P,i > 0 is enough
+    for (int i = 0; i < n; ++i)
+      if (!sa.support[i]) relaxed.push_back(std::to_string(i + 1));
+    std::string note = "sufficient: K_P,min > kp_min (K_P,min the smallest diagonal element of K_P)";
+    if (anySupport && !relaxed.empty())
+      note += fmt::format("; by the per-joint conditions below, joint{} {} need{} only K_P,i > 0", relaxed.size() > 1 ? "s" : "",
+                          joinNames(relaxed), relaxed.size() > 1 ? "" : "s");
+    rep.add(secK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
+  }
   rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
   Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
   if (alphaNum) {
@@ -422,8 +518,12 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     Simulation sim;
     try {
       sim = simulatePdGravity(*nr, spec);
+    } catch (const SimulationBudgetError& e) {
+      throw InputError(childPath(c.path, "duration"), e.what());
     } catch (const std::domain_error& e) {
       throw UnsolvableError(std::string("simulation: ") + e.what());
+    } catch (const std::invalid_argument& e) {  // non-finite numbers in qd, kp, kd, q0 (sizes are checked above)
+      throw InputError(c.path, std::string("simulation: ") + e.what());
     }
     const double scale = std::max(1.0, spec.qd.norm());
     const bool settled = sim.finalError <= 1e-6 * scale && sim.finalSpeed <= 1e-6 * scale;

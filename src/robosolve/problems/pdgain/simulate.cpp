@@ -20,6 +20,7 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
   auto check = [&](const Eigen::VectorXd& v, const char* name) {
     if (v.size() != n)
       throw std::invalid_argument(fmt::format("simulatePdGravity: {} has {} entries, the robot {} joints", name, v.size(), n));
+    if (!v.allFinite()) throw std::invalid_argument(fmt::format("simulatePdGravity: {} has non-finite entries", name));
   };
   check(spec.qd, "qd");
   check(spec.kp, "kp");
@@ -30,13 +31,19 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
   if (!(spec.duration > 0) || !std::isfinite(spec.duration))
     throw std::invalid_argument("simulatePdGravity: the duration must be positive");
   if (spec.samples < 2) throw std::invalid_argument("simulatePdGravity: at least 2 samples");
+  if (spec.maxEvaluations < 1) throw std::invalid_argument("simulatePdGravity: the evaluation budget must be positive");
 
   model::NumericWorkspace ws(robot);
   Simulation sim;
   sim.gqd.resize(n);
   model::gravityVector(robot, spec.qd, ws, sim.gqd);
   Eigen::VectorXd q(n), qdot(n), tau(n), qddot(n);
-  auto system = [&](const State& x, State& dxdt, double /*t*/) {
+  if (!sim.gqd.allFinite()) throw std::domain_error("the feedforward g(qd) is not finite (overflow)");
+  auto system = [&](const State& x, State& dxdt, double t) {
+    if (sim.rhsEvaluations >= spec.maxEvaluations)
+      throw SimulationBudgetError(fmt::format("the closed loop needs more than {} forward-dynamics evaluations to reach "
+                                              "t = {:g} s (stopped at t = {:.6g} s): shorten the duration or lower the gains",
+                                              spec.maxEvaluations, spec.duration, t));
     for (int i = 0; i < n; ++i) {
       q[i] = x[i];
       qdot[i] = x[n + i];
@@ -49,6 +56,8 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
       dxdt[n + i] = qddot[i];
     }
   };
+  // Trial stages of a step may overflow (the error control then rejects the step and shrinks it), so only
+  // the accepted, sampled states are checked: a non-finite one means the closed loop blew up numerically.
   auto observer = [&](const State& x, double t) {
     sim.t.push_back(t);
     Eigen::VectorXd qs(n), vs(n);
@@ -56,7 +65,11 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
       qs[i] = x[i];
       vs[i] = x[n + i];
     }
-    sim.maxError = std::max(sim.maxError, (qs - spec.qd).norm());
+    if (!qs.allFinite() || !vs.allFinite())
+      throw std::domain_error(fmt::format("the state is not finite at t = {:.6g} s (overflow: the gains, qd, q0 or "
+                                          "the duration are too large)",
+                                          t));
+    sim.maxError = std::max(sim.maxError, (qs - spec.qd).stableNorm());
     sim.q.push_back(std::move(qs));
     sim.qdot.push_back(std::move(vs));
   };
@@ -73,8 +86,8 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
     sim.q.pop_back();
     sim.qdot.pop_back();
   }
-  sim.finalError = (sim.q.back() - spec.qd).norm();
-  sim.finalSpeed = sim.qdot.back().norm();
+  sim.finalError = (sim.q.back() - spec.qd).stableNorm();
+  sim.finalSpeed = sim.qdot.back().stableNorm();
   return sim;
 }
 

@@ -3,6 +3,7 @@
 //   M(q) qddot + c(q, qdot) + g(q) = tau,   tau = K_P (qd - q) - K_D qdot + g(qd)
 // integrated by Boost.Odeint's runge_kutta_dopri5 (dense output, error-controlled), with q(t) sampled at
 // equally spaced times; plus the CSV and the SVG plot of q(t) against qd.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,14 @@ struct SimulationSpec {
   double duration = 10.0;                 // seconds
   int samples = 1001;                     // sample times 0, T/(samples-1), ..., T
   double absTol = 1e-10, relTol = 1e-10;  // dopri5 error control
+  long maxEvaluations = 4000000;          // forward-dynamics budget (about a second): then SimulationBudgetError
+};
+
+/// The integration needs more forward-dynamics evaluations than SimulationSpec::maxEvaluations (a very long
+/// duration, or gains so high that the steps become tiny); the message says where it stopped.
+class SimulationBudgetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct Simulation {
@@ -29,8 +38,10 @@ struct Simulation {
   long rhsEvaluations = 0;   // forward-dynamics calls
 };
 
-/// Integrates the closed loop. Throws std::invalid_argument for sizes that do not match the robot or a
-/// non-positive duration / fewer than 2 samples, std::domain_error when M(q) is not positive definite.
+/// Integrates the closed loop. Throws std::invalid_argument for sizes that do not match the robot, non-finite
+/// entries, a non-positive duration / fewer than 2 samples; std::domain_error when M(q) is not positive
+/// definite or a sampled state is not finite (overflow: huge gains, qd, q0 or duration); SimulationBudgetError beyond
+/// spec.maxEvaluations forward-dynamics evaluations (so that no case can run for hours).
 Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec);
 
 /// "t,q1,...,qn,dq1,...,dqn" and one line per sample (17 significant digits).

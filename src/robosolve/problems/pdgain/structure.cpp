@@ -332,7 +332,8 @@ SymbolicAlpha symbolicAlpha(const TrigPoly& U, const TrigMatrix& H, const std::v
                                out.prismaticInH.size() > 1 ? "s" : "", names(out.prismaticInH), names(missing));
       return out;
     }
-    generalBound(L, fmt::format("dg/dq depends on the prismatic position{} {}: bound valid within the limits",
+    generalBound(L, fmt::format("dg/dq depends on the prismatic position{} {}: no global bound exists (||dg/dq|| "
+                                "grows with it); bound valid within the limits",
                                 out.prismaticInH.size() > 1 ? "s" : "", names(out.prismaticInH)));
     return out;
   }

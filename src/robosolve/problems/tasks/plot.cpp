@@ -41,20 +41,25 @@ std::string polygonPx(const std::vector<Vector2d>& pts, const std::string& fill,
   return fmt::format(R"(<polygon points="{}" fill="{}" stroke="{}" stroke-width="1"/>)", p, fill, stroke) + "\n";
 }
 
-/// An arc of radius r around c from angle a0 to a1 (radians, world frame) with an arrow head at a1.
+/// An arc of radius r around c from angle a0 to a1 (radians, world frame) with an arrow head at a1. The
+/// head is a full-size arrow head along the arc's end (the arc's last polyline segment is far shorter
+/// than a head, and an arrow over it alone would shrink the head to a dot).
 void arcArrow(svg::Canvas& cv, const Vector2d& c, double r, double a0, double a1, const svg::Style& s) {
-  const int steps = std::max(8, static_cast<int>(std::fabs(a1 - a0) / 0.05));
-  std::vector<Vector2d> pts;
-  for (int k = 0; k <= steps; ++k) {
-    double a = a0 + (a1 - a0) * k / steps;
-    pts.push_back(c + r * Vector2d(std::cos(a), std::sin(a)));
-  }
-  if (pts.size() < 3) return;
-  std::vector<Vector2d> body(pts.begin(), pts.end() - 1);
-  cv.polyline(body, s);
-  const Vector2d& from = pts[pts.size() - 2];
-  const Vector2d& to = pts.back();
-  cv.arrow(from.x(), from.y(), to.x(), to.y(), s, 10.0);
+  constexpr double kHeadPx = 10.0;
+  const double pxPerUnit = (cv.toPixel(1, 0) - cv.toPixel(0, 0)).norm();
+  const double sweep = a1 - a0;
+  if (!(r > 0) || !(pxPerUnit > 0) || std::fabs(sweep) * r * pxPerUnit < 1.0) return;  // nothing to see
+  // The head spans the angle of a chord of kHeadPx / 0.6 pixels (svg::Canvas::arrow draws a head of at most
+  // 0.6 times its length), at most the whole arc.
+  const double headAngle = std::min(std::fabs(sweep), kHeadPx / 0.6 / (r * pxPerUnit));
+  const double aHead = a1 - std::copysign(headAngle, sweep);
+  const auto at = [&](double a) { return Vector2d(c + r * Vector2d(std::cos(a), std::sin(a))); };
+  const int steps = std::max(8, static_cast<int>(std::fabs(aHead - a0) / 0.05));
+  std::vector<Vector2d> body;
+  for (int k = 0; k <= steps; ++k) body.push_back(at(a0 + (aHead - a0) * k / steps));
+  if (std::fabs(aHead - a0) > 0) cv.polyline(body, s);
+  const Vector2d from = at(aHead), to = at(a1);
+  cv.arrow(from.x(), from.y(), to.x(), to.y(), s, kHeadPx);
 }
 
 /// The largest 1, 2 or 5 times a power of ten that is at most x (x > 0).
@@ -206,8 +211,28 @@ std::string tasksPlotSvg(const PlotInput& in) {
         cv.arrow(p.x(), p.y(), a.x(), a.y(), achieved, 12.0);
         cv.raw("</g>\n");
       }
-      const Vector2d lp = cv.toPixel(p);
-      cv.textPx(lp.x() + 9, lp.y() - 9, t.name, {14.0, "start", color(i)});
+      // The name beside the point in the direction (of 8) farthest from its arrows and from the links
+      // that meet there, so that neither an arrow nor a link runs through it.
+      std::vector<double> taken;
+      const auto addDir = [&](const Vector2d& d) {
+        if (d.norm() > 1e-12) taken.push_back(std::atan2(d.y(), d.x()));
+      };
+      addDir(t.v.head<2>());
+      if (t.achieved) addDir(t.achieved->head<2>());
+      const std::size_t k = static_cast<std::size_t>(t.link);
+      taken.push_back(g.phi[k]);
+      taken.push_back(g.phi[k] + M_PI);
+      if (k + 1 < g.phi.size()) taken.push_back(g.phi[k + 1]);
+      if (k > 0) taken.push_back(g.phi[k - 1] + M_PI);
+      double best = M_PI / 4, bestGap = -1;
+      for (int d = 0; d < 8; ++d) {
+        const double a = M_PI / 4 * (d + 1);  // 45 deg (up-right) first: it wins ties
+        double gap = M_PI;
+        for (double b : taken) gap = std::min(gap, std::fabs(std::remainder(a - b, 2 * M_PI)));
+        if (gap > bestGap + 1e-9) bestGap = gap, best = a;
+      }
+      const Vector2d lp = cv.toPixel(p) + 15.0 * Vector2d(std::cos(best), -std::sin(best));
+      cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
     } else {  // an angle task: arcs around the link's joint, from the link's direction
       const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
       const double a0 = g.phi[static_cast<std::size_t>(t.link)], r = arcRadius(t.link), a1 = a0 + sweep(t.v[0]);
@@ -219,8 +244,13 @@ std::string tasksPlotSvg(const PlotInput& in) {
         arcArrow(cv, c, 1.3 * r, a0, a0 + sweep((*t.achieved)[0]), achieved);
         cv.raw("</g>\n");
       }
-      // The label outside the arc, at its middle.
-      const double am = 0.5 * (a0 + a1);
+      // The label outside the arc, at its middle (the achieved arc's when the desired one is too short to
+      // hold it, else beside the link, never on it).
+      double am = 0.5 * (a0 + a1);
+      if (std::fabs(a1 - a0) < 0.5) {
+        const double ach = t.achieved ? sweep((*t.achieved)[0]) : 0.0;
+        am = std::fabs(ach) >= 0.5 ? a0 + 0.5 * ach : a0 + (a1 >= a0 ? 0.5 : -0.5);
+      }
       const Vector2d lp = cv.toPixel(c + 1.55 * r * Vector2d(std::cos(am), std::sin(am)));
       cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <regex>
 #include <stdexcept>
@@ -436,12 +437,27 @@ void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& e
   else
     rep.notes.push_back(fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof));
   rep.notes.push_back("configuration " + ev.qNote());
-  if (c.options.tolerance)
+  if (c.options.tolerance) {
     rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",
                                     *c.options.tolerance));
-  else
+    // Below the round-off of the Jacobians, a projected J_k P_{k-1} that is zero in exact arithmetic
+    // (~1e-16) counts as rank > 0 and is inverted into huge joint velocities.
+    double sigmaMax = 0;
+    Eigen::Index size = 1;
+    for (const auto& t : s.tasks) {
+      sigmaMax = std::max(sigmaMax, core::largestSingularValue(t.J));
+      size = std::max({size, t.J.rows(), t.J.cols()});
+    }
+    const double roundoff = std::numeric_limits<double>::epsilon() * static_cast<double>(size) * std::max(1.0, sigmaMax);
+    if (*c.options.tolerance < roundoff)
+      rep.notes.push_back(fmt::format("WARNING: the given tolerance is below the round-off level {:.3g} of these "
+                                      "Jacobians: singular values that are zero in exact arithmetic may be inverted "
+                                      "(huge qdot)",
+                                      roundoff));
+  } else {
     rep.notes.push_back(
         fmt::format("rank tolerance {:.3g} = 1e-9 max(1, largest singular value of the task Jacobians)", s.tol));
+  }
   if (c.options.damping)
     rep.notes.push_back(fmt::format("damped least squares in the level updates: lambda = {}", *c.options.damping));
   if (c.options.weights) {
@@ -546,19 +562,6 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
                                             sol.scheme.text));
     rep.add(sec, Item{base + "/thetadot", "thetadot = T^-1 qdot", Value::numberVector(thetadot), true, "DH joint rates"});
   }
-  {  // the rank of J_k P_{k-1} at every level (level 1: J_1 itself), whether or not it is deficient
-    std::vector<std::string> labels;
-    Eigen::VectorXd ranks(static_cast<Eigen::Index>(sol.levels.size()));
-    for (std::size_t k = 0; k < sol.levels.size(); ++k) {
-      const std::string J = levelLabel("J", sol.levels[k].tasks);
-      labels.push_back(k == 0 ? J : fmt::format("{} P_{}", J, k));
-      ranks[static_cast<Eigen::Index>(k)] = sol.levels[k].rankProj;
-    }
-    Value v = Value::numberVector(ranks);
-    v.kind = Value::Kind::Integer;
-    rep.add(sec, Item{base + "/projected_ranks", "rank per level (" + join(labels, ", ") + ")", v, true,
-                      sol.levels.size() > 1 ? "rank of J_k P_{k-1}, the part of level k left by the levels above" : ""});
-  }
   std::vector<std::string> all;
   for (const auto& t : c.tasks) {
     rep.add(sec, Item{base + "/errors/" + t.name, fmt::format("{} = {} - {} qdot", sub("e", t.name), sub("v", t.name), sub("J", t.name)),
@@ -570,6 +573,19 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
                       true, ""});
   rep.add(sec, Item{base + "/total_error_norm", "||e||", Value::number(sol.totalErrorNorm), true,
                     all.size() > 1 ? "e = (" + join(all, "; ") + ")" : ""});
+  {  // the rank of J_k P_{k-1} at every level (level 1: J_1 itself), whether or not it is deficient
+    std::vector<std::string> labels;
+    Eigen::VectorXd ranks(static_cast<Eigen::Index>(sol.levels.size()));
+    for (std::size_t k = 0; k < sol.levels.size(); ++k) {
+      const std::string J = levelLabel("J", sol.levels[k].tasks);
+      labels.push_back(k == 0 ? J : fmt::format("{} P_{}", J, k));
+      ranks[static_cast<Eigen::Index>(k)] = sol.levels[k].rankProj;
+    }
+    Value v = Value::numberVector(ranks);
+    v.kind = Value::Kind::Integer;
+    rep.add(sec, Item{base + "/projected_ranks", "rank per level (" + join(labels, ", ") + ")", v, true,
+                      sol.levels.size() > 1 ? "level k: rank of J_k P_{k-1}, what the levels above leave of it" : ""});
+  }
   for (const auto& note : sol.notes) rep.section(sec).notes.push_back(note);
 }
 
