@@ -83,15 +83,17 @@ int main(int argc, char** argv) {
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")->check(CLI::Range(0, 17));
     sub->add_option("--notation", notation, "exam (c1, s12, c_{2-1}) or full (cos(q1), ...)")
         ->check(CLI::IsMember({"exam", "full"}));
-    sub->add_flag("--steps", opt.steps, "show the derivation, step by step");
   };
+  auto steps = [&](CLI::App* sub) { sub->add_flag("--steps", opt.steps, "show the derivation, step by step"); };
 
   auto* inertia = app.add_subcommand("inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g");
   common(inertia);
+  steps(inertia);
   inertia->add_flag("--dynamics", opt.dynamics, "also c(q, qdot), S(q, qdot) and g(q)");
 
   auto* tasks = app.add_subcommand("tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority");
   common(tasks);
+  steps(tasks);
   tasks->add_option("--plot", opt.plot, "draw the robot at q with the task velocities into this SVG file");
   tasks->add_option("--plot-scheme", opt.plotScheme, "with --plot: also draw the velocities that this scheme yields");
 
@@ -103,6 +105,7 @@ int main(int argc, char** argv) {
 
   auto* solve = app.add_subcommand("solve", "solve case files of any problem kind (batch)");
   common(solve);
+  steps(solve);
   solve->add_flag("--dynamics", opt.dynamics, "inertia cases: also c(q, qdot), S(q, qdot) and g(q)");
 
   try {

@@ -111,3 +111,16 @@ TEST_CASE("joint variables cannot be robot parameters or values", "[case]") {
   CHECK(errorOf(R"({"problem": "inertia", "values": {"q1": 0}, "robot": {"joints": [{"m": 1}]}})") ==
         "values.q1: q1 is a joint variable: give it in \"q\" (or \"qdot\", \"qd\")");
 }
+
+TEST_CASE("messages stay on one line whatever the keys and strings hold", "[case]") {
+  std::string e = errorOf("{\"problem\": \"inertia\", \"fo\\no\": 1, \"robot\": {\"joints\": [{\"m\": 1}]}}");
+  CHECK(e.find('\n') == std::string::npos);
+  CHECK_THAT(e, Catch::StartsWith("fo\\no: unknown field"));
+  std::string p = errorOf("{\"problem\": \"inertia\", \"robot\": {\"joints\": [{\"m\": \"a\\nb\"}]}}");
+  CHECK(p.find('\n') == std::string::npos);
+}
+
+TEST_CASE("joint positions too large for double precision trigonometry are refused", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "q": [1e308], "robot": {"joints": [{"m": 1, "l": 1}]}})") ==
+        "q[0]: too large for a joint position (|q| <= 1e6)");
+}

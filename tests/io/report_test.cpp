@@ -11,7 +11,8 @@ TEST_CASE("JSON strings use SymPy's spelling without touching names", "[report]"
   auto s3 = io::sympyString(GiNaC::sqrt(ex(3)) * core::sym("x"));
   CHECK((s3 == "x*sqrt(3)" || s3 == "sqrt(3)*x"));
   CHECK(io::sympyString(GiNaC::sqrt(a2)) == "a_2**(1/2)");
-  CHECK(io::sympyString(GiNaC::Pi * pi1) == "pi*Pi_1");
+  auto sp = io::sympyString(GiNaC::Pi * pi1);
+  CHECK((sp == "pi*Pi_1" || sp == "Pi_1*pi"));
   CHECK(io::sympyString(GiNaC::pow(core::sym("x"), 2)) == "x**2");
 }
 

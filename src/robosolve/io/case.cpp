@@ -1,6 +1,7 @@
 #include "robosolve/io/case.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -102,6 +103,8 @@ bool Node::boolean() const {
 long Node::integer() const {
   if (!j_->is_number_integer() && !j_->is_number_unsigned())
     throw InputError(path_, "expected an integer, got " + describe(*j_));
+  if (j_->is_number_unsigned() && j_->get<unsigned long long>() > static_cast<unsigned long long>(LONG_MAX))
+    throw InputError(path_, "integer out of range: " + j_->dump());
   return j_->get<long>();
 }
 

@@ -1,6 +1,9 @@
 #include "robosolve/io/format.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
 #include <cctype>
 #include <sstream>
 #include <vector>
@@ -254,5 +257,12 @@ std::string print(const ex& e, const Style& st, bool) {
 
 std::string formatText(const core::ex& e) { return print(e, Style{false}); }
 std::string formatLatex(const core::ex& e) { return print(e, Style{true}); }
+
+std::string formatNumber(double x, int decimals) {
+  if (std::isnan(x)) return "nan";
+  if (std::fabs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0.0;
+  if (std::fabs(x) >= 1e9) return fmt::format("{:.{}e}", x, decimals);  // not a 300-digit integer
+  return fmt::format("{:.{}f}", x, decimals);
+}
 
 }  // namespace robosolve::io

@@ -11,4 +11,7 @@ namespace robosolve::io {
 std::string formatText(const core::ex& e);
 std::string formatLatex(const core::ex& e);
 
+/// A number with `decimals` decimals; tiny values print as 0, huge ones in scientific notation.
+std::string formatNumber(double x, int decimals);
+
 }  // namespace robosolve::io

@@ -201,11 +201,6 @@ struct Notation {
 std::string textOf(const ex& e, Notation& nt) { return formatText(nt.convert(e)); }
 std::string latexOf(const ex& e, Notation& nt) { return formatLatex(nt.convert(e)); }
 
-std::string numberText(double x, int precision) {
-  if (std::isnan(x)) return "nan";
-  if (std::fabs(x) < 0.5 * std::pow(10.0, -precision)) x = 0.0;
-  return fmt::format("{:.{}f}", x, precision);
-}
 
 std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Notation& nt, bool latex) {
   std::vector<std::string> cells;
@@ -217,7 +212,7 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
         cells.push_back(v.kind == Value::Kind::Integer ? fmt::format("{}", static_cast<long>(v.numbers(i, j)))
-                                                       : numberText(v.numbers(i, j), opt.precision));
+                                                       : formatNumber(v.numbers(i, j), opt.precision));
   }
   return cells;
 }

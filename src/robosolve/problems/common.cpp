@@ -24,6 +24,13 @@ void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root) {
   };
   check(c.q, "q");
   check(c.qdot, "qdot");
+  // sin and cos of huge numbers lose every digit in double precision: say so rather than print noise
+  if (c.q)
+    for (size_t i = 0; i < c.q->size(); ++i) {
+      double x;
+      if (core::toDouble(c.values.subs((*c.q)[i]), x) && std::fabs(x) > 1e6)
+        throw InputError(fmt::format("{}[{}]", root.childPath("q"), i), "too large for a joint position (|q| <= 1e6)");
+    }
 }
 
 std::string jointTypes(const std::vector<bool>& prismatic) {
@@ -40,10 +47,7 @@ std::string jointTypes(const model::Robot& robot) {
 
 std::string formatVector(const Eigen::VectorXd& v, int decimals) {
   std::string out;
-  for (int i = 0; i < v.size(); ++i) {
-    double x = std::fabs(v[i]) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v[i];
-    out += (i ? ", " : "") + fmt::format("{:.{}f}", x, decimals);
-  }
+  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::formatNumber(v[i], decimals);
   return "(" + out + ")";
 }
 
