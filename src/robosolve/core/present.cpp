@@ -168,15 +168,7 @@ ex ExamForm::trig(const TrigPoly& p, const std::vector<symbol>& vars) const {
         coeff = GiNaC::add(sum);
       }
     }
-    if (k.isConstant()) {
-      parts.push_back(coeff);
-      continue;
-    }
-    GiNaC::exvector lin;
-    for (size_t i = 0; i < k.angle.size(); ++i)
-      if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
-    ex arg = GiNaC::add(lin);
-    parts.push_back(coeff * (k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg)));
+    parts.push_back(coeff * waveOf(k, vars));
   }
   return GiNaC::add(parts);
 }

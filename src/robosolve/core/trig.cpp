@@ -267,19 +267,17 @@ TrigPoly TrigPoly::changeAngles(const Eigen::MatrixXi& T) const {
 ex TrigPoly::toEx(const std::vector<symbol>& vars) const {
   GiNaC::exvector parts;
   parts.reserve(terms_.size());
-  for (const auto& [k, c0] : terms_) {
-    ex c = k.rates.empty() ? c0 : c0 * rateMonomial(k.rates);
-    if (k.isConstant()) {
-      parts.push_back(c);
-      continue;
-    }
-    GiNaC::exvector lin;
-    for (size_t i = 0; i < k.angle.size(); ++i)
-      if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
-    ex arg = GiNaC::add(lin);
-    parts.push_back(c * (k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg)));
-  }
+  for (const auto& [k, c] : terms_) parts.push_back(c * rateMonomial(k.rates) * waveOf(k, vars));
   return GiNaC::add(parts);
+}
+
+ex waveOf(const TrigKey& k, const std::vector<symbol>& vars) {
+  if (k.isConstant()) return 1;
+  GiNaC::exvector lin;
+  for (size_t i = 0; i < k.angle.size(); ++i)
+    if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
+  ex arg = GiNaC::add(lin);
+  return k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg);
 }
 
 ex TrigPoly::atAngles(const std::vector<ex>& values) const {

@@ -114,6 +114,9 @@ class TrigPoly {
   Terms terms_;
 };
 
+/// cos(a.vars) or sin(a.vars) of a key (1 for a constant), without its rates.
+ex waveOf(const TrigKey& k, const std::vector<symbol>& vars);
+
 /// dq^r as an expression.
 ex rateMonomial(const RateExponents& r);
 
