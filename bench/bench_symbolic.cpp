@@ -5,20 +5,7 @@
 
 using namespace robosolve;
 
-static model::Robot chain(int n, model::Coordinates coords) {
-  model::Robot r;
-  r.coordinates = coords;
-  for (int i = 1; i <= n; ++i) {
-    model::Joint j;
-    std::string k = std::to_string(i);
-    j.l = core::sym("l" + k);
-    j.dc = core::sym("dc" + k);
-    j.m = core::sym("m" + k);
-    j.I = core::sym("I" + k);
-    r.joints.push_back(j);
-  }
-  return r;
-}
+static model::Robot chain(int n, model::Coordinates coords) { return model::genericRevoluteChain(n, coords); }
 
 static void inertiaMatrix(benchmark::State& st, model::Coordinates coords) {
   model::Robot r = chain(static_cast<int>(st.range(0)), coords);

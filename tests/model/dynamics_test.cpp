@@ -19,20 +19,7 @@ namespace {
 
 ex P(const std::string& s) { return core::parseExpression(s, "test"); }
 
-model::Robot seedRobot(int n, model::Coordinates coords) {
-  model::Robot r;
-  r.coordinates = coords;
-  for (int i = 1; i <= n; ++i) {
-    model::Joint j;
-    std::string k = std::to_string(i);
-    j.l = core::sym("l" + k);
-    j.dc = core::sym("dc" + k);
-    j.m = core::sym("m" + k);
-    j.I = core::sym("Ic" + k);
-    r.joints.push_back(j);
-  }
-  return r;
-}
+model::Robot seedRobot(int n, model::Coordinates coords) { return model::genericRevoluteChain(n, coords, "Ic"); }
 
 // True when a - b is identically zero as a trigonometric polynomial in q (and th).
 bool identical(const ex& a, const ex& b, int n) {

@@ -9,6 +9,7 @@
 // A payload is a body at p_{n+1}, rigidly attached to link n (its energy is part of T_n).
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "robosolve/core/expr.hpp"
@@ -37,6 +38,10 @@ struct Robot {
   std::optional<Payload> payload;
   int dof() const { return static_cast<int>(joints.size()); }
 };
+
+/// The exam's generic nR chain: link i has symbolic length l<i>, CoM distance dc<i> on the link axis,
+/// mass m<i> and inertia <inertia><i> (e.g. "Ic" gives Ic1, Ic2, ...).
+Robot genericRevoluteChain(int n, Coordinates coordinates, const std::string& inertia = "I");
 
 /// The same chain with every parameter a number: the input of the numeric (CAS-free) algorithms.
 struct NumericJoint {
