@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   common(inertia);
   steps(inertia);
   inertia->add_flag("--dynamics", opt.dynamics, "also c(q, qdot), S(q, qdot) and g(q)");
+  inertia->add_option("--plot", opt.plot, "draw the robot at q into this SVG file");
 
   auto* tasks = app.add_subcommand("tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority");
   common(tasks);

@@ -17,7 +17,7 @@ const std::vector<std::pair<std::string, Solver>>& solvers() {
   static const std::vector<std::pair<std::string, Solver>> table = {
       {"inertia",
        [](const io::Node& root, const SolveOptions& o) {
-         return inertia::solveInertia(inertia::readInertiaCase(root), {o.dynamics, o.steps});
+         return inertia::solveInertia(inertia::readInertiaCase(root), {o.dynamics, o.steps, o.plot});
        }},
       {"tasks",
        [](const io::Node& root, const SolveOptions& o) {

@@ -177,3 +177,20 @@ TEST_CASE("the derivation comes before the assembled inertia matrix", "[inertia]
   REQUIRE(rep.sections.size() > 1);
   CHECK(rep.sections[0].title.find("Derivation") == 0);
 }
+
+TEST_CASE("inertia --plot draws the robot at q and refuses a robot without numbers", "[inertia]") {
+  std::string svg = "/tmp/robosolve_inertia_plot.svg";
+  std::remove(svg.c_str());
+  json j = json::parse(kTwoR);
+  io::Node root(j, "");
+  inertia::InertiaOptions opt;
+  opt.plot = svg;
+  inertia::solveInertia(inertia::readInertiaCase(root), opt);
+  std::string doc = testing::slurp(svg);
+  CHECK(doc.find("<svg") != std::string::npos);
+  CHECK(doc.find("robot at q") != std::string::npos);
+  json sym = json::parse(R"({"problem": "inertia", "robot": {"joints": [{"l": "l1", "m": 1}]}, "q": [0]})");
+  io::Node r2(sym, "");
+  CHECK_THROWS_WITH(inertia::solveInertia(inertia::readInertiaCase(r2), opt),
+                    "robot: --plot: every length, offset and mass needs a value to draw the robot");
+}

@@ -19,7 +19,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/solve.hpp"
-#include "robosolve/problems/tasks/plot.hpp"
+#include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/random_robot.hpp"
 #include "support/run.hpp"
@@ -541,19 +541,19 @@ TEST_CASE("An angle task's arc arrows end in a full-size head however short the 
 TEST_CASE("A task point's name is drawn away from its velocity arrow and from the link it sits on", "[tasks][plot]") {
   // One link along x0 with a tip velocity up and to the right: the old fixed place of the name (up-right
   // of the point) was on the arrow.
-  tasks::PlotInput in;
+  problems::PlotInput in;
   model::NumericJoint j;
   j.l = 1.0;
   in.robot.joints.push_back(j);
   in.q = Eigen::VectorXd::Zero(1);
-  tasks::PlotTask t;
+  problems::PlotTask t;
   t.name = "e";
-  t.kind = tasks::TaskKind::LinkPoint;
+  t.kind = problems::PictureMark::Point;
   t.link = 0;
   t.at = 1.0;
   t.v = Eigen::Vector2d(0.3, 0.3);
   in.tasks.push_back(t);
-  const std::string doc = tasks::tasksPlotSvg(in);
+  const std::string doc = problems::robotPictureSvg(in);
   std::smatch c, l;
   REQUIRE(std::regex_search(doc, c, std::regex(R"re(<circle cx="([-0-9.]+)" cy="([-0-9.]+)" r="5")re")));
   REQUIRE(std::regex_search(doc, l, std::regex(R"re(<text x="([-0-9.]+)" y="([-0-9.]+)" [^>]*>e</text>)re")));

@@ -7,6 +7,7 @@
 #include "robosolve/core/present.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/problems/common.hpp"
+#include "robosolve/problems/robot_picture.hpp"
 
 namespace robosolve::inertia {
 
@@ -145,7 +146,31 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
 
 }  // namespace
 
+namespace {
+
+void drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
+  if (c.given) throw InputError("model", "--plot: a given model has no robot to draw");
+  auto nr = io::numericRobot(c.robot, c.common.values);
+  if (!nr) throw InputError("robot", "--plot: every length, offset and mass needs a value to draw the robot");
+  auto qn = ev.qNumbers();
+  if (!qn) throw InputError("q", "--plot: the robot is drawn at q, which needs numeric entries");
+  problems::PlotInput in;
+  in.robot = *nr;
+  in.q = Eigen::Map<const Eigen::VectorXd>(qn->data(), static_cast<Eigen::Index>(qn->size()));
+  in.title = c.common.name.empty() ? "the robot at q" : c.common.name;
+  try {
+    problems::writeRobotPicture(path, in);
+  } catch (const std::runtime_error& e) {
+    throw InputError("", std::string("--plot: ") + e.what());
+  }
+}
+
+}  // namespace
+
 io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
+  if (!opt.plot.empty()) {
+    drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot);
+  }
   if (c.given) return solveGivenModel(c, opt);
   const model::Robot& robot = c.robot;
   const int n = robot.dof();

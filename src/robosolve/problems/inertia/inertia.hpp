@@ -2,6 +2,7 @@
 // `inertia`: M(q) of a planar chain, kinetic energy per link, the DH <-> absolute change of
 // coordinates, and (with dynamics) c(q, qdot), S(q, qdot) and g(q).
 #include <optional>
+#include <string>
 
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
@@ -28,6 +29,7 @@ struct InertiaCase {
 struct InertiaOptions {
   bool dynamics = false;  // also c, S, g (or the case's "dynamics": true)
   bool steps = false;     // the derivation: p_ci, v_ci, omega_i, T_i per link
+  std::string plot;       // an SVG file: the robot drawn at q
 };
 
 InertiaCase readInertiaCase(const io::Node& root);

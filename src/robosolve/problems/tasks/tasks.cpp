@@ -17,7 +17,7 @@
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
-#include "robosolve/problems/tasks/plot.hpp"
+#include "robosolve/problems/robot_picture.hpp"
 
 namespace robosolve::tasks {
 
@@ -594,7 +594,7 @@ void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
   if (!nr) throw InputError("robot", "--plot: every length and offset needs a value to draw the robot");
-  PlotInput in;
+  problems::PlotInput in;
   in.robot = *nr;
   in.q = c.q;
   in.title = c.common.name.empty() ? "tasks at q" : c.common.name;
@@ -614,10 +614,12 @@ void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
   const GiNaC::exmap at = atQ(c);
   for (std::size_t i = 0; i < c.tasks.size(); ++i) {
     const TaskSpec& t = c.tasks[i];
-    PlotTask p;
+    problems::PlotTask p;
     p.name = t.name;
     p.description = describeTask(t);
-    p.kind = t.kind;
+    p.kind = t.kind == TaskKind::LinkPoint   ? problems::PictureMark::Point
+             : t.kind == TaskKind::LinkAngle ? problems::PictureMark::Angle
+                                             : problems::PictureMark::None;
     p.link = t.link;
     p.v = t.v;
     if (t.kind == TaskKind::LinkPoint)
@@ -626,7 +628,7 @@ void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
     in.tasks.push_back(std::move(p));
   }
   try {
-    writeTasksPlot(opt.plot, in);
+    problems::writeRobotPicture(opt.plot, in);
   } catch (const std::runtime_error& e) {
     throw InputError("", std::string("--plot: ") + e.what());
   }

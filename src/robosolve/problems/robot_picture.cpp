@@ -1,4 +1,4 @@
-#include "robosolve/problems/tasks/plot.hpp"
+#include "robosolve/problems/robot_picture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/common.hpp"
 
-namespace robosolve::tasks {
+namespace robosolve::problems {
 
 namespace svg = io::svg;
 using Eigen::Vector2d;
@@ -92,7 +92,7 @@ Geometry geometry(const PlotInput& in) {
 
 }  // namespace
 
-std::string tasksPlotSvg(const PlotInput& in) {
+std::string robotPictureSvg(const PlotInput& in) {
   const Geometry g = geometry(in);
   const int n = in.robot.dof();
 
@@ -101,7 +101,7 @@ std::string tasksPlotSvg(const PlotInput& in) {
   double vmax = 0;
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
-    if (t.kind != TaskKind::LinkPoint) continue;
+    if (t.kind != PictureMark::Point) continue;
     points[i] = model::linkPoint(in.robot, in.q, t.link, t.at);
     vmax = std::max(vmax, t.v.head<2>().norm());
     if (t.achieved) vmax = std::max(vmax, t.achieved->head<2>().norm());
@@ -111,7 +111,7 @@ std::string tasksPlotSvg(const PlotInput& in) {
   // Angular rates: arcs of w * angleScale radians (1 rad per rad/s unless that is too small or too large).
   double wmax = 0;
   for (const auto& t : in.tasks)
-    if (t.kind == TaskKind::LinkAngle) {
+    if (t.kind == PictureMark::Angle) {
       wmax = std::max(wmax, std::fabs(t.v[0]));
       if (t.achieved) wmax = std::max(wmax, std::fabs((*t.achieved)[0]));
     }
@@ -132,10 +132,10 @@ std::string tasksPlotSvg(const PlotInput& in) {
   grow(Vector2d(0.2 * g.reach, 0.2 * g.reach));  // the base frame
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
-    if (t.kind == TaskKind::LinkPoint) {
+    if (t.kind == PictureMark::Point) {
       grow(points[i] + scale * t.v.head<2>());
       if (t.achieved) grow(points[i] + scale * t.achieved->head<2>());
-    } else if (t.kind == TaskKind::LinkAngle) {
+    } else if (t.kind == PictureMark::Angle) {
       const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
       const double r = 1.4 * arcRadius(t.link);
       grow(c + Vector2d(r, r));
@@ -197,9 +197,9 @@ std::string tasksPlotSvg(const PlotInput& in) {
   svg::Style desired = st("", 2.6), achieved = st("#111111", 1.8, "none", "6 4");
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
-    if (t.kind == TaskKind::Explicit) continue;
+    if (t.kind == PictureMark::None) continue;
     desired.stroke = color(i);
-    if (t.kind == TaskKind::LinkPoint) {
+    if (t.kind == PictureMark::Point) {
       const Vector2d p = points[i], d = p + scale * t.v.head<2>();
       cv.circle(p.x(), p.y(), 5.0, st("white", 1.5, color(i)));
       cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
@@ -288,37 +288,37 @@ std::string tasksPlotSvg(const PlotInput& in) {
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
     desired.stroke = color(i);
-    if (t.kind == TaskKind::Explicit) {
+    if (t.kind == PictureMark::None) {
       text(fmt::format("{}: explicit Jacobian (no point)", t.name), 0, "#606060");
       continue;
     }
-    angles = angles || t.kind == TaskKind::LinkAngle;
+    angles = angles || t.kind == PictureMark::Angle;
     arrowSample(desired);
     text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
-    text(fmt::format("desired {} = {}", t.kind == TaskKind::LinkAngle ? "w" : "v", problems::formatVector(t.v, 3)));
+    text(fmt::format("desired {} = {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3)));
     if (t.achieved) {
       arrowSample(achieved);
-      text(fmt::format("J_{} qdot = {}", t.name, problems::formatVector(*t.achieved, 3)));
+      text(fmt::format("J_{} qdot = {}", t.name, formatVector(*t.achieved, 3)));
     }
     ly += 4;
   }
   ly += 6;
   if (!in.scheme.empty()) text("dashed: achieved with scheme " + in.scheme, 0);
-  text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", scale)), 0, "#404040");
+  if (!in.tasks.empty()) text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", scale)), 0, "#404040");
   if (angles) text(fmt::format("arc angle = angular velocity x {}", fmt::format("{:g}", angleScale)), 0, "#404040");
-  text("q = " + problems::formatVector(in.q, 3), 0, "#404040");
+  text("q = " + formatVector(in.q, 3), 0, "#404040");
   cv.raw(fmt::format(R"(<rect class="legend" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#808080" stroke-width="0.8"/>)",
                      px(lx - 10), px(36), px(kPanel - 16), px(ly - 36)) +
          "\n");
   return cv.str();
 }
 
-void writeTasksPlot(const std::string& path, const PlotInput& in) {
-  std::string doc = tasksPlotSvg(in);
+void writeRobotPicture(const std::string& path, const PlotInput& in) {
+  std::string doc = robotPictureSvg(in);
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << doc;
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-}  // namespace robosolve::tasks
+}  // namespace robosolve::problems

@@ -1,7 +1,7 @@
 #pragma once
-// The picture of a `tasks` case: the robot drawn at q (links as thick lines, joints as circles, the base
-// hatched), each task's point with its desired velocity as a solid arrow (an arc arrow around the link's
-// joint for an angle task) and, for one scheme, the velocity J_i qdot it achieves as a dashed arrow.
+// The robot drawn at q (links as thick lines, joints as circles, the base hatched) and, for `tasks`, each
+// task's point with its desired velocity as a solid arrow (an arc arrow around the link's joint for an
+// angle task) and, for one scheme, the velocity J_i qdot it achieves as a dashed arrow.
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,13 +9,16 @@
 #include <Eigen/Core>
 
 #include "robosolve/model/robot.hpp"
-#include "robosolve/problems/tasks/tasks.hpp"
 
-namespace robosolve::tasks {
+namespace robosolve::problems {
+
+/// What a task marks on the robot: a point with a velocity, a link angle with a rate, or nothing
+/// (an explicit Jacobian, listed in the legend only).
+enum class PictureMark { Point, Angle, None };
 
 struct PlotTask {
   std::string name, description;
-  TaskKind kind = TaskKind::LinkPoint;  // explicit-J tasks have no point: listed in the legend only
+  PictureMark kind = PictureMark::Point;
   int link = 0;                         // 0-based
   double at = 0;                        // LinkPoint: distance from the link's joint
   Eigen::VectorXd v;                    // desired velocity
@@ -32,9 +35,9 @@ struct PlotInput {
 
 /// The SVG document. Desired arrows are groups <g class="task-arrow desired" data-task="NAME">, achieved
 /// ones <g class="task-arrow achieved" data-task="NAME">.
-std::string tasksPlotSvg(const PlotInput& in);
+std::string robotPictureSvg(const PlotInput& in);
 
-/// Writes tasksPlotSvg to a file; throws std::runtime_error when it cannot be written.
-void writeTasksPlot(const std::string& path, const PlotInput& in);
+/// Writes robotPictureSvg to a file; throws std::runtime_error when it cannot be written.
+void writeRobotPicture(const std::string& path, const PlotInput& in);
 
-}  // namespace robosolve::tasks
+}  // namespace robosolve::problems
