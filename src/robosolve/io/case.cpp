@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::io {
 
@@ -65,9 +66,7 @@ void Node::allowOnly(const std::vector<std::string>& allowed) const {
   requireObject();
   for (auto it = j_->begin(); it != j_->end(); ++it) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    throw InputError(childPath(it.key()), "unknown field (expected one of: " + list + ")");
+    throw InputError(childPath(it.key()), "unknown field (expected one of: " + core::join(allowed, ", ") + ")");
   }
 }
 
@@ -222,13 +221,10 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   return r;
 }
 
-std::optional<std::vector<double>> numbers(const std::vector<ex>& v, const core::Values& values) {
-  std::vector<double> out;
-  for (const auto& e : v) {
-    double x;
-    if (!core::toDouble(values.subs(e), x)) return std::nullopt;
-    out.push_back(x);
-  }
+std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!core::toDouble(values.subs(v[i]), out[static_cast<Eigen::Index>(i)])) return std::nullopt;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "robosolve/core/expr.hpp"
@@ -68,7 +69,7 @@ model::Coordinates readCoordinates(const Node& root);
 std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
 
 /// Evaluates a vector of scalars to numbers with the case's values; nullopt when one is symbolic.
-std::optional<std::vector<double>> numbers(const std::vector<ex>& v, const core::Values& values);
+std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values);
 
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
 struct CaseFile {

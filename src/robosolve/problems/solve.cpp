@@ -4,6 +4,7 @@
 #include <map>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
@@ -42,8 +43,7 @@ std::vector<std::string> problemKinds() {
 io::Report solveCase(const io::Node& root, const std::string& expected, const SolveOptions& opt) {
   root.requireObject();
   std::string kind = root.at("problem").string();
-  std::string kinds;
-  for (const auto& k : problemKinds()) kinds += (kinds.empty() ? "" : ", ") + k;
+  const std::string kinds = core::join(problemKinds(), ", ");
   for (const auto& [k, solve] : solvers()) {
     if (k != kind) continue;
     if (!expected.empty() && expected != kind)

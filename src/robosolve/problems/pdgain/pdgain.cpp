@@ -11,6 +11,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/pdgain/simulate.hpp"
@@ -30,12 +31,6 @@ std::string childPath(const std::string& root, const std::string& key) { return 
 /// The word "unbounded" as a symbol, so that it sits in expression vectors (JSON: "unbounded").
 const core::symbol& unboundedSymbol() {
   static const core::symbol s("unbounded", "\\text{unbounded}");
-  return s;
-}
-
-std::string joinNames(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
 }
 
@@ -95,16 +90,6 @@ std::optional<double> numberOf(const ex& e, const core::Values& values) {
   double x;
   if (!core::toDouble(values.subs(e), x)) return std::nullopt;
   return x;
-}
-
-std::optional<Eigen::VectorXd> numberVector(const std::vector<ex>& v, const core::Values& values) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i) {
-    auto x = numberOf(v[i], values);
-    if (!x) return std::nullopt;
-    out[static_cast<Eigen::Index>(i)] = *x;
-  }
-  return out;
 }
 
 }  // namespace
@@ -308,7 +293,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
       for (const auto& [k, cf] : e.terms()) in = in || k.angle[j] != 0 || (inCoef[j] && cf.has(core::q(j)));
     if (!in) absent.push_back(fmt::format("q{}", j + 1));
   }
-  const std::string absentNote = absent.empty() ? "" : joinNames(absent) + " do not enter dg/dq (any value; 0 shown)";
+  const std::string absentNote = absent.empty() ? "" : core::join(absent, ", ") + " do not enter dg/dq (any value; 0 shown)";
   if (sa.at) rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentNote});
 
   std::optional<double> alphaNum, alphaUpper;
@@ -373,7 +358,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
                                        r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
                                                                  r.angleCoordinates ? ": the independent angles a_t.q" : "")
                                                    : "")});
-        std::string atNote = free.empty() ? "" : joinNames(free) + " do not enter dg/dq (any value; 0 shown)";
+        std::string atNote = free.empty() ? "" : core::join(free, ", ") + " do not enter dg/dq (any value; 0 shown)";
         if (r.blocks > 1)
           atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
                                 "blocks are set to 0",
@@ -401,7 +386,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     } else {
       std::sort(missing.begin(), missing.end());
       missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
-      rep.section(secA).notes.push_back("numeric alpha: needs a value for " + joinNames(missing));
+      rep.section(secA).notes.push_back("numeric alpha: needs a value for " + core::join(missing, ", "));
     }
   }
 
@@ -421,7 +406,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     std::string note = "sufficient: K_P,min > kp_min (K_P,min the smallest diagonal element of K_P)";
     if (anySupport && !relaxed.empty())
       note += fmt::format("; by the per-joint conditions below, joint{} {} need{} only K_P,i > 0", relaxed.size() > 1 ? "s" : "",
-                          joinNames(relaxed), relaxed.size() > 1 ? "" : "s");
+                          core::join(relaxed, ", "), relaxed.size() > 1 ? "" : "s");
     rep.add(secK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
   }
   rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
@@ -462,8 +447,8 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
         details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
       }
     }
-    if (auto kpv = numberVector(*c.kp, values)) rep.add(secK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
-    rep.add(secK, Item{"/kp_check", "the condition on K_P", Value::text(verdict), false, joinNames(details)});
+    if (auto kpv = io::numbers(*c.kp, values)) rep.add(secK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
+    rep.add(secK, Item{"/kp_check", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
   }
   if (c.kd) {
     std::string verdict = "holds";
@@ -501,10 +486,10 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
           for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
       std::sort(names.begin(), names.end());
       names.erase(std::unique(names.begin(), names.end()), names.end());
-      throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " + joinNames(names) + ")");
+      throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " + core::join(names, ", ") + ")");
     }
     auto vec = [&](const std::optional<std::vector<ex>>& v, const char* key) {
-      auto x = numberVector(*v, values);
+      auto x = io::numbers(*v, values);
       if (!x) throw InputError(childPath(c.path, key), "--simulate needs numbers");
       return *x;
     };

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/linalg.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::tasks {
 
@@ -22,52 +23,11 @@ bool isIdentifier(const std::string& s) {
   return !s.empty() && isNameStart(s[0]) && std::all_of(s.begin(), s.end(), isNameChar);
 }
 
-std::string join(const std::vector<std::string>& parts, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
-  return out;
-}
-
 std::string schemeText(const std::vector<std::vector<std::string>>& levels) {
   std::vector<std::string> parts;
   parts.reserve(levels.size());
-  for (const auto& level : levels) parts.push_back(join(level, "+"));
-  return join(parts, ">");
-}
-
-/// Length of the valid UTF-8 sequence starting at s[i] (0 when s[i] does not start one).
-std::size_t utf8Length(const std::string& s, std::size_t i) {
-  const auto b = static_cast<unsigned char>(s[i]);
-  const std::size_t len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
-  if (len == 0 || i + len > s.size()) return 0;
-  for (std::size_t k = 1; k < len; ++k)
-    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
-  return len;
-}
-
-/// The text as it can be quoted in a one-line message: control characters and bytes that are not UTF-8
-/// written as escapes (\n, \t, \x00), every other character (also non-ASCII ones) as it is.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size();) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    const std::size_t len = utf8Length(s, i);
-    if (b == '\n') {
-      out += "\\n";
-    } else if (b == '\t') {
-      out += "\\t";
-    } else if (b == '\r') {
-      out += "\\r";
-    } else if (len == 0 || b < 0x20 || b == 0x7F) {
-      out += fmt::format("\\x{:02X}", b);
-    } else {
-      out.append(s, i, len);
-      i += len;
-      continue;
-    }
-    ++i;
-  }
-  return out;
+  for (const auto& level : levels) parts.push_back(core::join(level, "+"));
+  return core::join(parts, ">");
 }
 
 /// Checks names and sizes; returns the number of joints n (columns of every J_i).
@@ -98,7 +58,7 @@ void checkTolerance(const std::optional<double>& tol) {
 
 /// "J_e" for level 1, "J_t P_1" / "J_{b+c} P_2" below it.
 std::string projectedLabel(const std::vector<std::string>& names, std::size_t level) {
-  const std::string j = names.size() == 1 ? "J_" + names[0] : "J_{" + join(names, "+") + "}";
+  const std::string j = names.size() == 1 ? "J_" + names[0] : "J_{" + core::join(names, "+") + "}";
   return level == 1 ? j : fmt::format("{} P_{}", j, level - 1);
 }
 
@@ -106,7 +66,7 @@ std::string projectedLabel(const std::vector<std::string>& names, std::size_t le
 
 Scheme parseScheme(const std::string& text, const std::vector<std::string>& knownTasks) {
   const auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(fmt::format("{} in scheme '{}'", what, printable(text)));
+    throw std::invalid_argument(fmt::format("{} in scheme '{}'", what, core::oneLine(text)));
   };
   Scheme s;
   std::vector<std::string> level;
@@ -143,11 +103,11 @@ Scheme parseScheme(const std::string& text, const std::vector<std::string>& know
       expectName = true;
       ++i;
     } else {
-      const std::size_t len = std::max<std::size_t>(1, utf8Length(text, i));  // the whole character
-      fail(fmt::format("unexpected character '{}'", printable(text.substr(i, len))));
+      const std::size_t len = std::max<std::size_t>(1, core::utf8Length(text, i));  // the whole character
+      fail(fmt::format("unexpected character '{}'", core::oneLine(text.substr(i, len))));
     }
   }
-  if (!any) throw std::invalid_argument(fmt::format("empty scheme '{}'", printable(text)));
+  if (!any) throw std::invalid_argument(fmt::format("empty scheme '{}'", core::oneLine(text)));
   if (level.empty()) fail("empty level");
   if (expectName) fail("missing task name after '+'");
   s.levels.push_back(std::move(level));
@@ -163,13 +123,13 @@ std::vector<std::string> defaultSchemes(const std::vector<std::string>& names) {
   }
   std::vector<std::string> out(names.begin(), names.end());
   if (names.size() < 2) return out;
-  out.push_back(join(names, "+"));
+  out.push_back(core::join(names, "+"));
   std::vector<std::size_t> order(names.size());
   std::iota(order.begin(), order.end(), 0);
   const auto chain = [&](const std::vector<std::size_t>& o) {
     std::vector<std::string> parts;
     for (std::size_t i : o) parts.push_back(names[i]);
-    return join(parts, ">");
+    return core::join(parts, ">");
   };
   if (names.size() <= 4) {
     do out.push_back(chain(order));
@@ -285,10 +245,10 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
     const char* what = names.size() == 1 ? "task" : "tasks";
     if (!step.feasible)
       sol.notes.push_back(fmt::format("level {} ({}): {} has rank 0: {} infeasible at this priority level", level,
-                                      join(names, "+"), projectedLabel(names, level), what));
+                                      core::join(names, "+"), projectedLabel(names, level), what));
     else if (!step.fullyExecutable)
       sol.notes.push_back(fmt::format("level {} ({}): {} has rank {} < {}: {} only partially executable", level,
-                                      join(names, "+"), projectedLabel(names, level), step.rankProj, rows, what));
+                                      core::join(names, "+"), projectedLabel(names, level), step.rankProj, rows, what));
     sol.levels.push_back(std::move(step));
   }
 

@@ -13,6 +13,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/present.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
@@ -28,12 +29,6 @@ using io::Value;
 
 namespace {
 
-std::string join(const std::vector<std::string>& parts, const std::string& sep) {
-  std::string out;
-  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
-  return out;
-}
-
 /// "e" -> "J_e", "ee" -> "J_{ee}" (one subscript group, readable in text and valid in LaTeX).
 std::string sub(const std::string& stem, const std::string& name) {
   return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
@@ -42,7 +37,7 @@ std::string sub(const std::string& stem, const std::string& name) {
 std::string symbolList(const ex& e) {
   std::vector<std::string> names;
   for (const auto& s : core::freeSymbols(e)) names.push_back(s.get_name());
-  return join(names, ", ");
+  return core::join(names, ", ");
 }
 
 /// A number, possibly an expression of the case's values.
@@ -179,7 +174,7 @@ std::string describeTask(const TaskSpec& t) {
 
 /// J_e for one task, J_{b+c} for a level of several.
 std::string levelLabel(const std::string& stem, const std::vector<std::string>& names) {
-  return names.size() == 1 ? sub(stem, names[0]) : stem + "_{" + join(names, "+") + "}";
+  return names.size() == 1 ? sub(stem, names[0]) : stem + "_{" + core::join(names, "+") + "}";
 }
 
 std::string schemeDescription(const Scheme& s) {
@@ -187,11 +182,11 @@ std::string schemeDescription(const Scheme& s) {
     const auto& l = s.levels[0];
     if (l.size() == 1) return fmt::format("task {} alone, minimum-norm qdot", l[0]);
     std::vector<std::string> head(l.begin(), l.end() - 1);
-    return fmt::format("tasks {} and {} stacked, least squares", join(head, ", "), l.back());
+    return fmt::format("tasks {} and {} stacked, least squares", core::join(head, ", "), l.back());
   }
   std::vector<std::string> levels;
-  for (const auto& l : s.levels) levels.push_back(join(l, "+"));
-  return "priority " + join(levels, ", then ");
+  for (const auto& l : s.levels) levels.push_back(core::join(l, "+"));
+  return "priority " + core::join(levels, ", then ");
 }
 
 /// qdot = pinv(J_e) v_e  /  qdot_1 = ...; qdot_2 = qdot_1 + pinv(J_t P_1) (v_t - J_t qdot_1)
@@ -200,14 +195,14 @@ std::string solutionFormula(const Scheme& s, const std::string& inv, const std::
     if (l.size() == 1) return sub("v", l[0]);
     std::vector<std::string> vs;
     for (const auto& n : l) vs.push_back(sub("v", n));
-    return "(" + join(vs, "; ") + ")";
+    return "(" + core::join(vs, "; ") + ")";
   };
   if (s.levels.size() == 1) {
     const auto& l = s.levels[0];
     if (l.size() == 1) return fmt::format("qdot = {}({}) {}", inv, sub("J", l[0]), vOf(l));
     std::vector<std::string> js;
     for (const auto& n : l) js.push_back(sub("J", n));
-    return fmt::format("qdot = {}(J) {}, J = ({})", inv, vOf(l), join(js, "; "));
+    return fmt::format("qdot = {}(J) {}, J = ({})", inv, vOf(l), core::join(js, "; "));
   }
   if (s.levels.size() == 2) {  // the exam's form: qdot = J_1^# v_1 + (J_2 P_1)^# (v_2 - J_2 J_1^# v_1)
     const std::string J1 = levelLabel("J", s.levels[0]), J2 = levelLabel("J", s.levels[1]);
@@ -225,7 +220,7 @@ std::string solutionFormula(const Scheme& s, const std::string& inv, const std::
       parts.push_back(fmt::format("qdot_{0} = qdot_{1} + {2}({3} P_{1}) ({4} - {3} qdot_{1})", k + 1, k, inv, J, vOf(l)));
   }
   parts.push_back(fmt::format("qdot = qdot_{}", s.levels.size()));
-  return join(parts, "; ");
+  return core::join(parts, "; ");
 }
 
 std::string solutionTag(std::size_t i, std::size_t count) {
@@ -501,7 +496,7 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
     rows += t.J.rows();
     parts.push_back(sub("J", t.name));
   }
-  rep.add(secJ, Item{"/ranks/stacked", "rank J, J = (" + join(parts, "; ") + ")", Value::integer(s.analysis.stackedRank),
+  rep.add(secJ, Item{"/ranks/stacked", "rank J, J = (" + core::join(parts, "; ") + ")", Value::integer(s.analysis.stackedRank),
                      true, fmt::format("{} rows, {} joints", rows, c.dof)});
   rep.add(secJ, Item{"/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
 }
@@ -519,7 +514,7 @@ void addSteps(io::Report& rep, const std::string& sec, const Solved& s, std::siz
     const LevelStep& L = sol.levels[k];
     const std::string base = fmt::format("/steps/solutions/{}/levels/{}", i, k);
     const std::string J = levelLabel("J", L.tasks), lv = std::to_string(k + 1);
-    rep.add(sec, Item{base + "/J", fmt::format("level {} ({}): {}", lv, join(L.tasks, "+"), J), Value::numberMatrix(L.J),
+    rep.add(sec, Item{base + "/J", fmt::format("level {} ({}): {}", lv, core::join(L.tasks, "+"), J), Value::numberMatrix(L.J),
                       true, fmt::format("rank {}", L.rankJ)});
     const Eigen::MatrixXd own =
         weighted ? Eigen::MatrixXd(s.Wih * core::pseudoInverse(L.J * s.Wih, s.tolW).pinv) : core::pseudoInverse(L.J, s.tol).pinv;
@@ -572,7 +567,7 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
     rep.add(sec, Item{base + "/error_norms/" + t.name, "||" + sub("e", t.name) + "||", Value::number(sol.errorNorms.at(t.name)),
                       true, ""});
   rep.add(sec, Item{base + "/total_error_norm", "||e||", Value::number(sol.totalErrorNorm), true,
-                    all.size() > 1 ? "e = (" + join(all, "; ") + ")" : ""});
+                    all.size() > 1 ? "e = (" + core::join(all, "; ") + ")" : ""});
   {  // the rank of J_k P_{k-1} at every level (level 1: J_1 itself), whether or not it is deficient
     std::vector<std::string> labels;
     Eigen::VectorXd ranks(static_cast<Eigen::Index>(sol.levels.size()));
@@ -583,7 +578,7 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
     }
     Value v = Value::numberVector(ranks);
     v.kind = Value::Kind::Integer;
-    rep.add(sec, Item{base + "/projected_ranks", "rank per level (" + join(labels, ", ") + ")", v, true,
+    rep.add(sec, Item{base + "/projected_ranks", "rank per level (" + core::join(labels, ", ") + ")", v, true,
                       sol.levels.size() > 1 ? "level k: rank of J_k P_{k-1}, what the levels above leave of it" : ""});
   }
   for (const auto& note : sol.notes) rep.section(sec).notes.push_back(note);

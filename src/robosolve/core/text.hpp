@@ -1,0 +1,19 @@
+#pragma once
+// Small text helpers shared by messages and reports.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace robosolve::core {
+
+/// parts[0] + sep + parts[1] + ...
+std::string join(const std::vector<std::string>& parts, const std::string& sep);
+
+/// Length of the valid UTF-8 sequence starting at s[i] (0 when s[i] does not start one).
+std::size_t utf8Length(const std::string& s, std::size_t i);
+
+/// The text as it can be quoted in a one-line message: control characters and bytes that are not UTF-8
+/// written as escapes (\n, \t, \x00), every other character (also non-ASCII ones) as it is.
+std::string oneLine(const std::string& s);
+
+}  // namespace robosolve::core
