@@ -221,10 +221,19 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   return r;
 }
 
+std::optional<double> number(const ex& e, const core::Values& values) {
+  double x;
+  if (!core::toDouble(values.subs(e), x)) return std::nullopt;
+  return x;
+}
+
 std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values) {
   Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i)
-    if (!core::toDouble(values.subs(v[i]), out[static_cast<Eigen::Index>(i)])) return std::nullopt;
+  for (size_t i = 0; i < v.size(); ++i) {
+    auto x = number(v[i], values);
+    if (!x) return std::nullopt;
+    out[static_cast<Eigen::Index>(i)] = *x;
+  }
   return out;
 }
 

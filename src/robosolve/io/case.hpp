@@ -68,7 +68,8 @@ model::Coordinates readCoordinates(const Node& root);
 /// The robot with every parameter evaluated; nullopt when some symbol has no value.
 std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
 
-/// Evaluates a vector of scalars to numbers with the case's values; nullopt when one is symbolic.
+/// Evaluates a scalar (a vector of scalars) to numbers with the case's values; nullopt when symbolic.
+std::optional<double> number(const ex& e, const core::Values& values);
 std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values);
 
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").

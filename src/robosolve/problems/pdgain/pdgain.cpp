@@ -86,12 +86,6 @@ std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::
   return out;
 }
 
-std::optional<double> numberOf(const ex& e, const core::Values& values) {
-  double x;
-  if (!core::toDouble(values.subs(e), x)) return std::nullopt;
-  return x;
-}
-
 }  // namespace
 
 PdgainCase readPdgainCase(const io::Node& root) {
@@ -108,7 +102,7 @@ PdgainCase readPdgainCase(const io::Node& root) {
   const int n = c.robot.dof();
   // Masses and inertias are nonnegative: a negative one makes U and M meaningless (and sqrt(c^2 + s^2) complex).
   auto nonnegative = [&](const ex& e, const std::string& where, const char* what) {
-    auto x = numberOf(e, c.common.values);
+    auto x = io::number(e, c.common.values);
     if (x && (!(*x >= 0) || !std::isfinite(*x)))
       throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmtNumber(*x)));
   };
@@ -187,7 +181,7 @@ PdgainCase readPdgainCase(const io::Node& root) {
       if (!ln.json().is_array() || ln.size() != 2)
         throw InputError(ln.path(), "expected [lo, hi], got " + io::describe(ln.json()));
       ex lo = ln.at(0).scalar(), hi = ln.at(1).scalar();
-      auto a = numberOf(lo, c.common.values), b = numberOf(hi, c.common.values);
+      auto a = io::number(lo, c.common.values), b = io::number(hi, c.common.values);
       // Without symbols a limit must be a finite double ("1e400" is not one).
       const auto notFinite = [&](const ex& e, const std::optional<double>& x) {
         return x ? !std::isfinite(*x) : core::freeSymbols(c.common.values.subs(e)).empty();
@@ -304,7 +298,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     bool rangesOk = true;
     for (int p : sa.prismaticInH) {
       const auto& lim = c.limits.at(p);
-      auto lo = numberOf(lim[0], values), hi = numberOf(lim[1], values);
+      auto lo = io::number(lim[0], values), hi = io::number(lim[1], values);
       if (!lo || !hi) {
         rangesOk = false;
         for (const auto& e : {lim[0], lim[1]})
@@ -331,7 +325,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
           Cn = Eigen::MatrixXd(n, n);
           for (int i = 0; i < n && Cn; ++i)
             for (int j = 0; j < n && Cn; ++j)
-              if (auto x = numberOf((*sa.C)[static_cast<size_t>(i * n + j)], values))
+              if (auto x = io::number((*sa.C)[static_cast<size_t>(i * n + j)], values))
                 (*Cn)(i, j) = *x;
               else
                 Cn.reset();
@@ -369,7 +363,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
                                        r.search.converged ? "" : " (stopped at its evaluation budget)")});
         rep.add(secA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
       }
-      if (auto sv = numberOf(sa.value, values); sv && alphaNum) {
+      if (auto sv = io::number(sa.value, values); sv && alphaNum) {
         const double tol = 1e-7 * std::max(1.0, std::fabs(*alphaNum));
         if (sa.kind == AlphaKind::Exact && std::fabs(*sv - *alphaNum) > tol)
           rep.section(secA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
@@ -428,14 +422,14 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     std::string verdict = "holds";
     std::vector<std::string> details;
     for (int i = 0; i < n; ++i) {
-      auto k = numberOf((*c.kp)[i], values);
+      auto k = io::number((*c.kp)[i], values);
       std::optional<double> bound;
       if (!sa.support[i])
         bound = 0.0;
       else if (alphaUpper)
         bound = *alphaUpper;  // the certified bound (alpha to within the search tolerance)
       else if (!unbounded)
-        bound = numberOf(sa.value, values);
+        bound = io::number(sa.value, values);
       if (sa.support[i] && unbounded) {
         verdict = "fails";
         details.push_back(fmt::format("K_P,{}: no global bound exists", i + 1));
@@ -453,7 +447,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   if (c.kd) {
     std::string verdict = "holds";
     for (int i = 0; i < n; ++i) {
-      auto k = numberOf((*c.kd)[i], values);
+      auto k = io::number((*c.kd)[i], values);
       if (!k) {
         if (verdict == "holds") verdict = "undecided";
       } else if (!(*k > 0)) {
