@@ -68,7 +68,7 @@ void BM_PdgainCase(benchmark::State& state) {
                       {"dc", 0.25 + 0.02 * k}, {"dcy", 0.01 * k}, {"I", 0.05 + 0.01 * k}});
   nlohmann::json c = {{"problem", "pdgain"}, {"robot", {{"gravity", {0, -9.81}}, {"joints", joints}}}};
   for (auto _ : state) {
-    io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(c, "")), {});
+    io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(c, "")), {}).report;
     benchmark::DoNotOptimize(r.sections.size());
   }
 }

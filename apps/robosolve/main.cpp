@@ -1,14 +1,15 @@
 // robosolve: the command line. It only parses arguments, calls the library and prints.
-#include <cstdio>
+// One subcommand per registered problem kind, plus `solve` (any kind, batch).
+#include <algorithm>
 #include <iostream>
+#include <map>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
-#include "robosolve/problems/solve.hpp"
+#include "robosolve/problems/registry.hpp"
 
 namespace {
 
@@ -20,49 +21,78 @@ struct Output {
 };
 
 // Solves every case of every file; prints results to stdout and one line per error to stderr.
-int run(const std::vector<std::string>& files, const std::string& kind, const problems::SolveOptions& opt,
+int run(const std::vector<std::string>& files, const std::string& kind, const problems::CommonOptions& common,
         const Output& out) {
   int status = 0;
   nlohmann::json all = nlohmann::json::array();
-  bool first = true;
+  bool single = files.size() == 1, first = true;
+  auto fail = [&](const std::string& source, const std::string& file, const Error& e) {
+    std::cerr << file << ": " << e.what() << "\n";
+    if (out.json) all.push_back({{"source", source}, {"error", {{"path", e.where()}, {"message", e.message()}}}});
+    status = std::max(status, static_cast<int>(e.exitCode()));
+  };
   for (const auto& path : files) {
     try {
       io::CaseFile file = io::loadCaseFile(path);
+      single = single && file.json.is_object();
       for (const io::Node& root : io::casesOf(file)) {
+        const std::string source = path + root.path();
         try {
-          io::Report rep = problems::solveCase(root, kind, opt);
-          rep.source = root.path().empty() ? path : path + root.path();
+          problems::Solution s = problems::solveCase(root, kind, common);
+          problems::writeFiles(s);
+          s.report.source = source;
           if (out.json) {
-            all.push_back(io::toJson(rep));
+            all.push_back(io::toJson(s.report));
           } else {
             if (!first) std::cout << "\n";
-            std::cout << (out.latex ? io::toLatex(rep, out.print) : io::toText(rep, out.print));
+            std::cout << (out.latex ? io::toLatex(s.report, out.print) : io::toText(s.report, out.print));
           }
           first = false;
-        } catch (const InputError& e) {
-          std::cerr << path << ": " << e.what() << "\n";
-          if (out.json) all.push_back({{"source", path + root.path()}, {"error", e.what()}});
-          status = static_cast<int>(ExitCode::BadInput);
-        } catch (const UnsolvableError& e) {
-          std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << e.what() << "\n";
-          if (out.json) all.push_back({{"source", path + root.path()}, {"error", e.what()}});
-          status = static_cast<int>(ExitCode::BadInput);
-        } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
-          std::string msg = std::string("cannot solve this case: ") + e.what();
-          if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
-          std::cerr << path << ": " << (root.path().empty() ? "" : root.path() + ": ") << msg << "\n";
-          if (out.json) all.push_back({{"source", path + root.path()}, {"error", msg}});
-          status = static_cast<int>(ExitCode::BadInput);
+        } catch (const Error& e) {
+          fail(source, path, e);
         }
       }
-    } catch (const InputError& e) {
-      std::cerr << path << ": " << e.what() << "\n";
-      if (out.json) all.push_back({{"source", path}, {"error", e.what()}});
-      status = static_cast<int>(ExitCode::BadInput);
+    } catch (const Error& e) {
+      single = false;
+      fail(path, path, e);
     }
   }
-  if (out.json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (out.json) std::cout << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
   return status;
+}
+
+// Binds a kind's flags (plain data from the library) to CLI11 options of its subcommand.
+void addKindFlags(CLI::App* sub, const std::vector<problems::Flag>& flags) {
+  std::map<std::string, CLI::Option*> added;
+  for (const auto& f : flags) {
+    CLI::Option* opt = std::visit(
+        [&](auto* target) -> CLI::Option* {
+          if constexpr (std::is_same_v<decltype(target), bool*>)
+            return sub->add_flag(f.name, *target, f.help);
+          else
+            return sub->add_option(f.name, *target, f.help);
+        },
+        f.target);
+    added[f.name] = opt;
+  }
+  for (const auto& f : flags)
+    if (!f.needs.empty() && added.count(f.needs)) added[f.name]->needs(added[f.needs]);
+}
+
+// `solve` passes every kind's on/off flags through (--dynamics, --simulate, ...).
+void addBatchFlags(CLI::App* sub) {
+  std::map<std::string, std::pair<std::string, std::vector<bool*>>> byName;
+  for (problems::Kind* k : problems::kinds())
+    for (const auto& f : k->flags())
+      if (auto* b = std::get_if<bool*>(&f.target); b && f.name != "--steps") {
+        auto& [help, targets] = byName[f.name];
+        if (help.empty()) help = k->name() + " cases: " + f.help;
+        targets.push_back(*b);
+      }
+  for (auto& [name, entry] : byName) {
+    std::vector<bool*> targets = entry.second;
+    sub->add_flag_callback(name, [targets] { for (bool* t : targets) *t = true; }, entry.first);
+  }
 }
 
 }  // namespace
@@ -73,10 +103,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::vector<std::string> files;
-  problems::SolveOptions opt;
+  problems::CommonOptions common;
   Output out;
   std::string notation = "exam";
-  auto common = [&](CLI::App* sub) {
+  auto addCommon = [&](CLI::App* sub) {
     sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
     sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
@@ -84,30 +114,16 @@ int main(int argc, char** argv) {
     sub->add_option("--notation", notation, "exam (c1, s12, c_{2-1}) or full (cos(q1), ...)")
         ->check(CLI::IsMember({"exam", "full"}));
   };
-  auto steps = [&](CLI::App* sub) { sub->add_flag("--steps", opt.steps, "show the derivation, step by step"); };
 
-  auto* inertia = app.add_subcommand("inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g");
-  common(inertia);
-  steps(inertia);
-  inertia->add_flag("--dynamics", opt.dynamics, "also c(q, qdot), S(q, qdot) and g(q)");
-  inertia->add_option("--plot", opt.plot, "draw the robot at q into this SVG file");
-
-  auto* tasks = app.add_subcommand("tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority");
-  common(tasks);
-  steps(tasks);
-  tasks->add_option("--plot", opt.plot, "draw the robot at q with the task velocities into this SVG file");
-  tasks->add_option("--plot-scheme", opt.plotScheme, "with --plot: also draw the velocities that this scheme yields");
-
-  auto* pdgain = app.add_subcommand("pdgain", "PD + gravity compensation: g(q), alpha >= ||dg/dq||, minimum K_P");
-  common(pdgain);
-  pdgain->add_flag("--simulate", opt.simulate, "simulate the closed loop from the case's q0 (needs kp, kd)");
-  pdgain->add_option("--plot", opt.plot, "with --simulate: plot q(t) against qd into this SVG file");
-  pdgain->add_option("--csv", opt.csv, "with --simulate: write t, q(t) into this CSV file");
-
-  auto* solve = app.add_subcommand("solve", "solve case files of any problem kind (batch)");
-  common(solve);
-  steps(solve);
-  solve->add_flag("--dynamics", opt.dynamics, "inertia cases: also c(q, qdot), S(q, qdot) and g(q)");
+  for (problems::Kind* k : problems::kinds()) {
+    CLI::App* sub = app.add_subcommand(k->name(), k->help());
+    addCommon(sub);
+    addKindFlags(sub, k->flags());
+  }
+  CLI::App* solve = app.add_subcommand("solve", "solve case files of any problem kind (batch)");
+  addCommon(solve);
+  solve->add_flag("--steps", common.steps, "show the derivation, step by step");
+  addBatchFlags(solve);
 
   try {
     app.parse(argc, argv);
@@ -127,5 +143,5 @@ int main(int argc, char** argv) {
   }
   out.print.fullNotation = notation == "full";
   std::string kind = app.got_subcommand(solve) ? "" : app.get_subcommands().front()->get_name();
-  return run(files, kind, opt, out);
+  return run(files, kind, common, out);
 }

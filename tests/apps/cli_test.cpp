@@ -64,7 +64,8 @@ TEST_CASE("several cases give a JSON array and an error does not stop the others
   auto j = nlohmann::json::parse(r.out);
   REQUIRE(j.is_array());
   CHECK(j.size() == 2);
-  CHECK(j[1]["error"] == "robot: missing field (or give a \"model\")");
+  CHECK(j[1]["error"]["path"] == "robot");
+  CHECK(j[1]["error"]["message"] == "missing field (or give a \"model\")");
 }
 
 TEST_CASE("LaTeX output uses the exam notation", "[cli]") {

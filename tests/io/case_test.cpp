@@ -4,7 +4,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
-#include "robosolve/problems/solve.hpp"
+#include "robosolve/problems/registry.hpp"
 
 using namespace robosolve;
 

@@ -1,5 +1,6 @@
 #pragma once
-// Typed errors, each with the exit status the CLI returns for it (as CLI11 does for its own).
+// Typed errors, each carrying the exit status the CLI returns for it (as CLI11's errors do).
+// One base, robosolve::Error: the CLI has one catch.
 #include <stdexcept>
 #include <string>
 
@@ -9,24 +10,49 @@ namespace robosolve {
 
 enum class ExitCode : int { Solved = 0, BadInput = 1, Unsolvable = 1, BadCommandLine = 2 };
 
-/// A case file is malformed: unknown field, wrong type, unparsable expression, missing value.
-/// `where()` is the JSON path of the offending field (`robot.joints[2].m`), empty for the whole file.
-class InputError : public std::runtime_error {
+/// Every error robosolve reports. `where()` is the JSON path of the offending field relative to the
+/// case (`robot.joints[2].m`), empty for the whole case or file; `message()` says what is wrong.
+/// what() is "where: message" (one line: control characters escaped).
+class Error : public std::runtime_error {
  public:
-  InputError(std::string where, const std::string& what)
-      : std::runtime_error(core::oneLine(where.empty() ? what : where + ": " + what)), where_(std::move(where)) {}
+  Error(ExitCode code, std::string where, const std::string& message)
+      : std::runtime_error(message), code_(code), where_(std::move(where)), message_(core::oneLine(message)) {
+    compose();
+  }
+  ExitCode exitCode() const { return code_; }
   const std::string& where() const { return where_; }
-  ExitCode exitCode() const { return ExitCode::BadInput; }
+  const std::string& message() const { return message_; }
+  const char* what() const noexcept override { return what_.c_str(); }
+  /// Places the path under a case's root inside its file ("[1]" + "robot" -> "[1].robot").
+  void within(const std::string& root) {
+    if (root.empty()) return;
+    where_ = where_.empty() ? root : (where_[0] == '[' ? root + where_ : root + "." + where_);
+    compose();
+  }
 
  private:
-  std::string where_;
+  void compose() { what_ = core::oneLine(where_).empty() ? message_ : core::oneLine(where_) + ": " + message_; }
+  ExitCode code_;
+  std::string where_, message_, what_;
+};
+
+/// A case file is malformed: unknown field, wrong type, unparsable expression, missing value.
+class InputError : public Error {
+ public:
+  InputError(std::string where, const std::string& what) : Error(ExitCode::BadInput, std::move(where), what) {}
 };
 
 /// The case is well formed but has no answer (singular constraint, no global bound, ...).
-class UnsolvableError : public std::runtime_error {
+class UnsolvableError : public Error {
  public:
-  explicit UnsolvableError(const std::string& what) : std::runtime_error(core::oneLine(what)) {}
-  ExitCode exitCode() const { return ExitCode::Unsolvable; }
+  explicit UnsolvableError(const std::string& what, std::string where = "")
+      : Error(ExitCode::Unsolvable, std::move(where), what) {}
+};
+
+/// The command line asks for something impossible (an option without the one it needs).
+class CommandLineError : public Error {
+ public:
+  explicit CommandLineError(const std::string& what) : Error(ExitCode::BadCommandLine, "", what) {}
 };
 
 }  // namespace robosolve

@@ -145,6 +145,7 @@ CaseCommon readCommon(const Node& root) {
   CaseCommon c;
   c.problem = root.at("problem").string();
   if (auto n = root.find("name")) c.name = n->string();
+  if (auto d = root.find("description")) c.description = d->string();
   if (auto v = root.find("values")) {
     v->requireObject();
     std::vector<std::pair<std::string, ex>> raw;

@@ -52,7 +52,7 @@ std::string describe(const nlohmann::json& j);
 
 /// The fields every problem kind shares.
 struct CaseCommon {
-  std::string problem, name;
+  std::string problem, name, description;
   core::Values values;
   std::optional<std::vector<ex>> q, qdot;
 };

@@ -396,18 +396,27 @@ std::string toText(const Report& r, const PrintOptions& opt) {
 
 nlohmann::json toJson(const Report& r) {
   using nlohmann::json;
-  json j = {{"problem", r.problem}, {"name", r.name}, {"symbolic", json::object()}, {"numeric", json::object()}};
-  if (!r.source.empty()) j["source"] = r.source;
+  // The same top-level keys for every case of every kind.
+  json j = {{"problem", r.problem}, {"name", r.name},        {"description", r.description},
+            {"source", r.source},   {"symbolic", json::object()}, {"numeric", json::object()},
+            {"checks", json::object()}, {"steps", json::object()}};
   std::vector<std::string> notes = r.notes;
   for (const auto& s : r.sections) {
     for (const auto& item : s.items) {
-      json& part = item.numeric ? j["numeric"] : j["symbolic"];
-      part[json::json_pointer(item.pointer)] = jsonValue(item.value);
+      json* part = item.numeric ? &j["numeric"] : &j["symbolic"];
+      std::string pointer = item.pointer;
+      for (const char* p : {"steps", "checks"}) {
+        const std::string prefix = std::string("/") + p + "/";
+        if (pointer.compare(0, prefix.size(), prefix) == 0) {
+          part = &j[p];
+          pointer = pointer.substr(prefix.size() - 1);
+        }
+      }
+      (*part)[json::json_pointer(pointer)] = jsonValue(item.value);
       if (!item.note.empty()) notes.push_back(item.label + ": " + item.note);
     }
     notes.insert(notes.end(), s.notes.begin(), s.notes.end());
   }
-  if (j["numeric"].empty()) j.erase("numeric");
   j["notes"] = notes;
   return j;
 }

@@ -36,8 +36,9 @@ struct Value {
   static Value textList(const std::vector<std::string>& items);
 };
 
-/// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric"
-/// ("/M", "/kinetic_energy/links/0"); `label` is what a person reads ("M(q)", "T_2").
+/// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric" ("/M",
+/// "/kinetic_energy/links/0"), or inside the case's "steps" or "checks" when it starts with "/steps/"
+/// or "/checks/" (the derivation; verdicts such as "holds" and ranks); `label` is what a person reads.
 struct Item {
   std::string pointer;
   std::string label;
@@ -53,7 +54,7 @@ struct Section {
 };
 
 struct Report {
-  std::string problem, name, source;
+  std::string problem, name, description, source;
   std::vector<Section> sections;
   std::vector<std::string> notes;  // remarks about the whole case
 

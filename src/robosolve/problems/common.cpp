@@ -14,6 +14,7 @@ io::Report newReport(const std::string& problem, const io::CaseCommon& c) {
   io::Report r;
   r.problem = problem;
   r.name = c.name;
+  r.description = c.description;
   return r;
 }
 

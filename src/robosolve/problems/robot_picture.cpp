@@ -313,12 +313,5 @@ std::string robotPictureSvg(const PlotInput& in) {
   return cv.str();
 }
 
-void writeRobotPicture(const std::string& path, const PlotInput& in) {
-  std::string doc = robotPictureSvg(in);
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << doc;
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
 
 }  // namespace robosolve::problems

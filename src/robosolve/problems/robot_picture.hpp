@@ -37,7 +37,4 @@ struct PlotInput {
 /// ones <g class="task-arrow achieved" data-task="NAME">.
 std::string robotPictureSvg(const PlotInput& in);
 
-/// Writes robotPictureSvg to a file; throws std::runtime_error when it cannot be written.
-void writeRobotPicture(const std::string& path, const PlotInput& in);
-
 }  // namespace robosolve::problems

@@ -7,6 +7,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "support/run.hpp"
 
 using namespace robosolve;
@@ -17,7 +18,7 @@ namespace {
 json solve(const std::string& text, inertia::InertiaOptions opt = {}) {
   json j = json::parse(text);
   io::Node root(j, "");
-  return io::toJson(inertia::solveInertia(inertia::readInertiaCase(root), opt));
+  return io::toJson(inertia::solveInertia(inertia::readInertiaCase(root), opt).report);
 }
 
 const char* kTwoR = R"({"problem": "inertia", "values": {"l1": 1, "l2": 0.8, "m1": 2, "m2": 1.5, "g0": 9.81},
@@ -53,7 +54,7 @@ TEST_CASE("numeric results of a fully valued case agree with the CAS-free path",
 TEST_CASE("M at a numeric q stays symbolic in parameters without values", "[inertia]") {
   json out = solve(R"({"problem": "inertia", "q": [0, "pi/2"],
     "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1"}, {"l": "l2", "dc": "dc2", "m": "m2"}]}})");
-  CHECK_FALSE(out.contains("numeric"));
+  CHECK(out["numeric"].empty());
   REQUIRE(out["symbolic"].contains("M_at_q"));
   // cos(pi/2) = 0: the coupling term vanishes, M12 = m2 dc2^2
   auto m12 = out["symbolic"]["M_at_q"][0][1].get<std::string>();
@@ -62,7 +63,7 @@ TEST_CASE("M at a numeric q stays symbolic in parameters without values", "[iner
 
 TEST_CASE("the derivation lists p_c, v_c, omega and T for every link", "[inertia]") {
   json out = solve(kTwoR, {false, true});
-  auto& links = out["symbolic"]["steps"]["links"];
+  auto& links = out["steps"]["links"];
   REQUIRE(links.size() == 2);
   for (const auto& l : links) {
     CHECK(l["p_c"].size() == 2);
@@ -173,7 +174,7 @@ TEST_CASE("M at q uses the case's values and evaluates constants without exact v
 TEST_CASE("the derivation comes before the assembled inertia matrix", "[inertia]") {
   json j = json::parse(kTwoR);
   io::Node root(j, "");
-  io::Report rep = inertia::solveInertia(inertia::readInertiaCase(root), {false, true});
+  io::Report rep = inertia::solveInertia(inertia::readInertiaCase(root), {false, true, ""}).report;
   REQUIRE(rep.sections.size() > 1);
   CHECK(rep.sections[0].title.find("Derivation") == 0);
 }
@@ -185,7 +186,11 @@ TEST_CASE("inertia --plot draws the robot at q and refuses a robot without numbe
   io::Node root(j, "");
   inertia::InertiaOptions opt;
   opt.plot = svg;
-  inertia::solveInertia(inertia::readInertiaCase(root), opt);
+  problems::Solution s = inertia::solveInertia(inertia::readInertiaCase(root), opt);
+  REQUIRE(s.files.size() == 1);
+  CHECK(s.files[0].path == svg);
+  problems::writeFiles(s);
+  CHECK(s.report.notes.back() == "plot written to " + svg);
   std::string doc = testing::slurp(svg);
   CHECK(doc.find("<svg") != std::string::npos);
   CHECK(doc.find("robot at q") != std::string::npos);

@@ -124,7 +124,7 @@ const io::Item& numericItem(const io::Report& r, const std::string& pointer) {
 
 void checkArm(const Arm& arm, int gridPoints) {
   json j = json::parse(arm.text);
-  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {});
+  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {}).report;
   const double alpha = numericItem(r, "/alpha").value.numbers(0, 0);
   const double upper = numericItem(r, "/alpha_upper").value.numbers(0, 0);
   const Eigen::VectorXd at = numericItem(r, "/alpha_at").value.numbers.col(0);
@@ -168,7 +168,7 @@ TEST_CASE("numeric alpha of 4R..6R vertical arms equals lambda_max of C to 1e-9"
   for (int n = 4; n <= 6; ++n) {
     Arm arm = randomArm(rng, n, false);
     json j = json::parse(arm.text);
-    io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {});
+    io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {}).report;
     INFO(n << "R: " << arm.text);
     CHECK(numericItem(r, "/alpha").value.numbers(0, 0) == Approx(arm.exact).epsilon(1e-9));
   }

@@ -29,12 +29,12 @@ const std::string kSeed = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/
 
 io::Report solveText(const std::string& text, const pdgain::PdgainOptions& opt = {}) {
   json j = json::parse(text);
-  return pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), opt);
+  return pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), opt).report;
 }
 
 io::Report solveFile(const std::string& path, const pdgain::PdgainOptions& opt = {}) {
   io::CaseFile f = io::loadCaseFile(path);
-  return pdgain::solvePdgain(pdgain::readPdgainCase(io::casesOf(f).front()), opt);
+  return pdgain::solvePdgain(pdgain::readPdgainCase(io::casesOf(f).front()), opt).report;
 }
 
 const io::Item* findItem(const io::Report& r, const std::string& pointer, bool numeric) {
@@ -201,7 +201,9 @@ TEST_CASE("an RP arm has no global alpha: alpha, kp_min and its kp_conditions ar
   CHECK(j["symbolic"]["alpha"] == "unbounded");
   CHECK(j["symbolic"]["kp_min"] == "unbounded");
   CHECK(j["symbolic"]["kp_conditions"] == json({"unbounded", "unbounded"}));
-  CHECK(!j.contains("numeric"));
+  CHECK(j["numeric"]["alpha"] == "unbounded");
+  CHECK(j["numeric"]["kp_min"] == "unbounded");
+  CHECK(j["numeric"]["kp_conditions"] == json({"unbounded", "unbounded"}));
   bool mentioned = false;
   for (const auto& n : j["notes"]) mentioned = mentioned || n.get<std::string>().find("q2") != std::string::npos;
   CHECK(mentioned);
@@ -253,16 +255,16 @@ TEST_CASE("a 2R arm's exact symbolic alpha is the 2 x 2 closed form and matches 
   REQUIRE(core::toDouble(v.subs(item(r, "/alpha").value.exprs[0]), sym));
   CHECK(sym == Approx(exact).epsilon(1e-12));
   CHECK(item(r, "/alpha", true).value.numbers(0, 0) == Approx(exact).epsilon(1e-9));
-  CHECK(item(r, "/kp_check").value.texts[0] == "holds");
+  CHECK(item(r, "/checks/kp").value.texts[0] == "holds");
 }
 
 TEST_CASE("gains below alpha fail the check and say which joint", "[pdgain]") {
   io::Report r = solveText(R"({"problem": "pdgain", "kp": [500, 20], "kd": [10, 0],
       "robot": {"gravity": [0, -9.81], "joints": [{"type": "R", "l": 1, "dc": 0.5, "m": 10}, {"type": "R", "dc": 0.4, "m": 6}]}})");
-  const auto& check = item(r, "/kp_check");
+  const auto& check = item(r, "/checks/kp");
   CHECK(check.value.texts[0] == "fails");
   CHECK_THAT(check.note, Catch::Contains("K_P,2 = 20"));
-  CHECK(item(r, "/kd_check").value.texts[0] == "fails");
+  CHECK(item(r, "/checks/kd").value.texts[0] == "fails");
 }
 
 TEST_CASE("absolute coordinates make C diagonal: alpha is the largest R_i, exactly", "[pdgain][numeric]") {
@@ -471,7 +473,7 @@ TEST_CASE("an arm with more angles than the search handles gets the exact alpha 
   const int n = pdgain::kMaxSearchCoordinates + 1;
   json j = {{"problem", "pdgain"}, {"robot", {{"gravity", {0, -9.81}}, {"joints", json::array()}}}};
   for (int i = 0; i < n; ++i) j["robot"]["joints"].push_back({{"l", 1}, {"dc", 0.5}, {"m", 1}});
-  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {});
+  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {}).report;
   // DH chain: theta_t = q1 + ... + qt with R_t = g0 (dc + (n - t) l) m, C = sum_t R_t a_t a_t^T.
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
   for (int t = 1; t <= n; ++t) C.topLeftCorner(t, t).array() += 9.81 * (0.5 + (n - t));

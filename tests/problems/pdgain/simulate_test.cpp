@@ -113,7 +113,7 @@ TEST_CASE("the bundled 2R case converges under --simulate and reports it", "[pdg
   io::CaseFile f = io::loadCaseFile(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/pdgain/2r-vertical.json");
   pdgain::PdgainOptions opt;
   opt.simulate = true;
-  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::casesOf(f).front()), opt);
+  io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::casesOf(f).front()), opt).report;
   nlohmann::json j = io::toJson(r);
   CHECK(j["numeric"]["simulation"]["final_error"].get<double>() < 1e-6);
   CHECK(j["numeric"]["simulation"]["final_q"][0].get<double>() == Approx(M_PI / 4).epsilon(1e-6));

@@ -18,7 +18,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
-#include "robosolve/problems/solve.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/random_robot.hpp"
@@ -39,12 +39,12 @@ struct Solved {
   std::string text;
 };
 
-Solved solveFile(const std::string& rel, const problems::SolveOptions& opt = {}) {
+Solved solveFile(const std::string& rel, const problems::CommonOptions& opt = {}) {
   io::CaseFile f = io::loadCaseFile(casePath(rel));
   io::Node root(f.json, "");
   Solved s;
   s.c = tasks::readTasksCase(root);
-  io::Report rep = problems::solveCase(root, "tasks", opt);
+  io::Report rep = problems::solveCase(root, "tasks", opt).report;
   s.j = io::toJson(rep);
   s.text = io::toText(rep, {});
   return s;
@@ -141,7 +141,7 @@ TEST_CASE("ex2-tasks.json has ranks 2 and 2, stacked rank 3 < 4 and reports the 
   CHECK(num["ranks"]["e"] == 2);
   CHECK(num["ranks"]["t"] == 2);
   CHECK(num["ranks"]["stacked"] == 3);
-  CHECK(num["singularities"] == json::array({"rank of the stacked Jacobian = 3 < 4: algorithmic singularity"}));
+  CHECK(exam().j["checks"]["singularities"] == json::array({"rank of the stacked Jacobian = 3 < 4: algorithmic singularity"}));
   CHECK_THAT(exam().text, Catch::Contains("  - rank of the stacked Jacobian = 3 < 4: algorithmic singularity"));
 }
 
@@ -200,10 +200,10 @@ TEST_CASE("ex2 in absolute coordinates also gives the DH joint rates thetadot = 
 }
 
 TEST_CASE("The --steps option adds J_k, its pseudoinverse, J_k P_{k-1}, its pseudoinverse and P_k for every level", "[tasks][exam]") {
-  problems::SolveOptions opt;
+  problems::CommonOptions opt;
   opt.steps = true;
   Solved s = solveFile("june-2023/ex2-tasks.json", opt);
-  const json& d = s.j["numeric"]["steps"]["solutions"][3]["levels"];  // scheme e>t
+  const json& d = s.j["steps"]["solutions"][3]["levels"];  // scheme e>t
   REQUIRE(d.size() == 2);
   for (const char* key : {"J", "J_pinv", "P"}) CHECK(d[0].contains(key));
   for (const char* key : {"J", "J_pinv", "J_proj", "J_proj_pinv", "P", "qdot"}) CHECK(d[1].contains(key));
@@ -269,7 +269,7 @@ TEST_CASE("An explicit Jacobian is evaluated at q with the case's values", "[tas
   REQUIRE(ts.size() == 1);
   CHECK(ts[0].J(0, 0) == Approx(-2.0));
   CHECK(ts[0].J(0, 1) == Approx(1.0));
-  json r = io::toJson(problems::solveCase(root, "tasks", {}));
+  json r = io::toJson(problems::solveCase(root, "tasks", {}).report);
   CHECK(r["symbolic"]["jacobians"]["x"] == json::parse(R"J([["-2*sin(q1)", "cos(q2)"]])J"));
   checkVector(r["numeric"]["solutions"][0]["qdot"], {-0.4, 0.2}, 1e-12);
 }
@@ -395,8 +395,8 @@ TEST_CASE("The CLI prints one line FILE: path: message and exits 1 for a bad tas
   CHECK(r.status == 1);
   CHECK(r.err == path + ": solve[0]: unknown task 'x' in scheme 'e>x'\n");
   auto p = testing::runRobosolve("tasks --plot-scheme e " + casePath("june-2023/ex2-tasks.json"));
-  CHECK(p.status == 1);
-  CHECK(p.err == casePath("june-2023/ex2-tasks.json") + ": --plot-scheme needs --plot FILE.svg\n");
+  CHECK(p.status == 2);  // a command-line error
+  CHECK_THAT(p.err, Catch::StartsWith("--plot-scheme requires --plot"));
 }
 
 // ---------------------------------------------------------------------------------------- plot
@@ -568,7 +568,7 @@ TEST_CASE("A task point's name is drawn away from its velocity arrow and from th
 TEST_CASE("A given tolerance below the round-off of the Jacobians comes with a warning, a sensible one without", "[tasks]") {
   auto notesOf = [](const std::string& text) {
     json j = json::parse(text);
-    return io::toJson(problems::solveCase(io::Node(j, ""), "tasks", {}))["notes"].dump();
+    return io::toJson(problems::solveCase(io::Node(j, ""), "tasks", {}).report)["notes"].dump();
   };
   CHECK_THAT(notesOf(fourR(kExamTasks, R"("tolerance": 0)")), Catch::Contains("WARNING: the given tolerance is below the round-off"));
   CHECK_THAT(notesOf(fourR(kExamTasks, R"("tolerance": 1e-6)")), !Catch::Contains("WARNING"));

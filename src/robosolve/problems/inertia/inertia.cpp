@@ -7,6 +7,7 @@
 #include "robosolve/core/present.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 
 namespace robosolve::inertia {
@@ -114,41 +115,13 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   problems::Presenter pr(n, groupBy);
   problems::Evaluator ev(c.common, n);
   rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
-  const std::string secM = "Inertia matrix";
-  const Value Mshown = pr.matrix(gm.M, true);
-  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
-  if (ev.qGiven()) {
-    if (auto num = ev.hasQ() ? ev.matrix(gm.M) : std::nullopt)
-      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
-    else
-      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(gm.M, ev, true), false, ev.qNote()});
-  }
-  rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T", pr.quadratic(gm.M, &Mshown), false,
-                                 "T = 1/2 qdot^T M(q) qdot"});
-  if (ev.hasQ() && ev.hasQdot())
-    if (auto v = ev.scalar(model::quadraticForm(gm.M)))
-      rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
-  if (opt.dynamics || c.dynamics) {
-    const std::string sec = "Dynamic model";
-    model::CoriolisTerms cs = model::coriolisTerms(gm.M, gm.prismatic);
-    rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(cs.c), false, "from the Christoffel symbols of M(q)"});
-    rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(cs.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});
-    if (gm.g) rep.add(sec, Item{"/g", "g(q)", pr.vector(*gm.g), false, "as given"});
-    if (ev.hasQ() && ev.hasQdot()) {
-      if (auto v = ev.vector(cs.c)) rep.add(sec, Item{"/c", "c at (q, qdot)", Value::numberVector(*v), true, ""});
-      if (auto v = ev.matrix(cs.S)) rep.add(sec, Item{"/S", "S at (q, qdot)", Value::numberMatrix(*v), true, ""});
-    }
-    if (gm.g && ev.hasQ())
-      if (auto v = ev.vector(*gm.g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
-  }
+  const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
+  problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
+  if (opt.dynamics || c.dynamics) problems::addDynamicModel(rep, pr, ev, problems::givenDynamics(gm.M, gm.prismatic, gm.g));
   return rep;
 }
 
-}  // namespace
-
-namespace {
-
-void drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
+problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
   if (c.given) throw InputError("model", "--plot: a given model has no robot to draw");
   auto nr = io::numericRobot(c.robot, c.common.values);
   if (!nr) throw InputError("robot", "--plot: every length, offset and mass needs a value to draw the robot");
@@ -158,133 +131,119 @@ void drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::s
   in.robot = *nr;
   in.q = Eigen::Map<const Eigen::VectorXd>(qn->data(), static_cast<Eigen::Index>(qn->size()));
   in.title = c.common.name.empty() ? "the robot at q" : c.common.name;
-  try {
-    problems::writeRobotPicture(path, in);
-  } catch (const std::runtime_error& e) {
-    throw InputError("", std::string("--plot: ") + e.what());
+  return {path, problems::robotPictureSvg(in), "plot"};
+}
+
+// --steps: p_ci, v_ci, omega_i and T_i, link by link.
+void addDerivation(io::Report& rep, const model::Robot& robot, const problems::Presenter& pr,
+                   const std::vector<Value>& Tshown) {
+  const int n = robot.dof();
+  const std::string sec = "Derivation, link by link";
+  const auto angles = model::linkAngles(robot);
+  for (int k = 0; k < n; ++k) {
+    std::string base = fmt::format("/steps/links/{}", k), idx = std::to_string(k + 1);
+    auto p = model::comPosition(robot, k);
+    auto pxy = model::components(p, angles);
+    rep.add(sec, Item{base + "/p_c", "p_c" + idx, pr.vector({pxy[0], pxy[1]}), false, ""});
+    TrigPoly::Builder vx(n), vy(n);
+    for (int j = 0; j < n; ++j) {
+      auto col = model::components(model::partial(p, angles, j), angles);
+      vx.add(col[0].timesRate(j));
+      vy.add(col[1].timesRate(j));
+    }
+    rep.add(sec, Item{base + "/v_c", "v_c" + idx, pr.vector({vx.build(), vy.build()}), false, ""});
+    TrigPoly::Builder w(n);
+    for (int j = 0; j < n; ++j)
+      if (angles[k].coeffs[j]) w.add(TrigPoly::rate(n, j), angles[k].coeffs[j]);
+    rep.add(sec, Item{base + "/omega", "omega" + idx, pr.scalar(w.build()), false, ""});
+    rep.add(sec, Item{base + "/T", "T" + idx, Tshown[k], false, k == n - 1 && robot.payload ? "(payload included)" : ""});
   }
+}
+
+// T_i per link (symbolic, and numbers only when every link has them).
+void addLinkEnergies(io::Report& rep, const model::Robot& robot, const problems::Evaluator& ev,
+                     const std::vector<TrigMatrix>& Mi, const std::vector<Value>& Tshown) {
+  const int n = robot.dof();
+  const std::string sec = "Kinetic energy";
+  for (int k = 0; k < n; ++k)
+    rep.add(sec, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), Tshown[k], false,
+                      k == n - 1 && robot.payload ? "(payload included)" : ""});
+  if (!ev.hasQ() || !ev.hasQdot()) return;
+  std::vector<double> Tk;
+  for (int k = 0; k < n; ++k)
+    if (auto v = ev.scalar(model::quadraticForm(Mi[k]))) Tk.push_back(*v);
+  if (static_cast<int>(Tk.size()) != n) return;
+  for (int k = 0; k < n; ++k)
+    rep.add(sec, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{} at (q, qdot)", k + 1),
+                      Value::number(Tk[k]), true, ""});
+}
+
+// Absolute coordinates: q = T theta, theta = T^-1 q, M_dh(theta) = T^T M(T theta) T.
+void addDhCoordinates(io::Report& rep, const InertiaCase& c, const problems::Presenter& pr,
+                      const problems::Evaluator& ev, const TrigMatrix& M) {
+  const model::Robot& robot = c.robot;
+  const int n = robot.dof();
+  const std::string sec = "DH coordinates";
+  Eigen::MatrixXi T = model::absoluteFromDH(robot);
+  Eigen::MatrixXd Td = T.cast<double>(), Tinv = Td.inverse();
+  rep.add(sec, Item{"/T", "T (q = T theta)", problems::integerMatrix(T), false, ""});
+  rep.add(sec, Item{"/T_inv", "T^-1 (theta = T^-1 q)", problems::integerMatrix(Tinv.array().round().cast<int>().matrix()),
+                    false, ""});
+  TrigMatrix Mdh = model::congruence(M, T, robot);
+  rep.add(sec, Item{"/M_dh", "M_dh(theta) = T^T M(T theta) T", pr.matrix(Mdh, true, /*dh=*/true), false, ""});
+  auto qn = ev.qNumbers();
+  if (!qn) return;
+  Eigen::VectorXd theta = Tinv * Eigen::Map<const Eigen::VectorXd>(qn->data(), n);
+  problems::Evaluator evTh(c.common, n, theta);
+  if (auto num = evTh.matrix(Mdh)) {  // the numeric part only when M_dh has numbers
+    rep.add(sec, Item{"/T", "T", Value::numberMatrix(Td), true, ""});
+    rep.add(sec, Item{"/M_dh", "M_dh at theta = T^-1 q", Value::numberMatrix(*num, true), true,
+                      "theta = " + problems::formatVector(theta)});
+    rep.add(sec, Item{"/theta", "theta = T^-1 q", Value::numberVector(theta), true, ""});
+  }
+}
+
+io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
+  const model::Robot& robot = c.robot;
+  const int n = robot.dof();
+  io::Report rep = problems::newReport("inertia", c.common);
+  problems::Presenter pr(robot);
+  problems::Evaluator ev(c.common, n);
+  std::vector<TrigMatrix> Mi = model::linkInertiaMatrices(robot);
+  TrigMatrix M = model::sumMatrices(Mi);
+  problems::addRobotNotes(rep, robot);
+  std::vector<Value> Tshown;
+  for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
+  if (opt.steps) addDerivation(rep, robot, pr, Tshown);
+  const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, M);
+  addLinkEnergies(rep, robot, ev, Mi, Tshown);
+  problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
+  if (robot.coordinates == model::Coordinates::Absolute) addDhCoordinates(rep, c, pr, ev, M);
+  if (opt.dynamics || c.dynamics) problems::addDynamicModel(rep, pr, ev, problems::robotDynamics(robot, M));
+  return rep;
+}
+
+std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
+  return {{"--steps", "show the derivation, link by link", &o.steps, ""},
+          {"--dynamics", "also c(q, qdot), S(q, qdot) and g(q)", &o.dynamics, ""},
+          {"--plot", "draw the robot at q into this SVG file", &o.plot, ""}};
 }
 
 }  // namespace
 
-io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
-  if (!opt.plot.empty()) {
-    drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot);
-  }
-  if (c.given) return solveGivenModel(c, opt);
-  const model::Robot& robot = c.robot;
-  const int n = robot.dof();
-  const bool absolute = robot.coordinates == model::Coordinates::Absolute;
-  const bool dynamics = opt.dynamics || c.dynamics;
-  io::Report rep = problems::newReport("inertia", c.common);
-  problems::Presenter pr(robot);
-  problems::Evaluator ev(c.common, n);
+problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
+  problems::Solution out;
+  if (!opt.plot.empty())
+    out.files.push_back(drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot));
+  out.report = c.given ? solveGivenModel(c, opt) : solveRobot(c, opt);
+  return out;
+}
 
-  std::vector<TrigMatrix> Mi = model::linkInertiaMatrices(robot);
-  TrigMatrix M = model::sumMatrices(Mi);
-  const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
-  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot), qs));
-  if (robot.payload) rep.notes.push_back("the payload is rigidly attached at the tip of link " + std::to_string(n) +
-                                         ": its kinetic energy is part of T_" + std::to_string(n));
-
-  std::vector<Value> Tshown;
-  for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
-  if (opt.steps) {
-    const std::string sec = "Derivation, link by link";
-    const auto angles = model::linkAngles(robot);
-    for (int k = 0; k < n; ++k) {
-      std::string base = fmt::format("/steps/links/{}", k), idx = std::to_string(k + 1);
-      auto p = model::comPosition(robot, k);
-      auto pxy = model::components(p, angles);
-      rep.add(sec, Item{base + "/p_c", "p_c" + idx, pr.vector({pxy[0], pxy[1]}), false, ""});
-      TrigPoly::Builder vx(n), vy(n);
-      for (int j = 0; j < n; ++j) {
-        auto col = model::components(model::partial(p, angles, j), angles);
-        vx.add(col[0].timesRate(j));
-        vy.add(col[1].timesRate(j));
-      }
-      rep.add(sec, Item{base + "/v_c", "v_c" + idx, pr.vector({vx.build(), vy.build()}), false, ""});
-      TrigPoly::Builder w(n);
-      for (int j = 0; j < n; ++j)
-        if (angles[k].coeffs[j]) w.add(TrigPoly::rate(n, j), angles[k].coeffs[j]);
-      rep.add(sec, Item{base + "/omega", "omega" + idx, pr.scalar(w.build()), false, ""});
-      rep.add(sec, Item{base + "/T", "T" + idx, Tshown[k], false,
-                        k == n - 1 && robot.payload ? "(payload included)" : ""});
-    }
-  }
-
-  const std::string secM = "Inertia matrix";
-  const Value Mshown = pr.matrix(M, true);
-  rep.add(secM, Item{"/M", "M(q)", Mshown, false, ""});
-  if (ev.qGiven()) {
-    if (auto num = ev.hasQ() ? ev.matrix(M) : std::nullopt)
-      rep.add(secM, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
-    else
-      rep.add(secM, Item{"/M_at_q", "M at q", pr.matrixAt(M, ev, true), false, ev.qNote()});
-  }
-
-  const std::string secT = "Kinetic energy";
-  for (int k = 0; k < n; ++k)
-    rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), Tshown[k], false,
-                       k == n - 1 && robot.payload ? "(payload included)" : ""});
-  rep.add(secT, Item{"/kinetic_energy/total", "T", pr.quadratic(M, &Mshown), false, "T = 1/2 qdot^T M(q) qdot"});
-  if (ev.hasQ() && ev.hasQdot()) {
-    std::vector<double> Tk;
-    for (int k = 0; k < n; ++k)
-      if (auto v = ev.scalar(model::quadraticForm(Mi[k]))) Tk.push_back(*v);
-    if (static_cast<int>(Tk.size()) == n) {  // numbers only when every link has them
-      for (int k = 0; k < n; ++k)
-        rep.add(secT, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{} at (q, qdot)", k + 1),
-                           Value::number(Tk[k]), true, ""});
-      if (auto v = ev.scalar(model::quadraticForm(M)))
-        rep.add(secT, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
-    }
-  }
-
-  if (absolute) {
-    const std::string sec = "DH coordinates";
-    Eigen::MatrixXi T = model::absoluteFromDH(robot);
-    Eigen::MatrixXd Td = T.cast<double>(), Tinv = Td.inverse();
-    rep.add(sec, Item{"/T", "T (q = T theta)", problems::integerMatrix(T), false, ""});
-    rep.add(sec, Item{"/T_inv", "T^-1 (theta = T^-1 q)", problems::integerMatrix(Tinv.array().round().cast<int>().matrix()),
-                      false, ""});
-    TrigMatrix Mdh = model::congruence(M, T, robot);
-    rep.add(sec, Item{"/M_dh", "M_dh(theta) = T^T M(T theta) T", pr.matrix(Mdh, true, /*dh=*/true), false, ""});
-    if (auto qn = ev.qNumbers()) {
-      Eigen::VectorXd theta = Tinv * Eigen::Map<const Eigen::VectorXd>(qn->data(), n);
-      problems::Evaluator evTh(c.common, n, theta);
-      if (auto num = evTh.matrix(Mdh)) {  // the numeric part only when M_dh has numbers
-        rep.add(sec, Item{"/T", "T", Value::numberMatrix(Td), true, ""});
-        rep.add(sec, Item{"/M_dh", "M_dh at theta = T^-1 q", Value::numberMatrix(*num, true), true,
-                          "theta = " + problems::formatVector(theta)});
-        rep.add(sec, Item{"/theta", "theta = T^-1 q", Value::numberVector(theta), true, ""});
-      }
-    }
-  }
-
-  if (dynamics) {
-    const std::string sec = "Dynamic model";
-    auto inCoef = model::coefficientVariables(robot);
-    model::CoriolisTerms cs = model::coriolisTerms(M, inCoef);
-    rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(cs.c), false, "from the Christoffel symbols of M(q)"});
-    rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(cs.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});
-    std::optional<std::vector<TrigPoly>> g;
-    if (robot.gravity) {
-      TrigPoly U = model::potentialEnergy(robot);
-      g = model::gradient(U, inCoef);
-      rep.add(sec, Item{"/U", "U(q)", pr.scalar(U), false, ""});
-      rep.add(sec, Item{"/g", "g(q)", pr.vector(*g), false, "g = (dU/dq)^T"});
-    } else {
-      rep.section(sec).notes.push_back("no \"gravity\" in the robot: g(q) is not computed");
-    }
-    if (ev.hasQ() && ev.hasQdot()) {
-      if (auto v = ev.vector(cs.c)) rep.add(sec, Item{"/c", "c at (q, qdot)", Value::numberVector(*v), true, ""});
-      if (auto v = ev.matrix(cs.S)) rep.add(sec, Item{"/S", "S at (q, qdot)", Value::numberMatrix(*v), true, ""});
-    }
-    if (g && ev.hasQ())
-      if (auto v = ev.vector(*g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
-  }
-  return rep;
+problems::Kind& kind() {
+  static problems::KindOf<InertiaCase, InertiaOptions> k{
+      "inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g", "docs/inertia.md",
+      readInertiaCase, solveInertia, inertiaFlags};
+  return k;
 }
 
 }  // namespace robosolve::inertia

@@ -8,6 +8,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/problems/kind.hpp"
 
 namespace robosolve::inertia {
 
@@ -33,6 +34,9 @@ struct InertiaOptions {
 };
 
 InertiaCase readInertiaCase(const io::Node& root);
-io::Report solveInertia(const InertiaCase& c, const InertiaOptions& opt);
+problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt);
+
+/// The `inertia` kind (registry entry).
+problems::Kind& kind();
 
 }  // namespace robosolve::inertia

@@ -196,7 +196,8 @@ PdgainCase readPdgainCase(const io::Node& root) {
   return c;
 }
 
-io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+  problems::Solution out;
   const model::Robot& robot = c.robot;
   const int n = robot.dof();
   const core::Values& values = c.common.values;
@@ -393,6 +394,10 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
   if (unbounded) {
     rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
+    // a script reading "numeric" finds every key
+    rep.add(secA, Item{"/alpha", "alpha", Value::text("unbounded"), true, ""});
+    rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), true, ""});
+    rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), true, ""});
   } else {
     std::vector<std::string> relaxed;  // joints whose row and column of dg/dq vanish: K_P,i > 0 is enough
     for (int i = 0; i < n; ++i)
@@ -442,7 +447,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
       }
     }
     if (auto kpv = io::numbers(*c.kp, values)) rep.add(secK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
-    rep.add(secK, Item{"/kp_check", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
+    rep.add(secK, Item{"/checks/kp", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
   }
   if (c.kd) {
     std::string verdict = "holds";
@@ -454,7 +459,7 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
         verdict = "fails";
       }
     }
-    rep.add(secK, Item{"/kd_check", "K_D > 0", Value::text(verdict), false, ""});
+    rep.add(secK, Item{"/checks/kd", "K_D > 0", Value::text(verdict), false, ""});
   }
 
   // ---- simulation ----
@@ -514,25 +519,36 @@ io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     rep.add(secS, Item{"/simulation/final_speed", "||qdot(T)||", Value::number(sim.finalSpeed), true, ""});
     rep.add(secS, Item{"/simulation/max_error", "max_t ||q(t) - qd||", Value::number(sim.maxError), true, ""});
     rep.add(secS, Item{"/simulation/rhs_evaluations", "forward-dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
-    if (!opt.csv.empty()) {
-      std::ofstream out(opt.csv);
-      out << trajectoryCsv(sim);
-      if (!out) throw InputError("", "cannot write the CSV file " + opt.csv);
-      rep.section(secS).notes.push_back(fmt::format("q(t) written to {} ({} samples)", opt.csv, sim.t.size()));
-    }
+    if (!opt.csv.empty())
+      out.files.push_back({opt.csv, trajectoryCsv(sim), fmt::format("q(t) ({} samples)", sim.t.size())});
     if (!opt.plot.empty()) {
       std::vector<std::string> units;
       for (const auto& j : robot.joints) units.push_back(j.type == model::JointType::Revolute ? "rad" : "m");
-      try {
-        writeTrajectoryPlot(sim, spec.qd, units, c.common.name.empty() ? "PD + gravity compensation" : c.common.name,
-                            opt.plot);
-      } catch (const std::runtime_error& e) {
-        throw InputError("", e.what());
-      }
-      rep.section(secS).notes.push_back("q(t) against qd plotted in " + opt.plot);
+      out.files.push_back({opt.plot,
+                           trajectoryPlotSvg(sim, spec.qd, units,
+                                             c.common.name.empty() ? "PD + gravity compensation" : c.common.name),
+                           "plot of q(t) against qd"});
     }
   }
-  return rep;
+  out.report = std::move(rep);
+  return out;
+}
+
+namespace {
+
+std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
+  return {{"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
+          {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, ""},
+          {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, ""}};
+}
+
+}  // namespace
+
+problems::Kind& kind() {
+  static problems::KindOf<PdgainCase, PdgainOptions> k{
+      "pdgain", "PD + gravity compensation: g(q), alpha >= ||dg/dq||, minimum K_P", "docs/pdgain.md", readPdgainCase,
+      solvePdgain, pdgainFlags};
+  return k;
 }
 
 }  // namespace robosolve::pdgain

@@ -13,6 +13,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/pdgain/alpha.hpp"
 
 namespace robosolve::pdgain {
@@ -31,6 +32,7 @@ struct PdgainCase {
 };
 
 struct PdgainOptions {
+  bool steps = false;     // (the derivation is not written out for this kind yet)
   bool simulate = false;  // closed loop from q0 (also implied by plot or csv)
   std::string plot;       // SVG of q(t) against qd
   std::string csv;        // t, q(t), qdot(t)
@@ -38,6 +40,9 @@ struct PdgainOptions {
 };
 
 PdgainCase readPdgainCase(const io::Node& root);
-io::Report solvePdgain(const PdgainCase& c, const PdgainOptions& opt);
+problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt);
+
+/// The `pdgain` kind (registry entry).
+problems::Kind& kind();
 
 }  // namespace robosolve::pdgain

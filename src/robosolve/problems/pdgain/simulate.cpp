@@ -106,8 +106,8 @@ std::string trajectoryCsv(const Simulation& sim) {
   return out;
 }
 
-void writeTrajectoryPlot(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
-                         const std::string& title, const std::string& path) {
+std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
+                              const std::string& title) {
   static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   const int n = static_cast<int>(qd.size());
@@ -136,7 +136,7 @@ void writeTrajectoryPlot(const Simulation& sim, const Eigen::VectorXd& qd, const
     legend.push_back({dashed, fmt::format("qd{} = {:.4g}", i + 1, qd[i])});
   }
   canvas.legend(legend, 11.0);
-  canvas.save(path);
+  return canvas.str();
 }
 
 }  // namespace robosolve::pdgain

@@ -48,9 +48,8 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
 std::string trajectoryCsv(const Simulation& sim);
 
 /// q_i(t) (solid, one colour per joint) against qd_i (dashed, same colour), time on the x axis.
-/// `units[i]` ("rad" or "m") labels each joint in the legend. Throws std::runtime_error when the file
-/// cannot be written.
-void writeTrajectoryPlot(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
-                         const std::string& title, const std::string& path);
+/// `units[i]` ("rad" or "m") labels each joint in the legend. The SVG document.
+std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
+                              const std::string& title);
 
 }  // namespace robosolve::pdgain

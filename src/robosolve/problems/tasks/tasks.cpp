@@ -498,7 +498,7 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
   }
   rep.add(secJ, Item{"/ranks/stacked", "rank J, J = (" + core::join(parts, "; ") + ")", Value::integer(s.analysis.stackedRank),
                      true, fmt::format("{} rows, {} joints", rows, c.dof)});
-  rep.add(secJ, Item{"/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
+  rep.add(secJ, Item{"/checks/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
 }
 
 /// --steps: per level J_k, J_k^#, J_k P_{k-1} and the inverse used in the update, qdot_k, P_k.
@@ -584,7 +584,7 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
   for (const auto& note : sol.notes) rep.section(sec).notes.push_back(note);
 }
 
-void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
+problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
   const TasksCase& c = s.c;
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
@@ -622,18 +622,19 @@ void writePlot(io::Report& rep, const Solved& s, const TasksOptions& opt) {
     if (drawn) p.achieved = Eigen::VectorXd(s.tasks[i].J * drawn->qdot);
     in.tasks.push_back(std::move(p));
   }
-  try {
-    problems::writeRobotPicture(opt.plot, in);
-  } catch (const std::runtime_error& e) {
-    throw InputError("", std::string("--plot: ") + e.what());
-  }
-  rep.notes.push_back("plot written to " + opt.plot + (in.scheme.empty() ? "" : " (achieved velocities of " + in.scheme + ")"));
+  return {opt.plot, problems::robotPictureSvg(in), in.scheme.empty() ? "plot" : "plot (achieved velocities of " + in.scheme + ")"};
+}
+
+std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
+  return {{"--steps", "show the derivation, level by level", &o.steps, ""},
+          {"--plot", "draw the robot at q with the task velocities into this SVG file", &o.plot, ""},
+          {"--plot-scheme", "with --plot: also draw the velocities that this scheme yields", &o.plotScheme, "--plot"}};
 }
 
 }  // namespace
 
-io::Report solveTasks(const TasksCase& c, const TasksOptions& opt) {
-  if (!opt.plotScheme.empty() && opt.plot.empty()) throw InputError("", "--plot-scheme needs --plot FILE.svg");
+problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
+  if (!opt.plotScheme.empty() && opt.plot.empty()) throw CommandLineError("--plot-scheme needs --plot FILE.svg");
   Solved s{c, {}, {}, {}, 0, 0, {}, "pinv", "pinv", {}, {}};
   const GiNaC::exmap at = atQ(c);
   for (const auto& t : c.tasks) {
@@ -673,8 +674,16 @@ io::Report solveTasks(const TasksCase& c, const TasksOptions& opt) {
   if (c.robot && c.robot->coordinates == model::Coordinates::Absolute)
     Tinv = model::absoluteFromDH(*c.robot).cast<double>().inverse();
   for (std::size_t i = 0; i < s.solutions.size(); ++i) addSolution(rep, s, i, opt.steps, Tinv);
-  if (!opt.plot.empty()) writePlot(rep, s, opt);
-  return rep;
+  problems::Solution out{std::move(rep), {}};
+  if (!opt.plot.empty()) out.files.push_back(drawPlot(s, opt));
+  return out;
+}
+
+problems::Kind& kind() {
+  static problems::KindOf<TasksCase, TasksOptions> k{
+      "tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority", "docs/tasks.md",
+      readTasksCase, solveTasks, tasksFlags};
+  return k;
 }
 
 }  // namespace robosolve::tasks

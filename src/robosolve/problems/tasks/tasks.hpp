@@ -13,6 +13,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/tasks/priority.hpp"
 
 namespace robosolve::tasks {
@@ -68,6 +69,9 @@ Eigen::MatrixXd numericJacobian(const TasksCase& c, const TaskSpec& task, const 
 /// The numeric tasks at q, in the case's order (the input of taskPrioritySolve).
 std::vector<Task> numericTasks(const TasksCase& c);
 
-io::Report solveTasks(const TasksCase& c, const TasksOptions& opt);
+problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt);
+
+/// The `tasks` kind (registry entry).
+problems::Kind& kind();
 
 }  // namespace robosolve::tasks

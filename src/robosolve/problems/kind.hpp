@@ -1,0 +1,82 @@
+#pragma once
+// A problem kind, described once in its own folder: its name, one-line help, docs page, its own options
+// (as plain flags the command line binds), its case reader and its solver. The library knows no CLI.
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
+
+namespace robosolve::problems {
+
+/// A file a solver produced (an SVG plot, CSV samples). Solvers return files; they are written in one
+/// place after solving (writeFiles), which also notes "<what> written to <path>".
+struct OutputFile {
+  std::string path;
+  std::string content;
+  std::string what;  // "plot", "simulated q(t) (2001 samples)"
+};
+
+/// What a solver returns: its results, and the files its options asked for.
+struct Solution {
+  io::Report report;
+  std::vector<OutputFile> files;
+};
+
+/// Options every kind has (its own options struct has a `steps` field too, set from here).
+struct CommonOptions {
+  bool steps = false;  // the derivation, step by step
+};
+
+/// A command-line flag of a kind, as data: `target` is a field of the kind's own options struct.
+struct Flag {
+  std::string name;  // "--plot"
+  std::string help;
+  std::variant<bool*, std::string*> target;
+  std::string needs;  // another flag of the same kind this one needs ("--plot"), or ""
+};
+
+class Kind {
+ public:
+  virtual ~Kind() = default;
+  virtual const std::string& name() const = 0;  // the subcommand and the case's "problem"
+  virtual const std::string& help() const = 0;  // one line for --help
+  virtual const std::string& docs() const = 0;  // the docs page, relative to the repository root
+  /// The kind's own flags, bound to its options (one instance per process, set by the command line).
+  virtual std::vector<Flag> flags() = 0;
+  /// Reads, validates and solves one case whose root is `root` (paths relative to the case).
+  virtual Solution solve(const io::Node& root, const CommonOptions& common) const = 0;
+};
+
+/// A kind from its case reader, its options struct (with a `bool steps`) and its solver.
+template <class Case, class Options>
+class KindOf final : public Kind {
+ public:
+  using Reader = Case (*)(const io::Node&);
+  using Solver = Solution (*)(const Case&, const Options&);
+  using Flags = std::vector<Flag> (*)(Options&);
+  KindOf(std::string name, std::string help, std::string docs, Reader read, Solver solve, Flags flags)
+      : name_(std::move(name)), help_(std::move(help)), docs_(std::move(docs)), read_(read), solve_(solve),
+        flags_(flags) {}
+  const std::string& name() const override { return name_; }
+  const std::string& help() const override { return help_; }
+  const std::string& docs() const override { return docs_; }
+  std::vector<Flag> flags() override { return flags_(options_); }
+  Solution solve(const io::Node& root, const CommonOptions& common) const override {
+    Options o = options_;
+    o.steps = o.steps || common.steps;
+    return solve_(read_(root), o);
+  }
+  Options& options() { return options_; }
+
+ private:
+  std::string name_, help_, docs_;
+  Reader read_;
+  Solver solve_;
+  Flags flags_;
+  Options options_;
+};
+
+}  // namespace robosolve::problems

@@ -1,0 +1,90 @@
+#include "robosolve/problems/model_sections.hpp"
+
+#include <fmt/format.h>
+
+#include "robosolve/model/dynamics.hpp"
+
+namespace robosolve::problems {
+
+using io::Item;
+using io::Value;
+
+void addRobotNotes(io::Report& rep, const model::Robot& robot) {
+  const int n = robot.dof();
+  const bool absolute = robot.coordinates == model::Coordinates::Absolute;
+  const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
+  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, jointTypes(robot), qs));
+  if (robot.payload)
+    rep.notes.push_back(fmt::format("the payload is rigidly attached at the tip of link {0}: its kinetic energy is part of T_{0}", n));
+}
+
+Value addInertiaMatrix(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M) {
+  const std::string sec = "Inertia matrix";
+  Value shown = pr.matrix(M, true);
+  rep.add(sec, Item{"/M", "M(q)", shown, false, ""});
+  if (ev.qGiven()) {
+    if (auto num = ev.hasQ() ? ev.matrix(M) : std::nullopt)
+      rep.add(sec, Item{"/M", "M(q) at q", Value::numberMatrix(*num, true), true, ev.qNote()});
+    else
+      rep.add(sec, Item{"/M_at_q", "M at q", pr.matrixAt(M, ev, true), false, ev.qNote()});
+  }
+  return shown;
+}
+
+void addTotalKineticEnergy(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M,
+                           const Value& Mshown) {
+  const std::string sec = "Kinetic energy";
+  rep.add(sec, Item{"/kinetic_energy/total", "T", pr.quadratic(M, &Mshown), false, "T = 1/2 qdot^T M(q) qdot"});
+  if (ev.hasQ() && ev.hasQdot())
+    if (auto v = ev.scalar(model::quadraticForm(M)))
+      rep.add(sec, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
+}
+
+DynamicTerms robotDynamics(const model::Robot& robot, const core::TrigMatrix& M) {
+  DynamicTerms d;
+  const auto inCoef = model::coefficientVariables(robot);
+  model::CoriolisTerms cs = model::coriolisTerms(M, inCoef);
+  d.c = std::move(cs.c);
+  d.S = std::move(cs.S);
+  if (robot.gravity) {
+    d.U = model::potentialEnergy(robot);
+    d.g = model::gradient(*d.U, inCoef);
+    d.gNote = "g = (dU/dq)^T";
+  } else {
+    d.g.assign(robot.dof(), core::TrigPoly(robot.dof()));
+    d.gNote = "no \"gravity\" in the robot: it moves in a horizontal plane, g(q) = 0";
+  }
+  return d;
+}
+
+DynamicTerms givenDynamics(const core::TrigMatrix& M, const std::vector<bool>& prismatic,
+                           const std::optional<std::vector<core::TrigPoly>>& g) {
+  DynamicTerms d;
+  model::CoriolisTerms cs = model::coriolisTerms(M, prismatic);
+  d.c = std::move(cs.c);
+  d.S = std::move(cs.S);
+  if (g) {
+    d.g = *g;
+    d.gNote = "as given";
+  } else {
+    d.g.assign(M.rows, core::TrigPoly(M.rows));
+    d.gNote = "no \"g\" in the model: g(q) = 0";
+  }
+  return d;
+}
+
+void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, const DynamicTerms& d) {
+  const std::string sec = "Dynamic model";
+  rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(d.c), false, "from the Christoffel symbols of M(q)"});
+  rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(d.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});
+  if (d.U) rep.add(sec, Item{"/U", "U(q)", pr.scalar(*d.U), false, ""});
+  rep.add(sec, Item{"/g", "g(q)", pr.vector(d.g), false, d.gNote});
+  if (ev.hasQ() && ev.hasQdot()) {
+    if (auto v = ev.vector(d.c)) rep.add(sec, Item{"/c", "c at (q, qdot)", Value::numberVector(*v), true, ""});
+    if (auto v = ev.matrix(d.S)) rep.add(sec, Item{"/S", "S at (q, qdot)", Value::numberMatrix(*v), true, ""});
+  }
+  if (ev.hasQ())
+    if (auto v = ev.vector(d.g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
+}
+
+}  // namespace robosolve::problems

@@ -1,0 +1,72 @@
+#include "robosolve/problems/registry.hpp"
+
+#include <fstream>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
+#include "robosolve/problems/inertia/inertia.hpp"
+#include "robosolve/problems/pdgain/pdgain.hpp"
+#include "robosolve/problems/tasks/tasks.hpp"
+
+namespace robosolve::problems {
+
+const std::vector<Kind*>& kinds() {
+  static const std::vector<Kind*> all = {
+      &inertia::kind(),
+      &tasks::kind(),
+      &pdgain::kind(),
+  };
+  return all;
+}
+
+Kind* findKind(const std::string& name) {
+  for (Kind* k : kinds())
+    if (k->name() == name) return k;
+  return nullptr;
+}
+
+namespace {
+
+std::string kindNames() {
+  std::vector<std::string> names;
+  for (const Kind* k : kinds()) names.push_back(k->name());
+  return core::join(names, ", ");
+}
+
+Solution dispatch(const io::Node& root, const std::string& expected, const CommonOptions& common) {
+  root.requireObject();
+  const std::string kind = root.at("problem").string();
+  const Kind* k = findKind(kind);
+  if (!k) throw InputError("problem", "unknown problem kind \"" + kind + "\" (expected one of: " + kindNames() + ")");
+  if (!expected.empty() && expected != kind)
+    throw InputError("problem", "this is a '" + kind + "' case: run `robosolve " + kind + "` or `robosolve solve`");
+  return k->solve(root, common);
+}
+
+}  // namespace
+
+Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
+  const io::Node relative(root.json(), "");
+  try {
+    return dispatch(relative, expected, common);
+  } catch (Error& e) {
+    e.within(root.path());
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw UnsolvableError("out of memory: the case is too large to solve", root.path());
+  } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
+    throw UnsolvableError(std::string("cannot solve this case: ") + e.what(), root.path());
+  }
+}
+
+void writeFiles(Solution& s) {
+  for (const OutputFile& f : s.files) {
+    std::ofstream out(f.path, std::ios::binary);
+    out << f.content;
+    out.close();
+    if (!out) throw UnsolvableError("cannot write the file " + f.path);
+    s.report.notes.push_back(f.what + " written to " + f.path);
+  }
+}
+
+}  // namespace robosolve::problems
