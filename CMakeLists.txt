@@ -12,6 +12,17 @@ option(ROBOSOLVE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(ROBOSOLVE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ROBOSOLVE_STATIC_CAS "Link GiNaC/CLN/GMP statically (halves process start-up)" ON)
 option(ROBOSOLVE_STATIC_EXE "Link the robosolve executable fully statically (no dynamic symbol lookup at start-up)" ON)
+option(ROBOSOLVE_WERROR "Treat compiler warnings as errors (CI turns it on)" OFF)
+set(ROBOSOLVE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (implies shared linking)")
+
+# Warnings (and, with ROBOSOLVE_WERROR, errors) on every target of the project: library, CLI, tests, benchmarks.
+add_library(robosolve_warnings INTERFACE)
+target_compile_options(robosolve_warnings INTERFACE -Wall -Wextra $<$<BOOL:${ROBOSOLVE_WERROR}>:-Werror>)
+if(ROBOSOLVE_SANITIZE)
+  target_compile_options(robosolve_warnings INTERFACE -fsanitize=${ROBOSOLVE_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(robosolve_warnings INTERFACE -fsanitize=${ROBOSOLVE_SANITIZE})
+  set(ROBOSOLVE_STATIC_EXE OFF)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED ginac)
@@ -30,25 +41,31 @@ target_include_directories(robosolve_cas INTERFACE ${GINAC_INCLUDE_DIRS})
 if(ROBOSOLVE_STATIC_CAS AND GINAC_STATIC AND CLN_STATIC AND GMP_STATIC)
   target_link_libraries(robosolve_cas INTERFACE ${GINAC_STATIC} ${CLN_STATIC} ${GMP_STATIC})
 else()
+  if(ROBOSOLVE_STATIC_CAS)
+    message(STATUS "robosolve: static GiNaC/CLN/GMP archives not found: linking them as shared libraries "
+                   "(start-up is slower by a few milliseconds)")
+  endif()
   target_link_libraries(robosolve_cas INTERFACE ${GINAC_LINK_LIBRARIES})
 endif()
 
 # The library: every source under src/ (one folder per layer / problem kind).
-file(GLOB_RECURSE ROBOSOLVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE ROBOSOLVE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(robosolve_lib STATIC ${ROBOSOLVE_SOURCES})
-target_include_directories(robosolve_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(robosolve_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(robosolve_lib PUBLIC ROBOSOLVE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt-header-only nlohmann_json::nlohmann_json
                       Boost::boost)
-target_compile_options(robosolve_lib PRIVATE -Wall -Wextra)
+target_link_libraries(robosolve_lib PRIVATE robosolve_warnings)
 
-add_executable(robosolve ${CMAKE_SOURCE_DIR}/apps/robosolve/main.cpp)
+add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp)
 target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
-target_compile_options(robosolve PRIVATE -Wall -Wextra)
+target_link_libraries(robosolve PRIVATE robosolve_warnings)
 # A single case must solve in milliseconds: with shared libraries the dynamic loader's symbol lookups
 # (libstdc++ above all) cost more than the whole 4R derivation.
 if(ROBOSOLVE_STATIC_EXE AND ROBOSOLVE_STATIC_CAS AND GINAC_STATIC)
   target_link_options(robosolve PRIVATE -static)
+elseif(ROBOSOLVE_STATIC_EXE)
+  message(STATUS "robosolve: no static GiNaC archive: the executable is linked with shared libraries")
 endif()
 
 if(ROBOSOLVE_BUILD_TESTS)

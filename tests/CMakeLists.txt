@@ -4,9 +4,9 @@ include(Catch)
 # One test program; test files mirror src/ (tests/core, tests/model, tests/io, tests/problems/...).
 file(GLOB_RECURSE ROBOSOLVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(robosolve_tests ${ROBOSOLVE_TEST_SOURCES})
-target_link_libraries(robosolve_tests PRIVATE robosolve_lib Catch2::Catch2)
+target_link_libraries(robosolve_tests PRIVATE robosolve_lib Catch2::Catch2 robosolve_warnings)
 target_include_directories(robosolve_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(robosolve_tests PRIVATE
-  ROBOSOLVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
+  ROBOSOLVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)
 catch_discover_tests(robosolve_tests)

@@ -81,3 +81,12 @@ TEST_CASE("a value that divides by zero names the value", "[expr]") {
   CHECK_THROWS_WITH(core::resolveValues({{"a", 1 / core::sym("b")}, {"b", 0}}, "values"),
                     Catch::StartsWith("values.a: cannot be evaluated"));
 }
+
+TEST_CASE("a chain of 30 000 values is resolved without exhausting the call stack", "[expr]") {
+  std::vector<std::pair<std::string, core::ex>> raw;
+  const int n = 30000;
+  for (int i = 0; i < n; ++i) raw.emplace_back("a" + std::to_string(i), core::sym("a" + std::to_string(i + 1)) + 1);
+  raw.emplace_back("a" + std::to_string(n), core::ex(5));
+  core::Values v = core::resolveValues(raw, "values");
+  CHECK(v.subs(core::sym("a0")) == core::ex(n + 5));
+}

@@ -124,3 +124,21 @@ TEST_CASE("joint positions too large for double precision trigonometry are refus
   CHECK(errorOf(R"({"problem": "inertia", "q": [1e308], "robot": {"joints": [{"m": 1, "l": 1}]}})") ==
         "q[0]: too large for a joint position (|q| <= 1e6)");
 }
+
+TEST_CASE("a key given twice in one object is an error naming its path", "[case]") {
+  auto errorIn = [](const std::string& name, const std::string& text) {
+    std::string path = "/tmp/robosolve_dup_" + name + ".json";
+    std::ofstream(path) << text;
+    try {
+      io::loadCaseFile(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(errorIn("top", R"({"problem": "inertia", "problem": "tasks"})") ==
+        "problem: duplicate key (a field may be given once)");
+  CHECK(errorIn("deep", R"([{"problem": "inertia"}, {"problem": "inertia", "robot": {"joints": [{"m": 1}, {"m": 1, "l": 1, "m": 2}]}}])") ==
+        "[1].robot.joints[1].m: duplicate key (a field may be given once)");
+  CHECK(errorIn("ok", R"([{"a": {"m": 1}}, {"a": {"m": 1}}])") == "no error");  // the same key in different objects
+}

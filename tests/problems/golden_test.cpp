@@ -2,6 +2,7 @@
 // numbers must agree to 1e-9, symbolic strings must be the same expression (their difference is zero).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -76,28 +77,46 @@ void compare(const json& got, const json& want, const std::string& where, std::v
 
 }  // namespace
 
+std::vector<std::string> bundledCases() {
+  fs::path root = fs::path(ROBOSOLVE_SOURCE_DIR) / "cases";
+  std::vector<std::string> cases;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.path().extension() == ".json") cases.push_back(fs::relative(e.path(), root).string());
+  std::sort(cases.begin(), cases.end());
+  return cases;
+}
+
 TEST_CASE("every bundled case reproduces its golden result", "[golden]") {
-  fs::path root(ROBOSOLVE_SOURCE_DIR);
-  std::vector<fs::path> cases;
-  for (const auto& e : fs::recursive_directory_iterator(root / "cases"))
-    if (e.path().extension() == ".json") cases.push_back(e.path());
-  REQUIRE(!cases.empty());
-  for (const auto& c : cases) {
-    fs::path rel = fs::relative(c, root / "cases");
-    fs::path golden = root / "tests" / "golden" / rel;
-    INFO("case " << rel.string());
-    INFO("no golden file? run scripts/update-golden.sh and review the diff");
+  const fs::path root(ROBOSOLVE_SOURCE_DIR);
+  const std::string rel = GENERATE(from_range(bundledCases()));
+  const fs::path c = root / "cases" / rel, golden = root / "tests" / "golden" / rel;
+  INFO("case " << rel);
+  INFO("no golden file? run scripts/update-golden.sh and review the diff");
+  REQUIRE(fs::exists(golden));
+  auto r = testing::runRobosolve("solve --dynamics --json " + c.string());
+  REQUIRE(r.status == 0);
+  json got = json::parse(r.out), want = json::parse(testing::slurp(golden.string()));
+  got.erase("source");
+  want.erase("source");
+  std::vector<std::string> diffs;
+  compare(got, want, "", diffs);
+  std::string all;
+  for (size_t i = 0; i < diffs.size() && i < 10; ++i) all += diffs[i] + "\n";
+  INFO(all);
+  CHECK(diffs.empty());
+}
+
+// The exam that started the project: its text and LaTeX answers too, character for character.
+TEST_CASE("the June 2023 cases print their golden text and LaTeX", "[golden]") {
+  const fs::path root(ROBOSOLVE_SOURCE_DIR);
+  const std::string rel = GENERATE(filter([](const std::string& r) { return r.rfind("june-2023/", 0) == 0; },
+                                          from_range(bundledCases())));
+  for (const auto& [ext, flag] : {std::pair<std::string, std::string>{".txt", ""}, {".tex", " --latex"}}) {
+    fs::path golden = root / "tests" / "golden" / fs::path(rel).replace_extension(ext);
+    INFO("case " << rel << ", " << golden.filename().string() << " (scripts/update-golden.sh rewrites it)");
     REQUIRE(fs::exists(golden));
-    auto r = testing::runRobosolve("solve --dynamics --json " + c.string());
+    auto r = testing::runRobosolve("solve --dynamics" + flag + " cases/" + rel, root.string());  // as the script runs it
     REQUIRE(r.status == 0);
-    json got = json::parse(r.out), want = json::parse(testing::slurp(golden.string()));
-    got.erase("source");
-    want.erase("source");
-    std::vector<std::string> diffs;
-    compare(got, want, "", diffs);
-    std::string all;
-    for (size_t i = 0; i < diffs.size() && i < 10; ++i) all += diffs[i] + "\n";
-    INFO(all);
-    CHECK(diffs.empty());
+    CHECK(r.out == testing::slurp(golden.string()));
   }
 }

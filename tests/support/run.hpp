@@ -18,10 +18,11 @@ inline std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-inline RunResult runRobosolve(const std::string& args) {
+/// Runs robosolve with `args` (in directory `cwd` when given) and captures stdout, stderr and the status.
+inline RunResult runRobosolve(const std::string& args, const std::string& cwd = "") {
   static int counter = 0;
   std::string errFile = "/tmp/robosolve_test_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  std::string cmd = std::string(ROBOSOLVE_BINARY) + " " + args + " 2>" + errFile;
+  std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(ROBOSOLVE_BINARY) + " " + args + " 2>" + errFile;
   RunResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;

@@ -43,8 +43,6 @@ const symbol& indexed(const char* stem, const char* texPattern, int i) {
   return table.emplace(name, symbol(name, fmt::format(fmt::runtime(texPattern), i + 1))).first->second;
 }
 
-bool isIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool isIdentChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
 // Rewrites decimal literals as exact fractions ("0.95" -> "(95/100)") and collects the identifiers
 // that are not followed by '(' (those are symbols or constants, the rest are function names).
@@ -53,9 +51,9 @@ std::string rewriteLiterals(const std::string& text, std::vector<std::string>& n
   out.reserve(text.size() + 16);
   for (size_t i = 0; i < text.size();) {
     char c = text[i];
-    if (isIdentStart(c)) {
+    if (isIdentifierStart(c)) {
       size_t j = i;
-      while (j < text.size() && isIdentChar(text[j])) ++j;
+      while (j < text.size() && isIdentifierChar(text[j])) ++j;
       size_t k = j;
       while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
       if (k >= text.size() || text[k] != '(') names.push_back(text.substr(i, j - i));
@@ -107,21 +105,6 @@ std::string rewriteLiterals(const std::string& text, std::vector<std::string>& n
 }
 
 }  // namespace
-
-bool isReservedName(const std::string& name) {
-  static const std::set<std::string> reserved = {
-      // Python keywords (sympify fails) and SymPy's one-letter objects (E, I, S, N, O, Q)
-      "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue", "def", "del",
-      "elif", "else", "except", "finally", "for", "from", "global", "if", "import", "in", "is", "lambda",
-      "nonlocal", "not", "or", "pass", "raise", "return", "try", "while", "with", "yield",
-      "E", "I", "S", "N", "O", "Q"};
-  return reserved.count(name) > 0;
-}
-
-bool isJointVariable(const std::string& name) {
-  static const std::regex re("^(q|dq|th|qd)[0-9]+$");
-  return std::regex_match(name, re);
-}
 
 const symbol& sym(const std::string& name) {
   auto& table = registry();
@@ -200,8 +183,8 @@ ex parseExpression(const std::string& text, const std::string& where) {
   for (const auto& name : names) {
     if (name == "pi" || name == "Pi")
       table[name] = GiNaC::Pi;
-    else if (isReservedName(name))
-      throw InputError(where, "'" + name + "' cannot be a symbol: SymPy, which reads the JSON output, gives it another meaning");
+    else if (std::string why = symbolNameProblem(name); !why.empty())
+      throw InputError(where, why);
     else
       table[name] = sym(name);
   }
@@ -236,35 +219,59 @@ ex Values::subs(const ex& e) const { return map.empty() ? e : e.subs(map, GiNaC:
 Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where) {
   std::map<std::string, ex> byName(raw.begin(), raw.end());
   std::map<std::string, ex> done;
-  std::vector<std::string> stack;
-  // Depth-first: a value's symbols are resolved before it; a name met again on the stack is a cycle.
-  std::function<ex(const std::string&)> resolve = [&](const std::string& name) -> ex {
-    if (auto it = done.find(name); it != done.end()) return it->second;
-    if (std::find(stack.begin(), stack.end(), name) != stack.end()) {
-      std::string cycle;
-      auto from = std::find(stack.begin(), stack.end(), name);
-      for (auto it = from; it != stack.end(); ++it) cycle += *it + " -> ";
-      throw InputError(where + "." + name, "values form a cycle: " + cycle + name);
-    }
-    stack.push_back(name);
-    ex value = byName.at(name);
+  std::map<std::string, std::size_t> onStack;  // name -> its place in `stack`
+  // Depth-first with an explicit stack (a chain of 30 000 values must not overflow the call stack):
+  // a value's symbols are resolved before it; a name met again on the stack is a cycle.
+  struct Frame {
+    std::string name;
+    std::vector<std::string> deps;  // its symbols that have values
+    std::size_t next = 0;
+  };
+  std::vector<Frame> stack;
+  auto push = [&](const std::string& name) {
+    Frame f{name, {}, 0};
+    for (const auto& s : freeSymbols(byName.at(name)))
+      if (byName.count(s.get_name())) f.deps.push_back(s.get_name());
+    onStack[name] = stack.size();
+    stack.push_back(std::move(f));
+  };
+  auto finish = [&](const Frame& f) {
+    ex value = byName.at(f.name);
     exmap inner;
-    for (const auto& s : freeSymbols(value)) {
-      if (byName.count(s.get_name())) inner[s] = resolve(s.get_name());
-    }
+    for (const auto& d : f.deps) inner[sym(d)] = done.at(d);
     if (!inner.empty()) {
       try {
         value = value.subs(inner, GiNaC::subs_options::no_pattern);
       } catch (const std::exception& e) {
-        throw InputError(where + "." + name, std::string("cannot be evaluated: ") + e.what());
+        throw InputError(where + "." + f.name, std::string("cannot be evaluated: ") + e.what());
       }
     }
-    stack.pop_back();
-    done[name] = value;
-    return value;
+    done[f.name] = value;
   };
+  for (const auto& [root, unused] : raw) {
+    if (done.count(root)) continue;
+    push(root);
+    while (!stack.empty()) {
+      Frame& top = stack.back();
+      if (top.next == top.deps.size()) {
+        Frame f = std::move(top);
+        stack.pop_back();
+        onStack.erase(f.name);
+        finish(f);
+        continue;
+      }
+      const std::string dep = top.deps[top.next++];
+      if (done.count(dep)) continue;
+      if (auto it = onStack.find(dep); it != onStack.end()) {
+        std::string cycle;
+        for (std::size_t k = it->second; k < stack.size(); ++k) cycle += stack[k].name + " -> ";
+        throw InputError(where + "." + dep, "values form a cycle: " + cycle + dep);
+      }
+      push(dep);
+    }
+  }
   Values out;
-  for (const auto& [name, value] : raw) out.map[sym(name)] = resolve(name);
+  for (const auto& [name, value] : raw) out.map[sym(name)] = done.at(name);
   return out;
 }
 

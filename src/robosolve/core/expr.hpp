@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "robosolve/core/names.hpp"
+
 namespace robosolve::core {
 
 using GiNaC::ex;
@@ -16,10 +18,6 @@ using GiNaC::symbol;
 /// one object). Names with trailing digits get a subscripted TeX name (dc2 -> dc_{2}).
 const symbol& sym(const std::string& name);
 
-/// Names SymPy reads as something else (Python keywords, E, I, S, N, O, Q): refused as symbols.
-bool isReservedName(const std::string& name);
-/// q3, dq1, th2, qd4: the names robosolve gives joint variables, rates, DH angles, desired values.
-bool isJointVariable(const std::string& name);
 
 /// Joint variable q_{i+1}, its rate dq_{i+1}, DH angle th_{i+1}, desired value qd_{i+1} (0-based i).
 const symbol& q(int i);

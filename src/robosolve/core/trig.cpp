@@ -103,7 +103,7 @@ TrigPoly TrigPoly::Builder::build() {
 TrigPoly TrigPoly::constant(int n, const ex& c) {
   TrigPoly out(n);
   ex e = c.expand();
-  if (!e.is_zero()) out.terms_.emplace(TrigKey{AngleCoeffs(n, 0), Wave::Cos}, e);
+  if (!e.is_zero()) out.terms_.emplace(TrigKey{AngleCoeffs(n, 0), Wave::Cos, {}}, e);
   return out;
 }
 
@@ -322,23 +322,31 @@ TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
   }
   bool isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e), isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
   if (isCos || isSin) {
-    ex arg = e.op(0).expand();
-    AngleCoeffs a(n, 0);
-    ex rest = arg;
-    for (int i = 0; i < n; ++i) {
-      ex k = arg.coeff(vars[i], 1);
-      if (k.is_zero()) continue;
-      if (!GiNaC::is_a<GiNaC::numeric>(k) || !k.info(GiNaC::info_flags::integer) ||
-          GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(k)) > 1000)
-        throw std::domain_error(toString(e) + ": the angle must be an integer combination of the variables (|k| <= 1000)");
-      a[i] = static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(k).to_int());
-      rest -= k * vars[i];
-    }
-    rest = rest.expand();
-    if (hasVar(rest)) throw std::domain_error(toString(e) + ": the angle is not linear in the variables");
-    return shiftedWave(a, rest, isCos ? Wave::Cos : Wave::Sin, 1);
+    auto la = linearAngle(e.op(0), vars);
+    if (!la)
+      throw std::domain_error(toString(e) +
+                              ": the angle must be an integer combination of the variables (|k| <= 1000) plus a constant");
+    return shiftedWave(la->a, la->rest, isCos ? Wave::Cos : Wave::Sin, 1);
   }
   throw std::domain_error(toString(e) + " is not a polynomial in sines and cosines of the joint angles");
+}
+
+std::optional<LinearAngle> linearAngle(const ex& arg0, const std::vector<symbol>& vars, int maxCoeff) {
+  const ex arg = arg0.expand();
+  LinearAngle out{AngleCoeffs(vars.size(), 0), arg};
+  for (size_t i = 0; i < vars.size(); ++i) {
+    ex k = arg.coeff(vars[i], 1);
+    if (k.is_zero()) continue;
+    if (!GiNaC::is_a<GiNaC::numeric>(k) || !k.info(GiNaC::info_flags::integer) ||
+        GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(k)) > maxCoeff)
+      return std::nullopt;
+    out.a[i] = static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(k).to_int());
+    out.rest -= k * vars[i];
+  }
+  out.rest = out.rest.expand();
+  for (const auto& v : vars)
+    if (out.rest.has(v)) return std::nullopt;
+  return out;
 }
 
 std::string angleIndexLabel(const AngleCoeffs& a) {

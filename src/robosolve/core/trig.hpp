@@ -8,6 +8,7 @@
 // coefficients are dropped. Products use product-to-sum formulas, derivatives act term by term, so
 // results never need re-expansion or trigonometric simplification afterwards.
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -126,6 +127,14 @@ std::pair<ex, ex> constantPhase(const ex& offset);
 
 /// The angle combination printed in exam notation: "1", "12", "2-1", "{1,10}".
 std::string angleIndexLabel(const AngleCoeffs& a);
+
+/// The argument of a cos/sin split as a . vars + rest (rest free of vars), with integer |a_i| <= maxCoeff;
+/// nullopt when it is not of that form. The one reader of trigonometric arguments.
+struct LinearAngle {
+  AngleCoeffs a;
+  ex rest;
+};
+std::optional<LinearAngle> linearAngle(const ex& arg, const std::vector<symbol>& vars, int maxCoeff = 1000);
 
 }  // namespace robosolve::core
 

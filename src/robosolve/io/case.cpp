@@ -4,7 +4,9 @@
 #include <climits>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -150,10 +152,8 @@ CaseCommon readCommon(const Node& root) {
     v->requireObject();
     std::vector<std::pair<std::string, ex>> raw;
     for (auto it = v->json().begin(); it != v->json().end(); ++it) {
-      static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
       std::string where = v->childPath(it.key());
-      if (!std::regex_match(it.key(), ident) || it.key() == "pi" || it.key() == "Pi" || core::isReservedName(it.key()))
-        throw InputError(where, "not a symbol name");
+      if (std::string why = core::parameterNameProblem(it.key()); !why.empty()) throw InputError(where, why);
       if (core::isJointVariable(it.key()))
         throw InputError(where, it.key() + " is a joint variable: give it in \"q\" (or \"qdot\", \"qd\")");
       raw.emplace_back(it.key(), parameter(Node(it.value(), where)));
@@ -257,6 +257,75 @@ std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const
   return out;
 }
 
+std::vector<std::string> missingRobotValues(const model::Robot& robot, const core::Values& values) {
+  std::vector<ex> params;
+  for (const auto& j : robot.joints) params.insert(params.end(), {j.l, j.offset, j.dc, j.dcy, j.I, j.m.value_or(0)});
+  if (robot.gravity) params.insert(params.end(), {(*robot.gravity)[0], (*robot.gravity)[1]});
+  if (robot.payload) params.insert(params.end(), {robot.payload->m, robot.payload->I});
+  std::vector<std::string> names;
+  for (const ex& e : params)
+    for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+std::string missingValuesMessage(const std::string& what, const std::vector<std::string>& missing) {
+  return missing.empty() ? what : what + " (missing: " + core::join(missing, ", ") + ")";
+}
+
+namespace {
+
+// nlohmann keeps the last of duplicate keys; a case file must not say two things about one field. The
+// parser's callback sees every key; the stack of open containers gives the duplicate's JSON path.
+class DuplicateKeyGuard {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: open_.push_back({false, {}, {}, 0}); break;
+      case E::array_start: open_.push_back({true, {}, {}, 0}); break;
+      case E::object_end:
+      case E::array_end:
+        open_.pop_back();
+        elementDone();
+        break;
+      case E::key: {
+        Container& top = open_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) throw InputError(path(), "duplicate key (a field may be given once)");
+        break;
+      }
+      case E::value: elementDone(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Container {
+    bool array;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t count;
+  };
+  void elementDone() {
+    if (!open_.empty() && open_.back().array) ++open_.back().count;
+  }
+  std::string path() const {
+    std::string out;
+    for (const auto& c : open_) {
+      if (c.array)
+        out += fmt::format("[{}]", c.count);
+      else
+        out += (out.empty() ? "" : ".") + (core::isIdentifier(c.key) ? c.key : "[" + json(c.key).dump() + "]");
+    }
+    return out;
+  }
+  std::vector<Container> open_;
+};
+
+}  // namespace
+
 CaseFile loadCaseFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError("", "is a directory, not a case file");
@@ -267,7 +336,8 @@ CaseFile loadCaseFile(const std::string& path) {
   ss << in.rdbuf();
   CaseFile f{path, {}};
   try {
-    f.json = json::parse(ss.str());
+    DuplicateKeyGuard guard;
+    f.json = json::parse(ss.str(), std::ref(guard));
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
     std::string msg = e.what();
     for (const char* k : {"parse error", "number overflow"})

@@ -67,6 +67,11 @@ model::Coordinates readCoordinates(const Node& root);
 
 /// The robot with every parameter evaluated; nullopt when some symbol has no value.
 std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
+/// The symbols of the robot's parameters (lengths, offsets, masses, CoMs, inertias, gravity, payload) that
+/// have no value, sorted and unique: what numericRobot misses.
+std::vector<std::string> missingRobotValues(const model::Robot& robot, const core::Values& values);
+/// "every length, offset and mass needs a value to draw the robot (missing: l1, m2)": `what` + the list.
+std::string missingValuesMessage(const std::string& what, const std::vector<std::string>& missing);
 
 /// Evaluates a scalar (a vector of scalars) to numbers with the case's values; nullopt when symbolic.
 std::optional<double> number(const ex& e, const core::Values& values);

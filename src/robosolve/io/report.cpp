@@ -146,23 +146,20 @@ struct Notation {
       if (e.nops() == 0) return e;
       return mapChildren(e);
     }
-    ex arg = e.op(0).expand();
+    // the joint variables in the argument: all of one family, q1..qn or th1..thn (symbols robosolve made)
     std::string family;
-    core::AngleCoeffs a;
-    for (const auto& s : core::freeSymbols(arg)) {
+    int top = 0;
+    for (const auto& s : core::freeSymbols(e.op(0))) {
       std::string fam;
       int idx = variableIndex(s.get_name(), fam);
-      ex k = arg.coeff(s, 1);
-      if (idx == 0 || (!family.empty() && fam != family) || !k.info(GiNaC::info_flags::integer))
-        return mapChildren(e);
+      if (idx == 0 || (!family.empty() && fam != family)) return mapChildren(e);
       family = fam;
-      if (static_cast<int>(a.size()) < idx) a.resize(idx, 0);
-      a[idx - 1] = GiNaC::ex_to<GiNaC::numeric>(k).to_int();
+      top = std::max(top, idx);
     }
-    ex rest = arg;
-    for (size_t i = 0; i < a.size(); ++i)
-      if (a[i]) rest -= a[i] * core::sym(fmt::format("{}{}", family, i + 1));
-    if (family.empty() || !rest.expand().is_zero()) return mapChildren(e);
+    if (family.empty()) return mapChildren(e);
+    auto la = core::linearAngle(e.op(0), family == "q" ? core::qSymbols(top) : core::thSymbols(top), 1);
+    if (!la || !la->rest.is_zero()) return mapChildren(e);  // cos(2*q1) reads better than a label
+    core::AngleCoeffs a = la->a;
     int sign = 1;
     for (size_t i = a.size(); i-- > 0;) {
       if (a[i] == 0) continue;
@@ -172,8 +169,6 @@ struct Notation {
       }
       break;
     }
-    for (int k : a)
-      if (std::abs(k) > 1) return mapChildren(e);  // cos(2*q1) reads better than a label
     std::string label = core::angleIndexLabel(a);
     bool plain = label.find_first_of("-,*") == std::string::npos;
     std::string stem = isCos ? "c" : "s";
@@ -353,9 +348,8 @@ std::string sympyString(const ex& e) {
   // GiNaC writes 3**(1/2) and Pi; SymPy's spelling is sqrt(3) and pi.
   std::string s = os.str(), out;
   out.reserve(s.size());
-  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
   for (size_t i = 0; i < s.size();) {
-    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !ident(s[i - 1]))) {
+    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !core::isIdentifierChar(s[i - 1]))) {
       size_t j = i;
       while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
       if (s.compare(j, 7, "**(1/2)") == 0) {
@@ -365,7 +359,7 @@ std::string sympyString(const ex& e) {
       }
       out.append(s, i, j - i);
       i = j;
-    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !ident(s[i - 1])) && (i + 2 >= s.size() || !ident(s[i + 2]))) {
+    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !core::isIdentifierChar(s[i - 1])) && (i + 2 >= s.size() || !core::isIdentifierChar(s[i + 2]))) {
       out += "pi";
       i += 2;
     } else {

@@ -197,5 +197,5 @@ TEST_CASE("inertia --plot draws the robot at q and refuses a robot without numbe
   json sym = json::parse(R"({"problem": "inertia", "robot": {"joints": [{"l": "l1", "m": 1}]}, "q": [0]})");
   io::Node r2(sym, "");
   CHECK_THROWS_WITH(inertia::solveInertia(inertia::readInertiaCase(r2), opt),
-                    "robot: --plot: every length, offset and mass needs a value to draw the robot");
+                    "robot: --plot: every length, offset and mass needs a value to draw the robot (missing: l1)");
 }

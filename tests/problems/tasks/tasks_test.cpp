@@ -354,9 +354,27 @@ TEST_CASE("A link number out of range is an error at tasks[i].link", "[tasks][er
 TEST_CASE("A missing or non-numeric q is an error naming q", "[tasks][errors]") {
   CHECK(errorOf(fourR(kExamTasks, "", R"([0, "a", 0, 0])")) ==
         "q[1]: expected a number (the tasks are solved at a numeric configuration), got \"a\" (no value for a in \"values\")");
-  CHECK(errorOf(R"({"problem": "tasks", "tasks": [{"name": "a", "J": [[1]], "v": [1]}]})") ==
-        "q: missing field (the tasks are solved at a numeric configuration q)");
+  CHECK(errorOf(R"x({"problem": "tasks", "tasks": [{"name": "a", "J": [["cos(q1)", 0]], "v": [1]}]})x") ==
+        "q: missing field (task 'a' depends on q1)");
   CHECK(errorOf(fourR(kExamTasks, R"("values": {"a": "pi/4"})", R"([0, "a", 0, 0])")) == "(no error)");
+}
+
+TEST_CASE("A case whose tasks are all constant explicit Jacobians needs no q", "[tasks]") {
+  json j = json::parse(R"({"problem": "tasks", "values": {"k": 2}, "solve": ["a>b"],
+    "tasks": [{"name": "a", "J": [[1, 0, 1]], "v": [1]}, {"name": "b", "J": [[0, "k", 1]], "v": [2]}]})");
+  json r = io::toJson(problems::solveCase(io::Node(j, ""), "tasks", {}).report);
+  // priority a > b by the closed form: qdot = J_a^# v_a + (J_b P_a)^# (v_b - J_b J_a^# v_a)
+  Eigen::MatrixXd Ja(1, 3), Jb(1, 3);
+  Ja << 1, 0, 1;
+  Jb << 0, 2, 1;
+  Eigen::MatrixXd Jap = Ja.transpose() / Ja.squaredNorm(), Pa = Eigen::MatrixXd::Identity(3, 3) - Jap * Ja;
+  Eigen::MatrixXd JbP = Jb * Pa;
+  Eigen::VectorXd q1 = Jap * Eigen::VectorXd::Constant(1, 1.0);
+  Eigen::VectorXd want = q1 + JbP.transpose() / JbP.squaredNorm() * (2.0 - (Jb * q1)(0));
+  const json& got = r["numeric"]["solutions"][0]["qdot"];
+  REQUIRE(got.size() == 3);
+  for (int i = 0; i < 3; ++i) CHECK(got[i].get<double>() == Approx(want[i]).margin(1e-12));
+  CHECK(r["notes"].dump().find("no q: every task Jacobian is constant") != std::string::npos);
 }
 
 TEST_CASE("Task names must be unique identifiers and each task has exactly one of link, angle, J", "[tasks][errors]") {

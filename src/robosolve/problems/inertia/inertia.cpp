@@ -124,7 +124,9 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
 problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
   if (c.given) throw InputError("model", "--plot: a given model has no robot to draw");
   auto nr = io::numericRobot(c.robot, c.common.values);
-  if (!nr) throw InputError("robot", "--plot: every length, offset and mass needs a value to draw the robot");
+  if (!nr)
+    throw InputError("robot", io::missingValuesMessage("--plot: every length, offset and mass needs a value to draw the robot",
+                                                       io::missingRobotValues(c.robot, c.common.values)));
   auto qn = ev.qNumbers();
   if (!qn) throw InputError("q", "--plot: the robot is drawn at q, which needs numeric entries");
   problems::PlotInput in;

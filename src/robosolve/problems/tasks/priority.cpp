@@ -10,18 +10,14 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/linalg.hpp"
+#include "robosolve/core/names.hpp"
 #include "robosolve/core/text.hpp"
 
 namespace robosolve::tasks {
 
 namespace {
 
-bool isNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-
-bool isIdentifier(const std::string& s) {
-  return !s.empty() && isNameStart(s[0]) && std::all_of(s.begin(), s.end(), isNameChar);
-}
+using core::isIdentifier;
 
 std::string schemeText(const std::vector<std::vector<std::string>>& levels) {
   std::vector<std::string> parts;
@@ -80,9 +76,9 @@ Scheme parseScheme(const std::string& text, const std::vector<std::string>& know
       continue;
     }
     any = true;
-    if (isNameStart(c)) {
+    if (core::isIdentifierStart(c)) {
       std::size_t j = i + 1;
-      while (j < text.size() && isNameChar(text[j])) ++j;
+      while (j < text.size() && core::isIdentifierChar(text[j])) ++j;
       const std::string name = text.substr(i, j - i);
       if (!expectName) fail(fmt::format("missing '+' or '>' between '{}' and '{}'", level.back(), name));
       if (std::find(knownTasks.begin(), knownTasks.end(), name) == knownTasks.end())
@@ -150,11 +146,18 @@ double rankTolerance(const std::vector<Task>& tasks, const Options& options) {
   return core::defaultRankTolerance(sigmaMax);
 }
 
-Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme, const Options& options) {
-  const Eigen::Index n = validateTasks(tasks);
-  std::map<std::string, const Task*> byName;
-  for (const Task& t : tasks) byName[t.name] = &t;
+double weightedRankTolerance(const std::vector<Task>& tasks, const Options& options, const Eigen::MatrixXd& Wih) {
+  checkTolerance(options.tolerance);
+  if (options.tolerance) return *options.tolerance;
+  double sigmaMax = 0.0;
+  for (const Task& t : tasks) sigmaMax = std::max(sigmaMax, core::largestSingularValue(t.J * Wih));
+  return core::defaultRankTolerance(sigmaMax);
+}
 
+namespace {
+
+// Every level non-empty, every task known and used once.
+void checkScheme(const Scheme& scheme, const std::map<std::string, const Task*>& byName) {
   if (scheme.levels.empty()) throw std::invalid_argument(fmt::format("empty scheme '{}'", scheme.text));
   std::set<std::string> used;
   for (const auto& level : scheme.levels) {
@@ -166,93 +169,72 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
         throw std::invalid_argument(fmt::format("task '{}' appears twice in scheme '{}'", name, scheme.text));
     }
   }
+}
 
-  const double lambda = options.damping.value_or(0.0);
-  if (!(lambda >= 0.0) || !std::isfinite(lambda))
-    throw std::invalid_argument(fmt::format("damping must be a finite non-negative number, got {}", lambda));
-  const bool damped = lambda * lambda > 0.0;  // lambda = 0 (or underflowing lambda^2) is the pseudoinverse
-  const double tol = rankTolerance(tasks, options);
-
-  const bool weighted = options.weights.has_value();
+// The inverses of the recursion: for the level update the (damped) pseudoinverse, possibly in the W^-1/2
+// metric (A_W^# = W^-1/2 (A W^-1/2)^#); for the projectors always the exact (weighted) pseudoinverse.
+struct LevelInverses {
+  double lambda = 0.0, tol = 0.0, tolW = 0.0;
+  bool damped = false, weighted = false;
   Eigen::MatrixXd Wih;  // W^-1/2
-  double tolW = tol;    // tolerance of the W^-1/2-scaled matrices
-  if (weighted) {
+
+  LevelInverses(const std::vector<Task>& tasks, const Options& options, Eigen::Index n) {
+    lambda = options.damping.value_or(0.0);
+    if (!(lambda >= 0.0) || !std::isfinite(lambda))
+      throw std::invalid_argument(fmt::format("damping must be a finite non-negative number, got {}", lambda));
+    damped = lambda * lambda > 0.0;  // lambda = 0 (or underflowing lambda^2) is the pseudoinverse
+    tol = tolW = rankTolerance(tasks, options);
+    weighted = options.weights.has_value();
+    if (!weighted) return;
     const Eigen::MatrixXd& W = *options.weights;
     if (W.rows() != n || W.cols() != n)
-      throw std::invalid_argument(
-          fmt::format("weight matrix is {}x{} but the tasks have {} joints", W.rows(), W.cols(), n));
+      throw std::invalid_argument(fmt::format("weight matrix is {}x{} but the tasks have {} joints", W.rows(), W.cols(), n));
     Wih = core::inverseSquareRoot(W);
-    if (!options.tolerance) {
-      double sigmaMax = 0.0;
-      for (const Task& t : tasks) sigmaMax = std::max(sigmaMax, core::largestSingularValue(t.J * Wih));
-      tolW = core::defaultRankTolerance(sigmaMax);
-    }
+    tolW = weightedRankTolerance(tasks, options, Wih);
   }
-  // The inverse used for a level update: (damped) pseudoinverse, possibly in the W^-1/2 metric.
-  const auto levelInverse = [&](const Eigen::MatrixXd& A) {
+  core::Pinv update(const Eigen::MatrixXd& A) const {
     if (!weighted) return damped ? core::truncatedDampedPseudoInverse(A, lambda, tol) : core::pseudoInverse(A, tol);
-    const Eigen::MatrixXd AW = A * Wih;
-    core::Pinv inv = damped ? core::truncatedDampedPseudoInverse(AW, lambda, tolW) : core::pseudoInverse(AW, tolW);
+    core::Pinv inv = damped ? core::truncatedDampedPseudoInverse(A * Wih, lambda, tolW) : core::pseudoInverse(A * Wih, tolW);
     inv.pinv = Wih * inv.pinv;
     return inv;
-  };
-  // The exact (weighted) pseudoinverse used for the projectors.
-  const auto projectorInverse = [&](const Eigen::MatrixXd& A) {
+  }
+  core::Pinv projector(const Eigen::MatrixXd& A) const {
     if (!weighted) return core::pseudoInverse(A, tol);
     core::Pinv inv = core::pseudoInverse(A * Wih, tolW);
     inv.pinv = Wih * inv.pinv;
     return inv;
-  };
-
-  Solution sol;
-  sol.scheme = scheme;
-  sol.qdot = Eigen::VectorXd::Zero(n);
-  sol.levels.reserve(scheme.levels.size());
-  Eigen::MatrixXd Jstack(0, n);
-  for (std::size_t k = 0; k < scheme.levels.size(); ++k) {
-    const auto& names = scheme.levels[k];
-    LevelStep step;
-    step.tasks = names;
-    Eigen::Index rows = 0;
-    for (const auto& name : names) rows += byName[name]->J.rows();
-    step.J.resize(rows, n);
-    Eigen::VectorXd v(rows);
-    Eigen::Index r0 = 0;
-    for (const auto& name : names) {
-      const Task& t = *byName[name];
-      step.J.middleRows(r0, t.J.rows()) = t.J;
-      v.segment(r0, t.J.rows()) = t.v;
-      r0 += t.J.rows();
-    }
-
-    if (k == 0)
-      step.Jproj = step.J;  // P_0 = I
-    else
-      step.Jproj.noalias() = step.J * sol.levels.back().P;
-    step.rankJ = core::numericalRank(step.J, tol);
-    core::Pinv inv = levelInverse(step.Jproj);
-    step.rankProj = inv.rank;
-    step.feasible = step.rankProj > 0;
-    step.fullyExecutable = step.rankProj == rows;
-    step.JprojPinv = std::move(inv.pinv);  // zero when the rank is 0
-    if (step.feasible) sol.qdot += step.JprojPinv * (v - step.J * sol.qdot);
-
-    Jstack.conservativeResize(Jstack.rows() + rows, Eigen::NoChange);
-    Jstack.bottomRows(rows) = step.J;
-    step.P = core::nullSpaceProjector(Jstack, projectorInverse(Jstack));
-
-    const std::size_t level = k + 1;
-    const char* what = names.size() == 1 ? "task" : "tasks";
-    if (!step.feasible)
-      sol.notes.push_back(fmt::format("level {} ({}): {} has rank 0: {} infeasible at this priority level", level,
-                                      core::join(names, "+"), projectedLabel(names, level), what));
-    else if (!step.fullyExecutable)
-      sol.notes.push_back(fmt::format("level {} ({}): {} has rank {} < {}: {} only partially executable", level,
-                                      core::join(names, "+"), projectedLabel(names, level), step.rankProj, rows, what));
-    sol.levels.push_back(std::move(step));
   }
+};
 
-  // Norms without overflow of the squares (stableNorm scales): large but finite errors keep finite norms.
+// The level's stacked J_k and v_k, in the order its tasks are listed.
+void stackLevel(LevelStep& step, Eigen::VectorXd& v, const std::map<std::string, const Task*>& byName, Eigen::Index n) {
+  Eigen::Index rows = 0;
+  for (const auto& name : step.tasks) rows += byName.at(name)->J.rows();
+  step.J.resize(rows, n);
+  v.resize(rows);
+  Eigen::Index r0 = 0;
+  for (const auto& name : step.tasks) {
+    const Task& t = *byName.at(name);
+    step.J.middleRows(r0, t.J.rows()) = t.J;
+    v.segment(r0, t.J.rows()) = t.v;
+    r0 += t.J.rows();
+  }
+}
+
+std::string levelNote(const LevelStep& step, std::size_t level) {
+  const char* what = step.tasks.size() == 1 ? "task" : "tasks";
+  const std::string names = core::join(step.tasks, "+");
+  if (!step.feasible)
+    return fmt::format("level {} ({}): {} has rank 0: {} infeasible at this priority level", level, names,
+                       projectedLabel(step.tasks, level), what);
+  if (!step.fullyExecutable)
+    return fmt::format("level {} ({}): {} has rank {} < {}: {} only partially executable", level, names,
+                       projectedLabel(step.tasks, level), step.rankProj, step.J.rows(), what);
+  return "";
+}
+
+// e_i = v_i - J_i qdot for every task; norms without overflow of the squares (stableNorm scales).
+void addTaskErrors(Solution& sol, const std::vector<Task>& tasks) {
   Eigen::Index totalRows = 0;
   for (const Task& t : tasks) totalRows += t.J.rows();
   Eigen::VectorXd all(totalRows);
@@ -265,6 +247,47 @@ Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme,
     sol.errors[t.name] = std::move(e);
   }
   sol.totalErrorNorm = all.stableNorm();
+}
+
+}  // namespace
+
+// qdot_k = qdot_{k-1} + (J_k P_{k-1})^# (v_k - J_k qdot_{k-1}),  P_k = I - J_{1..k}^# J_{1..k}.
+Solution taskPrioritySolve(const std::vector<Task>& tasks, const Scheme& scheme, const Options& options) {
+  const Eigen::Index n = validateTasks(tasks);
+  std::map<std::string, const Task*> byName;
+  for (const Task& t : tasks) byName[t.name] = &t;
+  checkScheme(scheme, byName);
+  const LevelInverses inverses(tasks, options, n);
+
+  Solution sol;
+  sol.scheme = scheme;
+  sol.qdot = Eigen::VectorXd::Zero(n);
+  sol.levels.reserve(scheme.levels.size());
+  Eigen::MatrixXd Jstack(0, n);
+  for (std::size_t k = 0; k < scheme.levels.size(); ++k) {
+    LevelStep step;
+    step.tasks = scheme.levels[k];
+    Eigen::VectorXd v;
+    stackLevel(step, v, byName, n);
+    if (k == 0)
+      step.Jproj = step.J;  // P_0 = I
+    else
+      step.Jproj.noalias() = step.J * sol.levels.back().P;
+    step.rankJ = core::numericalRank(step.J, inverses.tol);
+    core::Pinv inv = inverses.update(step.Jproj);
+    step.rankProj = inv.rank;
+    step.feasible = step.rankProj > 0;
+    step.fullyExecutable = step.rankProj == step.J.rows();
+    step.JprojPinv = std::move(inv.pinv);  // zero when the rank is 0
+    if (step.feasible) sol.qdot += step.JprojPinv * (v - step.J * sol.qdot);
+    step.qdot = sol.qdot;
+    Jstack.conservativeResize(Jstack.rows() + step.J.rows(), Eigen::NoChange);
+    Jstack.bottomRows(step.J.rows()) = step.J;
+    step.P = core::nullSpaceProjector(Jstack, inverses.projector(Jstack));
+    if (std::string note = levelNote(step, k + 1); !note.empty()) sol.notes.push_back(std::move(note));
+    sol.levels.push_back(std::move(step));
+  }
+  addTaskErrors(sol, tasks);
   return sol;
 }
 

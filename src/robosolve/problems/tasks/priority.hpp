@@ -57,6 +57,7 @@ struct LevelStep {
   Eigen::MatrixXd Jproj;      // J_k P_{k-1}
   Eigen::MatrixXd JprojPinv;  // the inverse used in the update (damped / weighted); zero if infeasible
   Eigen::MatrixXd P;          // P_k = I - J_{1..k}^# J_{1..k}, after this level
+  Eigen::VectorXd qdot;       // qdot_k, the solution after this level
   int rankJ = 0, rankProj = 0;
   bool feasible = false;          // rankProj > 0
   bool fullyExecutable = false;   // rankProj == rows of J_k
@@ -74,6 +75,8 @@ struct Solution {
 
 /// The case's absolute rank tolerance: options.tolerance, else defaultRankTolerance(max_i sigma_max(J_i)).
 double rankTolerance(const std::vector<Task>& tasks, const Options& options);
+/// The tolerance of the W^-1/2-scaled matrices: options.tolerance, else defaultRankTolerance(max_i sigma_max(J_i W^-1/2)).
+double weightedRankTolerance(const std::vector<Task>& tasks, const Options& options, const Eigen::MatrixXd& Wih);
 
 /// Task-priority solution of the scheme (recursive formula above). With damping lambda the level updates
 /// use the damped inverse of the rank-truncated J_k P_{k-1} (projectors stay exact); with weights W they use

@@ -106,8 +106,7 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
   task.path = t.path();
   Node nameNode = t.at("name");
   task.name = nameNode.string();
-  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
-  if (!std::regex_match(task.name, ident))
+  if (!core::isIdentifier(task.name))
     throw InputError(nameNode.path(), "expected a name made of letters, digits and '_' (not starting with a digit), got " +
                                           nameNode.json().dump());  // JSON-escaped: one line whatever the name holds
 
@@ -267,6 +266,10 @@ Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& 
 }  // namespace
 
 // ------------------------------------------------------------------------------------------- reading
+namespace {
+TasksCase readConstantTasksCase(const Node& root, TasksCase c);
+}  // namespace
+
 TasksCase readTasksCase(const Node& root) {
   root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
                   "weights", "tolerance"});
@@ -275,7 +278,7 @@ TasksCase readTasksCase(const Node& root) {
   const model::Coordinates coords = io::readCoordinates(root);
   if (auto r = root.find("robot")) c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
 
-  if (!c.common.q) throw InputError(root.childPath("q"), "missing field (the tasks are solved at a numeric configuration q)");
+  if (!c.common.q) return readConstantTasksCase(root, std::move(c));
   Node qn = root.at("q");
   c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
   if (c.robot) problems::checkJointVectors(c.common, c.dof, root);
@@ -294,6 +297,40 @@ TasksCase readTasksCase(const Node& root) {
     c.q[i] = x;
   }
 
+  readTasksAndSchemes(root, c);
+  return c;
+}
+
+namespace {
+
+// Without q: every task must be an explicit, constant J (then q plays no role); the joints are J's columns.
+TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
+  const std::string why = "missing field (the tasks are solved at a numeric configuration q)";
+  if (c.robot) throw InputError(root.childPath("q"), why);
+  Node tn = root.at("tasks");
+  tn.requireArray();
+  if (tn.size() > 0 && tn.at(0).has("J")) {
+    Node J = tn.at(0).at("J");
+    if (J.json().is_array() && !J.json().empty() && J.json()[0].is_array()) c.dof = static_cast<int>(J.json()[0].size());
+  }
+  if (c.dof == 0) throw InputError(root.childPath("q"), why);
+  c.q = Eigen::VectorXd::Zero(c.dof);
+  c.common.q = std::vector<ex>(static_cast<std::size_t>(c.dof), ex(0));
+  c.qGiven = false;
+  readTasksAndSchemes(root, c);
+  const auto qs = core::qSymbols(c.dof);
+  for (const auto& t : c.tasks)
+    for (const auto& row : t.J)
+      for (const auto& e : row)
+        for (const auto& v : qs)
+          if (e.has(v))
+            throw InputError(root.childPath("q"), fmt::format("missing field (task '{}' depends on {})", t.name, v.get_name()));
+  return c;
+}
+
+}  // namespace
+
+void readTasksAndSchemes(const Node& root, TasksCase& c) {
   Node tn = root.at("tasks");
   tn.requireArray();
   if (tn.size() == 0) throw InputError(tn.path(), "expected at least one task");
@@ -341,7 +378,6 @@ TasksCase readTasksCase(const Node& root) {
   }
   if (auto tol = root.find("tolerance")) c.options.tolerance = nonNegative(*tol, c.common.values, "rank tolerance");
   if (auto w = root.find("weights")) c.options.weights = readWeights(*w, c.common.values, c.dof);
-  return c;
 }
 
 // --------------------------------------------------------------------------------------- Jacobians
@@ -398,10 +434,6 @@ struct Solved {
   std::string inv = "pinv", projInv = "pinv";  // the inverse of the updates / of the projectors
   Analysis analysis;
   std::vector<Solution> solutions;
-
-  const TaskSpec& spec(const std::string& name) const {
-    return c.tasks[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
-  }
 };
 
 /// A solution whose numbers overflowed (huge v or J) is an input error, never printed as inf / nan.
@@ -431,7 +463,7 @@ void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& e
                                                                                         : "DH joint variables"));
   else
     rep.notes.push_back(fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof));
-  rep.notes.push_back("configuration " + ev.qNote());
+  rep.notes.push_back(c.qGiven ? "configuration " + ev.qNote() : "no q: every task Jacobian is constant");
   if (c.options.tolerance) {
     rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",
                                     *c.options.tolerance));
@@ -509,7 +541,6 @@ void addSteps(io::Report& rep, const std::string& sec, const Solved& s, std::siz
   std::string updateNote;
   if (c.options.damping) updateNote = fmt::format("damped, lambda = {}", *c.options.damping);
   if (weighted) updateNote += updateNote.empty() ? "W-weighted" : ", W-weighted";
-  Eigen::VectorXd qk = Eigen::VectorXd::Zero(c.dof);
   for (std::size_t k = 0; k < sol.levels.size(); ++k) {
     const LevelStep& L = sol.levels[k];
     const std::string base = fmt::format("/steps/solutions/{}/levels/{}", i, k);
@@ -524,16 +555,7 @@ void addSteps(io::Report& rep, const std::string& sec, const Solved& s, std::siz
       rep.add(sec, Item{base + "/J_proj", proj, Value::numberMatrix(L.Jproj), true, fmt::format("rank {}", L.rankProj)});
     if (k > 0 || c.options.damping)
       rep.add(sec, Item{base + "/J_proj_pinv", s.inv + "(" + proj + ")", Value::numberMatrix(L.JprojPinv), true, updateNote});
-    // qdot after this level: the solver's update with the inverse shown above.
-    Eigen::VectorXd v(L.J.rows());
-    Eigen::Index r0 = 0;
-    for (const auto& name : L.tasks) {
-      const Eigen::VectorXd& tv = s.spec(name).v;
-      v.segment(r0, tv.size()) = tv;
-      r0 += tv.size();
-    }
-    if (L.feasible) qk += L.JprojPinv * (v - L.J * qk);
-    if (sol.levels.size() > 1) rep.add(sec, Item{base + "/qdot", "qdot_" + lv, Value::numberVector(qk), true, ""});
+    if (sol.levels.size() > 1) rep.add(sec, Item{base + "/qdot", "qdot_" + lv, Value::numberVector(L.qdot), true, ""});
     const std::string P = k == 0 ? fmt::format("P_1 = I - {0}({1}) {1}", s.projInv, J)
                                  : fmt::format("P_{0} = I - {1}(J_{{1..{0}}}) J_{{1..{0}}}", lv, s.projInv);
     rep.add(sec, Item{base + "/P", P, Value::numberMatrix(L.P, !weighted), true, ""});
@@ -588,7 +610,9 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
   const TasksCase& c = s.c;
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
-  if (!nr) throw InputError("robot", "--plot: every length and offset needs a value to draw the robot");
+  if (!nr)
+    throw InputError("robot", io::missingValuesMessage("--plot: every length and offset needs a value to draw the robot",
+                                                       io::missingRobotValues(*c.robot, c.common.values)));
   problems::PlotInput in;
   in.robot = *nr;
   in.q = c.q;
@@ -659,11 +683,7 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
     s.inv = c.options.damping ? "dls_W" : "pinv_W";
     s.projInv = "pinv_W";
     s.Wih = core::inverseSquareRoot(*c.options.weights);
-    if (!c.options.tolerance) {
-      double smax = 0;
-      for (const auto& t : s.tasks) smax = std::max(smax, core::largestSingularValue(t.J * s.Wih));
-      s.tolW = core::defaultRankTolerance(smax);
-    }
+    s.tolW = weightedRankTolerance(s.tasks, c.options, s.Wih);
   }
   for (const auto& scheme : c.schemes) s.solutions.push_back(checkedFinite(solveScheme(s, scheme)));
 

@@ -39,6 +39,7 @@ struct TasksCase {
   std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
+  bool qGiven = true;                 // false: no "q", every task an explicit constant J
   std::vector<TaskSpec> tasks;
   std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names)
   Options options;                    // damping, weights, tolerance
@@ -53,6 +54,8 @@ struct TasksOptions {
 /// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,
 /// weights; q must be numeric. Errors are InputError naming the JSON path.
 TasksCase readTasksCase(const io::Node& root);
+/// The tasks, "solve" and the options of a case whose robot, q and dof are read.
+void readTasksAndSchemes(const io::Node& root, TasksCase& c);
 
 /// The symbolic Jacobian of a task, row-major expressions in q1..qn (and the robot's parameters),
 /// in canonical form (link points and angles: from model::pointJacobian / model::linkAngles).

@@ -1,0 +1,33 @@
+#pragma once
+// One home for the names robosolve gives things and the names a case may not use.
+//  - joint variables q1.., rates dq1.., accelerations ddq1.., DH angles th1.., desired values qd1..,
+//    reference rates dqr1.. and accelerations ddqr1.. (Slotine-Li), pseudo-accelerations vdot_d1..;
+//  - time t of motion expressions;
+//  - exam notation of the output: c2 = cos(q2), s12 = sin(q1 + q2), c_{2-1} = cos(q2 - q1);
+//  - names SymPy reads as something else (the JSON output must read back as written).
+#include <string>
+
+namespace robosolve::core {
+
+/// [A-Za-z_][A-Za-z0-9_]*: task names, request names, symbol names.
+bool isIdentifier(const std::string& s);
+bool isIdentifierStart(char c);
+bool isIdentifierChar(char c);
+
+/// q3, dq1, ddq2, th2, qd4, dqr1, ddqr1: the names robosolve gives joint variables and their relatives.
+bool isJointVariable(const std::string& name);
+
+/// c2, s12, c123: how the output writes cos/sin of joint-angle sums. A parameter with such a name would
+/// print ambiguously ("2*m2*d2*c2*c2 where c2 = cos(q2)"), so it is refused.
+bool isExamNotation(const std::string& name);
+
+/// Names SymPy's sympify reads as something other than a plain symbol: Python keywords, E, I, S, N, O, Q,
+/// and the objects of SymPy's default namespace (oo, zoo, nan, gamma, Si, sin, exp, Sum, ln, ...).
+bool isReservedName(const std::string& name);
+
+/// Why `name` cannot be a symbol of an expression (reserved by SymPy, or exam notation), or "".
+std::string symbolNameProblem(const std::string& name);
+/// Why `name` cannot be a parameter (a key of "values"): not an identifier, pi, or symbolNameProblem; or "".
+std::string parameterNameProblem(const std::string& name);
+
+}  // namespace robosolve::core
