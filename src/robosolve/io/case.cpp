@@ -141,7 +141,7 @@ ex parameter(const Node& n) {
 
 }  // namespace
 
-CaseCommon readCommon(const Node& root) {
+CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames) {
   CaseCommon c;
   c.problem = root.at("problem").string();
   if (auto n = root.find("name")) c.name = n->string();
@@ -154,7 +154,8 @@ CaseCommon readCommon(const Node& root) {
       std::string where = v->childPath(it.key());
       if (!std::regex_match(it.key(), ident) || it.key() == "pi" || it.key() == "Pi" || core::isReservedName(it.key()))
         throw InputError(where, "not a symbol name");
-      if (core::isJointVariable(it.key()))
+      const bool desired = std::find(desiredNames.begin(), desiredNames.end(), it.key()) != desiredNames.end();
+      if (core::isJointVariable(it.key()) && !desired)
         throw InputError(where, it.key() + " is a joint variable: give it in \"q\" (or \"qdot\", \"qd\")");
       raw.emplace_back(it.key(), parameter(Node(it.value(), where)));
     }

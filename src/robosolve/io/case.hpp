@@ -57,8 +57,10 @@ struct CaseCommon {
   std::optional<std::vector<ex>> q, qdot;
 };
 
-/// Reads "problem", "name", "values", "q", "qdot" (other fields are the problem's).
-CaseCommon readCommon(const Node& root);
+/// Reads "problem", "name", "values", "q", "qdot" (other fields are the problem's). A joint-variable name
+/// is no key of "values", except those in `desiredNames` (pdgain: the names qd1..qdn that its "qd" gives
+/// as entries, their numbers in "values").
+CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames = {});
 
 /// Reads the "robot" block; `coordinates` comes from the case's "coordinates" field.
 /// `needMasses`: a missing m is an error naming the joint's path.

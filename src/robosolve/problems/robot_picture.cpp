@@ -90,40 +90,49 @@ Geometry geometry(const PlotInput& in) {
   return g;
 }
 
-}  // namespace
+/// How velocities are drawn: task points, arrows of v * scale (world units), arcs of w * angleScale radians.
+struct ArrowScales {
+  std::vector<Vector2d> points;  // per task: its point (Point tasks), else 0
+  double scale = 1.0;            // arrow length = velocity x scale
+  double angleScale = 1.0;       // arc angle = angular velocity x angleScale
+};
 
-std::string robotPictureSvg(const PlotInput& in) {
-  const Geometry g = geometry(in);
-  const int n = in.robot.dof();
-
-  // Task points and the arrow scale (velocities drawn as displacements over `scale` seconds).
-  std::vector<Vector2d> points(in.tasks.size(), Vector2d::Zero());
+/// The scale keeps the longest arrow between 0.15 and 0.75 of the reach (else 0.4 of it, rounded to 1, 2, 5
+/// times a power of ten); arcs use 1 rad per rad/s unless the fastest rate falls outside [0.6, 4].
+ArrowScales arrowScales(const PlotInput& in, const Geometry& g) {
+  ArrowScales s;
+  s.points.assign(in.tasks.size(), Vector2d::Zero());
   double vmax = 0;
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
     if (t.kind != PictureMark::Point) continue;
-    points[i] = model::linkPoint(in.robot, in.q, t.link, t.at);
+    s.points[i] = model::linkPoint(in.robot, in.q, t.link, t.at);
     vmax = std::max(vmax, t.v.head<2>().norm());
     if (t.achieved) vmax = std::max(vmax, t.achieved->head<2>().norm());
   }
-  double scale = 1.0;
-  if (vmax > 0 && (vmax < 0.15 * g.reach || vmax > 0.75 * g.reach)) scale = niceBelow(0.4 * g.reach / vmax);
-  // Angular rates: arcs of w * angleScale radians (1 rad per rad/s unless that is too small or too large).
+  if (vmax > 0 && (vmax < 0.15 * g.reach || vmax > 0.75 * g.reach)) s.scale = niceBelow(0.4 * g.reach / vmax);
   double wmax = 0;
   for (const auto& t : in.tasks)
     if (t.kind == PictureMark::Angle) {
       wmax = std::max(wmax, std::fabs(t.v[0]));
       if (t.achieved) wmax = std::max(wmax, std::fabs((*t.achieved)[0]));
     }
-  double angleScale = 1.0;
-  if (wmax > 0 && (wmax < 0.6 || wmax > 4.0)) angleScale = niceBelow(1.5 / wmax);
-  const auto sweep = [&](double w) { return std::clamp(w * angleScale, -1.7 * M_PI, 1.7 * M_PI); };
-  const auto arcRadius = [&](int link) {
-    const double l = (g.joints[static_cast<std::size_t>(link) + 1] - g.joints[static_cast<std::size_t>(link)]).norm();
-    return std::clamp(0.6 * l, 0.06 * g.reach, 0.12 * g.reach);
-  };
+  if (wmax > 0 && (wmax < 0.6 || wmax > 4.0)) s.angleScale = niceBelow(1.5 / wmax);
+  return s;
+}
 
-  // The world window: the robot, the base, the arrows and arcs.
+/// The arc's sweep for a rate w, at most 1.7 pi either way (a full turn would close on itself).
+double sweep(const ArrowScales& s, double w) { return std::clamp(w * s.angleScale, -1.7 * M_PI, 1.7 * M_PI); }
+
+/// The radius of a link's rate arc: 0.6 of the link, within [0.06, 0.12] of the reach.
+double arcRadius(const Geometry& g, int link) {
+  const double l = (g.joints[static_cast<std::size_t>(link) + 1] - g.joints[static_cast<std::size_t>(link)]).norm();
+  return std::clamp(0.6 * l, 0.06 * g.reach, 0.12 * g.reach);
+}
+
+/// The world window (the robot, the base, the arrows and arcs, 8 % padding) on a canvas with the legend
+/// panel on the right, and the title.
+svg::Canvas canvasFor(const PlotInput& in, const Geometry& g, const ArrowScales& s) {
   double x0 = 0, x1 = 0, y0 = -0.12 * g.reach, y1 = 0;
   auto grow = [&](const Vector2d& p) {
     x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
@@ -133,11 +142,11 @@ std::string robotPictureSvg(const PlotInput& in) {
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
     if (t.kind == PictureMark::Point) {
-      grow(points[i] + scale * t.v.head<2>());
-      if (t.achieved) grow(points[i] + scale * t.achieved->head<2>());
+      grow(s.points[i] + s.scale * t.v.head<2>());
+      if (t.achieved) grow(s.points[i] + s.scale * t.achieved->head<2>());
     } else if (t.kind == PictureMark::Angle) {
       const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
-      const double r = 1.4 * arcRadius(t.link);
+      const double r = 1.4 * arcRadius(g, t.link);
       grow(c + Vector2d(r, r));
       grow(c - Vector2d(r, r));
     }
@@ -145,25 +154,27 @@ std::string robotPictureSvg(const PlotInput& in) {
   const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-3});
   svg::Canvas cv(kWidth, kHeight);
   cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{20, kPanel + 20, 40, 20}, /*equalAspect=*/true);
-  {
-    const double fit = (kWidth - 24) / (0.56 * std::max<double>(1.0, static_cast<double>(in.title.size())));
-    cv.textPx(12, 22, in.title, {std::min(15.0, fit), "start"});
-  }
+  const double fit = (kWidth - 24) / (0.56 * std::max<double>(1.0, static_cast<double>(in.title.size())));
+  cv.textPx(12, 22, in.title, {std::min(15.0, fit), "start"});
+  return cv;
+}
 
-  // Base: the x0, y0 axes, a ground triangle with hatching.
-  {
-    const Vector2d b = cv.toPixel(0, 0);
-    cv.raw("<g class=\"base\">\n");
-    cv.raw(polygonPx({b, b + Vector2d(-14, 22), b + Vector2d(14, 22)}, "#d9d9d9", "#404040"));
-    cv.linePx(b.x() - 22, b.y() + 22, b.x() + 22, b.y() + 22, st("#404040", 1.5));
-    for (int k = 0; k < 6; ++k) {
-      double xh = b.x() - 20 + 8 * k;
-      cv.linePx(xh, b.y() + 22, xh - 7, b.y() + 30, st("#404040", 1.0));
-    }
-    cv.raw("</g>\n");
+/// The base: a ground triangle at the origin with hatching.
+void drawBase(svg::Canvas& cv) {
+  const Vector2d b = cv.toPixel(0, 0);
+  cv.raw("<g class=\"base\">\n");
+  cv.raw(polygonPx({b, b + Vector2d(-14, 22), b + Vector2d(14, 22)}, "#d9d9d9", "#404040"));
+  cv.linePx(b.x() - 22, b.y() + 22, b.x() + 22, b.y() + 22, st("#404040", 1.5));
+  for (int k = 0; k < 6; ++k) {
+    double xh = b.x() - 20 + 8 * k;
+    cv.linePx(xh, b.y() + 22, xh - 7, b.y() + 30, st("#404040", 1.0));
   }
+  cv.raw("</g>\n");
+}
 
-  // Links and joints.
+/// Links as thick lines, revolute joints as circles, prismatic ones as squares, the tip as a dot.
+void drawLinksAndJoints(svg::Canvas& cv, const PlotInput& in, const Geometry& g) {
+  const int n = in.robot.dof();
   cv.raw("<g class=\"robot\">\n");
   for (int k = 0; k < n; ++k)
     cv.line(g.joints[k].x(), g.joints[k].y(), g.joints[k + 1].x(), g.joints[k + 1].y(), st("#3a3a3a", 9.0));
@@ -179,139 +190,189 @@ std::string robotPictureSvg(const PlotInput& in) {
   }
   cv.circle(g.joints.back().x(), g.joints.back().y(), 4.5, st("black", 1.0, "black"));
   cv.raw("</g>\n");
+}
 
-  // The base frame x0, y0 (drawn over the links: a link along x0 must not hide it).
-  {
-    const double axis = 0.18 * g.reach;
-    const svg::Style axisStyle = st("#7a7a7a", 1.3);
-    cv.raw("<g class=\"frame\">\n");
-    cv.arrow(0, 0, axis, 0, axisStyle, 8);
-    cv.arrow(0, 0, 0, axis, axisStyle, 8);
-    const Vector2d xe = cv.toPixel(axis, 0), ye = cv.toPixel(0, axis);
-    cv.textPx(xe.x() - 2, xe.y() + 12, "x0", {12.0, "end", "#606060", "hanging"});
-    cv.textPx(ye.x() - 6, ye.y() + 2, "y0", {12.0, "end", "#606060", "hanging"});
+/// The base frame x0, y0 (drawn over the links: a link along x0 must not hide it).
+void drawBaseFrame(svg::Canvas& cv, const Geometry& g) {
+  const double axis = 0.18 * g.reach;
+  const svg::Style axisStyle = st("#7a7a7a", 1.3);
+  cv.raw("<g class=\"frame\">\n");
+  cv.arrow(0, 0, axis, 0, axisStyle, 8);
+  cv.arrow(0, 0, 0, axis, axisStyle, 8);
+  const Vector2d xe = cv.toPixel(axis, 0), ye = cv.toPixel(0, axis);
+  cv.textPx(xe.x() - 2, xe.y() + 12, "x0", {12.0, "end", "#606060", "hanging"});
+  cv.textPx(ye.x() - 6, ye.y() + 2, "y0", {12.0, "end", "#606060", "hanging"});
+  cv.raw("</g>\n");
+}
+
+/// The desired arrow style of task i (its palette colour) and the dashed achieved one.
+svg::Style desiredStyle(std::size_t i) { return st(color(i), 2.6); }
+svg::Style achievedStyle() { return st("#111111", 1.8, "none", "6 4"); }
+
+/// The direction (of 8, 45 deg first: it wins ties) of a point task's name: farthest from its arrows and
+/// from the links that meet at the point, so that neither an arrow nor a link runs through it.
+double labelDirection(const PlotTask& t, const Geometry& g) {
+  std::vector<double> taken;
+  const auto addDir = [&](const Vector2d& d) {
+    if (d.norm() > 1e-12) taken.push_back(std::atan2(d.y(), d.x()));
+  };
+  addDir(t.v.head<2>());
+  if (t.achieved) addDir(t.achieved->head<2>());
+  const std::size_t k = static_cast<std::size_t>(t.link);
+  taken.push_back(g.phi[k]);
+  taken.push_back(g.phi[k] + M_PI);
+  if (k + 1 < g.phi.size()) taken.push_back(g.phi[k + 1]);
+  if (k > 0) taken.push_back(g.phi[k - 1] + M_PI);
+  double best = M_PI / 4, bestGap = -1;
+  for (int d = 0; d < 8; ++d) {
+    const double a = M_PI / 4 * (d + 1);
+    double gap = M_PI;
+    for (double b : taken) gap = std::min(gap, std::fabs(std::remainder(a - b, 2 * M_PI)));
+    if (gap > bestGap + 1e-9) bestGap = gap, best = a;
+  }
+  return best;
+}
+
+/// A point task: the point, the desired velocity as an arrow of v * scale, the achieved one dashed, the name.
+void drawPointTask(svg::Canvas& cv, const PlotTask& t, std::size_t i, const Vector2d& p, const Geometry& g,
+                   const ArrowScales& s) {
+  const Vector2d d = p + s.scale * t.v.head<2>();
+  cv.circle(p.x(), p.y(), 5.0, st("white", 1.5, color(i)));
+  cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
+  cv.arrow(p.x(), p.y(), d.x(), d.y(), desiredStyle(i), 12.0);
+  cv.raw("</g>\n");
+  if (t.achieved) {
+    const Vector2d a = p + s.scale * t.achieved->head<2>();
+    cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
+    cv.arrow(p.x(), p.y(), a.x(), a.y(), achievedStyle(), 12.0);
     cv.raw("</g>\n");
   }
+  const double best = labelDirection(t, g);
+  const Vector2d lp = cv.toPixel(p) + 15.0 * Vector2d(std::cos(best), -std::sin(best));
+  cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
+}
 
-  // Task points and arrows.
-  svg::Style desired = st("", 2.6), achieved = st("#111111", 1.8, "none", "6 4");
+/// An angle task: arcs around the link's joint from the link's direction, of w * angleScale radians.
+void drawAngleTask(svg::Canvas& cv, const PlotTask& t, std::size_t i, const Geometry& g, const ArrowScales& s) {
+  const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
+  const double a0 = g.phi[static_cast<std::size_t>(t.link)], r = arcRadius(g, t.link), a1 = a0 + sweep(s, t.v[0]);
+  cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
+  arcArrow(cv, c, r, a0, a1, desiredStyle(i));
+  cv.raw("</g>\n");
+  if (t.achieved) {
+    cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
+    arcArrow(cv, c, 1.3 * r, a0, a0 + sweep(s, (*t.achieved)[0]), achievedStyle());
+    cv.raw("</g>\n");
+  }
+  // The label outside the arc, at its middle (the achieved arc's when the desired one is too short to
+  // hold it, else beside the link, never on it).
+  double am = 0.5 * (a0 + a1);
+  if (std::fabs(a1 - a0) < 0.5) {
+    const double ach = t.achieved ? sweep(s, (*t.achieved)[0]) : 0.0;
+    am = std::fabs(ach) >= 0.5 ? a0 + 0.5 * ach : a0 + (a1 >= a0 ? 0.5 : -0.5);
+  }
+  const Vector2d lp = cv.toPixel(c + 1.55 * r * Vector2d(std::cos(am), std::sin(am)));
+  cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
+}
+
+/// Every task's marks (explicit Jacobians have none).
+void drawTaskArrows(svg::Canvas& cv, const PlotInput& in, const Geometry& g, const ArrowScales& s) {
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
-    if (t.kind == PictureMark::None) continue;
-    desired.stroke = color(i);
-    if (t.kind == PictureMark::Point) {
-      const Vector2d p = points[i], d = p + scale * t.v.head<2>();
-      cv.circle(p.x(), p.y(), 5.0, st("white", 1.5, color(i)));
-      cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
-      cv.arrow(p.x(), p.y(), d.x(), d.y(), desired, 12.0);
-      cv.raw("</g>\n");
-      if (t.achieved) {
-        const Vector2d a = p + scale * t.achieved->head<2>();
-        cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
-        cv.arrow(p.x(), p.y(), a.x(), a.y(), achieved, 12.0);
-        cv.raw("</g>\n");
-      }
-      // The name beside the point in the direction (of 8) farthest from its arrows and from the links
-      // that meet there, so that neither an arrow nor a link runs through it.
-      std::vector<double> taken;
-      const auto addDir = [&](const Vector2d& d) {
-        if (d.norm() > 1e-12) taken.push_back(std::atan2(d.y(), d.x()));
-      };
-      addDir(t.v.head<2>());
-      if (t.achieved) addDir(t.achieved->head<2>());
-      const std::size_t k = static_cast<std::size_t>(t.link);
-      taken.push_back(g.phi[k]);
-      taken.push_back(g.phi[k] + M_PI);
-      if (k + 1 < g.phi.size()) taken.push_back(g.phi[k + 1]);
-      if (k > 0) taken.push_back(g.phi[k - 1] + M_PI);
-      double best = M_PI / 4, bestGap = -1;
-      for (int d = 0; d < 8; ++d) {
-        const double a = M_PI / 4 * (d + 1);  // 45 deg (up-right) first: it wins ties
-        double gap = M_PI;
-        for (double b : taken) gap = std::min(gap, std::fabs(std::remainder(a - b, 2 * M_PI)));
-        if (gap > bestGap + 1e-9) bestGap = gap, best = a;
-      }
-      const Vector2d lp = cv.toPixel(p) + 15.0 * Vector2d(std::cos(best), -std::sin(best));
-      cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
-    } else {  // an angle task: arcs around the link's joint, from the link's direction
-      const Vector2d& c = g.joints[static_cast<std::size_t>(t.link)];
-      const double a0 = g.phi[static_cast<std::size_t>(t.link)], r = arcRadius(t.link), a1 = a0 + sweep(t.v[0]);
-      cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
-      arcArrow(cv, c, r, a0, a1, desired);
-      cv.raw("</g>\n");
-      if (t.achieved) {
-        cv.raw(fmt::format("<g class=\"task-arrow achieved\" data-task=\"{}\">\n", svg::escape(t.name)));
-        arcArrow(cv, c, 1.3 * r, a0, a0 + sweep((*t.achieved)[0]), achieved);
-        cv.raw("</g>\n");
-      }
-      // The label outside the arc, at its middle (the achieved arc's when the desired one is too short to
-      // hold it, else beside the link, never on it).
-      double am = 0.5 * (a0 + a1);
-      if (std::fabs(a1 - a0) < 0.5) {
-        const double ach = t.achieved ? sweep((*t.achieved)[0]) : 0.0;
-        am = std::fabs(ach) >= 0.5 ? a0 + 0.5 * ach : a0 + (a1 >= a0 ? 0.5 : -0.5);
-      }
-      const Vector2d lp = cv.toPixel(c + 1.55 * r * Vector2d(std::cos(am), std::sin(am)));
-      cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
-    }
+    if (t.kind == PictureMark::Point)
+      drawPointTask(cv, t, i, s.points[i], g, s);
+    else if (t.kind == PictureMark::Angle)
+      drawAngleTask(cv, t, i, g, s);
   }
+}
 
-  // Legend panel (to the right of the drawing, so that it never hides the robot).
-  const double lx = kWidth - kPanel + 12;
-  double ly = 62;
-  cv.textPx(lx, 52, "Legend", {13.0, "start", "black", "middle"});
-  ly += 8;
-  auto text = [&](const std::string& label, double indent = 38, const std::string& c = "black") {
+/// The legend panel's pen: rows of samples and text going down from the top.
+struct LegendPen {
+  svg::Canvas& cv;
+  double lx = kWidth - kPanel + 12, ly = 62;
+  void text(const std::string& label, double indent = 38, const std::string& c = "black") {
     cv.textPx(lx + indent, ly, label, {12.0, "start", c, "middle"});
     ly += 19;
-  };
-  auto lineSample = [&](const svg::Style& s) { cv.linePx(lx, ly, lx + 30, ly, s); };
-  auto arrowSample = [&](const svg::Style& s) {
+  }
+  void lineSample(const svg::Style& s) { cv.linePx(lx, ly, lx + 30, ly, s); }
+  void arrowSample(const svg::Style& s) {
     cv.linePx(lx, ly, lx + 21, ly, s);
     cv.raw(polygonPx({Vector2d(lx + 31, ly), Vector2d(lx + 20, ly - 4.5), Vector2d(lx + 20, ly + 4.5)}, s.stroke, s.stroke));
-  };
-  lineSample(st("#3a3a3a", 9.0));
-  text("robot at q");
+  }
+};
+
+/// The robot's entries: the links, and the kinds of joint it has.
+void legendRobot(LegendPen& pen, const PlotInput& in) {
+  pen.lineSample(st("#3a3a3a", 9.0));
+  pen.text("robot at q");
   bool prismatic = false, revolute = false;
   for (const auto& j : in.robot.joints) (j.type == model::JointType::Prismatic ? prismatic : revolute) = true;
   if (revolute) {
-    cv.raw(fmt::format(R"(<circle cx="{}" cy="{}" r="7" stroke="black" stroke-width="2" fill="white"/>)", px(lx + 15), px(ly)) + "\n");
-    text("revolute joint");
+    pen.cv.raw(fmt::format(R"(<circle cx="{}" cy="{}" r="7" stroke="black" stroke-width="2" fill="white"/>)",
+                           px(pen.lx + 15), px(pen.ly)) +
+               "\n");
+    pen.text("revolute joint");
   }
   if (prismatic) {
-    cv.raw(polygonPx({Vector2d(lx + 8, ly - 7), Vector2d(lx + 22, ly - 7), Vector2d(lx + 22, ly + 7), Vector2d(lx + 8, ly + 7)},
-                     "white", "black"));
-    text("prismatic joint");
+    const double lx = pen.lx, ly = pen.ly;
+    pen.cv.raw(polygonPx({Vector2d(lx + 8, ly - 7), Vector2d(lx + 22, ly - 7), Vector2d(lx + 22, ly + 7), Vector2d(lx + 8, ly + 7)},
+                         "white", "black"));
+    pen.text("prismatic joint");
   }
-  ly += 6;
+}
+
+/// Each task: its sample, description, desired velocity and achieved J_i qdot. True when a task is an angle.
+bool legendTasks(LegendPen& pen, const PlotInput& in) {
   bool angles = false;
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
-    desired.stroke = color(i);
     if (t.kind == PictureMark::None) {
-      text(fmt::format("{}: explicit Jacobian (no point)", t.name), 0, "#606060");
+      pen.text(fmt::format("{}: explicit Jacobian (no point)", t.name), 0, "#606060");
       continue;
     }
     angles = angles || t.kind == PictureMark::Angle;
-    arrowSample(desired);
-    text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
-    text(fmt::format("desired {} = {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3)));
+    pen.arrowSample(desiredStyle(i));
+    pen.text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
+    pen.text(fmt::format("desired {} = {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3)));
     if (t.achieved) {
-      arrowSample(achieved);
-      text(fmt::format("J_{} qdot = {}", t.name, formatVector(*t.achieved, 3)));
+      pen.arrowSample(achievedStyle());
+      pen.text(fmt::format("J_{} qdot = {}", t.name, formatVector(*t.achieved, 3)));
     }
-    ly += 4;
+    pen.ly += 4;
   }
-  ly += 6;
-  if (!in.scheme.empty()) text("dashed: achieved with scheme " + in.scheme, 0);
-  if (!in.tasks.empty()) text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", scale)), 0, "#404040");
-  if (angles) text(fmt::format("arc angle = angular velocity x {}", fmt::format("{:g}", angleScale)), 0, "#404040");
-  text("q = " + formatVector(in.q, 3), 0, "#404040");
-  cv.raw(fmt::format(R"(<rect class="legend" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#808080" stroke-width="0.8"/>)",
-                     px(lx - 10), px(36), px(kPanel - 16), px(ly - 36)) +
-         "\n");
-  return cv.str();
+  return angles;
 }
 
+/// The legend panel (to the right of the drawing, so that it never hides the robot), framed.
+void drawLegend(svg::Canvas& cv, const PlotInput& in, const ArrowScales& s) {
+  LegendPen pen{cv};
+  cv.textPx(pen.lx, 52, "Legend", {13.0, "start", "black", "middle"});
+  pen.ly += 8;
+  legendRobot(pen, in);
+  pen.ly += 6;
+  const bool angles = legendTasks(pen, in);
+  pen.ly += 6;
+  if (!in.scheme.empty()) pen.text("dashed: achieved with scheme " + in.scheme, 0);
+  if (!in.tasks.empty()) pen.text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", s.scale)), 0, "#404040");
+  if (angles) pen.text(fmt::format("arc angle = angular velocity x {}", fmt::format("{:g}", s.angleScale)), 0, "#404040");
+  pen.text("q = " + formatVector(in.q, 3), 0, "#404040");
+  cv.raw(fmt::format(R"(<rect class="legend" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#808080" stroke-width="0.8"/>)",
+                     px(pen.lx - 10), px(36), px(kPanel - 16), px(pen.ly - 36)) +
+         "\n");
+}
+
+}  // namespace
+
+std::string robotPictureSvg(const PlotInput& in) {
+  const Geometry g = geometry(in);
+  const ArrowScales s = arrowScales(in, g);
+  svg::Canvas cv = canvasFor(in, g, s);
+  drawBase(cv);
+  drawLinksAndJoints(cv, in, g);
+  drawBaseFrame(cv, g);
+  drawTaskArrows(cv, in, g, s);
+  drawLegend(cv, in, s);
+  return cv.str();
+}
 
 }  // namespace robosolve::problems

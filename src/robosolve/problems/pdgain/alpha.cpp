@@ -226,15 +226,19 @@ class Search {
     }
   }
 
-  AlphaResult run() {
-    res.alpha = -std::numeric_limits<double>::infinity();
+  /// The initial grid: 2^k0 cells per coordinate, k0 <= 6 and at most ~20000 vertices (or as asked).
+  int initialLevel() const {
     int k0 = opt_.initialCellsLog2;
     if (k0 < 0) {
       k0 = 0;
       for (int k = 1; k <= 6; ++k)
         if (std::pow(std::ldexp(1.0, k) + 1.0, d_) <= 20000.0) k0 = k;
     }
-    k0 = std::min(k0, bits_);
+    return std::min(k0, bits_);
+  }
+
+  /// Every cell of the initial grid, bounded.
+  std::vector<Box> initialBoxes(int k0) {
     const uint32_t cells = uint32_t{1} << k0;
     const double nCells = std::pow(static_cast<double>(cells), d_);
     cache_.reserve(static_cast<size_t>(4.0 * std::pow(cells + 1.0, d_)));
@@ -253,40 +257,34 @@ class Search {
       while (j < d_ && ++cell[j] == cells) cell[j++] = 0;
       if (j == d_) break;
     }
-    vertexImproved_ = false;
-    if (opt_.polish) polish(res.at);
-    // Only the cells that may hold a larger value enter the queue.
-    std::vector<Box> live;
-    live.reserve(initial.size());
-    double discarded = -std::numeric_limits<double>::infinity(), floor = discarded;
-    for (const Box& b : initial) {
-      if (b.ub > res.alpha + tolerance())
-        live.push_back(b);
-      else
-        discarded = std::max(discarded, b.ub);
+    return initial;
+  }
+
+  /// The coordinate to bisect: the largest c_j h_j^2 (the box's share of the bound); -1 at the lattice resolution.
+  int splitCoordinate(const Box& b) const {
+    int split = -1;
+    double best = -1.0;
+    for (int j = 0; j < d_; ++j) {
+      if (b.level[j] >= bits_) continue;
+      const double h = halfWidth(j, b.level[j]);
+      const double score = c_[j].curvature * h * h + 1e-300 * h;
+      if (score > best) {
+        best = score;
+        split = j;
+      }
     }
-    initial = std::vector<Box>();
-    std::priority_queue<Box> heap(std::less<Box>(), std::move(live));
-    bool budget = false;
+    return split;
+  }
+
+  /// Bisects the box with the largest bound until none can beat the best value by more than the tolerance
+  /// (or the budget is spent: returns true). `discarded` and `floor` keep the largest bound dropped.
+  bool branchAndBound(std::priority_queue<Box>& heap, double& discarded, double& floor) {
     while (!heap.empty()) {
       if (heap.top().ub <= res.alpha + tolerance()) break;
-      if (res.evaluations >= opt_.maxEvaluations) {
-        budget = true;
-        break;
-      }
+      if (res.evaluations >= opt_.maxEvaluations) return true;
       Box b = heap.top();
       heap.pop();
-      int split = -1;
-      double best = -1.0;
-      for (int j = 0; j < d_; ++j) {
-        if (b.level[j] >= bits_) continue;
-        const double h = halfWidth(j, b.level[j]);
-        const double score = c_[j].curvature * h * h + 1e-300 * h;
-        if (score > best) {
-          best = score;
-          split = j;
-        }
-      }
+      const int split = splitCoordinate(b);
       if (split < 0) {  // at the lattice resolution: its bound stays part of the certificate
         floor = std::max(floor, b.ub);
         continue;
@@ -306,6 +304,27 @@ class Search {
         polish(res.at);
       }
     }
+    return false;
+  }
+
+  AlphaResult run() {
+    res.alpha = -std::numeric_limits<double>::infinity();
+    std::vector<Box> initial = initialBoxes(initialLevel());
+    vertexImproved_ = false;
+    if (opt_.polish) polish(res.at);
+    // Only the cells that may hold a larger value enter the queue.
+    std::vector<Box> live;
+    live.reserve(initial.size());
+    double discarded = -std::numeric_limits<double>::infinity(), floor = discarded;
+    for (const Box& b : initial) {
+      if (b.ub > res.alpha + tolerance())
+        live.push_back(b);
+      else
+        discarded = std::max(discarded, b.ub);
+    }
+    initial = std::vector<Box>();
+    std::priority_queue<Box> heap(std::less<Box>(), std::move(live));
+    const bool budget = branchAndBound(heap, discarded, floor);
     double upper = std::max({res.alpha, discarded, floor});
     if (!heap.empty()) upper = std::max(upper, heap.top().ub);
     res.upperBound = upper;
@@ -392,59 +411,86 @@ Eigen::MatrixXd NumericTrigMatrix::operator()(const Eigen::VectorXd& q) const {
 
 namespace {
 
-/// One block of H (no further decomposition).
-TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<std::optional<std::array<double, 2>>>& ranges,
-                              const AlphaOptions& optIn) {
-  NumericTrigMatrix Hq = Hfull;  // the terms that contribute (a zero C adds no angle and no variable)
-  Hq.terms.erase(std::remove_if(Hq.terms.begin(), Hq.terms.end(), [](const TrigTerm& t) { return t.C.isZero(0.0); }),
-                 Hq.terms.end());
+/// Which variables the terms of H use (as angles, as polynomial factors) and which rows and columns.
+struct TermUsage {
+  std::vector<bool> isAngle, isPoly, rowUsed, colUsed;
+};
+
+/// The usage of the (nonzero) terms; a term of the wrong size is an error.
+TermUsage usageOf(const NumericTrigMatrix& Hq) {
   const int n = Hq.variables;
-  if (static_cast<int>(ranges.size()) != n) throw std::invalid_argument("maximizeTrigNorm: one range entry per variable");
-  std::vector<bool> isAngle(n, false), isPoly(n, false);
-  std::vector<bool> rowUsed(Hq.rows, false), colUsed(Hq.cols, false);
+  TermUsage u{std::vector<bool>(n, false), std::vector<bool>(n, false), std::vector<bool>(Hq.rows, false),
+              std::vector<bool>(Hq.cols, false)};
   for (const auto& t : Hq.terms) {
     if (static_cast<int>(t.angle.size()) != n || static_cast<int>(t.powers.size()) != n || t.C.rows() != Hq.rows ||
         t.C.cols() != Hq.cols)
       throw std::invalid_argument("maximizeTrigNorm: a term has the wrong size");
     if (t.C.isZero(0.0)) continue;
     for (int j = 0; j < n; ++j) {
-      isAngle[j] = isAngle[j] || t.angle[j] != 0;
-      isPoly[j] = isPoly[j] || t.powers[j] != 0;
+      u.isAngle[j] = u.isAngle[j] || t.angle[j] != 0;
+      u.isPoly[j] = u.isPoly[j] || t.powers[j] != 0;
     }
     for (int i = 0; i < Hq.rows; ++i)
       for (int k = 0; k < Hq.cols; ++k)
-        if (t.C(i, k) != 0.0) rowUsed[i] = colUsed[k] = true;
+        if (t.C(i, k) != 0.0) u.rowUsed[i] = u.colUsed[k] = true;
   }
-  TrigAlphaResult out;
-  out.relevant.assign(n, false);
-  for (int j = 0; j < n; ++j) {
-    if (isAngle[j] && isPoly[j])
-      throw std::invalid_argument("maximizeTrigNorm: q" + std::to_string(j + 1) + " is both an angle and a polynomial variable");
-    if (isPoly[j] && !ranges[j])
-      throw std::invalid_argument("maximizeTrigNorm: q" + std::to_string(j + 1) + " enters H polynomially and has no range");
-    if (isPoly[j] && !((*ranges[j])[1] >= (*ranges[j])[0]))
-      throw std::invalid_argument("maximizeTrigNorm: the range of q" + std::to_string(j + 1) + " is empty");
-    out.relevant[j] = isAngle[j] || isPoly[j];
-  }
-  std::vector<int> rowsIdx, colsIdx;
-  for (int i = 0; i < Hq.rows; ++i)
-    if (rowUsed[i]) rowsIdx.push_back(i);
-  for (int k = 0; k < Hq.cols; ++k)
-    if (colUsed[k]) colsIdx.push_back(k);
+  return u;
+}
 
-  // Distinct angles (canonical: last non-zero entry positive; sin(-x) = -sin x).
-  struct Compiled {
-    int trig = -1;             // theta index (angle mode) or -1 (no trigonometric factor)
-    std::vector<int> angleX;   // q mode: the angle over the search coordinates
-    bool sine = false;
-    double sign = 1.0;
-    std::vector<std::pair<int, int>> powersX;  // (search coordinate, exponent)
-    double fixedFactor = 1.0;                   // powers of polynomial variables with a one-point range
-    Eigen::MatrixXd C;
-  };
-  std::vector<std::vector<int>> angles;
-  std::vector<Compiled> compiled;
-  std::vector<int> termAngle;
+/// q_j enters H; a variable both an angle and a polynomial one, or polynomial without a (nonempty) range,
+/// is an error.
+std::vector<bool> relevantVariables(const TermUsage& u, const std::vector<std::optional<std::array<double, 2>>>& ranges) {
+  const int n = static_cast<int>(u.isAngle.size());
+  std::vector<bool> relevant(n, false);
+  for (int j = 0; j < n; ++j) {
+    if (u.isAngle[j] && u.isPoly[j])
+      throw std::invalid_argument("maximizeTrigNorm: q" + std::to_string(j + 1) + " is both an angle and a polynomial variable");
+    if (u.isPoly[j] && !ranges[j])
+      throw std::invalid_argument("maximizeTrigNorm: q" + std::to_string(j + 1) + " enters H polynomially and has no range");
+    if (u.isPoly[j] && !((*ranges[j])[1] >= (*ranges[j])[0]))
+      throw std::invalid_argument("maximizeTrigNorm: the range of q" + std::to_string(j + 1) + " is empty");
+    relevant[j] = u.isAngle[j] || u.isPoly[j];
+  }
+  return relevant;
+}
+
+std::vector<int> usedIndices(const std::vector<bool>& used) {
+  std::vector<int> idx;
+  for (size_t i = 0; i < used.size(); ++i)
+    if (used[i]) idx.push_back(static_cast<int>(i));
+  return idx;
+}
+
+/// A term of H in the search coordinates: sign * fixedFactor * C * wave(theta) * prod x_k^e.
+struct Compiled {
+  int trig = -1;             // theta index (angle mode) or -1 (no trigonometric factor)
+  std::vector<int> angleX;   // q mode: the angle over the search coordinates
+  bool sine = false;
+  double sign = 1.0;
+  std::vector<std::pair<int, int>> powersX;  // (search coordinate, exponent)
+  double fixedFactor = 1.0;                   // powers of polynomial variables with a one-point range
+  Eigen::MatrixXd C;                          // restricted to the used rows and columns
+};
+
+/// One block of H prepared for the search.
+struct CompiledBlock {
+  std::vector<int> rowsIdx, colsIdx;      // the rows and columns used
+  std::vector<std::vector<int>> angles;   // the distinct angles a_t (canonical: last nonzero entry positive)
+  std::vector<int> termAngle;             // per term: its angle's index, or -1
+  std::vector<Compiled> terms;
+  std::vector<int> angleVars;             // the variables that are angles
+  Eigen::MatrixXd A;                      // a_t over angleVars (theta = A q)
+  bool angleMode = false;                 // search over theta_t (the a_t independent), else over q
+  std::vector<SearchCoordinate> coords;
+  std::vector<int> angleCoord, polyCoord;  // q mode: variable -> search coordinate (or -1)
+  bool halved = false;                     // theta_1 over half a period
+  bool symmetric = true;
+};
+
+/// The distinct angles (sin(-x) = -sin x, cos(-x) = cos x give the canonical sign) and each term's C on the
+/// used rows and columns.
+void compileTerms(const NumericTrigMatrix& Hq, CompiledBlock& b) {
+  const int n = Hq.variables;
   for (const auto& t : Hq.terms) {
     std::vector<int> a = t.angle;
     double sign = 1.0;
@@ -458,104 +504,108 @@ TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<
     }
     int idx = -1;
     if (std::any_of(a.begin(), a.end(), [](int v) { return v != 0; })) {
-      auto it = std::find(angles.begin(), angles.end(), a);
-      idx = static_cast<int>(it - angles.begin());
-      if (it == angles.end()) angles.push_back(a);
+      auto it = std::find(b.angles.begin(), b.angles.end(), a);
+      idx = static_cast<int>(it - b.angles.begin());
+      if (it == b.angles.end()) b.angles.push_back(a);
     }
-    termAngle.push_back(idx);
+    b.termAngle.push_back(idx);
     Compiled c;
     c.sine = t.sine;
     c.sign = sign;
-    c.C.resize(static_cast<Eigen::Index>(rowsIdx.size()), static_cast<Eigen::Index>(colsIdx.size()));
-    for (size_t i = 0; i < rowsIdx.size(); ++i)
-      for (size_t k = 0; k < colsIdx.size(); ++k) c.C(i, k) = t.C(rowsIdx[i], colsIdx[k]);
-    compiled.push_back(std::move(c));
+    c.C.resize(static_cast<Eigen::Index>(b.rowsIdx.size()), static_cast<Eigen::Index>(b.colsIdx.size()));
+    for (size_t i = 0; i < b.rowsIdx.size(); ++i)
+      for (size_t k = 0; k < b.colsIdx.size(); ++k) c.C(i, k) = t.C(b.rowsIdx[i], b.colsIdx[k]);
+    b.terms.push_back(std::move(c));
   }
-  const int K = static_cast<int>(angles.size());
-  std::vector<int> angleVars;
-  for (int j = 0; j < n; ++j)
-    if (isAngle[j]) angleVars.push_back(j);
-  Eigen::MatrixXd A(K, static_cast<Eigen::Index>(angleVars.size()));
-  for (int t = 0; t < K; ++t)
-    for (size_t j = 0; j < angleVars.size(); ++j) A(t, j) = angles[t][angleVars[j]];
-  out.angleCoordinates = K > 0 && Eigen::FullPivLU<Eigen::MatrixXd>(A).rank() == K;
+}
 
-  // Search coordinates: angles (theta_t or q_j), then the polynomial variables with a proper range.
-  std::vector<SearchCoordinate> coords;
-  std::vector<int> angleCoord(n, -1), polyCoord(n, -1);
-  if (out.angleCoordinates) {
-    for (int t = 0; t < K; ++t) coords.push_back({SearchCoordinate::Kind::Periodic, -kPi, kPi, 0.0});
+/// Angle mode when the a_t are linearly independent: H is then a function of each theta_t = a_t.q alone.
+void chooseAngleCoordinates(const TermUsage& u, CompiledBlock& b) {
+  const int K = static_cast<int>(b.angles.size());
+  b.angleVars = usedIndices(u.isAngle);
+  b.A.resize(K, static_cast<Eigen::Index>(b.angleVars.size()));
+  for (int t = 0; t < K; ++t)
+    for (size_t j = 0; j < b.angleVars.size(); ++j) b.A(t, j) = b.angles[t][b.angleVars[j]];
+  b.angleMode = K > 0 && Eigen::FullPivLU<Eigen::MatrixXd>(b.A).rank() == K;
+}
+
+/// Search coordinates: the angles (theta_t or q_j) over a period, then the polynomial variables with a proper
+/// range. Returns P_j = max |q_j| over the range of each polynomial variable.
+Eigen::VectorXd addSearchCoordinates(const TermUsage& u, const std::vector<std::optional<std::array<double, 2>>>& ranges,
+                                     CompiledBlock& b) {
+  const int n = static_cast<int>(u.isAngle.size());
+  b.angleCoord.assign(n, -1);
+  b.polyCoord.assign(n, -1);
+  if (b.angleMode) {
+    for (size_t t = 0; t < b.angles.size(); ++t) b.coords.push_back({SearchCoordinate::Kind::Periodic, -kPi, kPi, 0.0});
   } else {
-    for (int j : angleVars) {
-      angleCoord[j] = static_cast<int>(coords.size());
-      coords.push_back({SearchCoordinate::Kind::Periodic, -kPi, kPi, 0.0});
+    for (int j : b.angleVars) {
+      b.angleCoord[j] = static_cast<int>(b.coords.size());
+      b.coords.push_back({SearchCoordinate::Kind::Periodic, -kPi, kPi, 0.0});
     }
   }
-  Eigen::VectorXd polyBound = Eigen::VectorXd::Zero(n);  // P_j = max |q_j| over its range
+  Eigen::VectorXd polyBound = Eigen::VectorXd::Zero(n);
   for (int j = 0; j < n; ++j) {
-    if (!isPoly[j]) continue;
+    if (!u.isPoly[j]) continue;
     const auto& r = *ranges[j];
     polyBound[j] = std::max(std::fabs(r[0]), std::fabs(r[1]));
     if (r[1] > r[0]) {
-      polyCoord[j] = static_cast<int>(coords.size());
-      coords.push_back({SearchCoordinate::Kind::Interval, r[0], r[1], 0.0});
+      b.polyCoord[j] = static_cast<int>(b.coords.size());
+      b.coords.push_back({SearchCoordinate::Kind::Interval, r[0], r[1], 0.0});
     }
   }
-  // Curvature bounds: d^2/dx^2 of C prod q^e wave(...) bounded by ||C|| times the derivative factors.
+  return polyBound;
+}
+
+/// Curvature bounds: d^2/dx^2 of C prod q^e wave(a.q) is bounded by ||C|| times the derivative factors
+/// (a_j^2 prod P^e for an angle, e (e-1) P_j^(e-2) prod_k P_k^e_k for a polynomial variable).
+void addCurvatureBounds(const NumericTrigMatrix& Hq, const std::vector<std::optional<std::array<double, 2>>>& ranges,
+                        const Eigen::VectorXd& polyBound, CompiledBlock& b) {
+  const int n = Hq.variables;
   for (size_t ti = 0; ti < Hq.terms.size(); ++ti) {
     const auto& t = Hq.terms[ti];
-    Compiled& c = compiled[ti];
+    Compiled& c = b.terms[ti];
     const double normC = t.C.size() ? Eigen::JacobiSVD<Eigen::MatrixXd>(t.C).singularValues()(0) : 0.0;
     double polyMax = 1.0;
     for (int j = 0; j < n; ++j)
       if (t.powers[j]) polyMax *= std::pow(polyBound[j], t.powers[j]);
-    if (termAngle[ti] >= 0) {
-      if (out.angleCoordinates) {
-        c.trig = termAngle[ti];
-        coords[c.trig].curvature += normC * polyMax;
+    if (b.termAngle[ti] >= 0) {
+      if (b.angleMode) {
+        c.trig = b.termAngle[ti];
+        b.coords[c.trig].curvature += normC * polyMax;
       } else {
         c.trig = 0;
-        c.angleX.assign(coords.size(), 0);
-        const auto& a = angles[termAngle[ti]];
-        for (int j : angleVars) {
-          c.angleX[angleCoord[j]] = a[j];
-          coords[angleCoord[j]].curvature += normC * polyMax * a[j] * a[j];
+        c.angleX.assign(b.coords.size(), 0);
+        const auto& a = b.angles[b.termAngle[ti]];
+        for (int j : b.angleVars) {
+          c.angleX[b.angleCoord[j]] = a[j];
+          b.coords[b.angleCoord[j]].curvature += normC * polyMax * a[j] * a[j];
         }
       }
     }
     for (int j = 0; j < n; ++j) {
       const int e = t.powers[j];
       if (!e) continue;
-      if (polyCoord[j] < 0) {
+      if (b.polyCoord[j] < 0) {
         c.fixedFactor *= std::pow((*ranges[j])[0], e);
         continue;
       }
-      c.powersX.emplace_back(polyCoord[j], e);
+      c.powersX.emplace_back(b.polyCoord[j], e);
       if (e >= 2) {
         double rest = e * (e - 1.0) * std::pow(polyBound[j], e - 2);
         for (int k = 0; k < n; ++k)
           if (k != j && t.powers[k]) rest *= std::pow(polyBound[k], t.powers[k]);
-        coords[polyCoord[j]].curvature += normC * rest;
+        b.coords[b.polyCoord[j]].curvature += normC * rest;
       }
     }
   }
-  for (auto& c : coords) c.curvature *= 1.0 + 1e-12;  // rounding in the norms
-  // Every term oscillating: shifting every theta_t by pi negates H, so theta_1 in [-pi, 0] suffices.
-  const bool halved = out.angleCoordinates && std::all_of(compiled.begin(), compiled.end(),
-                                                          [](const Compiled& c) { return c.trig >= 0; });
-  if (halved) {
-    coords[0].kind = SearchCoordinate::Kind::Interval;
-    coords[0].hi = 0.0;
-  }
-  out.dimension = static_cast<int>(coords.size());
+  for (auto& c : b.coords) c.curvature *= 1.0 + 1e-12;  // rounding in the norms
+}
 
-  AlphaOptions opt = optIn;
-  bool symmetric = rowsIdx == colsIdx;
-  for (const auto& t : Hq.terms) symmetric = symmetric && t.C.isApprox(t.C.transpose(), 1e-14);
-  opt.symmetric = symmetric;
-  const bool angleMode = out.angleCoordinates;
-  MatrixFunction f = [&compiled, angleMode, rs = rowsIdx.size(), cs = colsIdx.size()](const Eigen::VectorXd& x,
-                                                                                       Eigen::MatrixXd& H) {
+/// H over the search coordinates (the hot loop of the search).
+MatrixFunction blockFunction(const CompiledBlock& b) {
+  return [&compiled = b.terms, angleMode = b.angleMode, rs = b.rowsIdx.size(), cs = b.colsIdx.size()](
+             const Eigen::VectorXd& x, Eigen::MatrixXd& H) {
     H.setZero(static_cast<Eigen::Index>(rs), static_cast<Eigen::Index>(cs));
     for (const auto& c : compiled) {
       double s = c.sign * c.fixedFactor;
@@ -576,33 +626,74 @@ TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<
       if (s != 0.0) H.noalias() += s * c.C;
     }
   };
-  out.search = maximizeSpectralNorm(f, coords, opt);
-  if (halved && out.search.at.size()) {
-    // Of the two points theta and theta + pi (1, ..., 1) report the one where H is negative semidefinite
-    // in its dominant direction (as U has a maximum there: the configuration "up", like the exam's).
-    Eigen::MatrixXd Hx;
-    f(out.search.at, Hx);
-    if (symmetric && Hx.size()) {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hx, Eigen::EigenvaluesOnly);
-      const auto& ev = es.eigenvalues();
-      if (ev(ev.size() - 1) > 0 && ev(ev.size() - 1) >= -ev(0))
-        for (int t = 0; t < K; ++t) out.search.at[t] = wrapAngle(out.search.at[t] + kPi);
-    }
-  }
+}
 
-  // Back to q.
-  out.q = Eigen::VectorXd::Zero(n);
-  const Eigen::VectorXd& x = out.search.at;
-  if (angleMode) {
-    Eigen::VectorXd theta = x.head(K);
-    Eigen::VectorXd qa = A.completeOrthogonalDecomposition().solve(theta);
-    for (size_t j = 0; j < angleVars.size(); ++j) out.q[angleVars[j]] = wrapAngle(qa[j]);
+/// Of the two points theta and theta + pi (1, ..., 1) (halved search) report the one where H is negative
+/// semidefinite in its dominant direction (as U has a maximum there: the configuration "up", like the exam's).
+void preferUpConfiguration(const CompiledBlock& b, const MatrixFunction& f, AlphaResult& search) {
+  if (!b.halved || !search.at.size()) return;
+  Eigen::MatrixXd Hx;
+  f(search.at, Hx);
+  if (!b.symmetric || !Hx.size()) return;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hx, Eigen::EigenvaluesOnly);
+  const auto& ev = es.eigenvalues();
+  if (ev(ev.size() - 1) > 0 && ev(ev.size() - 1) >= -ev(0))
+    for (size_t t = 0; t < b.angles.size(); ++t) search.at[t] = wrapAngle(search.at[t] + kPi);
+}
+
+/// The search point in q: angle mode solves A q = theta (least squares, minimum norm); the polynomial
+/// variables with a one-point range take it; variables not in H are 0.
+Eigen::VectorXd toJointSpace(const CompiledBlock& b, const TermUsage& u,
+                             const std::vector<std::optional<std::array<double, 2>>>& ranges, const Eigen::VectorXd& x) {
+  const int n = static_cast<int>(u.isAngle.size());
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  if (b.angleMode) {
+    Eigen::VectorXd theta = x.head(static_cast<Eigen::Index>(b.angles.size()));
+    Eigen::VectorXd qa = b.A.completeOrthogonalDecomposition().solve(theta);
+    for (size_t j = 0; j < b.angleVars.size(); ++j) q[b.angleVars[j]] = wrapAngle(qa[j]);
   } else {
-    for (int j : angleVars) out.q[j] = wrapAngle(x[angleCoord[j]]);
+    for (int j : b.angleVars) q[j] = wrapAngle(x[b.angleCoord[j]]);
   }
   for (int j = 0; j < n; ++j)
-    if (isPoly[j]) out.q[j] = polyCoord[j] >= 0 ? x[polyCoord[j]] : (*ranges[j])[0];
-  const double check = spectralNorm(Hq(out.q), symmetric);
+    if (u.isPoly[j]) q[j] = b.polyCoord[j] >= 0 ? x[b.polyCoord[j]] : (*ranges[j])[0];
+  return q;
+}
+
+/// One block of H (no further decomposition): compile, bound the curvatures, search, map back to q.
+TrigAlphaResult maximizeBlock(const NumericTrigMatrix& Hfull, const std::vector<std::optional<std::array<double, 2>>>& ranges,
+                              const AlphaOptions& optIn) {
+  NumericTrigMatrix Hq = Hfull;  // the terms that contribute (a zero C adds no angle and no variable)
+  Hq.terms.erase(std::remove_if(Hq.terms.begin(), Hq.terms.end(), [](const TrigTerm& t) { return t.C.isZero(0.0); }),
+                 Hq.terms.end());
+  if (static_cast<int>(ranges.size()) != Hq.variables)
+    throw std::invalid_argument("maximizeTrigNorm: one range entry per variable");
+  const TermUsage u = usageOf(Hq);
+  TrigAlphaResult out;
+  out.relevant = relevantVariables(u, ranges);
+  CompiledBlock b;
+  b.rowsIdx = usedIndices(u.rowUsed);
+  b.colsIdx = usedIndices(u.colUsed);
+  compileTerms(Hq, b);
+  chooseAngleCoordinates(u, b);
+  out.angleCoordinates = b.angleMode;
+  const Eigen::VectorXd polyBound = addSearchCoordinates(u, ranges, b);
+  addCurvatureBounds(Hq, ranges, polyBound, b);
+  // Every term oscillating: shifting every theta_t by pi negates H, so theta_1 in [-pi, 0] suffices.
+  b.halved = b.angleMode && std::all_of(b.terms.begin(), b.terms.end(), [](const Compiled& c) { return c.trig >= 0; });
+  if (b.halved) {
+    b.coords[0].kind = SearchCoordinate::Kind::Interval;
+    b.coords[0].hi = 0.0;
+  }
+  out.dimension = static_cast<int>(b.coords.size());
+  b.symmetric = b.rowsIdx == b.colsIdx;
+  for (const auto& t : Hq.terms) b.symmetric = b.symmetric && t.C.isApprox(t.C.transpose(), 1e-14);
+  AlphaOptions opt = optIn;
+  opt.symmetric = b.symmetric;
+  const MatrixFunction f = blockFunction(b);
+  out.search = maximizeSpectralNorm(f, b.coords, opt);
+  preferUpConfiguration(b, f, out.search);
+  out.q = toJointSpace(b, u, ranges, out.search.at);
+  const double check = spectralNorm(Hq(out.q), b.symmetric);
   if (std::fabs(check - out.search.alpha) > 1e-8 * std::max(1.0, std::fabs(out.search.alpha)))
     throw std::logic_error("maximizeTrigNorm: the maximiser does not map back to q (" + std::to_string(check) +
                            " vs " + std::to_string(out.search.alpha) + ")");

@@ -88,316 +88,467 @@ std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::
 
 }  // namespace
 
+
+// ---------------------------------------------------------------------------------------- reading
+namespace {
+
+/// Masses and inertias are nonnegative: a negative one makes U and M meaningless (and sqrt(c^2 + s^2) complex).
+void checkNonnegative(const ex& e, const core::Values& values, const std::string& where, const char* what) {
+  auto x = io::number(e, values);
+  if (x && (!(*x >= 0) || !std::isfinite(*x)))
+    throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmtNumber(*x)));
+}
+
+/// Every joint's m and I, and the payload's, when they have a numeric value.
+void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const io::Node& rn) {
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto& j = robot.joints[static_cast<size_t>(i)];
+    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
+    if (j.m) checkNonnegative(*j.m, values, jp + ".m", "mass");
+    checkNonnegative(j.I, values, jp + ".I", "inertia");
+  }
+  if (robot.payload) {
+    checkNonnegative(robot.payload->m, values, rn.childPath("payload") + ".m", "mass");
+    checkNonnegative(robot.payload->I, values, rn.childPath("payload") + ".I", "inertia");
+  }
+}
+
+/// The names qd<i> that "qd" gives as its entries (entry i-1 exactly the name qd<i>): those names may be
+/// keys of "values". Read leniently from the raw JSON (the entries are checked later, in their order).
+std::vector<std::string> desiredValueNames(const io::Node& root) {
+  std::vector<std::string> names;
+  if (!root.json().is_object()) return names;
+  auto it = root.json().find("qd");
+  if (it == root.json().end() || !it->is_array()) return names;
+  static const std::regex name("^\\s*(qd[1-9][0-9]*)\\s*$");
+  for (size_t i = 0; i < it->size(); ++i) {
+    std::smatch m;
+    const auto& e = (*it)[i];
+    if (!e.is_string()) continue;
+    const std::string s = e.get<std::string>();
+    if (std::regex_match(s, m, name) && m[1] == fmt::format("qd{}", i + 1)) names.push_back(m[1]);
+  }
+  return names;
+}
+
+/// One entry per joint; with `scalarForAll` one scalar stands for every joint.
+std::optional<std::vector<ex>> jointVector(const io::Node& root, const char* key, int n, bool scalarForAll) {
+  auto node = root.find(key);
+  if (!node) return std::nullopt;
+  if (scalarForAll && !node->json().is_array()) return std::vector<ex>(static_cast<size_t>(n), node->scalar());
+  if (!node->json().is_array())
+    throw InputError(node->path(), fmt::format("expected an array of {} entries (one per joint), got {}", n,
+                                               io::describe(node->json())));
+  auto v = node->scalars();
+  if (static_cast<int>(v.size()) != n)
+    throw InputError(node->path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
+  return v;
+}
+
+/// An entry without symbols must be a finite double ("1e400" is not); symbolic entries stay symbolic.
+void checkFiniteEntries(const std::optional<std::vector<ex>>& v, const io::Node& root, const char* key,
+                        const core::Values& values) {
+  if (!v) return;
+  io::Node node = root.at(key);
+  for (size_t i = 0; i < v->size(); ++i) {
+    const ex e = values.subs((*v)[i]);
+    if (!core::freeSymbols(e).empty()) continue;
+    double x;
+    if (!core::toDouble(e, x) || !std::isfinite(x)) {
+      const bool scalar = !node.json().is_array();
+      throw InputError(scalar ? node.path() : node.at(i).path(),
+                       "expected a finite real number, got " + (scalar ? node.json() : node.json()[i]).dump());
+    }
+  }
+}
+
+/// Entry i of qd is the name qd<i+1> or an expression in parameters: another joint variable there (q1,
+/// qd2 in entry 1, ...) would make g(qd) a function of the robot's state.
+void checkDesiredEntries(const std::optional<std::vector<ex>>& qd, const io::Node& root) {
+  if (!qd) return;
+  for (size_t i = 0; i < qd->size(); ++i) {
+    if ((*qd)[i].is_equal(core::qd(static_cast<int>(i)))) continue;
+    for (const auto& s : core::freeSymbols((*qd)[i]))
+      if (core::isJointVariable(s.get_name()))
+        throw InputError(root.at("qd").at(i).path(),
+                         fmt::format("{} is a joint variable: entry {} of qd is a number, an expression in parameters "
+                                     "or the name qd{} (its number in \"values\")",
+                                     s.get_name(), i, i + 1));
+  }
+}
+
+/// "duration" > 0 seconds.
+std::optional<double> readDuration(const io::Node& root) {
+  auto d = root.find("duration");
+  if (!d) return std::nullopt;
+  double T = d->number();
+  if (!(T > 0)) throw InputError(d->path(), "expected a positive duration in seconds, got " + io::describe(d->json()));
+  return T;
+}
+
+/// The 0-based prismatic joint named by a "limits" key q<j>.
+int limitJoint(const io::Node& ln, const std::string& key, const model::Robot& robot) {
+  static const std::regex name("^q([1-9][0-9]*)$");
+  const int n = robot.dof();
+  std::smatch m;
+  if (!std::regex_match(key, m, name)) throw InputError(ln.path(), "expected a joint variable name q1..q" + std::to_string(n));
+  const std::string digits = m[1];
+  const long j = digits.size() > 9 ? std::numeric_limits<long>::max() : std::stol(digits) - 1;  // no stoi overflow
+  if (j >= n) throw InputError(ln.path(), fmt::format("the robot has {} joints", n));
+  if (robot.joints[j].type != model::JointType::Prismatic)
+    throw InputError(ln.path(), fmt::format("joint {} is revolute: limits apply to prismatic joints (the angles "
+                                            "range over the whole circle)",
+                                            j + 1));
+  return static_cast<int>(j);
+}
+
+/// [lo, hi] with lo < hi when both are numbers; without symbols each must be a finite double ("1e400" is not).
+std::array<ex, 2> limitRange(const io::Node& ln, const core::Values& values) {
+  if (!ln.json().is_array() || ln.size() != 2)
+    throw InputError(ln.path(), "expected [lo, hi], got " + io::describe(ln.json()));
+  ex lo = ln.at(0).scalar(), hi = ln.at(1).scalar();
+  auto a = io::number(lo, values), b = io::number(hi, values);
+  const auto notFinite = [&](const ex& e, const std::optional<double>& x) {
+    return x ? !std::isfinite(*x) : core::freeSymbols(values.subs(e)).empty();
+  };
+  if (notFinite(lo, a) || notFinite(hi, b)) throw InputError(ln.path(), "expected finite limits, got " + ln.json().dump());
+  if (a && b && !(*a < *b))
+    throw InputError(ln.path(), fmt::format("expected lo < hi, got [{}, {}]", fmtNumber(*a), fmtNumber(*b)));
+  return {lo, hi};
+}
+
+/// "limits": {"q2": [lo, hi]} for prismatic joints.
+std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const model::Robot& robot, const core::Values& values) {
+  std::map<int, std::array<ex, 2>> limits;
+  auto lim = root.find("limits");
+  if (!lim) return limits;
+  lim->requireObject();
+  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
+  for (auto it = lim->json().begin(); it != lim->json().end(); ++it) {
+    // A key that is not a name is quoted (JSON-escaped) in the path, so the message stays on one line.
+    const std::string where = std::regex_match(it.key(), ident) ? lim->childPath(it.key())
+                                                               : lim->path() + "[" + nlohmann::json(it.key()).dump() + "]";
+    io::Node ln(it.value(), where);
+    const int j = limitJoint(ln, it.key(), robot);
+    limits[j] = limitRange(ln, values);
+  }
+  return limits;
+}
+
+}  // namespace
+
 PdgainCase readPdgainCase(const io::Node& root) {
   root.allowOnly({"problem", "name", "description", "values", "coordinates", "robot", "q", "qdot", "qd", "limits", "kp",
                   "kd", "q0", "qdot0", "duration"});
   PdgainCase c;
   c.path = root.path();
-  c.common = io::readCommon(root);
+  c.common = io::readCommon(root, desiredValueNames(root));
   io::Node rn = root.at("robot");
   c.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
   if (!c.robot.gravity)
     throw InputError(rn.childPath("gravity"),
                      "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
   const int n = c.robot.dof();
-  // Masses and inertias are nonnegative: a negative one makes U and M meaningless (and sqrt(c^2 + s^2) complex).
-  auto nonnegative = [&](const ex& e, const std::string& where, const char* what) {
-    auto x = io::number(e, c.common.values);
-    if (x && (!(*x >= 0) || !std::isfinite(*x)))
-      throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmtNumber(*x)));
-  };
-  for (int i = 0; i < n; ++i) {
-    const auto& j = c.robot.joints[static_cast<size_t>(i)];
-    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
-    if (j.m) nonnegative(*j.m, jp + ".m", "mass");
-    nonnegative(j.I, jp + ".I", "inertia");
-  }
-  if (c.robot.payload) {
-    nonnegative(c.robot.payload->m, rn.childPath("payload") + ".m", "mass");
-    nonnegative(c.robot.payload->I, rn.childPath("payload") + ".I", "inertia");
-  }
+  const core::Values& values = c.common.values;
+  checkMassesAndInertias(c.robot, values, rn);
   problems::checkJointVectors(c.common, n, root);
-  auto jointVector = [&](const char* key, bool scalarForAll) -> std::optional<std::vector<ex>> {
-    auto node = root.find(key);
-    if (!node) return std::nullopt;
-    if (scalarForAll && !node->json().is_array()) return std::vector<ex>(static_cast<size_t>(n), node->scalar());
-    if (!node->json().is_array())
-      throw InputError(node->path(), fmt::format("expected an array of {} entries (one per joint), got {}", n,
-                                                 io::describe(node->json())));
-    auto v = node->scalars();
-    if (static_cast<int>(v.size()) != n)
-      throw InputError(node->path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
-    return v;
-  };
-  // An entry without symbols must be a finite double ("1e400" is not); symbolic entries stay symbolic.
-  auto finiteEntries = [&](const std::optional<std::vector<ex>>& v, const char* key) {
-    if (!v) return;
-    io::Node node = root.at(key);
-    for (size_t i = 0; i < v->size(); ++i) {
-      const ex e = c.common.values.subs((*v)[i]);
-      if (!core::freeSymbols(e).empty()) continue;
-      double x;
-      if (!core::toDouble(e, x) || !std::isfinite(x)) {
-        const bool scalar = !node.json().is_array();
-        throw InputError(scalar ? node.path() : node.at(i).path(),
-                         "expected a finite real number, got " + (scalar ? node.json() : node.json()[i]).dump());
-      }
-    }
-  };
-  c.qd = jointVector("qd", false);
-  c.kp = jointVector("kp", true);
-  c.kd = jointVector("kd", true);
-  c.q0 = jointVector("q0", false);
-  c.qdot0 = jointVector("qdot0", false);
-  finiteEntries(c.qd, "qd");
-  finiteEntries(c.kp, "kp");
-  finiteEntries(c.kd, "kd");
-  finiteEntries(c.q0, "q0");
-  finiteEntries(c.qdot0, "qdot0");
-  if (auto d = root.find("duration")) {
-    double T = d->number();
-    if (!(T > 0)) throw InputError(d->path(), "expected a positive duration in seconds, got " + io::describe(d->json()));
-    c.duration = T;
-  }
-  if (auto lim = root.find("limits")) {
-    lim->requireObject();
-    static const std::regex key("^q([1-9][0-9]*)$");
-    static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
-    for (auto it = lim->json().begin(); it != lim->json().end(); ++it) {
-      // A key that is not a name is quoted (JSON-escaped) in the path, so the message stays on one line.
-      const std::string where = std::regex_match(it.key(), ident) ? lim->childPath(it.key())
-                                                                 : lim->path() + "[" + nlohmann::json(it.key()).dump() + "]";
-      io::Node ln(it.value(), where);
-      std::smatch m;
-      if (!std::regex_match(it.key(), m, key))
-        throw InputError(ln.path(), "expected a joint variable name q1..q" + std::to_string(n));
-      const std::string digits = m[1];
-      const long j = digits.size() > 9 ? std::numeric_limits<long>::max() : std::stol(digits) - 1;  // no stoi overflow
-      if (j >= n) throw InputError(ln.path(), fmt::format("the robot has {} joints", n));
-      if (c.robot.joints[j].type != model::JointType::Prismatic)
-        throw InputError(ln.path(), fmt::format("joint {} is revolute: limits apply to prismatic joints (the angles "
-                                                "range over the whole circle)",
-                                                j + 1));
-      if (!ln.json().is_array() || ln.size() != 2)
-        throw InputError(ln.path(), "expected [lo, hi], got " + io::describe(ln.json()));
-      ex lo = ln.at(0).scalar(), hi = ln.at(1).scalar();
-      auto a = io::number(lo, c.common.values), b = io::number(hi, c.common.values);
-      // Without symbols a limit must be a finite double ("1e400" is not one).
-      const auto notFinite = [&](const ex& e, const std::optional<double>& x) {
-        return x ? !std::isfinite(*x) : core::freeSymbols(c.common.values.subs(e)).empty();
-      };
-      if (notFinite(lo, a) || notFinite(hi, b))
-        throw InputError(ln.path(), "expected finite limits, got " + ln.json().dump());
-      if (a && b && !(*a < *b))
-        throw InputError(ln.path(), fmt::format("expected lo < hi, got [{}, {}]", fmtNumber(*a), fmtNumber(*b)));
-      c.limits[j] = {lo, hi};
-    }
-  }
+  c.qd = jointVector(root, "qd", n, false);
+  c.kp = jointVector(root, "kp", n, true);
+  c.kd = jointVector(root, "kd", n, true);
+  c.q0 = jointVector(root, "q0", n, false);
+  c.qdot0 = jointVector(root, "qdot0", n, false);
+  checkDesiredEntries(c.qd, root);
+  checkFiniteEntries(c.qd, root, "qd", values);
+  checkFiniteEntries(c.kp, root, "kp", values);
+  checkFiniteEntries(c.kd, root, "kd", values);
+  checkFiniteEntries(c.q0, root, "q0", values);
+  checkFiniteEntries(c.qdot0, root, "qdot0", values);
+  c.duration = readDuration(root);
+  c.limits = readLimits(root, c.robot, values);
   return c;
 }
 
-problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
-  problems::Solution out;
-  const model::Robot& robot = c.robot;
-  const int n = robot.dof();
-  const core::Values& values = c.common.values;
-  io::Report rep = problems::newReport("pdgain", c.common);
-  problems::Presenter pr(robot);
-  problems::Evaluator ev(c.common, n);
-  const auto inCoef = model::coefficientVariables(robot);
-  const TrigPoly U = model::potentialEnergy(robot);
-  const std::vector<TrigPoly> g = model::gradient(U, inCoef);
-  const TrigMatrix H = model::jacobianOf(g, inCoef);
-  const auto qs = core::qSymbols(n);
+// ---------------------------------------------------------------------------------------- solving
+namespace {
 
+const char* const kSecG = "Gravity";
+const char* const kSecH = "Hessian of the potential";
+const char* const kSecA = "Bound alpha >= max_q ||dg/dq||";
+const char* const kSecK = "Proportional gains";
+const char* const kSecS = "Closed-loop simulation";
+
+/// U(q), g = (dU/dq)^T and dg/dq = d^2U/dq^2 (prismatic positions may sit in the coefficients).
+struct GravityModel {
+  std::vector<bool> inCoef;  // q_p may appear in coefficients (prismatic joints)
+  TrigPoly U;
+  std::vector<TrigPoly> g;
+  TrigMatrix H;  // dg/dq
+};
+
+GravityModel gravityModel(const model::Robot& robot) {
+  GravityModel m{model::coefficientVariables(robot), model::potentialEnergy(robot), {}, {}};
+  m.g = model::gradient(m.U, m.inCoef);
+  m.H = model::jacobianOf(m.g, m.inCoef);
+  return m;
+}
+
+/// alpha with the case's numbers: the search's value (attained) and its certified upper bound.
+struct NumericAlpha {
+  std::optional<double> value, upper;
+};
+
+void addIntroNotes(io::Report& rep, const model::Robot& robot) {
+  const int n = robot.dof();
   rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot),
                                   robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
                                                                                      : "q (DH joint variables)"));
   rep.notes.push_back("control law tau = K_P (qd - q) - K_D qdot + g(qd), K_P and K_D diagonal and positive; qd is "
                       "globally asymptotically stable when K_P,min > alpha >= ||dg/dq|| for all q");
   if (robot.payload) rep.notes.push_back("the payload at the tip of link " + std::to_string(n) + " is part of U");
+}
 
-  // ---- gravity ----
-  const std::string secG = "Gravity";
-  rep.add(secG, Item{"/U", "U(q)", pr.scalar(U), false, "U = -sum_i m_i g^T p_ci (payload included)"});
-  rep.add(secG, Item{"/g", "g(q)", pr.vector(g), false, "g = (dU/dq)^T"});
-  std::optional<std::vector<ex>> qdv;
-  if (c.qd) {
-    qdv.emplace();
-    for (const auto& e : *c.qd) qdv->push_back(values.subs(e));
+// ---- the U/g section ----
+
+/// Entry i of qd given as the name qd<i+1> (its number, if any, from "values").
+bool namedDesired(const PdgainCase& c, int i) { return c.qd && (*c.qd)[static_cast<size_t>(i)].is_equal(core::qd(i)); }
+
+bool allNamedDesired(const PdgainCase& c) {
+  if (!c.qd) return false;
+  for (int i = 0; i < c.robot.dof(); ++i)
+    if (!namedDesired(c, i)) return false;
+  return true;
+}
+
+/// g(qd) as the report writes it: in the symbols qd1..qdn when qd is absent or given by those names, else
+/// at the case's qd (with its values; entries given by name stay the symbols qd_i).
+std::vector<ex> feedforwardSymbolic(const PdgainCase& c, const GravityModel& m, const GiNaC::lst& groupBy) {
+  const int n = c.robot.dof();
+  const bool inSymbols = !c.qd || allNamedDesired(c);
+  std::vector<ex> qdv;
+  std::vector<core::symbol> qdSyms;
+  for (int i = 0; i < n; ++i) {
+    qdSyms.push_back(core::qd(i));
+    qdv.push_back(inSymbols || namedDesired(c, i) ? ex(core::qd(i)) : c.common.values.subs((*c.qd)[i]));
   }
-  {
-    std::vector<ex> gqd;
-    GiNaC::exmap prism;
-    for (int p = 0; p < n; ++p)
-      if (inCoef[p]) prism[core::q(p)] = qdv ? (*qdv)[p] : ex(core::qd(p));
-    std::vector<core::symbol> qdSyms;
-    for (int i = 0; i < n; ++i) qdSyms.push_back(core::qd(i));
-    for (const auto& gi : g) {
-      TrigPoly p = gi.mapCoefficients([&](const ex& x) { return x.subs(prism).expand(); });
-      if (!qdv)
-        gqd.push_back(core::presentTrig(p, qdSyms, pr.groupBy()));
-      else
-        gqd.push_back(core::presentPolynomial(p.atAngles(*qdv).expand(), pr.groupBy()));
-    }
-    rep.add(secG, Item{"/g_qd", "g(qd)", Value::exprVector(gqd), false,
-                       qdv ? "the feedforward at the case's qd" : "the feedforward, in the desired values qd1..qdn"});
-    if (qdv) {
-      GiNaC::exmap at = values.map;
-      for (int i = 0; i < n; ++i) at[qs[i]] = (*qdv)[i];
-      Eigen::VectorXd num(n);
-      bool ok = true;
-      for (int i = 0; i < n && ok; ++i) {
-        double x;
-        ok = core::toDouble(g[i].toEx(qs).subs(at, GiNaC::subs_options::no_pattern), x);
-        num[i] = x;
-      }
-      if (ok) rep.add(secG, Item{"/g_qd", "g(qd)", Value::numberVector(num), true, ""});
-    }
+  GiNaC::exmap prism;  // prismatic positions in the coefficients of g: q_p -> qd_p
+  for (int p = 0; p < n; ++p)
+    if (m.inCoef[p]) prism[core::q(p)] = qdv[p];
+  std::vector<ex> gqd;
+  for (const auto& gi : m.g) {
+    TrigPoly p = gi.mapCoefficients([&](const ex& x) { return x.subs(prism).expand(); });
+    gqd.push_back(inSymbols ? core::presentTrig(p, qdSyms, groupBy)
+                            : core::presentPolynomial(p.atAngles(qdv).expand(), groupBy));
   }
-  if (ev.hasQ())
-    if (auto v = ev.vector(g)) rep.add(secG, Item{"/g", "g at q", Value::numberVector(*v), true, ev.qNote()});
+  return gqd;
+}
 
-  // ---- dg/dq ----
-  const std::string secH = "Hessian of the potential";
-  rep.add(secH, Item{"/dg_dq", "dg/dq", pr.matrix(H, true), false, "d^2U/dq^2, symmetric"});
+/// g(qd) in numbers (nullopt when qd is absent or an entry or a parameter has no value).
+std::optional<Eigen::VectorXd> feedforwardNumeric(const PdgainCase& c, const GravityModel& m) {
+  if (!c.qd) return std::nullopt;
+  const int n = c.robot.dof();
+  const auto qs = core::qSymbols(n);
+  GiNaC::exmap at = c.common.values.map;
+  for (int i = 0; i < n; ++i) at[qs[i]] = c.common.values.subs((*c.qd)[i]);
+  Eigen::VectorXd num(n);
+  for (int i = 0; i < n; ++i) {
+    double x;
+    if (!core::toDouble(m.g[i].toEx(qs).subs(at, GiNaC::subs_options::no_pattern), x)) return std::nullopt;
+    num[i] = x;
+  }
+  return num;
+}
+
+/// U = -sum_i m_i g^T p_ci, g = (dU/dq)^T, the feedforward g(qd), and g at the case's q.
+void addGravitySection(io::Report& rep, const PdgainCase& c, const GravityModel& m, const problems::Presenter& pr,
+                       const problems::Evaluator& ev) {
+  rep.add(kSecG, Item{"/U", "U(q)", pr.scalar(m.U), false, "U = -sum_i m_i g^T p_ci (payload included)"});
+  rep.add(kSecG, Item{"/g", "g(q)", pr.vector(m.g), false, "g = (dU/dq)^T"});
+  const std::string note = !c.qd                ? "the feedforward, in the desired values qd1..qdn"
+                           : allNamedDesired(c) ? "the feedforward, in the case's desired values qd1..qdn"
+                                                : "the feedforward at the case's qd";
+  rep.add(kSecG, Item{"/g_qd", "g(qd)", Value::exprVector(feedforwardSymbolic(c, m, pr.groupBy())), false, note});
+  if (auto num = feedforwardNumeric(c, m)) rep.add(kSecG, Item{"/g_qd", "g(qd)", Value::numberVector(*num), true, ""});
   if (ev.hasQ())
-    if (auto v = ev.matrix(H)) {
-      rep.add(secH, Item{"/dg_dq", "dg/dq at q", Value::numberMatrix(*v, true), true, ev.qNote()});
-      rep.add(secH, Item{"/dg_dq_norm", "||dg/dq|| at q", Value::number(spectralNorm(*v, true)), true, ""});
+    if (auto v = ev.vector(m.g)) rep.add(kSecG, Item{"/g", "g at q", Value::numberVector(*v), true, ev.qNote()});
+}
+
+/// dg/dq = d^2U/dq^2 (symmetric), at the case's q with its spectral norm.
+void addHessianSection(io::Report& rep, const GravityModel& m, const problems::Presenter& pr,
+                       const problems::Evaluator& ev) {
+  rep.add(kSecH, Item{"/dg_dq", "dg/dq", pr.matrix(m.H, true), false, "d^2U/dq^2, symmetric"});
+  if (ev.hasQ())
+    if (auto v = ev.matrix(m.H)) {
+      rep.add(kSecH, Item{"/dg_dq", "dg/dq at q", Value::numberMatrix(*v, true), true, ev.qNote()});
+      rep.add(kSecH, Item{"/dg_dq_norm", "||dg/dq|| at q", Value::number(spectralNorm(*v, true)), true, ""});
     }
+}
 
-  // ---- alpha ----
-  const std::string secA = "Bound alpha >= max_q ||dg/dq||";
-  SymbolicAlpha sa = symbolicAlpha(U, H, inCoef, c.limits, pr.groupBy(), &values);
-  const bool unbounded = sa.kind == AlphaKind::Unbounded;
-  rep.add(secA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
-  if (unbounded)
-    rep.add(secA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
-  else
-    rep.add(secA, Item{"/alpha", sa.kind == AlphaKind::Exact ? "alpha" : "alpha (upper bound)", Value::expr(sa.value), false,
-                       sa.method});
-  if (sa.assumesNonnegative) rep.section(secA).notes.push_back(
-        "signs of symbolic coefficients decided with the case's values, assuming nonnegative parameters (masses, "
-        "lengths, g0) where there is none");
-  if (sa.C) rep.add(secA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
-  std::vector<std::string> absent;  // joints whose variable does not enter dg/dq
+// ---- the alpha section ----
+
+/// "q1, q3 do not enter dg/dq (...)": the joints whose variable is in no angle and no coefficient of dg/dq.
+std::string absentVariablesNote(const GravityModel& m, int n) {
+  std::vector<std::string> absent;
   for (int j = 0; j < n; ++j) {
     bool in = false;
-    for (const auto& e : H.data)
-      for (const auto& [k, cf] : e.terms()) in = in || k.angle[j] != 0 || (inCoef[j] && cf.has(core::q(j)));
+    for (const auto& e : m.H.data)
+      for (const auto& [k, cf] : e.terms()) in = in || k.angle[j] != 0 || (m.inCoef[j] && cf.has(core::q(j)));
     if (!in) absent.push_back(fmt::format("q{}", j + 1));
   }
-  const std::string absentNote = absent.empty() ? "" : core::join(absent, ", ") + " do not enter dg/dq (any value; 0 shown)";
-  if (sa.at) rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentNote});
+  return absent.empty() ? "" : core::join(absent, ", ") + " do not enter dg/dq (any value; 0 shown)";
+}
 
-  std::optional<double> alphaNum, alphaUpper;
-  if (!unbounded) {
-    std::vector<std::string> missing;
-    auto Hn = numericMatrix(H, values, inCoef, missing);
-    std::vector<std::optional<std::array<double, 2>>> ranges(static_cast<size_t>(n));
-    bool rangesOk = true;
-    for (int p : sa.prismaticInH) {
-      const auto& lim = c.limits.at(p);
-      auto lo = io::number(lim[0], values), hi = io::number(lim[1], values);
-      if (!lo || !hi) {
-        rangesOk = false;
-        for (const auto& e : {lim[0], lim[1]})
-          for (const auto& s : core::freeSymbols(values.subs(e))) missing.push_back(s.get_name());
-        continue;
-      }
-      ranges[p] = std::array<double, 2>{*lo, *hi};
+/// The symbolic alpha (structure.hpp): exact, a closed-form bound, or unbounded; C and a maximiser.
+void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityModel& m, int n) {
+  rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
+  if (sa.kind == AlphaKind::Unbounded)
+    rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
+  else
+    rep.add(kSecA, Item{"/alpha", sa.kind == AlphaKind::Exact ? "alpha" : "alpha (upper bound)", Value::expr(sa.value),
+                        false, sa.method});
+  if (sa.assumesNonnegative) rep.section(kSecA).notes.push_back(
+        "signs of symbolic coefficients decided with the case's values, assuming nonnegative parameters (masses, "
+        "lengths, g0) where there is none");
+  if (sa.C) rep.add(kSecA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  if (sa.at) rep.add(kSecA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentVariablesNote(m, n)});
+}
+
+/// The search ranges: [lo, hi] of each prismatic joint in dg/dq; the symbols lacking a value go to `missing`.
+bool prismaticRanges(const PdgainCase& c, const SymbolicAlpha& sa,
+                     std::vector<std::optional<std::array<double, 2>>>& ranges, std::vector<std::string>& missing) {
+  ranges.assign(static_cast<size_t>(c.robot.dof()), std::nullopt);
+  bool ok = true;
+  for (int p : sa.prismaticInH) {
+    const auto& lim = c.limits.at(p);
+    auto lo = io::number(lim[0], c.common.values), hi = io::number(lim[1], c.common.values);
+    if (!lo || !hi) {
+      ok = false;
+      for (const auto& e : {lim[0], lim[1]})
+        for (const auto& s : core::freeSymbols(c.common.values.subs(e))) missing.push_back(s.get_name());
+      continue;
     }
-    if (Hn && rangesOk) {
-      TrigAlphaResult r;
-      const std::string numbersPath = childPath(c.path, sa.prismaticInH.empty() ? "robot" : "limits");
-      std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
-      try {
-        r = maximizeTrigNorm(*Hn, ranges, opt.alpha);
-      } catch (const TooManyCoordinatesError& e) {
-        tooLarge = e.what();
-      } catch (const std::invalid_argument& e) {  // curvature bounds that overflow: numbers too large
-        throw InputError(numbersPath, std::string("the numeric search for alpha fails with these numbers: ") + e.what());
-      }
-      if (tooLarge) {
-        // The structure still gives the exact maximum: alpha = lambda_max(C) (see structure.hpp).
-        std::optional<Eigen::MatrixXd> Cn;
-        if (sa.C) {
-          Cn = Eigen::MatrixXd(n, n);
-          for (int i = 0; i < n && Cn; ++i)
-            for (int j = 0; j < n && Cn; ++j)
-              if (auto x = io::number((*sa.C)[static_cast<size_t>(i * n + j)], values))
-                (*Cn)(i, j) = *x;
-              else
-                Cn.reset();
-        }
-        if (Cn && Cn->allFinite()) {
-          const double lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*Cn, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-          alphaNum = alphaUpper = lam;
-          rep.add(secA, Item{"/alpha", "alpha", Value::number(lam), true,
-                             "lambda_max(C) with the case's numbers, the exact maximum of ||dg/dq|| by the structure "
-                             "above (the branch and bound was not run: " + *tooLarge + ")"});
-        } else {
-          rep.section(secA).notes.push_back("numeric alpha: not computed (" + *tooLarge + "); the symbolic alpha holds");
-        }
-      } else {
-        if (!std::isfinite(r.search.alpha) || !std::isfinite(r.search.upperBound))
-          throw InputError(numbersPath, "||dg/dq|| overflows floating point with these numbers (they are too large)");
-        alphaNum = r.search.alpha;
-        alphaUpper = r.search.upperBound;
-        std::vector<std::string> free;
-        for (int j = 0; j < n; ++j)
-          if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
-        rep.add(secA, Item{"/alpha", "alpha", Value::number(r.search.alpha), true,
-                           fmt::format("global maximum of ||dg/dq|| over {}{}", sa.prismaticInH.empty() ? "all q" : "q within the limits",
-                                       r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
-                                                                 r.angleCoordinates ? ": the independent angles a_t.q" : "")
-                                                   : "")});
-        std::string atNote = free.empty() ? "" : core::join(free, ", ") + " do not enter dg/dq (any value; 0 shown)";
-        if (r.blocks > 1)
-          atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
-                                "blocks are set to 0",
-                                atNote.empty() ? "" : "; ", r.blocks);
-        rep.add(secA, Item{"/alpha_at", "alpha attained at q", Value::numberVector(r.q), true, atNote});
-        rep.add(secA, Item{"/alpha_upper", "certified upper bound", Value::number(r.search.upperBound), true,
-                           fmt::format("||dg/dq|| <= this for every q: branch and bound, {} boxes{}", r.search.boxes,
-                                       r.search.converged ? "" : " (stopped at its evaluation budget)")});
-        rep.add(secA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
-      }
-      if (auto sv = io::number(sa.value, values); sv && alphaNum) {
-        const double tol = 1e-7 * std::max(1.0, std::fabs(*alphaNum));
-        if (sa.kind == AlphaKind::Exact && std::fabs(*sv - *alphaNum) > tol)
-          rep.section(secA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
-                                                        "found {}",
-                                                        fmtNumber(*sv), fmtNumber(*alphaNum)));
-        if (sa.kind == AlphaKind::Bound)
-          rep.section(secA).notes.push_back(fmt::format("the closed-form bound evaluates to {} (the true maximum is {})",
-                                                        fmtNumber(*sv), fmtNumber(*alphaNum)));
-      }
-    } else if (missing.empty()) {  // every symbol has a value, yet a coefficient is not a finite number
+    ranges[p] = std::array<double, 2>{*lo, *hi};
+  }
+  return ok;
+}
+
+/// Beyond the branch and bound's size the structure still gives the exact maximum: alpha = lambda_max(C)
+/// (structure.hpp), with C in numbers.
+NumericAlpha lambdaMaxAlpha(io::Report& rep, const SymbolicAlpha& sa, const core::Values& values, int n,
+                            const std::string& tooLarge) {
+  std::optional<Eigen::MatrixXd> Cn;
+  if (sa.C) {
+    Cn = Eigen::MatrixXd(n, n);
+    for (int i = 0; i < n && Cn; ++i)
+      for (int j = 0; j < n && Cn; ++j)
+        if (auto x = io::number((*sa.C)[static_cast<size_t>(i * n + j)], values))
+          (*Cn)(i, j) = *x;
+        else
+          Cn.reset();
+  }
+  if (!Cn || !Cn->allFinite()) {
+    rep.section(kSecA).notes.push_back("numeric alpha: not computed (" + tooLarge + "); the symbolic alpha holds");
+    return {};
+  }
+  const double lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*Cn, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  rep.add(kSecA, Item{"/alpha", "alpha", Value::number(lam), true,
+                      "lambda_max(C) with the case's numbers, the exact maximum of ||dg/dq|| by the structure "
+                      "above (the branch and bound was not run: " + tooLarge + ")"});
+  return {lam, lam};
+}
+
+/// The branch and bound's result (alpha.hpp): the maximum attained, where, and the certified upper bound.
+NumericAlpha addSearchResult(io::Report& rep, const TrigAlphaResult& r, const SymbolicAlpha& sa, int n,
+                             const std::string& numbersPath) {
+  if (!std::isfinite(r.search.alpha) || !std::isfinite(r.search.upperBound))
+    throw InputError(numbersPath, "||dg/dq|| overflows floating point with these numbers (they are too large)");
+  std::vector<std::string> free;
+  for (int j = 0; j < n; ++j)
+    if (!r.relevant[j]) free.push_back(fmt::format("q{}", j + 1));
+  rep.add(kSecA, Item{"/alpha", "alpha", Value::number(r.search.alpha), true,
+                      fmt::format("global maximum of ||dg/dq|| over {}{}", sa.prismaticInH.empty() ? "all q" : "q within the limits",
+                                  r.dimension ? fmt::format(" ({} search coordinates{})", r.dimension,
+                                                            r.angleCoordinates ? ": the independent angles a_t.q" : "")
+                                              : "")});
+  std::string atNote = free.empty() ? "" : core::join(free, ", ") + " do not enter dg/dq (any value; 0 shown)";
+  if (r.blocks > 1)
+    atNote += fmt::format("{}dg/dq is block diagonal ({} blocks on disjoint variables): the variables of the other "
+                          "blocks are set to 0",
+                          atNote.empty() ? "" : "; ", r.blocks);
+  rep.add(kSecA, Item{"/alpha_at", "alpha attained at q", Value::numberVector(r.q), true, atNote});
+  rep.add(kSecA, Item{"/alpha_upper", "certified upper bound", Value::number(r.search.upperBound), true,
+                      fmt::format("||dg/dq|| <= this for every q: branch and bound, {} boxes{}", r.search.boxes,
+                                  r.search.converged ? "" : " (stopped at its evaluation budget)")});
+  rep.add(kSecA, Item{"/alpha_evaluations", "evaluations of dg/dq", Value::integer(r.search.evaluations), true, ""});
+  return {r.search.alpha, r.search.upperBound};
+}
+
+/// The symbolic alpha with the case's numbers against the numeric one: equal when exact, above when a bound.
+void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values& values, const NumericAlpha& num) {
+  auto sv = io::number(sa.value, values);
+  if (!sv || !num.value) return;
+  const double alphaNum = *num.value;
+  const double tol = 1e-7 * std::max(1.0, std::fabs(alphaNum));
+  if (sa.kind == AlphaKind::Exact && std::fabs(*sv - alphaNum) > tol)
+    rep.section(kSecA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
+                                                   "found {}",
+                                                   fmtNumber(*sv), fmtNumber(alphaNum)));
+  if (sa.kind == AlphaKind::Bound)
+    rep.section(kSecA).notes.push_back(fmt::format("the closed-form bound evaluates to {} (the true maximum is {})",
+                                                   fmtNumber(*sv), fmtNumber(alphaNum)));
+}
+
+/// max_q ||dg/dq|| with the case's numbers (over the limits of the prismatic joints in dg/dq): the certified
+/// branch and bound, or lambda_max(C) where the search would be too large; a note when a value is missing.
+NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
+                             const AlphaOptions& opt) {
+  const int n = c.robot.dof();
+  const core::Values& values = c.common.values;
+  std::vector<std::string> missing;
+  auto Hn = numericMatrix(m.H, values, m.inCoef, missing);
+  std::vector<std::optional<std::array<double, 2>>> ranges;
+  const bool rangesOk = prismaticRanges(c, sa, ranges, missing);
+  if (!Hn || !rangesOk) {
+    if (missing.empty())  // every symbol has a value, yet a coefficient is not a finite number
       throw InputError(childPath(c.path, "robot"),
                        "the coefficients of dg/dq are not finite real numbers with the case's values (too large "
                        "for floating point, or not real)");
-    } else {
-      std::sort(missing.begin(), missing.end());
-      missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
-      rep.section(secA).notes.push_back("numeric alpha: needs a value for " + core::join(missing, ", "));
-    }
+    std::sort(missing.begin(), missing.end());
+    missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    rep.section(kSecA).notes.push_back("numeric alpha: needs a value for " + core::join(missing, ", "));
+    return {};
   }
+  const std::string numbersPath = childPath(c.path, sa.prismaticInH.empty() ? "robot" : "limits");
+  TrigAlphaResult r;
+  std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
+  try {
+    r = maximizeTrigNorm(*Hn, ranges, opt);
+  } catch (const TooManyCoordinatesError& e) {
+    tooLarge = e.what();
+  } catch (const std::invalid_argument& e) {  // curvature bounds that overflow: numbers too large
+    throw InputError(numbersPath, std::string("the numeric search for alpha fails with these numbers: ") + e.what());
+  }
+  const NumericAlpha num = tooLarge ? lambdaMaxAlpha(rep, sa, values, n, *tooLarge) : addSearchResult(rep, r, sa, n, numbersPath);
+  compareAlphas(rep, sa, values, num);
+  return num;
+}
 
-  // ---- gains ----
-  const std::string secK = "Proportional gains";
+// ---- the gain conditions ----
+
+/// K_P,min > kp_min = alpha (0 when dg/dq = 0); per joint K_P,i > alpha, or > 0 when row and column i of
+/// dg/dq vanish (the closed-loop Hessian is then block diagonal with K_P,i alone in its block).
+void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAlpha& num, int n) {
+  const bool unbounded = sa.kind == AlphaKind::Unbounded;
   bool anySupport = false;
   for (bool s : sa.support) anySupport = anySupport || s;
   const ex alphaSym = unbounded ? ex(unboundedSymbol()) : sa.value;
   std::vector<ex> condSym;
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
   if (unbounded) {
-    rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
     // a script reading "numeric" finds every key
-    rep.add(secA, Item{"/alpha", "alpha", Value::text("unbounded"), true, ""});
-    rep.add(secK, Item{"/kp_min", "kp_min", Value::text("unbounded"), true, ""});
-    rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), true, ""});
+    rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), true, ""});
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::text("unbounded"), true, ""});
+    rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), true, ""});
   } else {
     std::vector<std::string> relaxed;  // joints whose row and column of dg/dq vanish: K_P,i > 0 is enough
     for (int i = 0; i < n; ++i)
@@ -406,130 +557,180 @@ problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
     if (anySupport && !relaxed.empty())
       note += fmt::format("; by the per-joint conditions below, joint{} {} need{} only K_P,i > 0", relaxed.size() > 1 ? "s" : "",
                           core::join(relaxed, ", "), relaxed.size() > 1 ? "" : "s");
-    rep.add(secK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
   }
-  rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
-  Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
-  if (alphaNum) {
-    for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *alphaNum : 0.0;
-    rep.add(secK, Item{"/kp_min", "kp_min", Value::number(anySupport ? *alphaNum : 0.0), true, ""});
-    rep.add(secK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::numberVector(condNum), true, ""});
+  rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
+  if (num.value) {
+    Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *num.value : 0.0;
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::number(anySupport ? *num.value : 0.0), true, ""});
+    rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::numberVector(condNum), true, ""});
   }
   for (int i = 0; i < n; ++i) {
     std::string what = sa.support[i] ? (unbounded ? "unbounded: no global bound" : "alpha")
                                      : fmt::format("0: row and column {} of dg/dq vanish identically", i + 1);
-    rep.section(secK).notes.push_back(fmt::format("K_P,{} > {}", i + 1, what));
+    rep.section(kSecK).notes.push_back(fmt::format("K_P,{} > {}", i + 1, what));
   }
   if (!sa.prismaticInH.empty() && !unbounded)
-    rep.section(secK).notes.push_back("the conditions hold for q within the limits only");
+    rep.section(kSecK).notes.push_back("the conditions hold for q within the limits only");
+}
 
-  if (c.kp) {
-    std::string verdict = "holds";
-    std::vector<std::string> details;
-    for (int i = 0; i < n; ++i) {
-      auto k = io::number((*c.kp)[i], values);
-      std::optional<double> bound;
-      if (!sa.support[i])
-        bound = 0.0;
-      else if (alphaUpper)
-        bound = *alphaUpper;  // the certified bound (alpha to within the search tolerance)
-      else if (!unbounded)
-        bound = io::number(sa.value, values);
-      if (sa.support[i] && unbounded) {
-        verdict = "fails";
-        details.push_back(fmt::format("K_P,{}: no global bound exists", i + 1));
-      } else if (!k || !bound) {
-        if (verdict == "holds") verdict = "undecided";
-        details.push_back(fmt::format("K_P,{}: {} (not a number)", i + 1, !k ? "the gain" : "the bound"));
-      } else if (!(*k > *bound)) {
-        verdict = "fails";
-        details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
-      }
-    }
-    if (auto kpv = io::numbers(*c.kp, values)) rep.add(secK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
-    rep.add(secK, Item{"/checks/kp", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
-  }
-  if (c.kd) {
-    std::string verdict = "holds";
-    for (int i = 0; i < n; ++i) {
-      auto k = io::number((*c.kd)[i], values);
-      if (!k) {
-        if (verdict == "holds") verdict = "undecided";
-      } else if (!(*k > 0)) {
-        verdict = "fails";
-      }
-    }
-    rep.add(secK, Item{"/checks/kd", "K_D > 0", Value::text(verdict), false, ""});
-  }
+// ---- the kp/kd checks ----
 
-  // ---- simulation ----
-  if (opt.simulate || !opt.plot.empty() || !opt.csv.empty()) {
-    const std::string secS = "Closed-loop simulation";
-    auto need = [&](bool ok, const char* key, const std::string& what) {
-      if (!ok) throw InputError(childPath(c.path, key), "missing field: --simulate needs " + what);
-    };
-    need(c.kp.has_value(), "kp", "the gains kp and kd");
-    need(c.kd.has_value(), "kd", "the gains kp and kd");
-    need(c.qd.has_value(), "qd", "the desired configuration qd");
-    need(c.q0.has_value(), "q0", "the initial configuration q0");
-    auto nr = io::numericRobot(robot, values);
-    if (!nr) {
-      std::vector<std::string> names;
-      for (const auto& j : robot.joints)
-        for (const ex& e : {j.l, j.offset, j.dc, j.dcy, j.I, j.m.value_or(0)})
-          for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
-      for (const ex& e : {(*robot.gravity)[0], (*robot.gravity)[1]})
-        for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
-      if (robot.payload)
-        for (const ex& e : {robot.payload->m, robot.payload->I})
-          for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
-      std::sort(names.begin(), names.end());
-      names.erase(std::unique(names.begin(), names.end()), names.end());
-      throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " + core::join(names, ", ") + ")");
-    }
-    auto vec = [&](const std::optional<std::vector<ex>>& v, const char* key) {
-      auto x = io::numbers(*v, values);
-      if (!x) throw InputError(childPath(c.path, key), "--simulate needs numbers");
-      return *x;
-    };
-    SimulationSpec spec;
-    spec.qd = vec(c.qd, "qd");
-    spec.kp = vec(c.kp, "kp");
-    spec.kd = vec(c.kd, "kd");
-    spec.q0 = vec(c.q0, "q0");
-    if (c.qdot0) spec.qdot0 = vec(c.qdot0, "qdot0");
-    if (c.duration) spec.duration = *c.duration;
-    Simulation sim;
-    try {
-      sim = simulatePdGravity(*nr, spec);
-    } catch (const SimulationBudgetError& e) {
-      throw InputError(childPath(c.path, "duration"), e.what());
-    } catch (const std::domain_error& e) {
-      throw UnsolvableError(std::string("simulation: ") + e.what());
-    } catch (const std::invalid_argument& e) {  // non-finite numbers in qd, kp, kd, q0 (sizes are checked above)
-      throw InputError(c.path, std::string("simulation: ") + e.what());
-    }
-    const double scale = std::max(1.0, spec.qd.norm());
-    const bool settled = sim.finalError <= 1e-6 * scale && sim.finalSpeed <= 1e-6 * scale;
-    rep.add(secS, Item{"/simulation/duration", "duration [s]", Value::number(spec.duration), true,
-                       fmt::format("{} samples, dopri5 (abs/rel tolerance {:g})", sim.t.size(), spec.absTol)});
-    rep.add(secS, Item{"/simulation/final_q", "q(T)", Value::numberVector(sim.q.back()), true, ""});
-    rep.add(secS, Item{"/simulation/final_error", "||q(T) - qd||", Value::number(sim.finalError), true,
-                       settled ? "converged to qd" : "not settled at qd within 1e-6 at the final time"});
-    rep.add(secS, Item{"/simulation/final_speed", "||qdot(T)||", Value::number(sim.finalSpeed), true, ""});
-    rep.add(secS, Item{"/simulation/max_error", "max_t ||q(t) - qd||", Value::number(sim.maxError), true, ""});
-    rep.add(secS, Item{"/simulation/rhs_evaluations", "forward-dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
-    if (!opt.csv.empty())
-      out.files.push_back({opt.csv, trajectoryCsv(sim), fmt::format("q(t) ({} samples)", sim.t.size())});
-    if (!opt.plot.empty()) {
-      std::vector<std::string> units;
-      for (const auto& j : robot.joints) units.push_back(j.type == model::JointType::Revolute ? "rad" : "m");
-      out.files.push_back({opt.plot,
-                           trajectoryPlotSvg(sim, spec.qd, units,
-                                             c.common.name.empty() ? "PD + gravity compensation" : c.common.name),
-                           "plot of q(t) against qd"});
+/// The given K_P against the conditions: K_P,i > 0 off the support, else K_P,i > the certified upper bound
+/// of alpha (or the symbolic alpha with the case's numbers). "undecided" where a number is missing.
+void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, const NumericAlpha& num) {
+  const bool unbounded = sa.kind == AlphaKind::Unbounded;
+  const core::Values& values = c.common.values;
+  std::string verdict = "holds";
+  std::vector<std::string> details;
+  for (int i = 0; i < c.robot.dof(); ++i) {
+    auto k = io::number((*c.kp)[i], values);
+    std::optional<double> bound;
+    if (!sa.support[i])
+      bound = 0.0;
+    else if (num.upper)
+      bound = *num.upper;  // the certified bound (alpha to within the search tolerance)
+    else if (!unbounded)
+      bound = io::number(sa.value, values);
+    if (sa.support[i] && unbounded) {
+      verdict = "fails";
+      details.push_back(fmt::format("K_P,{}: no global bound exists", i + 1));
+    } else if (!k || !bound) {
+      if (verdict == "holds") verdict = "undecided";
+      details.push_back(fmt::format("K_P,{}: {} (not a number)", i + 1, !k ? "the gain" : "the bound"));
+    } else if (!(*k > *bound)) {
+      verdict = "fails";
+      details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
     }
   }
+  if (auto kpv = io::numbers(*c.kp, values)) rep.add(kSecK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
+  rep.add(kSecK, Item{"/checks/kp", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
+}
+
+/// K_D > 0 (positive definite diagonal): "undecided" where an entry is symbolic.
+void addKdCheck(io::Report& rep, const PdgainCase& c) {
+  std::string verdict = "holds";
+  for (int i = 0; i < c.robot.dof(); ++i) {
+    auto k = io::number((*c.kd)[i], c.common.values);
+    if (!k) {
+      if (verdict == "holds") verdict = "undecided";
+    } else if (!(*k > 0)) {
+      verdict = "fails";
+    }
+  }
+  rep.add(kSecK, Item{"/checks/kd", "K_D > 0", Value::text(verdict), false, ""});
+}
+
+// ---- the simulation section ----
+
+/// The robot's parameters (joints, gravity, payload) that have no value, sorted, each once.
+std::vector<std::string> parametersWithoutValue(const model::Robot& robot, const core::Values& values) {
+  std::vector<std::string> names;
+  const auto collect = [&](const ex& e) {
+    for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+  };
+  for (const auto& j : robot.joints)
+    for (const ex& e : {j.l, j.offset, j.dc, j.dcy, j.I, j.m.value_or(0)}) collect(e);
+  for (const ex& e : {(*robot.gravity)[0], (*robot.gravity)[1]}) collect(e);
+  if (robot.payload)
+    for (const ex& e : {robot.payload->m, robot.payload->I}) collect(e);
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+/// The simulation needs kp, kd, qd and q0: a missing one is an error naming it.
+void requireSimulationFields(const PdgainCase& c) {
+  const auto need = [&](bool ok, const char* key, const std::string& what) {
+    if (!ok) throw InputError(childPath(c.path, key), "missing field: --simulate needs " + what);
+  };
+  need(c.kp.has_value(), "kp", "the gains kp and kd");
+  need(c.kd.has_value(), "kd", "the gains kp and kd");
+  need(c.qd.has_value(), "qd", "the desired configuration qd");
+  need(c.q0.has_value(), "q0", "the initial configuration q0");
+}
+
+/// A joint vector of the case in numbers (the simulation needs every entry).
+Eigen::VectorXd simulationVector(const PdgainCase& c, const std::optional<std::vector<ex>>& v, const char* key) {
+  auto x = io::numbers(*v, c.common.values);
+  if (!x) throw InputError(childPath(c.path, key), "--simulate needs numbers");
+  return *x;
+}
+
+/// The closed loop M qddot + c + g = K_P (qd - q) - K_D qdot + g(qd) on the numeric dynamics (simulate.hpp);
+/// the solver's errors become input errors naming the field, or unsolvable for a singular M.
+Simulation runSimulation(const model::NumericRobot& nr, const SimulationSpec& spec, const std::string& casePath) {
+  try {
+    return simulatePdGravity(nr, spec);
+  } catch (const SimulationBudgetError& e) {
+    throw InputError(childPath(casePath, "duration"), e.what());
+  } catch (const std::domain_error& e) {
+    throw UnsolvableError(std::string("simulation: ") + e.what());
+  } catch (const std::invalid_argument& e) {  // non-finite numbers in qd, kp, kd, q0 (sizes are checked above)
+    throw InputError(casePath, std::string("simulation: ") + e.what());
+  }
+}
+
+/// With --simulate (or --plot, --csv): the final error ||q(T) - qd|| ("converged" below 1e-6 ||qd||), the
+/// final speed, the largest error; the CSV and the plot as output files.
+void addSimulationSection(io::Report& rep, std::vector<problems::OutputFile>& files, const PdgainCase& c,
+                          const PdgainOptions& opt) {
+  const model::Robot& robot = c.robot;
+  const core::Values& values = c.common.values;
+  requireSimulationFields(c);
+  auto nr = io::numericRobot(robot, values);
+  if (!nr)
+    throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " +
+                                                      core::join(parametersWithoutValue(robot, values), ", ") + ")");
+  SimulationSpec spec;
+  spec.qd = simulationVector(c, c.qd, "qd");
+  spec.kp = simulationVector(c, c.kp, "kp");
+  spec.kd = simulationVector(c, c.kd, "kd");
+  spec.q0 = simulationVector(c, c.q0, "q0");
+  if (c.qdot0) spec.qdot0 = simulationVector(c, c.qdot0, "qdot0");
+  if (c.duration) spec.duration = *c.duration;
+  const Simulation sim = runSimulation(*nr, spec, c.path);
+  const double scale = std::max(1.0, spec.qd.norm());
+  const bool settled = sim.finalError <= 1e-6 * scale && sim.finalSpeed <= 1e-6 * scale;
+  rep.add(kSecS, Item{"/simulation/duration", "duration [s]", Value::number(spec.duration), true,
+                      fmt::format("{} samples, dopri5 (abs/rel tolerance {:g})", sim.t.size(), spec.absTol)});
+  rep.add(kSecS, Item{"/simulation/final_q", "q(T)", Value::numberVector(sim.q.back()), true, ""});
+  rep.add(kSecS, Item{"/simulation/final_error", "||q(T) - qd||", Value::number(sim.finalError), true,
+                      settled ? "converged to qd" : "not settled at qd within 1e-6 at the final time"});
+  rep.add(kSecS, Item{"/simulation/final_speed", "||qdot(T)||", Value::number(sim.finalSpeed), true, ""});
+  rep.add(kSecS, Item{"/simulation/max_error", "max_t ||q(t) - qd||", Value::number(sim.maxError), true, ""});
+  rep.add(kSecS, Item{"/simulation/rhs_evaluations", "forward-dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
+  if (!opt.csv.empty()) files.push_back({opt.csv, trajectoryCsv(sim), fmt::format("q(t) ({} samples)", sim.t.size())});
+  if (!opt.plot.empty()) {
+    std::vector<std::string> units;
+    for (const auto& j : robot.joints) units.push_back(j.type == model::JointType::Revolute ? "rad" : "m");
+    files.push_back({opt.plot,
+                     trajectoryPlotSvg(sim, spec.qd, units, c.common.name.empty() ? "PD + gravity compensation" : c.common.name),
+                     "plot of q(t) against qd"});
+  }
+}
+
+}  // namespace
+
+problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+  problems::Solution out;
+  const int n = c.robot.dof();
+  io::Report rep = problems::newReport("pdgain", c.common);
+  const problems::Presenter pr(c.robot);
+  const problems::Evaluator ev(c.common, n);
+  const GravityModel m = gravityModel(c.robot);
+
+  addIntroNotes(rep, c.robot);
+  addGravitySection(rep, c, m, pr, ev);
+  addHessianSection(rep, m, pr, ev);
+  const SymbolicAlpha sa = symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
+  addSymbolicAlpha(rep, sa, m, n);
+  const NumericAlpha num = sa.kind == AlphaKind::Unbounded ? NumericAlpha{} : addNumericAlpha(rep, c, m, sa, opt.alpha);
+  addGainConditions(rep, sa, num, n);
+  if (c.kp) addKpCheck(rep, c, sa, num);
+  if (c.kd) addKdCheck(rep, c);
+  if (opt.simulate || !opt.plot.empty() || !opt.csv.empty()) addSimulationSection(rep, out.files, c, opt);
   out.report = std::move(rep);
   return out;
 }
