@@ -142,3 +142,13 @@ TEST_CASE("a key given twice in one object is an error naming its path", "[case]
         "[1].robot.joints[1].m: duplicate key (a field may be given once)");
   CHECK(errorIn("ok", R"([{"a": {"m": 1}}, {"a": {"m": 1}}])") == "no error");  // the same key in different objects
 }
+
+TEST_CASE("negative masses and inertias are refused by inertia as by pdgain, also through values", "[case]") {
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": -3}]}})") ==
+        "robot.joints[0].m: expected a nonnegative finite mass, got -3");
+  CHECK(errorOf(R"({"problem": "inertia", "values": {"J": "-1/2"}, "robot": {"joints": [{"l": 1, "m": 1, "I": "J"}]}})") ==
+        "robot.joints[0].I: expected a nonnegative finite inertia, got -0.5");
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": 1}], "payload": {"m": -1}}})") ==
+        "robot.payload.m: expected a nonnegative finite mass, got -1");
+  CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": "m1"}]}})") == "(no error)");
+}

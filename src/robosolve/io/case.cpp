@@ -223,6 +223,24 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   return r;
 }
 
+void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const Node& rn) {
+  const auto check = [&](const ex& e, const std::string& where, const char* what) {
+    auto x = number(e, values);
+    if (x && (!(*x >= 0) || !std::isfinite(*x)))
+      throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmt::format("{:.6g}", *x)));
+  };
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const auto& j = robot.joints[i];
+    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
+    if (j.m) check(*j.m, jp + ".m", "mass");
+    check(j.I, jp + ".I", "inertia");
+  }
+  if (robot.payload) {
+    check(robot.payload->m, rn.childPath("payload") + ".m", "mass");
+    check(robot.payload->I, rn.childPath("payload") + ".I", "inertia");
+  }
+}
+
 std::optional<double> number(const ex& e, const core::Values& values) {
   double x;
   if (!core::toDouble(values.subs(e), x)) return std::nullopt;

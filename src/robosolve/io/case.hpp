@@ -67,6 +67,10 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
 model::Robot readRobot(const Node& robot, model::Coordinates coordinates, bool needMasses);
 model::Coordinates readCoordinates(const Node& root);
 
+/// Masses and inertias (joints and payload) are nonnegative and finite where they have a numeric value:
+/// a negative one makes M and U meaningless. InputError naming the field (`robot.joints[1].m`).
+void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const Node& robotNode);
+
 /// The robot with every parameter evaluated; nullopt when some symbol has no value.
 std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
 /// The symbols of the robot's parameters (lengths, offsets, masses, CoMs, inertias, gravity, payload) that

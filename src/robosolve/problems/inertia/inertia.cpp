@@ -91,6 +91,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   int dof;
   if (hasRobot) {
     c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
+    io::checkMassesAndInertias(c.robot, c.common.values, root.at("robot"));
     dof = c.robot.dof();
   } else {
     if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");

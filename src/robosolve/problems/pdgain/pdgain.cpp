@@ -92,27 +92,6 @@ std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::
 // ---------------------------------------------------------------------------------------- reading
 namespace {
 
-/// Masses and inertias are nonnegative: a negative one makes U and M meaningless (and sqrt(c^2 + s^2) complex).
-void checkNonnegative(const ex& e, const core::Values& values, const std::string& where, const char* what) {
-  auto x = io::number(e, values);
-  if (x && (!(*x >= 0) || !std::isfinite(*x)))
-    throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmtNumber(*x)));
-}
-
-/// Every joint's m and I, and the payload's, when they have a numeric value.
-void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const io::Node& rn) {
-  for (int i = 0; i < robot.dof(); ++i) {
-    const auto& j = robot.joints[static_cast<size_t>(i)];
-    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
-    if (j.m) checkNonnegative(*j.m, values, jp + ".m", "mass");
-    checkNonnegative(j.I, values, jp + ".I", "inertia");
-  }
-  if (robot.payload) {
-    checkNonnegative(robot.payload->m, values, rn.childPath("payload") + ".m", "mass");
-    checkNonnegative(robot.payload->I, values, rn.childPath("payload") + ".I", "inertia");
-  }
-}
-
 /// The names qd<i> that "qd" gives as its entries (entry i-1 exactly the name qd<i>): those names may be
 /// keys of "values". Read leniently from the raw JSON (the entries are checked later, in their order).
 std::vector<std::string> desiredValueNames(const io::Node& root) {
@@ -249,7 +228,7 @@ PdgainCase readPdgainCase(const io::Node& root) {
                      "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
   const int n = c.robot.dof();
   const core::Values& values = c.common.values;
-  checkMassesAndInertias(c.robot, values, rn);
+  io::checkMassesAndInertias(c.robot, values, rn);
   problems::checkJointVectors(c.common, n, root);
   c.qd = jointVector(root, "qd", n, false);
   c.kp = jointVector(root, "kp", n, true);
