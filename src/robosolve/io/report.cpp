@@ -71,6 +71,12 @@ Value Value::text(const std::string& s) {
   v.texts = {s};
   return v;
 }
+Value Value::truth(bool b) {
+  Value v = text(b ? "true" : "false");
+  v.boolean = true;
+  return v;
+}
+
 Value Value::textList(const std::vector<std::string>& items) {
   Value v;
   v.kind = Kind::Text;
@@ -287,6 +293,7 @@ nlohmann::json jsonValue(const Value& v) {
       case Value::Kind::Integer:
         return static_cast<long>(v.numbers(i, j));
       case Value::Kind::Text:
+        if (v.boolean) return json(v.texts[i * v.cols + j] == "true");
         return v.texts[i * v.cols + j];
     }
     return nullptr;

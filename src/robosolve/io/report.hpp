@@ -24,6 +24,7 @@ struct Value {
   std::vector<ex> exprs;   // row-major
   Eigen::MatrixXd numbers;
   std::vector<std::string> texts;
+  bool boolean = false;  // a Text value "true"/"false" written as a JSON boolean
 
   static Value expr(const ex& e);
   static Value exprVector(const std::vector<ex>& v);
@@ -34,6 +35,8 @@ struct Value {
   static Value integer(long k);
   static Value text(const std::string& s);
   static Value textList(const std::vector<std::string>& items);
+  /// true / false: text "true"/"false" for people, a boolean in JSON.
+  static Value truth(bool b);
 };
 
 /// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric" ("/M",

@@ -7,6 +7,7 @@
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/trajectory/trajectory.hpp"
 
 namespace robosolve::problems {
 
@@ -15,6 +16,7 @@ const std::vector<Kind*>& kinds() {
       &inertia::kind(),
       &tasks::kind(),
       &pdgain::kind(),
+      &trajectory::kind(),
   };
   return all;
 }

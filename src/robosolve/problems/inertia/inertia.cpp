@@ -44,6 +44,8 @@ core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& v
   }
 }
 
+}  // namespace
+
 GivenModel readGivenModel(const io::Node& node) {
   node.allowOnly({"M", "g", "joints"});
   io::Node Mn = node.at("M");
@@ -77,8 +79,6 @@ GivenModel readGivenModel(const io::Node& node) {
   }
   return g;
 }
-
-}  // namespace
 
 InertiaCase readInertiaCase(const io::Node& root) {
   root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "model", "dynamics"});

@@ -20,6 +20,9 @@ struct GivenModel {
   std::vector<bool> prismatic;
 };
 
+/// Reads "model": {"M", "g", "joints"} (also used by other kinds that accept a given model).
+GivenModel readGivenModel(const io::Node& node);
+
 struct InertiaCase {
   io::CaseCommon common;
   model::Robot robot;               // empty when the case gives a model

@@ -1,0 +1,33 @@
+#pragma once
+// A GiNaC expression compiled once into a flat postfix program over numbered variables, so that the
+// sampled searches (2000 instants per segment, Brent refinement) evaluate it without the CAS.
+// Supported: numbers and constants (evaluated once), + * ^, and sin cos tan exp log asin acos atan
+// sinh cosh tanh abs; anything else throws std::domain_error.
+#include <string>
+#include <vector>
+
+#include "robosolve/core/expr.hpp"
+
+namespace robosolve::trajectory {
+
+class CompiledExpr {
+ public:
+  CompiledExpr() = default;
+  /// `vars[k]` is read from x[k] at evaluation. Throws std::domain_error on a free symbol not in vars.
+  CompiledExpr(const core::ex& e, const std::vector<core::symbol>& vars);
+  double operator()(const double* x) const;
+  bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::Const; }
+
+ private:
+  enum class Op : unsigned char { Const, Var, Add, Mul, Pow, PowInt, Sin, Cos, Tan, Exp, Log, Asin, Acos, Atan, Sinh, Cosh, Tanh, Abs };
+  struct Instr {
+    Op op;
+    int arg = 0;       // variable index, operand count or integer exponent
+    double value = 0;  // constant
+  };
+  void emit(const core::ex& e, const std::vector<core::symbol>& vars);
+  std::vector<Instr> code_;
+  int depth_ = 0;
+};
+
+}  // namespace robosolve::trajectory

@@ -1,0 +1,146 @@
+#include "robosolve/problems/trajectory/output.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "robosolve/io/svg.hpp"
+
+namespace robosolve::trajectory {
+
+namespace {
+
+namespace svg = io::svg;
+const std::vector<std::string> kColours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+
+struct Curve {
+  std::vector<double> t;
+  std::vector<Eigen::VectorXd> q, qdot, tau;
+};
+
+Curve sample(const MotionEvaluator& ev, double s) {
+  Curve c;
+  for (int seg = 0; seg < static_cast<int>(ev.segments().size()); ++seg)
+    for (double t : gridInstants(ev.segments()[seg].a, ev.segments()[seg].b, 200)) {
+      State st = ev.at(seg, t);
+      c.t.push_back(t / s);
+      c.q.push_back(st.q);
+      c.qdot.push_back(st.qdot * s);
+      c.tau.push_back(st.tauScaled(s));
+    }
+  return c;
+}
+
+// One panel: every joint's curve, and horizontal dashed lines at the bounds.
+std::string panel(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& y,
+                  const std::vector<std::pair<int, double>>& levels, const std::string& title, const std::string& yLabel) {
+  svg::Canvas cv(480, 250);
+  double lo = 0, hi = 0;
+  for (const auto& v : y) {
+    lo = std::min(lo, v.minCoeff());
+    hi = std::max(hi, v.maxCoeff());
+  }
+  for (const auto& [i, l] : levels) {
+    lo = std::min(lo, l);
+    hi = std::max(hi, l);
+  }
+  const double pad = 0.05 * std::max(hi - lo, 1e-9);
+  cv.setView(t.front(), t.back(), lo - pad, hi + pad);
+  svg::AxesOptions ax;
+  ax.title = title;
+  ax.xLabel = "t [s]";
+  ax.yLabel = yLabel;
+  cv.axes(ax);
+  std::vector<std::pair<svg::Style, std::string>> legend;
+  const int n = y.empty() ? 0 : static_cast<int>(y[0].size());
+  for (int i = 0; i < n; ++i) {
+    svg::Style st{kColours[i % kColours.size()], 1.8, "none", "", 1.0};
+    std::vector<Eigen::Vector2d> pts;
+    for (size_t k = 0; k < t.size(); ++k) pts.emplace_back(t[k], y[k][i]);
+    cv.polyline(pts, st);
+    legend.push_back({st, fmt::format("joint {}", i + 1)});
+  }
+  for (const auto& [i, l] : levels)
+    cv.line(t.front(), l, t.back(), l, svg::Style{kColours[i % kColours.size()], 1.0, "none", "6 4", 0.9});
+  cv.legend(legend, 11);
+  std::string s = cv.str();
+  return s.substr(s.find('\n') + 1);  // without the XML declaration: nested in the figure
+}
+
+std::string place(const std::string& svgDoc, double x, double y) {
+  std::string s = svgDoc;
+  s.insert(s.find("<svg ") + 5, fmt::format("x=\"{}\" y=\"{}\" ", x, y));
+  return s;
+}
+
+}  // namespace
+
+std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& bounds, std::optional<double> k,
+                    const std::string& title) {
+  const int n = ev.dof();
+  std::vector<std::pair<int, double>> tauLevels, qdLevels;
+  if (bounds)
+    for (int i = 0; i < n; ++i) {
+      if (bounds->tauMax[i]) tauLevels.push_back({i, *bounds->tauMax[i]});
+      if (bounds->tauMin[i]) tauLevels.push_back({i, *bounds->tauMin[i]});
+      if (bounds->qdotMax[i]) {
+        qdLevels.push_back({i, *bounds->qdotMax[i]});
+        qdLevels.push_back({i, -*bounds->qdotMax[i]});
+      }
+    }
+  const int cols = k ? 2 : 1;
+  svg::Canvas fig(480.0 * cols, 30 + 3 * 250.0);
+  fig.textPx(10, 20, title.empty() ? "trajectory" : title, svg::TextStyle{14, "start", "black", "auto", 0});
+  for (int col = 0; col < cols; ++col) {
+    const double s = col == 0 ? 1.0 : 1.0 / *k;
+    const Curve c = sample(ev, s);
+    const std::string what = col == 0 ? "given motion" : fmt::format("scaled motion (k = {:.6g})", *k);
+    fig.raw(place(panel(c.t, c.q, {}, "q(t), " + what, "q"), 480.0 * col, 30));
+    fig.raw(place(panel(c.t, c.qdot, qdLevels, "qdot(t), " + what, "qdot"), 480.0 * col, 280));
+    fig.raw(place(panel(c.t, c.tau, tauLevels, "tau(t), " + what, "tau"), 480.0 * col, 530));
+  }
+  return fig.str();
+}
+
+std::string samplesCsv(const MotionEvaluator& ev, std::optional<double> k) {
+  const int n = ev.dof();
+  std::string out = "t";
+  auto cols = [&](const std::string& pre) {
+    for (int i = 0; i < n; ++i) out += fmt::format(",{}{}", pre, i + 1);
+  };
+  cols("q");
+  cols("qdot");
+  cols("qddot");
+  cols("tau");
+  if (k) {
+    out += ",t_scaled";
+    cols("qdot_scaled");
+    cols("qddot_scaled");
+    cols("tau_scaled");
+  }
+  out += "\n";
+  auto put = [&](const Eigen::VectorXd& v) {
+    for (int i = 0; i < v.size(); ++i) out += fmt::format(",{:.10g}", v[i]);
+  };
+  for (int seg = 0; seg < static_cast<int>(ev.segments().size()); ++seg)
+    for (double t : gridInstants(ev.segments()[seg].a, ev.segments()[seg].b, 200)) {
+      State st = ev.at(seg, t);
+      out += fmt::format("{:.10g}", t);
+      put(st.q);
+      put(st.qdot);
+      put(st.qddot);
+      put(st.tau());
+      if (k) {
+        const double s = 1.0 / *k;
+        out += fmt::format(",{:.10g}", t * *k);
+        put(st.qdot * s);
+        put(st.qddot * s * s);
+        put(st.tauScaled(s));
+      }
+      out += "\n";
+    }
+  return out;
+}
+
+}  // namespace robosolve::trajectory

@@ -1,0 +1,255 @@
+// Reading a `trajectory` case: every field and error of docs/trajectory.md (spec section 8).
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/problems/trajectory/trajectory.hpp"
+
+namespace robosolve::trajectory {
+
+namespace {
+
+std::optional<double> numberOf(const ex& e, const core::Values& v) {
+  double x;
+  if (core::toDouble(v.subs(e), x)) return x;
+  return std::nullopt;
+}
+
+std::string shortNumber(double x) { return fmt::format("{}", x); }
+
+// t, e and joint variables may not be parameters (before readCommon, whose message is more general).
+void checkValueNames(const io::Node& root) {
+  auto v = root.find("values");
+  if (!v || !v->json().is_object()) return;
+  for (auto it = v->json().begin(); it != v->json().end(); ++it) {
+    if (it.key() == "t" || core::isJointVariable(it.key()))
+      throw InputError(v->childPath(it.key()), "reserved name (time t or a joint variable)");
+    if (it.key() == "e") throw InputError(v->childPath(it.key()), "reserved name (SymPy reads e as Euler's number)");
+  }
+}
+
+// Every symbol of a parameter must not be t or a joint variable.
+void checkParameter(const ex& e, const std::string& where) {
+  for (const auto& s : core::freeSymbols(e))
+    if (s.get_name() == "t" || core::isJointVariable(s.get_name()))
+      throw InputError(where, s.get_name() + ": reserved name (time t or a joint variable), not a parameter");
+}
+
+model::Robot readRobotBlock(const io::Node& root) {
+  io::Node rn = root.at("robot");
+  if (auto jn = rn.find("joints"); jn && jn->json().is_array())
+    for (size_t i = 0; i < jn->size(); ++i)
+      if (jn->at(i).json().is_object() && !jn->at(i).has("m"))
+        throw InputError(jn->at(i).childPath("m"), "missing mass (the inverse dynamics needs every link's mass)");
+  return io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
+}
+
+inertia::GivenModel readModelBlock(const io::Node& root) {
+  if (root.has("coordinates"))
+    throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
+  io::Node mn = root.at("model");
+  if (auto Mn = mn.find("M"); Mn && Mn->json().is_array()) {
+    auto rows = Mn->scalarMatrix();
+    const size_t n = rows.size();
+    bool symmetric = n > 0 && rows[0].size() == n;
+    for (size_t i = 0; symmetric && i < n; ++i)
+      for (size_t k = i + 1; k < n; ++k) symmetric = symmetric && (rows[i][k] - rows[k][i]).expand().is_zero();
+    if (!symmetric) throw InputError(Mn->path(), "expected a symmetric matrix");
+  }
+  return inertia::readGivenModel(mn);
+}
+
+// n scalars (or one for all joints); `nulls`: null entries allowed (no bound).
+std::vector<std::optional<ex>> perJoint(const io::Node& node, int n, bool nulls) {
+  std::vector<std::optional<ex>> out;
+  if (!node.json().is_array()) {
+    if (nulls && node.json().is_null()) return std::vector<std::optional<ex>>(n);
+    ex e = node.scalar();
+    checkParameter(e, node.path());
+    return std::vector<std::optional<ex>>(n, e);
+  }
+  if (static_cast<int>(node.size()) != n)
+    throw InputError(node.path(), fmt::format("expected {} entries (one per joint), got {}", n, node.size()));
+  for (int i = 0; i < n; ++i) {
+    io::Node e = node.at(i);
+    if (nulls && e.json().is_null()) {
+      out.push_back(std::nullopt);
+      continue;
+    }
+    ex v = e.scalar();
+    checkParameter(v, e.path());
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string entryPath(const io::Node& node, int i) {
+  return node.json().is_array() ? fmt::format("{}[{}]", node.path(), i) : node.path();
+}
+
+Friction readFriction(const io::Node& node, int n) {
+  node.allowOnly({"viscous", "coulomb"});
+  Friction f{std::vector<ex>(n, 0), std::vector<ex>(n, 0)};
+  auto fill = [&](const char* key, std::vector<ex>& dst) {
+    if (auto v = node.find(key)) {
+      auto e = perJoint(*v, n, false);
+      for (int i = 0; i < n; ++i) dst[i] = *e[i];
+    }
+  };
+  fill("viscous", f.viscous);
+  fill("coulomb", f.coulomb);
+  return f;
+}
+
+SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& values) {
+  node.allowOnly({"tau_max", "tau_min", "qdot_max", "qddot_max"});
+  SymbolicBounds b;
+  auto read = [&](const char* key) {
+    if (auto v = node.find(key)) return perJoint(*v, n, true);
+    return std::vector<std::optional<ex>>(n);
+  };
+  b.tauMax = read("tau_max");
+  b.tauMin = read("tau_min");
+  b.qdotMax = read("qdot_max");
+  b.qddotMax = read("qddot_max");
+  if (node.has("tau_min") && !node.has("tau_max"))
+    throw InputError(node.childPath("tau_min"), "given without tau_max");
+  const bool minGiven = node.has("tau_min");
+  for (int i = 0; i < n; ++i) {
+    if (!b.tauMax[i]) continue;
+    auto hi = numberOf(*b.tauMax[i], values);
+    const std::string where = entryPath(node.at("tau_max"), i);
+    if (!minGiven) {
+      if (hi && *hi <= 0) throw InputError(where, "expected a positive bound (tau_min defaults to -tau_max)");
+      b.tauMin[i] = -*b.tauMax[i];
+    } else if (b.tauMin[i]) {
+      auto lo = numberOf(*b.tauMin[i], values);
+      if (hi && lo && !(*lo < *hi)) throw InputError(where, "expected tau_min < tau_max");
+    }
+  }
+  for (const char* key : {"qdot_max", "qddot_max"}) {
+    if (!node.has(key)) continue;
+    const auto& v = std::string(key) == "qdot_max" ? b.qdotMax : b.qddotMax;
+    for (int i = 0; i < n; ++i)
+      if (v[i])
+        if (auto x = numberOf(*v[i], values); x && *x <= 0)
+          throw InputError(entryPath(node.at(key), i), fmt::format("expected a positive bound, got {}", shortNumber(*x)));
+  }
+  return b;
+}
+
+SamplesSpec readSamples(const io::Node& node, int n) {
+  node.allowOnly({"T", "points"});
+  SamplesSpec s;
+  if (auto T = node.find("T")) {
+    s.T = T->scalar();
+    checkParameter(*s.T, T->path());
+  }
+  io::Node pts = node.at("points");
+  pts.requireArray();
+  if (pts.size() == 0) throw InputError(pts.path(), "expected at least one point");
+  for (size_t k = 0; k < pts.size(); ++k) {
+    io::Node p = pts.at(k);
+    p.allowOnly({"q", "tau", "t"});
+    SamplesSpec::Point pt;
+    for (const auto& e : perJoint(p.at("q"), n, false)) pt.q.push_back(*e);
+    if (!p.at("q").json().is_array()) throw InputError(p.childPath("q"), fmt::format("expected {} entries (one per joint)", n));
+    pt.tau = perJoint(p.at("tau"), n, true);
+    if (auto t = p.find("t")) {
+      pt.t = t->scalar();
+      checkParameter(*pt.t, t->path());
+    }
+    s.points.push_back(pt);
+  }
+  return s;
+}
+
+MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values& values, const SymbolicBounds& b) {
+  node.allowOnly({"q_i", "q_f", "limiting"});
+  MinimumTimeSpec m;
+  for (const char* key : {"q_i", "q_f"}) {
+    io::Node v = node.at(key);
+    v.requireArray();
+    if (static_cast<int>(v.size()) != n)
+      throw InputError(v.path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
+    for (auto& e : perJoint(v, n, false)) (std::string(key) == "q_i" ? m.qi : m.qf).push_back(*e);
+  }
+  bool moves = false;
+  for (int i = 0; i < n; ++i) {
+    auto a = numberOf(m.qi[i], values), c = numberOf(m.qf[i], values);
+    if (!a || !c) throw InputError(node.childPath("q_f"), "minimum_time needs numeric q_i and q_f (\"values\")");
+    moves = moves || *a != *c;
+  }
+  if (!moves) throw InputError(node.childPath("q_f"), "equal to q_i (no motion)");
+  if (auto l = node.find("limiting")) {
+    l->requireArray();
+    std::vector<int> joints;
+    std::set<long> seen;
+    for (size_t k = 0; k < l->size(); ++k) {
+      const auto& j = l->at(k).json();
+      if (!j.is_number_integer() || j.get<long>() < 1 || j.get<long>() > n || !seen.insert(j.get<long>()).second)
+        throw InputError(l->path(), fmt::format("expected distinct joint numbers from 1 to {}", n));
+      joints.push_back(static_cast<int>(j.get<long>()) - 1);
+    }
+    for (int j : joints)
+      if (!b.tauMax[j] && !b.tauMin[j]) throw InputError(l->path(), fmt::format("joint {} has no torque bound", j + 1));
+    m.limiting = joints;
+  }
+  return m;
+}
+
+}  // namespace
+
+TrajectoryCase readTrajectoryCase(const io::Node& root) {
+  root.allowOnly({"problem", "name", "description", "source", "robot", "model", "coordinates", "values", "friction",
+                  "trajectory", "at", "bounds", "samples", "minimum_time"});
+  checkValueNames(root);
+  TrajectoryCase c;
+  c.common = io::readCommon(root);
+  if (auto s = root.find("source")) c.source = s->string();
+  if (root.has("robot") == root.has("model"))
+    throw InputError(root.childPath("robot"), "give exactly one of \"robot\" and \"model\"");
+  if (root.has("robot")) c.robot = readRobotBlock(root);
+  else c.given = readModelBlock(root);
+  const int n = c.dof();
+  const core::Values& values = c.common.values;
+  if (auto f = root.find("friction")) c.friction = readFriction(*f, n);
+  if (!root.has("trajectory") && !root.has("samples") && !root.has("minimum_time"))
+    throw InputError(root.childPath("trajectory"), "missing (give \"trajectory\", \"samples\" or \"minimum_time\")");
+  if (root.has("samples") && root.has("trajectory"))
+    throw InputError(root.childPath("samples"), "not together with \"trajectory\"");
+  if (auto t = root.find("trajectory")) c.trajectory = readMotion(*t, n, values);
+  if (auto at = root.find("at")) {
+    if (!c.trajectory) throw InputError(at->path(), "needs a \"trajectory\"");
+    at->requireArray();
+    auto T = numberOf(c.trajectory->T, values);
+    for (size_t k = 0; k < at->size(); ++k) {
+      ex e = at->at(k).scalar();
+      checkParameter(e, at->at(k).path());
+      auto x = numberOf(e, values);
+      if (x && T && (*x < -1e-12 * *T || *x > *T * (1 + 1e-12)))
+        throw InputError(at->at(k).path(), fmt::format("instant {} outside [0, T]", shortNumber(*x)));
+      c.at.push_back(e);
+    }
+  }
+  if (auto b = root.find("bounds")) c.bounds = readBounds(*b, n, values);
+  else if (root.has("samples") || root.has("minimum_time"))
+    throw InputError(root.childPath("bounds"), "missing field");
+  if (auto s = root.find("samples")) {
+    if (c.friction) throw InputError(root.childPath("friction"), "not allowed with samples (the sampled torque must be M q'' + c + g)");
+    io::Node bn = root.at("bounds");
+    for (const char* key : {"qdot_max", "qddot_max"})
+      if (bn.has(key)) throw InputError(bn.childPath(key), "not used with samples (only torque bounds)");
+    c.samples = readSamples(*s, n);
+  }
+  if (auto m = root.find("minimum_time")) {
+    if (c.friction) throw InputError(root.childPath("friction"), "not supported by minimum_time");
+    c.minimumTime = readMinimumTime(*m, n, values, *c.bounds);
+  }
+  return c;
+}
+
+}  // namespace robosolve::trajectory

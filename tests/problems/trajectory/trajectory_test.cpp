@@ -1,0 +1,426 @@
+// The trajectory kind against independent computations: tau(t) against the numeric (Eigen) dynamics
+// of model/numeric_dynamics at sampled instants with finite-difference rates, the symbolic tau per
+// segment against the numbers, the profiles against their boundary conditions, the uniform scaling
+// against dense brute-force sampling (the bound is touched at k and broken just below it), the
+// closed form without gravity, samples against the hand formula, and the minimum time against an
+// odeint integration of the forward dynamics under the bang torques.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include <boost/numeric/odeint.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "robosolve/io/case.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/trajectory/scaling.hpp"
+#include "robosolve/problems/trajectory/trajectory.hpp"
+#include "support/run.hpp"
+
+using namespace robosolve;
+using namespace robosolve::trajectory;
+using nlohmann::json;
+
+namespace {
+
+struct Loaded {
+  json j;
+  TrajectoryCase c;
+};
+
+Loaded load(const std::string& text) {
+  Loaded l;
+  l.j = json::parse(text);
+  l.c = readTrajectoryCase(io::Node(l.j, ""));
+  return l;
+}
+
+Loaded loadFile(const std::string& name) {
+  return load(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/" + name));
+}
+
+MotionEvaluator evaluator(const TrajectoryCase& c) {
+  auto ev = MotionEvaluator::make(*c.trajectory, symbolicModel(c), c.friction, c.common.values);
+  REQUIRE(ev);
+  return std::move(*ev);
+}
+
+json solveJson(const TrajectoryCase& c, TrajectoryOptions opt = {}) { return io::toJson(solveTrajectory(c, opt).report); }
+
+core::ex fromSympy(std::string s) {
+  for (size_t p; (p = s.find("**")) != std::string::npos;) s.replace(p, 2, "^");
+  return core::parseExpression(s, "");
+}
+
+const char* kTwoR = R"({
+  "problem": "trajectory",
+  "values": {"g0": 9.81, "l1": 0.9, "l2": 0.7, "m1": 7, "m2": 4},
+  "robot": {"joints": [
+      {"l": "l1", "dc": 0.4, "dcy": 0.05, "m": "m1", "I": 0.5, "offset": 0.2},
+      {"l": "l2", "dc": 0.3, "m": "m2", "I": 0.2}],
+    "gravity": [0, "-g0"]},
+  "trajectory": {"T": 1.2, "joints": [
+      {"profile": "quintic", "q_i": 0.1, "q_f": 1.4},
+      {"profile": "trapezoidal", "q_i": -0.5, "q_f": 0.9, "t_acc": 0.3, "T": 1}]}
+})";
+
+}  // namespace
+
+TEST_CASE("tau along the motion equals M qddot + c + g of the numeric Eigen model at sampled instants", "[trajectory]") {
+  for (bool absolute : {false, true}) {
+    json j = json::parse(kTwoR);
+    if (absolute) j["coordinates"] = "absolute";
+    TrajectoryCase c = readTrajectoryCase(io::Node(j, ""));
+    auto ev = evaluator(c);
+    auto nr = io::numericRobot(c.robot, c.common.values);
+    REQUIRE(nr);
+    model::NumericWorkspace ws(*nr);
+    Eigen::MatrixXd M;
+    Eigen::VectorXd cv, g;
+    for (int seg = 0; seg < static_cast<int>(ev.segments().size()); ++seg)
+      for (double t : gridInstants(ev.segments()[seg].a, ev.segments()[seg].b, 7)) {
+        State st = ev.at(seg, t);
+        // rates by central differences of q(t) inside the segment
+        const double h = 1e-5, tt = std::clamp(t, ev.segments()[seg].a + 2 * h, ev.segments()[seg].b - 2 * h);
+        State s0 = ev.at(seg, tt), sp = ev.at(seg, tt + h), sm = ev.at(seg, tt - h);
+        CHECK((s0.qdot - (sp.q - sm.q) / (2 * h)).norm() < 1e-6);
+        CHECK((s0.qddot - (sp.qdot - sm.qdot) / (2 * h)).norm() < 1e-5);
+        model::inertiaMatrix(*nr, st.q, ws, M);
+        model::coriolisVector(*nr, st.q, st.qdot, ws, cv);
+        model::gravityVector(*nr, st.q, ws, g);
+        Eigen::VectorXd tau = M * st.qddot + cv + g;
+        CHECK((st.tau() - tau).norm() < 1e-9 * (1 + tau.norm()));
+      }
+  }
+}
+
+TEST_CASE("the symbolic tau of each segment evaluates to the numeric torque", "[trajectory]") {
+  Loaded l = load(kTwoR);
+  auto ev = evaluator(l.c);
+  json out = solveJson(l.c);
+  const auto& segs = out["symbolic"]["trajectory"];
+  REQUIRE(segs.size() == ev.segments().size());
+  for (size_t k = 0; k < segs.size(); ++k)
+    for (int i = 0; i < 2; ++i) {
+      core::ex tau = l.c.common.values.subs(fromSympy(segs[k]["tau"][i].get<std::string>()));
+      const double t = 0.3 * ev.segments()[k].a + 0.7 * ev.segments()[k].b;
+      double x;
+      REQUIRE(core::toDouble(tau.subs(core::sym("t") == t), x));
+      CHECK(x == Approx(ev.at(static_cast<int>(k), t).tau()[i]).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("profiles meet their boundary conditions and are continuous in q and qdot", "[trajectory]") {
+  const char* profiles[] = {
+      R"({"profile": "cubic", "q_i": 0.2, "q_f": -1.1})",
+      R"({"profile": "quintic", "q_i": 0.2, "q_f": -1.1})",
+      R"({"profile": "bang-bang", "q_i": 0.2, "q_f": -1.1, "t_switch": 0.7})",
+      R"({"profile": "trapezoidal", "q_i": 0.2, "q_f": -1.1, "t_acc": 0.5})",
+      R"({"profile": "trapezoidal", "q_i": 0.2, "q_f": -1.1, "t_acc_ratio": 0.5})",
+      R"({"profile": "trapezoidal", "q_i": 0.2, "q_f": -1.1, "v_cruise": 0.8})"};
+  for (const char* p : profiles) {
+    json j = {{"problem", "trajectory"},
+              {"robot", {{"joints", {{{"l", 1}, {"dc", 0.5}, {"m", 1}, {"I", 0.1}}}}}},
+              {"trajectory", {{"T", 2}, {"joints", {json::parse(p)}}}}};
+    TrajectoryCase c = readTrajectoryCase(io::Node(j, ""));
+    auto ev = evaluator(c);
+    const auto& segs = ev.segments();
+    INFO(p);
+    CHECK(ev.at(0, 0).q[0] == Approx(0.2).margin(1e-12));
+    CHECK(ev.at(0, 0).qdot[0] == Approx(0).margin(1e-12));
+    const int last = static_cast<int>(segs.size()) - 1;
+    CHECK(ev.at(last, 2).q[0] == Approx(-1.1).margin(1e-12));
+    CHECK(ev.at(last, 2).qdot[0] == Approx(0).margin(1e-12));
+    for (int k = 0; k < last; ++k) {
+      CHECK(ev.at(k, segs[k].b).q[0] == Approx(ev.at(k + 1, segs[k].b).q[0]).margin(1e-12));
+      CHECK(ev.at(k, segs[k].b).qdot[0] == Approx(ev.at(k + 1, segs[k].b).qdot[0]).margin(1e-12));
+    }
+  }
+  // the trapezoid's cruise speed V = Delta/(T - Ts) and acceleration A = V/Ts
+  json j = {{"problem", "trajectory"},
+            {"robot", {{"joints", {{{"l", 1}, {"dc", 0.5}, {"m", 1}, {"I", 0.1}}}}}},
+            {"trajectory", {{"T", 2}, {"joints", {{{"profile", "trapezoidal"}, {"q_i", 0}, {"q_f", 3}, {"v_cruise", 2}}}}}}};
+  auto ev = evaluator(readTrajectoryCase(io::Node(j, "")));
+  REQUIRE(ev.segments().size() == 3);
+  CHECK(ev.segments()[0].b == Approx(0.5));  // Ts = T - Delta/V
+  CHECK(ev.at(1, 1.0).qdot[0] == Approx(2));
+  CHECK(ev.at(0, 0.2).qddot[0] == Approx(4));
+}
+
+TEST_CASE("the scaled motion touches its bound at the critical instant and a slightly smaller k breaks it", "[trajectory]") {
+  for (const char* name : {"cubic-2r-gravity.json", "bang-bang-2r-horizontal.json", "trapezoidal-quarter.json",
+                           "friction-1r-pendulum.json"}) {
+    INFO(name);
+    Loaded l = loadFile(name);
+    auto ev = evaluator(l.c);
+    json out = solveJson(l.c);
+    const double k = out["numeric"]["scaling"]["k"].get<double>();
+    const auto& crit = out["numeric"]["scaling"]["critical"];
+    REQUIRE(crit.size() >= 1);
+    const double hi0 = l.j["bounds"]["tau_max"].is_array() ? l.j["bounds"]["tau_max"][0].get<double>()
+                                                            : l.j["bounds"]["tau_max"].get<double>();
+    auto bound = [&](int i) {
+      return l.j["bounds"]["tau_max"].is_array() ? l.j["bounds"]["tau_max"][i].get<double>() : hi0;
+    };
+    // brute force: the worst ratio |tau_k| / tau_max over a dense grid, at k and at k (1 - 1e-6)
+    auto worst = [&](double kk) {
+      double w = 0;
+      for (int seg = 0; seg < static_cast<int>(ev.segments().size()); ++seg)
+        for (double t : gridInstants(ev.segments()[seg].a, ev.segments()[seg].b, 20000)) {
+          Eigen::VectorXd tau = ev.at(seg, t).tauScaled(1 / kk);
+          for (int i = 0; i < ev.dof(); ++i) w = std::max(w, std::fabs(tau[i]) / bound(i));
+        }
+      return w;
+    };
+    CHECK(worst(k) <= 1 + 1e-9);
+    CHECK(worst(k * (1 - 1e-6)) > 1);
+    // at the critical instant the critical joint is on its bound
+    const int joint = crit[0]["joint"].get<int>() - 1;
+    CHECK(std::fabs(crit[0]["tau_scaled"][joint].get<double>()) == Approx(bound(joint)).epsilon(1e-9));
+    CHECK(out["numeric"]["scaling"]["T"].get<double>() == Approx(k * ev.T()));
+  }
+}
+
+TEST_CASE("without gravity and friction k equals the closed form sqrt(max |tau_i| / tau_max_i)", "[trajectory]") {
+  Loaded l = loadFile("bang-bang-2r-horizontal.json");
+  json out = solveJson(l.c);
+  const auto& mx = out["numeric"]["inverse_dynamics"]["max_abs_tau"];
+  const double k = std::max(std::sqrt(mx[0].get<double>() / 4), std::sqrt(mx[1].get<double>() / 2));
+  CHECK(out["numeric"]["scaling"]["k"].get<double>() == Approx(k).epsilon(1e-10));
+  // a bang-bang switch: both one-sided torques reported at t = 1
+  const auto& segs = out["numeric"]["inverse_dynamics"]["segments"];
+  REQUIRE(segs.size() == 2);
+  CHECK(segs[0]["to"].get<double>() == Approx(1));
+  CHECK(segs[0]["tau_end"][0].get<double>() != Approx(segs[1]["tau_start"][0].get<double>()));
+}
+
+TEST_CASE("a gravity-dominated motion needs a larger k than the closed form, and gravity alone can make it infeasible", "[trajectory]") {
+  Loaded l = loadFile("cubic-2r-gravity.json");
+  json out = solveJson(l.c);
+  const auto& mx = out["numeric"]["inverse_dynamics"]["max_abs_tau"];
+  const double closed = std::max(std::sqrt(mx[0].get<double>() / 200), std::sqrt(mx[1].get<double>() / 60));
+  CHECK(out["numeric"]["scaling"]["k"].get<double>() > closed);
+  l.j["bounds"]["tau_max"] = {50, 60};  // m g at the horizontal arm exceeds 50
+  TrajectoryCase c = readTrajectoryCase(io::Node(l.j, ""));
+  json bad = solveJson(c);
+  CHECK(bad["numeric"]["scaling"]["k"] == "unbounded");
+  CHECK(bad["numeric"]["scaling"]["feasible_by_scaling"] == false);
+  REQUIRE(bad["numeric"]["scaling"]["critical"].size() == 1);
+  CHECK(bad["numeric"]["scaling"]["critical"][0]["joint"] == 1);
+}
+
+TEST_CASE("the Coulomb term at rest instants takes the sign of the coming and of the ending motion", "[trajectory]") {
+  Loaded l = loadFile("friction-1r-pendulum.json");
+  json out = solveJson(l.c);
+  const auto& at = out["numeric"]["tau_at"];
+  // at rest: tau = M qddot + g + Fc sign, qddot(0) = 0 for a quintic, so tau(0) = g(q_i) + Fc
+  const double g0 = 3 * 9.81 * 0.3 * std::cos(-M_PI / 2), gT = 3 * 9.81 * 0.3 * std::cos(M_PI / 4);
+  CHECK(at[0]["tau"][0].get<double>() == Approx(g0 + 1.2).margin(1e-9));
+  CHECK(at[2]["tau"][0].get<double>() == Approx(gT + 1.2).margin(1e-9));
+  CHECK(out["symbolic"]["tau_at"][0]["tau"][0].get<std::string>().find("Fc") != std::string::npos);
+}
+
+TEST_CASE("a symbolic single-segment motion gives tau(t) and tau at the instants in the symbols", "[trajectory]") {
+  Loaded l = loadFile("symbolic-1r.json");
+  json out = solveJson(l.c);
+  CHECK(out["numeric"].empty());
+  core::ex tau0 = fromSympy(out["symbolic"]["tau_at"][0]["tau"][0].get<std::string>());
+  // at t = 0: qddot = b pi^2/T^2, q = a: tau = (Ic + m d^2) b pi^2/T^2 + m g0 d cos(a)
+  core::ex expect = (core::sym("Ic") + core::sym("m") * GiNaC::pow(core::sym("d"), 2)) * core::sym("b") *
+                        GiNaC::pow(GiNaC::Pi, 2) / GiNaC::pow(core::sym("T"), 2) +
+                    core::sym("m") * core::sym("g0") * core::sym("d") * GiNaC::cos(core::sym("a"));
+  CHECK((tau0 - expect).expand().is_zero());
+}
+
+TEST_CASE("scaling from samples follows k_i^2 = (tau_i - g_i)/(bound - g_i) over the given entries", "[trajectory]") {
+  Loaded l = loadFile("samples-2r.json");
+  json out = solveJson(l.c);
+  const auto& s = out["numeric"]["samples"];
+  // point 0 at q = 0: g = (m1 g0/2 + m2 g0 (l1 + 1/2), m2 g0 /2)
+  const double g1 = 5 * 9.81 * 0.5 + 5 * 9.81 * 1.5, g2 = 5 * 9.81 * 0.5;
+  CHECK(s["points"][0]["g"][0].get<double>() == Approx(g1));
+  CHECK(s["points"][0]["g"][1].get<double>() == Approx(g2));
+  const double k1 = std::sqrt((140 - g1) / (120 - g1));
+  CHECK(s["k_joint"][0].get<double>() >= k1 * (1 - 1e-12));
+  const double k = s["k"].get<double>();
+  CHECK(s["T"].get<double>() == Approx(3 * k));
+  for (const auto& p : s["points"])
+    for (int i = 0; i < 2; ++i)
+      if (!p["tau_scaled"][i].is_null()) CHECK(p["tau_scaled"][i].get<double>() <= l.j["bounds"]["tau_max"][i].get<double>() * (1 + 1e-9));
+}
+
+namespace {
+// Integrates the forward dynamics under the bang torques: joint `k` gets the torque that realises a_acc
+// until t_switch, the coast torque, then a_dec; the other joints hold with their gravity torque.
+Eigen::VectorXd integrateBang(const TrajectoryCase& c, const json& mt, int k, Eigen::VectorXd q0) {
+  auto nr = io::numericRobot(c.robot, c.common.values);
+  REQUIRE(nr);
+  model::NumericWorkspace ws(*nr);
+  const int n = nr->dof();
+  const double T = mt["T"].get<double>(), ts = mt["t_switch"].get<double>(), td = mt["t_dec_start"].get<double>();
+  const double aAcc = mt["a_acc"].get<double>(), aDec = mt["a_dec"].get<double>();
+  using S = std::vector<double>;
+  auto rhs = [&](const S& x, S& dx, double t) {
+    Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(x.data(), n), qd = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
+    Eigen::MatrixXd M;
+    Eigen::VectorXd cv, g, qdd(n);
+    model::inertiaMatrix(*nr, q, ws, M);
+    model::coriolisVector(*nr, q, qd, ws, cv);
+    model::gravityVector(*nr, q, ws, g);
+    Eigen::VectorXd want = Eigen::VectorXd::Zero(n);
+    want[k] = t < ts ? aAcc : t < td ? 0.0 : aDec;
+    Eigen::VectorXd tau = M * want + cv + g;  // the torques of the optimum (constant on each phase)
+    model::forwardDynamics(*nr, q, qd, tau, ws, qdd);
+    for (int i = 0; i < n; ++i) {
+      dx[i] = qd[i];
+      dx[n + i] = qdd[i];
+    }
+  };
+  S x(2 * n, 0.0);
+  for (int i = 0; i < n; ++i) x[i] = q0[i];
+  namespace ode = boost::numeric::odeint;
+  auto phase = [&](double a, double b) {
+    if (b > a) ode::integrate_const(ode::runge_kutta4<S>(), rhs, x, a, b, (b - a) / 4000);
+  };
+  phase(0, ts);
+  phase(ts, td);
+  phase(td, T);
+  return Eigen::Map<Eigen::VectorXd>(x.data(), 2 * n);
+}
+}  // namespace
+
+TEST_CASE("minimum-time motions reach q_f at rest at T under the bounds (odeint of the forward dynamics)", "[trajectory]") {
+  for (const char* name : {"minimum-time-vertical-prismatic.json", "minimum-time-pp-decoupled.json"}) {
+    INFO(name);
+    Loaded l = loadFile(name);
+    json out = solveJson(l.c);
+    const auto& mt = out["numeric"]["minimum_time"];
+    Eigen::VectorXd q0(2), qf(2);
+    for (int i = 0; i < 2; ++i) {
+      q0[i] = l.j["minimum_time"]["q_i"][i].get<double>();
+      qf[i] = l.j["minimum_time"]["q_f"][i].get<double>();
+    }
+    double Tmax = 0;
+    for (const auto& jt : mt["joints"]) {
+      const int k = jt["joint"].get<int>() - 1;
+      Eigen::VectorXd x = integrateBang(l.c, jt, k, q0);
+      CHECK(x[k] == Approx(qf[k]).margin(1e-7));
+      CHECK(x[2 + k] == Approx(0).margin(1e-7));
+      Tmax = std::max(Tmax, jt["T"].get<double>());
+      // optimality: with |a| bounded by [a_lo, a_hi] and |v| <= V, no rest-to-rest motion covers D in less time:
+      // the farthest reachable distance in 0.999 T (bang-bang or bang-coast-bang) is shorter than D
+      const double a1 = std::fabs(jt["a_acc"].get<double>()), a2 = std::fabs(jt["a_dec"].get<double>());
+      const double V = jt["v_bound"].is_null() ? 1e300 : jt["v_bound"].get<double>(), T1 = 0.999 * jt["T"].get<double>();
+      double vp = std::min(V, T1 * a1 * a2 / (a1 + a2));
+      double reach = vp * T1 - vp * vp / (2 * a1) - vp * vp / (2 * a2);
+      CHECK(reach < std::fabs(qf[k] - q0[k]));
+    }
+    CHECK(mt["T"].get<double>() == Approx(Tmax));
+    CHECK(mt["feasible"] == true);
+  }
+}
+
+TEST_CASE("the vertical prismatic joint has asymmetric accelerations (tau_max - g)/m and (tau_min - g)/m", "[trajectory]") {
+  Loaded l = loadFile("minimum-time-vertical-prismatic.json");
+  json out = solveJson(l.c);
+  const auto& j = out["numeric"]["minimum_time"]["joints"][0];
+  const double g = 15 * 9.81;
+  CHECK(j["a_bounds"][1].get<double>() == Approx((300 - g) / 15));
+  CHECK(j["a_bounds"][0].get<double>() == Approx((-300 - g) / 15));
+  CHECK(j["limited_by"]["acc"] == "tau1_max");
+  CHECK(j["limited_by"]["dec"] == "tau1_min");
+}
+
+TEST_CASE("a two-joint scaling to 1e-9 takes a few milliseconds in-process", "[trajectory]") {
+  Loaded l = loadFile("cubic-2r-gravity.json");
+  auto ev = evaluator(l.c);
+  Bounds b{{200.0, 60.0}, {-200.0, -60.0}, {std::nullopt, std::nullopt}, {std::nullopt, std::nullopt}};
+  auto t0 = std::chrono::steady_clock::now();
+  ScalingResult r = uniformScaling(ev, b);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  WARN(fmt::format("2-joint uniform scaling: {:.2f} ms, k = {:.12g}", ms, r.k));
+  CHECK(r.k > 0);
+  CHECK(ms < 200);  // generous: shared CI cores
+}
+
+TEST_CASE("every input error of the contract is one line naming its path", "[trajectory]") {
+  const std::string robot = R"("robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}]})";
+  const std::string traj = R"("trajectory": {"T": 2, "joints": [{"profile": "cubic", "q_i": 0, "q_f": 1}, 0]})";
+  auto kase = [&](const std::string& body) { return "{\"problem\": \"trajectory\", " + body + "}"; };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {kase(traj), "robot: give exactly one of \"robot\" and \"model\""},
+      {kase(R"("robot": {"joints": [{"l": 1}]}, "trajectory": {"T": 1, "joints": [0]})"),
+       "robot.joints[0].m: missing mass (the inverse dynamics needs every link's mass)"},
+      {kase(R"("model": {"M": [[1, "q2"], [0, 1]]}, )" + traj), "model.M: expected a symmetric matrix"},
+      {kase(R"("values": {"t": 1}, )" + robot + ", " + traj), "values.t: reserved name (time t or a joint variable)"},
+      {kase(robot), "trajectory: missing (give \"trajectory\", \"samples\" or \"minimum_time\")"},
+      {kase(robot + R"(, "trajectory": {"joints": ["t", 0]})"), "trajectory.T: missing field (needed by expression joints)"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [0]})"), "trajectory.joints: expected 2 entries (one per joint)"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": ["q1*t", 0]})"),
+       "trajectory.joints[0]: joint variables ['q1'] in a motion expression (use t)"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [{"profile": "cubicc", "q_i": 0, "q_f": 1}, 0]})"),
+       "trajectory.joints[0].profile: expected one of cubic, quintic, bang-bang, trapezoidal"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [{"profile": "trapezoidal", "q_i": 0, "q_f": 1}, 0]})"),
+       "trajectory.joints[0]: trapezoidal: give exactly one of t_acc, t_acc_ratio, v_cruise"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [{"profile": "trapezoidal", "q_i": 0, "q_f": 1, "t_acc": 0.7}, 0]})"),
+       "trajectory.joints[0].t_acc: expected an acceleration time in (0, T/2], got 0.7"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [{"profile": "bang-bang", "q_i": 0, "q_f": 1, "t_acc": 0.3}, 0]})"),
+       "trajectory.joints[0].t_acc: not a parameter of the bang-bang profile"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [0, {"profile": "cubic", "q_i": 0, "q_f": 1, "T": 2}]})"),
+       "trajectory.joints[1].T: longer than the trajectory T"},
+      {kase(robot + R"(, "trajectory": {"joints": [{"profile": "cubic", "q_i": 0, "q_f": 1, "T": "T1"}, {"profile": "cubic", "q_i": 0, "q_f": 1, "T": "T2"}]})"),
+       "trajectory: the switching instants need numeric values (\"values\") to be ordered"},
+      {kase(robot + ", " + traj + R"(, "at": [3])"), "at[0]: instant 3 outside [0, T]"},
+      {kase(robot + R"(, "minimum_time": {"q_i": [0, 0], "q_f": [1, 0]})"), "bounds: missing field"},
+      {kase(robot + ", " + traj + R"(, "bounds": {"tau_max": [-1, 2]})"),
+       "bounds.tau_max[0]: expected a positive bound (tau_min defaults to -tau_max)"},
+      {kase(robot + ", " + traj + R"(, "bounds": {"tau_max": [1, 2], "tau_min": [3, -2]})"),
+       "bounds.tau_max[0]: expected tau_min < tau_max"},
+      {kase(robot + ", " + traj + R"(, "samples": {"points": [{"q": [0, 0], "tau": [1, 1]}]}, "bounds": {"tau_max": 1})"),
+       "samples: not together with \"trajectory\""},
+      {kase(robot + R"(, "friction": {"viscous": 1}, "samples": {"points": [{"q": [0, 0], "tau": [1, 1]}]}, "bounds": {"tau_max": 1})"),
+       "friction: not allowed with samples (the sampled torque must be M q'' + c + g)"},
+      {kase(robot + R"(, "friction": {"viscous": 1}, "minimum_time": {"q_i": [0, 0], "q_f": [1, 0]}, "bounds": {"tau_max": 1})"),
+       "friction: not supported by minimum_time"},
+      {kase(robot + R"(, "minimum_time": {"q_i": [0, 0], "q_f": [0, 0]}, "bounds": {"tau_max": 1})"),
+       "minimum_time.q_f: equal to q_i (no motion)"},
+      {kase(robot + R"(, "minimum_time": {"q_i": [0, 0], "q_f": [1, 0], "limiting": [3]}, "bounds": {"tau_max": 1})"),
+       "minimum_time.limiting: expected distinct joint numbers from 1 to 2"},
+      {kase(robot + R"(, "minimum_time": {"q_i": [0, 0], "q_f": [1, 0], "limiting": [2]}, "bounds": {"tau_max": [1, null]})"),
+       "minimum_time.limiting: joint 2 has no torque bound"},
+  };
+  for (const auto& [text, message] : cases) {
+    INFO(text);
+    auto r = testing::runRobosolve("trajectory " + testing::tempCase("traj_err", text));
+    CHECK(r.status == 1);
+    CHECK(r.err.find(": " + message) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+}
+
+TEST_CASE("minimum_time refuses what section 6 does not solve, naming the joint", "[trajectory]") {
+  const std::string pend = R"({"problem": "trajectory", "values": {"g0": 9.81},
+    "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 2, "I": 0.1}], "gravity": [0, "-g0"]},
+    "minimum_time": {"q_i": [0], "q_f": [1]}, "bounds": {"tau_max": 30}})";
+  auto r = testing::runRobosolve("trajectory " + testing::tempCase("traj_mt1", pend));
+  CHECK(r.status == 1);
+  CHECK(r.err.find("minimum_time: the torque of joint 1 is not constant along the motion (g varies)") != std::string::npos);
+  const std::string rr = R"({"problem": "trajectory",
+    "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 2, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 2, "I": 0.1}]},
+    "minimum_time": {"q_i": [0, 0.5], "q_f": [1, 0.5]}, "bounds": {"tau_max": [30, 10]}})";
+  r = testing::runRobosolve("trajectory " + testing::tempCase("traj_mt2", rr));
+  CHECK(r.err.find("minimum_time: the torque of joint 2 depends on both the acceleration and the squared velocity of joint 1") != std::string::npos);
+  const std::string held = R"({"problem": "trajectory", "values": {"g0": 9.81},
+    "robot": {"joints": [{"type": "P", "offset": "pi/2", "m": 20}, {"type": "P", "offset": "-pi/2", "m": 5}], "gravity": [0, "-g0"]},
+    "minimum_time": {"q_i": [0, 0], "q_f": [0, 1]}, "bounds": {"tau_max": [100, 50]}})";
+  r = testing::runRobosolve("trajectory " + testing::tempCase("traj_mt3", held));
+  CHECK(r.err.find("minimum_time: joint 1 cannot hold the static torque 245.25 within its bounds") != std::string::npos);
+  const std::string noacc = R"({"problem": "trajectory",
+    "robot": {"joints": [{"type": "P", "m": 20}, {"type": "P", "offset": "pi/2", "m": 5}]},
+    "minimum_time": {"q_i": [0, 0], "q_f": [0, 1]}, "bounds": {"tau_max": [100, null]}})";
+  r = testing::runRobosolve("trajectory " + testing::tempCase("traj_mt4", noacc));
+  CHECK(r.err.find("minimum_time: joint 2 has no acceleration bound (the minimum time would be zero)") != std::string::npos);
+}
