@@ -173,8 +173,9 @@ void checkShape(const std::string& text, const std::string& where) {
       expo = text.substr(j, k - j + 1);
       if (expo.find('^') != std::string::npos) throw InputError(where, "a power of a power is not supported: " + text);
     } else {
-      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '.' || text[j] == '-' ||
-                                 text[j] == '_'))
+      // a sign only leads the exponent (x^-2); in t^3-8125*t the minus starts the next term
+      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '.' ||
+                                 (text[j] == '-' && expo.empty()) || text[j] == '_'))
         expo += text[j++];
     }
     for (size_t k = 0; k < expo.size();) {  // every integer in the exponent is at most 64

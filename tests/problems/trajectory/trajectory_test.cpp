@@ -432,3 +432,11 @@ TEST_CASE("minimum_time refuses what section 6 does not solve, naming the joint"
   r = testing::runRobosolve("trajectory " + testing::tempCase("traj_mt4", noacc));
   CHECK(r.err.find("minimum_time: joint 2 has no acceleration bound (the minimum time would be zero)") != std::string::npos);
 }
+
+TEST_CASE("a motion written without spaces after a power (t^3-100*t) is read as two terms", "[trajectory]") {
+  json j = {{"problem", "trajectory"},
+            {"robot", {{"joints", {{{"l", 1}, {"dc", 0.5}, {"m", 1}, {"I", 0.1}}}}}},
+            {"trajectory", {{"T", 1}, {"joints", {"t^3-100*t"}}}}};
+  auto ev = evaluator(readTrajectoryCase(io::Node(j, "")));
+  CHECK(ev.at(0, 0.5).q[0] == Approx(0.125 - 50));
+}
