@@ -440,3 +440,26 @@ TEST_CASE("a motion written without spaces after a power (t^3-100*t) is read as 
   auto ev = evaluator(readTrajectoryCase(io::Node(j, "")));
   CHECK(ev.at(0, 0.5).q[0] == Approx(0.125 - 50));
 }
+
+TEST_CASE("k is accurate to 1e-9 against a 10^6-point brute force of the hand-derived pendulum exits", "[trajectory]") {
+  // q = a + b (1 - cos(pi t/T)): qddot = b (pi/T)^2 cos(pi t/T); tau = J qddot + m g0 d cos(q), J = Ic + m d^2
+  const double a = 0.3, b = 1.1, T = 0.8, m = 2, d = 0.5, Ic = 0.1, g0 = 9.81, hi = 25, lo = -18;
+  json j = {{"problem", "trajectory"},
+            {"values", {{"a", a}, {"b", b}, {"T", T}, {"m", m}, {"d", d}, {"Ic", Ic}, {"g0", g0}}},
+            {"robot", {{"joints", {{{"l", 1}, {"dc", "d"}, {"m", "m"}, {"I", "Ic"}}}}, {"gravity", {0, "-g0"}}}},
+            {"trajectory", {{"T", "T"}, {"joints", {"a + b*(1 - cos(pi*t/T))"}}}},
+            {"bounds", {{"tau_max", hi}, {"tau_min", lo}, {"qdot_max", 7}}}};
+  TrajectoryCase c = readTrajectoryCase(io::Node(j, ""));
+  json out = solveJson(c);
+  const double J = Ic + m * d * d, w = M_PI / T;
+  double sMin = 1e300;
+  const int N = 1000000;
+  for (int k = 0; k <= N; ++k) {
+    const double t = T * k / N, q = a + b * (1 - std::cos(w * t)), A = J * b * w * w * std::cos(w * t);
+    const double D = m * g0 * d * std::cos(q), v = std::fabs(b * w * std::sin(w * t));
+    if (A > 0) sMin = std::min(sMin, std::sqrt((hi - D) / A));
+    if (A < 0) sMin = std::min(sMin, std::sqrt((lo - D) / A));
+    if (v > 0) sMin = std::min(sMin, 7 / v);
+  }
+  CHECK(out["numeric"]["scaling"]["k"].get<double>() == Approx(1 / sMin).epsilon(1e-9));
+}
