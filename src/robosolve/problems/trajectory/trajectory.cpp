@@ -21,8 +21,8 @@ using io::Value;
 // sign(x): the Coulomb term of a segment whose sign is not known in numbers (SymPy's sign).
 DECLARE_FUNCTION_1P(sign)
 static ex sign_eval(const ex& x) {
-  if (GiNaC::is_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_real())
-    return GiNaC::ex_to<GiNaC::numeric>(x).csgn();
+  double v;
+  if (core::freeSymbols(x).empty() && core::toDouble(x, v)) return (v > 0) - (v < 0);  // 40/3*pi -> 1
   return sign(x).hold();
 }
 REGISTER_FUNCTION(sign, eval_func(sign_eval))
