@@ -463,3 +463,14 @@ TEST_CASE("k is accurate to 1e-9 against a 10^6-point brute force of the hand-de
   }
   CHECK(out["numeric"]["scaling"]["k"].get<double>() == Approx(1 / sMin).epsilon(1e-9));
 }
+
+TEST_CASE("a given model without joint types takes q2 outside cos/sin as prismatic and matches the robot's torque", "[trajectory]") {
+  // RP polar arm: M = [[I1 + m2 q2^2, 0], [0, m2]], c = (2 m2 q2 dq1 dq2, -m2 q2 dq1^2), horizontal
+  const char* traj = R"("trajectory": {"T": 1, "joints": [{"profile": "cubic", "q_i": 0, "q_f": 1}, {"profile": "quintic", "q_i": 0.5, "q_f": 0.9}]})";
+  json given = json::parse(std::string(R"({"problem": "trajectory", "values": {"I1": 0.4, "m2": 3},
+      "model": {"M": [["I1 + m2*q2^2", 0], [0, "m2"]]}, )") + traj + "}");
+  json robot = json::parse(std::string(R"({"problem": "trajectory",
+      "robot": {"joints": [{"l": 0, "dc": 0, "m": 1, "I": 0.4}, {"type": "P", "l": 0, "dc": 0, "m": 3}]}, )") + traj + "}");
+  auto a = evaluator(readTrajectoryCase(io::Node(given, ""))), b = evaluator(readTrajectoryCase(io::Node(robot, "")));
+  for (double t : {0.0, 0.3, 0.77, 1.0}) CHECK((a.at(0, t).tau() - b.at(0, t).tau()).norm() < 1e-12);
+}

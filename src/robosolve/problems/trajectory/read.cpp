@@ -47,6 +47,35 @@ model::Robot readRobotBlock(const io::Node& root) {
   return io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
 }
 
+// Replaces every sin(...) / cos(...) by a placeholder, so that what remains shows polynomial use.
+struct HideTrig : GiNaC::map_function {
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_a<GiNaC::function>(e)) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      if (name == "sin" || name == "cos") return core::sym("(trig)");
+    }
+    return e.map(*this);
+  }
+};
+
+std::string inferJointTypes(const io::Node& mn) {
+  std::vector<ex> entries;
+  io::Node Mn = mn.at("M");
+  for (const auto& row : Mn.scalarMatrix())
+    for (const auto& e : row) entries.push_back(e);
+  if (auto g = mn.find("g"); g && g->json().is_array())
+    for (const auto& e : g->scalars()) entries.push_back(e);
+  const size_t n = Mn.size();
+  std::string types(n, 'R');
+  HideTrig hide;
+  for (const auto& e : entries) {
+    ex rest = hide(e);
+    for (size_t j = 0; j < n; ++j)
+      if (rest.has(core::q(static_cast<int>(j)))) types[j] = 'P';
+  }
+  return types;
+}
+
 inertia::GivenModel readModelBlock(const io::Node& root) {
   if (root.has("coordinates"))
     throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
@@ -58,6 +87,12 @@ inertia::GivenModel readModelBlock(const io::Node& root) {
     for (size_t i = 0; symmetric && i < n; ++i)
       for (size_t k = i + 1; k < n; ++k) symmetric = symmetric && (rows[i][k] - rows[k][i]).expand().is_zero();
     if (!symmetric) throw InputError(Mn->path(), "expected a symmetric matrix");
+  }
+  if (mn.json().is_object() && !mn.has("joints") && mn.has("M")) {
+    // "joints" is optional here: a variable that appears outside cos/sin is a prismatic position
+    nlohmann::json copy = mn.json();
+    copy["joints"] = inferJointTypes(mn);
+    return inertia::readGivenModel(io::Node(copy, mn.path()));
   }
   return inertia::readGivenModel(mn);
 }
