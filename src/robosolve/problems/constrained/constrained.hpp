@@ -1,0 +1,74 @@
+#pragma once
+// `constrained`: reduced dynamics and control of a robot under holonomic constraints h(q) = 0 (the exam's
+// Exercise 4): c, g, A = dh/dq, a completion D, [A; D]^-1 = [E F] with det [A; D] factored out, Adot, Ddot,
+// v = D qdot and its meaning, the reduced inertia F^T M F, the control law
+//   tau = M (F vdot_d - (E Adot + F Ddot) qdot) + c + g - A^T lambda_d,
+// a quintic (cyclic) motion of one coordinate with its command vdot_d(t), the motion's min |det [A; D]|,
+// and the closed loop simulated on the numeric model (reaction force, tracking, constraint drift).
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robosolve/core/trig.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/model/robot.hpp"
+#include "robosolve/problems/given_model.hpp"
+#include "robosolve/problems/kind.hpp"
+
+namespace robosolve::constrained {
+
+using core::ex;
+
+/// One constraint: an expression h(q) = 0, or a point on a line ("link", "axis", "value", "at").
+struct ConstraintSpec {
+  std::string path;
+  std::optional<core::TrigPoly> h;  // given as an expression
+  int link = -1;                     // geometric: 0-based link ...
+  int axis = 0;                      // ... 0 = x, 1 = y
+  ex value = 0;
+  std::optional<ex> at;              // distance along the link (default its length)
+};
+
+struct TrajectorySpec {
+  std::string path;
+  bool cycle = true;            // "quintic-cycle" (period) or "quintic" (duration)
+  int axis = 1;                 // 0 = x, 1 = y of a point ...
+  int joint = -1;               // ... or q_<joint+1>
+  std::optional<int> link;      // the tracked point: the tip of this link (0-based)
+  ex from = 0, to = 0, time = 1;  // time: the period or the duration
+};
+
+struct SimulateSpec {
+  std::optional<ex> duration, dt;
+  std::vector<std::pair<std::string, ex>> values;  // extra values for the simulation only
+  std::optional<std::vector<ex>> q0;
+  std::string path;
+};
+
+struct ConstrainedCase {
+  io::CaseCommon common;
+  int dof = 0;
+  std::vector<bool> prismatic;
+  std::optional<model::Robot> robot;         // geometry (and dynamics when there is no model)
+  std::optional<problems::GivenModel> given;  // dynamics as expressions
+  std::vector<ConstraintSpec> constraints;
+  std::optional<core::TrigMatrix> D;          // "completion": {"D"}
+  std::optional<TrajectorySpec> trajectory;
+  std::vector<ex> lambdaD;                    // one per constraint (default 0)
+  std::optional<SimulateSpec> simulate;
+};
+
+struct ConstrainedOptions {
+  bool steps = false;
+  bool simulate = false;  // simulate even without "simulate" in the case (also implied by --plot, --csv)
+  std::string plot, csv;
+};
+
+ConstrainedCase readConstrainedCase(const io::Node& root);
+problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedOptions& opt);
+
+/// The `constrained` kind (registry entry).
+problems::Kind& kind();
+
+}  // namespace robosolve::constrained

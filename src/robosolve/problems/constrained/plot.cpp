@@ -1,0 +1,129 @@
+#include "robosolve/problems/constrained/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "robosolve/io/svg.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+
+namespace robosolve::constrained {
+
+namespace svg = robosolve::io::svg;
+using Eigen::Vector2d;
+
+namespace {
+
+const std::vector<std::string> kColours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+
+// A canvas document placed at (x, y) inside the composite picture.
+std::string placed(const svg::Canvas& c, double x, double y) {
+  std::string s = c.str();
+  s = s.substr(s.find("<svg"));
+  return "<svg x=\"" + fmt::format("{:g}", x) + "\" y=\"" + fmt::format("{:g}", y) + "\" " + s.substr(5);
+}
+
+// One time plot: each series (values per sample) as a polyline.
+svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector<double>>& series,
+                     const std::vector<std::string>& names, const std::string& title, const std::string& yLabel) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& s : series)
+    for (double v : s) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  if (!std::isfinite(lo)) lo = hi = 0;
+  const double pad = 0.06 * std::max(hi - lo, 1e-9);
+  svg::Canvas c(520, 300);
+  c.setView(0, t.empty() ? 1 : t.back(), lo - pad, hi + pad);
+  c.axes({"t [s]", yLabel, title, 6, 5, true});
+  std::vector<std::pair<svg::Style, std::string>> legend;
+  for (size_t i = 0; i < series.size(); ++i) {
+    svg::Style st{kColours[i % kColours.size()], 1.8, "none", i == 1 && names.size() == 2 && names[1].find("_d") != std::string::npos ? "6 4" : "", 1.0};
+    std::vector<Vector2d> pts;
+    for (size_t k = 0; k < t.size(); ++k) pts.emplace_back(t[k], series[i][k]);
+    c.polyline(pts, st);
+    legend.push_back({st, names[i]});
+  }
+  if (series.size() > 1) c.legend(legend, 11);
+  return c;
+}
+
+std::vector<double> component(const std::vector<Eigen::VectorXd>& v, int i) {
+  std::vector<double> out;
+  for (const auto& x : v) out.push_back(x[i]);
+  return out;
+}
+
+// The robot at the start, the constraint lines, the traced path of the tracked point.
+svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, const ConstrainedSimulation& sim) {
+  const int n = r.dof();
+  auto joints = [&](const Eigen::VectorXd& q) {
+    std::vector<Vector2d> p = {Vector2d::Zero()};
+    for (int l = 0; l < n; ++l) p.push_back(model::linkPoint(r, q, l, r.joints[l].l));
+    return p;
+  };
+  std::vector<Vector2d> tip;
+  for (const auto& q : sim.q) tip.push_back(joints(q).back());
+  double reach = 0.1;
+  for (const auto& j : r.joints) reach += std::fabs(j.l) + (j.type == model::JointType::Prismatic ? 1.0 : 0.0);
+  svg::Canvas cv(520, 520);
+  cv.setView(-reach, reach, -reach, reach, {}, true);
+  cv.axes({"x [m]", "y [m]", "the robot at t = 0, the constraint and the path", 6, 6, true});
+  for (const auto& s : c.constraints) {
+    if (s.h || !s.value.info(GiNaC::info_flags::numeric)) continue;
+    const double v = GiNaC::ex_to<GiNaC::numeric>(s.value).to_double();
+    svg::Style guide{"#888888", 6, "none", "", 0.5};
+    if (s.axis == 0) cv.line(v, -reach, v, reach, guide);
+    else cv.line(-reach, v, reach, v, guide);
+  }
+  cv.polyline(tip, {"#d62728", 2.5, "none", "", 1.0});
+  const auto p = joints(sim.q.front());
+  cv.polyline(p, {"#1f77b4", 5, "none", "", 1.0});
+  for (const auto& j : p) cv.circle(j.x(), j.y(), 4, {"black", 1.5, "white", "", 1.0});
+  return cv;
+}
+
+}  // namespace
+
+std::string motionPlotSvg(const ConstrainedCase& c, const NumericSystem& s, const ConstrainedSimulation& sim,
+                          const std::string& coordinate) {
+  const int n = s.n, k = s.k;
+  std::string body;
+  double x0 = 0;
+  if (s.robot || c.robot) {
+    auto r = s.robot ? s.robot : std::optional<model::NumericRobot>();
+    if (r) {
+      body += placed(robotPanel(c, *r, sim), 0, 0);
+      x0 = 520;
+    }
+  }
+  body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate, coordinate + "_d"}, coordinate + "_d(t) [left of Fig. 5]", coordinate), x0, 0);
+  std::vector<std::vector<double>> vd;
+  std::vector<std::string> vn;
+  for (int i = 0; i < n - k; ++i) {
+    vd.push_back(component(sim.vdotD, i));
+    vn.push_back(n - k == 1 ? "vdot_d" : fmt::format("vdot_d{}", i + 1));
+  }
+  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) [right of Fig. 5]", "vdot_d"), x0 + 520, 0);
+  std::vector<std::vector<double>> ls, ts;
+  std::vector<std::string> ln, tn;
+  for (int i = 0; i < k; ++i) {
+    ls.push_back(component(sim.lambda, i));
+    ln.push_back(fmt::format("lambda{}", i + 1));
+  }
+  for (int i = 0; i < n; ++i) {
+    ts.push_back(component(sim.tau, i));
+    tn.push_back(fmt::format("tau{}", i + 1));
+  }
+  body += placed(timePlot(sim.t, ls, ln, "lambda(t)", "lambda"), x0, 300);
+  body += placed(timePlot(sim.t, ts, tn, "tau(t)", "tau"), x0 + 520, 300);
+  const double W = x0 + 1040, H = 600;
+  return fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
+                     "width=\"{0:g}\" height=\"{1:g}\" viewBox=\"0 0 {0:g} {1:g}\">\n<rect x=\"0\" y=\"0\" width=\"{0:g}\" "
+                     "height=\"{1:g}\" fill=\"white\"/>\n{2}</svg>\n",
+                     W, H, body);
+}
+
+}  // namespace robosolve::constrained

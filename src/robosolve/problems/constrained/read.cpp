@@ -1,0 +1,200 @@
+// Reading a `constrained` case: the dynamics source (robot and/or model), the constraints, the completion,
+// the trajectory, lambda_d and the simulation block.
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/constrained/constrained.hpp"
+
+namespace robosolve::constrained {
+
+namespace {
+
+int axisOf(const io::Node& n) {
+  const std::string a = n.string();
+  if (a == "x") return 0;
+  if (a == "y") return 1;
+  throw InputError(n.path(), "expected \"x\" or \"y\", got \"" + a + "\"");
+}
+
+int linkOf(const io::Node& n, int dof) {
+  long k = n.integer();
+  if (k < 1 || k > dof) throw InputError(n.path(), fmt::format("expected a link number from 1 to {}, got {}", dof, k));
+  return static_cast<int>(k - 1);
+}
+
+ex parameterOf(const io::Node& n) {
+  ex e = n.scalar();
+  for (const auto& s : core::freeSymbols(e))
+    if (core::isJointVariable(s.get_name())) throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
+  return e;
+}
+
+void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vector<ConstraintSpec>& out) {
+  n.requireObject();
+  const auto vars = problems::angleVariables(c.prismatic);
+  if (n.has("h")) {
+    n.allowOnly({"h"});
+    io::Node h = n.at("h");
+    if (h.json().is_array()) {
+      if (h.size() == 0) throw InputError(h.path(), "expected at least one constraint");
+      for (size_t i = 0; i < h.size(); ++i) out.push_back({h.at(i).path(), problems::readTrig(h.at(i), vars)});
+    } else {
+      out.push_back({h.path(), problems::readTrig(h, vars)});
+    }
+    return;
+  }
+  n.allowOnly({"link", "axis", "value", "at"});
+  if (!c.robot) throw InputError(n.path(), "a geometric constraint needs the case's \"robot\" (or give \"h\")");
+  ConstraintSpec s;
+  s.path = n.path();
+  s.link = linkOf(n.at("link"), c.dof);
+  s.axis = axisOf(n.at("axis"));
+  s.value = n.has("value") ? parameterOf(n.at("value")) : ex(0);
+  if (auto a = n.find("at")) s.at = parameterOf(*a);
+  out.push_back(s);
+}
+
+core::TrigMatrix readCompletion(const io::Node& n, const ConstrainedCase& c, int k) {
+  n.allowOnly({"D"});
+  io::Node Dn = n.at("D");
+  Dn.requireArray();
+  const bool flat = Dn.size() > 0 && !Dn.at(0).json().is_array();
+  const int rows = flat ? 1 : static_cast<int>(Dn.size()), n_ = c.dof;
+  if (rows != n_ - k)
+    throw InputError(Dn.path(), fmt::format("expected {} rows (n - k = {} - {}), got {}", n_ - k, n_, k, rows));
+  const auto vars = problems::angleVariables(c.prismatic);
+  core::TrigMatrix D(rows, n_, n_);
+  for (int i = 0; i < rows; ++i) {
+    io::Node row = flat ? Dn : Dn.at(i);
+    row.requireArray();
+    if (static_cast<int>(row.size()) != n_)
+      throw InputError(row.path(), fmt::format("expected {} entries (one per joint), got {}", n_, row.size()));
+    for (int j = 0; j < n_; ++j) D(i, j) = problems::readTrig(row.at(j), vars);
+  }
+  return D;
+}
+
+TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
+  n.allowOnly({"type", "axis", "from", "to", "period", "duration", "link"});
+  TrajectorySpec t;
+  t.path = n.path();
+  const std::string type = n.at("type").string();
+  if (type != "quintic-cycle" && type != "quintic")
+    throw InputError(n.childPath("type"), "expected \"quintic-cycle\" or \"quintic\", got \"" + type + "\"");
+  t.cycle = type == "quintic-cycle";
+  const char* timeKey = t.cycle ? "period" : "duration";
+  if (n.has(t.cycle ? "duration" : "period"))
+    throw InputError(n.childPath(t.cycle ? "duration" : "period"),
+                     t.cycle ? "a \"quintic-cycle\" has a \"period\"" : "a \"quintic\" has a \"duration\"");
+  t.time = parameterOf(n.at(timeKey));
+  t.from = parameterOf(n.at("from"));
+  t.to = parameterOf(n.at("to"));
+  io::Node ax = n.at("axis");
+  const std::string a = ax.string();
+  if (a.size() > 1 && a[0] == 'q' && a.find_first_not_of("0123456789", 1) == std::string::npos) {
+    long j = std::stol(a.substr(1, 9));
+    if (j < 1 || j > c.dof) throw InputError(ax.path(), fmt::format("expected q1..q{}, got \"{}\"", c.dof, a));
+    t.joint = static_cast<int>(j - 1);
+  } else if (a == "x" || a == "y") {
+    t.axis = a == "x" ? 0 : 1;
+    if (!c.robot) throw InputError(ax.path(), "tracking x or y needs the case's \"robot\" (or use \"q<i>\")");
+  } else {
+    throw InputError(ax.path(), fmt::format("expected \"x\", \"y\" or a joint \"q1\"..\"q{}\", got \"{}\"", c.dof, a));
+  }
+  if (auto l = n.find("link")) {
+    if (t.joint >= 0) throw InputError(l->path(), "a joint coordinate has no link");
+    t.link = linkOf(*l, c.dof);
+  }
+  return t;
+}
+
+SimulateSpec readSimulate(const io::Node& n, int dof) {
+  n.allowOnly({"duration", "dt", "values", "q0"});
+  SimulateSpec s;
+  s.path = n.path();
+  if (auto d = n.find("duration")) s.duration = parameterOf(*d);
+  if (auto d = n.find("dt")) s.dt = parameterOf(*d);
+  if (auto v = n.find("values")) {
+    v->requireObject();
+    for (auto it = v->json().begin(); it != v->json().end(); ++it) {
+      const std::string where = v->childPath(it.key());
+      if (core::isJointVariable(it.key()) || core::isReservedName(it.key()) || it.key() == "pi")
+        throw InputError(where, "not a parameter name");
+      s.values.emplace_back(it.key(), parameterOf(io::Node(it.value(), where)));
+    }
+  }
+  if (auto q0 = n.find("q0")) {
+    s.q0 = q0->scalars();
+    if (static_cast<int>(s.q0->size()) != dof)
+      throw InputError(q0->path(), fmt::format("expected {} entries (one per joint), got {}", dof, s.q0->size()));
+  }
+  return s;
+}
+
+void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
+  const bool hasRobot = root.has("robot"), hasModel = root.has("model");
+  if (!hasRobot && !hasModel) throw InputError("robot", "missing field (give a \"robot\", a \"model\" or both)");
+  if (hasModel) {
+    c.given = problems::readGivenModel(root.at("model"));
+    c.dof = c.given->M.rows;
+    c.prismatic = c.given->prismatic;
+  }
+  if (hasRobot) {
+    // masses are needed only when the robot supplies dynamics
+    const bool needMasses = !c.given || !c.given->g;
+    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
+    if (c.given && c.robot->dof() != c.dof)
+      throw InputError("robot.joints", fmt::format("the model has {} joints, the robot {}", c.dof, c.robot->dof()));
+    std::vector<bool> pr;
+    for (const auto& j : c.robot->joints) pr.push_back(j.type == model::JointType::Prismatic);
+    if (c.given && pr != c.prismatic)
+      throw InputError("model.joints", "the joint types differ from the robot's (" + problems::jointTypes(pr) + ")");
+    c.dof = c.robot->dof();
+    c.prismatic = pr;
+  } else if (root.has("coordinates")) {
+    throw InputError("coordinates", "applies to a \"robot\", not to a \"model\"");
+  }
+  if (c.dof < 2) throw InputError(hasModel ? "model.M" : "robot.joints", "a constrained robot needs at least 2 joints");
+}
+
+}  // namespace
+
+ConstrainedCase readConstrainedCase(const io::Node& root) {
+  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "model", "constraint",
+                  "completion", "trajectory", "lambda_d", "simulate"});
+  ConstrainedCase c;
+  c.common = io::readCommon(root);
+  readDynamicsSource(root, c);
+  problems::checkJointVectors(c.common, c.dof, root);
+  io::Node cn = root.at("constraint");
+  if (cn.json().is_array()) {
+    if (cn.size() == 0) throw InputError(cn.path(), "expected at least one constraint");
+    for (size_t i = 0; i < cn.size(); ++i) readConstraintObject(cn.at(i), c, c.constraints);
+  } else {
+    readConstraintObject(cn, c, c.constraints);
+  }
+  const int k = static_cast<int>(c.constraints.size());
+  if (k >= c.dof)
+    throw InputError(cn.path(), fmt::format("{} constraints on {} joints leave no motion (k < n needed)", k, c.dof));
+  if (auto d = root.find("completion")) c.D = readCompletion(*d, c, k);
+  if (auto t = root.find("trajectory")) c.trajectory = readTrajectory(*t, c);
+  c.lambdaD.assign(k, ex(0));
+  if (auto l = root.find("lambda_d")) {
+    if (l->json().is_array()) {
+      if (static_cast<int>(l->size()) != k)
+        throw InputError(l->path(), fmt::format("expected {} entries (one per constraint), got {}", k, l->size()));
+      for (int i = 0; i < k; ++i) c.lambdaD[i] = parameterOf(l->at(i));
+    } else {
+      if (k != 1) throw InputError(l->path(), fmt::format("expected a list of {} entries (one per constraint)", k));
+      c.lambdaD[0] = parameterOf(*l);
+    }
+  }
+  if (auto s = root.find("simulate")) {
+    if (!c.trajectory) throw InputError(s->path(), "a simulation follows the \"trajectory\": give one");
+    c.simulate = readSimulate(*s, c.dof);
+  }
+  return c;
+}
+
+}  // namespace robosolve::constrained

@@ -1,0 +1,29 @@
+#pragma once
+// A dynamic model written as expressions in q1..qn instead of a robot (shared by `inertia` and
+// `constrained`): "model": {"M": [[...]], "g": [...], "joints": "RRP"}. Revolute variables may appear only
+// inside cos/sin, prismatic ones polynomially.
+#include <optional>
+#include <vector>
+
+#include "robosolve/core/trig.hpp"
+#include "robosolve/io/case.hpp"
+
+namespace robosolve::problems {
+
+struct GivenModel {
+  core::TrigMatrix M;
+  std::optional<std::vector<core::TrigPoly>> g;
+  std::vector<bool> prismatic;
+};
+
+/// The angle variables of TrigPoly::fromEx for these joints (a placeholder for prismatic ones).
+std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic);
+
+/// An expression in q1..qn (n = vars.size()) in canonical trigonometric form; InputError naming the node when
+/// it names another joint variable or is not a polynomial in sines and cosines of the angles.
+core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars);
+
+/// Reads "model": {"M", "g", "joints"} (M square and symmetric, g one entry per joint).
+GivenModel readGivenModel(const io::Node& node);
+
+}  // namespace robosolve::problems
