@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
@@ -130,7 +131,8 @@ TEST_CASE("F^T M F is positive definite and equals the numeric F^T M F of the Ei
 TEST_CASE("in the closed loop of random 2R and 3R robots on a guide, lambda = lambda_d and vdot = vdot_d", "[constrained]") {
   std::mt19937 rng(14);
   std::uniform_real_distribution<double> L(0.6, 1.2), Mass(0.5, 3), Q(0.4, 1.0), Lam(-5, 5);
-  for (int trial = 0; trial < 4; ++trial) {
+  int simulated = 0;
+  for (int trial = 0; trial < 12 && simulated < 4; ++trial) {
     const int n = 2 + trial % 2;
     std::string joints;
     model::NumericRobot nr;
@@ -151,7 +153,14 @@ TEST_CASE("in the closed loop of random 2R and 3R robots on a guide, lambda = la
         joints, n, tip.x(), lambda, tip.y(), tip.y() + 0.08, fmt::join(q.data(), q.data() + n, ", "));
     nlohmann::json j = nlohmann::json::parse(text);
     io::Node root(j, "");
-    nlohmann::json out = io::toJson(solveConstrained(readConstrainedCase(root), {}).report);
+    nlohmann::json out;
+    try {
+      out = io::toJson(solveConstrained(readConstrainedCase(root), {}).report);
+    } catch (const UnsolvableError& e) {  // a random motion may cross a singularity of [A; D]: said, not integrated
+      CHECK(std::string(e.what()).find("singular") != std::string::npos);
+      continue;
+    }
+    ++simulated;
     const auto& sim = out["numeric"]["simulation"];
     INFO(text);
     CHECK(sim["max_lambda_error"].get<double>() < 1e-6);
@@ -159,4 +168,5 @@ TEST_CASE("in the closed loop of random 2R and 3R robots on a guide, lambda = la
     CHECK(sim["max_tracking_error"].get<double>() < 1e-6);
     CHECK(std::fabs(sim["max_abs_lambda"].get<double>() - std::fabs(lambda)) < 1e-6);
   }
+  CHECK(simulated >= 3);
 }

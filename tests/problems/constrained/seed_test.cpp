@@ -87,8 +87,8 @@ TEST_CASE("the exam's Exercise 4: A_dot, D_dot, v = v_y and F^T M F as printed",
 TEST_CASE("the reduced inertia is printed in the exam's product form, over s2^2", "[constrained][seed]") {
   auto r = testing::runRobosolve("constrained " + kSeed);
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("F^T M F = (a3 s1^2 + (a1 - a3) s12^2 - 2 a2 c2 s1 s12)/s2^2") != std::string::npos);
-  CHECK(r.out.find("[A; D]^-1 = [E F] = 1/det [A; D] *") != std::string::npos);
+  CHECK(r.out.find("F^T M F = (a3*s1^2 + (a1 - a3)*s12^2 - 2*a2*c2*s1*s12)/s2^2") != std::string::npos);
+  CHECK(r.out.find("det [A; D] [E F] = adj [A; D] =") != std::string::npos);
 }
 
 TEST_CASE("the exam's control law (4) written out equals M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g at random states",

@@ -254,7 +254,7 @@ void addConstraint(io::Report& rep, const Context& x, const ConstrainedModel& m)
   for (const auto& s : x.c.constraints)
     origin.push_back(s.h ? "given" : fmt::format("{} on the line {} = {}", pointName(*x.c.robot, s.link, s.at),
                                                  axisName(s.axis), io::formatText(s.value)));
-  rep.add(sec, Item{"/h", "h(q) = 0", x.pr.vector(m.h), false, core::join(origin, "; ")});
+  rep.add(sec, Item{"/h", "h(q)", x.pr.vector(m.h), false, core::join(origin, "; ")});
   rep.add(sec, Item{"/A", "A(q) = dh/dq", presentedMatrix(x, m.A), false, ""});
   if (x.ev.hasQ())
     if (auto v = x.ev.vector(m.h)) rep.add(sec, Item{"/h", "h at q", Value::numberVector(*v), true, ""});
@@ -265,8 +265,8 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
   const std::string sec = "Completion and inverse";
   rep.add(sec, Item{"/D", "D(q)", presentedMatrix(x, m.D), false, comp.note});
   rep.add(sec, Item{"/det_AD", "det [A; D]", x.pr.scalar(m.det), false, ""});
-  rep.add(sec, Item{"/adj_AD", "[A; D]^-1 = [E F] = 1/det [A; D] *", presentedMatrix(x, m.adj), false,
-                    "the adjugate of [A; D]"});
+  rep.add(sec, Item{"/adj_AD", "det [A; D] [E F] = adj [A; D]", presentedMatrix(x, m.adj), false,
+                    "[A; D]^-1 = [E F] = 1/det [A; D] adj [A; D]"});
   rep.add(sec, Item{"/E", "E(q)", overDet(x, m.adjE), false, ""});
   rep.add(sec, Item{"/F", "F(q)", overDet(x, m.adjF), false, ""});
   rep.add(sec, Item{"/A_dot", "A_dot(q, qdot)", presentedMatrix(x, m.Adot), false, ""});
@@ -276,7 +276,7 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
   for (size_t i = 0; i < comp.meaning.size(); ++i)
     meaning.push_back(comp.meaning[i].empty() ? fmt::format("v{} = row {} of D times qdot (no simpler meaning found)", i + 1, i + 1)
                                               : comp.meaning[i]);
-  rep.add(sec, Item{"/v_meaning", "v is", meaning.size() == 1 ? Value::text(meaning[0]) : Value::textList(meaning), false, ""});
+  rep.add(sec, Item{"/v_meaning", "meaning of v", meaning.size() == 1 ? Value::text(meaning[0]) : Value::textList(meaning), false, ""});
   if (!x.ev.hasQ()) return;
   auto det = x.ev.scalar(m.det);
   addNumericMatrix(rep, sec, x, "/D", "D at q", m.D, false);
@@ -329,11 +329,11 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
   std::vector<ex> qdd, tau;
   for (int i = 0; i < m.n; ++i) {
     qdd.push_back(ratio(x.pr.expr(scaledQdd[i]), x.detShown));
+    // M_i. (det qdd_d) / det + (c + g - A^T lambda_d)_i, the products left unexpanded (as the law reads)
     GiNaC::exvector prod;
     for (int j = 0; j < m.n; ++j)
-      if (!m.M(i, j).isZero()) prod.push_back(m.M(i, j).toEx(x.qs) * scaledQdd[j].toEx(x.qs));
-    ex inertial = shorterForm(law.inertial[i], GiNaC::add(prod), x.form, x.qs);
-    tau.push_back(ratio(inertial, x.detShown) + x.pr.expr(law.rest[i]));
+      if (!m.M(i, j).isZero() && !scaledQdd[j].isZero()) prod.push_back(x.pr.expr(m.M(i, j)) * x.pr.expr(scaledQdd[j]));
+    tau.push_back(ratio(GiNaC::add(prod), x.detShown) + x.pr.expr(law.rest[i]));
   }
   rep.add(sec, Item{"/lambda_d", "lambda_d", Value::exprVector(x.c.lambdaD), false, "the desired constraint force"});
   rep.add(sec, Item{"/qddot_d", "qdd_d = F vdot_d - (E A_dot + F D_dot) qdot", Value::exprVector(qdd), false, ""});
@@ -348,6 +348,40 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
                       "with values.vdot_d and lambda_d"});
   if (auto l = io::numbers(x.c.lambdaD, x.c.common.values))
     rep.add(sec, Item{"/lambda_d", "lambda_d", Value::numberVector(*l), true, ""});
+}
+
+// --steps: the derivation in the exam's order (each step's intermediate result).
+void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const problems::DynamicTerms& dyn) {
+  const std::string sec = "Derivation";
+  for (int k = 0; k < m.n; ++k) {
+    TrigMatrix dM(m.n, m.n, m.n);
+    for (size_t e = 0; e < dM.data.size(); ++e) dM.data[e] = m.M.data[e].diff(k, core::q(k), m.inCoefficients[k]);
+    rep.add(sec, Item{fmt::format("/steps/dM_dq/{}", k), fmt::format("dM/dq{}", k + 1), x.pr.matrix(dM, true), false,
+                      k == 0 ? "c_i = sum_jk Gamma_ijk dq_j dq_k, Gamma_ijk = 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)" : ""});
+  }
+  if (dyn.U) rep.add(sec, Item{"/steps/U", "U(q)", x.pr.scalar(*dyn.U), false, "g(q) = (dU/dq)^T"});
+  rep.add(sec, Item{"/steps/AD", "[A; D]", x.pr.matrix(stackRows(m.A, m.D), false), false,
+                    "A = dh/dq (row i: the gradient of h_i), completed by D"});
+  rep.add(sec, Item{"/steps/det_AD", "det [A; D]", x.pr.scalar(m.det), false,
+                    "cofactor expansion; [A; D] adj [A; D] = det [A; D] I, so [A; D]^-1 = adj / det"});
+  rep.add(sec, Item{"/steps/drift", "det [A; D] (E A_dot + F D_dot) qdot", x.pr.vector(m.drift), false,
+                    "A_dot = sum_k dA/dq_k dq_k, D_dot likewise"});
+  rep.add(sec, Item{"/steps/reduced_inertia_canonical", "det^2 F^T M F (canonical form)",
+                    m.n - m.k == 1 ? x.pr.scalar(m.reducedNumerator(0, 0)) : x.pr.matrix(m.reducedNumerator, true), false,
+                    "adj_F^T M adj_F, products turned into sums"});
+  rep.add(sec, Item{"/steps/control", "the law",
+                    Value::textList({"on the constraint A qdot = 0, so A qdd + A_dot qdot = 0; with v = D qdot, D qdd + D_dot qdot = vdot",
+                                     "[A; D] qdd = (-A_dot qdot, vdot - D_dot qdot), so qdd = F vdot - (E A_dot + F D_dot) qdot",
+                                     "tau = M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g - A^T lambda_d in M qdd + c + g = tau + A^T lambda",
+                                     "gives M (qdd - qdd_d) = A^T (lambda - lambda_d) with A (qdd - qdd_d) = 0 (A E = I, A F = 0)",
+                                     "so (A M^-1 A^T)(lambda - lambda_d) = 0: lambda = lambda_d, and then qdd = qdd_d, vdot = vdot_d"}),
+                    false, ""});
+  if (x.c.trajectory)
+    rep.add(sec, Item{"/steps/profile", "the profile",
+                      Value::textList({"y(0) = from, y(Ts) = to, y' = y'' = 0 at both ends of each segment of length Ts",
+                                       "gives the quintic 10 sigma^3 - 15 sigma^4 + 6 sigma^5, sigma = t/Ts, whose second derivative "
+                                       "60 (sigma - 3 sigma^2 + 2 sigma^3)/Ts^2 vanishes at the switches: qdd is continuous"}),
+                      false, ""});
 }
 
 // Does vdot_d = (J_y F)^# (y_d'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot) reduce to y_d''?
@@ -584,6 +618,7 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
   ConstrainedModel m = constrainedModel(M, dyn.c, dyn.g, h, comp.D, c.prismatic);
   if (m.det.isZero()) throw InputError(c.D ? "completion.D" : "constraint", "det [A; D] = 0 identically: D does not complete A");
   Context x{c, pr, ev, core::ExamForm(pr.groupBy()), core::qSymbols(n), pr.expr(m.det)};
+  if (opt.steps) addSteps(rep, x, m, dyn);
   addConstraint(rep, x, m);
   addCompletion(rep, x, m, comp);
   addReducedInertia(rep, x, m);

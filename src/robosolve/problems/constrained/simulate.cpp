@@ -95,7 +95,13 @@ MotionScan scanMotion(const NumericSystem& s, const QuinticProfile& p, double du
     MatrixXd AD(s.n, s.n);
     AD.topRows(s.k) = s.A(q, zero);
     AD.bottomRows(s.n - s.k) = s.D(q, zero);
-    const double d = std::fabs(AD.determinant());
+    const double signedDet = AD.determinant(), d = std::fabs(signedDet);
+    if (i > 0 && signedDet * scan.lastDet < 0) {  // det crossed zero between two samples: singular in between
+      scan.minAbsDet = 0;
+      scan.tMin = t;
+      scan.qMin = q;
+    }
+    scan.lastDet = signedDet;
     if (d < scan.minAbsDet) {
       scan.minAbsDet = d;
       scan.tMin = t;

@@ -42,7 +42,8 @@ std::optional<Eigen::VectorXd> solveConfiguration(const NumericSystem& s, double
 
 /// The motion y = y_d(t) on the constraint, followed by Newton continuation: min |det [A; D]| and where.
 struct MotionScan {
-  double minAbsDet = 0, tMin = 0;
+  double minAbsDet = 0, tMin = 0;  // 0 when det changes sign between two samples (tMin: the later one)
+  double lastDet = 0;
   Eigen::VectorXd qMin;
   bool leaves = false;       // no configuration at tFail
   double tFail = 0;
