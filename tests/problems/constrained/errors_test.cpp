@@ -11,8 +11,8 @@ using namespace robosolve;
 
 namespace {
 
-const std::string kRobot = R"("robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}],
-                                        "gravity": [0, -9.81]})";
+const std::string kRobot = R"J("robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}],
+                                        "gravity": [0, -9.81]})J";
 
 std::string errorOf(const std::string& body) {
   nlohmann::json j = nlohmann::json::parse("{\"problem\": \"constrained\", " + kRobot + ", " + body + "}");
@@ -28,64 +28,64 @@ std::string errorOf(const std::string& body) {
 }  // namespace
 
 TEST_CASE("constraint errors name the field: too many constraints, no robot for a line, q-free h", "[constrained]") {
-  CHECK(errorOf(R"("constraint": {"h": ["cos(q1)", "sin(q2)"]})") ==
+  CHECK(errorOf(R"J("constraint": {"h": ["cos(q1)", "sin(q2)"]})J") ==
         "constraint: 2 constraints on 2 joints leave no motion (k < n needed)");
-  CHECK(errorOf(R"("constraint": {"h": "a + b"})") == "constraint.h: this constraint does not depend on q (A has a zero row)");
-  CHECK(errorOf(R"("constraint": {"link": 3, "axis": "x"})") == "constraint.link: expected a link number from 1 to 2, got 3");
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "z"})") == "constraint.axis: expected \"x\" or \"y\", got \"z\"");
-  CHECK(errorOf(R"("constraint": {"h": "q1"})").find("constraint.h: ") == 0);
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x", "extra": 1})").find("constraint.extra") == 0);
-  nlohmann::json j = nlohmann::json::parse(R"({"problem": "constrained", "model": {"M": [["a", 0], [0, "b"]]},
-                                               "constraint": {"link": 2, "axis": "x"}})");
+  CHECK(errorOf(R"J("constraint": {"h": "a + b"})J") == "constraint.h: this constraint does not depend on q (A has a zero row)");
+  CHECK(errorOf(R"J("constraint": {"link": 3, "axis": "x"})J") == "constraint.link: expected a link number from 1 to 2, got 3");
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "z"})J") == "constraint.axis: expected \"x\" or \"y\", got \"z\"");
+  CHECK(errorOf(R"J("constraint": {"h": "q1"})J").find("constraint.h: ") == 0);
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x", "extra": 1})J").find("constraint.extra") == 0);
+  nlohmann::json j = nlohmann::json::parse(R"J({"problem": "constrained", "model": {"M": [["a", 0], [0, "b"]]},
+                                               "constraint": {"link": 2, "axis": "x"}})J");
   io::Node root(j, "");
   CHECK_THROWS_WITH(constrained::readConstrainedCase(root),
                     "constraint: a geometric constraint needs the case's \"robot\" (or give \"h\")");
 }
 
 TEST_CASE("a completion must have n - k rows and make [A; D] nonsingular", "[constrained]") {
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x"}, "completion": {"D": [[1, 0], [0, 1]]})") ==
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "completion": {"D": [[1, 0], [0, 1]]})J") ==
         "completion.D: expected 1 rows (n - k = 2 - 1), got 2");
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x"}, "completion": {"D": [1]})") ==
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "completion": {"D": [1]})J") ==
         "completion.D: expected 2 entries (one per joint), got 1");
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x"},
-                   "completion": {"D": ["-sin(q1) - sin(q1+q2)", "-sin(q1+q2)"]})") ==
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x"},
+                   "completion": {"D": ["-sin(q1) - sin(q1+q2)", "-sin(q1+q2)"]})J") ==
         "completion.D: det [A; D] = 0 identically: D does not complete A");
 }
 
 TEST_CASE("trajectory and lambda_d errors name the field", "[constrained]") {
-  const std::string guide = R"("constraint": {"link": 2, "axis": "x"}, )";
-  CHECK(errorOf(guide + R"("trajectory": {"type": "cubic", "axis": "y", "from": 1, "to": 1.2, "period": 1})") ==
+  const std::string guide = R"J("constraint": {"link": 2, "axis": "x"}, )J";
+  CHECK(errorOf(guide + R"J("trajectory": {"type": "cubic", "axis": "y", "from": 1, "to": 1.2, "period": 1})J") ==
         "trajectory.type: expected \"quintic-cycle\" or \"quintic\", got \"cubic\"");
-  CHECK(errorOf(guide + R"("trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "period": 1})") ==
+  CHECK(errorOf(guide + R"J("trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "period": 1})J") ==
         "trajectory.period: a \"quintic\" has a \"duration\"");
-  CHECK(errorOf(guide + R"("trajectory": {"type": "quintic", "axis": "q3", "from": 1, "to": 1.2, "duration": 1})") ==
+  CHECK(errorOf(guide + R"J("trajectory": {"type": "quintic", "axis": "q3", "from": 1, "to": 1.2, "duration": 1})J") ==
         "trajectory.axis: expected q1..q2, got \"q3\"");
-  CHECK(errorOf(guide + R"("lambda_d": [1, 2])") == "lambda_d: expected 1 entries (one per constraint), got 2");
-  CHECK(errorOf(guide + R"("simulate": {})") == "simulate: a simulation follows the \"trajectory\": give one");
+  CHECK(errorOf(guide + R"J("lambda_d": [1, 2])J") == "lambda_d: expected 1 entries (one per constraint), got 2");
+  CHECK(errorOf(guide + R"J("simulate": {})J") == "simulate: a simulation follows the \"trajectory\": give one");
 }
 
 TEST_CASE("a motion that leaves the workspace is reported with its time and configuration, not integrated", "[constrained]") {
-  const std::string e = errorOf(R"("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
-    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 2.5, "duration": 1}, "simulate": {})");
+  const std::string e = errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
+    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 2.5, "duration": 1}, "simulate": {})J");
   CHECK(e.find("the motion leaves the workspace at t = ") == 0);
   CHECK(e.find("last configuration q = (") != std::string::npos);
-  const std::string start = errorOf(R"("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
-    "trajectory": {"type": "quintic", "axis": "y", "from": 2.5, "to": 1, "duration": 1}, "simulate": {})");
+  const std::string start = errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
+    "trajectory": {"type": "quintic", "axis": "y", "from": 2.5, "to": 1, "duration": 1}, "simulate": {})J");
   CHECK(start.find("the start of the trajectory is outside the workspace") != std::string::npos);
 }
 
 TEST_CASE("a simulation with a parameter without a value lists the missing names", "[constrained]") {
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x", "value": "c0"}, "q": [0.5, 2.1],
-    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "duration": "T"}, "simulate": {})") ==
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x", "value": "c0"}, "q": [0.5, 2.1],
+    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "duration": "T"}, "simulate": {})J") ==
         "values: the motion needs a value for every parameter (missing: c0)");
-  CHECK(errorOf(R"("constraint": {"link": 2, "axis": "x"},
-    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "duration": 1}, "simulate": {})")
+  CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x"},
+    "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 1.2, "duration": 1}, "simulate": {})J")
             .find("simulate.q0: missing field") == 0);
 }
 
 TEST_CASE("the command line reports a bad constrained case in one line with exit status 1", "[constrained]") {
-  const std::string path = testing::tempCase("constrained_bad", R"({"problem": "constrained", "model": {"M": [["a", 0], [0, "b"]]},
-    "constraint": {"h": "cos(q1) + cos(q1+q2)"}, "completion": {"D": [0, 0]}})");
+  const std::string path = testing::tempCase("constrained_bad", R"J({"problem": "constrained", "model": {"M": [["a", 0], [0, "b"]]},
+    "constraint": {"h": "cos(q1) + cos(q1+q2)"}, "completion": {"D": [0, 0]}})J");
   auto r = testing::runRobosolve("constrained " + path);
   CHECK(r.status == 1);
   CHECK(r.err == path + ": completion.D: det [A; D] = 0 identically: D does not complete A\n");

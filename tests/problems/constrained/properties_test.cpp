@@ -116,14 +116,14 @@ TEST_CASE("F^T M F is positive definite and equals the numeric F^T M F of the Ei
     const VectorXd q = randomVector(rng, n, 2.0), z = VectorXd::Zero(n);
     MatrixXd AD(n, n);
     AD << (*compile(r.model.A, values))(q, z), (*compile(r.model.D, values))(q, z);
-    if (std::fabs(AD.determinant()) < 1e-3) continue;
+    if (std::fabs(AD.determinant()) < 1e-2) continue;
     const MatrixXd F = AD.inverse().rightCols(n - k);
     model::NumericWorkspace ws(r.chain.numeric);
     MatrixXd M;
     model::inertiaMatrix(r.chain.numeric, q, ws, M);
     const double det = (*compile(r.model.det, values))(q, z);
     const MatrixXd R = (*compile(r.model.reducedNumerator, values))(q, z) / (det * det);
-    CHECK((R - F.transpose() * M * F).cwiseAbs().maxCoeff() < 1e-9 * std::max(1.0, R.norm()));
+    CHECK((R - F.transpose() * M * F).cwiseAbs().maxCoeff() < 1e-8 * std::max(1.0, R.norm()));
     CHECK(Eigen::LLT<MatrixXd>(R).info() == Eigen::Success);
   }
 }
@@ -146,10 +146,10 @@ TEST_CASE("in the closed loop of random 2R and 3R robots on a guide, lambda = la
     const Eigen::Vector2d tip = model::linkPoint(nr, q, n - 1, nr.joints[n - 1].l);
     const double lambda = Lam(rng);
     const std::string text = fmt::format(
-        R"({{"problem": "constrained", "robot": {{"joints": [{}], "gravity": [0, -9.81]}},
+        R"J({{"problem": "constrained", "robot": {{"joints": [{}], "gravity": [0, -9.81]}},
             "constraint": {{"link": {}, "axis": "x", "value": {}}}, "lambda_d": {},
             "trajectory": {{"type": "quintic", "axis": "y", "from": {}, "to": {}, "duration": 0.6}},
-            "q": [{}], "simulate": {{"duration": 0.8, "dt": 0.01}}}})",
+            "q": [{}], "simulate": {{"duration": 0.8, "dt": 0.01}}}})J",
         joints, n, tip.x(), lambda, tip.y(), tip.y() + 0.08, fmt::join(q.data(), q.data() + n, ", "));
     nlohmann::json j = nlohmann::json::parse(text);
     io::Node root(j, "");

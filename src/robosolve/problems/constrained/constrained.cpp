@@ -513,7 +513,7 @@ struct Motion {
 Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const ConstrainedModel& m, const Tracked& t) {
   const std::string sec = "Motion along the trajectory";
   const core::Values values = simulationValues(c);
-  const std::string where = c.simulate ? c.simulate->path + ".values" : "values";
+  const std::string where = "values";
   Motion mo{numericSystem(c, m, t, values, where), numericProfile(*c.trajectory, values), {}, {}};
   const std::string spath = c.simulate ? c.simulate->path : "simulate";
   mo.spec.duration = c.simulate && c.simulate->duration ? numberOf(*c.simulate->duration, values, spath + ".duration", "the duration")
@@ -632,7 +632,10 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
       ConstrainedSimulation sim = addSimulation(rep, mo, c);
       if (!opt.csv.empty())
         out.files.push_back({opt.csv, simulationCsv(sim), fmt::format("simulated motion ({} samples)", sim.t.size())});
-      if (!opt.plot.empty()) out.files.push_back({opt.plot, motionPlotSvg(c, mo.system, sim, t.name), "plot"});
+      if (!opt.plot.empty()) {
+        auto picture = c.robot ? io::numericRobot(*c.robot, simulationValues(c)) : std::nullopt;
+        out.files.push_back({opt.plot, motionPlotSvg(c, picture, mo.system, sim, t.name), "plot"});
+      }
     }
   }
   out.report = std::move(rep);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/io/case.hpp"
 #include "robosolve/io/svg.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 
@@ -40,7 +41,7 @@ svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector
   c.axes({"t [s]", yLabel, title, 6, 5, true});
   std::vector<std::pair<svg::Style, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
-    svg::Style st{kColours[i % kColours.size()], 1.8, "none", i == 1 && names.size() == 2 && names[1].find("_d") != std::string::npos ? "6 4" : "", 1.0};
+    svg::Style st{kColours[i % kColours.size()], 1.8, "none", i == 1 && names.size() == 2 && names[1].find(",d") != std::string::npos ? "6 4" : "", 1.0};
     std::vector<Vector2d> pts;
     for (size_t k = 0; k < t.size(); ++k) pts.emplace_back(t[k], series[i][k]);
     c.polyline(pts, st);
@@ -72,8 +73,9 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
   cv.setView(-reach, reach, -reach, reach, {}, true);
   cv.axes({"x [m]", "y [m]", "the robot at t = 0, the constraint and the path", 6, 6, true});
   for (const auto& s : c.constraints) {
-    if (s.h || !s.value.info(GiNaC::info_flags::numeric)) continue;
-    const double v = GiNaC::ex_to<GiNaC::numeric>(s.value).to_double();
+    const auto value = io::number(s.value, c.common.values);
+    if (s.h || !value) continue;
+    const double v = *value;
     svg::Style guide{"#888888", 6, "none", "", 0.5};
     if (s.axis == 0) cv.line(v, -reach, v, reach, guide);
     else cv.line(-reach, v, reach, v, guide);
@@ -87,26 +89,24 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
 
 }  // namespace
 
-std::string motionPlotSvg(const ConstrainedCase& c, const NumericSystem& s, const ConstrainedSimulation& sim,
-                          const std::string& coordinate) {
+std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::NumericRobot>& robot, const NumericSystem& s,
+                          const ConstrainedSimulation& sim, const std::string& coordinate) {
   const int n = s.n, k = s.k;
   std::string body;
   double x0 = 0;
-  if (s.robot || c.robot) {
-    auto r = s.robot ? s.robot : std::optional<model::NumericRobot>();
-    if (r) {
-      body += placed(robotPanel(c, *r, sim), 0, 0);
-      x0 = 520;
-    }
+  if (robot) {
+    body += placed(robotPanel(c, *robot, sim), 0, 0);
+    x0 = 520;
   }
-  body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate, coordinate + "_d"}, coordinate + "_d(t) [left of Fig. 5]", coordinate), x0, 0);
+  body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate, coordinate + ",d"}, coordinate + ",d(t) (the exam's Fig. 5, left)", coordinate),
+                 x0, 0);
   std::vector<std::vector<double>> vd;
   std::vector<std::string> vn;
   for (int i = 0; i < n - k; ++i) {
     vd.push_back(component(sim.vdotD, i));
     vn.push_back(n - k == 1 ? "vdot_d" : fmt::format("vdot_d{}", i + 1));
   }
-  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) [right of Fig. 5]", "vdot_d"), x0 + 520, 0);
+  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) (Fig. 5, right)", "vdot_d"), x0 + 520, 0);
   std::vector<std::vector<double>> ls, ts;
   std::vector<std::string> ln, tn;
   for (int i = 0; i < k; ++i) {

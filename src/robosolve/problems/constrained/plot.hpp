@@ -8,7 +8,8 @@
 
 namespace robosolve::constrained {
 
-std::string motionPlotSvg(const ConstrainedCase& c, const NumericSystem& s, const ConstrainedSimulation& sim,
-                          const std::string& coordinate);
+/// `robot`: the numeric robot for the picture (absent: the time plots only).
+std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::NumericRobot>& robot, const NumericSystem& s,
+                          const ConstrainedSimulation& sim, const std::string& coordinate);
 
 }  // namespace robosolve::constrained
