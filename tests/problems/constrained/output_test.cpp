@@ -12,7 +12,7 @@ namespace {
 const std::string kSeed = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/ex4-constrained.json";
 }
 
-TEST_CASE("--csv writes t, q, qdot, qdd, tau, lambda, y_d, y for every sample, and the samples satisfy the checks",
+TEST_CASE("the CSV of --csv holds t, q, qdot, qdd, tau, lambda, y_d, y for every sample, and the samples satisfy the checks",
           "[constrained]") {
   const std::string csv = "/tmp/robosolve_constrained_" + std::to_string(::getpid()) + ".csv";
   auto r = testing::runRobosolve("constrained --csv " + csv + " " + kSeed);
@@ -40,7 +40,7 @@ TEST_CASE("--csv writes t, q, qdot, qdd, tau, lambda, y_d, y for every sample, a
   std::remove(csv.c_str());
 }
 
-TEST_CASE("--plot draws the robot with the guide and the time plots of p_d, vdot_d, lambda and tau", "[constrained]") {
+TEST_CASE("the SVG of --plot draws the robot with the guide and the time plots of p_d, vdot_d, lambda and tau", "[constrained]") {
   const std::string svg = "/tmp/robosolve_constrained_" + std::to_string(::getpid()) + ".svg";
   auto r = testing::runRobosolve("constrained --plot " + svg + " " + kSeed);
   REQUIRE(r.status == 0);
@@ -52,7 +52,7 @@ TEST_CASE("--plot draws the robot with the guide and the time plots of p_d, vdot
   std::remove(svg.c_str());
 }
 
-TEST_CASE("--simulate runs one period at dt = 1e-3 for a case without a simulate block", "[constrained]") {
+TEST_CASE("the flag --simulate runs one period at dt = 1e-3 for a case without a simulate block", "[constrained]") {
   const std::string path = testing::tempCase("constrained_nosim", R"J({"problem": "constrained",
     "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}], "gravity": [0, -9.81]},
     "constraint": {"link": 2, "axis": "x", "value": 0.2},

@@ -184,3 +184,17 @@ TEST_CASE("the exam's zero-force control keeps |lambda| < 1e-6 N and |p_y - p_y,
   CHECK(sim["samples"] == 2001);
   CHECK(n["min_abs_det"].get<double>() > 0.5);
 }
+
+TEST_CASE("--steps gives the derivation: dM/dq, [A; D], the drift, and the canonical det^2 F^T M F equal to the product form",
+          "[constrained][seed]") {
+  constrained::ConstrainedOptions opt;
+  opt.steps = true;
+  json out = solveText(testing::slurp(kSeed), opt);
+  json st = out["steps"];
+  REQUIRE(st["dM_dq"].size() == 2);
+  CHECK(same(st["dM_dq"][1][0][0], "-2*a2*sin(q2)"));
+  CHECK(same(st["AD"][1][0], "cos(q1) + cos(q1+q2)"));
+  CHECK(sameTimes(out["symbolic"]["reduced_inertia"], "sin(q2)^2", st["reduced_inertia_canonical"].get<std::string>()));
+  // det (E A_dot + F D_dot) qdot = -adj [A; D] [A_dot; D_dot] qdot, checked at a state
+  CHECK(same(st["drift"][0], "-(2*dq1*dq2 + dq1^2 + dq2^2 + dq1^2*cos(q2))"));
+}

@@ -28,7 +28,7 @@ namespace {
 
 const char* axisName(int axis) { return axis == 0 ? "x" : "y"; }
 
-std::string pointName(const model::Robot& robot, int link, const std::optional<ex>& at) {
+std::string pointName(int link, const std::optional<ex>& at) {
   if (!at) return fmt::format("the tip of link {}", link + 1);
   return fmt::format("the point at {} along link {}", io::formatText(*at), link + 1);
 }
@@ -38,10 +38,9 @@ model::PlanarVector pointOf(const model::Robot& robot, int link, const std::opti
 }
 
 // The dynamics: M, c (Christoffel), g from the model, or derived from the robot.
-problems::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M, std::string& gSource) {
+problems::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   if (!c.given) {
     M = model::sumMatrices(model::linkInertiaMatrices(*c.robot));
-    gSource = "robot";
     return problems::robotDynamics(*c.robot, M);
   }
   M = c.given->M;
@@ -115,7 +114,7 @@ std::vector<Row> knownRows(const ConstrainedCase& c) {
       TrigMatrix J = model::pointJacobian(pointOf(*c.robot, link, at), angles);
       std::vector<TrigPoly> r;
       for (int j = 0; j < n; ++j) r.push_back(J(axis, j));
-      rows.push_back({r, fmt::format("the velocity of {} along {}", pointName(*c.robot, link, at), axisName(axis))});
+      rows.push_back({r, fmt::format("the velocity of {} along {}", pointName(link, at), axisName(axis))});
     };
     for (const auto& s : c.constraints)
       if (!s.h) addPoint(s.link, s.at, 1 - s.axis);
@@ -219,7 +218,7 @@ Tracked trackedCoordinate(const ConstrainedCase& c) {
   out.Jy = jacobian({*out.y}, c.prismatic);
   out.Jydot = timeDerivative(out.Jy, c.prismatic);
   out.name = fmt::format("p_{}", axisName(t.axis));
-  out.description = fmt::format("the {} coordinate of {}", axisName(t.axis), pointName(*c.robot, link, at));
+  out.description = fmt::format("the {} coordinate of {}", axisName(t.axis), pointName(link, at));
   return out;
 }
 
@@ -252,7 +251,7 @@ void addConstraint(io::Report& rep, const Context& x, const ConstrainedModel& m)
   const std::string sec = "Constraint";
   std::vector<std::string> origin;
   for (const auto& s : x.c.constraints)
-    origin.push_back(s.h ? "given" : fmt::format("{} on the line {} = {}", pointName(*x.c.robot, s.link, s.at),
+    origin.push_back(s.h ? "given" : fmt::format("{} on the line {} = {}", pointName(s.link, s.at),
                                                  axisName(s.axis), io::formatText(s.value)));
   rep.add(sec, Item{"/h", "h(q)", x.pr.vector(m.h), false, core::join(origin, "; ")});
   rep.add(sec, Item{"/A", "A(q) = dh/dq", presentedMatrix(x, m.A), false, ""});
@@ -546,7 +545,7 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
   return mo;
 }
 
-ConstrainedSimulation addSimulation(io::Report& rep, const Motion& mo, const ConstrainedCase& c) {
+ConstrainedSimulation addSimulation(io::Report& rep, const Motion& mo) {
   const std::string sec = "Closed-loop simulation";
   ConstrainedSimulation sim;
   try {
@@ -575,7 +574,6 @@ ConstrainedSimulation addSimulation(io::Report& rep, const Motion& mo, const Con
   rep.add(sec, Item{"/checks/lambda_equals_lambda_d", "lambda = lambda_d (1e-6)",
                     Value::text(sim.maxLambdaError < 1e-6 * lscale ? "holds" : "fails"), false, ""});
   rep.add(sec, Item{"/checks/tracking", "|y - y_d| < 1e-6", Value::text(sim.maxTrackingError < 1e-6 ? "holds" : "fails"), false, ""});
-  (void)c;
   return sim;
 }
 
@@ -594,8 +592,7 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
   if (c.robot) problems::addRobotNotes(rep, *c.robot);
   if (c.given) rep.notes.push_back("the dynamic model is given as expressions" + std::string(c.robot ? "; the robot gives the geometry" : ""));
   TrigMatrix M;
-  std::string gSource;
-  problems::DynamicTerms dyn = dynamicsOf(c, M, gSource);
+  problems::DynamicTerms dyn = dynamicsOf(c, M);
   problems::addInertiaMatrix(rep, pr, ev, M);
   problems::addDynamicModel(rep, pr, ev, dyn);
   const std::vector<TrigPoly> h = constraintFunctions(c);
@@ -629,7 +626,7 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
     const bool wantSim = c.simulate || opt.simulate || !opt.plot.empty() || !opt.csv.empty();
     if (wantSim) {
       Motion mo = scanTrajectory(rep, c, m, t);
-      ConstrainedSimulation sim = addSimulation(rep, mo, c);
+      ConstrainedSimulation sim = addSimulation(rep, mo);
       if (!opt.csv.empty())
         out.files.push_back({opt.csv, simulationCsv(sim), fmt::format("simulated motion ({} samples)", sim.t.size())});
       if (!opt.plot.empty()) {

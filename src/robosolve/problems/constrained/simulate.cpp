@@ -179,6 +179,30 @@ class ClosedLoop {
   std::optional<model::NumericWorkspace> ws_;
 };
 
+// One sample of the closed loop and the running maxima of the checks.
+template <class Out>
+void addSample(ConstrainedSimulation& sim, const NumericSystem& s, const QuinticProfile::Sample& yd, double t,
+               const VectorXd& q, const VectorXd& qdot, const Out& out) {
+  const double y = s.trackedY(q);
+  const MatrixXd h = s.h(q, qdot);
+  const VectorXd vdot = s.D(q, qdot) * out.qdd + s.Ddot(q, qdot) * qdot;
+  sim.t.push_back(t);
+  sim.q.push_back(q);
+  sim.qdot.push_back(qdot);
+  sim.qdd.push_back(out.qdd);
+  sim.tau.push_back(out.tau);
+  sim.lambda.push_back(out.lambda);
+  sim.vdotD.push_back(out.vdotD);
+  sim.yd.push_back(yd.y);
+  sim.y.push_back(y);
+  sim.hmax.push_back(h.cwiseAbs().maxCoeff());
+  sim.maxAbsLambda = std::max(sim.maxAbsLambda, out.lambda.cwiseAbs().maxCoeff());
+  sim.maxLambdaError = std::max(sim.maxLambdaError, (out.lambda - s.lambdaD).cwiseAbs().maxCoeff());
+  sim.maxTrackingError = std::max(sim.maxTrackingError, std::fabs(y - yd.y));
+  sim.maxConstraintViolation = std::max(sim.maxConstraintViolation, sim.hmax.back());
+  sim.maxVdotError = std::max(sim.maxVdotError, (vdot - out.vdotD).cwiseAbs().maxCoeff());
+}
+
 void split(const State& x, int n, VectorXd& q, VectorXd& qdot) {
   for (int i = 0; i < n; ++i) {
     q[i] = x[i];
@@ -212,25 +236,7 @@ ConstrainedSimulation simulate(const NumericSystem& s, const QuinticProfile& p, 
     split(x, n, q, qdot);
     if (!q.allFinite() || !qdot.allFinite()) throw SimulationError(fmt::format("the state is not finite at t = {:.6g} s", t));
     loop.evaluate(t, segment, q, qdot, out);
-    const QuinticProfile::Sample yd = p.at(t, segment);
-    const double y = s.trackedY(q);
-    const MatrixXd h = s.h(q, qdot);
-    const VectorXd vdot = s.D(q, qdot) * out.qdd + s.Ddot(q, qdot) * qdot;
-    sim.t.push_back(t);
-    sim.q.push_back(q);
-    sim.qdot.push_back(qdot);
-    sim.qdd.push_back(out.qdd);
-    sim.tau.push_back(out.tau);
-    sim.lambda.push_back(out.lambda);
-    sim.vdotD.push_back(out.vdotD);
-    sim.yd.push_back(yd.y);
-    sim.y.push_back(y);
-    sim.hmax.push_back(h.cwiseAbs().maxCoeff());
-    sim.maxAbsLambda = std::max(sim.maxAbsLambda, out.lambda.cwiseAbs().maxCoeff());
-    sim.maxLambdaError = std::max(sim.maxLambdaError, (out.lambda - s.lambdaD).cwiseAbs().maxCoeff());
-    sim.maxTrackingError = std::max(sim.maxTrackingError, std::fabs(y - yd.y));
-    sim.maxConstraintViolation = std::max(sim.maxConstraintViolation, sim.hmax.back());
-    sim.maxVdotError = std::max(sim.maxVdotError, (vdot - out.vdotD).cwiseAbs().maxCoeff());
+    addSample(sim, s, p.at(t, segment), t, q, qdot, out);
   };
   State x(2 * static_cast<size_t>(n), 0.0);
   for (int i = 0; i < n; ++i) x[i] = q0[i];
