@@ -185,7 +185,7 @@ TEST_CASE("the exam's zero-force control keeps |lambda| < 1e-6 N and |p_y - p_y,
   CHECK(n["min_abs_det"].get<double>() > 0.5);
 }
 
-TEST_CASE("--steps gives the derivation: dM/dq, [A; D], the drift, and the canonical det^2 F^T M F equal to the product form",
+TEST_CASE("the derivation of --steps gives dM/dq, [A; D], the drift, and the canonical det^2 F^T M F equal to the product form",
           "[constrained][seed]") {
   constrained::ConstrainedOptions opt;
   opt.steps = true;
