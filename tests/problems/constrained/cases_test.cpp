@@ -1,0 +1,61 @@
+// The bundled constrained cases beyond the seed: each shows what its name says.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "robosolve/io/report.hpp"
+#include "robosolve/problems/constrained/constrained.hpp"
+#include "support/run.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+json solveCase(const std::string& name) {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/constrained/" + name));
+  io::Node root(j, "");
+  return io::toJson(constrained::solveConstrained(constrained::readConstrainedCase(root), {}).report);
+}
+}  // namespace
+
+TEST_CASE("on the guide x = 0.6 with lambda_d = 5 N the simulated reaction force is 5 N throughout", "[constrained]") {
+  json n = solveCase("2r-offset-guide-force.json")["numeric"];
+  CHECK(n["simulation"]["max_abs_lambda"].get<double>() == Approx(5).epsilon(1e-9));
+  CHECK(n["simulation"]["max_lambda_error"].get<double>() < 1e-6);
+  CHECK(n["simulation"]["max_tracking_error"].get<double>() < 1e-6);
+}
+
+TEST_CASE("on the horizontal guide v is the tip's velocity along x and vdot_d = p_x,d''", "[constrained]") {
+  json out = solveCase("2r-horizontal-guide.json");
+  CHECK(out["symbolic"]["v_meaning"] == "the velocity of the tip of link 2 along x");
+  CHECK(out["symbolic"]["vdot_d_profile"]["command"] == "p_x,d''(t)");
+  CHECK(out["numeric"]["simulation"]["max_abs_lambda"].get<double>() < 1e-6);
+}
+
+TEST_CASE("on the circle with D = (1, 0) v is the rate of joint 1 and the command is the general one", "[constrained]") {
+  json out = solveCase("2r-circle.json");
+  CHECK(out["symbolic"]["v_meaning"] == "dq1, the rate of joint 1");
+  CHECK(out["symbolic"]["vdot_d_profile"]["command"].get<std::string>().find("(J_y F)^#") == 0);
+  CHECK(out["numeric"]["simulation"]["max_tracking_error"].get<double>() < 1e-6);
+  CHECK(out["numeric"]["simulation"]["max_vdot_error"].get<double>() < 1e-6);
+}
+
+TEST_CASE("a 3R robot with two constraints has a scalar v; a 4R one a 2-dimensional v with a 2 x 2 reduced inertia",
+          "[constrained]") {
+  json three = solveCase("3r-line-orientation.json");
+  CHECK(three["symbolic"]["A"].size() == 2);
+  CHECK(three["symbolic"]["v"].size() == 1);
+  CHECK(three["numeric"]["simulation"]["max_constraint_violation"].get<double>() < 1e-9);
+  json four = solveCase("4r-line-orientation-2d.json");
+  CHECK(four["symbolic"]["v"].size() == 2);
+  CHECK(four["symbolic"]["v_meaning"].size() == 2);
+  const json& R = four["numeric"]["reduced_inertia"];
+  REQUIRE(R.size() == 2);
+  Eigen::Matrix2d m;
+  m << R[0][0].get<double>(), R[0][1].get<double>(), R[1][0].get<double>(), R[1][1].get<double>();
+  CHECK(Eigen::LLT<Eigen::Matrix2d>(m).info() == Eigen::Success);
+  CHECK(four["numeric"]["simulation"]["max_lambda_error"].get<double>() < 1e-6);
+}
