@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
 
 namespace robosolve::trajectory {
@@ -92,9 +93,9 @@ inertia::GivenModel readModelBlock(const io::Node& root) {
     // "joints" is optional here: a variable that appears outside cos/sin is a prismatic position
     nlohmann::json copy = mn.json();
     copy["joints"] = inferJointTypes(mn);
-    return inertia::readGivenModel(io::Node(copy, mn.path()));
+    return problems::readGivenModel(io::Node(copy, mn.path()));
   }
-  return inertia::readGivenModel(mn);
+  return problems::readGivenModel(mn);
 }
 
 // n scalars (or one for all joints); `nulls`: null entries allowed (no bound).
