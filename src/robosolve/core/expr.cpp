@@ -119,7 +119,7 @@ bool isReservedName(const std::string& name) {
 }
 
 bool isJointVariable(const std::string& name) {
-  static const std::regex re("^(q|dq|th|qd)[0-9]+$");
+  static const std::regex re("^(q|dq|ddq|dqr|ddqr|th|qd)[0-9]+$");
   return std::regex_match(name, re);
 }
 
@@ -134,6 +134,9 @@ const symbol& q(int i) { return indexed("q", "q_{{{}}}", i); }
 const symbol& dq(int i) { return indexed("dq", "\\dot{{q}}_{{{}}}", i); }
 const symbol& th(int i) { return indexed("th", "\\theta_{{{}}}", i); }
 const symbol& qd(int i) { return indexed("qd", "q_{{d,{}}}", i); }
+const symbol& ddq(int i) { return indexed("ddq", "\\ddot{{q}}_{{{}}}", i); }
+const symbol& dqr(int i) { return indexed("dqr", "\\dot{{q}}_{{r,{}}}", i); }
+const symbol& ddqr(int i) { return indexed("ddqr", "\\ddot{{q}}_{{r,{}}}", i); }
 
 static std::vector<symbol> symbols(int n, const symbol& (*f)(int)) {
   std::vector<symbol> out;

@@ -18,7 +18,8 @@ const symbol& sym(const std::string& name);
 
 /// Names SymPy reads as something else (Python keywords, E, I, S, N, O, Q): refused as symbols.
 bool isReservedName(const std::string& name);
-/// q3, dq1, th2, qd4: the names robosolve gives joint variables, rates, DH angles, desired values.
+/// q3, dq1, th2, qd4, ddq1, dqr2, ddqr3: the names robosolve gives joint variables, rates, DH angles,
+/// desired values, accelerations and reference rates/accelerations.
 bool isJointVariable(const std::string& name);
 
 /// Joint variable q_{i+1}, its rate dq_{i+1}, DH angle th_{i+1}, desired value qd_{i+1} (0-based i).
@@ -26,6 +27,10 @@ const symbol& q(int i);
 const symbol& dq(int i);
 const symbol& th(int i);
 const symbol& qd(int i);
+/// Acceleration ddq_{i+1}, reference rate dqr_{i+1} and reference acceleration ddqr_{i+1} (0-based i).
+const symbol& ddq(int i);
+const symbol& dqr(int i);
+const symbol& ddqr(int i);
 std::vector<symbol> qSymbols(int n);
 std::vector<symbol> dqSymbols(int n);
 std::vector<symbol> thSymbols(int n);

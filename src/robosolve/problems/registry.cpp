@@ -6,6 +6,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
+#include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 
 namespace robosolve::problems {
@@ -15,6 +16,7 @@ const std::vector<Kind*>& kinds() {
       &inertia::kind(),
       &tasks::kind(),
       &pdgain::kind(),
+      &regressor::kind(),
   };
   return all;
 }

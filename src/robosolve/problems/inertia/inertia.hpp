@@ -8,17 +8,12 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/kind.hpp"
 
 namespace robosolve::inertia {
 
-/// A model written as expressions in q1..qn instead of a robot: "model": {"M": [[...]], "g": [...],
-/// "joints": "RRP"}. Revolute variables may appear only inside cos/sin, prismatic ones polynomially.
-struct GivenModel {
-  core::TrigMatrix M;
-  std::optional<std::vector<core::TrigPoly>> g;
-  std::vector<bool> prismatic;
-};
+using problems::GivenModel;  // "model": {"M", "g", "joints"} (problems/given_model.hpp)
 
 struct InertiaCase {
   io::CaseCommon common;

@@ -1,0 +1,73 @@
+#include "robosolve/problems/given_model.hpp"
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+
+namespace robosolve::problems {
+
+using core::ex;
+
+namespace {
+
+// Revolute variables must sit inside cos/sin; prismatic ones are ordinary polynomial symbols.
+std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic) {
+  std::vector<core::symbol> vars;
+  for (size_t j = 0; j < prismatic.size(); ++j)
+    vars.push_back(prismatic[j] ? core::symbol("(no angle)") : core::q(static_cast<int>(j)));
+  return vars;
+}
+
+core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars) {
+  ex e = node.scalar();
+  for (const auto& s : core::freeSymbols(e)) {
+    const std::string& name = s.get_name();
+    bool ownQ = false;
+    for (int j = 0; j < static_cast<int>(vars.size()); ++j) ownQ = ownQ || s.is_equal(core::q(j));
+    if (core::isJointVariable(name) && !ownQ)
+      throw InputError(node.path(), name + " is not one of the model's joint variables q1..q" + std::to_string(vars.size()));
+  }
+  try {
+    return core::TrigPoly::fromEx(e, vars);
+  } catch (const std::domain_error& e) {
+    throw InputError(node.path(), e.what());
+  }
+}
+
+}  // namespace
+
+GivenModel readGivenModel(const io::Node& node) {
+  node.allowOnly({"M", "g", "joints"});
+  io::Node Mn = node.at("M");
+  auto rows = Mn.scalarMatrix();
+  const int n = static_cast<int>(rows.size());
+  if (static_cast<int>(rows[0].size()) != n)
+    throw InputError(Mn.path(), fmt::format("expected a square matrix, got {} x {}", n, rows[0].size()));
+  GivenModel g;
+  g.prismatic.assign(n, false);
+  if (auto j = node.find("joints")) {
+    std::string types = j->string();
+    if (static_cast<int>(types.size()) != n || types.find_first_not_of("RP") != std::string::npos)
+      throw InputError(j->path(), fmt::format("expected {} letters R or P (one per joint), got \"{}\"", n, types));
+    for (int k = 0; k < n; ++k) g.prismatic[k] = types[k] == 'P';
+  }
+  auto vars = angleVariables(g.prismatic);
+  g.M = core::TrigMatrix(n, n, n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) g.M(i, k) = readTrig(Mn.at(i).at(k), vars);
+  for (int i = 0; i < n; ++i)
+    for (int k = i + 1; k < n; ++k)
+      if (!(g.M(i, k) - g.M(k, i)).isZero())
+        throw InputError(Mn.path(), fmt::format("an inertia matrix is symmetric, but M[{0}][{1}] != M[{1}][{0}]", i, k));
+  if (auto gn = node.find("g")) {
+    gn->requireArray();
+    if (static_cast<int>(gn->size()) != n)
+      throw InputError(gn->path(), fmt::format("expected {} entries (one per joint), got {}", n, gn->size()));
+    std::vector<core::TrigPoly> gv;
+    for (int i = 0; i < n; ++i) gv.push_back(readTrig(gn->at(i), vars));
+    g.g = gv;
+  }
+  return g;
+}
+
+}  // namespace robosolve::problems

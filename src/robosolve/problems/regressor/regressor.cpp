@@ -1,0 +1,269 @@
+#include "robosolve/problems/regressor/regressor.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <regex>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
+#include "robosolve/problems/regressor/parametrization.hpp"
+#include "robosolve/problems/regressor/report.hpp"
+#include "robosolve/problems/regressor/torque.hpp"
+
+namespace robosolve::regressor {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+
+namespace {
+
+// A case-file parameter: any scalar but a joint variable.
+ex parameter(const io::Node& n) {
+  ex e = n.scalar();
+  for (const auto& s : core::freeSymbols(e))
+    if (core::isJointVariable(s.get_name())) throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
+  return e;
+}
+
+std::vector<ex> perJoint(const io::Node& node, int n) {
+  node.requireArray();
+  if (static_cast<int>(node.size()) != n)
+    throw InputError(node.path(), fmt::format("expected {} entries (one per joint), got {}", n, node.size()));
+  std::vector<ex> out;
+  for (int i = 0; i < n; ++i) out.push_back(parameter(node.at(i)));
+  return out;
+}
+
+Friction readFriction(const io::Node& node, int n) {
+  node.allowOnly({"viscous", "coulomb"});
+  Friction f;
+  if (auto v = node.find("viscous")) f.viscous = perJoint(*v, n);
+  if (auto v = node.find("coulomb")) f.coulomb = perJoint(*v, n);
+  return f;
+}
+
+std::vector<core::symbol> readKnown(const io::Node& node) {
+  node.requireArray();
+  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
+  std::vector<core::symbol> out;
+  for (size_t i = 0; i < node.size(); ++i) {
+    io::Node k = node.at(i);
+    std::string name = k.string();
+    if (!std::regex_match(name, ident) || name == "pi" || core::isReservedName(name))
+      throw InputError(k.path(), "\"" + name + "\" is not a symbol name");
+    if (core::isJointVariable(name)) throw InputError(k.path(), name + " is a joint variable, not a parameter");
+    out.push_back(core::sym(name));
+  }
+  return out;
+}
+
+Motion readMotion(const io::Node& node, int n) {
+  node.allowOnly({"q", "times"});
+  Motion m;
+  io::Node qn = node.at("q");
+  qn.requireArray();
+  if (static_cast<int>(qn.size()) != n)
+    throw InputError(qn.path(), fmt::format("expected {} entries (one per joint), got {}", n, qn.size()));
+  for (int i = 0; i < n; ++i) m.q.push_back(parameter(qn.at(i)));
+  io::Node tn = node.at("times");
+  tn.requireArray();
+  if (tn.size() == 0) throw InputError(tn.path(), "expected at least one time");
+  if (tn.size() > 1000) throw InputError(tn.path(), "at most 1000 times");
+  for (size_t i = 0; i < tn.size(); ++i) {
+    double t = tn.at(i).number();
+    if (!std::isfinite(t) || std::fabs(t) > 1e6) throw InputError(tn.at(i).path(), "expected a finite time (|t| <= 1e6)");
+    m.times.push_back(t);
+  }
+  return m;
+}
+
+}  // namespace
+
+RegressorCase readRegressorCase(const io::Node& root) {
+  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "qddot", "coordinates", "robot", "model",
+                  "friction", "known", "reference", "motion"});
+  RegressorCase c;
+  c.common = io::readCommon(root);
+  bool hasRobot = root.has("robot"), hasModel = root.has("model");
+  if (hasRobot == hasModel)
+    throw InputError(root.childPath(hasRobot ? "model" : "robot"),
+                     hasRobot ? "give either \"robot\" or \"model\", not both" : "missing field (or give a \"model\")");
+  if (hasRobot) {
+    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
+  } else {
+    if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
+    c.given = problems::readGivenModel(root.at("model"));
+  }
+  const int n = c.dof();
+  if (auto f = root.find("friction")) c.friction = readFriction(*f, n);
+  if (auto k = root.find("known")) c.known = readKnown(*k);
+  if (auto r = root.find("reference")) c.reference = r->boolean();
+  if (auto q = root.find("qddot")) {
+    c.qddot = q->scalars();
+    if (static_cast<int>(c.qddot->size()) != n)
+      throw InputError(q->path(), fmt::format("expected {} entries (one per joint), got {}", n, c.qddot->size()));
+  }
+  if (auto m = root.find("motion")) c.motion = readMotion(*m, n);
+  if (c.motion && c.reference) throw InputError(root.childPath("motion"), "a motion gives tau, not the Slotine-Li form (drop \"reference\")");
+  problems::checkJointVectors(c.common, n, root);
+  return c;
+}
+
+namespace {
+
+// Natural order of names: a2 < a10.
+bool naturalLess(const std::string& a, const std::string& b) {
+  auto split = [](const std::string& s) {
+    size_t k = s.size();
+    while (k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1]))) --k;
+    long num = k < s.size() ? std::stol(s.substr(k, 12)) : -1;
+    return std::make_pair(s.substr(0, k), num);
+  };
+  return split(a) < split(b);
+}
+
+std::set<ex, GiNaC::ex_is_less> symbolsOf(const std::vector<ex>& es) {
+  std::set<ex, GiNaC::ex_is_less> out;
+  for (const auto& e : es)
+    for (const auto& s : core::freeSymbols(e)) out.insert(s);
+  return out;
+}
+
+std::set<ex, GiNaC::ex_is_less> tauSymbols(const std::vector<TrigPoly>& tau) {
+  std::set<ex, GiNaC::ex_is_less> out;
+  for (const auto& t : tau)
+    for (const auto& [k, c] : t.terms())
+      for (const auto& s : core::freeSymbols(c))
+        if (!core::isJointVariable(s.get_name())) out.insert(s);
+  return out;
+}
+
+// The default known symbols: lengths, offsets and gravity of the robot (none for a given model).
+std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
+  std::vector<ex> es;
+  for (const auto& j : c.robot.joints) {
+    es.push_back(j.l);
+    es.push_back(j.offset);
+  }
+  if (c.robot.gravity) {
+    es.push_back((*c.robot.gravity)[0]);
+    es.push_back((*c.robot.gravity)[1]);
+  }
+  std::vector<core::symbol> out;
+  for (const auto& s : symbolsOf(es)) out.push_back(GiNaC::ex_to<core::symbol>(s));
+  return out;
+}
+
+// The unknowns of tau, ordered link by link (m, dc, dcy, I, then l, offset), then payload, friction, gravity.
+std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::vector<TrigPoly>& tau,
+                                const std::set<ex, GiNaC::ex_is_less>& known) {
+  auto inTau = tauSymbols(tau);
+  std::vector<Unknown> out;
+  std::set<ex, GiNaC::ex_is_less> seen;
+  auto add = [&](const ex& e, int group, bool inertia) {
+    std::vector<core::symbol> syms = core::freeSymbols(e);
+    std::sort(syms.begin(), syms.end(), [](const auto& a, const auto& b) { return naturalLess(a.get_name(), b.get_name()); });
+    for (const auto& s : syms) {
+      if (known.count(s) || !inTau.count(s) || seen.count(s)) continue;
+      seen.insert(s);
+      out.push_back(Unknown{s, group, static_cast<int>(out.size()), inertia});
+    }
+  };
+  const int n = c.dof();
+  for (int k = 0; k < static_cast<int>(c.robot.joints.size()); ++k) {
+    const auto& j = c.robot.joints[k];
+    add(j.m.value_or(0), k, false);
+    add(j.dc, k, false);
+    add(j.dcy, k, false);
+    add(j.I, k, true);
+    add(j.l, k, false);
+    add(j.offset, k, false);
+  }
+  if (c.robot.payload) {
+    add(c.robot.payload->I, n, true);
+    add(c.robot.payload->m, n, false);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!c.friction.viscous.empty()) add(c.friction.viscous[i], n + 1, false);
+    if (!c.friction.coulomb.empty()) add(c.friction.coulomb[i], n + 1, false);
+  }
+  if (c.robot.gravity) {
+    add((*c.robot.gravity)[0], n + 2, false);
+    add((*c.robot.gravity)[1], n + 2, false);
+  }
+  std::vector<ex> rest(inTau.begin(), inTau.end());  // a given model's coefficients, by name
+  std::sort(rest.begin(), rest.end(), [](const ex& a, const ex& b) {
+    return naturalLess(GiNaC::ex_to<core::symbol>(a).get_name(), GiNaC::ex_to<core::symbol>(b).get_name());
+  });
+  for (const auto& s : rest) add(s, n + 3, false);
+  return out;
+}
+
+}  // namespace
+
+Derived deriveRegressor(const RegressorCase& c) {
+  Derived d;
+  if (c.given) {
+    d.M = c.given->M;
+    d.prismatic = c.given->prismatic;
+    d.terms = problems::givenDynamics(d.M, d.prismatic, c.given->g);
+  } else {
+    d.M = model::sumMatrices(model::linkInertiaMatrices(c.robot));
+    d.prismatic = model::coefficientVariables(c.robot);
+    d.terms = problems::robotDynamics(c.robot, d.M);
+  }
+  d.tau = jointTorques(d.M, d.terms, c.friction, c.reference);
+  std::vector<core::symbol> known = c.known ? *c.known : defaultKnown(c);
+  std::set<ex, GiNaC::ex_is_less> knownSet(known.begin(), known.end());
+  if (c.known) {
+    auto inTau = tauSymbols(d.tau);
+    auto defs = symbolsOf([&] {
+      std::vector<ex> v;
+      for (const auto& [s, val] : c.common.values.map) v.push_back(val);
+      return v;
+    }());
+    for (size_t i = 0; i < known.size(); ++i)
+      if (!inTau.count(known[i]) && !defs.count(known[i]))
+        throw InputError(fmt::format("known[{}]", i), known[i].get_name() + " does not appear in the model");
+  }
+  for (const auto& s : known)
+    if (tauSymbols(d.tau).count(s)) d.known.push_back(s);
+  d.unknowns = unknownsOf(c, d.tau, knownSet);
+  try {
+    d.p = parametrize(d.tau, d.unknowns);
+  } catch (const std::domain_error& e) {
+    throw InputError(c.known ? "known" : (c.given ? "model" : "robot"),
+                     std::string(e.what()) + ": list it in \"known\" or give it a number");
+  }
+  return d;
+}
+
+problems::Solution solveRegressor(const RegressorCase& c, const RegressorOptions& opt) {
+  Derived d = deriveRegressor(c);
+  problems::Solution out;
+  out.report = regressorReport(c, d, opt);
+  return out;
+}
+
+namespace {
+std::vector<problems::Flag> regressorFlags(RegressorOptions& o) {
+  return {{"--steps", "show tau, the candidate monomials, the grouping, then Y and a", &o.steps, ""}};
+}
+}  // namespace
+
+problems::Kind& kind() {
+  static problems::KindOf<RegressorCase, RegressorOptions> k{
+      "regressor", "linear parametrization tau = Y a with a minimal set of dynamic coefficients", "docs/regressor.md",
+      readRegressorCase, solveRegressor, regressorFlags};
+  return k;
+}
+
+}  // namespace robosolve::regressor
