@@ -103,6 +103,12 @@ int coefficientRank(const regressor::Derived& d, int n, std::mt19937& rng) {
   return static_cast<int>(svd.rank());
 }
 
+// p equals the expression (rates in p's keys, in the expression's symbols: compared as expressions).
+bool sameAs(const TrigPoly& p, const std::string& text, int n) {
+  auto q = core::qSymbols(n);
+  return TrigPoly::fromEx((p.toEx(q) - P(text)).expand(), q).isZero();
+}
+
 bool free_of(const ex& e, const std::vector<core::symbol>& syms) {
   for (const auto& s : syms)
     if (e.has(s)) return false;
@@ -169,29 +175,28 @@ TEST_CASE("p equals the rank of tau's coefficient matrix over the monomials of t
     CHECK(coefficientRank(d, n, rng) == d.p.rank());
   }
   // and with friction and in the textbook 2R
-  auto c = readCase(R"({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
+  auto c = readCase(R"J({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
     {"l": "l2", "dc": "dc2", "m": "m2", "I": "I2"}], "gravity": [0, "-g0"], "payload": {"m": "mp", "I": "Ip"}},
-    "friction": {"viscous": ["fv1", "fv2"], "coulomb": ["fc1", "fc2"]}})");
+    "friction": {"viscous": ["fv1", "fv2"], "coulomb": ["fc1", "fc2"]}})J");
   regressor::Derived d = regressor::deriveRegressor(c);
   CHECK(d.p.rank() == 8);
   CHECK(coefficientRank(d, 2, rng) == 8);
 }
 
 TEST_CASE("the 2R under gravity has the four coefficients of the textbook reduction", "[regressor]") {
-  auto c = readCase(R"({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
-    {"l": "l2", "dc": "dc2", "m": "m2", "I": "I2"}], "gravity": [0, "-g0"]}})");
+  auto c = readCase(R"J({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
+    {"l": "l2", "dc": "dc2", "m": "m2", "I": "I2"}], "gravity": [0, "-g0"]}})J");
   regressor::Derived d = regressor::deriveRegressor(c);
   REQUIRE(d.p.rank() == 4);
   const char* a[] = {"I1 + m1*dc1^2 + m2*l1^2", "g0*(m1*dc1 + m2*l1)", "I2 + m2*dc2^2", "m2*dc2"};
   for (int b = 0; b < 4; ++b) CHECK((d.p.a[b] - P(a[b])).expand().is_zero());
-  auto q = core::qSymbols(2);
   const char* Y[2][4] = {{"ddq1", "cos(q1)", "ddq1 + ddq2",
                           "l1*(2*ddq1 + ddq2)*cos(q2) - l1*(2*dq1 + dq2)*dq2*sin(q2) + g0*cos(q1+q2)"},
                          {"0", "0", "ddq1 + ddq2", "l1*ddq1*cos(q2) + l1*dq1^2*sin(q2) + g0*cos(q1+q2)"}};
   for (int i = 0; i < 2; ++i)
     for (int b = 0; b < 4; ++b) {
       INFO("Y(" << i + 1 << "," << b + 1 << ")");
-      CHECK((d.p.Y[b][i] - TrigPoly::fromEx(P(Y[i][b]), q)).isZero());
+      CHECK(sameAs(d.p.Y[b][i], Y[i][b], 2));
     }
   CHECK(regressor::stackedRank(d.p, 6, *std::make_unique<std::mt19937>(1)) == 4);
 }
@@ -202,12 +207,11 @@ TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not
   auto c = readCase(text);
   regressor::Derived d = regressor::deriveRegressor(c);
   REQUIRE(d.p.rank() == 5);
-  auto q = core::qSymbols(2);
   const char* Y[2][5] = {{"ddq1", "(2*ddq1 + ddq2)*cos(q2) - (2*dq1 + dq2)*dq2*sin(q2)", "ddq2", "cos(q1)", "cos(q1+q2)"},
                          {"0", "ddq1*cos(q2) + dq1^2*sin(q2)", "ddq1 + ddq2", "0", "cos(q1+q2)"}};
   for (int b = 0; b < 5; ++b) {
     CHECK(d.p.a[b].is_equal(core::sym(fmt::format("a{}", b + 1))));
-    for (int i = 0; i < 2; ++i) CHECK((d.p.Y[b][i] - TrigPoly::fromEx(P(Y[i][b]), q)).isZero());
+    for (int i = 0; i < 2; ++i) CHECK(sameAs(d.p.Y[b][i], Y[i][b], 2));
   }
   json out = io::toJson(regressor::solveRegressor(c, {}).report);
   CHECK(out["symbolic"]["rank"] == 5);
@@ -221,19 +225,19 @@ TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not
   ex r = P(rel.substr(5));
   CHECK((r - P("g0*a2/l1")).normal().is_zero());
   // without the expressions, the note says what holds: minimal as given
-  json bare = solve(R"({"problem": "regressor", "model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"],
-    ["a3 + a2*cos(q2)", "a3"]], "g": ["a4*cos(q1) + a5*cos(q1+q2)", "a5*cos(q1+q2)"]}})");
+  json bare = solve(R"J({"problem": "regressor", "model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"],
+    ["a3 + a2*cos(q2)", "a3"]], "g": ["a4*cos(q1) + a5*cos(q1+q2)", "a5*cos(q1+q2)"]}})J");
   bool said = false;
   for (const auto& n : bare["notes"]) said = said || n.get<std::string>().find("minimal as given") != std::string::npos;
   CHECK(said);
 }
 
 TEST_CASE("the Slotine-Li regressor at qdot_r = qdot, qdd_r = qdd is the regressor of tau", "[regressor]") {
-  std::string robot = R"("robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"}, {"type": "P", "offset": "pi/2",
+  std::string robot = R"J("robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"}, {"type": "P", "offset": "pi/2",
     "dc": "dc2", "m": "m2", "I": "I2"}, {"l": "l3", "dc": "dc3", "dcy": "e3", "m": "m3", "I": "I3"}], "gravity": [0, "-g0"]},
-    "friction": {"viscous": ["fv1", "fv2", "fv3"], "coulomb": ["fc1", "fc2", "fc3"]})";
-  auto plain = regressor::deriveRegressor(readCase(R"({"problem": "regressor", )" + robot + "}"));
-  auto ref = regressor::deriveRegressor(readCase(R"({"problem": "regressor", "reference": true, )" + robot + "}"));
+    "friction": {"viscous": ["fv1", "fv2", "fv3"], "coulomb": ["fc1", "fc2", "fc3"]})J";
+  auto plain = regressor::deriveRegressor(readCase(R"J({"problem": "regressor", )J" + robot + "}"));
+  auto ref = regressor::deriveRegressor(readCase(R"J({"problem": "regressor", "reference": true, )J" + robot + "}"));
   CHECK(ref.p.rank() == plain.p.rank());
   GiNaC::exmap toActual;
   for (int i = 0; i < 3; ++i) {
@@ -288,10 +292,10 @@ TEST_CASE("numeric Y, a and tau at the case's state agree with the CAS-free mode
 }
 
 TEST_CASE("the torque along a motion is the numeric model's at q(t) and its derivatives", "[regressor]") {
-  json out = solve(R"({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
+  json out = solve(R"J({"problem": "regressor", "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"},
     {"l": "l2", "dc": "dc2", "m": "m2", "I": "I2"}], "gravity": [0, "-g0"]},
     "values": {"l1": 1, "l2": 0.5, "dc1": 0.4, "dc2": 0.2, "m1": 3, "m2": 2, "I1": 0.3, "I2": 0.1, "g0": 9.81},
-    "motion": {"q": ["t^2", "sin(t)"], "times": [0, 0.7]}})");
+    "motion": {"q": ["t^2", "sin(t)"], "times": [0, 0.7]}})J");
   model::NumericRobot r;
   r.joints = {{model::JointType::Revolute, 1.0, 0, 3, 0.4, 0, 0.3}, {model::JointType::Revolute, 0.5, 0, 2, 0.2, 0, 0.1}};
   r.gravity = {0, -9.81};
@@ -321,17 +325,18 @@ TEST_CASE("a symbol declared unknown that is not polynomial in tau, and bad fiel
     }
     return std::string("no error");
   };
-  std::string robot = R"("robot": {"joints": [{"l": "l1", "offset": "o1", "dc": "dc1", "m": "m1"}, {"l": "l2", "m": "m2"}]})";
-  CHECK(err(R"({"problem": "regressor", "known": ["l1", "l2"], )" + robot + "}").find("o1") != std::string::npos);
-  CHECK(err(R"({"problem": "regressor", "known": ["l9"], )" + robot + "}").find("known[0]") != std::string::npos);
-  CHECK(err(R"({"problem": "regressor", "friction": {"viscous": ["fv1"]}, )" + robot + "}").find("friction.viscous") !=
+  std::string robot = R"J("robot": {"joints": [{"l": "l1", "offset": "o1", "dc": "dc1", "m": "m1"}, {"l": "l2", "dc": "dc2", "m": "m2"}],
+    "gravity": [0, "-g0"]})J";
+  CHECK(err(R"J({"problem": "regressor", "known": ["l1", "g0"], )J" + robot + "}").find("o1") != std::string::npos);
+  CHECK(err(R"J({"problem": "regressor", "known": ["l9"], )J" + robot + "}").find("known[0]") != std::string::npos);
+  CHECK(err(R"J({"problem": "regressor", "friction": {"viscous": ["fv1"]}, )J" + robot + "}").find("friction.viscous") !=
         std::string::npos);
-  CHECK(err(R"({"problem": "regressor", "known": ["dq1"], )" + robot + "}").find("joint variable") != std::string::npos);
-  CHECK(err(R"({"problem": "regressor", "reference": true, "motion": {"q": ["t", "0"], "times": [0]}, )" + robot + "}")
+  CHECK(err(R"J({"problem": "regressor", "known": ["dq1"], )J" + robot + "}").find("joint variable") != std::string::npos);
+  CHECK(err(R"J({"problem": "regressor", "reference": true, "motion": {"q": ["t", "0"], "times": [0]}, )J" + robot + "}")
             .find("motion") != std::string::npos);
-  CHECK(err(R"({"problem": "regressor", "motion": {"q": ["t", "0"], "times": []}, )" + robot + "}").find("motion.times") !=
+  CHECK(err(R"J({"problem": "regressor", "motion": {"q": ["t", "0"], "times": []}, )J" + robot + "}").find("motion.times") !=
         std::string::npos);
-  auto r = testing::runRobosolve("regressor " + testing::tempCase("regressor_bad", R"({"problem": "regressor", "frictions": 1, )" +
+  auto r = testing::runRobosolve("regressor " + testing::tempCase("regressor_bad", R"J({"problem": "regressor", "frictions": 1, )J" +
                                                                                        robot + "}"));
   CHECK(r.status == 1);
   CHECK(r.err.find("frictions: unknown field") != std::string::npos);

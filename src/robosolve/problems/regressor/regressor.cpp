@@ -163,9 +163,8 @@ std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
 }
 
 // The unknowns of tau, ordered link by link (m, dc, dcy, I, then l, offset), then payload, friction, gravity.
-std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::vector<TrigPoly>& tau,
+std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC::ex_is_less>& inTau,
                                 const std::set<ex, GiNaC::ex_is_less>& known) {
-  auto inTau = tauSymbols(tau);
   std::vector<Unknown> out;
   std::set<ex, GiNaC::ex_is_less> seen;
   auto add = [&](const ex& e, int group, bool inertia) {
@@ -223,8 +222,8 @@ Derived deriveRegressor(const RegressorCase& c) {
   d.tau = jointTorques(d.M, d.terms, c.friction, c.reference);
   std::vector<core::symbol> known = c.known ? *c.known : defaultKnown(c);
   std::set<ex, GiNaC::ex_is_less> knownSet(known.begin(), known.end());
+  const auto inTau = tauSymbols(d.tau);
   if (c.known) {
-    auto inTau = tauSymbols(d.tau);
     auto defs = symbolsOf([&] {
       std::vector<ex> v;
       for (const auto& [s, val] : c.common.values.map) v.push_back(val);
@@ -235,8 +234,8 @@ Derived deriveRegressor(const RegressorCase& c) {
         throw InputError(fmt::format("known[{}]", i), known[i].get_name() + " does not appear in the model");
   }
   for (const auto& s : known)
-    if (tauSymbols(d.tau).count(s)) d.known.push_back(s);
-  d.unknowns = unknownsOf(c, d.tau, knownSet);
+    if (inTau.count(s)) d.known.push_back(s);
+  d.unknowns = unknownsOf(c, inTau, knownSet);
   try {
     d.p = parametrize(d.tau, d.unknowns);
   } catch (const std::domain_error& e) {

@@ -182,8 +182,7 @@ void addGivenMinimality(io::Report& rep, const RegressorCase& c, const Derived& 
   } catch (const std::domain_error& e) {
     throw InputError("values", std::string("the coefficients' expressions: ") + e.what());
   }
-  std::vector<core::symbol> knownPhys;
-  for (const auto& s : known) knownPhys.push_back(GiNaC::ex_to<core::symbol>(s));
+  std::vector<core::symbol> knownPhys = c.known ? *c.known : d.known;
   if (pp.rank() == d.p.rank()) {
     rep.notes.push_back(fmt::format("with the expressions of {} in \"values\" (known: {}), the {} given coefficients are minimal",
                                     names(defined), names(knownPhys), d.p.rank()));
@@ -277,7 +276,7 @@ AtState atState(const RegressorCase& c, const Derived& d, const GiNaC::exmap& m)
         Y(i, b) = *v;
       else
         all = false;
-      s.Ysym.push_back(v ? ex(*v) : GiNaC::evalf(e.subs(m, GiNaC::subs_options::no_pattern)).expand());
+      s.Ysym.push_back(e.subs(m, GiNaC::subs_options::no_pattern).expand());  // exact: pi/4, cos(5*pi/64)
     }
   if (all) s.Y = Y;
   Eigen::VectorXd a(p);
@@ -418,10 +417,12 @@ void addMotion(io::Report& rep, const RegressorCase& c, const Derived& d, const 
     for (int i = 0; i < n; ++i) {
       ex e = 0;
       for (int b = 0; b < p; ++b) e += s.Ysym[i * p + b] * A[b];
-      auto known = numberAt(d.p.known[i].toEx(core::qSymbols(n)), m);
-      tauk.push_back(GiNaC::evalf(e + (known ? ex(*known) : ex(0))).expand());
+      tauk.push_back((e + d.p.known[i].toEx(core::qSymbols(n)).subs(m, GiNaC::subs_options::no_pattern)).expand());
     }
-    rep.add(sec, Item{base + "/Y", "Y at " + label, Value::exprMatrix(n, p, s.Ysym), false, ""});
+    if (s.Y)
+      rep.add(sec, Item{base + "/Y", "Y at " + label, Value::numberMatrix(*s.Y), true, ""});
+    else
+      rep.add(sec, Item{base + "/Y", "Y at " + label, Value::exprMatrix(n, p, s.Ysym), false, ""});
     rep.add(sec, Item{base + "/tau", "tau = Y a at " + label, Value::exprVector(tauk), false, ""});
     if (s.tau)
       TAU.row(k) = s.tau->transpose();
