@@ -348,6 +348,7 @@ Parametrization parametrize(const std::vector<TrigPoly>& tau, const std::vector<
           if (R[s].is_zero()) continue;
           int b = cols.candidates[S[s]].coefficient;
           p.a[b] += R[s] * c.content * c.monomial;
+          c.contributions.emplace_back(b, normalForm(R[s] * c.content));
           if (c.coefficient < 0) {
             c.coefficient = b;
             c.factor = R[s] * c.content;
@@ -358,6 +359,7 @@ Parametrization parametrize(const std::vector<TrigPoly>& tau, const std::vector<
     if (!dependent) {
       c.coefficient = static_cast<int>(base.size());
       c.factor = c.content;
+      c.contributions.emplace_back(static_cast<int>(base.size()), c.content);
       p.a.push_back(c.content * c.monomial);
       p.Y.push_back(c.column);
       p.base.push_back(j);

@@ -40,8 +40,9 @@ struct Candidate {
   ex monomial;
   ex content = 1;                   // k_j
   std::vector<TrigPoly> column;     // N_j, one entry per joint
-  int coefficient = -1;             // index of the a_b it is merged into
-  ex factor = 1;                    // R_bj k_j: its contribution to a_b is factor * monomial
+  int coefficient = -1;             // index of the first a_b it is merged into
+  ex factor = 1;                    // R_bj k_j: its contribution to that a_b is factor * monomial
+  std::vector<std::pair<int, ex>> contributions;  // every (b, R_bj k_j)
 };
 
 struct Parametrization {

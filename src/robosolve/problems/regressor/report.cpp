@@ -455,15 +455,17 @@ void addSteps(io::Report& rep, const Derived& d, const Shown& sh) {
     std::vector<std::string> parts;
     for (size_t j = 0; j < p.candidates.size(); ++j) {
       const auto& c = p.candidates[j];
-      if (c.coefficient != b) continue;
-      std::string s = io::formatText(c.monomial);
-      if (static_cast<int>(j) == p.base[b]) s += " (base)";
-      if (!c.factor.is_equal(1)) s += " x " + io::formatText(c.factor);
-      parts.push_back(s);
+      for (const auto& [k, factor] : c.contributions) {
+        if (k != b) continue;
+        std::string s = io::formatText(c.monomial);
+        if (static_cast<int>(j) == p.base[b]) s += " (base)";
+        if (!factor.is_equal(1)) s += " x " + io::formatText(factor);
+        parts.push_back(s);
+      }
     }
     groups.push_back(fmt::format("a{} = {}: {}", b + 1, io::formatText(shownCoefficient(sh, p.a[b])), core::join(parts, ", ")));
   }
-  rep.add(sec, Item{"/steps/groups", "grouping (each column merged into the first base column it depends on)", Value::textList(groups),
+  rep.add(sec, Item{"/steps/groups", "grouping (each column N_j = sum_b R_bj N_b adds R_bj k_j mu_j to a_b)", Value::textList(groups),
                     false, ""});
 }
 
