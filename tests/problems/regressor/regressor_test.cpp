@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <random>
 
 #include <Eigen/LU>
@@ -341,4 +342,23 @@ TEST_CASE("a symbol declared unknown that is not polynomial in tau, and bad fiel
   CHECK(r.status == 1);
   CHECK(r.err.find("frictions: unknown field") != std::string::npos);
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+}
+
+TEST_CASE("every bundled regressor case prints as text and LaTeX with its derivation", "[regressor]") {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/regressor")) {
+    const std::string path = entry.path().string();
+    INFO(path);
+    for (const char* mode : {"", "--latex", "--json"}) {
+      auto r = testing::runRobosolve(std::string("regressor --steps ") + mode + " " + path);
+      CHECK(r.status == 0);
+      CHECK(r.err.empty());
+      if (std::string(mode) == "--json") {
+        json out = json::parse(r.out);
+        CHECK(out["steps"].contains("candidates"));
+        CHECK(out["steps"].contains("groups"));
+        CHECK(out["checks"]["identity"] == "holds");
+        CHECK(out["checks"]["rank"] == out["symbolic"]["rank"]);
+      }
+    }
+  }
 }

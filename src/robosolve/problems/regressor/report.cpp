@@ -115,13 +115,15 @@ void addParametrization(io::Report& rep, const RegressorCase& c, const Derived& 
   const int n = c.dof();
   const std::string sec = "Linear parametrization";
   const Parametrization& p = d.p;
-  rep.add(sec, Item{"/Y", c.reference ? "Y(q, qdot, qdot_r, qdd_r)" : "Y(q, qdot, qdd)", shownY(sh, p, n), false,
-                    fmt::format("{} x {}", n, p.rank())});
+  if (p.rank() == 0) rep.notes.push_back("tau depends on no unknown parameter: p = 0, no regressor");
+  if (p.rank() > 0)
+    rep.add(sec, Item{"/Y", c.reference ? "Y(q, qdot, qdot_r, qdd_r)" : "Y(q, qdot, qdd)", shownY(sh, p, n), false,
+                      fmt::format("{} x {}", n, p.rank())});
   std::vector<ex> a;
   for (const auto& x : p.a) a.push_back(shownCoefficient(sh, x));
-  rep.add(sec, Item{"/a", "a", Value::exprVector(a), false, "tau = Y a"});
+  if (p.rank() > 0) rep.add(sec, Item{"/a", "a", Value::exprVector(a), false, "tau = Y a"});
   std::vector<ex> params(p.parameters.begin(), p.parameters.end());
-  rep.add(sec, Item{"/parameters", "unknown parameters", Value::exprVector(params), false, ""});
+  if (!params.empty()) rep.add(sec, Item{"/parameters", "unknown parameters", Value::exprVector(params), false, ""});
   rep.add(sec, Item{"/rank", "p (number of dynamic coefficients)", Value::integer(p.rank()), false, ""});
   bool rest = false;
   for (const auto& t : p.known) rest = rest || !t.isZero();
@@ -340,7 +342,7 @@ std::optional<Eigen::VectorXd> numbersOf(const std::vector<ex>& v, const GiNaC::
 }
 
 void addState(io::Report& rep, const RegressorCase& c, const Derived& d, const Shown& sh) {
-  if (!c.common.q || c.reference) return;
+  if (!c.common.q || c.reference || d.p.rank() == 0) return;
   const int n = c.dof(), p = d.p.rank();
   std::vector<ex> zero(n, ex(0));
   std::vector<ex> q = *c.common.q, qd = c.common.qdot ? *c.common.qdot : zero, qdd = c.qddot ? *c.qddot : zero;
@@ -372,7 +374,7 @@ void addState(io::Report& rep, const RegressorCase& c, const Derived& d, const S
 
 // "motion": q(t) at the times, with qdot, qdd by differentiation; Y, tau there.
 void addMotion(io::Report& rep, const RegressorCase& c, const Derived& d, const Shown& sh) {
-  if (!c.motion) return;
+  if (!c.motion || d.p.rank() == 0) return;
   const int n = c.dof(), p = d.p.rank();
   const core::symbol& t = core::sym("t");
   for (const auto& s : d.p.parameters)
