@@ -159,6 +159,8 @@ std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
   }
   std::vector<core::symbol> out;
   for (const auto& s : symbolsOf(es)) out.push_back(GiNaC::ex_to<core::symbol>(s));
+  // by name: GiNaC's own order of symbols depends on addresses, so it changes from build to build
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return naturalLess(a.get_name(), b.get_name()); });
   return out;
 }
 

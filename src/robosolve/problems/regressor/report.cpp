@@ -86,13 +86,16 @@ std::vector<core::symbol> eliminated(const RegressorCase& c, const Derived& d) {
   for (const auto& v : c.friction.coulomb) es.push_back(v);
   std::vector<core::symbol> out;
   ExSet seen;
-  for (const auto& e : es)
-    for (const auto& s : core::freeSymbols(e))
+  for (const auto& e : es) {
+    auto syms = core::freeSymbols(e);  // by name: GiNaC's order changes from build to build
+    std::sort(syms.begin(), syms.end(), [](const auto& a, const auto& b) { return a.get_name() < b.get_name(); });
+    for (const auto& s : syms)
       if (!known.count(s) && !used.count(s) && seen.insert(s).second) {
         bool isKnown = false;
         for (const auto& k : (c.known ? *c.known : std::vector<core::symbol>{})) isKnown = isKnown || k.is_equal(s);
         if (!isKnown) out.push_back(s);
       }
+  }
   return out;
 }
 
