@@ -439,7 +439,12 @@ void addMotion(io::Report& rep, const RegressorCase& c, const Derived& d, const 
   rep.add(sec, Item{"/motion/q", "q(t) (one row per time)", Value::numberMatrix(Q), true, ""});
   rep.add(sec, Item{"/motion/qdot", "qdot(t)", Value::numberMatrix(QD), true, ""});
   rep.add(sec, Item{"/motion/qddot", "qdd(t)", Value::numberMatrix(QDD), true, ""});
-  if (tauNumeric) rep.add(sec, Item{"/motion/tau", "tau(t) (one row per time)", Value::numberMatrix(TAU), true, ""});
+  if (tauNumeric) {
+    Eigen::VectorXd a(p);
+    for (int b = 0; b < p; ++b) a[b] = numberAt(d.p.a[b], c.common.values.map).value_or(0.0);
+    rep.add(sec, Item{"/motion/a", "a", Value::numberVector(a), true, ""});
+    rep.add(sec, Item{"/motion/tau", "tau(t) (one row per time)", Value::numberMatrix(TAU), true, ""});
+  }
   (void)sh;
 }
 
