@@ -202,7 +202,7 @@ TEST_CASE("the 2R under gravity has the four coefficients of the textbook reduct
   CHECK(regressor::stackedRank(d.p, 6, *std::make_unique<std::mt19937>(1)) == 4);
 }
 
-TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not minimal once l1 and g0 are known",
+TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not minimal exactly when l1 and g0 are both known",
           "[regressor][seed]") {
   std::string text = testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/regressor/seed-ex4-model.json");
   auto c = readCase(text);
@@ -225,6 +225,17 @@ TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not
   CHECK(rel.find("a5 = ") == 0);
   ex r = P(rel.substr(5));
   CHECK((r - P("g0*a2/l1")).normal().is_zero());
+  // with l1 (or g0) unknown, a2 = l1 (m2 dc2 + mp l2) and a5 = g0 (m2 dc2 + mp l2) are independent: five are minimal
+  for (const char* known : {R"J(["l2", "g0"])J", R"J(["l1", "l2"])J"}) {
+    json j = json::parse(text);
+    j["known"] = json::parse(known);
+    json o = io::toJson(regressor::solveRegressor(regressor::readRegressorCase(io::Node(j, "")), {}).report);
+    INFO("known " << known);
+    CHECK(!o["symbolic"].contains("reduced"));
+    bool minimal = false;
+    for (const auto& n : o["notes"]) minimal = minimal || n.get<std::string>().find("the 5 given coefficients are minimal") != std::string::npos;
+    CHECK(minimal);
+  }
   // without the expressions, the note says what holds: minimal as given
   json bare = solve(R"J({"problem": "regressor", "model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"],
     ["a3 + a2*cos(q2)", "a3"]], "g": ["a4*cos(q1) + a5*cos(q1+q2)", "a5*cos(q1+q2)"]}})J");
