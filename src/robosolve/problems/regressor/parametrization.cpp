@@ -301,6 +301,40 @@ bool isJointSide(const ex& f) {
   return false;
 }
 
+namespace {
+
+// Exact R for a column the numeric solution x (over the base columns `base`) says is dependent: first on
+// the support of x, then (should that not give an identity) on every base column.
+std::pair<std::vector<int>, std::vector<ex>> dependency(const Columns& cols, int j, const std::vector<int>& base,
+                                                        const Eigen::VectorXd& x, const Eigen::MatrixXd& A) {
+  const double vn = A.col(j).norm();
+  std::vector<int> S;
+  for (size_t s = 0; s < base.size(); ++s)
+    if (std::fabs(x[s]) * A.col(base[s]).norm() > 1e-9 * vn) S.push_back(base[s]);
+  std::vector<ex> R;
+  if (exactCombination(cols, j, S, A, R)) return {S, R};
+  if (exactCombination(cols, j, base, A, R)) return {base, R};
+  throw std::runtime_error("the base-parameter reduction found no exact combination for the column of " +
+                           core::toString(cols.candidates[j].monomial));
+}
+
+// N_j = sum_s R_s N_{S_s}: mu_j contributes R_s k_j mu_j to the coefficient of each S_s.
+void mergeColumn(Candidate& c, const std::vector<int>& S, const std::vector<ex>& R, const std::vector<Candidate>& all,
+           Parametrization& p) {
+  for (size_t s = 0; s < S.size(); ++s) {
+    if (R[s].is_zero()) continue;
+    int b = all[S[s]].coefficient;
+    p.a[b] += R[s] * c.content * c.monomial;
+    c.contributions.emplace_back(b, normalForm(R[s] * c.content));
+    if (c.coefficient < 0) {
+      c.coefficient = b;
+      c.factor = R[s] * c.content;
+    }
+  }
+}
+
+}  // namespace
+
 Parametrization parametrize(const std::vector<TrigPoly>& tau, const std::vector<Unknown>& unknownList) {
   UnknownSet unknowns;
   for (const auto& u : unknownList) unknowns.emplace(u.s, &u);
@@ -321,53 +355,24 @@ Parametrization parametrize(const std::vector<TrigPoly>& tau, const std::vector<
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   for (int j = 0; j < P; ++j) {
     Candidate& c = cols.candidates[j];
-    const double vn = A.col(j).norm();
-    bool dependent = false;
     if (!base.empty()) {
       Eigen::VectorXd x = qr.solve(A.col(j));
-      if ((AB * x - A.col(j)).norm() <= 1e-8 * vn) {
-        std::vector<int> S, Sidx;
-        for (int s = 0; s < static_cast<int>(base.size()); ++s)
-          if (std::fabs(x[s]) * AB.col(s).norm() > 1e-9 * vn) {
-            S.push_back(base[s]);
-            Sidx.push_back(s);
-          }
-        std::vector<ex> R;
-        if (!exactCombination(cols, j, S, A, R)) {
-          S = base;
-          Sidx.clear();
-          for (int s = 0; s < static_cast<int>(base.size()); ++s) Sidx.push_back(s);
-          if (!exactCombination(cols, j, S, A, R))
-            throw std::runtime_error("the base-parameter reduction found no exact combination for the column of " +
-                                     core::toString(c.monomial));
-        }
-        dependent = true;
-        // N_j = sum_s R_s N_{S_s}: mu_j contributes R_s k_j mu_j to each a of S_s. A candidate merged into
-        // several coefficients is recorded with its first one; a itself holds every contribution.
-        for (size_t s = 0; s < S.size(); ++s) {
-          if (R[s].is_zero()) continue;
-          int b = cols.candidates[S[s]].coefficient;
-          p.a[b] += R[s] * c.content * c.monomial;
-          c.contributions.emplace_back(b, normalForm(R[s] * c.content));
-          if (c.coefficient < 0) {
-            c.coefficient = b;
-            c.factor = R[s] * c.content;
-          }
-        }
+      if ((AB * x - A.col(j)).norm() <= 1e-8 * A.col(j).norm()) {
+        auto [S, R] = dependency(cols, j, base, x, A);
+        mergeColumn(c, S, R, cols.candidates, p);
+        continue;
       }
     }
-    if (!dependent) {
-      c.coefficient = static_cast<int>(base.size());
-      c.factor = c.content;
-      c.contributions.emplace_back(static_cast<int>(base.size()), c.content);
-      p.a.push_back(c.content * c.monomial);
-      p.Y.push_back(c.column);
-      p.base.push_back(j);
-      base.push_back(j);
-      AB.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(base.size()));
-      AB.col(AB.cols() - 1) = A.col(j);
-      qr.compute(AB);
-    }
+    c.coefficient = static_cast<int>(base.size());
+    c.factor = c.content;
+    c.contributions.emplace_back(c.coefficient, c.content);
+    p.a.push_back(c.content * c.monomial);
+    p.Y.push_back(c.column);
+    p.base.push_back(j);
+    base.push_back(j);
+    AB.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(base.size()));
+    AB.col(AB.cols() - 1) = A.col(j);
+    qr.compute(AB);
   }
   for (auto& a : p.a) a = normalForm(a);
   for (const auto& u : unknownList) {
