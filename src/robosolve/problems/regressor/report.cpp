@@ -148,6 +148,60 @@ void addChecks(io::Report& rep, const RegressorCase& c, const Derived& d) {
                     fmt::format("{} states, {} x {}: {}", states, rows, p, r == p ? "full column rank, a is minimal" : "NOT full column rank")});
 }
 
+// tau with the coefficients replaced by their expressions, reduced in the symbols of those expressions.
+Parametrization physicalParametrization(const RegressorCase& c, const Derived& d, const GiNaC::exmap& defs, ExSet& phys) {
+  std::vector<TrigPoly> tauPhys;
+  for (const auto& t : d.tau) tauPhys.push_back(t.mapCoefficients([&](const ex& x) { return x.subs(defs).expand(); }));
+  ExSet known(d.known.begin(), d.known.end());
+  if (c.known)
+    for (const auto& k : *c.known) known.insert(k);
+  std::vector<core::symbol> syms;
+  for (const auto& t : tauPhys)
+    for (const auto& [k, x] : t.terms())
+      for (const auto& s : core::freeSymbols(x))
+        if (!core::isJointVariable(s.get_name()) && !known.count(s) && phys.insert(s).second) syms.push_back(s);
+  std::sort(syms.begin(), syms.end(), [](const auto& a, const auto& b) { return a.get_name() < b.get_name(); });
+  std::vector<Unknown> unknowns;
+  for (const auto& s : syms) unknowns.push_back(Unknown{s, 0, static_cast<int>(unknowns.size()), s.get_name()[0] == 'I'});
+  try {
+    return parametrize(tauPhys, unknowns);
+  } catch (const std::domain_error& e) {
+    throw InputError("values", std::string("the coefficients' expressions: ") + e.what());
+  }
+}
+
+// Given coefficients proportional in the physical parameters, a_j = r a_b (r free of them): a_j is dropped
+// and its column, times r, added to a_b's.
+struct Proportional {
+  std::vector<std::string> relations;
+  std::vector<std::vector<TrigPoly>> Y;
+  std::vector<bool> dropped;
+};
+
+Proportional proportionalReduction(const Derived& d, const GiNaC::exmap& defs, const ExSet& phys, int n) {
+  Proportional out{{}, d.p.Y, std::vector<bool>(d.p.a.size(), false)};
+  const std::vector<ex>& a = d.p.a;
+  for (size_t j = 0; j < a.size(); ++j)
+    for (size_t b = 0; b < j && !out.dropped[j]; ++b) {
+      if (out.dropped[b]) continue;
+      ex ab = a[b].subs(defs).expand(), aj = a[j].subs(defs).expand();
+      if (ab.is_zero()) continue;
+      ex r = GiNaC::normal(aj / ab);
+      bool free = true;
+      for (const auto& s : phys) free = free && !r.has(s);
+      if (!free) continue;
+      out.dropped[j] = true;
+      out.relations.push_back(io::formatText(a[j]) + " = " + io::formatText(GiNaC::normal(r * a[b])));
+      for (int i = 0; i < n; ++i) {
+        TrigPoly::Builder bld(n);
+        bld.add(out.Y[b][i]);
+        bld.add(out.Y[j][i], r);
+        out.Y[b][i] = bld.build();
+      }
+    }
+  return out;
+}
+
 // A given model whose coefficients have expressions in "values": is it minimal in those parameters?
 void addGivenMinimality(io::Report& rep, const RegressorCase& c, const Derived& d, const Shown& sh) {
   GiNaC::exmap defs;
@@ -159,89 +213,41 @@ void addGivenMinimality(io::Report& rep, const RegressorCase& c, const Derived& 
       defined.push_back(s);
     }
   }
-  const std::string sec = "Minimality of the given coefficients";
   if (defs.empty()) {
     rep.notes.push_back(fmt::format("the given coefficients are taken as independent: Y has full column rank {}, so they are "
                                     "minimal as given; whether they are minimal in physical parameters depends on their "
                                     "expressions (give them in \"values\" to check)", d.p.rank()));
     return;
   }
-  // tau in the parameters of the definitions.
-  std::vector<TrigPoly> tauPhys;
-  for (const auto& t : d.tau) tauPhys.push_back(t.mapCoefficients([&](const ex& x) { return x.subs(defs).expand(); }));
-  ExSet known(d.known.begin(), d.known.end());
-  if (c.known)
-    for (const auto& k : *c.known) known.insert(k);
-  std::vector<core::symbol> physSyms;
-  ExSet seen;
-  for (const auto& t : tauPhys)
-    for (const auto& [k, x] : t.terms())
-      for (const auto& s : core::freeSymbols(x))
-        if (!core::isJointVariable(s.get_name()) && !known.count(s) && seen.insert(s).second) physSyms.push_back(s);
-  std::sort(physSyms.begin(), physSyms.end(), [](const auto& a, const auto& b) { return a.get_name() < b.get_name(); });
-  std::vector<Unknown> phys;
-  for (const auto& s : physSyms) phys.push_back(Unknown{s, 0, static_cast<int>(phys.size()), s.get_name()[0] == 'I'});
-  Parametrization pp;
-  try {
-    pp = parametrize(tauPhys, phys);
-  } catch (const std::domain_error& e) {
-    throw InputError("values", std::string("the coefficients' expressions: ") + e.what());
-  }
-  std::vector<core::symbol> knownPhys = c.known ? *c.known : d.known;
+  ExSet phys;
+  Parametrization pp = physicalParametrization(c, d, defs, phys);
+  const std::vector<core::symbol> known = c.known ? *c.known : d.known;
   if (pp.rank() == d.p.rank()) {
     rep.notes.push_back(fmt::format("with the expressions of {} in \"values\" (known: {}), the {} given coefficients are minimal",
-                                    names(defined), names(knownPhys), d.p.rank()));
+                                    names(defined), names(known), d.p.rank()));
     return;
   }
-  // Proportional coefficients a_j = r a_b (r free of the physical unknowns): the reduction.
-  std::vector<std::string> relations;
   const int n = c.dof();
-  std::vector<std::vector<TrigPoly>> Y = d.p.Y;
-  std::vector<ex> a = d.p.a;
-  std::vector<bool> dropped(a.size(), false);
-  ExSet physSet(physSyms.begin(), physSyms.end());
-  for (size_t j = 0; j < a.size(); ++j)
-    for (size_t b = 0; b < j && !dropped[j]; ++b) {
-      if (dropped[b]) continue;
-      ex ab = a[b].subs(defs).expand(), aj = a[j].subs(defs).expand();
-      if (ab.is_zero()) continue;
-      ex r = GiNaC::normal(aj / ab);
-      bool free = true;
-      for (const auto& s : physSet) free = free && !r.has(s);
-      if (!free) continue;
-      dropped[j] = true;
-      relations.push_back(io::formatText(a[j]) + " = " + io::formatText(GiNaC::normal(r * a[b])));
-      for (int i = 0; i < n; ++i) {
-        TrigPoly::Builder bld(n);
-        bld.add(Y[b][i]);
-        bld.add(Y[j][i], r);
-        Y[b][i] = bld.build();
-      }
-    }
+  const std::string sec = "Minimality of the given coefficients";
+  Proportional red = proportionalReduction(d, defs, phys, n);
   rep.notes.push_back(fmt::format("the {} given coefficients are NOT minimal: with the expressions of {} in \"values\" and {} known, "
-                                  "tau needs only {}{}", d.p.rank(), names(defined), names(knownPhys), pp.rank(),
-                                  relations.empty() ? "" : " (" + core::join(relations, "; ") + ")"));
-  rep.add(sec, Item{"/reduced/relations", "relations among the given coefficients", Value::textList(relations), false, ""});
+                                  "tau needs only {}{}", d.p.rank(), names(defined), names(known), pp.rank(),
+                                  red.relations.empty() ? "" : " (" + core::join(red.relations, "; ") + ")"));
+  rep.add(sec, Item{"/reduced/relations", "relations among the given coefficients", Value::textList(red.relations), false, ""});
   std::vector<ex> cells, kept;
-  int p = 0;
-  for (size_t b = 0; b < a.size(); ++b)
-    if (!dropped[b]) {
-      kept.push_back(a[b]);
-      ++p;
-    }
-  if (p == pp.rank()) {
+  for (size_t b = 0; b < d.p.a.size(); ++b)
+    if (!red.dropped[b]) kept.push_back(d.p.a[b]);
+  const int p = static_cast<int>(kept.size());
+  if (p == pp.rank()) {  // the proportionalities explain the whole reduction
     for (int i = 0; i < n; ++i)
-      for (size_t b = 0; b < a.size(); ++b)
-        if (!dropped[b]) cells.push_back(sh.pr.expr(Y[b][i]));
+      for (size_t b = 0; b < d.p.a.size(); ++b)
+        if (!red.dropped[b]) cells.push_back(sh.pr.expr(red.Y[b][i]));
     rep.add(sec, Item{"/reduced/Y", "Y (minimal, in the given coefficients)", Value::exprMatrix(n, p, cells), false, ""});
     rep.add(sec, Item{"/reduced/a", "a (minimal)", Value::exprVector(kept), false, ""});
   }
-  // The minimal parametrization in the physical parameters themselves.
-  std::vector<ex> physCells, physA;
-  for (int i = 0; i < n; ++i)
-    for (int b = 0; b < pp.rank(); ++b) physCells.push_back(sh.pr.expr(pp.Y[b][i]));
+  rep.add(sec, Item{"/reduced/Y_physical", "Y (minimal, physical parameters)", shownY(sh, pp, n), false, ""});
+  std::vector<ex> physA;
   for (const auto& x : pp.a) physA.push_back(shownCoefficient(sh, x));
-  rep.add(sec, Item{"/reduced/Y_physical", "Y (minimal, physical parameters)", Value::exprMatrix(n, pp.rank(), physCells), false, ""});
   rep.add(sec, Item{"/reduced/a_physical", "a (minimal, physical parameters)", Value::exprVector(physA), false, ""});
 }
 
