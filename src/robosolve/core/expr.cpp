@@ -125,6 +125,9 @@ const symbol& q(int i) { return indexed("q", "q_{{{}}}", i); }
 const symbol& dq(int i) { return indexed("dq", "\\dot{{q}}_{{{}}}", i); }
 const symbol& th(int i) { return indexed("th", "\\theta_{{{}}}", i); }
 const symbol& qd(int i) { return indexed("qd", "q_{{d,{}}}", i); }
+const symbol& ddq(int i) { return indexed("ddq", "\\ddot{{q}}_{{{}}}", i); }
+const symbol& dqr(int i) { return indexed("dqr", "\\dot{{q}}_{{r,{}}}", i); }
+const symbol& ddqr(int i) { return indexed("ddqr", "\\ddot{{q}}_{{r,{}}}", i); }
 
 static std::vector<symbol> symbols(int n, const symbol& (*f)(int)) {
   std::vector<symbol> out;

@@ -24,6 +24,10 @@ const symbol& q(int i);
 const symbol& dq(int i);
 const symbol& th(int i);
 const symbol& qd(int i);
+/// Acceleration ddq_{i+1}, reference rate dqr_{i+1} and reference acceleration ddqr_{i+1} (0-based i).
+const symbol& ddq(int i);
+const symbol& dqr(int i);
+const symbol& ddqr(int i);
 std::vector<symbol> qSymbols(int n);
 std::vector<symbol> dqSymbols(int n);
 std::vector<symbol> thSymbols(int n);

@@ -7,6 +7,7 @@
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
+#include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
 
@@ -18,6 +19,7 @@ const std::vector<Kind*>& kinds() {
       &tasks::kind(),
       &pdgain::kind(),
       &constrained::kind(),
+      &regressor::kind(),
       &trajectory::kind(),
   };
   return all;
