@@ -71,6 +71,12 @@ Value Value::text(const std::string& s) {
   v.texts = {s};
   return v;
 }
+Value Value::boolean(bool b) {
+  Value v;
+  v.kind = Kind::Boolean;
+  v.numbers = Eigen::MatrixXd::Constant(1, 1, b ? 1.0 : 0.0);
+  return v;
+}
 Value Value::textList(const std::vector<std::string>& items) {
   Value v;
   v.kind = Kind::Text;
@@ -208,6 +214,8 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt) : textOf(e, nt));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
+  } else if (v.kind == Value::Kind::Boolean) {
+    cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
   } else {
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
@@ -288,6 +296,8 @@ nlohmann::json jsonValue(const Value& v) {
         return static_cast<long>(v.numbers(i, j));
       case Value::Kind::Text:
         return v.texts[i * v.cols + j];
+      case Value::Kind::Boolean:
+        return v.numbers(i, j) != 0;
     }
     return nullptr;
   };

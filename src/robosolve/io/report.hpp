@@ -15,7 +15,7 @@ using core::ex;
 
 /// A scalar, vector or matrix of expressions or numbers, or text.
 struct Value {
-  enum class Kind { Expr, Number, Integer, Text };
+  enum class Kind { Expr, Number, Integer, Text, Boolean };  // Boolean: JSON true/false
   enum class Shape { Scalar, Vector, Matrix, List };
   Kind kind = Kind::Expr;
   Shape shape = Shape::Scalar;
@@ -33,6 +33,7 @@ struct Value {
   static Value numberMatrix(const Eigen::MatrixXd& m, bool symmetric = false);
   static Value integer(long k);
   static Value text(const std::string& s);
+  static Value boolean(bool b);
   static Value textList(const std::vector<std::string>& items);
 };
 

@@ -4,6 +4,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/problems/acceleration/acceleration.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
@@ -15,6 +16,7 @@ const std::vector<Kind*>& kinds() {
       &inertia::kind(),
       &tasks::kind(),
       &pdgain::kind(),
+      &acceleration::kind(),
   };
   return all;
 }

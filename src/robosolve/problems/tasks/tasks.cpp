@@ -19,6 +19,8 @@
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
+#include "robosolve/problems/tasks/reading.hpp"
+#include "robosolve/problems/tasks/redundancy_report.hpp"
 
 namespace robosolve::tasks {
 
@@ -33,6 +35,8 @@ namespace {
 std::string sub(const std::string& stem, const std::string& name) {
   return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
 }
+
+}  // namespace
 
 std::string symbolList(const ex& e) {
   std::vector<std::string> names;
@@ -99,9 +103,14 @@ Eigen::MatrixXd readWeights(const Node& w, const core::Values& values, int n) {
   return W;
 }
 
-TaskSpec readTask(const Node& t, const TasksCase& c) {
+TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
   t.requireObject();
-  t.allowOnly({"name", "v", "link", "at", "J", "angle"});
+  const bool acc = level == Level::Acceleration;
+  const std::string vKey = acc ? "a" : "v";
+  if (acc)
+    t.allowOnly({"name", "a", "link", "at", "axis", "J", "Jdot", "angle"});
+  else
+    t.allowOnly({"name", "v", "link", "at", "axis", "J", "angle"});
   TaskSpec task;
   task.path = t.path();
   Node nameNode = t.at("name");
@@ -120,8 +129,16 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
     throw InputError(t.childPath(given[1]), fmt::format("give only one of \"link\", \"angle\" and \"J\" (this task already has \"{}\")",
                                                         given[0]));
   if (t.has("at") && given[0] != "link") throw InputError(t.childPath("at"), "\"at\" is the distance along a \"link\"");
+  if (t.has("axis") && given[0] != "link")
+    throw InputError(t.childPath("axis"), "\"axis\" selects one coordinate of a \"link\" point");
+  if (t.has("Jdot") && given[0] != "J") throw InputError(t.childPath("Jdot"), "\"Jdot\" is given with an explicit \"J\"");
+  if (auto ax = t.find("axis")) {
+    const std::string a = ax->string();
+    if (a != "x" && a != "y") throw InputError(ax->path(), "expected \"x\" or \"y\", got " + ax->json().dump());
+    task.axis = a == "x" ? 0 : 1;
+  }
 
-  Node vNode = t.at("v");
+  Node vNode = t.at(vKey);
   task.v = numberVector(vNode, c.common.values);
   if (given[0] == "J") {
     task.kind = TaskKind::Explicit;
@@ -132,6 +149,12 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
       throw InputError(jn.path(), fmt::format("expected {} columns (one per joint), got {}", c.dof, cols));
     if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
       throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
+    if (auto jd = t.find("Jdot")) {
+      task.Jdot = jd->scalarMatrix();
+      if (task.Jdot.size() != task.J.size() || task.Jdot.front().size() != task.J.front().size())
+        throw InputError(jd->path(), fmt::format("expected a {} x {} matrix (the shape of J), got {} x {}", task.J.size(),
+                                                 task.J.front().size(), task.Jdot.size(), task.Jdot.front().size()));
+    }
     return task;
   }
 
@@ -151,19 +174,41 @@ TaskSpec readTask(const Node& t, const TasksCase& c) {
       numberWithValues(*at, c.common.values);  // a distance: numeric once the values are in
       task.at = at->scalar();
     }
-    if (task.v.size() != 2)
-      throw InputError(vNode.path(), fmt::format("expected 2 entries (the point's velocity in the base frame), got {}", task.v.size()));
+    const int rows = task.axis ? 1 : 2;
+    const char* what = acc ? "acceleration" : "velocity";
+    if (task.v.size() != rows)
+      throw InputError(vNode.path(), task.axis ? fmt::format("expected 1 entry (the {} {} of the point), got {}",
+                                                             *task.axis == 0 ? "x" : "y", what, task.v.size())
+                                               : fmt::format("expected 2 entries (the point's {} in the base frame), got {}",
+                                                             what, task.v.size()));
   } else if (task.v.size() != 1) {
-    throw InputError(vNode.path(), fmt::format("expected 1 entry (the angular velocity of link {}), got {}", k, task.v.size()));
+    throw InputError(vNode.path(), fmt::format("expected 1 entry (the angular {} of link {}), got {}",
+                                               acc ? "acceleration" : "velocity", k, task.v.size()));
   }
   return task;
 }
 
+std::vector<TaskSpec> readTaskList(const Node& tn, const TasksCase& c, Level level) {
+  tn.requireArray();
+  if (tn.size() == 0) throw InputError(tn.path(), "expected at least one task");
+  std::map<std::string, std::string> seen;  // name -> path
+  std::vector<TaskSpec> out;
+  for (std::size_t i = 0; i < tn.size(); ++i) {
+    TaskSpec t = readTask(tn.at(i), c, level);
+    if (auto it = seen.find(t.name); it != seen.end())
+      throw InputError(t.path + ".name", fmt::format("task '{}' is given twice (also {})", t.name, it->second));
+    seen[t.name] = t.path;
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 std::string describeTask(const TaskSpec& t) {
+  const std::string coord = t.axis ? (*t.axis == 0 ? "x coordinate of the " : "y coordinate of the ") : "";
   switch (t.kind) {
     case TaskKind::LinkPoint:
-      if (!t.at) return fmt::format("tip of link {}", t.link + 1);
-      return fmt::format("point of link {} at {} from joint {}", t.link + 1, io::formatText(*t.at), t.link + 1);
+      if (!t.at) return fmt::format("{}tip of link {}", coord, t.link + 1);
+      return fmt::format("{}point of link {} at {} from joint {}", coord, t.link + 1, io::formatText(*t.at), t.link + 1);
     case TaskKind::LinkAngle:
       return fmt::format("angle phi_{} of link {}", t.link + 1, t.link + 1);
     case TaskKind::Explicit:
@@ -171,6 +216,8 @@ std::string describeTask(const TaskSpec& t) {
   }
   return "";
 }
+
+namespace {
 
 /// J_e for one task, J_{b+c} for a level of several.
 std::string levelLabel(const std::string& stem, const std::vector<std::string>& names) {
@@ -228,6 +275,8 @@ std::string solutionTag(std::size_t i, std::size_t count) {
   return std::to_string(i + 1);
 }
 
+}  // namespace
+
 /// q_i -> the case's (exact) configuration, every symbol -> its value.
 GiNaC::exmap atQ(const TasksCase& c) {
   GiNaC::exmap m = c.common.values.map;
@@ -252,6 +301,8 @@ double evaluate(const ex& e, const GiNaC::exmap& at, const std::string& where, c
                               (missing.empty() ? "" : ": no value for " + missing + " (give it in \"values\")"));
 }
 
+namespace {
+
 Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& J, const GiNaC::exmap& at) {
   Eigen::MatrixXd out(J.rows, J.cols);
   for (int i = 0; i < J.rows; ++i)
@@ -269,7 +320,7 @@ Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& 
 // ------------------------------------------------------------------------------------------- reading
 TasksCase readTasksCase(const Node& root) {
   root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
-                  "weights", "tolerance"});
+                  "weights", "tolerance", "redundancy"});
   TasksCase c;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
@@ -294,19 +345,9 @@ TasksCase readTasksCase(const Node& root) {
     c.q[i] = x;
   }
 
-  Node tn = root.at("tasks");
-  tn.requireArray();
-  if (tn.size() == 0) throw InputError(tn.path(), "expected at least one task");
-  std::map<std::string, std::string> seen;  // name -> path
+  c.tasks = readTaskList(root.at("tasks"), c, Level::Velocity);
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < tn.size(); ++i) {
-    TaskSpec t = readTask(tn.at(i), c);
-    if (auto it = seen.find(t.name); it != seen.end())
-      throw InputError(t.path + ".name", fmt::format("task '{}' is given twice (also {})", t.name, it->second));
-    seen[t.name] = t.path;
-    names.push_back(t.name);
-    c.tasks.push_back(std::move(t));
-  }
+  for (const auto& t : c.tasks) names.push_back(t.name);
 
   auto parse = [&](const Node& s) {
     try {
@@ -331,7 +372,7 @@ TasksCase readTasksCase(const Node& root) {
       if (s->size() == 0) throw InputError(s->path(), "expected at least one scheme");
       for (std::size_t i = 0; i < s->size(); ++i) add(s->at(i));
     }
-  } else {
+  } else if (!root.has("redundancy")) {
     for (const auto& text : defaultSchemes(names)) c.schemes.push_back(parseScheme(text, names));
   }
 
@@ -341,6 +382,7 @@ TasksCase readTasksCase(const Node& root) {
   }
   if (auto tol = root.find("tolerance")) c.options.tolerance = nonNegative(*tol, c.common.values, "rank tolerance");
   if (auto w = root.find("weights")) c.options.weights = readWeights(*w, c.common.values, c.dof);
+  if (auto r = root.find("redundancy")) c.requests = readRequests(*r, c, Level::Velocity);
   return c;
 }
 
@@ -361,6 +403,11 @@ SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task) {
   if (task.kind == TaskKind::LinkPoint) {
     model::PlanarVector p = task.at ? model::linkPoint(robot, task.link, *task.at) : model::linkTip(robot, task.link);
     J = model::pointJacobian(p, angles);
+    if (task.axis) {  // one row of the point Jacobian
+      core::TrigMatrix row(1, n, n);
+      for (int j = 0; j < n; ++j) row(0, j) = J(*task.axis, j);
+      J = std::move(row);
+    }
   } else {
     J = core::TrigMatrix(1, n, n);
     for (int j = 0; j < n; ++j) J(0, j) = core::TrigPoly::constant(n, angles[static_cast<std::size_t>(task.link)].coeffs[j]);
@@ -617,9 +664,18 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
                                              : problems::PictureMark::None;
     p.link = t.link;
     p.v = t.v;
+    if (t.axis) {  // a 1-D task: its velocity along x or y
+      p.v = Eigen::Vector2d::Zero();
+      p.v[*t.axis] = t.v[0];
+    }
     if (t.kind == TaskKind::LinkPoint)
       p.at = t.at ? evaluate(*t.at, at, t.path + ".at", "the distance") : nr->joints[static_cast<std::size_t>(t.link)].l;
     if (drawn) p.achieved = Eigen::VectorXd(s.tasks[i].J * drawn->qdot);
+    if (drawn && t.axis) {
+      Eigen::VectorXd a = Eigen::Vector2d::Zero();
+      a[*t.axis] = (*p.achieved)[0];
+      p.achieved = a;
+    }
     in.tasks.push_back(std::move(p));
   }
   return {opt.plot, problems::robotPictureSvg(in), in.scheme.empty() ? "plot" : "plot (achieved velocities of " + in.scheme + ")"};
@@ -674,6 +730,14 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
   if (c.robot && c.robot->coordinates == model::Coordinates::Absolute)
     Tinv = model::absoluteFromDH(*c.robot).cast<double>().inverse();
   for (std::size_t i = 0; i < s.solutions.size(); ++i) addSolution(rep, s, i, opt.steps, Tinv);
+  if (!c.requests.empty()) {
+    LevelContext ctx;
+    ctx.c = &c;
+    ctx.tasks = s.tasks;
+    if (std::any_of(c.requests.begin(), c.requests.end(), [](const Request& r) { return r.massWeights; }))
+      ctx.dyn = numericDynamics(c, Eigen::VectorXd());
+    addRedundancy(rep, ctx, opt.steps);
+  }
   problems::Solution out{std::move(rep), {}};
   if (!opt.plot.empty()) out.files.push_back(drawPlot(s, opt));
   return out;

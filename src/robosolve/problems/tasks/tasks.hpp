@@ -15,6 +15,7 @@
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/tasks/requests.hpp"
 
 namespace robosolve::tasks {
 
@@ -30,7 +31,9 @@ struct TaskSpec {
   int link = 0;                     // 0-based (the case file counts from 1)
   std::optional<core::ex> at;       // LinkPoint: distance from the link's joint (absent: l_link)
   std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
-  Eigen::VectorXd v;                // desired task velocity
+  std::optional<int> axis;          // LinkPoint with "axis": 0 = x, 1 = y (a 1-row task)
+  std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
+  Eigen::VectorXd v;                // desired task velocity (acceleration level: the desired acceleration "a")
   std::string path;                 // "tasks[2]": for messages about this task
 };
 
@@ -40,8 +43,9 @@ struct TasksCase {
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
   std::vector<TaskSpec> tasks;
-  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names)
+  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names, none with "redundancy")
   Options options;                    // damping, weights, tolerance
+  std::vector<Request> requests;      // "redundancy" (requests.hpp)
 };
 
 struct TasksOptions {
