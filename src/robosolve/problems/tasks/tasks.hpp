@@ -31,10 +31,10 @@ struct TaskSpec {
   int link = 0;                     // 0-based (the case file counts from 1)
   std::optional<core::ex> at;       // LinkPoint: distance from the link's joint (absent: l_link)
   std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
-  std::optional<int> axis;          // LinkPoint with "axis": 0 = x, 1 = y (a 1-row task)
-  std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
   Eigen::VectorXd v;                // desired task velocity (acceleration level: the desired acceleration "a")
   std::string path;                 // "tasks[2]": for messages about this task
+  std::optional<int> axis;          // LinkPoint with "axis": 0 = x, 1 = y (a 1-row task)
+  std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
 };
 
 struct TasksCase {
