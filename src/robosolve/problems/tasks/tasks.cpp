@@ -108,9 +108,9 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
   const bool acc = level == Level::Acceleration;
   const std::string vKey = acc ? "a" : "v";
   if (acc)
-    t.allowOnly({"name", "a", "link", "at", "axis", "J", "Jdot", "angle"});
+    t.allowOnly({"name", "a", "link", "at", "J", "angle", "axis", "Jdot"});
   else
-    t.allowOnly({"name", "v", "link", "at", "axis", "J", "angle"});
+    t.allowOnly({"name", "v", "link", "at", "J", "angle", "axis"});
   TaskSpec task;
   task.path = t.path();
   Node nameNode = t.at("name");
