@@ -142,6 +142,10 @@ std::string robotPictureSvg(const PlotInput& in) {
       grow(c - Vector2d(r, r));
     }
   }
+  for (const auto& o : in.obstacles) {
+    grow(o.centre + Vector2d(o.radius, o.radius));
+    grow(o.centre - Vector2d(o.radius, o.radius));
+  }
   const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-3});
   svg::Canvas cv(kWidth, kHeight);
   cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{20, kPanel + 20, 40, 20}, /*equalAspect=*/true);
@@ -190,6 +194,15 @@ std::string robotPictureSvg(const PlotInput& in) {
     const Vector2d xe = cv.toPixel(axis, 0), ye = cv.toPixel(0, axis);
     cv.textPx(xe.x() - 2, xe.y() + 12, "x0", {12.0, "end", "#606060", "hanging"});
     cv.textPx(ye.x() - 6, ye.y() + 2, "y0", {12.0, "end", "#606060", "hanging"});
+    cv.raw("</g>\n");
+  }
+
+  for (const auto& o : in.obstacles) {  // obstacles under the task arrows
+    const double rPx = std::max(4.0, (cv.toPixel(o.centre + Vector2d(o.radius, 0)) - cv.toPixel(o.centre)).norm());
+    cv.raw(fmt::format("<g class=\"obstacle\" data-name=\"{}\">\n", svg::escape(o.name)));
+    cv.circle(o.centre.x(), o.centre.y(), rPx, st("#b03030", 1.5, "#f3d0d0"));
+    const Vector2d lp = cv.toPixel(o.centre) + Vector2d(0, -rPx - 6);
+    cv.textPx(lp.x(), lp.y(), o.name, {12.0, "middle", "#b03030"});
     cv.raw("</g>\n");
   }
 

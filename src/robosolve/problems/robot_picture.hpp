@@ -25,12 +25,20 @@ struct PlotTask {
   std::optional<Eigen::VectorXd> achieved;  // J_i qdot of the drawn scheme
 };
 
+/// An obstacle (redundancy requests): a disc of `radius` (a point when 0) around `centre`.
+struct PlotObstacle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0;
+  std::string name;
+};
+
 struct PlotInput {
   model::NumericRobot robot;
   Eigen::VectorXd q;
   std::vector<PlotTask> tasks;
   std::string title;
   std::string scheme;  // the scheme of the achieved velocities ("" = none)
+  std::vector<PlotObstacle> obstacles;  // drawn as <g class="obstacle">
 };
 
 /// The SVG document. Desired arrows are groups <g class="task-arrow desired" data-task="NAME">, achieved

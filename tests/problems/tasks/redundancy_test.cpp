@@ -363,3 +363,19 @@ TEST_CASE("The CLI reports a bad redundancy request as FILE: path: message with 
   CHECK(r.status == 1);
   CHECK(r.err == path + ": redundancy[0].task: expected one level (tasks joined by '+'), got a priority scheme\n");
 }
+
+TEST_CASE("tasks --plot draws a redundancy request: its obstacle and the null-space velocities of the link tips", "[redundancy][plot][cli]") {
+  const std::string svg = "/tmp/robosolve_redundancy_plot_" + std::to_string(::getpid()) + ".svg";
+  const auto r = testing::runRobosolve("tasks --plot " + svg + " --plot-request obstacle " + std::string(ROBOSOLVE_SOURCE_DIR) +
+                                       "/cases/redundancy/3r-pg-objectives.json");
+  REQUIRE(r.status == 0);
+  const std::string text = testing::slurp(svg);
+  CHECK(text.find("class=\"obstacle\"") != std::string::npos);
+  CHECK(text.find("data-task=\"n1\"") != std::string::npos);  // tip of link 1 moved by qdot_null
+  CHECK(text.find("task-arrow achieved") != std::string::npos);
+  std::remove(svg.c_str());
+  const auto bad = testing::runRobosolve("tasks --plot " + svg + " --plot-request nope " + std::string(ROBOSOLVE_SOURCE_DIR) +
+                                         "/cases/redundancy/3r-pg-objectives.json");
+  CHECK(bad.status == 1);
+  CHECK_THAT(bad.err, Catch::Contains("--plot-request: no redundancy request named 'nope'"));
+}

@@ -17,6 +17,7 @@
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/problems/tasks/reading.hpp"
@@ -631,6 +632,44 @@ void addSolution(io::Report& rep, const Solved& s, std::size_t i, bool steps, co
   for (const auto& note : sol.notes) rep.section(sec).notes.push_back(note);
 }
 
+/// --plot of a redundancy request: its obstacle, and the velocities of the link tips that qdot_null gives
+/// (the primary task does not see them). Returns the request's qdot (the achieved task velocities).
+Eigen::VectorXd drawRequest(const Solved& s, const TasksOptions& opt, const model::NumericRobot& nr, problems::PlotInput& in) {
+  const TasksCase& c = s.c;
+  const Request* r = &c.requests.front();
+  if (!opt.plotRequest.empty()) {
+    auto it = std::find_if(c.requests.begin(), c.requests.end(), [&](const Request& q) { return q.name == opt.plotRequest; });
+    if (it == c.requests.end()) throw InputError("", "--plot-request: no redundancy request named '" + opt.plotRequest + "'");
+    r = &*it;
+  }
+  LevelContext ctx;
+  ctx.c = &c;
+  ctx.tasks = s.tasks;
+  if (r->massWeights) ctx.dyn = numericDynamics(c, Eigen::VectorXd());
+  const RequestResult res = solveRequest(*r, ctx);
+  in.scheme = "request " + r->name;
+  if (res.xNull && res.xNull->norm() > 0)
+    for (int k = 0; k + 1 < c.dof; ++k) {
+      problems::PlotTask p;
+      p.name = fmt::format("n{}", k + 1);
+      p.description = fmt::format("tip of link {}: velocity from qdot_null", k + 1);
+      p.link = k;
+      p.at = nr.joints[static_cast<std::size_t>(k)].l;
+      p.v = model::pointJacobian(nr, c.q, k, p.at) * *res.xNull;
+      in.tasks.push_back(std::move(p));
+    }
+  if (r->null && r->null->objective && r->null->objective->type == ObjectiveType::Obstacle) {
+    const ObjectiveSpec& o = *r->null->objective;
+    const GiNaC::exmap at = atQ(c);
+    problems::PlotObstacle ob;
+    ob.centre = Eigen::Vector2d(evaluate(o.point[0], at, o.path, "the obstacle"), evaluate(o.point[1], at, o.path, "the obstacle"));
+    ob.radius = evaluate(o.radius, at, o.path, "the radius");
+    ob.name = "obstacle";
+    in.obstacles.push_back(ob);
+  }
+  return res.x;
+}
+
 problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
   const TasksCase& c = s.c;
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
@@ -653,6 +692,9 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
     if (!drawn) drawn = checkedFinite(solveScheme(s, scheme));
     in.scheme = scheme.text;
   }
+  std::optional<Eigen::VectorXd> drawnQdot;
+  if (drawn) drawnQdot = drawn->qdot;
+  if (!c.requests.empty() && opt.plotScheme.empty()) drawnQdot = drawRequest(s, opt, *nr, in);
   const GiNaC::exmap at = atQ(c);
   for (std::size_t i = 0; i < c.tasks.size(); ++i) {
     const TaskSpec& t = c.tasks[i];
@@ -670,8 +712,8 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
     }
     if (t.kind == TaskKind::LinkPoint)
       p.at = t.at ? evaluate(*t.at, at, t.path + ".at", "the distance") : nr->joints[static_cast<std::size_t>(t.link)].l;
-    if (drawn) p.achieved = Eigen::VectorXd(s.tasks[i].J * drawn->qdot);
-    if (drawn && t.axis) {
+    if (drawnQdot) p.achieved = Eigen::VectorXd(s.tasks[i].J * *drawnQdot);
+    if (drawnQdot && t.axis) {
       Eigen::VectorXd a = Eigen::Vector2d::Zero();
       a[*t.axis] = (*p.achieved)[0];
       p.achieved = a;
@@ -684,7 +726,8 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
 std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
   return {{"--steps", "show the derivation, level by level", &o.steps, ""},
           {"--plot", "draw the robot at q with the task velocities into this SVG file", &o.plot, ""},
-          {"--plot-scheme", "with --plot: also draw the velocities that this scheme yields", &o.plotScheme, "--plot"}};
+          {"--plot-scheme", "with --plot: also draw the velocities that this scheme yields", &o.plotScheme, "--plot"},
+          {"--plot-request", "with --plot: draw this redundancy request (default: the first)", &o.plotRequest, "--plot"}};
 }
 
 }  // namespace

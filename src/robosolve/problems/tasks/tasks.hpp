@@ -52,6 +52,7 @@ struct TasksOptions {
   bool steps = false;      // J_i^#, P_i, J_k P_{k-1} and its inverse, level by level
   std::string plot;        // SVG file: the robot at q with the task points and velocities
   std::string plotScheme;  // with plot: also the velocities J_i qdot this scheme gives
+  std::string plotRequest; // with plot: the redundancy request drawn (default: the first, unless plotScheme)
 };
 
 /// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,
