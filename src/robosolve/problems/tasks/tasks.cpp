@@ -320,8 +320,12 @@ Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& 
 
 // ------------------------------------------------------------------------------------------- reading
 TasksCase readTasksCase(const Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
-                  "weights", "tolerance", "redundancy"});
+  if (root.has("redundancy"))  // qdot is not used at the velocity level, but a redundancy case may state it
+    root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "tasks", "solve",
+                    "damping", "weights", "tolerance", "redundancy"});
+  else
+    root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
+                    "weights", "tolerance", "redundancy"});
   TasksCase c;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
