@@ -24,7 +24,7 @@ TEST_CASE("joint variables and their relatives are recognised by their family an
 
 TEST_CASE("the exam notation c2, s12 is recognised and refused as a parameter name", "[names]") {
   for (const char* n : {"c1", "s12", "c123"}) CHECK(core::isExamNotation(n));
-  for (const char* n : {"c", "cc1", "c1a", "sx", "dc1", "Ic2"}) CHECK_FALSE(core::isExamNotation(n));
+  for (const char* n : {"c", "c0", "s10", "cc1", "c1a", "sx", "dc1", "Ic2"}) CHECK_FALSE(core::isExamNotation(n));
   CHECK_THAT(core::parameterNameProblem("c2"), Catch::Contains("how the output writes cos"));
   CHECK_THAT(core::parameterNameProblem("s12"), Catch::Contains("how the output writes sin"));
   CHECK_THROWS_WITH(core::parseExpression("2*c2", "robot.joints[0].l"),

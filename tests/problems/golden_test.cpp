@@ -44,8 +44,12 @@ bool sameExpression(const std::string& a, const std::string& b) {
 
 void compare(const json& got, const json& want, const std::string& where, std::vector<std::string>& diffs) {
   if (want.is_number() && got.is_number()) {
+    // Numbers to 1e-9; an instant located by a search (the t of a smooth extremum, and the state there) is
+    // determined only to about sqrt(machine epsilon): those to 1e-6, as the trajectory contract says.
+    const bool located = where.find(".critical[") != std::string::npos || where.find("t_max_abs_tau") != std::string::npos;
+    const double tol = located ? 1e-6 : 1e-9;
     double a = got.get<double>(), b = want.get<double>();
-    if (std::fabs(a - b) > 1e-9 * std::max(1.0, std::fabs(b))) diffs.push_back(where + ": " + got.dump() + " != " + want.dump());
+    if (std::fabs(a - b) > tol * std::max(1.0, std::fabs(b))) diffs.push_back(where + ": " + got.dump() + " != " + want.dump());
     return;
   }
   if (want.type() != got.type()) {

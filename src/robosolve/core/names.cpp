@@ -20,7 +20,7 @@ bool isJointVariable(const std::string& name) {
 }
 
 bool isExamNotation(const std::string& name) {
-  static const std::regex re("^[cs][0-9]+$");
+  static const std::regex re("^[cs][1-9]+$");
   return std::regex_match(name, re);
 }
 

@@ -17,7 +17,7 @@ bool isIdentifierChar(char c);
 /// q3, dq1, ddq2, th2, qd4, dqr1, ddqr1: the names robosolve gives joint variables and their relatives.
 bool isJointVariable(const std::string& name);
 
-/// c2, s12, c123: how the output writes cos/sin of joint-angle sums. A parameter with such a name would
+/// c2, s12, c123 (digits 1-9): how the output writes cos/sin of joint-angle sums. A parameter with such a name would
 /// print ambiguously ("2*m2*d2*c2*c2 where c2 = cos(q2)"), so it is refused.
 bool isExamNotation(const std::string& name);
 

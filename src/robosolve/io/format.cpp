@@ -54,12 +54,12 @@ int factorRank(const ex& f) {
   return 8;
 }
 
+// The key of a factor: its name, or for a sum or function its own printed form (GiNaC's term order
+// depends on the build, so its printing is no key for a deterministic output).
 std::string sortName(const ex& f) {
   ex base = is_a<GiNaC::power>(f) ? f.op(0) : f;
   if (is_a<GiNaC::symbol>(base)) return GiNaC::ex_to<GiNaC::symbol>(base).get_name();
-  std::ostringstream os;
-  os << base;
-  return os.str();
+  return print(base, Style{});
 }
 
 int degree(const ex& t) {

@@ -71,12 +71,12 @@ Value Value::text(const std::string& s) {
   v.texts = {s};
   return v;
 }
-Value Value::truth(bool b) {
-  Value v = text(b ? "true" : "false");
-  v.boolean = true;
+Value Value::boolean(bool b) {
+  Value v;
+  v.kind = Kind::Boolean;
+  v.numbers = Eigen::MatrixXd::Constant(1, 1, b ? 1.0 : 0.0);
   return v;
 }
-
 Value Value::textList(const std::vector<std::string>& items) {
   Value v;
   v.kind = Kind::Text;
@@ -209,6 +209,8 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt) : textOf(e, nt));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
+  } else if (v.kind == Value::Kind::Boolean) {
+    cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
   } else {
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
@@ -288,8 +290,9 @@ nlohmann::json jsonValue(const Value& v) {
       case Value::Kind::Integer:
         return static_cast<long>(v.numbers(i, j));
       case Value::Kind::Text:
-        if (v.boolean) return json(v.texts[i * v.cols + j] == "true");
         return v.texts[i * v.cols + j];
+      case Value::Kind::Boolean:
+        return v.numbers(i, j) != 0;
     }
     return nullptr;
   };
@@ -434,7 +437,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
       const Value& v = item.value;
       std::vector<std::string> cells = cellTexts(v, opt, nt, true);
       std::string body;
-      if (v.kind == Value::Kind::Text) {
+      if (v.kind == Value::Kind::Text || v.kind == Value::Kind::Boolean) {
         for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexEscape(c);
         out += latexEscape(item.label) + ": " + body + "\n\n";
         continue;

@@ -15,7 +15,7 @@ using core::ex;
 
 /// A scalar, vector or matrix of expressions or numbers, or text.
 struct Value {
-  enum class Kind { Expr, Number, Integer, Text };
+  enum class Kind { Expr, Number, Integer, Text, Boolean };  // Boolean: JSON true/false
   enum class Shape { Scalar, Vector, Matrix, List };
   Kind kind = Kind::Expr;
   Shape shape = Shape::Scalar;
@@ -24,7 +24,6 @@ struct Value {
   std::vector<ex> exprs;   // row-major
   Eigen::MatrixXd numbers;
   std::vector<std::string> texts;
-  bool boolean = false;  // a Text value "true"/"false" written as a JSON boolean
 
   static Value expr(const ex& e);
   static Value exprVector(const std::vector<ex>& v);
@@ -34,9 +33,8 @@ struct Value {
   static Value numberMatrix(const Eigen::MatrixXd& m, bool symmetric = false);
   static Value integer(long k);
   static Value text(const std::string& s);
+  static Value boolean(bool b);
   static Value textList(const std::vector<std::string>& items);
-  /// true / false: text "true"/"false" for people, a boolean in JSON.
-  static Value truth(bool b);
 };
 
 /// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric" ("/M",

@@ -151,6 +151,10 @@ svg::Canvas canvasFor(const PlotInput& in, const Geometry& g, const ArrowScales&
       grow(c - Vector2d(r, r));
     }
   }
+  for (const auto& o : in.obstacles) {
+    grow(o.centre + Vector2d(o.radius, o.radius));
+    grow(o.centre - Vector2d(o.radius, o.radius));
+  }
   const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-3});
   svg::Canvas cv(kWidth, kHeight);
   cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{20, kPanel + 20, 40, 20}, /*equalAspect=*/true);
@@ -275,6 +279,18 @@ void drawAngleTask(svg::Canvas& cv, const PlotTask& t, std::size_t i, const Geom
   cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
 }
 
+/// Obstacles (discs), drawn under the task arrows.
+void drawObstacles(svg::Canvas& cv, const PlotInput& in) {
+  for (const auto& o : in.obstacles) {
+    const double rPx = std::max(4.0, (cv.toPixel(o.centre + Vector2d(o.radius, 0)) - cv.toPixel(o.centre)).norm());
+    cv.raw(fmt::format("<g class=\"obstacle\" data-name=\"{}\">\n", svg::escape(o.name)));
+    cv.circle(o.centre.x(), o.centre.y(), rPx, st("#b03030", 1.5, "#f3d0d0"));
+    const Vector2d lp = cv.toPixel(o.centre) + Vector2d(0, -rPx - 6);
+    cv.textPx(lp.x(), lp.y(), o.name, {12.0, "middle", "#b03030"});
+    cv.raw("</g>\n");
+  }
+}
+
 /// Every task's marks (explicit Jacobians have none).
 void drawTaskArrows(svg::Canvas& cv, const PlotInput& in, const Geometry& g, const ArrowScales& s) {
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
@@ -370,6 +386,7 @@ std::string robotPictureSvg(const PlotInput& in) {
   drawBase(cv);
   drawLinksAndJoints(cv, in, g);
   drawBaseFrame(cv, g);
+  drawObstacles(cv, in);
   drawTaskArrows(cv, in, g, s);
   drawLegend(cv, in, s);
   return cv.str();

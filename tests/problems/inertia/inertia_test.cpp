@@ -62,7 +62,7 @@ TEST_CASE("M at a numeric q stays symbolic in parameters without values", "[iner
 }
 
 TEST_CASE("the derivation lists p_c, v_c, omega and T for every link", "[inertia]") {
-  json out = solve(kTwoR, {false, true});
+  json out = solve(kTwoR, {false, true, ""});
   auto& links = out["steps"]["links"];
   REQUIRE(links.size() == 2);
   for (const auto& l : links) {

@@ -13,7 +13,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/regressor/report.hpp"
-#include "robosolve/problems/regressor/sign.hpp"
+#include "robosolve/core/sign.hpp"
 #include "support/random_robot.hpp"
 #include "support/run.hpp"
 
@@ -274,7 +274,7 @@ TEST_CASE("friction adds one coefficient per friction parameter: F_v qdot and F_
   for (int b = 3; b < 7; ++b) {
     int joint = (b - 3) / 2;
     bool coulomb = (b - 3) % 2 == 1;
-    ex want = coulomb ? ex(regressor::sign(core::dq(joint))) : ex(core::dq(joint));
+    ex want = coulomb ? ex(core::sign(core::dq(joint))) : ex(core::dq(joint));
     CHECK((d.p.Y[b][joint].toEx(q) - want).expand().is_zero());
     CHECK(d.p.Y[b][1 - joint].isZero());
   }

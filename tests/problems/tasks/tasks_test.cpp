@@ -242,10 +242,10 @@ TEST_CASE("Symbolic link-point and link-angle Jacobians agree with numeric_dynam
       for (int k = 0; k < n; ++k) {
         INFO((absolute ? "absolute" : "DH") << " chain of " << n << " joints, link " << k + 1);
         const double l = rc.numeric.joints[k].l, at = std::round(frac(rng) * l * 1000) / 1000;
-        tasks::TaskSpec tip{"p", tasks::TaskKind::LinkPoint, k, std::nullopt, {}, Eigen::Vector2d::Zero(), "tasks[0]"};
+        tasks::TaskSpec tip{"p", tasks::TaskKind::LinkPoint, k, std::nullopt, {}, Eigen::Vector2d::Zero(), "tasks[0]", std::nullopt, {}};
         tasks::TaskSpec mid = tip;
         mid.at = core::exactNumber(at);
-        tasks::TaskSpec ang{"a", tasks::TaskKind::LinkAngle, k, std::nullopt, {}, Eigen::VectorXd::Zero(1), "tasks[1]"};
+        tasks::TaskSpec ang{"a", tasks::TaskKind::LinkAngle, k, std::nullopt, {}, Eigen::VectorXd::Zero(1), "tasks[1]", std::nullopt, {}};
         const Eigen::MatrixXd Jtip = tasks::numericJacobian(c, tip, tasks::symbolicJacobian(c, tip));
         const Eigen::MatrixXd Jmid = tasks::numericJacobian(c, mid, tasks::symbolicJacobian(c, mid));
         const Eigen::MatrixXd Jang = tasks::numericJacobian(c, ang, tasks::symbolicJacobian(c, ang));
@@ -386,7 +386,7 @@ TEST_CASE("Task names must be unique identifiers and each task has exactly one o
   CHECK(errorOf(fourR(R"([{"name": "e", "link": 4, "angle": 4, "v": [1, 0]}])")) ==
         "tasks[0].angle: give only one of \"link\", \"angle\" and \"J\" (this task already has \"link\")");
   CHECK(errorOf(fourR(R"([{"name": "e", "link": 4, "v": [1, 0], "vel": 1}])")) ==
-        "tasks[0].vel: unknown field (expected one of: name, v, link, at, J, angle)");
+        "tasks[0].vel: unknown field (expected one of: name, v, link, at, J, angle, axis)");
   CHECK(errorOf(fourR(kExamTasks, R"("qdot": [0, 0, 0, 0])")).rfind("qdot: unknown field", 0) == 0);
 }
 

@@ -10,7 +10,7 @@
 #include <Eigen/QR>
 
 #include "robosolve/core/text.hpp"
-#include "robosolve/problems/regressor/sign.hpp"
+#include "robosolve/core/sign.hpp"
 
 namespace robosolve::regressor {
 
@@ -294,7 +294,7 @@ bool exactCombination(const Columns& cols, int j, const std::vector<int>& S, con
 }  // namespace
 
 bool isJointSide(const ex& f) {
-  if (isSign(f)) return true;
+  if (core::isSign(f)) return true;
   if (GiNaC::is_a<GiNaC::symbol>(f)) return isJointName(GiNaC::ex_to<GiNaC::symbol>(f).get_name());
   for (size_t i = 0; i < f.nops(); ++i)
     if (isJointSide(f.op(i))) return true;
@@ -432,7 +432,7 @@ double evaluate(const ex& e, NumericPoint& at, std::mt19937* draw) {
   }
   if (GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) return std::cos(evaluate(e.op(0), at, draw));
   if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(e)) return std::sin(evaluate(e.op(0), at, draw));
-  if (isSign(e)) {
+  if (core::isSign(e)) {
     double x = evaluate(e.op(0), at, draw);
     return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0);
   }

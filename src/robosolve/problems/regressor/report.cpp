@@ -11,7 +11,7 @@
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/common.hpp"
-#include "robosolve/problems/regressor/sign.hpp"
+#include "robosolve/core/sign.hpp"
 
 namespace robosolve::regressor {
 

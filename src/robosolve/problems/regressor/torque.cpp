@@ -1,6 +1,6 @@
 #include "robosolve/problems/regressor/torque.hpp"
 
-#include "robosolve/problems/regressor/sign.hpp"
+#include "robosolve/core/sign.hpp"
 
 namespace robosolve::regressor {
 
@@ -25,7 +25,7 @@ std::vector<TrigPoly> jointTorques(const core::TrigMatrix& M, const problems::Dy
         b.add(TrigPoly::rate(n, i), friction.viscous[i]);
     }
     if (!friction.coulomb.empty() && !friction.coulomb[i].is_zero())
-      b.add(TrigPoly::constant(n, friction.coulomb[i] * sign(core::dq(i))));
+      b.add(TrigPoly::constant(n, friction.coulomb[i] * core::sign(core::dq(i))));
     tau.push_back(b.build());
   }
   return tau;

@@ -15,6 +15,7 @@
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/tasks/requests.hpp"
 
 namespace robosolve::tasks {
 
@@ -30,8 +31,10 @@ struct TaskSpec {
   int link = 0;                     // 0-based (the case file counts from 1)
   std::optional<core::ex> at;       // LinkPoint: distance from the link's joint (absent: l_link)
   std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
-  Eigen::VectorXd v;                // desired task velocity
+  Eigen::VectorXd v;                // desired task velocity (acceleration level: the desired acceleration "a")
   std::string path;                 // "tasks[2]": for messages about this task
+  std::optional<int> axis;          // LinkPoint with "axis": 0 = x, 1 = y (a 1-row task)
+  std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
 };
 
 struct TasksCase {
@@ -41,14 +44,16 @@ struct TasksCase {
   Eigen::VectorXd q;                  // the configuration (numeric)
   bool qGiven = true;                 // false: no "q", every task an explicit constant J
   std::vector<TaskSpec> tasks;
-  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names)
+  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names, none with "redundancy")
   Options options;                    // damping, weights, tolerance
+  std::vector<Request> requests;      // "redundancy" (requests.hpp)
 };
 
 struct TasksOptions {
   bool steps = false;      // J_i^#, P_i, J_k P_{k-1} and its inverse, level by level
   std::string plot;        // SVG file: the robot at q with the task points and velocities
   std::string plotScheme;  // with plot: also the velocities J_i qdot this scheme gives
+  std::string plotRequest; // with plot: the redundancy request drawn (default: the first, unless plotScheme)
 };
 
 /// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/sign.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/problems/common.hpp"
@@ -18,14 +19,7 @@ namespace robosolve::trajectory {
 using io::Item;
 using io::Value;
 
-// sign(x): the Coulomb term of a segment whose sign is not known in numbers (SymPy's sign).
-DECLARE_FUNCTION_1P(sign)
-static ex sign_eval(const ex& x) {
-  double v;
-  if (core::freeSymbols(x).empty() && core::toDouble(x, v)) return (v > 0) - (v < 0);  // 40/3*pi -> 1
-  return sign(x).hold();
-}
-REGISTER_FUNCTION(sign, eval_func(sign_eval))
+using core::sign;  // the Coulomb factor of a segment whose sign is not known in numbers
 
 namespace {
 
@@ -253,8 +247,8 @@ std::optional<double> Solver::addScaling(const MotionEvaluator& ev) {
   rep.add(sec, Item{"/scaling/k", "k", kValue(r.k), true,
                     "q_k(t') = q(t'/k); tau_k(k t) = A/k^2 + B/k + D, A = M qddot + c, B = Fv qdot, D = g + Fc sign(qdot)"});
   rep.add(sec, Item{"/scaling/T", "T_scaled = k T", kValue(r.k * ev.T()), true, ""});
-  rep.add(sec, Item{"/scaling/feasible", "the given motion is feasible", Value::truth(r.feasible), true, ""});
-  rep.add(sec, Item{"/scaling/feasible_by_scaling", "feasible by scaling", Value::truth(r.feasibleByScaling), true,
+  rep.add(sec, Item{"/scaling/feasible", "the given motion is feasible", Value::boolean(r.feasible), true, ""});
+  rep.add(sec, Item{"/scaling/feasible_by_scaling", "feasible by scaling", Value::boolean(r.feasibleByScaling), true,
                     r.feasibleByScaling ? "" : "gravity (and Coulomb friction) alone break a bound: no k works"});
   if (r.critical.empty()) rep.add(sec, Item{"/scaling/critical", "critical instants", Value::numberVector(Eigen::VectorXd()), true, ""});
   const double s = r.k > 0 && std::isfinite(r.k) ? 1.0 / r.k : 1.0;
@@ -341,8 +335,8 @@ void Solver::addSamples() {
   double T = 0;
   if (sp.T && core::toDouble(c.common.values.subs(*sp.T), T))
     rep.add(sec, Item{"/samples/T", "T_scaled = k T", kValue(r.k * T), true, ""});
-  rep.add(sec, Item{"/samples/feasible", "the samples are feasible", Value::truth(r.feasible), true, ""});
-  rep.add(sec, Item{"/samples/feasible_by_scaling", "feasible by scaling", Value::truth(r.feasibleByScaling), true, ""});
+  rep.add(sec, Item{"/samples/feasible", "the samples are feasible", Value::boolean(r.feasible), true, ""});
+  rep.add(sec, Item{"/samples/feasible_by_scaling", "feasible by scaling", Value::boolean(r.feasibleByScaling), true, ""});
   if (r.critical.empty()) rep.add(sec, Item{"/samples/critical", "critical samples", Value::numberVector(Eigen::VectorXd()), true, ""});
   for (size_t k = 0; k < r.critical.size(); ++k) {
     const std::string p = fmt::format("/samples/critical/{}", k), lab = fmt::format("critical {}", k + 1);
@@ -407,7 +401,7 @@ void Solver::addMinimumTime() {
   if (ev) {
     ScalingResult check = uniformScaling(*ev, *bounds);
     rep.add(sec, Item{"/minimum_time/feasible", "every bound holds along the optimal motion",
-                      Value::truth(check.feasibleByScaling && check.k <= 1 + 1e-9), true, ""});
+                      Value::boolean(check.feasibleByScaling && check.k <= 1 + 1e-9), true, ""});
   }
 }
 

@@ -1,14 +1,14 @@
-#include "robosolve/problems/regressor/sign.hpp"
+#include "robosolve/core/sign.hpp"
 
-namespace robosolve::regressor {
+#include "robosolve/core/expr.hpp"
+
+namespace robosolve::core {
 
 namespace {
 
 GiNaC::ex signEval(const GiNaC::ex& x) {
-  if (GiNaC::is_exactly_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_real()) {
-    const auto& v = GiNaC::ex_to<GiNaC::numeric>(x);
-    return v.is_zero() ? 0 : (v.is_positive() ? 1 : -1);
-  }
+  double v;
+  if (freeSymbols(x).empty() && toDouble(x, v)) return (v > 0) - (v < 0);
   return sign(x).hold();
 }
 
@@ -24,4 +24,4 @@ REGISTER_FUNCTION(sign, eval_func(signEval).evalf_func(signEvalf))
 
 bool isSign(const GiNaC::ex& e) { return GiNaC::is_the_function<sign_SERIAL>(e); }
 
-}  // namespace robosolve::regressor
+}  // namespace robosolve::core
