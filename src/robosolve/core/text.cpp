@@ -1,5 +1,8 @@
 #include "robosolve/core/text.hpp"
 
+#include <cctype>
+#include <utility>
+
 #include <fmt/format.h>
 
 namespace robosolve::core {
@@ -8,6 +11,16 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
   return out;
+}
+
+bool naturalLess(const std::string& a, const std::string& b) {
+  auto split = [](const std::string& s) {
+    std::size_t k = s.size();
+    while (k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1]))) --k;
+    long num = k < s.size() ? std::stol(s.substr(k, 12)) : -1;
+    return std::make_pair(s.substr(0, k), num);
+  };
+  return split(a) < split(b);
 }
 
 std::size_t utf8Length(const std::string& s, std::size_t i) {

@@ -6,6 +6,9 @@
 
 namespace robosolve::core {
 
+/// Natural order of names: by stem, then by the trailing number (l2 < l10, a2 < a10).
+bool naturalLess(const std::string& a, const std::string& b);
+
 /// parts[0] + sep + parts[1] + ...
 std::string join(const std::vector<std::string>& parts, const std::string& sep);
 

@@ -130,9 +130,6 @@ std::vector<std::vector<ex>> Node::scalarMatrix() const {
   return out;
 }
 
-namespace {
-
-// A robot parameter or a value may not be a joint variable: its derivatives would be silently missed.
 ex parameter(const Node& n) {
   ex e = n.scalar();
   for (const auto& s : core::freeSymbols(e))
@@ -140,8 +137,6 @@ ex parameter(const Node& n) {
       throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
   return e;
 }
-
-}  // namespace
 
 CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames) {
   CaseCommon c;

@@ -50,6 +50,10 @@ class Node {
 /// "got true", "got an object", ... for messages.
 std::string describe(const nlohmann::json& j);
 
+/// A robot parameter or a value: a scalar that is not a joint variable (its derivatives would be
+/// silently missed). InputError naming the node otherwise.
+ex parameter(const Node& n);
+
 /// The fields every problem kind shares.
 struct CaseCommon {
   std::string problem, name, description;

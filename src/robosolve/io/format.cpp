@@ -1,5 +1,7 @@
 #include "robosolve/io/format.hpp"
 
+#include "robosolve/core/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,16 +22,6 @@ struct Style {
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
 
-// Natural order of names: stem, then the number (l2 < l10).
-bool naturalLess(const std::string& a, const std::string& b) {
-  auto split = [](const std::string& s) {
-    size_t k = s.size();
-    while (k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1]))) --k;
-    long num = k < s.size() ? std::stol(s.substr(k, 12)) : -1;
-    return std::make_pair(s.substr(0, k), num);
-  };
-  return split(a) < split(b);
-}
 
 bool isTrigSymbol(const std::string& n) {
   // display symbols of the exam notation: c1, s12, c_{2-1}
@@ -149,7 +141,7 @@ std::string productText(const ex& e, const Style& st) {
   auto order = [](const ex& a, const ex& b) {
     int ra = factorRank(a), rb = factorRank(b);
     if (ra != rb) return ra < rb;
-    return naturalLess(sortName(a), sortName(b));
+    return core::naturalLess(sortName(a), sortName(b));
   };
   std::sort(num.begin(), num.end(), order);
   std::sort(den.begin(), den.end(), order);
@@ -201,7 +193,7 @@ std::string sumText(const ex& e, const Style& st) {
       while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
       return t.substr(i);
     };
-    return naturalLess(bare(a.text), bare(b.text));
+    return core::naturalLess(bare(a.text), bare(b.text));
   });
   std::string out;
   for (const auto& t : terms) {

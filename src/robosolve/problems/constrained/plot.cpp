@@ -35,7 +35,15 @@ svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector
       hi = std::max(hi, v);
     }
   if (!std::isfinite(lo)) lo = hi = 0;
-  const double pad = 0.06 * std::max(hi - lo, 1e-9);
+  // A series at round-off level (lambda ~ 1e-13 N when lambda_d = 0) is drawn as the flat line it is, on an
+  // axis of readable span, not magnified into noise with 13-digit tick labels.
+  const double minSpan = 2e-3 * std::max({1.0, std::fabs(lo), std::fabs(hi)});
+  if (hi - lo < minSpan) {
+    const double mid = 0.5 * (lo + hi);
+    lo = mid - 0.5 * minSpan;
+    hi = mid + 0.5 * minSpan;
+  }
+  const double pad = 0.06 * (hi - lo);
   svg::Canvas c(520, 300);
   c.setView(0, t.empty() ? 1 : t.back(), lo - pad, hi + pad);
   c.axes({"t [s]", yLabel, title, 6, 5, true});

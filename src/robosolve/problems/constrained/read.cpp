@@ -23,12 +23,6 @@ int linkOf(const io::Node& n, int dof) {
   return static_cast<int>(k - 1);
 }
 
-ex parameterOf(const io::Node& n) {
-  ex e = n.scalar();
-  for (const auto& s : core::freeSymbols(e))
-    if (core::isJointVariable(s.get_name())) throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
-  return e;
-}
 
 void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vector<ConstraintSpec>& out) {
   n.requireObject();
@@ -50,8 +44,8 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
   s.path = n.path();
   s.link = linkOf(n.at("link"), c.dof);
   s.axis = axisOf(n.at("axis"));
-  s.value = n.has("value") ? parameterOf(n.at("value")) : ex(0);
-  if (auto a = n.find("at")) s.at = parameterOf(*a);
+  s.value = n.has("value") ? io::parameter(n.at("value")) : ex(0);
+  if (auto a = n.find("at")) s.at = io::parameter(*a);
   out.push_back(s);
 }
 
@@ -87,9 +81,9 @@ TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
   if (n.has(t.cycle ? "duration" : "period"))
     throw InputError(n.childPath(t.cycle ? "duration" : "period"),
                      t.cycle ? "a \"quintic-cycle\" has a \"period\"" : "a \"quintic\" has a \"duration\"");
-  t.time = parameterOf(n.at(timeKey));
-  t.from = parameterOf(n.at("from"));
-  t.to = parameterOf(n.at("to"));
+  t.time = io::parameter(n.at(timeKey));
+  t.from = io::parameter(n.at("from"));
+  t.to = io::parameter(n.at("to"));
   io::Node ax = n.at("axis");
   const std::string a = ax.string();
   if (a.size() > 1 && a[0] == 'q' && a.find_first_not_of("0123456789", 1) == std::string::npos) {
@@ -113,15 +107,15 @@ SimulateSpec readSimulate(const io::Node& n, int dof) {
   n.allowOnly({"duration", "dt", "values", "q0"});
   SimulateSpec s;
   s.path = n.path();
-  if (auto d = n.find("duration")) s.duration = parameterOf(*d);
-  if (auto d = n.find("dt")) s.dt = parameterOf(*d);
+  if (auto d = n.find("duration")) s.duration = io::parameter(*d);
+  if (auto d = n.find("dt")) s.dt = io::parameter(*d);
   if (auto v = n.find("values")) {
     v->requireObject();
     for (auto it = v->json().begin(); it != v->json().end(); ++it) {
       const std::string where = v->childPath(it.key());
-      if (core::isJointVariable(it.key()) || core::isReservedName(it.key()) || it.key() == "pi")
-        throw InputError(where, "not a parameter name");
-      s.values.emplace_back(it.key(), parameterOf(io::Node(it.value(), where)));
+      if (core::isJointVariable(it.key())) throw InputError(where, "not a parameter name");
+      if (std::string why = core::parameterNameProblem(it.key()); !why.empty()) throw InputError(where, why);
+      s.values.emplace_back(it.key(), io::parameter(io::Node(it.value(), where)));
     }
   }
   if (auto q0 = n.find("q0")) {
@@ -184,10 +178,10 @@ ConstrainedCase readConstrainedCase(const io::Node& root) {
     if (l->json().is_array()) {
       if (static_cast<int>(l->size()) != k)
         throw InputError(l->path(), fmt::format("expected {} entries (one per constraint), got {}", k, l->size()));
-      for (int i = 0; i < k; ++i) c.lambdaD[i] = parameterOf(l->at(i));
+      for (int i = 0; i < k; ++i) c.lambdaD[i] = io::parameter(l->at(i));
     } else {
       if (k != 1) throw InputError(l->path(), fmt::format("expected a list of {} entries (one per constraint)", k));
-      c.lambdaD[0] = parameterOf(*l);
+      c.lambdaD[0] = io::parameter(*l);
     }
   }
   if (auto s = root.find("simulate")) {

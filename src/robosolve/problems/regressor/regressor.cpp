@@ -26,19 +26,13 @@ using core::TrigPoly;
 namespace {
 
 // A case-file parameter: any scalar but a joint variable.
-ex parameter(const io::Node& n) {
-  ex e = n.scalar();
-  for (const auto& s : core::freeSymbols(e))
-    if (core::isJointVariable(s.get_name())) throw InputError(n.path(), s.get_name() + " is a joint variable, not a parameter");
-  return e;
-}
 
 std::vector<ex> perJoint(const io::Node& node, int n) {
   node.requireArray();
   if (static_cast<int>(node.size()) != n)
     throw InputError(node.path(), fmt::format("expected {} entries (one per joint), got {}", n, node.size()));
   std::vector<ex> out;
-  for (int i = 0; i < n; ++i) out.push_back(parameter(node.at(i)));
+  for (int i = 0; i < n; ++i) out.push_back(io::parameter(node.at(i)));
   return out;
 }
 
@@ -52,13 +46,12 @@ Friction readFriction(const io::Node& node, int n) {
 
 std::vector<core::symbol> readKnown(const io::Node& node) {
   node.requireArray();
-  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
   std::vector<core::symbol> out;
   for (size_t i = 0; i < node.size(); ++i) {
     io::Node k = node.at(i);
     std::string name = k.string();
-    if (!std::regex_match(name, ident) || name == "pi" || core::isReservedName(name))
-      throw InputError(k.path(), "\"" + name + "\" is not a symbol name");
+    if (std::string why = core::parameterNameProblem(name); !why.empty())
+      throw InputError(k.path(), why == "not a symbol name" ? "\"" + name + "\" is not a symbol name" : why);
     if (core::isJointVariable(name)) throw InputError(k.path(), name + " is a joint variable, not a parameter");
     out.push_back(core::sym(name));
   }
@@ -72,7 +65,7 @@ Motion readMotion(const io::Node& node, int n) {
   qn.requireArray();
   if (static_cast<int>(qn.size()) != n)
     throw InputError(qn.path(), fmt::format("expected {} entries (one per joint), got {}", n, qn.size()));
-  for (int i = 0; i < n; ++i) m.q.push_back(parameter(qn.at(i)));
+  for (int i = 0; i < n; ++i) m.q.push_back(io::parameter(qn.at(i)));
   io::Node tn = node.at("times");
   tn.requireArray();
   if (tn.size() == 0) throw InputError(tn.path(), "expected at least one time");
@@ -119,16 +112,6 @@ RegressorCase readRegressorCase(const io::Node& root) {
 
 namespace {
 
-// Natural order of names: a2 < a10.
-bool naturalLess(const std::string& a, const std::string& b) {
-  auto split = [](const std::string& s) {
-    size_t k = s.size();
-    while (k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1]))) --k;
-    long num = k < s.size() ? std::stol(s.substr(k, 12)) : -1;
-    return std::make_pair(s.substr(0, k), num);
-  };
-  return split(a) < split(b);
-}
 
 std::set<ex, GiNaC::ex_is_less> symbolsOf(const std::vector<ex>& es) {
   std::set<ex, GiNaC::ex_is_less> out;
@@ -160,7 +143,7 @@ std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
   std::vector<core::symbol> out;
   for (const auto& s : symbolsOf(es)) out.push_back(GiNaC::ex_to<core::symbol>(s));
   // by name: GiNaC's own order of symbols depends on addresses, so it changes from build to build
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return naturalLess(a.get_name(), b.get_name()); });
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return core::naturalLess(a.get_name(), b.get_name()); });
   return out;
 }
 
@@ -171,7 +154,7 @@ std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC
   std::set<ex, GiNaC::ex_is_less> seen;
   auto add = [&](const ex& e, int group, bool inertia) {
     std::vector<core::symbol> syms = core::freeSymbols(e);
-    std::sort(syms.begin(), syms.end(), [](const auto& a, const auto& b) { return naturalLess(a.get_name(), b.get_name()); });
+    std::sort(syms.begin(), syms.end(), [](const auto& a, const auto& b) { return core::naturalLess(a.get_name(), b.get_name()); });
     for (const auto& s : syms) {
       if (known.count(s) || !inTau.count(s) || seen.count(s)) continue;
       seen.insert(s);
@@ -202,7 +185,7 @@ std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC
   }
   std::vector<ex> rest(inTau.begin(), inTau.end());  // a given model's coefficients, by name
   std::sort(rest.begin(), rest.end(), [](const ex& a, const ex& b) {
-    return naturalLess(GiNaC::ex_to<core::symbol>(a).get_name(), GiNaC::ex_to<core::symbol>(b).get_name());
+    return core::naturalLess(GiNaC::ex_to<core::symbol>(a).get_name(), GiNaC::ex_to<core::symbol>(b).get_name());
   });
   for (const auto& s : rest) add(s, n + 3, false);
   return out;

@@ -339,8 +339,7 @@ Request readRequest(const Node& r, const TasksCase& c, Level level, const std::v
   q.path = r.path();
   Node nameNode = r.at("name");
   q.name = nameNode.string();
-  static const std::regex ident("^[A-Za-z_][A-Za-z0-9_]*$");
-  if (!std::regex_match(q.name, ident))
+  if (!core::isIdentifier(q.name))
     throw InputError(nameNode.path(), "expected a name made of letters, digits and '_' (not starting with a digit), got " +
                                           nameNode.json().dump());
   q.method = readMethod(r, level);
