@@ -39,13 +39,31 @@ void checkParameter(const ex& e, const std::string& where) {
       throw InputError(where, s.get_name() + ": reserved name (time t or a joint variable), not a parameter");
 }
 
-model::Robot readRobotBlock(const io::Node& root) {
+model::Robot readRobotBlock(const io::Node& root, const core::Values& values) {
   io::Node rn = root.at("robot");
   if (auto jn = rn.find("joints"); jn && jn->json().is_array())
     for (size_t i = 0; i < jn->size(); ++i)
       if (jn->at(i).json().is_object() && !jn->at(i).has("m"))
         throw InputError(jn->at(i).childPath("m"), "missing mass (the inverse dynamics needs every link's mass)");
-  return io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
+  model::Robot robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
+  // t is the time of the motion: a robot parameter in t would be differentiated as if it moved
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const auto& j = robot.joints[i];
+    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
+    for (const auto& [key, e] : {std::pair<const char*, ex>{"l", j.l}, {"offset", j.offset}, {"dc", j.dc},
+                                 {"dcy", j.dcy}, {"I", j.I}, {"m", j.m.value_or(0)}})
+      checkParameter(e, jp + "." + key);
+  }
+  if (robot.gravity) {
+    checkParameter((*robot.gravity)[0], rn.childPath("gravity") + "[0]");
+    checkParameter((*robot.gravity)[1], rn.childPath("gravity") + "[1]");
+  }
+  if (robot.payload) {
+    checkParameter(robot.payload->m, rn.childPath("payload") + ".m");
+    checkParameter(robot.payload->I, rn.childPath("payload") + ".I");
+  }
+  io::checkMassesAndInertias(robot, values, rn);
+  return robot;
 }
 
 // Replaces every sin(...) / cos(...) by a placeholder, so that what remains shows polynomial use.
@@ -248,7 +266,7 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   if (auto s = root.find("source")) c.source = s->string();
   if (root.has("robot") == root.has("model"))
     throw InputError(root.childPath("robot"), "give exactly one of \"robot\" and \"model\"");
-  if (root.has("robot")) c.robot = readRobotBlock(root);
+  if (root.has("robot")) c.robot = readRobotBlock(root, c.common.values);
   else c.given = readModelBlock(root);
   const int n = c.dof();
   const core::Values& values = c.common.values;
