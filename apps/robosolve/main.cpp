@@ -97,8 +97,13 @@ void addBatchFlags(CLI::App* sub) {
 
 }  // namespace
 
+const char* const kExitCodes =
+    "Exit status: 0 solved; 1 bad input or unsolvable case (one line FILE: json.path: message on stderr per\n"
+    "error, the other cases are still solved); 2 bad command line.";
+
 int main(int argc, char** argv) {
   CLI::App app{"robosolve: Robotics 2 exam problems (robot dynamics and control) from JSON case files"};
+  app.footer(kExitCodes);
   app.set_version_flag("--version", std::string("robosolve ") + ROBOSOLVE_VERSION);
   app.require_subcommand(1);
 
@@ -110,9 +115,13 @@ int main(int argc, char** argv) {
     sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
     sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
-    sub->add_option("--precision", out.print.precision, "decimals of printed numbers")->check(CLI::Range(0, 17));
+    sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
+        ->check(CLI::Range(0, 17))
+        ->capture_default_str();
     sub->add_option("--notation", notation, "exam (c1, s12, c_{2-1}) or full (cos(q1), ...)")
-        ->check(CLI::IsMember({"exam", "full"}));
+        ->check(CLI::IsMember({"exam", "full"}))
+        ->capture_default_str();
+    sub->footer(kExitCodes);
   };
 
   for (problems::Kind* k : problems::kinds()) {

@@ -93,3 +93,14 @@ TEST_CASE("the text output prints the exam's M(q) in exam notation", "[cli][seed
   CHECK_THAT(r.out, Catch::Contains("[4,3] = m4*dc4*l3*c_{4-3}"));
   CHECK_THAT(r.out, Catch::Contains("c_{2-1} = cos(q2 - q1)"));
 }
+
+TEST_CASE("help shows the defaults of the common options and the exit codes", "[cli]") {
+  for (const char* kind : {"inertia", "trajectory", "solve"}) {
+    auto h = runRobosolve(std::string(kind) + " --help");
+    CHECK(h.status == 0);
+    CHECK_THAT(h.out, Catch::Contains("=4"));     // --precision default
+    CHECK_THAT(h.out, Catch::Contains("=exam"));  // --notation default
+    CHECK_THAT(h.out, Catch::Contains("Exit status: 0 solved; 1 bad input"));
+  }
+  CHECK_THAT(runRobosolve("--help").out, Catch::Contains("2 bad command line"));
+}
