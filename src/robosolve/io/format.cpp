@@ -138,6 +138,14 @@ std::string productText(const ex& e, const Style& st) {
       num.push_back(f);
     }
   }
+  // A sum factor is written with a positive first term, its sign moved to the coefficient: (a1 - a3), never
+  // -(-a1 + a3) (GiNaC keeps either, depending on the build, so this is also what makes the output stable).
+  for (auto* fs : {&num, &den})
+    for (auto& f : *fs)
+      if (is_a<GiNaC::add>(f) && print(f, Style{}).rfind('-', 0) == 0) {
+        f = -f;
+        coeff = -coeff;
+      }
   auto order = [](const ex& a, const ex& b) {
     int ra = factorRank(a), rb = factorRank(b);
     if (ra != rb) return ra < rb;
