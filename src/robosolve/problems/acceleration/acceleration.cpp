@@ -198,12 +198,7 @@ problems::Solution solveAcceleration(const AccelerationCase& ac, const Accelerat
   }
   s.ctx.dyn = tasks::numericDynamics(c, ac.qdot);
   io::Report rep = problems::newReport("acceleration", c.common);
-  if (c.robot)
-    rep.notes.push_back(fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
-                                    c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles"
-                                                                                        : "DH joint variables"));
-  else
-    rep.notes.push_back(fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof));
+  rep.notes.push_back(tasks::jointsNote(c));
   rep.notes.push_back("state q = " + problems::formatVector(c.q) + ", qdot = " + problems::formatVector(ac.qdot));
   if (!s.ctx.dyn) rep.notes.push_back("no masses: M, c, g and tau are not computed");
   addModel(rep, s);

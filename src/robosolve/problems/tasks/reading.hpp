@@ -28,6 +28,9 @@ TaskSpec readTask(const io::Node& t, const TasksCase& c, Level level);
 std::vector<TaskSpec> readTaskList(const io::Node& tasks, const TasksCase& c, Level level);
 /// "tip of link 2", "x coordinate of the tip of link 3", "explicit Jacobian".
 std::string describeTask(const TaskSpec& t);
+
+/// "3 joints (RRR), coordinates q (DH joint variables)", or "... explicit task Jacobians (no robot)".
+std::string jointsNote(const TasksCase& c);
 /// q_i -> the case's configuration, every symbol -> its value.
 GiNaC::exmap atQ(const TasksCase& c);
 /// e at `at` as a double; InputError(where, "<what> is not a number at q ...") otherwise.

@@ -472,6 +472,12 @@ std::vector<Task> numericTasks(const TasksCase& c) {
 }
 
 // ------------------------------------------------------------------------------------------- solving
+std::string jointsNote(const TasksCase& c) {
+  if (!c.robot) return fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof);
+  return fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
+                     c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles" : "DH joint variables");
+}
+
 namespace {
 
 /// What every part of the report needs: the case, its numeric tasks and the inverses' conventions.
@@ -509,12 +515,7 @@ Solution solveScheme(const Solved& s, const Scheme& scheme) {
 
 void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& ev) {
   const TasksCase& c = s.c;
-  if (c.robot)
-    rep.notes.push_back(fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
-                                    c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles"
-                                                                                        : "DH joint variables"));
-  else
-    rep.notes.push_back(fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof));
+  rep.notes.push_back(jointsNote(c));
   rep.notes.push_back(c.qGiven ? "configuration " + ev.qNote() : "no q: every task Jacobian is constant");
   if (c.options.tolerance) {
     rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",

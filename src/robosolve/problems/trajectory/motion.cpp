@@ -11,12 +11,6 @@ namespace robosolve::trajectory {
 
 namespace {
 
-std::optional<double> numberOf(const ex& e, const core::Values& values) {
-  double x;
-  if (core::toDouble(values.subs(e), x)) return x;
-  return std::nullopt;
-}
-
 std::string shortNumber(double x) { return fmt::format("{}", x); }
 
 }  // namespace
@@ -84,7 +78,7 @@ void checkMotionExpression(const ex& e, const std::string& where) {
 // "expected ... in (lo, hi], got x" when the numbers are known.
 void checkRange(const io::Node& n, const ex& x, const ex& lo, const ex& hi, bool closedHi, const core::Values& v,
                 const std::string& what) {
-  auto xv = numberOf(x, v), lv = numberOf(lo, v), hv = numberOf(hi, v);
+  auto xv = io::number(x, v), lv = io::number(lo, v), hv = io::number(hi, v);
   if (!xv || !lv || !hv) return;
   const double tol = 1e-12 * std::max(1.0, std::fabs(*hv));
   bool ok = *xv > *lv + tol && (closedHi ? *xv <= *hv + tol : *xv < *hv - tol);
@@ -109,10 +103,10 @@ JointMotion readProfile(const io::Node& jn, const ex& trajT, bool trajTGiven, co
   ex T = trajT;
   if (auto tn = jn.find("T")) {
     T = tn->scalar();
-    auto Tv = numberOf(T, v);
+    auto Tv = io::number(T, v);
     if (Tv && *Tv <= 0) throw InputError(tn->path(), fmt::format("expected a positive duration, got {}", shortNumber(*Tv)));
     if (trajTGiven) {
-      auto Ttraj = numberOf(trajT, v);
+      auto Ttraj = io::number(trajT, v);
       if (Tv && Ttraj && *Tv > *Ttraj * (1 + 1e-12)) throw InputError(tn->path(), "longer than the trajectory T");
     }
   } else if (!trajTGiven) {
@@ -141,14 +135,14 @@ JointMotion readProfile(const io::Node& jn, const ex& trajT, bool trajTGiven, co
   } else {
     auto vn = jn.at("v_cruise");
     ex V = vn.scalar();
-    auto Vv = numberOf(V, v);
+    auto Vv = io::number(V, v);
     if (Vv && *Vv <= 0) throw InputError(vn.path(), fmt::format("expected a positive cruise speed, got {}", shortNumber(*Vv)));
-    auto Dv = numberOf(qf - qi, v);
+    auto Dv = io::number(qf - qi, v);
     ex absD = Dv ? (*Dv < 0 ? ex(qi - qf) : ex(qf - qi)) : ex(GiNaC::abs(qf - qi));
     Ts = T - absD / V;
     checkRange(vn, V, absD / T, 2 * absD / T, true, v, "a cruise speed in (|q_f - q_i|/T, 2 |q_f - q_i|/T]");
   }
-  auto Tsv = numberOf(Ts, v), Tv = numberOf(T, v);
+  auto Tsv = io::number(Ts, v), Tv = io::number(T, v);
   bool coast = !(Tsv && Tv && std::fabs(*Tsv - *Tv / 2) <= 1e-12 * *Tv) && !(Ts - T / 2).expand().is_zero();
   return trapezoidalProfile(qi, qf, T, Ts, coast);
 }
@@ -170,7 +164,7 @@ Motion readMotion(const io::Node& node, int n, const core::Values& values) {
     m.T = Tn->scalar();
     checkMotionExpression(m.T, Tn->path());
     if (m.T.has(timeSymbol())) throw InputError(Tn->path(), "the duration cannot depend on t");
-    auto Tv = numberOf(m.T, values);
+    auto Tv = io::number(m.T, values);
     if (Tv && *Tv <= 0) throw InputError(Tn->path(), fmt::format("expected a positive duration, got {}", shortNumber(*Tv)));
   }
   for (int i = 0; i < n; ++i) {
@@ -185,10 +179,10 @@ Motion readMotion(const io::Node& node, int n, const core::Values& values) {
   }
   if (!Tn) {  // the largest profile duration
     m.T = m.joints[0].duration;
-    std::optional<double> best = numberOf(m.T, values);
+    std::optional<double> best = io::number(m.T, values);
     for (const auto& j : m.joints) {
       if (j.duration.is_equal(m.T)) continue;
-      auto d = numberOf(j.duration, values);
+      auto d = io::number(j.duration, values);
       if (!d || !best)
         throw InputError(node.path(), "the switching instants need numeric values (\"values\") to be ordered");
       if (*d > *best) {
@@ -210,7 +204,7 @@ void buildSegments(Motion& m, const core::Values& values, const std::string& whe
   std::vector<Instant> instants;
   bool numeric = true;
   auto push = [&](const ex& e) {
-    auto x = numberOf(e, values);
+    auto x = io::number(e, values);
     if (!x) numeric = false;
     instants.push_back({e, x ? *x : 0.0});
   };
@@ -245,7 +239,7 @@ void buildSegments(Motion& m, const core::Values& values, const std::string& whe
     for (const auto& j : m.joints) {
       ex q = j.hold;
       for (const auto& p : j.phases) {
-        double a = *numberOf(p.from, values), b = *numberOf(p.to, values);
+        double a = *io::number(p.from, values), b = *io::number(p.to, values);
         if (mid >= a && mid <= b) {
           q = p.q;
           break;

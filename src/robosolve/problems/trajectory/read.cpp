@@ -13,12 +13,6 @@ namespace robosolve::trajectory {
 
 namespace {
 
-std::optional<double> numberOf(const ex& e, const core::Values& v) {
-  double x;
-  if (core::toDouble(v.subs(e), x)) return x;
-  return std::nullopt;
-}
-
 std::string shortNumber(double x) { return fmt::format("{}", x); }
 
 // t, e and joint variables may not be parameters (before readCommon, whose message is more general).
@@ -174,13 +168,13 @@ SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& value
   const bool minGiven = node.has("tau_min");
   for (int i = 0; i < n; ++i) {
     if (!b.tauMax[i]) continue;
-    auto hi = numberOf(*b.tauMax[i], values);
+    auto hi = io::number(*b.tauMax[i], values);
     const std::string where = entryPath(node.at("tau_max"), i);
     if (!minGiven) {
       if (hi && *hi <= 0) throw InputError(where, "expected a positive bound (tau_min defaults to -tau_max)");
       b.tauMin[i] = -*b.tauMax[i];
     } else if (b.tauMin[i]) {
-      auto lo = numberOf(*b.tauMin[i], values);
+      auto lo = io::number(*b.tauMin[i], values);
       if (hi && lo && !(*lo < *hi)) throw InputError(where, "expected tau_min < tau_max");
     }
   }
@@ -189,7 +183,7 @@ SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& value
     const auto& v = std::string(key) == "qdot_max" ? b.qdotMax : b.qddotMax;
     for (int i = 0; i < n; ++i)
       if (v[i])
-        if (auto x = numberOf(*v[i], values); x && *x <= 0)
+        if (auto x = io::number(*v[i], values); x && *x <= 0)
           throw InputError(entryPath(node.at(key), i), fmt::format("expected a positive bound, got {}", shortNumber(*x)));
   }
   return b;
@@ -233,7 +227,7 @@ MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values&
   }
   bool moves = false;
   for (int i = 0; i < n; ++i) {
-    auto a = numberOf(m.qi[i], values), c = numberOf(m.qf[i], values);
+    auto a = io::number(m.qi[i], values), c = io::number(m.qf[i], values);
     if (!a || !c) throw InputError(node.childPath("q_f"), "minimum_time needs numeric q_i and q_f (\"values\")");
     moves = moves || *a != *c;
   }
@@ -279,11 +273,11 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   if (auto at = root.find("at")) {
     if (!c.trajectory) throw InputError(at->path(), "needs a \"trajectory\"");
     at->requireArray();
-    auto T = numberOf(c.trajectory->T, values);
+    auto T = io::number(c.trajectory->T, values);
     for (size_t k = 0; k < at->size(); ++k) {
       ex e = at->at(k).scalar();
       checkParameter(e, at->at(k).path());
-      auto x = numberOf(e, values);
+      auto x = io::number(e, values);
       if (x && T && (*x < -1e-12 * *T || *x > *T * (1 + 1e-12)))
         throw InputError(at->at(k).path(), fmt::format("instant {} outside [0, T]", shortNumber(*x)));
       c.at.push_back(e);
