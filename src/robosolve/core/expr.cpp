@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -111,12 +110,11 @@ const symbol& sym(const std::string& name) {
   auto it = table.find(name);
   if (it != table.end()) return it->second;
   // q3, dq1, th2, qd4 read from a case are the symbols q(i), dq(i), th(i), qd(i), with their TeX names
-  static const std::regex joint("^(q|dq|th|qd)([1-9][0-9]{0,8})$");
-  std::smatch m;
-  if (std::regex_match(name, m, joint)) {
-    const int i = std::stoi(m[2].str()) - 1;
-    const std::string stem = m[1];
-    return stem == "q" ? q(i) : stem == "dq" ? dq(i) : stem == "th" ? th(i) : qd(i);
+  const IndexedName n = splitIndexed(name);
+  const bool joint = n.stem == "q" || n.stem == "dq" || n.stem == "th" || n.stem == "qd";
+  if (joint && n.digits[0] != '0' && n.digits.size() <= 9) {
+    const int i = std::stoi(std::string(n.digits)) - 1;
+    return n.stem == "q" ? q(i) : n.stem == "dq" ? dq(i) : n.stem == "th" ? th(i) : qd(i);
   }
   return table.emplace(name, symbol(name, defaultTexName(name))).first->second;
 }

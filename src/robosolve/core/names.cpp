@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <iterator>
-#include <regex>
 
 namespace robosolve::core {
 
@@ -14,14 +13,24 @@ bool isIdentifier(const std::string& s) {
   return !s.empty() && isIdentifierStart(s[0]) && std::all_of(s.begin(), s.end(), isIdentifierChar);
 }
 
+IndexedName splitIndexed(std::string_view name) {
+  size_t k = 0;
+  while (k < name.size() && std::isalpha(static_cast<unsigned char>(name[k]))) ++k;
+  if (k == 0 || k == name.size()) return {};
+  for (size_t i = k; i < name.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(name[i]))) return {};
+  return {name.substr(0, k), name.substr(k)};
+}
+
 bool isJointVariable(const std::string& name) {
-  static const std::regex re("^(q|dq|ddq|th|qd|dqr|ddqr)[0-9]+$");
-  return std::regex_match(name, re);
+  const std::string_view stem = splitIndexed(name).stem;
+  return stem == "q" || stem == "dq" || stem == "ddq" || stem == "th" || stem == "qd" || stem == "dqr" ||
+         stem == "ddqr";
 }
 
 bool isExamNotation(const std::string& name) {
-  static const std::regex re("^[cs][1-9]+$");
-  return std::regex_match(name, re);
+  const IndexedName n = splitIndexed(name);
+  return (n.stem == "c" || n.stem == "s") && n.digits.find('0') == std::string_view::npos;
 }
 
 bool isReservedName(const std::string& name) {

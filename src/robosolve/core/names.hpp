@@ -6,8 +6,16 @@
 //  - exam notation of the output: c2 = cos(q2), s12 = sin(q1 + q2), c_{2-1} = cos(q2 - q1);
 //  - names SymPy reads as something else (the JSON output must read back as written).
 #include <string>
+#include <string_view>
 
 namespace robosolve::core {
+
+/// A name as letters followed by decimal digits: "dq12" -> {"dq", "12"}; both parts are non-empty,
+/// or the name has no such split (then `stem` is empty). Replaces regular expressions in hot paths.
+struct IndexedName {
+  std::string_view stem, digits;
+};
+IndexedName splitIndexed(std::string_view name);
 
 /// [A-Za-z_][A-Za-z0-9_]*: task names, request names, symbol names.
 bool isIdentifier(const std::string& s);

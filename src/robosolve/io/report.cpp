@@ -100,11 +100,10 @@ namespace {
 
 // Index of a joint-variable symbol: q3 -> ("q", 3), th2 -> ("th", 2); 0 when it is not one.
 int variableIndex(const std::string& name, std::string& family) {
-  static const std::regex re("^(q|th)([0-9]+)$");
-  std::smatch m;
-  if (!std::regex_match(name, m, re)) return 0;
-  family = m[1];
-  return std::stoi(m[2]);
+  const core::IndexedName n = core::splitIndexed(name);
+  if ((n.stem != "q" && n.stem != "th") || n.digits.size() > 9) return 0;
+  family = n.stem;
+  return std::stoi(std::string(n.digits));
 }
 
 std::string readableAngle(const core::AngleCoeffs& a, const std::string& family, bool latex) {
