@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "robosolve/check/check.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
@@ -133,6 +134,19 @@ int main(int argc, char** argv) {
   addCommon(solve);
   solve->add_flag("--steps", common.steps, "show the derivation, step by step");
   addBatchFlags(solve);
+  // `check`: validates cases (the kinds' readers only); a case with "expect" is solved and compared.
+  check::CheckOptions checkOpt;
+  CLI::App* checkCmd = app.add_subcommand("check", "validate case files without solving; compare a case's \"expect\" "
+                                                   "with robosolve's answer (docs/check.md)");
+  checkCmd->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
+  checkCmd->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
+  checkCmd->add_option("--rtol", checkOpt.rtol, "relative tolerance of numbers and of expressions at random points")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  checkCmd->add_flag("--steps", common.steps, "solve with the derivation (to compare \"steps\")");
+  addBatchFlags(checkCmd);
+  checkCmd->footer("Exit status: 0 every case valid and every expected entry matches; 1 otherwise (one line\n"
+                   "FILE: json.path: message on stderr per problem); 2 bad command line.");
 
   try {
     app.parse(argc, argv);
@@ -151,6 +165,7 @@ int main(int argc, char** argv) {
     return static_cast<int>(ExitCode::BadCommandLine);
   }
   out.print.fullNotation = notation == "full";
+  if (app.got_subcommand(checkCmd)) return check::checkFiles(files, common, checkOpt, out.json, std::cout, std::cerr);
   std::string kind = app.got_subcommand(solve) ? "" : app.get_subcommands().front()->get_name();
   return run(files, kind, common, out);
 }

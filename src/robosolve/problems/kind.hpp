@@ -48,6 +48,8 @@ class Kind {
   virtual std::vector<Flag> flags() = 0;
   /// Reads, validates and solves one case whose root is `root` (paths relative to the case).
   virtual Solution solve(const io::Node& root, const CommonOptions& common) const = 0;
+  /// Reads and validates one case without solving it (the reader only): throws what solve would on bad input.
+  virtual void validate(const io::Node& root) const = 0;
 };
 
 /// A kind from its case reader, its options struct (with a `bool steps`) and its solver.
@@ -69,6 +71,7 @@ class KindOf final : public Kind {
     o.steps = o.steps || common.steps;
     return solve_(read_(root), o);
   }
+  void validate(const io::Node& root) const override { (void)read_(root); }
   Options& options() { return options_; }
 
  private:

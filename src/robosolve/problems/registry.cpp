@@ -41,22 +41,22 @@ std::string kindNames() {
   return core::join(names, ", ");
 }
 
-Solution dispatch(const io::Node& root, const std::string& expected, const CommonOptions& common) {
+const Kind& kindFor(const io::Node& root, const std::string& expected) {
   root.requireObject();
   const std::string kind = root.at("problem").string();
   const Kind* k = findKind(kind);
   if (!k) throw InputError("problem", "unknown problem kind \"" + kind + "\" (expected one of: " + kindNames() + ")");
   if (!expected.empty() && expected != kind)
     throw InputError("problem", "this is a '" + kind + "' case: run `robosolve " + kind + "` or `robosolve solve`");
-  return k->solve(root, common);
+  return *k;
 }
 
-}  // namespace
-
-Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
-  const io::Node relative(root.json(), "");
+// Runs `work` on the case seen from its own root, without its "expect"; errors get the case's index back.
+template <class Work>
+Solution guarded(const io::Node& root, Work work) {
   try {
-    return dispatch(relative, expected, common);
+    const nlohmann::json stripped = withoutExpect(io::Node(root.json(), ""));
+    return work(io::Node(stripped, ""));
   } catch (Error& e) {
     e.within(root.path());
     throw;
@@ -65,6 +65,27 @@ Solution solveCase(const io::Node& root, const std::string& expected, const Comm
   } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
     throw UnsolvableError(std::string("cannot solve this case: ") + e.what(), root.path());
   }
+}
+
+}  // namespace
+
+nlohmann::json withoutExpect(const io::Node& root) {
+  if (!root.json().is_object() || !root.json().contains("expect")) return root.json();
+  root.at("expect").requireObject();
+  nlohmann::json out = root.json();
+  out.erase("expect");
+  return out;
+}
+
+Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
+  return guarded(root, [&](const io::Node& relative) { return kindFor(relative, expected).solve(relative, common); });
+}
+
+void validateCase(const io::Node& root, const std::string& expected) {
+  guarded(root, [&](const io::Node& relative) {
+    kindFor(relative, expected).validate(relative);
+    return Solution{};
+  });
 }
 
 void writeFiles(Solution& s) {

@@ -1,0 +1,119 @@
+#include "robosolve/check/check.hpp"
+
+#include <ostream>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
+#include "robosolve/io/report.hpp"
+#include "robosolve/problems/registry.hpp"
+
+namespace robosolve::check {
+namespace {
+
+// A path relative to a case placed under the case's root in its file ("[1]" + "expect.M" -> "[1].expect.M").
+std::string within(const std::string& root, const std::string& where) {
+  if (root.empty()) return where;
+  return where.empty() ? root : (where[0] == '[' ? root + where : root + "." + where);
+}
+
+std::string plural(size_t n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+std::vector<Problem> CaseCheck::problems() const {
+  if (invalid) return {*invalid};
+  std::vector<Problem> all;
+  for (const auto& e : comparison.errors) all.push_back({within(root, e.expectPath), e.message});
+  for (const auto& m : comparison.mismatches) all.push_back({within(root, m.expectPath), m.message});
+  return all;
+}
+
+CaseCheck checkCase(const io::Node& root, const std::string& source, const problems::CommonOptions& common,
+                    const CheckOptions& opt) {
+  CaseCheck c;
+  c.source = source;
+  c.root = root.path();
+  const nlohmann::json& j = root.json();
+  if (j.is_object()) {
+    if (j.contains("problem") && j["problem"].is_string()) c.problem = j["problem"].get<std::string>();
+    if (j.contains("name") && j["name"].is_string()) c.name = j["name"].get<std::string>();
+  }
+  try {
+    if (!j.is_object() || !j.contains("expect")) {
+      problems::validateCase(root, "");
+      return c;
+    }
+    problems::Solution s = problems::solveCase(root, "", common);  // also checks that expect is an object
+    c.compared = true;
+    c.comparison = compareExpect(j.at("expect"), io::toJson(s.report), opt.rtol);
+  } catch (const Error& e) {
+    c.invalid = Problem{e.where(), e.message()};
+  }
+  return c;
+}
+
+std::string summary(const CaseCheck& c) {
+  if (c.invalid) return "invalid";
+  if (!c.compared) return "valid (" + c.problem + " case; no \"expect\" to compare)";
+  const Comparison& r = c.comparison;
+  const size_t given = r.matches.size() + r.mismatches.size();
+  const size_t bad = r.mismatches.size();
+  std::string s = bad == 0 ? (given == 1 ? "the 1 expected entry matches" : "all " + std::to_string(given) + " expected entries match")
+                           : std::to_string(bad) + " of " + std::to_string(given) + " expected entries " + (bad == 1 ? "differs" : "differ");
+  if (!r.errors.empty()) s += ", " + plural(r.errors.size(), "expect key is", "expect keys are") + " not in the output";
+  if (!r.notGiven.empty()) {
+    std::vector<std::string> shown(r.notGiven.begin(), r.notGiven.begin() + std::min<size_t>(r.notGiven.size(), 10));
+    if (r.notGiven.size() > shown.size()) shown.push_back("... " + std::to_string(r.notGiven.size() - shown.size()) + " more");
+    s += "; not given: " + core::join(shown, ", ");
+  }
+  return s;
+}
+
+nlohmann::json toJson(const CaseCheck& c) {
+  nlohmann::json j = {{"source", c.source}, {"problem", c.problem}, {"name", c.name}, {"valid", !c.invalid},
+                      {"compared", c.compared}, {"ok", c.ok()}};
+  if (c.invalid) j["error"] = {{"path", c.invalid->path}, {"message", c.invalid->message}};
+  const std::string& root = c.root;
+  j["matches"] = c.comparison.matches;
+  j["mismatches"] = nlohmann::json::array();
+  for (const auto& m : c.comparison.mismatches)
+    j["mismatches"].push_back({{"path", within(root, m.expectPath)}, {"output", m.outputPath},
+                               {"expected", m.expected}, {"got", m.got}, {"message", m.message}});
+  j["errors"] = nlohmann::json::array();
+  for (const auto& e : c.comparison.errors) j["errors"].push_back({{"path", within(root, e.expectPath)}, {"message", e.message}});
+  j["not_given"] = c.comparison.notGiven;
+  return j;
+}
+
+int checkFiles(const std::vector<std::string>& files, const problems::CommonOptions& common,
+               const CheckOptions& opt, bool json, std::ostream& out, std::ostream& err) {
+  int status = 0;
+  nlohmann::json all = nlohmann::json::array();
+  bool single = files.size() == 1;
+  for (const auto& path : files) {
+    try {
+      io::CaseFile file = io::loadCaseFile(path);
+      single = single && file.json.is_object();
+      for (const io::Node& root : io::casesOf(file)) {
+        CaseCheck c = checkCase(root, path + root.path(), common, opt);
+        for (const auto& p : c.problems()) err << path << ": " << (p.path.empty() ? "" : p.path + ": ") << p.message << "\n";
+        if (json)
+          all.push_back(toJson(c));
+        else
+          out << c.source << ": " << summary(c) << "\n";
+        if (!c.ok()) status = 1;
+      }
+    } catch (const Error& e) {
+      single = false;
+      err << path << ": " << e.what() << "\n";
+      if (json) all.push_back({{"source", path}, {"valid", false}, {"ok", false}, {"error", {{"path", e.where()}, {"message", e.message()}}}});
+      status = 1;
+    }
+  }
+  if (json) out << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  return status;
+}
+
+}  // namespace robosolve::check
