@@ -2,7 +2,7 @@
 # Installs robosolve's build and test dependencies from Debian packages, skipping what is present.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libginac-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-      catch2 libboost-dev libbenchmark-dev)
+      catch2 libboost-dev libbenchmark-dev python3-jsonschema)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

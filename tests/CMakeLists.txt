@@ -10,3 +10,9 @@ target_compile_definitions(robosolve_tests PRIVATE
   ROBOSOLVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)
 catch_discover_tests(robosolve_tests)
+
+# The JSON Schema (`robosolve schema`) against every bundled case and the bad-input fixtures (docs/schema.md).
+# Skipped (exit 77) where Debian's python3-jsonschema is missing.
+add_test(NAME schema_validates_cases
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_cases.py $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
+set_tests_properties(schema_validates_cases PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

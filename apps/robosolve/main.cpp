@@ -10,6 +10,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "robosolve/problems/schema.hpp"
 
 namespace {
 
@@ -133,6 +134,11 @@ int main(int argc, char** argv) {
   addCommon(solve);
   solve->add_flag("--steps", common.steps, "show the derivation, step by step");
   addBatchFlags(solve);
+  std::string schemaKind;
+  std::vector<std::string> kindNames;
+  for (const problems::Kind* k : problems::kinds()) kindNames.push_back(k->name());
+  CLI::App* schema = app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of the case files (docs/schema.md)");
+  schema->add_option("kind", schemaKind, "only this problem kind's cases")->check(CLI::IsMember(kindNames));
 
   try {
     app.parse(argc, argv);
@@ -145,6 +151,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return static_cast<int>(ExitCode::BadCommandLine);
+  }
+  if (app.got_subcommand(schema)) {
+    std::cout << problems::caseSchema(schemaKind).dump(2) << "\n";
+    return 0;
   }
   if (out.json && out.latex) {
     std::cerr << "robosolve: choose one of --json and --latex\n";

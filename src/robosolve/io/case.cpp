@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -70,6 +71,74 @@ void Node::allowOnly(const std::vector<std::string>& allowed) const {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
     throw InputError(childPath(it.key()), "unknown field (expected one of: " + core::join(allowed, ", ") + ")");
   }
+}
+
+void Node::allowOnly(const Table& table) const {
+  requireObject();
+  std::vector<std::string> allowed;
+  for (const Field& f : table.fields)
+    if (f.needs.empty() || j_->contains(f.needs)) allowed.push_back(f.name);
+  allowOnly(allowed);
+}
+
+const Table& commonTable() {
+  static const Table t{"common", "the fields a case's root may take", {
+      Field{"problem", String, "the problem kind (the subcommand)"}.required(),
+      {"name", String, "a title for the output"},
+      {"description", String, "free text, kept in the output"},
+      Field{"values", Map, "symbol values: numbers or expressions of other symbols, resolved in any order"}.entries(Scalar),
+      {"q", ScalarArray, "the joint configuration, one scalar per joint"},
+      {"qdot", ScalarArray, "the joint velocities, one scalar per joint"},
+      Field{"coordinates", String, "how the robot's angles are measured: relative (dh, the default) or from the base axis x0"}
+          .oneOfStrings({"dh", "absolute"}),
+      Field{"robot", Object, "a planar serial chain"}.of(robotTable()),
+      {"expect", AnyObject, "an answer to compare with (a student's, an exam's)"},
+  }};
+  return t;
+}
+
+Field common(const std::string& name) {
+  const Field* f = commonTable().find(name);
+  if (!f) throw std::logic_error("no common field " + name);
+  return *f;
+}
+
+Table rootTable(std::string kind, std::string description, std::vector<Field> fields) {
+  Table t{std::move(kind), std::move(description), std::move(fields)};
+  for (const char* always : {"expect"})
+    if (!t.find(always)) t.fields.push_back(common(always));
+  return t;
+}
+
+const Table& robotTable() {
+  static const Table t{"robot", "a planar serial chain; base frame x0 horizontal, y0 up", {
+      Field{"joints", ArrayOf, "the joints and links, from the base"}.of(jointTable()).required(),
+      Field{"gravity", ScalarArray, "the acceleration of gravity [gx, gy] in the base frame, e.g. [0, \"-g0\"]"}.withLength(2),
+      Field{"payload", Object, "a body rigidly attached at the tip of the last link"}.of(payloadTable()),
+  }};
+  return t;
+}
+
+const Table& jointTable() {
+  static const Table t{"joint", "a joint and the link that follows it", {
+      Field{"type", String, "R (revolute, the default) or P (prismatic)"}.oneOfStrings({"R", "P", "r", "p"}),
+      {"l", Scalar, "link length (default 0)"},
+      {"offset", Scalar, "constant angle added to the link direction (default 0)"},
+      {"m", Scalar, "link mass (an error where the problem needs it and it is missing)"},
+      {"dc", Scalar, "distance of the link's centre of mass along the link (default 0)"},
+      {"dcy", Scalar, "offset of the centre of mass normal to the link (default 0)"},
+      {"I", Scalar, "barycentric inertia about the plane normal (default 0)"},
+      {"name", String, "a label"},
+  }};
+  return t;
+}
+
+const Table& payloadTable() {
+  static const Table t{"payload", "a body at the tip of the last link", {
+      Field{"m", Scalar, "its mass"}.required(),
+      {"I", Scalar, "its barycentric inertia about the plane normal (default 0)"},
+  }};
+  return t;
 }
 
 ex Node::scalar() const {
@@ -173,7 +242,7 @@ model::Coordinates readCoordinates(const Node& root) {
 }
 
 model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool needMasses) {
-  node.allowOnly({"joints", "gravity", "payload"});
+  node.allowOnly(robotTable());
   model::Robot r;
   r.coordinates = coordinates;
   Node joints = node.at("joints");
@@ -181,7 +250,7 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   if (joints.size() == 0) throw InputError(joints.path(), "a robot needs at least one joint");
   for (size_t i = 0; i < joints.size(); ++i) {
     Node jn = joints.at(i);
-    jn.allowOnly({"type", "l", "offset", "m", "dc", "dcy", "I", "name"});
+    jn.allowOnly(jointTable());
     model::Joint j;
     if (auto t = jn.find("type")) {
       std::string s = t->string();
@@ -209,7 +278,7 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
     r.gravity = std::array<ex, 2>{v[0], v[1]};
   }
   if (auto p = node.find("payload")) {
-    p->allowOnly({"m", "I"});
+    p->allowOnly(payloadTable());
     model::Payload pl;
     pl.m = parameter(p->at("m"));
     if (auto v = p->find("I")) pl.I = parameter(*v);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robosolve/core/expr.hpp"
+#include "robosolve/io/fields.hpp"
 #include "robosolve/model/robot.hpp"
 
 namespace robosolve::io {
@@ -31,6 +32,8 @@ class Node {
 
   /// Fails on any field not in `allowed` (typos must not be silently ignored).
   void allowOnly(const std::vector<std::string>& allowed) const;
+  /// The same with a field table: a field whose `needs` is absent is unknown too.
+  void allowOnly(const Table& table) const;
   void requireObject() const;
   void requireArray() const;
 
@@ -60,6 +63,17 @@ struct CaseCommon {
   core::Values values;
   std::optional<std::vector<ex>> q, qdot;
 };
+
+/// The fields a case's root may take from here: problem, name, description, values, q, qdot, coordinates,
+/// robot, expect (a kind's table picks those it uses with common("q")).
+const Table& commonTable();
+Field common(const std::string& name);
+/// A kind's root table: `fields`, and the fields every case may have ("expect") appended.
+Table rootTable(std::string kind, std::string description, std::vector<Field> fields);
+/// The "robot" block, its joints and its payload.
+const Table& robotTable();
+const Table& jointTable();
+const Table& payloadTable();
 
 /// Reads "problem", "name", "values", "q", "qdot" (other fields are the problem's). A joint-variable name
 /// is no key of "values", except those in `desiredNames` (pdgain: the names qd1..qdn that its "qd" gives

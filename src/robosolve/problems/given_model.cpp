@@ -34,8 +34,21 @@ core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& v
   }
 }
 
+const io::Table& modelTable() {
+  static const io::Table t{"model", "a dynamic model written as expressions in q1..qn instead of a robot", {
+      io::Field{"M", io::ScalarMatrix, "the inertia matrix M(q), square and symmetric"}.required(),
+      {"g", io::ScalarArray, "the gravity vector g(q), one entry per joint"},
+      {"joints", io::String, "the joint types, one letter R or P per joint (default all R)"},
+  }};
+  return t;
+}
+
+io::Field modelField() {
+  return io::Field{"model", io::Object, "the inertia matrix and gravity vector as expressions (instead of a robot)"}.of(modelTable());
+}
+
 GivenModel readGivenModel(const io::Node& node) {
-  node.allowOnly({"M", "g", "joints"});
+  node.allowOnly(modelTable());
   io::Node Mn = node.at("M");
   auto rows = Mn.scalarMatrix();
   const int n = static_cast<int>(rows.size());

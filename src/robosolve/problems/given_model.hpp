@@ -23,6 +23,10 @@ std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic);
 /// it names another joint variable or is not a polynomial in sines and cosines of the angles.
 core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars);
 
+/// The fields of "model", and the root field "model" itself.
+const io::Table& modelTable();
+io::Field modelField();
+
 /// Reads "model": {"M", "g", "joints"} (M square and symmetric, g one entry per joint).
 GivenModel readGivenModel(const io::Node& node);
 

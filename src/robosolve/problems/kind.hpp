@@ -48,6 +48,8 @@ class Kind {
   virtual std::vector<Flag> flags() = 0;
   /// Reads, validates and solves one case whose root is `root` (paths relative to the case).
   virtual Solution solve(const io::Node& root, const CommonOptions& common) const = 0;
+  /// The fields of the kind's case root (its reader checks them; `robosolve schema` is generated from them).
+  virtual const io::Table* caseTable() const { return nullptr; }
 };
 
 /// A kind from its case reader, its options struct (with a `bool steps`) and its solver.
@@ -57,9 +59,10 @@ class KindOf final : public Kind {
   using Reader = Case (*)(const io::Node&);
   using Solver = Solution (*)(const Case&, const Options&);
   using Flags = std::vector<Flag> (*)(Options&);
-  KindOf(std::string name, std::string help, std::string docs, Reader read, Solver solve, Flags flags)
+  KindOf(std::string name, std::string help, std::string docs, Reader read, Solver solve, Flags flags,
+         const io::Table* table = nullptr)
       : name_(std::move(name)), help_(std::move(help)), docs_(std::move(docs)), read_(read), solve_(solve),
-        flags_(flags) {}
+        flags_(flags), table_(table) {}
   const std::string& name() const override { return name_; }
   const std::string& help() const override { return help_; }
   const std::string& docs() const override { return docs_; }
@@ -70,12 +73,14 @@ class KindOf final : public Kind {
     return solve_(read_(root), o);
   }
   Options& options() { return options_; }
+  const io::Table* caseTable() const override { return table_; }
 
  private:
   std::string name_, help_, docs_;
   Reader read_;
   Solver solve_;
   Flags flags_;
+  const io::Table* table_;
   Options options_;
 };
 

@@ -41,9 +41,19 @@ Eigen::VectorXd numericJointVector(const Node& n, const std::vector<ex>& entries
 
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("acceleration", "acceleration-level redundancy: weighted pseudoinverse, null-space damping, minimum torque, SNS", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"),
+      io::common("q").required(), io::common("qdot").required(), io::common("coordinates"), io::common("robot"),
+      io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(tasks::taskTable(tasks::Level::Acceleration)).required(),
+      {"tolerance", io::Scalar, "the rank tolerance on singular values"},
+      io::Field{"redundancy", io::ArrayOf, "the requests (docs/redundancy.md)"}.of(tasks::requestTable(tasks::Level::Acceleration)).required(),
+  });
+  return t;
+}
+
 AccelerationCase readAccelerationCase(const Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "tasks", "tolerance",
-                  "redundancy"});
+  root.allowOnly(caseTable());
   AccelerationCase out;
   TasksCase& c = out.base;
   c.common = io::readCommon(root);
@@ -215,7 +225,7 @@ problems::Kind& kind() {
       "docs/redundancy.md",
       readAccelerationCase,
       solveAcceleration,
-      accelerationFlags};
+      accelerationFlags, &caseTable()};
   return k;
 }
 

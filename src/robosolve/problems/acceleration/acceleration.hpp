@@ -25,6 +25,8 @@ struct AccelerationOptions {
   std::string plot;    // SVG file: the robot at q with the task points and accelerations
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 AccelerationCase readAccelerationCase(const io::Node& root);
 
 /// h = J_dot(q, qdot) qdot of a task as expressions in q1..qn, dq1..dqn: J_dot = sum_k dJ/dq_k dq_k from the

@@ -653,7 +653,7 @@ std::vector<problems::Flag> constrainedFlags(ConstrainedOptions& o) {
 problems::Kind& kind() {
   static problems::KindOf<ConstrainedCase, ConstrainedOptions> k{
       "constrained", "robots under holonomic constraints: A, D, E, F, F^T M F, the control law, motion and simulation",
-      "docs/constrained.md", readConstrainedCase, solveConstrained, constrainedFlags};
+      "docs/constrained.md", readConstrainedCase, solveConstrained, constrainedFlags, &caseTable()};
   return k;
 }
 

@@ -65,6 +65,8 @@ struct ConstrainedOptions {
   std::string plot, csv;
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 ConstrainedCase readConstrainedCase(const io::Node& root);
 problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedOptions& opt);
 

@@ -10,6 +10,55 @@ namespace robosolve::constrained {
 
 namespace {
 
+struct ConstraintTables {
+  io::Table algebraic, geometric;
+};
+
+const ConstraintTables& constraintTables() {
+  static const ConstraintTables t{
+      {"constrained.h", "constraints h(q) = 0 written as expressions", {
+          io::Field{"h", io::Scalar | io::ScalarArray, "h(q), or a list of them"}.required(),
+      }},
+      {"constrained.geometric", "a coordinate of a link point held at a value", {
+          io::Field{"link", io::Integer, "the link (1..n)"}.required(),
+          io::Field{"axis", io::String, "the coordinate held"}.oneOfStrings({"x", "y"}).required(),
+          {"value", io::Scalar, "its value (default 0)"},
+          {"at", io::Scalar, "distance of the point along the link (default: the tip)"},
+      }},
+  };
+  return t;
+}
+
+const io::Table& completionTable() {
+  static const io::Table t{"constrained.completion", "the rows D completing A to a nonsingular matrix", {
+      io::Field{"D", io::ScalarArray | io::ScalarMatrix, "n - k rows of n entries (one row may be flat)"}.required(),
+  }};
+  return t;
+}
+
+const io::Table& trajectoryTable() {
+  static const io::Table t{"constrained.trajectory", "the desired motion of one coordinate", {
+      io::Field{"type", io::String, "a rest-to-rest quintic, or there and back"}.oneOfStrings({"quintic-cycle", "quintic"}).required(),
+      io::Field{"axis", io::String, "the coordinate: \"x\", \"y\" (of a link point) or a joint \"q1\"..\"qn\""}.required(),
+      io::Field{"from", io::Scalar, "the start value"}.required(),
+      io::Field{"to", io::Scalar, "the end value"}.required(),
+      {"period", io::Scalar, "quintic-cycle: the period"},
+      {"duration", io::Scalar, "quintic: the duration"},
+      {"link", io::Integer, "for x or y: the link (1..n, default n)"},
+  }};
+  return t;
+}
+
+const io::Table& simulateTable() {
+  static const io::Table t{"constrained.simulate", "the closed-loop simulation", {
+      {"duration", io::Scalar, "the simulated time"},
+      {"dt", io::Scalar, "the sample step"},
+      io::Field{"values", io::Map, "parameter values used by the simulation only"}.entries(io::Scalar),
+      {"q0", io::ScalarArray, "the initial configuration"},
+  }};
+  return t;
+}
+
 int axisOf(const io::Node& n) {
   const std::string a = n.string();
   if (a == "x") return 0;
@@ -28,7 +77,7 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
   n.requireObject();
   const auto vars = problems::angleVariables(c.prismatic);
   if (n.has("h")) {
-    n.allowOnly({"h"});
+    n.allowOnly(constraintTables().algebraic);
     io::Node h = n.at("h");
     if (h.json().is_array()) {
       if (h.size() == 0) throw InputError(h.path(), "expected at least one constraint");
@@ -38,7 +87,7 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
     }
     return;
   }
-  n.allowOnly({"link", "axis", "value", "at"});
+  n.allowOnly(constraintTables().geometric);
   if (!c.robot) throw InputError(n.path(), "a geometric constraint needs the case's \"robot\" (or give \"h\")");
   ConstraintSpec s;
   s.path = n.path();
@@ -50,7 +99,7 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
 }
 
 core::TrigMatrix readCompletion(const io::Node& n, const ConstrainedCase& c, int k) {
-  n.allowOnly({"D"});
+  n.allowOnly(completionTable());
   io::Node Dn = n.at("D");
   Dn.requireArray();
   const bool flat = Dn.size() > 0 && !Dn.at(0).json().is_array();
@@ -70,7 +119,7 @@ core::TrigMatrix readCompletion(const io::Node& n, const ConstrainedCase& c, int
 }
 
 TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
-  n.allowOnly({"type", "axis", "from", "to", "period", "duration", "link"});
+  n.allowOnly(trajectoryTable());
   TrajectorySpec t;
   t.path = n.path();
   const std::string type = n.at("type").string();
@@ -104,7 +153,7 @@ TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
 }
 
 SimulateSpec readSimulate(const io::Node& n, int dof) {
-  n.allowOnly({"duration", "dt", "values", "q0"});
+  n.allowOnly(simulateTable());
   SimulateSpec s;
   s.path = n.path();
   if (auto d = n.find("duration")) s.duration = io::parameter(*d);
@@ -154,9 +203,22 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
 
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("constrained", "holonomic constraints: A, D, E, F, the control law, a quintic cycle, a simulation", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::Field{"constraint", io::Object | io::ArrayOf, "the constraints: one object or a list"}
+          .oneOf({&constraintTables().algebraic, &constraintTables().geometric}).required(),
+      io::Field{"completion", io::Object, "the completion D (default: chosen)"}.of(completionTable()),
+      io::Field{"trajectory", io::Object, "the desired motion"}.of(trajectoryTable()),
+      {"lambda_d", io::Scalar | io::ScalarArray, "the desired constraint forces, one per constraint"},
+      io::Field{"simulate", io::Object, "the simulation (with a trajectory)"}.of(simulateTable()),
+  });
+  return t;
+}
+
 ConstrainedCase readConstrainedCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "model", "constraint",
-                  "completion", "trajectory", "lambda_d", "simulate"});
+  root.allowOnly(caseTable());
   ConstrainedCase c;
   c.common = io::readCommon(root);
   readDynamicsSource(root, c);

@@ -19,8 +19,17 @@ using core::TrigPoly;
 using io::Item;
 using io::Value;
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      {"dynamics", io::Bool, "also the dynamic model c, S, U, g (as --dynamics)"},
+  });
+  return t;
+}
+
 InertiaCase readInertiaCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "model", "dynamics"});
+  root.allowOnly(caseTable());
   InertiaCase c;
   c.common = io::readCommon(root);
   bool hasRobot = root.has("robot"), hasModel = root.has("model");
@@ -184,7 +193,7 @@ problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt)
 problems::Kind& kind() {
   static problems::KindOf<InertiaCase, InertiaOptions> k{
       "inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g", "docs/inertia.md",
-      readInertiaCase, solveInertia, inertiaFlags};
+      readInertiaCase, solveInertia, inertiaFlags, &caseTable()};
   return k;
 }
 

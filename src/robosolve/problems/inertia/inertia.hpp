@@ -29,6 +29,8 @@ struct InertiaOptions {
   std::string plot;       // an SVG file: the robot drawn at q
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 InertiaCase readInertiaCase(const io::Node& root);
 problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt);
 

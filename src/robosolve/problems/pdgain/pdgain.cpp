@@ -215,9 +215,23 @@ std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const model::R
 
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("pdgain", "PD control with gravity compensation: alpha, K_P, simulation", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("coordinates"),
+      io::common("robot").required(), io::common("q"), io::common("qdot"),
+      {"qd", io::ScalarArray, "the desired configuration (entries may be the names qd1..qdn, numbers in values)"},
+      io::Field{"limits", io::Map, "ranges of prismatic joints: {\"q2\": [lo, hi]}"}.entries(io::ScalarArray).withLength(2),
+      {"kp", io::Scalar | io::ScalarArray, "the proportional gains (diagonal K_P; one scalar for every joint)"},
+      {"kd", io::Scalar | io::ScalarArray, "the derivative gains (diagonal K_D; one scalar for every joint)"},
+      {"q0", io::ScalarArray, "the simulation's initial configuration"},
+      {"qdot0", io::ScalarArray, "the simulation's initial velocity"},
+      {"duration", io::Scalar, "the simulated time in seconds (> 0)"},
+  });
+  return t;
+}
+
 PdgainCase readPdgainCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "coordinates", "robot", "q", "qdot", "qd", "limits", "kp",
-                  "kd", "q0", "qdot0", "duration"});
+  root.allowOnly(caseTable());
   PdgainCase c;
   c.path = root.path();
   c.common = io::readCommon(root, desiredValueNames(root));
@@ -710,7 +724,7 @@ std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
 problems::Kind& kind() {
   static problems::KindOf<PdgainCase, PdgainOptions> k{
       "pdgain", "PD + gravity compensation: g(q), alpha >= ||dg/dq||, minimum K_P", "docs/pdgain.md", readPdgainCase,
-      solvePdgain, pdgainFlags};
+      solvePdgain, pdgainFlags, &caseTable()};
   return k;
 }
 

@@ -39,6 +39,8 @@ struct PdgainOptions {
   AlphaOptions alpha;     // the numeric maximisation
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 PdgainCase readPdgainCase(const io::Node& root);
 problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt);
 

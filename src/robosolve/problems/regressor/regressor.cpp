@@ -36,8 +36,24 @@ std::vector<ex> perJoint(const io::Node& node, int n) {
   return out;
 }
 
+const io::Table& frictionTable() {
+  static const io::Table t{"regressor.friction", "joint friction tau_f = F_v qdot + F_c sign(qdot)", {
+      {"viscous", io::ScalarArray, "viscous coefficients, one per joint"},
+      {"coulomb", io::ScalarArray, "Coulomb coefficients, one per joint"},
+  }};
+  return t;
+}
+
+const io::Table& motionTable() {
+  static const io::Table t{"regressor.motion", "a motion q(t) along which tau(t) = Y a is evaluated", {
+      io::Field{"q", io::ScalarArray, "q_i(t), one expression in t per joint"}.required(),
+      io::Field{"times", io::ScalarArray, "the instants (at most 1000, |t| <= 1e6)"}.required(),
+  }};
+  return t;
+}
+
 Friction readFriction(const io::Node& node, int n) {
-  node.allowOnly({"viscous", "coulomb"});
+  node.allowOnly(frictionTable());
   Friction f;
   if (auto v = node.find("viscous")) f.viscous = perJoint(*v, n);
   if (auto v = node.find("coulomb")) f.coulomb = perJoint(*v, n);
@@ -59,7 +75,7 @@ std::vector<core::symbol> readKnown(const io::Node& node) {
 }
 
 Motion readMotion(const io::Node& node, int n) {
-  node.allowOnly({"q", "times"});
+  node.allowOnly(motionTable());
   Motion m;
   io::Node qn = node.at("q");
   qn.requireArray();
@@ -80,9 +96,21 @@ Motion readMotion(const io::Node& node, int n) {
 
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("regressor", "tau = Y(q, qdot, qdd) a with a minimal set of dynamic coefficients", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("qdot"), {"qddot", io::ScalarArray, "joint accelerations, one per joint"}, io::common("coordinates"),
+      io::common("robot"), problems::modelField(),
+      io::Field{"friction", io::Object, "joint friction"}.of(frictionTable()),
+      {"known", io::StringArray, "symbols that are known (not dynamic coefficients)"},
+      {"reference", io::Bool, "the Slotine-Li form Y(q, qdot, qdot_r, qddot_r)"},
+      io::Field{"motion", io::Object, "tau along a motion q(t)"}.of(motionTable()),
+  });
+  return t;
+}
+
 RegressorCase readRegressorCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "qddot", "coordinates", "robot", "model",
-                  "friction", "known", "reference", "motion"});
+  root.allowOnly(caseTable());
   RegressorCase c;
   c.common = io::readCommon(root);
   bool hasRobot = root.has("robot"), hasModel = root.has("model");
@@ -246,7 +274,7 @@ std::vector<problems::Flag> regressorFlags(RegressorOptions& o) {
 problems::Kind& kind() {
   static problems::KindOf<RegressorCase, RegressorOptions> k{
       "regressor", "linear parametrization tau = Y a with a minimal set of dynamic coefficients", "docs/regressor.md",
-      readRegressorCase, solveRegressor, regressorFlags};
+      readRegressorCase, solveRegressor, regressorFlags, &caseTable()};
   return k;
 }
 

@@ -43,6 +43,8 @@ struct RegressorOptions {
   bool steps = false;  // tau, the candidate monomials, the grouping, then Y and a
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 RegressorCase readRegressorCase(const io::Node& root);
 problems::Solution solveRegressor(const RegressorCase& c, const RegressorOptions& opt);
 

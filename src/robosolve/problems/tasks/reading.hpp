@@ -22,6 +22,9 @@ Eigen::VectorXd numberVector(const io::Node& n, const core::Values& values);
 double nonNegative(const io::Node& n, const core::Values& values, const char* what);
 /// n positive weights (diagonal W) or an n x n symmetric positive definite matrix.
 Eigen::MatrixXd readWeights(const io::Node& w, const core::Values& values, int n);
+/// The fields of a task (by level: "v", or "a" and "Jdot") and of a "redundancy" request (request_reading.cpp).
+const io::Table& taskTable(Level level);
+const io::Table& requestTable(Level level);
 /// One task: "v" (velocity level) or "a" and an optional "Jdot" (acceleration level).
 TaskSpec readTask(const io::Node& t, const TasksCase& c, Level level);
 /// The non-empty "tasks" array, names unique.

@@ -46,6 +46,101 @@ bool hasMasses(const TasksCase& c) {
   return true;
 }
 
+// ------------------------------------------------------------------------------------ field tables
+
+struct ObjectiveTables {
+  io::Table jointRange, manipulability, obstacle, potential, expression;
+};
+
+io::Field objectiveType(const char* type) {
+  return io::Field{"type", io::String, "the objective"}.oneOfStrings({type}).required();
+}
+
+const ObjectiveTables& objectiveTables() {
+  static const ObjectiveTables t{
+      {"objective.joint_range", "stay inside joint ranges: H = sum ((q_i - q_mid,i) / (q_max,i - q_min,i))^2 / (2n)", {
+          objectiveType("joint_range"),
+          io::Field{"q_min", io::OptionalScalarArray, "lower limits, one per joint (null: joint not counted)"}.required(),
+          io::Field{"q_max", io::OptionalScalarArray, "upper limits, one per joint (null: joint not counted)"}.required(),
+          {"q_mid", io::OptionalScalarArray, "the preferred values (default: the middle of each range)"},
+      }},
+      {"objective.manipulability", "H = sqrt(det(J J^T)) of a task level", {
+          objectiveType("manipulability"),
+          {"task", io::String, "the level whose manipulability (default: the request's task)"},
+      }},
+      {"objective.obstacle", "the distance of a link point from an obstacle", {
+          objectiveType("obstacle"),
+          io::Field{"link", io::Integer, "the link (1..n)"}.required(),
+          {"at", io::Scalar, "distance of the point along the link (default: the tip)"},
+          io::Field{"point", io::ScalarArray, "the obstacle's centre (x, y)"}.withLength(2).required(),
+          {"radius", io::Scalar, "the obstacle's radius (default 0)"},
+      }},
+      {"objective.potential", "the potential energy U(q) (needs gravity and masses)", {objectiveType("potential")}},
+      {"objective.expression", "H(q) written as an expression", {
+          objectiveType("expression"),
+          io::Field{"H", io::Scalar, "the objective in q1..qn"}.required(),
+      }},
+  };
+  return t;
+}
+
+const io::Table& nullTable() {
+  static const io::Table t{"null", "the null-space term: an objective's gradient, a vector, damping", {
+      io::Field{"objective", io::Object, "the objective H(q) whose gradient moves in the null space"}.oneOf(
+          {&objectiveTables().jointRange, &objectiveTables().manipulability, &objectiveTables().obstacle,
+           &objectiveTables().potential, &objectiveTables().expression}),
+      io::Field{"goal", io::String, "minimize or maximize the objective (required with it)"}.oneOfStrings({"min", "max"}),
+      {"step", io::Scalar, "the gradient step alpha > 0"},
+      {"vector", io::ScalarArray, "an explicit null-space velocity (or acceleration), one per joint"},
+      {"damping", io::Scalar | io::ScalarArray | io::ScalarMatrix, "acceleration level: the null-space damping gain Kv"},
+  }};
+  return t;
+}
+
+}  // namespace
+
+const io::Table& requestTable(Level level) {
+  const io::Type bound = io::Null | io::Scalar | io::OptionalScalarArray;
+  const io::Field name = io::Field{"name", io::String, "the request's name (letters, digits, '_'; unique)"}.required();
+  const io::Field task{"task", io::String, "the primary task level, \"e\" or \"e+p\" (required with several tasks)"};
+  const io::Field null = io::Field{"null", io::Object, "the null-space term"}.of(nullTable());
+  const io::Field weights{"weights", io::String | io::ScalarArray | io::ScalarMatrix,
+                          "joint weights: \"M\" (the inertia matrix), a list (diagonal) or a matrix"};
+  auto b = [&](const char* key, const char* what) { return io::Field{key, bound, what}; };
+  const io::Field sampleTime{"sample_time", io::Scalar, "the sample time T turning position (and velocity) bounds into rate bounds"};
+  static const io::Table velocity{"tasks.request", "a velocity-level redundancy request", {
+      name,
+      io::Field{"method", io::String, "projected gradient (default), reduced gradient, saturation in the null space"}
+          .oneOfStrings({"pg", "rg", "sns"}),
+      task, null, weights,
+      {"damping", io::Scalar, "damped least squares factor (method pg)"},
+      {"split", io::String | io::IntegerArray, "method rg: the joints of the non-singular block, or \"auto\""},
+      b("qdot_max", "joint velocity upper bounds: one for all, one per joint, null: none"),
+      b("qdot_min", "joint velocity lower bounds (default -qdot_max)"),
+      b("q_min", "joint position lower bounds (with sample_time)"),
+      b("q_max", "joint position upper bounds (with sample_time)"),
+      sampleTime,
+  }};
+  static const io::Table acceleration{"acceleration.request", "an acceleration-level redundancy request", {
+      name,
+      io::Field{"method", io::String, "weighted pseudoinverse (default) or saturation in the null space"}.oneOfStrings({"pinv", "sns"}),
+      task,
+      io::Field{"minimize", io::String, "the objective: |qddot|_W (default) or a torque norm"}
+          .oneOfStrings({"qddot", "torque", "torque_Minv", "torque_Minv2"}),
+      weights, null,
+      b("qddot_max", "joint acceleration upper bounds: one for all, one per joint, null: none"),
+      b("qddot_min", "joint acceleration lower bounds (default -qddot_max)"),
+      b("qdot_max", "joint velocity upper bounds (with sample_time)"),
+      b("qdot_min", "joint velocity lower bounds (with sample_time)"),
+      b("q_min", "joint position lower bounds (with sample_time)"),
+      b("q_max", "joint position upper bounds (with sample_time)"),
+      sampleTime,
+  }};
+  return level == Level::Acceleration ? acceleration : velocity;
+}
+
+namespace {
+
 /// One scheme level of known tasks ("e", "p+phi"); '>' is an error.
 Scheme readLevel(const Node& n, const std::vector<std::string>& names) {
   Scheme s;
@@ -103,7 +198,7 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
   const std::string type = o.at("type").string();
   const auto& values = c.common.values;
   if (type == "joint_range") {
-    o.allowOnly({"type", "q_min", "q_max", "q_mid"});
+    o.allowOnly(objectiveTables().jointRange);
     spec.type = ObjectiveType::JointRange;
     spec.qMin = readOptionalScalars(o.at("q_min"), c.dof);
     spec.qMax = readOptionalScalars(o.at("q_max"), c.dof);
@@ -119,11 +214,11 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
       if (!spec.qMid.empty() && spec.qMid[k]) numberWithValues(o.at("q_mid").at(k), values);
     }
   } else if (type == "manipulability") {
-    o.allowOnly({"type", "task"});
+    o.allowOnly(objectiveTables().manipulability);
     spec.type = ObjectiveType::Manipulability;
     if (auto t = o.find("task")) spec.task = readLevel(*t, names);
   } else if (type == "obstacle") {
-    o.allowOnly({"type", "link", "at", "point", "radius"});
+    o.allowOnly(objectiveTables().obstacle);
     spec.type = ObjectiveType::Obstacle;
     spec.link = readLink(o.at("link"), c);
     if (auto at = o.find("at")) {
@@ -142,13 +237,13 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
       spec.radius = r->scalar();
     }
   } else if (type == "potential") {
-    o.allowOnly({"type"});
+    o.allowOnly(objectiveTables().potential);
     spec.type = ObjectiveType::Potential;
     if (!c.robot || !c.robot->gravity)
       throw InputError(o.path(), "the potential objective needs the robot's \"gravity\"");
     if (!hasMasses(c)) throw InputError(o.path(), "the potential objective needs the robot's masses (every joint needs \"m\")");
   } else if (type == "expression") {
-    o.allowOnly({"type", "H"});
+    o.allowOnly(objectiveTables().expression);
     spec.type = ObjectiveType::Expression;
     spec.H = o.at("H").scalar();
   } else {
@@ -178,7 +273,7 @@ Eigen::MatrixXd readDampingGain(const Node& d, const TasksCase& c) {
 }
 
 NullSpec readNull(const Node& nn, const TasksCase& c, Level level, const std::vector<std::string>& names) {
-  nn.allowOnly({"objective", "goal", "step", "vector", "damping"});
+  nn.allowOnly(nullTable());
   NullSpec spec;
   spec.path = nn.path();
   if (auto d = nn.find("damping")) {
@@ -329,12 +424,7 @@ Minimize readMinimize(const Node& r, const TasksCase& c) {
 
 Request readRequest(const Node& r, const TasksCase& c, Level level, const std::vector<std::string>& names) {
   r.requireObject();
-  if (level == Level::Velocity)
-    r.allowOnly({"name", "method", "task", "null", "weights", "damping", "split", "qdot_max", "qdot_min", "q_min", "q_max",
-                 "sample_time"});
-  else
-    r.allowOnly({"name", "method", "task", "minimize", "weights", "null", "qddot_max", "qddot_min", "qdot_max", "qdot_min",
-                 "q_min", "q_max", "sample_time"});
+  r.allowOnly(requestTable(level));
   Request q;
   q.path = r.path();
   Node nameNode = r.at("name");

@@ -104,14 +104,34 @@ Eigen::MatrixXd readWeights(const Node& w, const core::Values& values, int n) {
   return W;
 }
 
+const io::Table& taskTable(Level level) {
+  auto fields = [](const char* v, const char* what) {
+    return std::vector<io::Field>{
+        io::Field{"name", io::String, "the task's name in schemes (letters, digits, '_')"}.required(),
+        io::Field{v, io::Scalar | io::ScalarArray, what}.required(),
+        {"link", io::Integer, "a point task: the point of link k (1..n) at distance \"at\" from joint k"},
+        {"at", io::Scalar, "distance of the point along the link (default: the link's tip)"},
+        {"J", io::ScalarMatrix, "an explicit task Jacobian (entries may depend on q1..qn)"},
+        {"angle", io::Integer, "an angle task: the direction phi_k of link k (1..n)"},
+        io::Field{"axis", io::String, "only the x or y coordinate of a link point"}.oneOfStrings({"x", "y"}),
+    };
+  };
+  static const io::Table velocity{"tasks.task", "a velocity-level task: one of link, angle or J, and its velocity v",
+                                  fields("v", "the desired task velocity (one entry per task row)")};
+  static const io::Table acceleration = [&] {
+    io::Table t{"acceleration.task", "an acceleration-level task: one of link, angle or J, and its acceleration a",
+                fields("a", "the desired task acceleration (one entry per task row)")};
+    t.fields.push_back({"Jdot", io::ScalarMatrix, "the time derivative of an explicit J (default: dJ/dq qdot)"});
+    return t;
+  }();
+  return level == Level::Acceleration ? acceleration : velocity;
+}
+
 TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
   t.requireObject();
   const bool acc = level == Level::Acceleration;
   const std::string vKey = acc ? "a" : "v";
-  if (acc)
-    t.allowOnly({"name", "a", "link", "at", "J", "angle", "axis", "Jdot"});
-  else
-    t.allowOnly({"name", "v", "link", "at", "J", "angle", "axis"});
+  t.allowOnly(taskTable(level));
   TaskSpec task;
   task.path = t.path();
   Node nameNode = t.at("name");
@@ -322,13 +342,23 @@ namespace {
 TasksCase readConstantTasksCase(const Node& root, TasksCase c);
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("tasks", "task priority, pseudoinverse, stacked tasks; redundancy resolution", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      // qdot is not used at the velocity level, but a redundancy case may state it
+      io::common("qdot").needing("redundancy"), io::common("coordinates"), io::common("robot"),
+      io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(taskTable(Level::Velocity)).required(),
+      {"solve", io::String | io::StringArray, "the schemes to solve: \"e+p\" (stacked), \"e>p\" (priority), or a list"},
+      {"damping", io::Scalar, "damped least squares factor lambda >= 0"},
+      {"weights", io::ScalarArray | io::ScalarMatrix, "joint weights (diagonal) or a symmetric positive definite W"},
+      {"tolerance", io::Scalar, "the rank tolerance on singular values"},
+      io::Field{"redundancy", io::ArrayOf, "null-space optimization requests (docs/redundancy.md)"}.of(requestTable(Level::Velocity)),
+  });
+  return t;
+}
+
 TasksCase readTasksCase(const Node& root) {
-  if (root.has("redundancy"))  // qdot is not used at the velocity level, but a redundancy case may state it
-    root.allowOnly({"problem", "name", "description", "values", "q", "qdot", "coordinates", "robot", "tasks", "solve",
-                    "damping", "weights", "tolerance", "redundancy"});
-  else
-    root.allowOnly({"problem", "name", "description", "values", "q", "coordinates", "robot", "tasks", "solve", "damping",
-                    "weights", "tolerance", "redundancy"});
+  root.allowOnly(caseTable());
   TasksCase c;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
@@ -814,7 +844,7 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
 problems::Kind& kind() {
   static problems::KindOf<TasksCase, TasksOptions> k{
       "tasks", "joint-velocity redundancy resolution: pseudoinverse, stacking, task priority", "docs/tasks.md",
-      readTasksCase, solveTasks, tasksFlags};
+      readTasksCase, solveTasks, tasksFlags, &caseTable()};
   return k;
 }
 

@@ -58,6 +58,8 @@ struct TasksOptions {
 
 /// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,
 /// weights; q must be numeric. Errors are InputError naming the JSON path.
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 TasksCase readTasksCase(const io::Node& root);
 /// The tasks, "solve" and the options of a case whose robot, q and dof are read.
 void readTasksAndSchemes(const io::Node& root, TasksCase& c);

@@ -85,16 +85,47 @@ void checkRange(const io::Node& n, const ex& x, const ex& lo, const ex& hi, bool
   if (!ok) throw InputError(n.path(), fmt::format("expected {}, got {}", what, shortNumber(*xv)));
 }
 
+struct ProfileTables {
+  io::Table polynomial, bangBang, trapezoidal;
+};
+
+const ProfileTables& profileTables() {
+  auto table = [](const char* key, std::vector<std::string> names, const char* what, std::vector<io::Field> more) {
+    io::Table t{key, what, {
+        io::Field{"profile", io::String, "the timing law"}.oneOfStrings(std::move(names)).required(),
+        io::Field{"q_i", io::Scalar, "the initial position"}.required(),
+        io::Field{"q_f", io::Scalar, "the final position"}.required(),
+        {"T", io::Scalar, "the profile's duration (default: the trajectory's T)"},
+    }};
+    t.fields.insert(t.fields.end(), more.begin(), more.end());
+    return t;
+  };
+  static const ProfileTables t{
+      table("profile.polynomial", {"cubic", "quintic"}, "a rest-to-rest cubic or quintic", {}),
+      table("profile.bang-bang", {"bang-bang"}, "constant acceleration, then constant deceleration",
+            {{"t_switch", io::Scalar, "the switching instant in (0, T) (default T/2)"}}),
+      table("profile.trapezoidal", {"trapezoidal"}, "a trapezoidal velocity: give exactly one of t_acc, t_acc_ratio, v_cruise",
+            {{"t_acc", io::Scalar, "the acceleration time in (0, T/2]"},
+             {"t_acc_ratio", io::Scalar, "the ratio t_acc / T in (0, 1/2]"},
+             {"v_cruise", io::Scalar, "the cruise speed"}}),
+  };
+  return t;
+}
+
+const io::Table& profileTable(const std::string& name) {
+  if (name == "bang-bang") return profileTables().bangBang;
+  if (name == "trapezoidal") return profileTables().trapezoidal;
+  return profileTables().polynomial;
+}
+
 JointMotion readProfile(const io::Node& jn, const ex& trajT, bool trajTGiven, const core::Values& v) {
   const std::string name = jn.at("profile").string();
   static const std::vector<std::string> names = {"cubic", "quintic", "bang-bang", "trapezoidal"};
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw InputError(jn.childPath("profile"), "expected one of cubic, quintic, bang-bang, trapezoidal");
-  std::vector<std::string> allowed = {"profile", "q_i", "q_f", "T"};
-  if (name == "bang-bang") allowed.push_back("t_switch");
-  if (name == "trapezoidal") allowed.insert(allowed.end(), {"t_acc", "t_acc_ratio", "v_cruise"});
+  const io::Table& allowed = profileTable(name);
   for (const char* other : {"t_switch", "t_acc", "t_acc_ratio", "v_cruise"})
-    if (jn.has(other) && std::find(allowed.begin(), allowed.end(), other) == allowed.end())
+    if (jn.has(other) && !allowed.find(other))
       throw InputError(jn.childPath(other), "not a parameter of the " + name + " profile");
   jn.allowOnly(allowed);
   const ex qi = jn.at("q_i").scalar(), qf = jn.at("q_f").scalar();
@@ -149,8 +180,19 @@ JointMotion readProfile(const io::Node& jn, const ex& trajT, bool trajTGiven, co
 
 }  // namespace
 
+const io::Table& motionTable() {
+  static const io::Table t{"trajectory.motion", "the joint motion: expressions in t or timing profiles", {
+      {"T", io::Scalar, "the duration (required with expression joints; default: the longest profile)"},
+      io::Field{"joints", io::ArrayOf, "one entry per joint: an expression in t or a profile object"}
+          .oneOf({&profileTables().polynomial, &profileTables().bangBang, &profileTables().trapezoidal})
+          .entries(io::Scalar | io::Object)
+          .required(),
+  }};
+  return t;
+}
+
 Motion readMotion(const io::Node& node, int n, const core::Values& values) {
-  node.allowOnly({"T", "joints"});
+  node.allowOnly(motionTable());
   io::Node jn = node.at("joints");
   jn.requireArray();
   if (static_cast<int>(jn.size()) != n)

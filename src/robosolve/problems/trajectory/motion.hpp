@@ -54,6 +54,8 @@ JointMotion bangCoastBang(const ex& qi, const ex& qf, const ex& T, const ex& t1,
                           bool coast);
 
 /// Reads "trajectory": {"T", "joints"} for n joints, with the case's values for the numeric checks.
+/// The fields of "trajectory" and of a profile object of its "joints".
+const io::Table& motionTable();
 Motion readMotion(const io::Node& node, int n, const core::Values& values);
 
 /// Sorts and merges the switching instants into segments (throws InputError at `where` when they need

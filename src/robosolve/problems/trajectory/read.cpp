@@ -138,8 +138,54 @@ std::string entryPath(const io::Node& node, int i) {
   return node.json().is_array() ? fmt::format("{}[{}]", node.path(), i) : node.path();
 }
 
+const io::Table& frictionTable() {
+  static const io::Table t{"trajectory.friction", "joint friction tau_f = F_v qdot + F_c sign(qdot)", {
+      {"viscous", io::Scalar | io::ScalarArray, "viscous coefficients: one per joint, or one for all"},
+      {"coulomb", io::Scalar | io::ScalarArray, "Coulomb coefficients: one per joint, or one for all"},
+  }};
+  return t;
+}
+
+const io::Type kPerJointBound = io::Null | io::Scalar | io::OptionalScalarArray;
+
+const io::Table& boundsTable() {
+  static const io::Table t{"trajectory.bounds", "joint bounds: one per joint or one for all (null: none)", {
+      {"tau_max", kPerJointBound, "torque upper bounds"},
+      {"tau_min", kPerJointBound, "torque lower bounds (default -tau_max)"},
+      {"qdot_max", kPerJointBound, "joint speed bounds"},
+      {"qddot_max", kPerJointBound, "joint acceleration bounds"},
+  }};
+  return t;
+}
+
+const io::Table& pointTable() {
+  static const io::Table t{"trajectory.point", "a sample of the motion", {
+      io::Field{"q", io::ScalarArray, "the configuration, one per joint"}.required(),
+      io::Field{"tau", kPerJointBound, "the torque there (null: not sampled)"}.required(),
+      {"t", io::Scalar, "the instant"},
+  }};
+  return t;
+}
+
+const io::Table& samplesTable() {
+  static const io::Table t{"trajectory.samples", "torque samples along a motion of duration T: the uniform time scaling", {
+      {"T", io::Scalar, "the duration of the sampled motion"},
+      io::Field{"points", io::ArrayOf, "the samples"}.of(pointTable()).required(),
+  }};
+  return t;
+}
+
+const io::Table& minimumTimeTable() {
+  static const io::Table t{"trajectory.minimum_time", "the minimum-time rest-to-rest motion under the torque bounds", {
+      io::Field{"q_i", io::ScalarArray, "the initial configuration"}.required(),
+      io::Field{"q_f", io::ScalarArray, "the final configuration"}.required(),
+      {"limiting", io::IntegerArray, "the joints whose torque bounds limit the motion (1..n)"},
+  }};
+  return t;
+}
+
 Friction readFriction(const io::Node& node, int n) {
-  node.allowOnly({"viscous", "coulomb"});
+  node.allowOnly(frictionTable());
   Friction f{std::vector<ex>(n, 0), std::vector<ex>(n, 0)};
   auto fill = [&](const char* key, std::vector<ex>& dst) {
     if (auto v = node.find(key)) {
@@ -153,7 +199,7 @@ Friction readFriction(const io::Node& node, int n) {
 }
 
 SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& values) {
-  node.allowOnly({"tau_max", "tau_min", "qdot_max", "qddot_max"});
+  node.allowOnly(boundsTable());
   SymbolicBounds b;
   auto read = [&](const char* key) {
     if (auto v = node.find(key)) return perJoint(*v, n, true);
@@ -190,7 +236,7 @@ SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& value
 }
 
 SamplesSpec readSamples(const io::Node& node, int n) {
-  node.allowOnly({"T", "points"});
+  node.allowOnly(samplesTable());
   SamplesSpec s;
   if (auto T = node.find("T")) {
     s.T = T->scalar();
@@ -201,7 +247,7 @@ SamplesSpec readSamples(const io::Node& node, int n) {
   if (pts.size() == 0) throw InputError(pts.path(), "expected at least one point");
   for (size_t k = 0; k < pts.size(); ++k) {
     io::Node p = pts.at(k);
-    p.allowOnly({"q", "tau", "t"});
+    p.allowOnly(pointTable());
     SamplesSpec::Point pt;
     for (const auto& e : perJoint(p.at("q"), n, false)) pt.q.push_back(*e);
     if (!p.at("q").json().is_array()) throw InputError(p.childPath("q"), fmt::format("expected {} entries (one per joint)", n));
@@ -216,7 +262,7 @@ SamplesSpec readSamples(const io::Node& node, int n) {
 }
 
 MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values& values, const SymbolicBounds& b) {
-  node.allowOnly({"q_i", "q_f", "limiting"});
+  node.allowOnly(minimumTimeTable());
   MinimumTimeSpec m;
   for (const char* key : {"q_i", "q_f"}) {
     io::Node v = node.at(key);
@@ -251,9 +297,23 @@ MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values&
 
 }  // namespace
 
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("trajectory", "torque along a motion, uniform time scaling under bounds, minimum time", {
+      io::common("problem"), io::common("name"), io::common("description"),
+      {"source", io::String, "where the problem comes from"}, io::common("robot"), problems::modelField(),
+      io::common("coordinates"), io::common("values"),
+      io::Field{"friction", io::Object, "joint friction"}.of(frictionTable()),
+      io::Field{"trajectory", io::Object, "the motion q(t)"}.of(motionTable()),
+      {"at", io::ScalarArray, "instants in [0, T] where q, qdot, qddot and tau are given"},
+      io::Field{"bounds", io::Object, "joint bounds (required with samples and minimum_time)"}.of(boundsTable()),
+      io::Field{"samples", io::Object, "torque samples (instead of a trajectory)"}.of(samplesTable()),
+      io::Field{"minimum_time", io::Object, "the minimum-time problem"}.of(minimumTimeTable()),
+  });
+  return t;
+}
+
 TrajectoryCase readTrajectoryCase(const io::Node& root) {
-  root.allowOnly({"problem", "name", "description", "source", "robot", "model", "coordinates", "values", "friction",
-                  "trajectory", "at", "bounds", "samples", "minimum_time"});
+  root.allowOnly(caseTable());
   checkValueNames(root);
   TrajectoryCase c;
   c.common = io::readCommon(root);

@@ -475,7 +475,7 @@ std::vector<problems::Flag> trajectoryFlags(TrajectoryOptions& o) {
 problems::Kind& kind() {
   static problems::KindOf<TrajectoryCase, TrajectoryOptions> k{
       "trajectory", "torque along a motion, uniform time scaling under bounds, minimum time", "docs/trajectory.md",
-      readTrajectoryCase, solveTrajectory, trajectoryFlags};
+      readTrajectoryCase, solveTrajectory, trajectoryFlags, &caseTable()};
   return k;
 }
 

@@ -45,6 +45,8 @@ struct TrajectoryOptions {
   std::string csv;     // CSV: t, q, qdot, qddot, tau (original and scaled)
 };
 
+/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
+const io::Table& caseTable();
 TrajectoryCase readTrajectoryCase(const io::Node& root);
 problems::Solution solveTrajectory(const TrajectoryCase& c, const TrajectoryOptions& opt);
 
