@@ -45,6 +45,7 @@ EXPECTED = {
     "task-unknown-field.json": ": tasks[0].vel: unknown field",
     "objective-unknown-type.json": ": redundancy[0].null.objective.type: expected \"joint_range\"",
     "request-bad-method.json": ": redundancy[0].method: expected \"pg\", \"rg\" or \"sns\"",
+    "request-weights-not-M.json": ": redundancy[0].weights: expected \"M\"",
     "profile-foreign-parameter.json": ": trajectory.joints[0].t_switch: not a parameter of the cubic profile",
     "profile-unknown.json": ": trajectory.joints[0].profile: expected one of cubic",
     "values-not-scalar.json": ": values.m1: expected a number or expression, got an array",

@@ -104,8 +104,9 @@ const io::Table& requestTable(Level level) {
   const io::Field name = io::Field{"name", io::String, "the request's name (letters, digits, '_'; unique)"}.required();
   const io::Field task{"task", io::String, "the primary task level, \"e\" or \"e+p\" (required with several tasks)"};
   const io::Field null = io::Field{"null", io::Object, "the null-space term"}.of(nullTable());
-  const io::Field weights{"weights", io::String | io::ScalarArray | io::ScalarMatrix,
-                          "joint weights: \"M\" (the inertia matrix), a list (diagonal) or a matrix"};
+  const io::Field weights = io::Field{"weights", io::String | io::ScalarArray | io::ScalarMatrix,
+                                      "joint weights: \"M\" (the inertia matrix), a list (diagonal) or a matrix"}
+                                .oneOfStrings({"M"});
   auto b = [&](const char* key, const char* what) { return io::Field{key, bound, what}; };
   const io::Field sampleTime{"sample_time", io::Scalar, "the sample time T turning position (and velocity) bounds into rate bounds"};
   static const io::Table velocity{"tasks.request", "a velocity-level redundancy request", {
@@ -114,7 +115,8 @@ const io::Table& requestTable(Level level) {
           .oneOfStrings({"pg", "rg", "sns"}),
       task, null, weights,
       {"damping", io::Scalar, "damped least squares factor (method pg)"},
-      {"split", io::String | io::IntegerArray, "method rg: the joints of the non-singular block, or \"auto\""},
+      io::Field{"split", io::String | io::IntegerArray, "method rg: the joints of the non-singular block, or \"auto\""}
+          .oneOfStrings({"auto"}),
       b("qdot_max", "joint velocity upper bounds: one for all, one per joint, null: none"),
       b("qdot_min", "joint velocity lower bounds (default -qdot_max)"),
       b("q_min", "joint position lower bounds (with sample_time)"),
