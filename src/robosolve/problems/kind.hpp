@@ -50,6 +50,8 @@ class Kind {
   virtual Solution solve(const io::Node& root, const CommonOptions& common) const = 0;
   /// Reads and validates one case without solving it (the reader only): throws what solve would on bad input.
   virtual void validate(const io::Node& root) const = 0;
+  /// The fields of the kind's case root (its reader checks them; `robosolve schema` is generated from them).
+  virtual const io::Table* caseTable() const { return nullptr; }
 };
 
 /// A kind from its case reader, its options struct (with a `bool steps`) and its solver.
@@ -59,9 +61,10 @@ class KindOf final : public Kind {
   using Reader = Case (*)(const io::Node&);
   using Solver = Solution (*)(const Case&, const Options&);
   using Flags = std::vector<Flag> (*)(Options&);
-  KindOf(std::string name, std::string help, std::string docs, Reader read, Solver solve, Flags flags)
+  KindOf(std::string name, std::string help, std::string docs, Reader read, Solver solve, Flags flags,
+         const io::Table* table = nullptr)
       : name_(std::move(name)), help_(std::move(help)), docs_(std::move(docs)), read_(read), solve_(solve),
-        flags_(flags) {}
+        flags_(flags), table_(table) {}
   const std::string& name() const override { return name_; }
   const std::string& help() const override { return help_; }
   const std::string& docs() const override { return docs_; }
@@ -73,12 +76,14 @@ class KindOf final : public Kind {
   }
   void validate(const io::Node& root) const override { (void)read_(root); }
   Options& options() { return options_; }
+  const io::Table* caseTable() const override { return table_; }
 
  private:
   std::string name_, help_, docs_;
   Reader read_;
   Solver solve_;
   Flags flags_;
+  const io::Table* table_;
   Options options_;
 };
 
