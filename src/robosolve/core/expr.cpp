@@ -1,5 +1,7 @@
 #include "robosolve/core/expr.hpp"
 
+#include "robosolve/core/budget.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -205,6 +207,10 @@ ex parseExpression(const std::string& text, const std::string& where) {
     ex e = reader(rewritten);
     if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
     if (GiNaC::has(e, GiNaC::I)) throw InputError(where, fmt::format("'{}' is not a real expression", text));
+    if (const double t = estimatedTerms(e); t > kTermBudget)  // checked before anything expands it
+      throw InputError(where, fmt::format("the symbolic model would exceed {} terms (expression too large: expanded it "
+                                          "has about {} terms); give numbers in values, or a smaller expression",
+                                          termCount(kTermBudget), termCount(t)));
     return e;
   } catch (const InputError&) {
     throw;

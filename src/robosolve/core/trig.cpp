@@ -1,5 +1,7 @@
 #include "robosolve/core/trig.hpp"
 
+#include "robosolve/core/budget.hpp"
+
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -87,7 +89,10 @@ void TrigPoly::Builder::addTimesRate(const TrigPoly& p, int k) {
 
 void TrigPoly::Builder::add(const TrigPoly& p, const ex& factor) {
   bool unit = factor.is_equal(1);
-  for (const auto& [k, c] : p.terms()) add(k, unit ? c : (c * factor).expand());
+  for (const auto& [k, c] : p.terms()) {
+    if (!unit) TermBudget::chargeProduct(c, factor);
+    add(k, unit ? c : (c * factor).expand());
+  }
 }
 
 TrigPoly TrigPoly::Builder::build() {
@@ -102,6 +107,7 @@ TrigPoly TrigPoly::Builder::build() {
 
 TrigPoly TrigPoly::constant(int n, const ex& c) {
   TrigPoly out(n);
+  TermBudget::charge(estimatedTerms(c));
   ex e = c.expand();
   if (!e.is_zero()) out.terms_.emplace(TrigKey{AngleCoeffs(n, 0), Wave::Cos, {}}, e);
   return out;
@@ -115,6 +121,7 @@ TrigPoly TrigPoly::rate(int n, int k) {
 
 TrigPoly TrigPoly::wave(const AngleCoeffs& angle, Wave w, const ex& c) {
   Builder b(static_cast<int>(angle.size()));
+  TermBudget::charge(estimatedTerms(c));
   b.addWave(angle, w, c.expand());
   return b.build();
 }
@@ -189,7 +196,10 @@ TrigPoly TrigPoly::operator-() const {
 
 TrigPoly TrigPoly::scaled(const ex& factor) const {
   if (factor.is_zero()) return TrigPoly(n_);
-  return mapCoefficients([&](const ex& c) { return (c * factor).expand(); });
+  return mapCoefficients([&](const ex& c) {
+    TermBudget::chargeProduct(c, factor);
+    return (c * factor).expand();
+  });
 }
 
 TrigPoly TrigPoly::timesRate(int k) const {
@@ -203,6 +213,7 @@ TrigPoly TrigPoly::operator*(const TrigPoly& o) const {
   Builder b(n);
   for (const auto& [ka, ca] : terms_) {
     for (const auto& [kb, cb] : o.terms_) {
+      TermBudget::chargeProduct(ca, cb);
       ex c = (ca * cb).expand();
       RateExponents r = addRates(ka.rates, kb.rates);
       if (ka.isConstant()) {

@@ -1,5 +1,7 @@
 #include "robosolve/model/kinematics.hpp"
 
+#include "robosolve/core/budget.hpp"
+
 namespace robosolve::model {
 namespace {
 
@@ -93,6 +95,8 @@ TrigPoly dot(const PlanarVector& a, const PlanarVector& b, const std::vector<Lin
   TrigPoly::Builder out(n);
   for (const Phasor& s : a.terms) {
     for (const Phasor& t : b.terms) {
+      core::TermBudget::charge(2 * (core::estimatedTerms(s.along) + core::estimatedTerms(s.normal)) *
+                               (core::estimatedTerms(t.along) + core::estimatedTerms(t.normal)));  // before expanding
       ex cc = (s.along * t.along + s.normal * t.normal).expand();
       ex ss = (s.along * t.normal - s.normal * t.along).expand();
       if (cc.is_zero() && ss.is_zero()) continue;

@@ -3,11 +3,14 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/given_model.hpp"
+#include "robosolve/problems/inertia/numeric.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 
@@ -165,6 +168,27 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
   return rep;
 }
 
+/// The limits (core/budget.hpp): above kSymbolicJoints joints numeric results only (every parameter a number)
+/// or an error; otherwise the symbolic model within the term budget, its excess an error naming the field.
+io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
+  const int n = c.robot.dof();
+  if (n > core::kSymbolicJoints) {
+    auto nr = io::numericRobot(c.robot, c.common.values);
+    if (!nr)
+      throw InputError("robot.joints", model::tooManySymbolicJointsMessage(n, io::missingRobotValues(c.robot, c.common.values)));
+    io::Report rep = solveNumericOnly(c, *nr, opt.dynamics || c.dynamics);
+    if (opt.steps) rep.notes.push_back("--steps: the derivation is symbolic, given up to " +
+                                       std::to_string(core::kSymbolicJoints) + " joints");
+    return rep;
+  }
+  core::TermBudget budget;
+  try {
+    return solveRobot(c, opt);
+  } catch (const core::TermBudgetExceeded& e) {
+    throw InputError(model::largestField(c.robot), model::budgetMessage(e));
+  }
+}
+
 std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
   return {{"--steps", "show the derivation, link by link", &o.steps, ""},
           {"--dynamics", "also c(q, qdot), S(q, qdot) and g(q)", &o.dynamics, ""},
@@ -177,7 +201,7 @@ problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt)
   problems::Solution out;
   if (!opt.plot.empty())
     out.files.push_back(drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot));
-  out.report = c.given ? solveGivenModel(c, opt) : solveRobot(c, opt);
+  out.report = c.given ? solveGivenModel(c, opt) : solveWithinLimits(c, opt);
   return out;
 }
 

@@ -9,10 +9,13 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/kinematics.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/pdgain/simulate.hpp"
 #include "robosolve/problems/pdgain/structure.hpp"
@@ -233,6 +236,8 @@ PdgainCase readPdgainCase(const io::Node& root) {
   c.qd = jointVector(root, "qd", n, false);
   c.kp = jointVector(root, "kp", n, true);
   c.kd = jointVector(root, "kd", n, true);
+  c.kpScalar = c.kp && !root.at("kp").json().is_array();
+  c.kdScalar = c.kd && !root.at("kd").json().is_array();
   c.q0 = jointVector(root, "q0", n, false);
   c.qdot0 = jointVector(root, "qdot0", n, false);
   checkDesiredEntries(c.qd, root);
@@ -254,6 +259,11 @@ const char* const kSecH = "Hessian of the potential";
 const char* const kSecA = "Bound alpha >= max_q ||dg/dq||";
 const char* const kSecK = "Proportional gains";
 const char* const kSecS = "Closed-loop simulation";
+
+/// An expression without symbols (a robot given in numbers): printed as its number, the exact form in --steps.
+bool isPureNumber(const ex& e) { return core::freeSymbols(e).empty(); }
+
+std::optional<Eigen::MatrixXd> numericC(const SymbolicAlpha& sa, const core::Values& values, int n);
 
 /// U(q), g = (dU/dq)^T and dg/dq = d^2U/dq^2 (prismatic positions may sit in the coefficients).
 struct GravityModel {
@@ -361,6 +371,64 @@ void addHessianSection(io::Report& rep, const GravityModel& m, const problems::P
     }
 }
 
+// ---- the derivation (--steps), in the order of the June 2023 exam's Exercise 3 solution ----
+
+const char* const kSecD = "Derivation";
+
+/// U_i = -m_i g^T p_ci per link (the payload with the last link), each a trigonometric polynomial in q.
+std::vector<TrigPoly> linkPotentials(const model::Robot& robot) {
+  const int n = robot.dof();
+  const auto angles = model::linkAngles(robot);
+  const auto& g0 = *robot.gravity;
+  std::vector<TrigPoly> Ui;
+  for (int k = 0; k < n; ++k) {
+    TrigPoly::Builder b(n);
+    const auto body = [&](const model::PlanarVector& p, const ex& mass) {
+      if (mass.is_zero()) return;
+      auto xy = model::components(p, angles);
+      b.add(xy[0], -mass * g0[0]);
+      b.add(xy[1], -mass * g0[1]);
+    };
+    body(model::comPosition(robot, k), robot.joints[static_cast<size_t>(k)].m.value());
+    if (k == n - 1 && robot.payload) body(model::linkTip(robot, k), robot.payload->m);
+    Ui.push_back(b.build());
+  }
+  return Ui;
+}
+
+/// U_i, U = sum U_i, g = (dU/dq)^T, g(qd), dg/dq, the argument for alpha, the gain conditions.
+void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
+                   const problems::Presenter& pr) {
+  const model::Robot& robot = c.robot;
+  const int n = robot.dof();
+  const auto Ui = linkPotentials(robot);
+  for (int k = 0; k < n; ++k)
+    rep.add(kSecD, Item{fmt::format("/steps/U_links/{}", k), fmt::format("U{}", k + 1), pr.scalar(Ui[static_cast<size_t>(k)]),
+                        false, k == n - 1 && robot.payload ? "U_i = -m_i g^T p_ci (payload included)" : "U_i = -m_i g^T p_ci"});
+  rep.add(kSecD, Item{"/steps/U", "U = " + std::string(n > 1 ? "U1 + ... + U" + std::to_string(n) : "U1"), pr.scalar(m.U), false, ""});
+  rep.add(kSecD, Item{"/steps/g", "g(q) = (dU/dq)^T", pr.vector(m.g), false, "component i: dU/dq_i"});
+  rep.add(kSecD, Item{"/steps/g_qd", "g(qd)", Value::exprVector(feedforwardSymbolic(c, m, pr.groupBy())), false,
+                      "g(q) at q = qd (direct substitution): the feedforward"});
+  rep.add(kSecD, Item{"/steps/dg_dq", "dg/dq = d^2U/dq^2", pr.matrix(m.H, true), false, "symmetric: the Hessian of U"});
+  rep.add(kSecD, Item{"/steps/alpha/definition", "alpha", Value::text("||dg/dq|| = sqrt(lambda_max((dg/dq)^T dg/dq)) <= alpha for all q"),
+                      false, ""});
+  rep.add(kSecD, Item{"/steps/alpha/argument", "argument", Value::text(sa.method.empty() ? alphaKindName(sa.kind) : sa.method), false, ""});
+  if (sa.C) rep.add(kSecD, Item{"/steps/alpha/C", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  if (sa.kind == AlphaKind::Unbounded)
+    rep.add(kSecD, Item{"/steps/alpha/exact", "alpha", Value::text("unbounded"), false, ""});
+  else
+    rep.add(kSecD, Item{"/steps/alpha/exact", sa.kind == AlphaKind::Exact ? "alpha (exact form)" : "alpha (upper bound, exact form)",
+                        Value::expr(sa.value), false, ""});
+  std::vector<std::string> conditions{"K_P,min > alpha (K_P,min the smallest diagonal element of K_P): sufficient for the "
+                                      "global asymptotic stability of qd"};
+  for (int i = 0; i < n; ++i)
+    conditions.push_back(sa.support[static_cast<size_t>(i)]
+                             ? fmt::format("K_P,{} > alpha", i + 1)
+                             : fmt::format("K_P,{} > 0: row and column {} of dg/dq vanish identically", i + 1, i + 1));
+  conditions.push_back("K_D > 0 (positive definite)");
+  rep.add(kSecD, Item{"/steps/conditions", "gain conditions", Value::textList(conditions), false, ""});
+}
+
 // ---- the alpha section ----
 
 /// "q1, q3 do not enter dg/dq (...)": the joints whose variable is in no angle and no coefficient of dg/dq.
@@ -380,13 +448,22 @@ void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityMod
   rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
   if (sa.kind == AlphaKind::Unbounded)
     rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
+  else if (isPureNumber(sa.value))  // every parameter a number: the number below; the exact form in --steps
+    rep.section(kSecA).notes.push_back("alpha: " + sa.method + " (the exact form with --steps: /steps/alpha/exact)");
   else
     rep.add(kSecA, Item{"/alpha", sa.kind == AlphaKind::Exact ? "alpha" : "alpha (upper bound)", Value::expr(sa.value),
                         false, sa.method});
   if (sa.assumesNonnegative) rep.section(kSecA).notes.push_back(
         "signs of symbolic coefficients decided with the case's values, assuming nonnegative parameters (masses, "
         "lengths, g0) where there is none");
-  if (sa.C) rep.add(kSecA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  if (sa.C) {
+    std::optional<Eigen::MatrixXd> Cn;
+    if (std::all_of(sa.C->begin(), sa.C->end(), isPureNumber)) Cn = numericC(sa, core::Values{}, n);
+    if (Cn)
+      rep.add(kSecA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::numberMatrix(*Cn, true), true, ""});
+    else
+      rep.add(kSecA, Item{"/alpha_matrix", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  }
   if (sa.at) rep.add(kSecA, Item{"/alpha_at", "alpha attained at q", Value::exprVector(*sa.at), false, absentVariablesNote(m, n)});
 }
 
@@ -409,10 +486,9 @@ bool prismaticRanges(const PdgainCase& c, const SymbolicAlpha& sa,
   return ok;
 }
 
-/// Beyond the branch and bound's size the structure still gives the exact maximum: alpha = lambda_max(C)
-/// (structure.hpp), with C in numbers.
-NumericAlpha lambdaMaxAlpha(io::Report& rep, const SymbolicAlpha& sa, const core::Values& values, int n,
-                            const std::string& tooLarge) {
+/// C of the structured case (alpha = lambda_max(C), structure.hpp) in numbers; nullopt without structure or
+/// when an entry has no finite value.
+std::optional<Eigen::MatrixXd> numericC(const SymbolicAlpha& sa, const core::Values& values, int n) {
   std::optional<Eigen::MatrixXd> Cn;
   if (sa.C) {
     Cn = Eigen::MatrixXd(n, n);
@@ -423,14 +499,42 @@ NumericAlpha lambdaMaxAlpha(io::Report& rep, const SymbolicAlpha& sa, const core
         else
           Cn.reset();
   }
-  if (!Cn || !Cn->allFinite()) {
+  if (Cn && !Cn->allFinite()) Cn.reset();
+  return Cn;
+}
+
+/// lambda_max of a symmetric matrix.
+double largestEigenvalue(const Eigen::MatrixXd& C) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+}
+
+/// Beyond the branch and bound's size the structure still gives the exact maximum: alpha = lambda_max(C)
+/// (structure.hpp), with C in numbers.
+NumericAlpha lambdaMaxAlpha(io::Report& rep, const SymbolicAlpha& sa, const core::Values& values, int n,
+                            const std::string& tooLarge) {
+  const std::optional<Eigen::MatrixXd> Cn = numericC(sa, values, n);
+  if (!Cn) {
     rep.section(kSecA).notes.push_back("numeric alpha: not computed (" + tooLarge + "); the symbolic alpha holds");
     return {};
   }
-  const double lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(*Cn, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  const double lam = largestEigenvalue(*Cn);
   rep.add(kSecA, Item{"/alpha", "alpha", Value::number(lam), true,
                       "lambda_max(C) with the case's numbers, the exact maximum of ||dg/dq|| by the structure "
                       "above (the branch and bound was not run: " + tooLarge + ")"});
+  return {lam, lam};
+}
+
+/// The exact structured alpha is tried before the search: with C known, alpha = lambda_max(C) exactly
+/// (structure.hpp), in microseconds at any size. Up to this many joints the branch and bound still runs
+/// (it also gives a maximiser and a certified bound, and cross-checks the structure).
+constexpr int kSearchCrossCheckJoints = 3;
+
+NumericAlpha structuredAlpha(io::Report& rep, const Eigen::MatrixXd& C) {
+  const double lam = largestEigenvalue(C);
+  if (!std::isfinite(lam)) throw InputError("robot", "lambda_max(C) overflows floating point with these numbers (they are too large)");
+  rep.add(kSecA, Item{"/alpha", "alpha", Value::number(lam), true,
+                      "lambda_max(C) with the case's numbers: the exact maximum of ||dg/dq|| over all q by the "
+                      "structure above (no search needed)"});
   return {lam, lam};
 }
 
@@ -496,6 +600,12 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
     return {};
   }
   const std::string numbersPath = childPath(c.path, sa.prismaticInH.empty() ? "robot" : "limits");
+  if (n > kSearchCrossCheckJoints)
+    if (auto Cn = numericC(sa, values, n)) {
+      const NumericAlpha num = structuredAlpha(rep, *Cn);
+      compareAlphas(rep, sa, values, num);
+      return num;
+    }
   TrigAlphaResult r;
   std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
   try {
@@ -519,6 +629,7 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
   bool anySupport = false;
   for (bool s : sa.support) anySupport = anySupport || s;
   const ex alphaSym = unbounded ? ex(unboundedSymbol()) : sa.value;
+  const bool pure = !unbounded && isPureNumber(sa.value);  // numbers only: the exact form is in --steps
   std::vector<ex> condSym;
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
   if (unbounded) {
@@ -535,13 +646,18 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
     if (anySupport && !relaxed.empty())
       note += fmt::format("; by the per-joint conditions below, joint{} {} need{} only K_P,i > 0", relaxed.size() > 1 ? "s" : "",
                           core::join(relaxed, ", "), relaxed.size() > 1 ? "" : "s");
-    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
+    if (pure)
+      rep.section(kSecK).notes.push_back("kp_min: " + note);
+    else
+      rep.add(kSecK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
   }
-  rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
-  if (num.value) {
+  if (!pure) rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
+  std::optional<double> alphaNum = num.value;
+  if (!alphaNum && pure && !unbounded) alphaNum = io::number(sa.value, core::Values{});
+  if (alphaNum) {
     Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
-    for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *num.value : 0.0;
-    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::number(anySupport ? *num.value : 0.0), true, ""});
+    for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *alphaNum : 0.0;
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::number(anySupport ? *alphaNum : 0.0), true, ""});
     rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::numberVector(condNum), true, ""});
   }
   for (int i = 0; i < n; ++i) {
@@ -554,6 +670,22 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
 }
 
 // ---- the kp/kd checks ----
+
+/// "K_P > alpha I holds: kp_min = 136.4 < K_P,min = 200" (the bound over the joints that need it), or why not.
+std::string kpSentence(const std::string& verdict, const std::vector<std::string>& details,
+                       const std::optional<Eigen::VectorXd>& kp, const std::optional<double>& bound, const SymbolicAlpha& sa) {
+  if (verdict != "holds") return fmt::format("K_P > alpha I {}: {}", verdict == "fails" ? "fails" : "is undecided", core::join(details, "; "));
+  if (!kp || !bound) return "K_P > alpha I holds";
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kp->size(); ++i)
+    if (sa.support[static_cast<size_t>(i)]) smallest = std::min(smallest, (*kp)[i]);
+  if (!std::isfinite(smallest)) return "K_P > 0 holds (dg/dq = 0: every positive K_P will do)";
+  return fmt::format("K_P > alpha I holds: kp_min = {} < {} = {}", fmtNumber(*bound),
+                     std::count(sa.support.begin(), sa.support.end(), true) == static_cast<long>(sa.support.size())
+                         ? "K_P,min"
+                         : "the smallest K_P,i of the joints in dg/dq",
+                     fmtNumber(smallest));
+}
 
 /// The given K_P against the conditions: K_P,i > 0 off the support, else K_P,i > the certified upper bound
 /// of alpha (or the symbolic alpha with the case's numbers). "undecided" where a number is missing.
@@ -577,13 +709,21 @@ void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, c
     } else if (!k || !bound) {
       if (verdict == "holds") verdict = "undecided";
       details.push_back(fmt::format("K_P,{}: {} (not a number)", i + 1, !k ? "the gain" : "the bound"));
+    } else if (!(*k > 0)) {
+      verdict = "fails";
+      details.push_back(fmt::format("K_P,{} = {} is not positive (K_P must be positive definite: the closed loop is "
+                                    "unstable otherwise)",
+                                    i + 1, fmtNumber(*k)));
     } else if (!(*k > *bound)) {
       verdict = "fails";
       details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
     }
   }
-  if (auto kpv = io::numbers(*c.kp, values)) rep.add(kSecK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
-  rep.add(kSecK, Item{"/checks/kp", "the condition on K_P", Value::text(verdict), false, core::join(details, ", ")});
+  auto kpv = io::numbers(*c.kp, values);
+  if (kpv) rep.add(kSecK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
+  rep.add(kSecK, Item{"/checks/kp", "check K_P > alpha I", Value::text(verdict), false,
+                      kpSentence(verdict, details, kpv, num.upper ? num.upper : (unbounded ? std::nullopt : io::number(sa.value, values)),
+                                 sa)});
 }
 
 /// K_D > 0 (positive definite diagonal): "undecided" where an entry is symbolic.
@@ -597,7 +737,8 @@ void addKdCheck(io::Report& rep, const PdgainCase& c) {
       verdict = "fails";
     }
   }
-  rep.add(kSecK, Item{"/checks/kd", "K_D > 0", Value::text(verdict), false, ""});
+  rep.add(kSecK, Item{"/checks/kd", "K_D > 0", Value::text(verdict), false,
+                      verdict == "fails" ? "K_D must be positive definite (every entry > 0)" : ""});
 }
 
 // ---- the simulation section ----
@@ -618,6 +759,19 @@ Eigen::VectorXd simulationVector(const PdgainCase& c, const std::optional<std::v
   auto x = io::numbers(*v, c.common.values);
   if (!x) throw InputError(childPath(c.path, key), "--simulate needs numbers");
   return *x;
+}
+
+/// --simulate needs K_P > 0 and K_D > 0: otherwise qd is not an asymptotically stable equilibrium and the
+/// simulation would only diverge.
+void requirePositiveGains(const PdgainCase& c, const Eigen::VectorXd& k, const char* key, const char* name) {
+  for (int i = 0; i < k.size(); ++i)
+    if (!(k[i] > 0)) {
+      const bool scalar = std::string(key) == "kp" ? c.kpScalar : c.kdScalar;  // one number for every joint
+      throw InputError(childPath(c.path, scalar ? std::string(key) : fmt::format("{}[{}]", key, i)),
+                       fmt::format("{} must be positive: {},{} = {} makes {} not positive definite, so the closed loop "
+                                   "is unstable (qd is not an asymptotically stable equilibrium)",
+                                   key, name, i + 1, fmtNumber(k[i]), name));
+    }
 }
 
 /// The closed loop M qddot + c + g = K_P (qd - q) - K_D qdot + g(qd) on the numeric dynamics (simulate.hpp);
@@ -650,6 +804,8 @@ void addSimulationSection(io::Report& rep, std::vector<problems::OutputFile>& fi
   spec.kp = simulationVector(c, c.kp, "kp");
   spec.kd = simulationVector(c, c.kd, "kd");
   spec.q0 = simulationVector(c, c.q0, "q0");
+  requirePositiveGains(c, spec.kp, "kp", "K_P");
+  requirePositiveGains(c, spec.kd, "kd", "K_D");
   if (c.qdot0) spec.qdot0 = simulationVector(c, c.qdot0, "qdot0");
   if (c.duration) spec.duration = *c.duration;
   const Simulation sim = runSimulation(*nr, spec, c.path);
@@ -675,7 +831,22 @@ void addSimulationSection(io::Report& rep, std::vector<problems::OutputFile>& fi
 
 }  // namespace
 
+namespace {
+problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& opt);
+}  // namespace
+
 problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+  core::TermBudget budget;  // core/budget.hpp: a blow-up is an error naming the field, within seconds
+  try {
+    return solveWithinBudget(c, opt);
+  } catch (const core::TermBudgetExceeded& e) {
+    throw InputError(childPath(c.path, model::largestField(c.robot)), model::budgetMessage(e));
+  }
+}
+
+namespace {
+
+problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& opt) {
   problems::Solution out;
   const int n = c.robot.dof();
   io::Report rep = problems::newReport("pdgain", c.common);
@@ -684,9 +855,10 @@ problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   const GravityModel m = gravityModel(c.robot);
 
   addIntroNotes(rep, c.robot);
+  const SymbolicAlpha sa = symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
+  if (opt.steps) addDerivation(rep, c, m, sa, pr);
   addGravitySection(rep, c, m, pr, ev);
   addHessianSection(rep, m, pr, ev);
-  const SymbolicAlpha sa = symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
   addSymbolicAlpha(rep, sa, m, n);
   const NumericAlpha num = sa.kind == AlphaKind::Unbounded ? NumericAlpha{} : addNumericAlpha(rep, c, m, sa, opt.alpha);
   addGainConditions(rep, sa, num, n);
@@ -697,10 +869,9 @@ problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   return out;
 }
 
-namespace {
-
 std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
-  return {{"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
+  return {{"--steps", "show the derivation: U_i, U, g, g(qd), dg/dq, the argument for alpha, the gain conditions", &o.steps, ""},
+          {"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
           {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, ""},
           {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, ""}};
 }

@@ -26,13 +26,14 @@ struct PdgainCase {
   std::optional<std::vector<ex>> qd;        // desired configuration (absent: symbols qd1..qdn)
   std::map<int, std::array<ex, 2>> limits;  // prismatic joint (0-based) -> [lo, hi]
   std::optional<std::vector<ex>> kp, kd;    // diagonals of K_P, K_D
+  bool kpScalar = false, kdScalar = false;  // given as one number for every joint
   std::optional<std::vector<ex>> q0, qdot0; // simulation start
   std::optional<double> duration;           // simulated time [s]
   std::string path;                         // JSON path of the case root ("" or "[2]")
 };
 
 struct PdgainOptions {
-  bool steps = false;     // (the derivation is not written out for this kind yet)
+  bool steps = false;     // the derivation in the exam's order (U_i, U, g, g(qd), dg/dq, alpha, conditions)
   bool simulate = false;  // closed loop from q0 (also implied by plot or csv)
   std::string plot;       // SVG of q(t) against qd
   std::string csv;        // t, q(t), qdot(t)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
@@ -14,6 +16,33 @@ namespace robosolve::pdgain {
 
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
+
+namespace {
+
+/// Rejects, before integrating, a simulation that cannot fit the evaluation budget: an explicit method needs
+/// steps h <= ~3.3 / r, r = max(sqrt(lambda_max(M^-1 K_P)), lambda_max(M^-1 K_D)) the fastest rate of the
+/// linearised loop at q0, and dopri5 spends 6 evaluations a step; so at least 6 r T / 3.3 evaluations.
+void checkLength(const model::NumericRobot& robot, const SimulationSpec& spec, const Eigen::VectorXd& q0,
+                 model::NumericWorkspace& ws) {
+  Eigen::MatrixXd M;
+  model::inertiaMatrix(robot, q0, ws, M);
+  Eigen::LLT<Eigen::MatrixXd> llt(M);
+  if (llt.info() != Eigen::Success) return;  // forwardDynamics reports a singular M
+  const auto rate = [&](const Eigen::VectorXd& k) {  // lambda_max(L^-1 K L^-T), K diagonal
+    Eigen::MatrixXd A = llt.matrixL().solve(Eigen::MatrixXd(k.asDiagonal()));
+    A = llt.matrixL().solve(A.transpose()).eval();
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (A + A.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  };
+  const double r = std::max(std::sqrt(std::max(0.0, rate(spec.kp))), rate(spec.kd));
+  const double needed = 6.0 * r * spec.duration / 3.3;
+  if (std::isfinite(needed) && needed <= static_cast<double>(spec.maxEvaluations)) return;
+  throw SimulationBudgetError(fmt::format(
+      "the simulation is too long: {:g} s at these gains needs at least {:.2g} forward-dynamics evaluations (steps of "
+      "at most {:.3g} s), above the limit of {}; simulate at most about {:.3g} s (or lower the gains)",
+      spec.duration, needed, 3.3 / r, spec.maxEvaluations, static_cast<double>(spec.maxEvaluations) * 3.3 / (6.0 * r)));
+}
+
+}  // namespace
 
 Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec) {
   const int n = robot.dof();
@@ -39,6 +68,7 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
   model::gravityVector(robot, spec.qd, ws, sim.gqd);
   Eigen::VectorXd q(n), qdot(n), tau(n), qddot(n);
   if (!sim.gqd.allFinite()) throw std::domain_error("the feedforward g(qd) is not finite (overflow)");
+  checkLength(robot, spec, spec.q0, ws);
   auto system = [&](const State& x, State& dxdt, double t) {
     if (sim.rhsEvaluations >= spec.maxEvaluations)
       throw SimulationBudgetError(fmt::format("the closed loop needs more than {} forward-dynamics evaluations to reach "

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/present.hpp"
@@ -18,6 +19,7 @@
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/problems/tasks/reading.hpp"
@@ -563,6 +565,13 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
     const TaskSpec& t = c.tasks[i];
     const SymbolicJacobian& J = s.symJ[i];
     Value sym;
+    const std::string label = sub("J", t.name);
+    if (J.rows == 0 && t.kind != TaskKind::Explicit) {  // numeric only (more than kSymbolicJoints joints)
+      rep.add(secJ, Item{"/jacobians/" + t.name, label + " at q", Value::numberMatrix(s.tasks[i].J), true,
+                         fmt::format("numeric only: the formulas are given up to {} joints", core::kSymbolicJoints)});
+      rep.add(secJ, Item{"/ranks/" + t.name, "rank " + label, Value::integer(s.analysis.ranks.at(t.name)), true, ""});
+      continue;
+    }
     if (J.trig) {
       sym = pr.matrix(*J.trig, false);
     } else {
@@ -570,7 +579,6 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
       for (const auto& e : J.entries) cells.push_back(core::simplifyTrig(c.common.values.subs(e), qs, pr.groupBy()));
       sym = Value::exprMatrix(J.rows, J.cols, cells);
     }
-    const std::string label = sub("J", t.name);
     rep.add(secJ, Item{"/jacobians/" + t.name, label + "(q)", sym, false, ""});
     rep.add(secJ, Item{"/jacobians/" + t.name, label + " at q", Value::numberMatrix(s.tasks[i].J), true, ""});
     rep.add(secJ, Item{"/ranks/" + t.name, "rank " + label, Value::integer(s.analysis.ranks.at(t.name)), true, ""});
@@ -761,13 +769,51 @@ std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
 
 }  // namespace
 
+namespace {
+
+/// The numeric robot when the chain is longer than core::kSymbolicJoints (nullopt: symbolic Jacobians);
+/// a longer chain with a parameter without a number is an error naming robot.joints.
+std::optional<model::NumericRobot> numericOnlyRobot(const TasksCase& c) {
+  if (!c.robot || c.dof <= core::kSymbolicJoints) return std::nullopt;
+  auto nr = io::numericRobot(*c.robot, c.common.values);
+  if (!nr) throw InputError("robot.joints", model::tooManySymbolicJointsMessage(c.dof, io::missingRobotValues(*c.robot, c.common.values)));
+  return nr;
+}
+
+}  // namespace
+
+Eigen::MatrixXd numericLinkJacobian(const TasksCase& c, const model::NumericRobot& nr, const TaskSpec& t) {
+  if (t.kind == TaskKind::LinkAngle) return model::linkAngleJacobian(nr, t.link);
+  double along = nr.joints[static_cast<size_t>(t.link)].l;
+  if (t.at) {
+    auto x = io::number(*t.at, c.common.values);
+    if (!x) throw InputError(t.path + ".at", "expected a number (numeric Jacobians above " + std::to_string(core::kSymbolicJoints) + " joints)");
+    along = *x;
+  }
+  Eigen::MatrixXd J = model::pointJacobian(nr, c.q, t.link, along);
+  if (t.axis) return J.row(*t.axis);
+  return J;
+}
+
 problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
   if (!opt.plotScheme.empty() && opt.plot.empty()) throw CommandLineError("--plot-scheme needs --plot FILE.svg");
   Solved s{c, {}, {}, {}, 0, 0, {}, "pinv", "pinv", {}, {}};
   const GiNaC::exmap at = atQ(c);
+  // Above core::kSymbolicJoints joints the link tasks' Jacobians are numeric only (the Eigen path).
+  const std::optional<model::NumericRobot> nr = numericOnlyRobot(c);
+  core::TermBudget budget;
   for (const auto& t : c.tasks) {
     s.names.push_back(t.name);
-    s.symJ.push_back(symbolicJacobian(c, t));
+    if (nr && t.kind != TaskKind::Explicit) {
+      s.symJ.emplace_back();  // rows = 0: no formula
+      s.tasks.push_back({t.name, numericLinkJacobian(c, *nr, t), t.v});
+      continue;
+    }
+    try {
+      s.symJ.push_back(symbolicJacobian(c, t));
+    } catch (const core::TermBudgetExceeded& e) {
+      throw InputError(c.robot ? model::largestField(*c.robot) : t.path, model::budgetMessage(e));
+    }
     s.tasks.push_back({t.name, numericJacobianAt(t, s.symJ.back(), at), t.v});
   }
   // Entries that are finite but so large that the SVD overflows (sigma_max = inf) cannot be solved.
@@ -793,6 +839,10 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
 
   io::Report rep = problems::newReport("tasks", c.common);
   addCaseNotes(rep, s, problems::Evaluator(c.common, c.dof));
+  if (nr)
+    rep.notes.push_back(fmt::format("{} joints: the task Jacobians are given as formulas up to {} joints; every parameter "
+                                    "has a number, so they are numeric only here (docs/inertia.md, Limits)",
+                                    c.dof, core::kSymbolicJoints));
   addTasksAndJacobians(rep, s);
   std::optional<Eigen::MatrixXd> Tinv;
   if (c.robot && c.robot->coordinates == model::Coordinates::Absolute)

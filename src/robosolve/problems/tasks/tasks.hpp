@@ -77,6 +77,10 @@ Eigen::MatrixXd numericJacobian(const TasksCase& c, const TaskSpec& task, const 
 /// The numeric tasks at q, in the case's order (the input of taskPrioritySolve).
 std::vector<Task> numericTasks(const TasksCase& c);
 
+/// J of a link point (2 x n, or its row "axis") or link angle (1 x n) task at the case's q by the numeric
+/// path (model/numeric_dynamics), no CAS: used above core::kSymbolicJoints joints.
+Eigen::MatrixXd numericLinkJacobian(const TasksCase& c, const model::NumericRobot& nr, const TaskSpec& t);
+
 problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt);
 
 /// The `tasks` kind (registry entry).
