@@ -19,7 +19,7 @@ double saturate(double x) { return std::isfinite(x) ? std::min(x, kSaturation) :
 double monomialsOfDegree(double t, double k) {
   if (t <= 1 || k <= 1) return saturate(k <= 1 ? t : 1.0);
   const double logC = std::lgamma(t + k) - std::lgamma(k + 1) - std::lgamma(t);
-  return logC > std::log(kSaturation) ? kSaturation : saturate(std::exp(logC));
+  return logC > std::log(kSaturation) ? kSaturation : saturate(std::round(std::exp(logC)));  // an integer
 }
 
 /// (own estimate, largest estimate inside function arguments)

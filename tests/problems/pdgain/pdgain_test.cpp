@@ -220,12 +220,15 @@ TEST_CASE("a prismatic joint after the angles leaves the other joints' condition
 }
 
 TEST_CASE("RP limits give a bound and the true maximum over the box, never below a brute-force grid", "[pdgain][prismatic]") {
+  pdgain::PdgainOptions steps;
+  steps.steps = true;  // a robot in numbers: the exact closed form is in the derivation, the number in the results
   io::Report r = solveText(R"({"problem": "pdgain", "limits": {"q2": [0.2, 1.2]},
-      "robot": {"gravity": [0, -9.81], "joints": [{"type": "R", "dc": 0.3, "m": 8}, {"type": "P", "dc": -0.25, "m": 4}]}})");
+      "robot": {"gravity": [0, -9.81], "joints": [{"type": "R", "dc": 0.3, "m": 8}, {"type": "P", "dc": -0.25, "m": 4}]}})",
+                           steps);
   CHECK(item(r, "/alpha_kind").value.texts[0] == "bound");
   const double alpha = item(r, "/alpha", true).value.numbers(0, 0);
   double bound = 0;
-  REQUIRE(core::toDouble(item(r, "/alpha").value.exprs[0], bound));
+  REQUIRE(core::toDouble(item(r, "/steps/alpha/exact").value.exprs[0], bound));
   // dg/dq = [[-(m1 dc1 + m2 (dc2 + q2)) g0 s1, m2 g0 c1], [m2 g0 c1, 0]] written out here.
   auto norm = [](double q1, double q2) {
     const double g0 = 9.81, a = -(8 * 0.3 + 4 * (-0.25 + q2)) * g0 * std::sin(q1), b = 4 * g0 * std::cos(q1);
@@ -456,7 +459,8 @@ TEST_CASE("a simulation that needs too many steps stops with an error naming dur
   } catch (const InputError& err) {
     e = err.what();
   }
-  CHECK_THAT(e, Catch::StartsWith("duration: the closed loop needs more than 4000000 forward-dynamics evaluations"));
+  CHECK_THAT(e, Catch::StartsWith("duration: the simulation is too long: 1e+09 s at these gains needs at least"));
+  CHECK_THAT(e, Catch::Contains("above the limit of 4000000"));
 }
 
 TEST_CASE("a simulation that blows up numerically is an error, not nan results", "[pdgain][simulate]") {
@@ -468,9 +472,9 @@ TEST_CASE("a simulation that blows up numerically is an error, not nan results",
                     Catch::StartsWith("simulation: the state is not finite at t = "));
 }
 
-TEST_CASE("an arm with more angles than the search handles gets the exact alpha = lambda_max(C), not an error",
+TEST_CASE("a 16R arm (the largest pdgain solves) gets the exact alpha = lambda_max(C) of the hand-derived C",
           "[pdgain][numeric]") {
-  const int n = pdgain::kMaxSearchCoordinates + 1;
+  const int n = 16;
   json j = {{"problem", "pdgain"}, {"robot", {{"gravity", {0, -9.81}}, {"joints", json::array()}}}};
   for (int i = 0; i < n; ++i) j["robot"]["joints"].push_back({{"l", 1}, {"dc", 0.5}, {"m", 1}});
   io::Report r = pdgain::solvePdgain(pdgain::readPdgainCase(io::Node(j, "")), {}).report;

@@ -410,7 +410,8 @@ void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, 
   rep.add(kSecD, Item{"/steps/g_qd", "g(qd)", Value::exprVector(feedforwardSymbolic(c, m, pr.groupBy())), false,
                       "g(q) at q = qd (direct substitution): the feedforward"});
   rep.add(kSecD, Item{"/steps/dg_dq", "dg/dq = d^2U/dq^2", pr.matrix(m.H, true), false, "symmetric: the Hessian of U"});
-  rep.add(kSecD, Item{"/steps/alpha/definition", "alpha", Value::text("||dg/dq|| = sqrt(lambda_max((dg/dq)^T dg/dq)) <= alpha for all q"),
+  rep.add(kSecD, Item{"/steps/alpha/definition", "alpha is defined by",
+                      Value::text("||dg/dq|| = sqrt(lambda_max((dg/dq)^T dg/dq)) <= alpha for all q"),
                       false, ""});
   rep.add(kSecD, Item{"/steps/alpha/argument", "argument", Value::text(sa.method.empty() ? alphaKindName(sa.kind) : sa.method), false, ""});
   if (sa.C) rep.add(kSecD, Item{"/steps/alpha/C", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
@@ -835,7 +836,16 @@ namespace {
 problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& opt);
 }  // namespace
 
+/// pdgain's size limit: dg/dq of an n-joint chain has ~n^3 terms, all of them presented and searched; 16
+/// joints take a fraction of a second, 50 joints in numbers ~40 s. Above it the case is refused at once.
+constexpr int kPdgainJoints = 16;
+
 problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
+  if (c.robot.dof() > kPdgainJoints)
+    throw InputError(childPath(c.path, "robot.joints"),
+                     fmt::format("{} joints: pdgain is solved for chains of at most {} joints (dg/dq has about n^3 "
+                                 "terms); use at most {} joints",
+                                 c.robot.dof(), kPdgainJoints, kPdgainJoints));
   core::TermBudget budget;  // core/budget.hpp: a blow-up is an error naming the field, within seconds
   try {
     return solveWithinBudget(c, opt);

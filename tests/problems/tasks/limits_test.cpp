@@ -1,0 +1,74 @@
+// tasks beyond core::kSymbolicJoints joints: numeric link Jacobians (Eigen) equal the symbolic ones at q on
+// small robots, a 300-joint chain is solved without formulas, a long symbolic chain is an error.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/problems/tasks/tasks.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+json longChain(int n, bool numeric) {
+  json j = {{"problem", "tasks"}, {"robot", {{"joints", json::array()}}}, {"q", json::array()},
+            {"tasks", {{{"name", "e"}, {"link", n}, {"v", {0.1, 0.2}}}, {{"name", "a"}, {"angle", n / 2}, {"v", {0.05}}}}},
+            {"solve", {"e>a"}}};
+  for (int i = 1; i <= n; ++i) {
+    j["robot"]["joints"].push_back({{"l", numeric ? json(0.5 + 0.001 * i) : json("l" + std::to_string(i))}});
+    j["q"].push_back(0.01 * i);
+  }
+  return j;
+}
+
+const io::Item* find(const io::Report& r, const std::string& pointer, bool numeric) {
+  for (const auto& s : r.sections)
+    for (const auto& it : s.items)
+      if (it.pointer == pointer && it.numeric == numeric) return &it;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("numeric link Jacobians equal the symbolic ones at q (points, at, axis, angles, P joints)", "[limits][tasks]") {
+  const json j = json::parse(R"({"problem": "tasks", "coordinates": "dh", "values": {"l3": 0.4},
+      "robot": {"joints": [{"type": "R", "l": 0.5, "offset": 0.3}, {"type": "P", "l": 0.2}, {"type": "R", "l": "l3"}]},
+      "q": ["pi/6", 0.8, "-pi/4"],
+      "tasks": [{"name": "e", "link": 3, "v": [0.1, 0.3]}, {"name": "m", "link": 3, "at": "l3/2", "v": [0, 0.2]},
+                {"name": "y", "link": 2, "axis": "y", "v": [0.1]}, {"name": "p", "angle": 3, "v": [0.2]}]})");
+  const tasks::TasksCase c = tasks::readTasksCase(io::Node(j, ""));
+  const auto nr = io::numericRobot(*c.robot, c.common.values);
+  REQUIRE(nr);
+  for (const auto& t : c.tasks) {
+    INFO(t.name);
+    const Eigen::MatrixXd a = tasks::numericJacobian(c, t, tasks::symbolicJacobian(c, t));
+    const Eigen::MatrixXd b = tasks::numericLinkJacobian(c, *nr, t);
+    REQUIRE(a.rows() == b.rows());
+    CHECK((a - b).norm() <= 1e-12 * (1 + a.norm()));
+  }
+}
+
+TEST_CASE("a numeric 300-joint chain is solved with numeric Jacobians only, and says so", "[limits][tasks]") {
+  const json j = longChain(300, true);
+  const io::Report r = tasks::solveTasks(tasks::readTasksCase(io::Node(j, "")), {}).report;
+  REQUIRE(find(r, "/jacobians/e", true) != nullptr);
+  CHECK(find(r, "/jacobians/e", true)->value.numbers.cols() == 300);
+  CHECK(find(r, "/jacobians/e", false) == nullptr);
+  bool said = false;
+  for (const auto& n : r.notes) said = said || n.find("300 joints: the task Jacobians are given as formulas up to 10") == 0;
+  CHECK(said);
+}
+
+TEST_CASE("a symbolic chain above 10 joints in tasks is an error naming robot.joints", "[limits][tasks]") {
+  const json j = longChain(30, false);
+  try {
+    tasks::solveTasks(tasks::readTasksCase(io::Node(j, "")), {});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.where() == "robot.joints");
+    CHECK_THAT(e.message(), Catch::StartsWith("30 joints: symbolic results are given up to 10 joints"));
+  }
+}
