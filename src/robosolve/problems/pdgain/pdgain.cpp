@@ -410,7 +410,7 @@ void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, 
   rep.add(kSecD, Item{"/steps/g_qd", "g(qd)", Value::exprVector(feedforwardSymbolic(c, m, pr.groupBy())), false,
                       "g(q) at q = qd (direct substitution): the feedforward"});
   rep.add(kSecD, Item{"/steps/dg_dq", "dg/dq = d^2U/dq^2", pr.matrix(m.H, true), false, "symmetric: the Hessian of U"});
-  rep.add(kSecD, Item{"/steps/alpha/definition", "alpha is defined by",
+  rep.add(kSecD, Item{"/steps/alpha/definition", "definition of alpha",
                       Value::text("||dg/dq|| = sqrt(lambda_max((dg/dq)^T dg/dq)) <= alpha for all q"),
                       false, ""});
   rep.add(kSecD, Item{"/steps/alpha/argument", "argument", Value::text(sa.method.empty() ? alphaKindName(sa.kind) : sa.method), false, ""});
