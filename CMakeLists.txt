@@ -57,7 +57,7 @@ target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt-
                       Boost::boost)
 target_link_libraries(robosolve_lib PRIVATE robosolve_warnings)
 
-add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp)
+add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp ${PROJECT_SOURCE_DIR}/apps/robosolve/cli_docs.cpp)
 target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
 target_link_libraries(robosolve PRIVATE robosolve_warnings)
 # A single case must solve in milliseconds: with shared libraries the dynamic loader's symbol lookups
@@ -67,6 +67,18 @@ if(ROBOSOLVE_STATIC_EXE AND ROBOSOLVE_STATIC_CAS AND GINAC_STATIC)
 elseif(ROBOSOLVE_STATIC_EXE)
   message(STATUS "robosolve: no static GiNaC archive: the executable is linked with shared libraries")
 endif()
+
+# The man page and the bash completion script, generated from the CLI's own option definitions each time
+# robosolve is linked (`robosolve generate man`, `robosolve generate bash-completion`), and installed.
+add_custom_command(TARGET robosolve POST_BUILD
+  COMMAND $<TARGET_FILE:robosolve> generate man > ${PROJECT_BINARY_DIR}/robosolve.1
+  COMMAND $<TARGET_FILE:robosolve> generate bash-completion > ${PROJECT_BINARY_DIR}/robosolve.bash
+  COMMENT "Generating robosolve.1 and robosolve.bash")
+include(GNUInstallDirs)
+install(TARGETS robosolve RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_BINARY_DIR}/robosolve.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${PROJECT_BINARY_DIR}/robosolve.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME robosolve)
 
 if(ROBOSOLVE_BUILD_TESTS)
   enable_testing()

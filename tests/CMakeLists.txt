@@ -10,3 +10,7 @@ target_compile_definitions(robosolve_tests PRIVATE
   ROBOSOLVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)
 catch_discover_tests(robosolve_tests)
+
+# `cmake --install` puts bin/robosolve, the man page and the bash completion script under the prefix.
+add_test(NAME cli_install COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.cmake)

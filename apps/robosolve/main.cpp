@@ -11,6 +11,8 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
 
+#include "cli_docs.hpp"
+
 namespace {
 
 using namespace robosolve;
@@ -133,6 +135,7 @@ int main(int argc, char** argv) {
   addCommon(solve);
   solve->add_flag("--steps", common.steps, "show the derivation, step by step");
   addBatchFlags(solve);
+  CLI::App* generate = cli_docs::addGenerateCommand(app);  // hidden: completion script, man page
 
   try {
     app.parse(argc, argv);
@@ -146,6 +149,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return static_cast<int>(ExitCode::BadCommandLine);
   }
+  if (app.got_subcommand(generate)) return cli_docs::runGenerate(app, *generate, std::cout);
   if (out.json && out.latex) {
     std::cerr << "robosolve: choose one of --json and --latex\n";
     return static_cast<int>(ExitCode::BadCommandLine);

@@ -50,10 +50,20 @@ std::string escape(const std::string& s) {
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
-      default: out += c;
+      case '\'': out += "&apos;"; break;
+      case '\t': case '\n': case '\r': out += ' '; break;
+      default:
+        if (static_cast<unsigned char>(c) >= 0x20) out += c;  // other control characters are not XML
     }
   }
   return out;
+}
+
+double textWidth(const std::string& s, double sizePx) {
+  double chars = 0;
+  for (char c : s)
+    if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) chars += 1;  // UTF-8: count code points
+  return 0.56 * sizePx * chars;
 }
 
 std::vector<double> niceTicks(double lo, double hi, int target) {
@@ -109,6 +119,12 @@ Eigen::Vector2d Canvas::toPixel(double x, double y) const {
   return {m_.left + (x - x0_) / (x1_ - x0_) * pw, m_.top + (y1_ - y) / (y1_ - y0_) * ph};
 }
 
+void Canvas::record(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int steps = std::min(200, 1 + static_cast<int>((b - a).norm() / 6.0));  // a point every 6 px or so
+  for (int k = 0; k < steps; ++k) drawn_.push_back(a + (b - a) * (static_cast<double>(k) / steps));
+  drawn_.push_back(b);
+}
+
 void Canvas::linePx(double x1, double y1, double x2, double y2, const Style& s) {
   body_ += fmt::format(R"(<line x1="{}" y1="{}" x2="{}" y2="{}"{}/>)", num(x1), num(y1), num(x2), num(y2),
                        styleAttributes(s)) + "\n";
@@ -116,6 +132,7 @@ void Canvas::linePx(double x1, double y1, double x2, double y2, const Style& s) 
 
 void Canvas::line(double x1, double y1, double x2, double y2, const Style& s) {
   auto a = toPixel(x1, y1), b = toPixel(x2, y2);
+  record(a, b);
   linePx(a.x(), a.y(), b.x(), b.y(), s);
 }
 
@@ -123,6 +140,7 @@ void Canvas::polyline(const std::vector<Eigen::Vector2d>& pts, const Style& s) {
   std::vector<Eigen::Vector2d> px;
   px.reserve(pts.size());
   for (const auto& p : pts) px.push_back(toPixel(p));
+  for (size_t k = 0; k + 1 < px.size(); ++k) record(px[k], px[k + 1]);
   body_ += fmt::format(R"(<polyline points="{}"{} stroke-linejoin="round"/>)", points(px), styleAttributes(s)) + "\n";
 }
 
@@ -162,8 +180,9 @@ void Canvas::textPx(double x, double y, const std::string& str, const TextStyle&
   std::string rot = t.rotate != 0.0 ? fmt::format(R"x( transform="rotate({} {} {})")x", num(-t.rotate), num(x), num(y)) : "";
   // A vertical shift rather than dominant-baseline, which not every renderer honours.
   std::string base = t.baseline == "middle" ? R"( dy="0.35em")" : t.baseline == "hanging" ? R"( dy="0.8em")" : "";
-  body_ += fmt::format(R"(<text x="{}" y="{}" font-family="sans-serif" font-size="{}" text-anchor="{}" fill="{}"{}{}>{}</text>)",
-                       num(x), num(y), num(t.size), escape(t.anchor), escape(t.color), base, rot, escape(str)) + "\n";
+  std::string cls = t.cls.empty() ? "" : fmt::format(R"( class="{}")", escape(t.cls));
+  body_ += fmt::format(R"(<text{} x="{}" y="{}" font-family="sans-serif" font-size="{}" text-anchor="{}" fill="{}"{}{}>{}</text>)",
+                       cls, num(x), num(y), num(t.size), escape(t.anchor), escape(t.color), base, rot, escape(str)) + "\n";
 }
 
 void Canvas::text(double x, double y, const std::string& str, const TextStyle& t) {
@@ -184,34 +203,57 @@ void Canvas::axes(const AxesOptions& a) {
     linePx(px, bottom, px, bottom + 5, tick);
     textPx(px, bottom + 18, tickLabel(x, xs), ts(11.0, "middle"));
   }
+  double widest = 0;  // of the y tick labels: the y label goes left of them
   for (double y : yt) {
     double py = toPixel(x0_, y).y();
     if (py < top - 0.5 || py > bottom + 0.5) continue;
     if (a.grid) linePx(left, py, right, py, grid);
     linePx(left - 5, py, left, py, tick);
-    textPx(left - 8, py, tickLabel(y, ys), ts(11.0, "end", "middle"));
+    const std::string label = tickLabel(y, ys);
+    widest = std::max(widest, textWidth(label, 11.0));
+    textPx(left - 8, py, label, ts(11.0, "end", "middle"));
   }
   body_ += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" stroke="black" stroke-width="1" fill="none"/>)",
                        num(left), num(top), num(right - left), num(bottom - top)) + "\n";
-  if (!a.xLabel.empty()) textPx(0.5 * (left + right), h_ - 8, a.xLabel, ts(12.0, "middle"));
-  if (!a.yLabel.empty()) textPx(16, 0.5 * (top + bottom), a.yLabel, ts(12.0, "middle", "auto", 90.0));
-  if (!a.title.empty()) textPx(0.5 * (left + right), top - 10, a.title, ts(14.0, "middle"));
+  auto cls = [](TextStyle t, const char* c) {
+    t.cls = c;
+    return t;
+  };
+  if (!a.xLabel.empty()) textPx(0.5 * (left + right), h_ - 8, a.xLabel, cls(ts(12.0, "middle"), "axis-label"));
+  // Rotated, the label's glyphs lie left of its baseline: about 10 px at 12 px.
+  const double yLabelX = std::max(13.0, left - 8 - widest - 6);
+  if (!a.yLabel.empty()) textPx(yLabelX, 0.5 * (top + bottom), a.yLabel, cls(ts(12.0, "middle", "auto", 90.0), "axis-label"));
+  if (!a.title.empty()) textPx(0.5 * (left + right), top - 10, a.title, cls(ts(14.0, "middle"), "title"));
 }
 
 void Canvas::legend(const std::vector<std::pair<Style, std::string>>& entries, double fontPx) {
   if (entries.empty()) return;
-  size_t longest = 0;
-  for (const auto& e : entries) longest = std::max(longest, e.second.size());
-  const double lineH = fontPx * 1.5, boxW = 36 + 0.6 * fontPx * static_cast<double>(longest) + 10;
+  double longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, textWidth(e.second, fontPx));
+  const double lineH = fontPx * 1.5, boxW = 36 + longest + 10;
   const double boxH = lineH * static_cast<double>(entries.size()) + 8;
-  const double x = w_ - m_.right - boxW - 8, y = m_.top + 8;
+  // The corner (top-right, top-left, bottom-right, bottom-left) whose box covers the fewest drawn points.
+  const double xr = w_ - m_.right - boxW - 8, xl = m_.left + 8, yt = m_.top + 8, yb = h_ - m_.bottom - boxH - 8;
+  const std::pair<double, double> corners[] = {{xr, yt}, {xl, yt}, {xr, yb}, {xl, yb}};
+  double x = xr, y = yt;
+  long fewest = -1;
+  for (const auto& [cx, cy] : corners) {
+    long covered = std::count_if(drawn_.begin(), drawn_.end(), [&](const Eigen::Vector2d& p) {
+      return p.x() >= cx - 4 && p.x() <= cx + boxW + 4 && p.y() >= cy - 4 && p.y() <= cy + boxH + 4;
+    });
+    if (fewest < 0 || covered < fewest) fewest = covered, x = cx, y = cy;
+  }
+  body_ += "<g class=\"legend\">\n";
   body_ += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" stroke="#808080" stroke-width="0.8" fill="white" opacity="0.9"/>)",
                        num(x), num(y), num(boxW), num(boxH)) + "\n";
   for (size_t i = 0; i < entries.size(); ++i) {
     double yy = y + 4 + lineH * (static_cast<double>(i) + 0.5);
     linePx(x + 6, yy, x + 30, yy, entries[i].first);
-    textPx(x + 36, yy, entries[i].second, ts(fontPx, "start", "middle"));
+    TextStyle t = ts(fontPx, "start", "middle");
+    t.cls = "legend-entry";
+    textPx(x + 36, yy, entries[i].second, t);
   }
+  body_ += "</g>\n";
 }
 
 std::string Canvas::str() const {
@@ -219,9 +261,11 @@ std::string Canvas::str() const {
                      "\n"
                      R"(<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{}" height="{}" viewBox="0 0 {} {}">)"
                      "\n"
+                     "\n{}"
                      R"(<rect x="0" y="0" width="{}" height="{}" fill="white"/>)"
                      "\n{}</svg>\n",
-                     num(w_), num(h_), num(w_), num(h_), num(w_), num(h_), body_);
+                     num(w_), num(h_), num(w_), num(h_), docTitle_.empty() ? "" : "<title>" + escape(docTitle_) + "</title>\n",
+                     num(w_), num(h_), body_);
 }
 
 void Canvas::save(const std::string& path) const {

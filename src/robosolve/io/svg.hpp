@@ -23,6 +23,7 @@ struct TextStyle {
   std::string color = "black";
   std::string baseline = "auto";   // auto (y is the baseline) | middle | hanging (y is the middle / top)
   double rotate = 0.0;             // degrees, counter-clockwise on screen
+  std::string cls = "";            // the element's class attribute ("" = none): title, axis-label, ...
 };
 
 struct Margins {
@@ -39,8 +40,11 @@ struct AxesOptions {
 std::vector<double> niceTicks(double lo, double hi, int target);
 /// A tick label: the shortest of fixed notations that shows the step's precision.
 std::string tickLabel(double value, double step);
-/// Escapes &, <, >, " for text content and attributes.
+/// Escapes &, <, >, ", ' for text content and attributes, and drops the control characters XML 1.0
+/// does not allow (a case name is free text).
 std::string escape(const std::string& s);
+/// The width in pixels of `s` in a sans-serif font of `sizePx` (an estimate: 0.56 em per character).
+double textWidth(const std::string& s, double sizePx);
 
 class Canvas {
  public:
@@ -70,10 +74,13 @@ class Canvas {
   void textPx(double x, double y, const std::string& str, const TextStyle& t = {});
 
   /// A frame around the plot area, ticks and tick labels on the left and bottom, optional grid, axis
-  /// labels and a title.
+  /// labels (class "axis-label") and a title (class "title"). The y label stays clear of the tick labels.
   void axes(const AxesOptions& a = {});
-  /// A legend box in the top-right corner of the plot area: one line sample and label per entry.
+  /// A legend box (<g class="legend">, entries <text class="legend-entry">) in the corner of the plot area
+  /// that covers the fewest points of the curves and lines drawn so far (top-right first).
   void legend(const std::vector<std::pair<Style, std::string>>& entries, double fontPx = 12.0);
+  /// The document's <title> (what viewers show as its name).
+  void setDocumentTitle(const std::string& title) { docTitle_ = title; }
 
   /// Raw SVG markup appended as it is (for what the primitives do not cover).
   void raw(const std::string& markup) { body_ += markup; }
@@ -86,7 +93,9 @@ class Canvas {
   double w_, h_;
   Margins m_;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
-  std::string body_;
+  std::string body_, docTitle_;
+  std::vector<Eigen::Vector2d> drawn_;  // pixel points of polylines and world lines (for the legend)
+  void record(const Eigen::Vector2d& a, const Eigen::Vector2d& b);  // samples of a drawn segment
 };
 
 }  // namespace robosolve::io::svg

@@ -130,6 +130,47 @@ double arcRadius(const Geometry& g, int link) {
   return std::clamp(0.6 * l, 0.06 * g.reach, 0.12 * g.reach);
 }
 
+/// The centre of mass of link k (0-based): dc_k along the link and dcy_k across it, from its joint.
+Vector2d centreOfMass(const PlotInput& in, int k) {
+  const model::NumericJoint& j = in.robot.joints[static_cast<std::size_t>(k)];
+  return model::linkPoint(in.robot, in.q, k, j.dc, j.dcy);
+}
+
+/// The centre-of-mass symbol: a circle with two opposite quadrants filled, centred at c (pixels).
+void comSymbol(svg::Canvas& cv, const Vector2d& c, double r) {
+  cv.raw(fmt::format(R"(<circle cx="{}" cy="{}" r="{}" fill="white" stroke="black" stroke-width="1.3"/>)", px(c.x()),
+                     px(c.y()), px(r)) + "\n");
+  cv.raw(fmt::format(R"(<path d="M {0} {1} h {2} a {2} {2} 0 0 0 -{2} -{2} z M {0} {1} h -{2} a {2} {2} 0 0 0 {2} {2} z" fill="black"/>)",
+                     px(c.x()), px(c.y()), px(r)) + "\n");
+}
+
+/// The payload symbol: a filled square of side 2 h centred at c (pixels).
+void payloadSymbol(svg::Canvas& cv, const Vector2d& c, double h) {
+  cv.raw(polygonPx({c + Vector2d(-h, -h), c + Vector2d(h, -h), c + Vector2d(h, h), c + Vector2d(-h, h)}, "#8c564b", "black"));
+}
+
+/// Each link's CoM (labelled C_i beside the link) and the payload at the tip, when it has a mass.
+void drawMasses(svg::Canvas& cv, const PlotInput& in, const Geometry& g) {
+  if (!in.centresOfMass) return;
+  if (in.robot.payloadM > 0 || in.robot.payloadI > 0) {
+    cv.raw("<g class=\"payload\">\n");
+    payloadSymbol(cv, cv.toPixel(g.joints.back()), 8.0);
+    cv.raw("</g>\n");
+  }
+  for (int k = 0; k < in.robot.dof(); ++k) {
+    const Vector2d c = cv.toPixel(centreOfMass(in, k));
+    cv.raw(fmt::format("<g class=\"com\" data-link=\"{}\">\n", k + 1));
+    comSymbol(cv, c, 6.5);
+    // The label on the link's normal, on the side away from the base (screen y grows downwards).
+    const double phi = g.phi[static_cast<std::size_t>(k)];
+    Vector2d nrm(-std::sin(phi), -std::cos(phi));
+    if (nrm.y() > 0) nrm = -nrm;
+    const Vector2d lp = c + 17.0 * nrm;
+    cv.textPx(lp.x(), lp.y(), fmt::format("C{}", k + 1), {12.0, "middle", "black", "middle"});
+    cv.raw("</g>\n");
+  }
+}
+
 /// The world window (the robot, the base, the arrows and arcs, 8 % padding) on a canvas with the legend
 /// panel on the right, and the title.
 svg::Canvas canvasFor(const PlotInput& in, const Geometry& g, const ArrowScales& s) {
@@ -155,11 +196,15 @@ svg::Canvas canvasFor(const PlotInput& in, const Geometry& g, const ArrowScales&
     grow(o.centre + Vector2d(o.radius, o.radius));
     grow(o.centre - Vector2d(o.radius, o.radius));
   }
+  if (in.centresOfMass)
+    for (int k = 0; k < in.robot.dof(); ++k) grow(centreOfMass(in, k));
   const double pad = 0.08 * std::max({x1 - x0, y1 - y0, 1e-3});
   svg::Canvas cv(kWidth, kHeight);
-  cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{20, kPanel + 20, 40, 20}, /*equalAspect=*/true);
-  const double fit = (kWidth - 24) / (0.56 * std::max<double>(1.0, static_cast<double>(in.title.size())));
-  cv.textPx(12, 22, in.title, {std::min(15.0, fit), "start"});
+  cv.setView(x0 - pad, x1 + pad, y0 - pad, y1 + pad, svg::Margins{64, kPanel + 20, 40, 46}, /*equalAspect=*/true);
+  cv.axes({"x [m]", "y [m]", "", 8, 7, true});
+  cv.setDocumentTitle(in.title);
+  const double fit = 15.0 * (kWidth - 24) / std::max(1.0, svg::textWidth(in.title, 15.0));
+  cv.textPx(12, 22, in.title, {std::min(15.0, fit), "start", "black", "auto", 0.0, "title"});
   return cv;
 }
 
@@ -307,7 +352,7 @@ struct LegendPen {
   svg::Canvas& cv;
   double lx = kWidth - kPanel + 12, ly = 62;
   void text(const std::string& label, double indent = 38, const std::string& c = "black") {
-    cv.textPx(lx + indent, ly, label, {12.0, "start", c, "middle"});
+    cv.textPx(lx + indent, ly, label, {12.0, "start", c, "middle", 0.0, "legend-entry"});
     ly += 19;
   }
   void lineSample(const svg::Style& s) { cv.linePx(lx, ly, lx + 30, ly, s); }
@@ -335,6 +380,15 @@ void legendRobot(LegendPen& pen, const PlotInput& in) {
                          "white", "black"));
     pen.text("prismatic joint");
   }
+  if (!in.centresOfMass) return;
+  comSymbol(pen.cv, Vector2d(pen.lx + 15, pen.ly), 6.5);
+  std::string masses;
+  for (const auto& j : in.robot.joints) masses += (masses.empty() ? "" : ", ") + fmt::format("{:.4g}", j.m);
+  pen.text(fmt::format("C1..C{}: link CoMs, m = ({}) kg", in.robot.dof(), masses));
+  if (in.robot.payloadM > 0 || in.robot.payloadI > 0) {
+    payloadSymbol(pen.cv, Vector2d(pen.lx + 15, pen.ly), 6.0);
+    pen.text(fmt::format("payload at the tip, m = {:.4g} kg", in.robot.payloadM));
+  }
 }
 
 /// Each task: its sample, description, desired velocity and achieved J_i qdot. True when a task is an angle.
@@ -349,10 +403,11 @@ bool legendTasks(LegendPen& pen, const PlotInput& in) {
     angles = angles || t.kind == PictureMark::Angle;
     pen.arrowSample(desiredStyle(i));
     pen.text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
-    pen.text(fmt::format("desired {} = {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3)));
+    const std::string& unit = t.kind == PictureMark::Angle ? in.angularUnit : in.velocityUnit;
+    pen.text(fmt::format("desired {} = {} {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3), unit));
     if (t.achieved) {
       pen.arrowSample(achievedStyle());
-      pen.text(fmt::format("J_{} qdot = {}", t.name, formatVector(*t.achieved, 3)));
+      pen.text(fmt::format("J_{} qdot = {} {}", t.name, formatVector(*t.achieved, 3), unit));
     }
     pen.ly += 4;
   }
@@ -369,9 +424,11 @@ void drawLegend(svg::Canvas& cv, const PlotInput& in, const ArrowScales& s) {
   const bool angles = legendTasks(pen, in);
   pen.ly += 6;
   if (!in.scheme.empty()) pen.text("dashed: achieved with scheme " + in.scheme, 0);
-  if (!in.tasks.empty()) pen.text(fmt::format("arrow length = velocity x {}", fmt::format("{:g}", s.scale)), 0, "#404040");
-  if (angles) pen.text(fmt::format("arc angle = angular velocity x {}", fmt::format("{:g}", s.angleScale)), 0, "#404040");
-  pen.text("q = " + formatVector(in.q, 3), 0, "#404040");
+  if (!in.tasks.empty()) pen.text(fmt::format("arrows: {:g} m long per 1 {}", s.scale, in.velocityUnit), 0, "#404040");
+  if (angles) pen.text(fmt::format("arcs: {:g} rad per 1 {}", s.angleScale, in.angularUnit), 0, "#404040");
+  std::string units;
+  for (const auto& j : in.robot.joints) units += std::string(units.empty() ? "" : ", ") + (j.type == model::JointType::Prismatic ? "m" : "rad");
+  pen.text("q = " + formatVector(in.q, 3) + " [" + units + "]", 0, "#404040");
   cv.raw(fmt::format(R"(<rect class="legend" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#808080" stroke-width="0.8"/>)",
                      px(pen.lx - 10), px(36), px(kPanel - 16), px(pen.ly - 36)) +
          "\n");
@@ -386,6 +443,7 @@ std::string robotPictureSvg(const PlotInput& in) {
   drawBase(cv);
   drawLinksAndJoints(cv, in, g);
   drawBaseFrame(cv, g);
+  drawMasses(cv, in, g);
   drawObstacles(cv, in);
   drawTaskArrows(cv, in, g, s);
   drawLegend(cv, in, s);

@@ -1,7 +1,8 @@
 #pragma once
 // The robot drawn at q (links as thick lines, joints as circles, the base hatched) and, for `tasks`, each
 // task's point with its desired velocity as a solid arrow (an arc arrow around the link's joint for an
-// angle task) and, for one scheme, the velocity J_i qdot it achieves as a dashed arrow.
+// angle task) and, for one scheme, the velocity J_i qdot it achieves as a dashed arrow. For `inertia`,
+// each link's centre of mass and the payload. Axes in metres, the legend in a panel on the right.
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,10 +40,13 @@ struct PlotInput {
   std::string title;
   std::string scheme;  // the scheme of the achieved velocities ("" = none)
   std::vector<PlotObstacle> obstacles;  // drawn as <g class="obstacle">
+  bool centresOfMass = false;  // mark each link's CoM (at dc_i, dcy_i) and the payload (when it has a mass)
+  std::string velocityUnit = "m/s", angularUnit = "rad/s";  // of the task vectors (m/s^2 for accelerations)
 };
 
 /// The SVG document. Desired arrows are groups <g class="task-arrow desired" data-task="NAME">, achieved
-/// ones <g class="task-arrow achieved" data-task="NAME">.
+/// ones <g class="task-arrow achieved" data-task="NAME">; CoMs <g class="com" data-link="i"> (1-based), the
+/// payload <g class="payload">; the title <text class="title">, legend rows <text class="legend-entry">.
 std::string robotPictureSvg(const PlotInput& in);
 
 }  // namespace robosolve::problems

@@ -154,6 +154,8 @@ problems::OutputFile drawPlot(const Solved& s, const std::string& path) {
   in.robot = *nr;
   in.q = c.q;
   in.title = c.common.name.empty() ? "acceleration tasks at q" : c.common.name;
+  in.velocityUnit = "m/s^2";
+  in.angularUnit = "rad/s^2";
   const GiNaC::exmap at = tasks::atQ(c);
   for (const auto& t : c.tasks) {
     if (t.kind != tasks::TaskKind::LinkPoint) continue;

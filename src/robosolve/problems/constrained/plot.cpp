@@ -55,7 +55,7 @@ svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector
     c.polyline(pts, st);
     legend.push_back({st, names[i]});
   }
-  if (series.size() > 1) c.legend(legend, 11);
+  c.legend(legend, 11);
   return c;
 }
 
@@ -80,6 +80,7 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
   svg::Canvas cv(520, 520);
   cv.setView(-reach, reach, -reach, reach, {}, true);
   cv.axes({"x [m]", "y [m]", "the robot at t = 0, the constraint and the path", 6, 6, true});
+  std::vector<std::pair<svg::Style, std::string>> legend;
   for (const auto& s : c.constraints) {
     const auto value = io::number(s.value, c.common.values);
     if (s.h || !value) continue;
@@ -87,11 +88,15 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
     svg::Style guide{"#888888", 6, "none", "", 0.5};
     if (s.axis == 0) cv.line(v, -reach, v, reach, guide);
     else cv.line(-reach, v, reach, v, guide);
+    if (legend.empty()) legend.push_back({guide, "constraint line"});
   }
-  cv.polyline(tip, {"#d62728", 2.5, "none", "", 1.0});
+  const svg::Style path{"#d62728", 2.5, "none", "", 1.0}, links{"#1f77b4", 5, "none", "", 1.0};
+  cv.polyline(tip, path);
   const auto p = joints(sim.q.front());
-  cv.polyline(p, {"#1f77b4", 5, "none", "", 1.0});
+  cv.polyline(p, links);
   for (const auto& j : p) cv.circle(j.x(), j.y(), 4, {"black", 1.5, "white", "", 1.0});
+  legend.insert(legend.begin(), {{links, "robot at t = 0"}, {path, "path of the tip"}});
+  cv.legend(legend, 11);
   return cv;
 }
 
@@ -100,38 +105,50 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
 std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::NumericRobot>& robot, const NumericSystem& s,
                           const ConstrainedSimulation& sim, const std::string& coordinate) {
   const int n = s.n, k = s.k;
+  constexpr double top = 34;  // the heading: the case's name
   std::string body;
   double x0 = 0;
   if (robot) {
-    body += placed(robotPanel(c, *robot, sim), 0, 0);
+    body += placed(robotPanel(c, *robot, sim), 0, top);
     x0 = 520;
   }
-  body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate, coordinate + ",d"}, coordinate + ",d(t) (the exam's Fig. 5, left)", coordinate),
-                 x0, 0);
+  // Units: a tracked joint's own, a point coordinate's metres; tau per joint kind; lambda a force when
+  // every constraint puts a point on a line.
+  const bool trackedP = s.trackedJoint >= 0 && c.prismatic[static_cast<std::size_t>(s.trackedJoint)];
+  const std::string yUnit = s.trackedJoint >= 0 && !trackedP ? "rad" : "m";
+  const bool geometric = std::none_of(c.constraints.begin(), c.constraints.end(), [](const ConstraintSpec& cs) { return cs.h.has_value(); });
+  const bool anyP = std::find(c.prismatic.begin(), c.prismatic.end(), true) != c.prismatic.end();
+  const bool anyR = std::find(c.prismatic.begin(), c.prismatic.end(), false) != c.prismatic.end();
+  body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate + " [" + yUnit + "]", coordinate + ",d [" + yUnit + "]"},
+                          coordinate + ",d(t) (the exam's Fig. 5, left)", coordinate + " [" + yUnit + "]"),
+                 x0, top);
   std::vector<std::vector<double>> vd;
   std::vector<std::string> vn;
   for (int i = 0; i < n - k; ++i) {
     vd.push_back(component(sim.vdotD, i));
     vn.push_back(n - k == 1 ? "vdot_d" : fmt::format("vdot_d{}", i + 1));
   }
-  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) (Fig. 5, right)", "vdot_d"), x0 + 520, 0);
+  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) (Fig. 5, right)", anyP && !anyR ? "vdot_d [m/s^2]" : "vdot_d [m/s^2, rad/s^2]"),
+                 x0 + 520, top);
   std::vector<std::vector<double>> ls, ts;
   std::vector<std::string> ln, tn;
   for (int i = 0; i < k; ++i) {
     ls.push_back(component(sim.lambda, i));
-    ln.push_back(fmt::format("lambda{}", i + 1));
+    ln.push_back(fmt::format("lambda{}{}", i + 1, geometric ? " [N]" : ""));
   }
   for (int i = 0; i < n; ++i) {
     ts.push_back(component(sim.tau, i));
-    tn.push_back(fmt::format("tau{}", i + 1));
+    tn.push_back(fmt::format("tau{} [{}]", i + 1, c.prismatic[static_cast<std::size_t>(i)] ? "N" : "N m"));
   }
-  body += placed(timePlot(sim.t, ls, ln, "lambda(t)", "lambda"), x0, 300);
-  body += placed(timePlot(sim.t, ts, tn, "tau(t)", "tau"), x0 + 520, 300);
-  const double W = x0 + 1040, H = 600;
-  return fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
-                     "width=\"{0:g}\" height=\"{1:g}\" viewBox=\"0 0 {0:g} {1:g}\">\n<rect x=\"0\" y=\"0\" width=\"{0:g}\" "
-                     "height=\"{1:g}\" fill=\"white\"/>\n{2}</svg>\n",
-                     W, H, body);
+  body += placed(timePlot(sim.t, ls, ln, "lambda(t)", geometric ? "lambda [N]" : "lambda [N, N m]"), x0, top + 300);
+  body += placed(timePlot(sim.t, ts, tn, "tau(t)", anyP && anyR ? "tau [N m, N]" : anyP ? "tau [N]" : "tau [N m]"), x0 + 520, top + 300);
+  svg::Canvas fig(x0 + 1040, top + 600);
+  const std::string heading = c.common.name.empty() ? "constrained motion" : c.common.name;
+  fig.setDocumentTitle(heading);
+  const double fit = 15.0 * (x0 + 1020) / std::max(1.0, svg::textWidth(heading, 15.0));
+  fig.textPx(12, 23, heading, svg::TextStyle{std::min(15.0, fit), "start", "black", "auto", 0.0, "title"});
+  fig.raw(body);
+  return fig.str();
 }
 
 }  // namespace robosolve::constrained

@@ -73,6 +73,7 @@ problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& 
   in.robot = *nr;
   in.q = Eigen::Map<const Eigen::VectorXd>(qn->data(), static_cast<Eigen::Index>(qn->size()));
   in.title = c.common.name.empty() ? "the robot at q" : c.common.name;
+  in.centresOfMass = true;
   return {path, problems::robotPictureSvg(in), "plot"};
 }
 

@@ -121,7 +121,14 @@ std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, 
   io::svg::Margins m;
   m.right = 30;
   canvas.setView(0.0, sim.t.empty() ? 1.0 : sim.t.back(), lo - pad, hi + pad, m);
-  canvas.axes({"t [s]", "q(t)", title, 8, 6, true});
+  // The y unit: the joints' one, or each kind once ("rad, m") for a mixed robot.
+  std::vector<std::string> kinds;
+  for (const auto& u : units)
+    if (std::find(kinds.begin(), kinds.end(), u) == kinds.end()) kinds.push_back(u);
+  std::string yUnits;
+  for (const auto& u : kinds) yUnits += (yUnits.empty() ? "" : ", ") + u;
+  canvas.axes({"t [s]", yUnits.empty() ? "q(t)" : "q(t) [" + yUnits + "]", title, 8, 6, true});
+  canvas.setDocumentTitle(title);
   std::vector<std::pair<io::svg::Style, std::string>> legend;
   for (int i = 0; i < n; ++i) {
     const std::string& colour = colours[static_cast<size_t>(i) % colours.size()];
@@ -133,7 +140,7 @@ std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, 
     canvas.polyline(pts, solid);
     const std::string unit = static_cast<size_t>(i) < units.size() ? " [" + units[i] + "]" : "";
     legend.push_back({solid, fmt::format("q{}{}", i + 1, unit)});
-    legend.push_back({dashed, fmt::format("qd{} = {:.4g}", i + 1, qd[i])});
+    legend.push_back({dashed, fmt::format("qd{} = {:.4g}{}", i + 1, qd[i], unit)});
   }
   canvas.legend(legend, 11.0);
   return canvas.str();

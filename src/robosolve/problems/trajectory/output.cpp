@@ -32,9 +32,21 @@ Curve sample(const MotionEvaluator& ev, double s) {
   return c;
 }
 
+/// A quantity's unit per joint: `revolute` for an R joint, `prismatic` for a P one.
+struct Units {
+  std::string revolute, prismatic;
+  const std::string& of(const std::vector<bool>& p, int i) const { return p[static_cast<std::size_t>(i)] ? prismatic : revolute; }
+  /// The axis unit: the one the joints share, else both ("rad, m").
+  std::string axis(const std::vector<bool>& p) const {
+    const bool anyP = std::find(p.begin(), p.end(), true) != p.end(), anyR = std::find(p.begin(), p.end(), false) != p.end();
+    return anyP && anyR ? revolute + ", " + prismatic : anyP ? prismatic : revolute;
+  }
+};
+
 // One panel: every joint's curve, and horizontal dashed lines at the bounds.
 std::string panel(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& y,
-                  const std::vector<std::pair<int, double>>& levels, const std::string& title, const std::string& yLabel) {
+                  const std::vector<std::pair<int, double>>& levels, const std::string& title, const std::string& name,
+                  const Units& units, const std::vector<bool>& prismatic) {
   svg::Canvas cv(480, 250);
   double lo = 0, hi = 0;
   for (const auto& v : y) {
@@ -50,7 +62,7 @@ std::string panel(const std::vector<double>& t, const std::vector<Eigen::VectorX
   svg::AxesOptions ax;
   ax.title = title;
   ax.xLabel = "t [s]";
-  ax.yLabel = yLabel;
+  ax.yLabel = name + " [" + units.axis(prismatic) + "]";
   cv.axes(ax);
   std::vector<std::pair<svg::Style, std::string>> legend;
   const int n = y.empty() ? 0 : static_cast<int>(y[0].size());
@@ -59,10 +71,15 @@ std::string panel(const std::vector<double>& t, const std::vector<Eigen::VectorX
     std::vector<Eigen::Vector2d> pts;
     for (size_t k = 0; k < t.size(); ++k) pts.emplace_back(t[k], y[k][i]);
     cv.polyline(pts, st);
-    legend.push_back({st, fmt::format("joint {}", i + 1)});
+    legend.push_back({st, fmt::format("{}{} [{}]", name, i + 1, units.of(prismatic, i))});
   }
-  for (const auto& [i, l] : levels)
-    cv.line(t.front(), l, t.back(), l, svg::Style{kColours[i % kColours.size()], 1.0, "none", "6 4", 0.9});
+  std::vector<bool> bounded(static_cast<std::size_t>(n), false);
+  for (const auto& [i, l] : levels) {
+    const svg::Style st{kColours[i % kColours.size()], 1.0, "none", "6 4", 0.9};
+    cv.line(t.front(), l, t.back(), l, st);
+    if (!bounded[static_cast<std::size_t>(i)]) legend.push_back({st, fmt::format("bounds of {}{}", name, i + 1)});
+    bounded[static_cast<std::size_t>(i)] = true;
+  }
   cv.legend(legend, 11);
   std::string s = cv.str();
   return s.substr(s.find('\n') + 1);  // without the XML declaration: nested in the figure
@@ -77,7 +94,7 @@ std::string place(const std::string& svgDoc, double x, double y) {
 }  // namespace
 
 std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& bounds, std::optional<double> k,
-                    const std::string& title) {
+                    const std::string& title, const std::vector<bool>& prismatic) {
   const int n = ev.dof();
   std::vector<std::pair<int, double>> tauLevels, qdLevels;
   if (bounds)
@@ -91,14 +108,20 @@ std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& boun
     }
   const int cols = k ? 2 : 1;
   svg::Canvas fig(480.0 * cols, 30 + 3 * 250.0);
-  fig.textPx(10, 20, title.empty() ? "trajectory" : title, svg::TextStyle{14, "start", "black", "auto", 0});
+  const std::string heading = title.empty() ? "trajectory" : title;
+  fig.setDocumentTitle(heading);
+  const double fit = 14.0 * (480.0 * cols - 20) / std::max(1.0, svg::textWidth(heading, 14.0));
+  fig.textPx(10, 20, heading, svg::TextStyle{std::min(14.0, fit), "start", "black", "auto", 0, "title"});
+  std::vector<bool> p = prismatic;
+  p.resize(static_cast<std::size_t>(n), false);
+  const Units qU{"rad", "m"}, qdotU{"rad/s", "m/s"}, tauU{"N m", "N"};
   for (int col = 0; col < cols; ++col) {
     const double s = col == 0 ? 1.0 : 1.0 / *k;
     const Curve c = sample(ev, s);
     const std::string what = col == 0 ? "given motion" : fmt::format("scaled motion (k = {:.6g})", *k);
-    fig.raw(place(panel(c.t, c.q, {}, "q(t), " + what, "q"), 480.0 * col, 30));
-    fig.raw(place(panel(c.t, c.qdot, qdLevels, "qdot(t), " + what, "qdot"), 480.0 * col, 280));
-    fig.raw(place(panel(c.t, c.tau, tauLevels, "tau(t), " + what, "tau"), 480.0 * col, 530));
+    fig.raw(place(panel(c.t, c.q, {}, "q(t), " + what, "q", qU, p), 480.0 * col, 30));
+    fig.raw(place(panel(c.t, c.qdot, qdLevels, "qdot(t), " + what, "qdot", qdotU, p), 480.0 * col, 280));
+    fig.raw(place(panel(c.t, c.tau, tauLevels, "tau(t), " + what, "tau", tauU, p), 480.0 * col, 530));
   }
   return fig.str();
 }

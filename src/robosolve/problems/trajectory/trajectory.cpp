@@ -413,7 +413,9 @@ void Solver::addTrajectory(problems::Solution& out) {
   if (ev && bounds) k = addScaling(*ev);
   if (!opt.plot.empty()) {
     if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
-    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name), "plot"});
+    std::vector<bool> prismatic = c.given ? c.given->prismatic : std::vector<bool>();
+    for (const auto& j : c.robot.joints) prismatic.push_back(j.type == model::JointType::Prismatic);
+    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, prismatic), "plot"});
   }
   if (!opt.csv.empty()) {
     if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");
