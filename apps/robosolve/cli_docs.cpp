@@ -89,14 +89,28 @@ std::string manOptionBody(const CLI::Option* o) {
     for (const auto& w : c) list += (list.empty() ? "" : ", ") + w;
     body += " (one of: " + list + ")";
   }
+  const std::string type = o->get_type_name();
+  if (c.empty() && type.find(':') != std::string::npos) body += " (" + type.substr(type.find(':') + 1) + ")";  // a range
   if (!o->get_default_str().empty()) body += "; default: " + o->get_default_str();
   for (const CLI::Option* need : o->get_needs()) body += "; needs " + need->get_name(false, false);
   return roff(body) + ".";
 }
 
-void manOptions(std::ostream& out, const CLI::App& sub) {
+/// An option every subcommand has, with the same help (--json, --precision, ...): listed once.
+bool isCommon(const CLI::Option* o, const std::vector<const CLI::App*>& subs) {
+  const std::string name = o->get_name(false, true);
+  for (const CLI::App* s : subs) {
+    const auto opts = s->get_options([&](const CLI::Option* x) { return x->get_name(false, true) == name; });
+    if (opts.empty() || opts.front()->get_description() != o->get_description()) return false;
+  }
+  return true;
+}
+
+/// The named options of `sub`: the common ones (`common` true) or its own ones.
+void manOptions(std::ostream& out, const CLI::App& sub, const std::vector<const CLI::App*>& subs, bool common) {
   for (const CLI::Option* o : sub.get_options()) {
     if (o->get_positional() && o->get_lnames().empty()) continue;
+    if (!subs.empty() && isCommon(o, subs) != common) continue;
     out << ".TP\n" << manOptionHead(o) << "\n" << manOptionBody(o) << "\n";
   }
 }
@@ -105,7 +119,7 @@ void manPositionals(std::ostream& out, const CLI::App& sub) {
   for (const CLI::Option* o : sub.get_options())
     if (o->get_positional() && o->get_lnames().empty())
       out << ".TP\n\\fI" << roff(o->get_name(true, false)) << "\\fR...\n" << roff(o->get_description())
-          << (o->get_required() ? " (at least one)." : ".") << "\n";
+          << (o->get_required() ? "; at least one." : ".") << "\n";
 }
 
 void manExitStatus(std::ostream& out) {
@@ -216,12 +230,18 @@ std::string manPage(const CLI::App& app, const std::string& version) {
          "text (the exam's notation), JSON (\\fB\\-\\-json\\fR) or LaTeX (\\fB\\-\\-latex\\fR); pictures and samples "
          "go into the files named by \\fB\\-\\-plot\\fR and \\fB\\-\\-csv\\fR.\n"
       << ".SH OPTIONS\n";
-  manOptions(out, app);
+  manOptions(out, app, {}, true);
+  if (!subs.empty()) {
+    out << ".SH \"COMMON OPTIONS\"\nEvery subcommand takes these, and one or more case files:\n";
+    manPositionals(out, *subs.front());
+    manOptions(out, *subs.front(), subs, true);
+  }
   out << ".SH SUBCOMMANDS\n";
   for (const CLI::App* s : subs) {
     out << ".SS \"robosolve " << roff(s->get_name()) << " [OPTIONS] CASES...\"\n" << roff(s->get_description()) << ".\n";
-    manPositionals(out, *s);
-    manOptions(out, *s);
+    std::ostringstream own;
+    manOptions(own, *s, subs, false);
+    out << (own.str().empty() ? "No options beyond the common ones.\n" : own.str());
   }
   manExitStatus(out);
   manTrailer(out);

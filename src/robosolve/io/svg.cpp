@@ -59,6 +59,12 @@ std::string escape(const std::string& s) {
   return out;
 }
 
+double withLegendRoom(double lo, double hi, double plotHeightPx, int entries, double fontPx) {
+  const double box = fontPx * 1.5 * entries + 8 + 14;  // the box (as legend() draws it) and its gaps
+  const double dataPx = std::max(0.5 * plotHeightPx, plotHeightPx - box);
+  return lo + (hi - lo) * plotHeightPx / dataPx;
+}
+
 double textWidth(const std::string& s, double sizePx) {
   double chars = 0;
   for (char c : s)

@@ -40,6 +40,9 @@ struct AxesOptions {
 std::vector<double> niceTicks(double lo, double hi, int target);
 /// A tick label: the shortest of fixed notations that shows the step's precision.
 std::string tickLabel(double value, double step);
+/// The top of a y range [lo, hi] raised so that a legend of `entries` rows (font fontPx) fits above the
+/// data in a plot area `plotHeightPx` tall: the data keep the area's height less the legend's.
+double withLegendRoom(double lo, double hi, double plotHeightPx, int entries, double fontPx = 11.0);
 /// Escapes &, <, >, ", ' for text content and attributes, and drops the control characters XML 1.0
 /// does not allow (a case name is free text).
 std::string escape(const std::string& s);

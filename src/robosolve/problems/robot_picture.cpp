@@ -258,9 +258,9 @@ void drawBaseFrame(svg::Canvas& cv, const Geometry& g) {
 svg::Style desiredStyle(std::size_t i) { return st(color(i), 2.6); }
 svg::Style achievedStyle() { return st("#111111", 1.8, "none", "6 4"); }
 
-/// The direction (of 8, 45 deg first: it wins ties) of a point task's name: farthest from its arrows and
-/// from the links that meet at the point, so that neither an arrow nor a link runs through it.
-double labelDirection(const PlotTask& t, const Geometry& g) {
+/// The 8 directions (45 deg first: it wins ties) of a point task's name, best first: farthest from its
+/// arrows and from the links that meet at the point, so that neither an arrow nor a link runs through it.
+std::vector<double> labelDirections(const PlotTask& t, const Geometry& g) {
   std::vector<double> taken;
   const auto addDir = [&](const Vector2d& d) {
     if (d.norm() > 1e-12) taken.push_back(std::atan2(d.y(), d.x()));
@@ -272,19 +272,22 @@ double labelDirection(const PlotTask& t, const Geometry& g) {
   taken.push_back(g.phi[k] + M_PI);
   if (k + 1 < g.phi.size()) taken.push_back(g.phi[k + 1]);
   if (k > 0) taken.push_back(g.phi[k - 1] + M_PI);
-  double best = M_PI / 4, bestGap = -1;
+  std::vector<std::pair<double, double>> byGap;  // (gap, direction)
   for (int d = 0; d < 8; ++d) {
     const double a = M_PI / 4 * (d + 1);
     double gap = M_PI;
     for (double b : taken) gap = std::min(gap, std::fabs(std::remainder(a - b, 2 * M_PI)));
-    if (gap > bestGap + 1e-9) bestGap = gap, best = a;
+    byGap.push_back({gap, a});
   }
-  return best;
+  std::stable_sort(byGap.begin(), byGap.end(), [](const auto& x, const auto& y) { return x.first > y.first + 1e-9; });
+  std::vector<double> out;
+  for (const auto& e : byGap) out.push_back(e.second);
+  return out;
 }
 
 /// A point task: the point, the desired velocity as an arrow of v * scale, the achieved one dashed, the name.
 void drawPointTask(svg::Canvas& cv, const PlotTask& t, std::size_t i, const Vector2d& p, const Geometry& g,
-                   const ArrowScales& s) {
+                   const ArrowScales& s, std::vector<Vector2d>& labels) {
   const Vector2d d = p + s.scale * t.v.head<2>();
   cv.circle(p.x(), p.y(), 5.0, st("white", 1.5, color(i)));
   cv.raw(fmt::format("<g class=\"task-arrow desired\" data-task=\"{}\">\n", svg::escape(t.name)));
@@ -296,8 +299,13 @@ void drawPointTask(svg::Canvas& cv, const PlotTask& t, std::size_t i, const Vect
     cv.arrow(p.x(), p.y(), a.x(), a.y(), achievedStyle(), 12.0);
     cv.raw("</g>\n");
   }
-  const double best = labelDirection(t, g);
-  const Vector2d lp = cv.toPixel(p) + 15.0 * Vector2d(std::cos(best), -std::sin(best));
+  // The best direction whose place no earlier name takes (tasks at the same point get different sides).
+  Vector2d lp = Vector2d::Zero();
+  for (double a : labelDirections(t, g)) {
+    lp = cv.toPixel(p) + 15.0 * Vector2d(std::cos(a), -std::sin(a));
+    if (std::none_of(labels.begin(), labels.end(), [&](const Vector2d& q) { return (q - lp).norm() < 14.0; })) break;
+  }
+  labels.push_back(lp);
   cv.textPx(lp.x(), lp.y(), t.name, {14.0, "middle", color(i), "middle"});
 }
 
@@ -338,10 +346,11 @@ void drawObstacles(svg::Canvas& cv, const PlotInput& in) {
 
 /// Every task's marks (explicit Jacobians have none).
 void drawTaskArrows(svg::Canvas& cv, const PlotInput& in, const Geometry& g, const ArrowScales& s) {
+  std::vector<Vector2d> labels;  // pixel places of the names drawn so far
   for (std::size_t i = 0; i < in.tasks.size(); ++i) {
     const PlotTask& t = in.tasks[i];
     if (t.kind == PictureMark::Point)
-      drawPointTask(cv, t, i, s.points[i], g, s);
+      drawPointTask(cv, t, i, s.points[i], g, s, labels);
     else if (t.kind == PictureMark::Angle)
       drawAngleTask(cv, t, i, g, s);
   }
@@ -351,9 +360,30 @@ void drawTaskArrows(svg::Canvas& cv, const PlotInput& in, const Geometry& g, con
 struct LegendPen {
   svg::Canvas& cv;
   double lx = kWidth - kPanel + 12, ly = 62;
+  /// A row of text, wrapped at spaces into further rows so that it stays inside the panel's frame.
   void text(const std::string& label, double indent = 38, const std::string& c = "black") {
-    cv.textPx(lx + indent, ly, label, {12.0, "start", c, "middle", 0.0, "legend-entry"});
-    ly += 19;
+    const double room = kPanel - 30 - indent;
+    std::string line, word;
+    auto flush = [&] {
+      cv.textPx(lx + indent, ly, line, {12.0, "start", c, "middle", 0.0, "legend-entry"});
+      ly += 19;
+      line.clear();
+    };
+    for (std::size_t i = 0; i <= label.size(); ++i) {
+      if (i < label.size() && label[i] != ' ') {
+        word += label[i];
+        continue;
+      }
+      const std::string joined = line.empty() ? word : line + " " + word;
+      if (!line.empty() && svg::textWidth(joined, 12.0) > room) {
+        flush();
+        line = word;
+      } else {
+        line = joined;
+      }
+      word.clear();
+    }
+    if (!line.empty() || label.empty()) flush();
   }
   void lineSample(const svg::Style& s) { cv.linePx(lx, ly, lx + 30, ly, s); }
   void arrowSample(const svg::Style& s) {

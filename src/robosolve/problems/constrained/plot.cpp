@@ -45,7 +45,10 @@ svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector
   }
   const double pad = 0.06 * (hi - lo);
   svg::Canvas c(520, 300);
-  c.setView(0, t.empty() ? 1 : t.back(), lo - pad, hi + pad);
+  svg::Margins m;
+  m.left = 74;  // tick labels such as -0.0010 and the y label beside them
+  c.setView(0, t.empty() ? 1 : t.back(), lo - pad,
+            svg::withLegendRoom(lo - pad, hi + pad, 300 - m.top - m.bottom, static_cast<int>(series.size())), m);
   c.axes({"t [s]", yLabel, title, 6, 5, true});
   std::vector<std::pair<svg::Style, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
@@ -77,7 +80,7 @@ svg::Canvas robotPanel(const ConstrainedCase& c, const model::NumericRobot& r, c
   for (const auto& q : sim.q) tip.push_back(joints(q).back());
   double reach = 0.1;
   for (const auto& j : r.joints) reach += std::fabs(j.l) + (j.type == model::JointType::Prismatic ? 1.0 : 0.0);
-  svg::Canvas cv(520, 520);
+  svg::Canvas cv(520, 600);  // two rows of time plots tall
   cv.setView(-reach, reach, -reach, reach, {}, true);
   cv.axes({"x [m]", "y [m]", "the robot at t = 0, the constraint and the path", 6, 6, true});
   std::vector<std::pair<svg::Style, std::string>> legend;
@@ -107,11 +110,10 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
   const int n = s.n, k = s.k;
   constexpr double top = 34;  // the heading: the case's name
   std::string body;
-  double x0 = 0;
-  if (robot) {
-    body += placed(robotPanel(c, *robot, sim), 0, top);
-    x0 = 520;
-  }
+  // Two columns: with a robot, its picture spans the first two rows on the left, the profile and the
+  // command are on the right, lambda and tau below; without one, a 2 x 2 grid.
+  const double rowV = robot ? 300 : 0, rowLT = robot ? 600 : 300;  // the rows of vdot_d and of lambda, tau
+  if (robot) body += placed(robotPanel(c, *robot, sim), 0, top);
   // Units: a tracked joint's own, a point coordinate's metres; tau per joint kind; lambda a force when
   // every constraint puts a point on a line.
   const bool trackedP = s.trackedJoint >= 0 && c.prismatic[static_cast<std::size_t>(s.trackedJoint)];
@@ -121,7 +123,7 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
   const bool anyR = std::find(c.prismatic.begin(), c.prismatic.end(), false) != c.prismatic.end();
   body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate + " [" + yUnit + "]", coordinate + ",d [" + yUnit + "]"},
                           coordinate + ",d(t) (the exam's Fig. 5, left)", coordinate + " [" + yUnit + "]"),
-                 x0, top);
+                 robot ? 520 : 0, top);
   std::vector<std::vector<double>> vd;
   std::vector<std::string> vn;
   for (int i = 0; i < n - k; ++i) {
@@ -129,7 +131,7 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
     vn.push_back(n - k == 1 ? "vdot_d" : fmt::format("vdot_d{}", i + 1));
   }
   body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) (Fig. 5, right)", anyP && !anyR ? "vdot_d [m/s^2]" : "vdot_d [m/s^2, rad/s^2]"),
-                 x0 + 520, top);
+                 520, top + rowV);
   std::vector<std::vector<double>> ls, ts;
   std::vector<std::string> ln, tn;
   for (int i = 0; i < k; ++i) {
@@ -140,12 +142,13 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
     ts.push_back(component(sim.tau, i));
     tn.push_back(fmt::format("tau{} [{}]", i + 1, c.prismatic[static_cast<std::size_t>(i)] ? "N" : "N m"));
   }
-  body += placed(timePlot(sim.t, ls, ln, "lambda(t)", geometric ? "lambda [N]" : "lambda [N, N m]"), x0, top + 300);
-  body += placed(timePlot(sim.t, ts, tn, "tau(t)", anyP && anyR ? "tau [N m, N]" : anyP ? "tau [N]" : "tau [N m]"), x0 + 520, top + 300);
-  svg::Canvas fig(x0 + 1040, top + 600);
+  body += placed(timePlot(sim.t, ls, ln, "lambda(t)", geometric ? "lambda [N]" : "lambda [N, N m]"), 0, top + rowLT);
+  body += placed(timePlot(sim.t, ts, tn, "tau(t)", anyP && anyR ? "tau [N m, N]" : anyP ? "tau [N]" : "tau [N m]"), 520, top + rowLT);
+  const double W = 1040;
+  svg::Canvas fig(W, top + rowLT + 300);
   const std::string heading = c.common.name.empty() ? "constrained motion" : c.common.name;
   fig.setDocumentTitle(heading);
-  const double fit = 15.0 * (x0 + 1020) / std::max(1.0, svg::textWidth(heading, 15.0));
+  const double fit = 15.0 * (W - 20) / std::max(1.0, svg::textWidth(heading, 15.0));
   fig.textPx(12, 23, heading, svg::TextStyle{std::min(15.0, fit), "start", "black", "auto", 0.0, "title"});
   fig.raw(body);
   return fig.str();

@@ -120,7 +120,8 @@ std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, 
   io::svg::Canvas canvas(820, 480);
   io::svg::Margins m;
   m.right = 30;
-  canvas.setView(0.0, sim.t.empty() ? 1.0 : sim.t.back(), lo - pad, hi + pad, m);
+  canvas.setView(0.0, sim.t.empty() ? 1.0 : sim.t.back(), lo - pad,
+                 io::svg::withLegendRoom(lo - pad, hi + pad, 480 - m.top - m.bottom, 2 * n), m);
   // The y unit: the joints' one, or each kind once ("rad, m") for a mixed robot.
   std::vector<std::string> kinds;
   for (const auto& u : units)

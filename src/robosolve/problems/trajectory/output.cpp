@@ -58,14 +58,20 @@ std::string panel(const std::vector<double>& t, const std::vector<Eigen::VectorX
     hi = std::max(hi, l);
   }
   const double pad = 0.05 * std::max(hi - lo, 1e-9);
-  cv.setView(t.front(), t.back(), lo - pad, hi + pad);
+  const int n = y.empty() ? 0 : static_cast<int>(y[0].size());
+  std::vector<int> boundJoints;
+  for (const auto& lv : levels)
+    if (std::find(boundJoints.begin(), boundJoints.end(), lv.first) == boundJoints.end()) boundJoints.push_back(lv.first);
+  const svg::Margins margins;
+  const double plotH = 250 - margins.top - margins.bottom;
+  cv.setView(t.front(), t.back(), lo - pad, svg::withLegendRoom(lo - pad, hi + pad, plotH, n + static_cast<int>(boundJoints.size())),
+             margins);
   svg::AxesOptions ax;
   ax.title = title;
   ax.xLabel = "t [s]";
   ax.yLabel = name + " [" + units.axis(prismatic) + "]";
   cv.axes(ax);
   std::vector<std::pair<svg::Style, std::string>> legend;
-  const int n = y.empty() ? 0 : static_cast<int>(y[0].size());
   for (int i = 0; i < n; ++i) {
     svg::Style st{kColours[i % kColours.size()], 1.8, "none", "", 1.0};
     std::vector<Eigen::Vector2d> pts;
