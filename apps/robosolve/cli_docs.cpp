@@ -15,7 +15,7 @@ std::vector<const CLI::App*> visibleSubcommands(const CLI::App& app) {
 }
 
 /// A flag takes no value (--json); an option takes one (--precision 4).
-bool isFlag(const CLI::Option* o) { return o->get_type_size_max() == 0; }
+bool isFlag(const CLI::Option* o) { return o->get_expected_max() == 0; }
 
 /// The values of an IsMember check, from the type name CLI11 shows ("TEXT:{exam,full}"); empty if none.
 std::vector<std::string> choices(const CLI::Option* o) {

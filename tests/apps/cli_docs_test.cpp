@@ -80,6 +80,8 @@ TEST_CASE("completing after `robosolve inertia --` offers inertia's flags, and a
   const std::string files = complete("robosolve inertia ''");
   CHECK_THAT(files, Catch::Contains("arm.json"));
   CHECK_THAT(files, !Catch::Contains("notes.txt"));
+  CHECK_THAT(complete("robosolve inertia --json ''"), Catch::Contains("arm.json"));  // a flag takes no value
+  CHECK_THAT(complete("robosolve inertia --precision ''"), !Catch::Contains("arm.json"));  // a number
   const std::string notation = complete("robosolve tasks --notation ''");
   CHECK(notation == "exam\nfull\n");
   std::filesystem::remove_all(dir);
@@ -95,6 +97,8 @@ TEST_CASE("the man page lists every subcommand with its options and defaults, an
     CHECK_THAT(page, Catch::Contains(section));
   for (const auto& s : helpSubcommands()) CHECK_THAT(page, Catch::Contains(".SS \"robosolve " + s + " [OPTIONS] CASES...\""));
   CHECK_THAT(page, Catch::Contains("\\fB\\-\\-dynamics\\fR"));
+  CHECK_THAT(page, Catch::Contains("\\fB\\-\\-precision\\fR \\fIINT\\fR"));  // an option shows its value
+  CHECK_THAT(page, Catch::Contains(".TP\n\\fB\\-\\-json\\fR\n"));             // a flag does not
   CHECK_THAT(page, Catch::Contains("default: 4"));  // --precision
   for (const char* code : {".B 0\n", ".B 1\n", ".B 2\n"}) CHECK_THAT(page, Catch::Contains(code));
   if (::access("/usr/bin/groff", X_OK) == 0) {
