@@ -77,12 +77,12 @@ TEST_CASE("completing after `robosolve inertia --` offers inertia's flags, and a
   CHECK_THAT(flags, Catch::Contains("--dynamics"));
   const std::string subs = complete("robosolve co");
   CHECK_THAT(subs, Catch::Contains("constrained"));
-  const std::string files = complete("robosolve inertia ''");
+  const std::string files = complete("robosolve inertia \"\"");
   CHECK_THAT(files, Catch::Contains("arm.json"));
   CHECK_THAT(files, !Catch::Contains("notes.txt"));
-  CHECK_THAT(complete("robosolve inertia --json ''"), Catch::Contains("arm.json"));  // a flag takes no value
-  CHECK_THAT(complete("robosolve inertia --precision ''"), !Catch::Contains("arm.json"));  // a number
-  const std::string notation = complete("robosolve tasks --notation ''");
+  CHECK_THAT(complete("robosolve inertia --json \"\""), Catch::Contains("arm.json"));  // a flag takes no value
+  CHECK_THAT(complete("robosolve inertia --precision \"\""), !Catch::Contains("arm.json"));  // a number
+  const std::string notation = complete("robosolve tasks --notation \"\"");
   CHECK(notation == "exam\nfull\n");
   std::filesystem::remove_all(dir);
   std::remove(script.c_str());
@@ -103,7 +103,7 @@ TEST_CASE("the man page lists every subcommand with its options and defaults, an
   for (const char* code : {".B 0\n", ".B 1\n", ".B 2\n"}) CHECK_THAT(page, Catch::Contains(code));
   if (::access("/usr/bin/groff", X_OK) == 0) {
     const std::string src = tempFile("robosolve.1", page), txt = src + ".txt", err = src + ".err";
-    CHECK(shell("groff -man -Tutf8 -ww " + src + " > " + txt + " 2> " + err) == 0);
+    CHECK(shell("groff -man -Tutf8 -P-cbou -ww " + src + " > " + txt + " 2> " + err) == 0);
     CHECK(slurp(err).empty());  // no warnings
     const std::string text = slurp(txt);
     CHECK_THAT(text, Catch::Contains("EXIT STATUS"));

@@ -23,16 +23,18 @@ TEST_CASE("escape makes any case name safe inside SVG text and attributes", "[pi
 
 TEST_CASE("axes label both axes (class axis-label) and put the title above the plot (class title)", "[pictures]") {
   svg::Canvas c(400, 300);
-  c.setView(0, 2, -0.001, 0.001);
+  svg::Margins margins;
+  margins.left = 80;
+  c.setView(0, 2, -0.001, 0.001, margins);
   c.axes({"t [s]", "lambda [N]", "lambda(t)", 6, 5, true});
   const std::string s = c.str();
   CHECK(testing::textsOfClass(s, "axis-label") == std::vector<std::string>{"t [s]", "lambda [N]"});
   CHECK(testing::textsOfClass(s, "title") == std::vector<std::string>{"lambda(t)"});
-  // The rotated y label lies left of the widest tick label ("-0.0010", right-aligned at left - 8 = 52).
+  // The rotated y label lies left of the widest tick label ("-0.0010", right-aligned at left - 8 = 72).
   std::smatch m;
   REQUIRE(std::regex_search(s, m, std::regex("<text class=\"axis-label\" x=\"([0-9.]+)\"[^>]*rotate")));
   const double x = std::stod(m[1]);
-  CHECK(x <= 52 - svg::textWidth("-0.0010", 11) - 4);
+  CHECK(x <= 72 - svg::textWidth("-0.0010", 11) - 4);
   CHECK(x >= 12);
 }
 
