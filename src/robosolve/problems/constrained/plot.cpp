@@ -49,7 +49,7 @@ svg::Canvas timePlot(const std::vector<double>& t, const std::vector<std::vector
   m.left = 74;  // tick labels such as -0.0010 and the y label beside them
   c.setView(0, t.empty() ? 1 : t.back(), lo - pad,
             svg::withLegendRoom(lo - pad, hi + pad, 300 - m.top - m.bottom, static_cast<int>(series.size())), m);
-  c.axes({"t [s]", yLabel, title, 6, 5, true});
+  c.axes({"t [s]", yLabel, title, 6, 7, true});
   std::vector<std::pair<svg::Style, std::string>> legend;
   for (size_t i = 0; i < series.size(); ++i) {
     svg::Style st{kColours[i % kColours.size()], 1.8, "none", i == 1 && names.size() == 2 && names[1].find(",d") != std::string::npos ? "6 4" : "", 1.0};
