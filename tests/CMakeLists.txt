@@ -16,3 +16,6 @@ catch_discover_tests(robosolve_tests)
 add_test(NAME schema_validates_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_cases.py $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
 set_tests_properties(schema_validates_cases PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# `cmake --install` puts bin/robosolve, the man page and the bash completion script under the prefix.
+add_test(NAME cli_install COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.cmake)

@@ -13,6 +13,8 @@
 #include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/schema.hpp"
 
+#include "cli_docs.hpp"
+
 namespace {
 
 using namespace robosolve;
@@ -153,6 +155,7 @@ int main(int argc, char** argv) {
   for (const problems::Kind* k : problems::kinds()) kindNames.push_back(k->name());
   CLI::App* schema = app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of the case files (docs/schema.md)");
   schema->add_option("kind", schemaKind, "only this problem kind's cases")->check(CLI::IsMember(kindNames));
+  CLI::App* generate = cli_docs::addGenerateCommand(app);  // hidden: completion script, man page
 
   try {
     app.parse(argc, argv);
@@ -170,6 +173,7 @@ int main(int argc, char** argv) {
     std::cout << problems::caseSchema(schemaKind).dump(2) << "\n";
     return 0;
   }
+  if (app.got_subcommand(generate)) return cli_docs::runGenerate(app, *generate, std::cout);
   if (out.json && out.latex) {
     std::cerr << "robosolve: choose one of --json and --latex\n";
     return static_cast<int>(ExitCode::BadCommandLine);
