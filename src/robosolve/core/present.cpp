@@ -1,5 +1,7 @@
 #include "robosolve/core/present.hpp"
 
+#include "robosolve/core/surd.hpp"
+
 #include <map>
 #include <stdexcept>
 
@@ -72,7 +74,8 @@ ex collectOn(const ex& poly, const GiNaC::lst& groupBy) {
 
 }  // namespace
 
-ex presentPolynomial(const ex& poly, const GiNaC::lst& groupBy) {
+ex presentPolynomial(const ex& input, const GiNaC::lst& groupBy) {
+  const ex poly = combineSurds(input);  // sqrt(3)*sqrt(6) -> 3*sqrt(2) before the content is taken out
   if (!GiNaC::is_a<GiNaC::add>(poly)) return poly;
   // Common monomial: the smallest power of each symbol over all terms; an integer gcd and the sign
   // when every term shares them.

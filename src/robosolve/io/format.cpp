@@ -1,5 +1,6 @@
 #include "robosolve/io/format.hpp"
 
+#include "robosolve/core/surd.hpp"
 #include "robosolve/core/text.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 
 #include <fmt/format.h>
 #include <cctype>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -18,6 +20,7 @@ using GiNaC::is_a;
 
 struct Style {
   bool latex = false;
+  int decimals = 4;  // of floating-point numbers
 };
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
@@ -32,7 +35,7 @@ bool isTrigSymbol(const std::string& n) {
 // Rank of a factor inside a product.
 int factorRank(const ex& f) {
   ex base = is_a<GiNaC::power>(f) ? f.op(0) : f;
-  if (is_a<GiNaC::numeric>(f)) return 0;
+  if (is_a<GiNaC::numeric>(f) || is_a<GiNaC::numeric>(base)) return 0;  // 3, sqrt(2): numbers first
   if (is_a<GiNaC::add>(base)) return 1;
   if (is_a<GiNaC::symbol>(base)) {
     const std::string& n = GiNaC::ex_to<GiNaC::symbol>(base).get_name();
@@ -96,7 +99,21 @@ std::string str(const GiNaC::numeric& n) {
   return os.str();
 }
 
+// An exact number too long to read (a JSON 1e308 is an exact 309-digit integer): printed as a float.
+bool hugeExact(const GiNaC::numeric& n) {
+  static const GiNaC::numeric limit("1000000000000000");  // 10^15
+  return n.is_rational() && (GiNaC::abs(n.numer()) >= limit || n.denom() >= limit);
+}
+
+std::string floatText(double x, const Style& st) {
+  std::string s = formatFloat(x, st.decimals);
+  size_t e = s.find('e');
+  if (!st.latex || e == std::string::npos) return s;
+  return s.substr(0, e) + " \\cdot 10^{" + std::to_string(std::atoi(s.c_str() + e + 1)) + "}";
+}
+
 std::string numberText(const GiNaC::numeric& n, const Style& st) {
+  if (n.is_real() && (!n.is_rational() || hugeExact(n))) return floatText(n.to_double(), st);
   if (n.is_integer()) return str(n);
   if (n.is_rational()) {
     std::string p = str(n.numer()), q = str(n.denom());
@@ -114,7 +131,19 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
   return os.str();
 }
 
+// (a + b)^k for an integer k, with the sign of a sum that opens with a minus taken out: (-a - b)^2 = (a + b)^2,
+// (-a - b)^3 = -(a + b)^3 (GiNaC keeps either, by its build-dependent term order). -1 or 1 when it applies.
+int negatedSumPower(const ex& f, ex& positive) {
+  if (!is_a<GiNaC::power>(f) || !is_a<GiNaC::add>(f.op(0)) || !f.op(1).info(GiNaC::info_flags::integer)) return 0;
+  if (print(f.op(0), Style{}).rfind('-', 0) != 0) return 0;
+  positive = GiNaC::pow(-f.op(0), f.op(1));
+  if (!is_a<GiNaC::power>(positive) || print(positive.op(0), Style{}).rfind('-', 0) == 0) return 0;
+  return f.op(1).info(GiNaC::info_flags::even) ? 1 : -1;
+}
+
 std::string powerText(const ex& e, const Style& st) {
+  ex positive;
+  if (int sign = negatedSumPower(e, positive)) return (sign < 0 ? "-" : "") + powerText(positive, st);
   ex b = e.op(0), k = e.op(1);
   bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer());
   if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
@@ -141,11 +170,16 @@ std::string productText(const ex& e, const Style& st) {
   // A sum factor is written with a positive first term, its sign moved to the coefficient: (a1 - a3), never
   // -(-a1 + a3) (GiNaC keeps either, depending on the build, so this is also what makes the output stable).
   for (auto* fs : {&num, &den})
-    for (auto& f : *fs)
+    for (auto& f : *fs) {
+      ex positive;
       if (is_a<GiNaC::add>(f) && print(f, Style{}).rfind('-', 0) == 0) {
         f = -f;
         coeff = -coeff;
+      } else if (int sign = negatedSumPower(f, positive)) {
+        f = positive;
+        if (sign < 0) coeff = -coeff;
       }
+    }
   auto order = [](const ex& a, const ex& b) {
     int ra = factorRank(a), rb = factorRank(b);
     if (ra != rb) return ra < rb;
@@ -164,6 +198,17 @@ std::string productText(const ex& e, const Style& st) {
   std::string sign = coeff.is_negative() ? "-" : "";
   GiNaC::numeric a = GiNaC::abs(coeff);
   std::string top = join(num);
+  if (a.is_real() && (!a.is_rational() || hugeExact(a))) {
+    // a float in front (0.7648*m2*l1, 1.0000e+308*m1/l2): no fraction of it
+    std::string c = floatText(a.to_double(), st);
+    if (top.empty() && den.empty()) return sign + c;
+    std::string body = top.empty() ? "1" : top;
+    if (!den.empty()) {
+      std::string d = join(den);
+      body = st.latex ? "\\frac{" + body + "}{" + d + "}" : body + "/" + (den.size() > 1 ? "(" + d + ")" : d);
+    }
+    return sign + c + (st.latex ? " " : "*") + body;
+  }
   if (!den.empty()) {
     GiNaC::numeric p = a.numer(), q = a.denom();
     std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
@@ -198,7 +243,7 @@ std::string sumText(const ex& e, const Style& st) {
     // by the symbols, not the sign or the number in front: m1 + 3*m2
     auto bare = [](const std::string& t) {
       size_t i = 0;
-      while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
+      while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || t[i] == '.' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
       return t.substr(i);
     };
     return core::naturalLess(bare(a.text), bare(b.text));
@@ -255,14 +300,42 @@ std::string print(const ex& e, const Style& st, bool) {
 
 }  // namespace
 
-std::string formatText(const core::ex& e) { return print(e, Style{false}); }
-std::string formatLatex(const core::ex& e) { return print(e, Style{true}); }
+std::string formatText(const core::ex& e, int decimals) { return print(core::combineSurds(e), Style{false, decimals}); }
+std::string formatLatex(const core::ex& e, int decimals) { return print(core::combineSurds(e), Style{true, decimals}); }
+
+namespace {
+// The fewest decimals d < maxDecimals with which x printed reads back as the same double, else maxDecimals.
+int roundTripDecimals(double x, int maxDecimals, bool scientific) {
+  for (int d = 0; d < maxDecimals; ++d) {
+    std::string s = scientific ? fmt::format("{:.{}e}", x, d) : fmt::format("{:.{}f}", x, d);
+    if (std::strtod(s.c_str(), nullptr) == x) return d;
+  }
+  return maxDecimals;
+}
+}  // namespace
 
 std::string formatNumber(double x, int decimals) {
   if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  decimals = std::max(0, decimals);
   if (std::fabs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0.0;
-  if (std::fabs(x) >= 1e9) return fmt::format("{:.{}e}", x, decimals);  // not a 300-digit integer
-  return fmt::format("{:.{}f}", x, decimals);
+  // 1.2346e+308, not a 309-digit integer; 5.0000e-05, not 0.0001
+  const bool scientific = std::fabs(x) >= 1e6 || (x != 0.0 && std::fabs(x) < 1e-4);
+  // from 15 decimals on, the printed digits would show the binary representation: 0.32, not 0.32000000000000001
+  const int d = decimals >= 15 ? roundTripDecimals(x, decimals, scientific) : decimals;
+  return scientific ? fmt::format("{:.{}e}", x, d) : fmt::format("{:.{}f}", x, d);
+}
+
+std::string formatFloat(double x, int decimals) {
+  // a factor 1e-17 in an expression is no 0*m2
+  const bool tiny = x != 0.0 && std::fabs(x) < 0.5 * std::pow(10.0, -std::max(0, decimals));
+  std::string s = tiny ? fmt::format("{:.{}e}", x, std::max(0, std::min(decimals, 16))) : formatNumber(x, decimals);
+  size_t end = std::min(s.find('e'), s.size());
+  if (s.find('.') >= end) return s;
+  size_t cut = end;
+  while (s[cut - 1] == '0') --cut;
+  if (s[cut - 1] == '.') --cut;
+  return s.substr(0, cut) + s.substr(end);
 }
 
 }  // namespace robosolve::io

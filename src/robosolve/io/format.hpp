@@ -8,10 +8,18 @@
 
 namespace robosolve::io {
 
-std::string formatText(const core::ex& e);
-std::string formatLatex(const core::ex& e);
+/// Square roots of numbers are combined (sqrt(3)*sqrt(6) -> 3*sqrt(2)); floating-point numbers inside e get
+/// `decimals` decimals at most (formatFloat); exact numbers of more than 15 digits print as floats too.
+std::string formatText(const core::ex& e, int decimals = 4);
+std::string formatLatex(const core::ex& e, int decimals = 4);
 
-/// A number with `decimals` decimals; tiny values print as 0, huge ones in scientific notation.
+/// A number with `decimals` decimals (trailing zeros kept: 250.0000); tiny values print as 0, |x| >= 1e6 and
+/// nonzero |x| < 1e-4 in scientific notation; from 15 decimals on, the shortest decimal that reads back as x
+/// when it is shorter (0.32, not 0.32000000000000001).
 std::string formatNumber(double x, int decimals);
+
+/// A number inside an expression: as formatNumber without trailing zeros (0.5*m2, 1.2346e+08*m1), and
+/// nonzero numbers that would round to 0 in scientific notation (1e-17*m2, not 0*m2).
+std::string formatFloat(double x, int decimals);
 
 }  // namespace robosolve::io

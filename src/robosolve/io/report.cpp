@@ -199,14 +199,14 @@ struct Notation {
   }
 };
 
-std::string textOf(const ex& e, Notation& nt) { return formatText(nt.convert(e)); }
-std::string latexOf(const ex& e, Notation& nt) { return formatLatex(nt.convert(e)); }
+std::string textOf(const ex& e, Notation& nt, int decimals) { return formatText(nt.convert(e), decimals); }
+std::string latexOf(const ex& e, Notation& nt, int decimals) { return formatLatex(nt.convert(e), decimals); }
 
 
 std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Notation& nt, bool latex) {
   std::vector<std::string> cells;
   if (v.kind == Value::Kind::Expr) {
-    for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt) : textOf(e, nt));
+    for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt, opt.precision) : textOf(e, nt, opt.precision));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
   } else if (v.kind == Value::Kind::Boolean) {
@@ -258,8 +258,8 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   const Value& v = item.value;
   std::vector<std::string> cells = cellTexts(v, opt, nt, false);
   switch (v.shape) {
-    case Value::Shape::Scalar:
-      return item.label + " = " + cells[0] + "\n";
+    case Value::Shape::Scalar:  // a sentence reads "check: J qdot = v holds", a value "T = 1.2961"
+      return item.label + (v.kind == Value::Kind::Text ? ": " : " = ") + cells[0] + "\n";
     case Value::Shape::List: {
       if (cells.empty()) return item.label + ": none\n";
       std::string out = item.label + ":\n";

@@ -1,0 +1,85 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "robosolve/core/present.hpp"
+#include "robosolve/core/surd.hpp"
+
+using namespace robosolve;
+using core::ex;
+
+namespace {
+
+double valueOf(const ex& e) { return GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e)).to_double(); }
+
+bool squareFree(long n) {
+  for (long k = 2; k * k <= n; ++k)
+    if (n % (k * k) == 0) return false;
+  return true;
+}
+
+// Every square root in e: of a square-free integer, and at most one in each product.
+bool tidyRoots(const ex& e) {
+  auto isRoot = [](const ex& f) { return GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(0)); };
+  auto tidyRoot = [](const ex& f) {
+    const auto& b = GiNaC::ex_to<GiNaC::numeric>(f.op(0));
+    return f.op(1).is_equal(GiNaC::numeric(1, 2)) && b.is_pos_integer() && squareFree(b.to_long());
+  };
+  if (isRoot(e)) return tidyRoot(e);
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    int roots = 0;
+    for (const auto& f : e) {
+      if (!isRoot(f)) continue;
+      if (!tidyRoot(f)) return false;
+      ++roots;
+    }
+    if (roots > 1) return false;
+  }
+  for (const auto& f : e)
+    if (!tidyRoots(f)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a product of square roots of integers is one root of a square-free integer", "[format]") {
+  CHECK(core::combineSurds(GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6))).is_equal(3 * GiNaC::sqrt(ex(2))));
+  CHECK(core::combineSurds(GiNaC::sqrt(ex(12))).is_equal(2 * GiNaC::sqrt(ex(3))));
+  CHECK(core::combineSurds(GiNaC::sqrt(ex(2)) / GiNaC::sqrt(ex(8))).is_equal(GiNaC::numeric(1, 2)));
+  CHECK(core::combineSurds(GiNaC::sqrt(ex(2)) * GiNaC::sqrt(ex(3)) + GiNaC::sqrt(ex(6))).is_equal(2 * GiNaC::sqrt(ex(6))));
+  ex m2 = core::sym("m2"), dc2 = core::sym("dc2");
+  CHECK(core::combineSurds(m2 * dc2 * GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6)) / 12)
+            .is_equal(m2 * dc2 * GiNaC::sqrt(ex(2)) / 4));
+}
+
+TEST_CASE("combined square roots keep the value of random products of roots", "[format]") {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> radicand(1, 300), coeff(-9, 9), count(1, 4);
+  ex x = core::sym("x");
+  for (int trial = 0; trial < 300; ++trial) {
+    ex e = 1;
+    double expected = 1;
+    for (int k = count(rng); k-- > 0;) {
+      int r = radicand(rng);
+      bool inverse = coeff(rng) < -5;
+      e *= inverse ? 1 / GiNaC::sqrt(ex(r)) : GiNaC::sqrt(ex(r));
+      expected *= inverse ? 1 / std::sqrt(double(r)) : std::sqrt(double(r));
+    }
+    int c = coeff(rng);
+    ex term = c * e * x;
+    ex shown = core::combineSurds(term);
+    INFO(term << " -> " << shown);
+    CHECK(tidyRoots(shown));
+    CHECK(valueOf(shown.subs(x == 1)) == Approx(c * expected).margin(1e-12));
+  }
+}
+
+TEST_CASE("a presented polynomial has its roots of numbers combined", "[format]") {
+  ex m2 = core::sym("m2"), dc2 = core::sym("dc2"), g0 = core::sym("g0");
+  ex p = (m2 * GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6)) + 3 * m2 * GiNaC::sqrt(ex(6))) * dc2 * g0 / 12;
+  ex shown = core::presentPolynomial(p.expand(), GiNaC::lst{dc2});
+  CHECK(tidyRoots(shown));
+  CHECK(core::combineSurds((shown - p).expand()).is_zero());
+  CHECK(valueOf((shown - p).subs(GiNaC::lst{m2 == 2, dc2 == 3, g0 == 5})) == Approx(0).margin(1e-12));
+}

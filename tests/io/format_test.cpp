@@ -1,0 +1,129 @@
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "robosolve/core/expr.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/io/report.hpp"
+
+using namespace robosolve;
+using core::ex;
+
+namespace {
+
+// A factor in parentheses that opens with a minus sign: -(...) is fine, (-a - b) is not.
+bool hasDoubleNegative(const std::string& s) {
+  for (size_t i = 0; i + 1 < s.size(); ++i)
+    if (s[i] == '(' && s[i + 1] == '-' && (i == 0 || s[i - 1] != '\\')) return true;
+  return false;
+}
+
+bool parsesBackEqual(const ex& e, const std::string& text) {
+  return (core::parseExpression(text, "printed") - e).expand().is_zero();
+}
+
+}  // namespace
+
+TEST_CASE("a sum factor whose terms are all negative prints as a positive sum behind the coefficient", "[format]") {
+  ex I2 = core::sym("I2"), m2 = core::sym("m2"), mp = core::sym("mp"), q2 = core::sym("q2"), dq1 = core::sym("dq1");
+  ex l2 = core::sym("l2"), d2 = core::sym("d2");
+  // the user reports: T2 = ... - 1/2*(-I2 - (m2 + mp)*q2^2 ...), c = -2*(-(m2 + mp)*q2 + ...)
+  ex t2 = GiNaC::mul(GiNaC::exvector{GiNaC::numeric(-1, 2), -I2 - (m2 + mp) * GiNaC::pow(q2, 2), GiNaC::pow(dq1, 2)});
+  ex c = GiNaC::mul(GiNaC::exvector{ex(-2), -(m2 + mp) * q2 + m2 * d2 - mp * l2, dq1});
+  for (const ex& e : {t2, c, ex(t2 + c)}) {
+    std::string s = io::formatText(e);
+    INFO(s);
+    CHECK_FALSE(hasDoubleNegative(s));
+    CHECK(parsesBackEqual(e, s));
+    CHECK_FALSE(hasDoubleNegative(io::formatLatex(e)));
+  }
+  CHECK(io::formatText(t2) == "1/2*(I2 + (m2 + mp)*q2^2)*dq1^2");
+  CHECK(io::formatText(c) == "2*((m2 + mp)*q2 - m2*d2 + mp*l2)*dq1");
+  ex square = GiNaC::pow(-I2 - m2 * q2, 2), cube = GiNaC::pow(-I2 - m2 * q2, 3) * dq1;
+  CHECK(io::formatText(square) == "(I2 + m2*q2)^2");
+  CHECK(io::formatText(cube) == "-(I2 + m2*q2)^3*dq1");
+}
+
+TEST_CASE("random signed products print without double negatives and parse back equal", "[format]") {
+  std::mt19937 rng(11);
+  const std::vector<ex> syms = {core::sym("m1"), core::sym("m2"), core::sym("l1"), core::sym("dc2"),
+                                core::sym("I2"), core::sym("q2"), core::sym("dq1"), core::sym("g0")};
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(syms.size()) - 1), coeff(-6, 6), count(1, 4);
+  auto monomial = [&] {
+    ex t = 1;
+    for (int k = count(rng) - 1; k-- > 0;) t *= syms[pick(rng)];
+    int c = coeff(rng);
+    return (c == 0 ? 1 : c) * t * syms[pick(rng)];
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    GiNaC::exvector factors{GiNaC::numeric(coeff(rng), 1 + std::abs(coeff(rng)))};
+    for (int f = count(rng); f-- > 0;) {
+      GiNaC::exvector terms;
+      for (int k = 1 + count(rng); k-- > 0;) terms.push_back(monomial());
+      int power = count(rng) - 2;  // -1 .. 2: sums in the denominator, squared
+      factors.push_back(GiNaC::pow(GiNaC::add(terms), power == 0 ? 1 : power));
+    }
+    factors.push_back(syms[pick(rng)]);
+    ex e = GiNaC::mul(factors) + monomial();
+    std::string s = io::formatText(e);
+    INFO(e << "  printed  " << s);
+    CHECK_FALSE(hasDoubleNegative(s));
+    CHECK(parsesBackEqual(e, s));
+  }
+}
+
+TEST_CASE("square roots of numbers are combined when printed", "[format]") {
+  ex m2 = core::sym("m2"), dc2 = core::sym("dc2");
+  CHECK(io::formatText(GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6))) == "3*sqrt(2)");
+  CHECK(io::formatText(m2 * dc2 * GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6)) / 12) == "1/4*sqrt(2)*m2*dc2");
+  CHECK(io::formatText(GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6)) / 12) == "sqrt(2)/4");
+  CHECK(io::formatLatex(GiNaC::sqrt(ex(3)) * GiNaC::sqrt(ex(6))) == "3 \\sqrt{2}");
+}
+
+TEST_CASE("floats inside expressions get the requested decimals", "[format]") {
+  ex m2 = core::sym("m2"), l1 = core::sym("l1");
+  ex c = GiNaC::cos(GiNaC::numeric(7, 10)).evalf();  // 0.76484218728448842626
+  CHECK(io::formatText(c * m2 * l1) == "0.7648*m2*l1");
+  CHECK(io::formatText(c * m2 * l1, 8) == "0.76484219*m2*l1");
+  CHECK(io::formatText(GiNaC::numeric(0.5) * m2) == "0.5*m2");
+  CHECK(io::formatText(c + m2, 2) == "0.76 + m2");
+  CHECK(io::formatText(c * m2 / l1) == "0.7648*m2/l1");
+}
+
+TEST_CASE("numbers keep their decimals and print the shortest round trip from 15 decimals on", "[format]") {
+  CHECK(io::formatNumber(250, 4) == "250.0000");
+  CHECK(io::formatNumber(0.32, 4) == "0.3200");
+  CHECK(io::formatNumber(-1e-17, 4) == "0.0000");
+  CHECK(io::formatNumber(0.32, 17) == "0.32");
+  CHECK(io::formatNumber(0.1 + 0.2, 17) == "0.30000000000000004");
+  CHECK(io::formatNumber(1.0 / 3.0, 15) == "0.333333333333333");
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1000, 1000);
+  for (int i = 0; i < 1000; ++i) {
+    double x = u(rng);
+    CHECK(std::strtod(io::formatNumber(x, 17).c_str(), nullptr) == x);
+  }
+}
+
+TEST_CASE("huge and tiny numbers print in scientific notation", "[format]") {
+  CHECK(io::formatNumber(1.23456e308, 4) == "1.2346e+308");
+  CHECK(io::formatNumber(2.5e6, 4) == "2.5000e+06");
+  CHECK(io::formatNumber(999999.5, 4) == "999999.5000");
+  CHECK(io::formatNumber(6e-5, 4) == "6.0000e-05");
+  ex m1 = core::sym("m1");
+  ex huge = core::exactNumber(1e308);  // an exact 309-digit integer
+  CHECK(io::formatText(huge) == "1e+308");
+  CHECK(io::formatText(huge * m1) == "1e+308*m1");
+  CHECK(io::formatText(GiNaC::numeric(123456789012345LL) * m1) == "123456789012345*m1");  // 15 digits: exact
+  CHECK(io::formatLatex(huge * m1) == "1 \\cdot 10^{308} m_{1}");
+  // the JSON symbolic strings stay exact
+  CHECK(io::sympyString(huge).size() == 309);
+}
+
+TEST_CASE("a tiny float factor in an expression is not printed as zero", "[format]") {
+  CHECK(io::formatText(GiNaC::numeric(1e-17) * core::sym("m2")) == "1e-17*m2");
+  CHECK(io::formatFloat(0.0, 4) == "0");
+  CHECK(io::formatFloat(-2.5, 4) == "-2.5");
+}
