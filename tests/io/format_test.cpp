@@ -118,6 +118,9 @@ TEST_CASE("huge and tiny numbers print in scientific notation", "[format]") {
   CHECK(io::formatText(huge * m1) == "1e+308*m1");
   CHECK(io::formatText(GiNaC::numeric(123456789012345LL) * m1) == "123456789012345*m1");  // 15 digits: exact
   CHECK(io::formatLatex(huge * m1) == "1 \\cdot 10^{308} m_{1}");
+  CHECK(io::formatText(huge * huge / 3 * m1) == "3.3333e+615*m1");  // beyond the range of a double
+  CHECK(io::formatText(1 / huge) == "1e-308");
+  CHECK(io::formatText((huge * huge + GiNaC::numeric(0.5)) * m1) == "1e+616*m1");  // a float past a double's range
   // the JSON symbolic strings stay exact
   CHECK(io::sympyString(huge).size() == 309);
 }

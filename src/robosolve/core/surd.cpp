@@ -57,6 +57,33 @@ ex combineProduct(const ex& m) {
   return GiNaC::mul(rest);
 }
 
+// sqrt(n) for a square-free integer n: nothing to do.
+bool tidyRoot(const ex& f) {
+  const auto& b = GiNaC::ex_to<GiNaC::numeric>(f.op(0));
+  if (!b.is_integer() || !f.op(1).info(GiNaC::info_flags::positive)) return false;
+  GiNaC::numeric s, rest;
+  splitSquare(b, s, rest);
+  return s.is_equal(1);
+}
+
+// A product with two roots of numbers, or a root that is not tidy, somewhere in e. Only looks: GiNaC's map
+// rebuilds every sum and product, which costs more than printing them.
+bool untidy(const ex& e) {
+  if (e.nops() == 0) return false;
+  if (isSurd(e)) return !tidyRoot(e);
+  const bool product = GiNaC::is_a<GiNaC::mul>(e);
+  int roots = 0;
+  for (size_t i = 0; i < e.nops(); ++i) {
+    const ex f = e.op(i);
+    if (product && isSurd(f)) {
+      if (!tidyRoot(f) || ++roots > 1) return true;
+    } else if (untidy(f)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 struct CombineSurds : GiNaC::map_function {
   ex operator()(const ex& e) override {
     if (e.nops() == 0) return e;
@@ -74,7 +101,11 @@ struct CombineSurds : GiNaC::map_function {
 
 }  // namespace
 
+bool isNumberRoot(const ex& f) { return isSurd(f); }
+bool isTidyRoot(const ex& f) { return isSurd(f) && tidyRoot(f); }
+
 ex combineSurds(const ex& e) {
+  if (!untidy(e)) return e;
   CombineSurds f;
   return f(e);
 }

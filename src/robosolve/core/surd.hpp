@@ -10,4 +10,8 @@ namespace robosolve::core {
 /// presentPolynomial and the text and LaTeX printers apply it.
 ex combineSurds(const ex& e);
 
+/// sqrt(r) or 1/sqrt(r) for a positive rational r; tidy: sqrt(n) of a square-free integer n.
+bool isNumberRoot(const ex& f);
+bool isTidyRoot(const ex& f);
+
 }  // namespace robosolve::core

@@ -21,6 +21,7 @@ using GiNaC::is_a;
 struct Style {
   bool latex = false;
   int decimals = 4;  // of floating-point numbers
+  mutable bool rootsCombined = false;  // a product of roots of numbers was printed combined
 };
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
@@ -35,7 +36,7 @@ bool isTrigSymbol(const std::string& n) {
 // Rank of a factor inside a product.
 int factorRank(const ex& f) {
   ex base = is_a<GiNaC::power>(f) ? f.op(0) : f;
-  if (is_a<GiNaC::numeric>(f) || is_a<GiNaC::numeric>(base)) return 0;  // 3, sqrt(2): numbers first
+  if (is_a<GiNaC::numeric>(f)) return 0;
   if (is_a<GiNaC::add>(base)) return 1;
   if (is_a<GiNaC::symbol>(base)) {
     const std::string& n = GiNaC::ex_to<GiNaC::symbol>(base).get_name();
@@ -46,6 +47,7 @@ int factorRank(const ex& f) {
     return 3;
   }
   if (is_a<GiNaC::function>(base)) return 7;
+  if (is_a<GiNaC::numeric>(base)) return 0;  // sqrt(2) with the numbers
   return 8;
 }
 
@@ -105,15 +107,48 @@ bool hugeExact(const GiNaC::numeric& n) {
   return n.is_rational() && (GiNaC::abs(n.numer()) >= limit || n.denom() >= limit);
 }
 
-std::string floatText(double x, const Style& st) {
-  std::string s = formatFloat(x, st.decimals);
+// 1.2346e+08 in LaTeX: 1.2346 \cdot 10^{8}.
+std::string withExponent(const std::string& s, const Style& st) {
   size_t e = s.find('e');
   if (!st.latex || e == std::string::npos) return s;
   return s.substr(0, e) + " \\cdot 10^{" + std::to_string(std::atoi(s.c_str() + e + 1)) + "}";
 }
 
+std::string floatText(double x, const Style& st) { return withExponent(formatFloat(x, st.decimals), st); }
+
+// A GiNaC float, also beyond the range of a double (1.0E616 from exact 10^616 + 0.8): mantissa and exponent
+// from its own printing.
+std::string floatText(const GiNaC::numeric& n, const Style& st) {
+  double x = n.to_double();
+  if (std::isfinite(x)) return floatText(x, st);
+  std::string s = str(n);
+  size_t e = s.find_first_of("Ee");
+  if (e == std::string::npos) return s;
+  std::string mant = formatFloat(std::strtod(s.substr(0, e).c_str(), nullptr), std::min(st.decimals, 16));
+  int k = std::atoi(s.c_str() + e + 1);
+  return withExponent(mant + fmt::format("e{}{:02d}", k < 0 ? '-' : '+', std::abs(k)), st);
+}
+
+// A huge (or tiny) exact number in scientific notation, also beyond the range of a double (1e616):
+// n = m 10^k with the mantissa m from the exact quotient.
+std::string hugeText(const GiNaC::numeric& n, const Style& st) {
+  int k = static_cast<int>(str(GiNaC::abs(n.numer())).size()) - static_cast<int>(str(n.denom()).size());
+  double m = (n / GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(k))).to_double();  // 0.1 < |m| < 10
+  if (std::fabs(m) < 1) {
+    m *= 10;
+    --k;
+  }
+  std::string mant = formatFloat(m, std::min(st.decimals, 16));
+  if (mant.find("10") == (m < 0 ? 1u : 0u)) {  // 9.99999 rounded up
+    mant = formatFloat(m / 10, std::min(st.decimals, 16));
+    ++k;
+  }
+  return withExponent(mant + fmt::format("e{}{:02d}", k < 0 ? '-' : '+', std::abs(k)), st);
+}
+
 std::string numberText(const GiNaC::numeric& n, const Style& st) {
-  if (n.is_real() && (!n.is_rational() || hugeExact(n))) return floatText(n.to_double(), st);
+  if (hugeExact(n)) return hugeText(n, st);
+  if (n.is_real() && !n.is_rational()) return floatText(n, st);
   if (n.is_integer()) return str(n);
   if (n.is_rational()) {
     std::string p = str(n.numer()), q = str(n.denom());
@@ -136,12 +171,17 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
 int negatedSumPower(const ex& f, ex& positive) {
   if (!is_a<GiNaC::power>(f) || !is_a<GiNaC::add>(f.op(0)) || !f.op(1).info(GiNaC::info_flags::integer)) return 0;
   if (print(f.op(0), Style{}).rfind('-', 0) != 0) return 0;
-  positive = GiNaC::pow(-f.op(0), f.op(1));
-  if (!is_a<GiNaC::power>(positive) || print(positive.op(0), Style{}).rfind('-', 0) == 0) return 0;
+  // held: GiNaC would give the sign back to the base ((a + b)^2 and (-a - b)^2 are one canonical form)
+  positive = GiNaC::power(-f.op(0), f.op(1)).hold();
+  if (print(positive.op(0), Style{}).rfind('-', 0) == 0) return 0;
   return f.op(1).info(GiNaC::info_flags::even) ? 1 : -1;
 }
 
 std::string powerText(const ex& e, const Style& st) {
+  if (core::isNumberRoot(e) && !core::isTidyRoot(e)) {  // sqrt(12) = 2*sqrt(3)
+    st.rootsCombined = true;
+    return print(core::combineSurds(e), st);
+  }
   ex positive;
   if (int sign = negatedSumPower(e, positive)) return (sign < 0 ? "-" : "") + powerText(positive, st);
   ex b = e.op(0), k = e.op(1);
@@ -157,8 +197,14 @@ std::string powerText(const ex& e, const Style& st) {
 std::string productText(const ex& e, const Style& st) {
   GiNaC::numeric coeff = 1;
   std::vector<ex> num, den;
+  int roots = 0;
   for (size_t i = 0; i < e.nops(); ++i) {
     ex f = e.op(i);
+    if (core::isNumberRoot(f) && (++roots > 1 || !core::isTidyRoot(f))) {
+      // sqrt(3)*sqrt(6) = 3*sqrt(2): GiNaC keeps the roots apart
+      st.rootsCombined = true;
+      return print(core::combineSurds(e), st);
+    }
     if (is_a<GiNaC::numeric>(f)) {
       coeff *= GiNaC::ex_to<GiNaC::numeric>(f);
     } else if (is_a<GiNaC::power>(f) && is_a<GiNaC::numeric>(f.op(1)) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
@@ -200,7 +246,7 @@ std::string productText(const ex& e, const Style& st) {
   std::string top = join(num);
   if (a.is_real() && (!a.is_rational() || hugeExact(a))) {
     // a float in front (0.7648*m2*l1, 1.0000e+308*m1/l2): no fraction of it
-    std::string c = floatText(a.to_double(), st);
+    std::string c = hugeExact(a) ? hugeText(a, st) : floatText(a, st);
     if (top.empty() && den.empty()) return sign + c;
     std::string body = top.empty() ? "1" : top;
     if (!den.empty()) {
@@ -236,7 +282,11 @@ std::string sumText(const ex& e, const Style& st) {
     int degree;
   };
   std::vector<Term> terms;
+  const bool outer = st.rootsCombined;
+  st.rootsCombined = false;
   for (const auto& t : e) terms.push_back({trigKey(t), print(t, st), degree(t)});
+  if (st.rootsCombined) return print(core::combineSurds(e), st);  // like terms add up: sqrt(2)*sqrt(3) + sqrt(6)
+  st.rootsCombined = outer;
   std::stable_sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
     if (a.trig != b.trig) return a.trig.size() != b.trig.size() ? a.trig.size() < b.trig.size() : a.trig < b.trig;
     if (a.degree != b.degree) return a.degree < b.degree;
@@ -300,8 +350,8 @@ std::string print(const ex& e, const Style& st, bool) {
 
 }  // namespace
 
-std::string formatText(const core::ex& e, int decimals) { return print(core::combineSurds(e), Style{false, decimals}); }
-std::string formatLatex(const core::ex& e, int decimals) { return print(core::combineSurds(e), Style{true, decimals}); }
+std::string formatText(const core::ex& e, int decimals) { return print(e, Style{false, decimals}); }
+std::string formatLatex(const core::ex& e, int decimals) { return print(e, Style{true, decimals}); }
 
 namespace {
 // The fewest decimals d < maxDecimals with which x printed reads back as the same double, else maxDecimals.

@@ -581,7 +581,7 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
     rows += t.J.rows();
     parts.push_back(sub("J", t.name));
   }
-  rep.add(secJ, Item{"/ranks/stacked", "rank of (" + core::join(parts, "; ") + ")", Value::integer(s.analysis.stackedRank),
+  rep.add(secJ, Item{"/ranks/stacked", (parts.size() == 1 ? "rank of " + parts[0] : "rank of (" + core::join(parts, "; ") + ")"), Value::integer(s.analysis.stackedRank),
                      true, fmt::format("{} rows, {} joints", rows, c.dof)});
   rep.add(secJ, Item{"/checks/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
 }
