@@ -1,5 +1,6 @@
 #include "robosolve/io/format.hpp"
 
+#include "robosolve/core/surd.hpp"
 #include "robosolve/core/text.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 
 #include <fmt/format.h>
 #include <cctype>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -18,6 +20,8 @@ using GiNaC::is_a;
 
 struct Style {
   bool latex = false;
+  int decimals = 4;  // of floating-point numbers
+  mutable bool rootsCombined = false;  // a product of roots of numbers was printed combined
 };
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
@@ -43,6 +47,7 @@ int factorRank(const ex& f) {
     return 3;
   }
   if (is_a<GiNaC::function>(base)) return 7;
+  if (is_a<GiNaC::numeric>(base)) return 0;  // sqrt(2) with the numbers
   return 8;
 }
 
@@ -96,7 +101,54 @@ std::string str(const GiNaC::numeric& n) {
   return os.str();
 }
 
+// An exact number too long to read (a JSON 1e308 is an exact 309-digit integer): printed as a float.
+bool hugeExact(const GiNaC::numeric& n) {
+  static const GiNaC::numeric limit("1000000000000000");  // 10^15
+  return n.is_rational() && (GiNaC::abs(n.numer()) >= limit || n.denom() >= limit);
+}
+
+// 1.2346e+08 in LaTeX: 1.2346 \cdot 10^{8}.
+std::string withExponent(const std::string& s, const Style& st) {
+  size_t e = s.find('e');
+  if (!st.latex || e == std::string::npos) return s;
+  return s.substr(0, e) + " \\cdot 10^{" + std::to_string(std::atoi(s.c_str() + e + 1)) + "}";
+}
+
+std::string floatText(double x, const Style& st) { return withExponent(formatFloat(x, st.decimals), st); }
+
+// A GiNaC float, also beyond the range of a double (1.0E616 from exact 10^616 + 0.8): mantissa and exponent
+// from its own printing.
+std::string floatText(const GiNaC::numeric& n, const Style& st) {
+  double x = n.to_double();
+  if (std::isfinite(x)) return floatText(x, st);
+  std::string s = str(n);
+  size_t e = s.find_first_of("Ee");
+  if (e == std::string::npos) return s;
+  std::string mant = formatFloat(std::strtod(s.substr(0, e).c_str(), nullptr), std::min(st.decimals, 16));
+  int k = std::atoi(s.c_str() + e + 1);
+  return withExponent(mant + fmt::format("e{}{:02d}", k < 0 ? '-' : '+', std::abs(k)), st);
+}
+
+// A huge (or tiny) exact number in scientific notation, also beyond the range of a double (1e616):
+// n = m 10^k with the mantissa m from the exact quotient.
+std::string hugeText(const GiNaC::numeric& n, const Style& st) {
+  int k = static_cast<int>(str(GiNaC::abs(n.numer())).size()) - static_cast<int>(str(n.denom()).size());
+  double m = (n / GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(k))).to_double();  // 0.1 < |m| < 10
+  if (std::fabs(m) < 1) {
+    m *= 10;
+    --k;
+  }
+  std::string mant = formatFloat(m, std::min(st.decimals, 16));
+  if (mant.find("10") == (m < 0 ? 1u : 0u)) {  // 9.99999 rounded up
+    mant = formatFloat(m / 10, std::min(st.decimals, 16));
+    ++k;
+  }
+  return withExponent(mant + fmt::format("e{}{:02d}", k < 0 ? '-' : '+', std::abs(k)), st);
+}
+
 std::string numberText(const GiNaC::numeric& n, const Style& st) {
+  if (hugeExact(n)) return hugeText(n, st);
+  if (n.is_real() && !n.is_rational()) return floatText(n, st);
   if (n.is_integer()) return str(n);
   if (n.is_rational()) {
     std::string p = str(n.numer()), q = str(n.denom());
@@ -114,7 +166,24 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
   return os.str();
 }
 
+// (a + b)^k for an integer k, with the sign of a sum that opens with a minus taken out: (-a - b)^2 = (a + b)^2,
+// (-a - b)^3 = -(a + b)^3 (GiNaC keeps either, by its build-dependent term order). -1 or 1 when it applies.
+int negatedSumPower(const ex& f, ex& positive) {
+  if (!is_a<GiNaC::power>(f) || !is_a<GiNaC::add>(f.op(0)) || !f.op(1).info(GiNaC::info_flags::integer)) return 0;
+  if (print(f.op(0), Style{}).rfind('-', 0) != 0) return 0;
+  // held: GiNaC would give the sign back to the base ((a + b)^2 and (-a - b)^2 are one canonical form)
+  positive = GiNaC::power(-f.op(0), f.op(1)).hold();
+  if (print(positive.op(0), Style{}).rfind('-', 0) == 0) return 0;
+  return f.op(1).info(GiNaC::info_flags::even) ? 1 : -1;
+}
+
 std::string powerText(const ex& e, const Style& st) {
+  if (core::isNumberRoot(e) && !core::isTidyRoot(e)) {  // sqrt(12) = 2*sqrt(3)
+    st.rootsCombined = true;
+    return print(core::combineSurds(e), st);
+  }
+  ex positive;
+  if (int sign = negatedSumPower(e, positive)) return (sign < 0 ? "-" : "") + powerText(positive, st);
   ex b = e.op(0), k = e.op(1);
   bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer());
   if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
@@ -128,8 +197,14 @@ std::string powerText(const ex& e, const Style& st) {
 std::string productText(const ex& e, const Style& st) {
   GiNaC::numeric coeff = 1;
   std::vector<ex> num, den;
+  int roots = 0;
   for (size_t i = 0; i < e.nops(); ++i) {
     ex f = e.op(i);
+    if (core::isNumberRoot(f) && (++roots > 1 || !core::isTidyRoot(f))) {
+      // sqrt(3)*sqrt(6) = 3*sqrt(2): GiNaC keeps the roots apart
+      st.rootsCombined = true;
+      return print(core::combineSurds(e), st);
+    }
     if (is_a<GiNaC::numeric>(f)) {
       coeff *= GiNaC::ex_to<GiNaC::numeric>(f);
     } else if (is_a<GiNaC::power>(f) && is_a<GiNaC::numeric>(f.op(1)) && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
@@ -141,11 +216,16 @@ std::string productText(const ex& e, const Style& st) {
   // A sum factor is written with a positive first term, its sign moved to the coefficient: (a1 - a3), never
   // -(-a1 + a3) (GiNaC keeps either, depending on the build, so this is also what makes the output stable).
   for (auto* fs : {&num, &den})
-    for (auto& f : *fs)
+    for (auto& f : *fs) {
+      ex positive;
       if (is_a<GiNaC::add>(f) && print(f, Style{}).rfind('-', 0) == 0) {
         f = -f;
         coeff = -coeff;
+      } else if (int sign = negatedSumPower(f, positive)) {
+        f = positive;
+        if (sign < 0) coeff = -coeff;
       }
+    }
   auto order = [](const ex& a, const ex& b) {
     int ra = factorRank(a), rb = factorRank(b);
     if (ra != rb) return ra < rb;
@@ -164,6 +244,17 @@ std::string productText(const ex& e, const Style& st) {
   std::string sign = coeff.is_negative() ? "-" : "";
   GiNaC::numeric a = GiNaC::abs(coeff);
   std::string top = join(num);
+  if (a.is_real() && (!a.is_rational() || hugeExact(a))) {
+    // a float in front (0.7648*m2*l1, 1.0000e+308*m1/l2): no fraction of it
+    std::string c = hugeExact(a) ? hugeText(a, st) : floatText(a, st);
+    if (top.empty() && den.empty()) return sign + c;
+    std::string body = top.empty() ? "1" : top;
+    if (!den.empty()) {
+      std::string d = join(den);
+      body = st.latex ? "\\frac{" + body + "}{" + d + "}" : body + "/" + (den.size() > 1 ? "(" + d + ")" : d);
+    }
+    return sign + c + (st.latex ? " " : "*") + body;
+  }
   if (!den.empty()) {
     GiNaC::numeric p = a.numer(), q = a.denom();
     std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
@@ -191,14 +282,18 @@ std::string sumText(const ex& e, const Style& st) {
     int degree;
   };
   std::vector<Term> terms;
+  const bool outer = st.rootsCombined;
+  st.rootsCombined = false;
   for (const auto& t : e) terms.push_back({trigKey(t), print(t, st), degree(t)});
+  if (st.rootsCombined) return print(core::combineSurds(e), st);  // like terms add up: sqrt(2)*sqrt(3) + sqrt(6)
+  st.rootsCombined = outer;
   std::stable_sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
     if (a.trig != b.trig) return a.trig.size() != b.trig.size() ? a.trig.size() < b.trig.size() : a.trig < b.trig;
     if (a.degree != b.degree) return a.degree < b.degree;
     // by the symbols, not the sign or the number in front: m1 + 3*m2
     auto bare = [](const std::string& t) {
       size_t i = 0;
-      while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
+      while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || t[i] == '.' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
       return t.substr(i);
     };
     return core::naturalLess(bare(a.text), bare(b.text));
@@ -255,14 +350,42 @@ std::string print(const ex& e, const Style& st, bool) {
 
 }  // namespace
 
-std::string formatText(const core::ex& e) { return print(e, Style{false}); }
-std::string formatLatex(const core::ex& e) { return print(e, Style{true}); }
+std::string formatText(const core::ex& e, int decimals) { return print(e, Style{false, decimals}); }
+std::string formatLatex(const core::ex& e, int decimals) { return print(e, Style{true, decimals}); }
+
+namespace {
+// The fewest decimals d < maxDecimals with which x printed reads back as the same double, else maxDecimals.
+int roundTripDecimals(double x, int maxDecimals, bool scientific) {
+  for (int d = 0; d < maxDecimals; ++d) {
+    std::string s = scientific ? fmt::format("{:.{}e}", x, d) : fmt::format("{:.{}f}", x, d);
+    if (std::strtod(s.c_str(), nullptr) == x) return d;
+  }
+  return maxDecimals;
+}
+}  // namespace
 
 std::string formatNumber(double x, int decimals) {
   if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  decimals = std::max(0, decimals);
   if (std::fabs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0.0;
-  if (std::fabs(x) >= 1e9) return fmt::format("{:.{}e}", x, decimals);  // not a 300-digit integer
-  return fmt::format("{:.{}f}", x, decimals);
+  // 1.2346e+308, not a 309-digit integer; 5.0000e-05, not 0.0001
+  const bool scientific = std::fabs(x) >= 1e6 || (x != 0.0 && std::fabs(x) < 1e-4);
+  // from 15 decimals on, the printed digits would show the binary representation: 0.32, not 0.32000000000000001
+  const int d = decimals >= 15 ? roundTripDecimals(x, decimals, scientific) : decimals;
+  return scientific ? fmt::format("{:.{}e}", x, d) : fmt::format("{:.{}f}", x, d);
+}
+
+std::string formatFloat(double x, int decimals) {
+  // a factor 1e-17 in an expression is no 0*m2
+  const bool tiny = x != 0.0 && std::fabs(x) < 0.5 * std::pow(10.0, -std::max(0, decimals));
+  std::string s = tiny ? fmt::format("{:.{}e}", x, std::max(0, std::min(decimals, 16))) : formatNumber(x, decimals);
+  size_t end = std::min(s.find('e'), s.size());
+  if (s.find('.') >= end) return s;
+  size_t cut = end;
+  while (s[cut - 1] == '0') --cut;
+  if (s[cut - 1] == '.') --cut;
+  return s.substr(0, cut) + s.substr(end);
 }
 
 }  // namespace robosolve::io
