@@ -10,3 +10,8 @@ target_compile_definitions(robosolve_tests PRIVATE
   ROBOSOLVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)
 catch_discover_tests(robosolve_tests)
+
+# pdflatex compiles the LaTeX of every bundled case with no error and no overfull line (skipped without pdflatex).
+add_test(NAME latex_compiles_with_pdflatex
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/pdflatex_test.sh $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
+set_tests_properties(latex_compiles_with_pdflatex PROPERTIES SKIP_RETURN_CODE 77 LABELS latex)

@@ -8,6 +8,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/latex.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
 
@@ -17,6 +18,7 @@ using namespace robosolve;
 
 struct Output {
   bool json = false, latex = false;
+  bool latexDocument = false;  // one complete document of every case
   io::PrintOptions print;
 };
 
@@ -25,6 +27,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
         const Output& out) {
   int status = 0;
   nlohmann::json all = nlohmann::json::array();
+  std::vector<io::Report> reports;  // --latex-document
   bool single = files.size() == 1, first = true;
   auto fail = [&](const std::string& source, const std::string& file, const Error& e) {
     std::cerr << file << ": " << e.what() << "\n";
@@ -43,6 +46,8 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
           s.report.source = source;
           if (out.json) {
             all.push_back(io::toJson(s.report));
+          } else if (out.latexDocument) {
+            reports.push_back(std::move(s.report));
           } else {
             if (!first) std::cout << "\n";
             std::cout << (out.latex ? io::toLatex(s.report, out.print) : io::toText(s.report, out.print));
@@ -58,6 +63,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
     }
   }
   if (out.json) std::cout << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (out.latexDocument && !reports.empty()) std::cout << io::toLatexDocument(reports, out.print);
   return status;
 }
 
@@ -114,7 +120,8 @@ int main(int argc, char** argv) {
   auto addCommon = [&](CLI::App* sub) {
     sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
-    sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
+    sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report (needs amsmath)");
+    sub->add_flag("--latex-document", out.latexDocument, "LaTeX output as a complete document (pdflatex)");
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
         ->check(CLI::Range(0, 17))
         ->capture_default_str();
@@ -146,8 +153,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return static_cast<int>(ExitCode::BadCommandLine);
   }
-  if (out.json && out.latex) {
-    std::cerr << "robosolve: choose one of --json and --latex\n";
+  if (static_cast<int>(out.json) + static_cast<int>(out.latex) + static_cast<int>(out.latexDocument) > 1) {
+    std::cerr << "robosolve: choose one of --json, --latex and --latex-document\n";
     return static_cast<int>(ExitCode::BadCommandLine);
   }
   out.print.fullNotation = notation == "full";

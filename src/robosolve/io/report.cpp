@@ -10,6 +10,7 @@
 
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/format.hpp"
+#include "robosolve/io/latex.hpp"
 
 namespace robosolve::io {
 
@@ -318,36 +319,122 @@ nlohmann::json jsonValue(const Value& v) {
   return nullptr;
 }
 
-std::string latexEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '^') {
-      out += "\\textasciicircum{}";
-      continue;
-    }
-    if (c == '_' || c == '&' || c == '%' || c == '#') out += '\\';
-    out += c;
-  }
-  return out;
+// ----------------------------------------------------------------------------------------- LaTeX
+// Laid out for the 345 pt text width of article at 10 pt: what is wider is broken over lines.
+constexpr double kTextWidth = 345.0;
+constexpr double kDisplayWidth = kTextWidth - 15.0;  // a little air for the estimate's errors
+
+std::string latexNumberCell(const std::string& c) {
+  if (c == "nan" || c == "inf" || c == "-inf") return "\\text{" + c + "}";
+  return latexMath(c);  // 1.2346e+09 -> 1.2346 \cdot 10^{9}
 }
 
-// A person's label as TeX: M_dh(theta) -> M_{dh}(\theta), T^-1 -> T^{-1}, T1 -> T_{1}, qdot -> \dot{q}.
-std::string texLabel(const std::string& label) {
-  static const std::vector<std::pair<std::regex, std::string>> rules = {
-      {std::regex("\\|\\|([^|]*)\\|\\|"), "\\|$1\\|"},
-      {std::regex("\\btheta\\b"), "\\theta"},
-      {std::regex("\\bthetadot\\b"), "\\dot{\\theta}"},
-      {std::regex("\\bqdot\\b"), "\\dot{q}"},
-      {std::regex("\\bomega([0-9]+)\\b"), "\\omega_{$1}"},
-      {std::regex("\\^(-?[0-9A-Za-z]+)"), "^{$1}"},
-      {std::regex("\\b([A-Za-z])([0-9]+)\\b"), "$1_{$2}"},  // T1; before subscripts, so p_c1 stays p_{c1}
-      {std::regex("_([A-Za-z0-9+>]+)"), "_{$1}"},
-      {std::regex(" at "), "\\text{ at }"},
-      {std::regex("#"), "^{\\#}"},
-  };
-  std::string out = label;
-  for (const auto& [re, rep] : rules) out = std::regex_replace(out, re, rep);
-  return out;
+std::vector<std::string> latexCells(const Value& v, const PrintOptions& opt, Notation& nt) {
+  std::vector<std::string> cells = cellTexts(v, opt, nt, true);
+  if (v.kind == Value::Kind::Number || v.kind == Value::Kind::Integer)
+    for (auto& c : cells) c = latexNumberCell(c);
+  return cells;
+}
+
+// The name of a matrix for its entries: "M_dh(theta) = ..." -> M_{dh}; "" when the label has none.
+std::string entryStem(const std::string& label) {
+  size_t end = 0;
+  while (end < label.size() && (std::isalnum(static_cast<unsigned char>(label[end])) || label[end] == '_')) ++end;
+  if (end == 0 || !std::isalpha(static_cast<unsigned char>(label[0]))) return "";
+  return latexMath(label.substr(0, end));
+}
+
+// Rows "lhs &= rhs" of an align*, each rhs broken over lines at its terms when it is too wide.
+std::string alignRows(const std::vector<std::pair<std::string, std::string>>& rows) {
+  std::string out = "\\begin{align*}\n";
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const auto& [lhs, rhs] = rows[r];
+    double lhsWidth = latexWidth(lhs) + 14;
+    bool own = lhsWidth > 0.45 * kDisplayWidth;  // a long name: the formula starts on the next line
+    std::vector<std::string> lines = latexLines(rhs, kDisplayWidth - (own ? 20 : lhsWidth + 10));
+    if (own) {
+      out += lhs + " &= \\\\\n";
+      for (size_t k = 0; k < lines.size(); ++k) out += "  &\\quad " + lines[k] + (k + 1 < lines.size() ? " \\\\\n" : "");
+    } else {
+      for (size_t k = 0; k < lines.size(); ++k)
+        out += (k ? "  &\\quad " : lhs + " &= ") + lines[k] + (k + 1 < lines.size() ? " \\\\\n" : "");
+    }
+    if (r + 1 < rows.size()) out += rows.size() > 4 ? " \\displaybreak[1]\\\\\n" : " \\\\\n";
+  }
+  return out + "\n\\end{align*}\n";
+}
+
+// A matrix in parentheses; array instead of pmatrix beyond amsmath's 10 columns (MaxMatrixCols).
+std::string latexMatrix(int rows, int cols, const std::vector<std::string>& cells, bool symmetric) {
+  std::string body = cols > 10 ? "\\left(\\begin{array}{@{}*{" + std::to_string(cols) + "}{c}@{}}\n" : "\\begin{pmatrix}\n";
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      std::string c = (symmetric && j > i) ? ((i == 0 && j == cols - 1) ? "\\text{symm}" : "") : cells[i * cols + j];
+      body += (j ? " & " : "  ") + c;
+    }
+    body += i + 1 < rows ? " \\\\\n" : "\n";
+  }
+  return body + (cols > 10 ? "\\end{array}\\right)" : "\\end{pmatrix}");
+}
+
+double latexMatrixWidth(int rows, int cols, const std::vector<std::string>& cells, bool symmetric) {
+  double total = 16 + 10.0 * (cols - 1);  // parentheses, 2 \arraycolsep between columns
+  for (int j = 0; j < cols; ++j) {
+    double w = symmetric && j == cols - 1 ? 22 : 0;
+    for (int i = 0; i < rows; ++i)
+      if (!symmetric || j <= i) w = std::max(w, latexWidth(cells[i * cols + j]));
+    total += w;
+  }
+  return total;
+}
+
+// One item as display mathematics (or prose for text values).
+std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
+  const Value& v = item.value;
+  if (v.kind == Value::Kind::Text || v.kind == Value::Kind::Boolean) {
+    std::vector<std::string> cells = cellTexts(v, opt, nt, true);
+    std::string label = latexProse(item.label);
+    if (v.shape != Value::Shape::List) {
+      std::string body;
+      for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexProse(c);
+      return label + ": " + body + "\n\n";
+    }
+    if (cells.empty()) return label + ": none\n\n";
+    std::string out = label + ":\n\\begin{itemize}\n";
+    for (const auto& c : cells) out += "\\item " + latexProse(c) + "\n";
+    return out + "\\end{itemize}\n";
+  }
+  std::vector<std::string> cells = latexCells(v, opt, nt);
+  const std::string lhs = latexMath(item.label);
+  const double lhsWidth = latexWidth(lhs) + 14;
+  if (v.shape == Value::Shape::Scalar) {
+    if (lhsWidth + latexWidth(cells[0]) <= kDisplayWidth) return "\\[\n" + lhs + " = " + cells[0] + "\n\\]\n";
+    return alignRows({{lhs, cells[0]}});
+  }
+  int rows = v.rows, cols = v.shape == Value::Shape::Matrix ? v.cols : 1;
+  if (lhsWidth + latexMatrixWidth(rows, cols, cells, v.symmetric) <= kDisplayWidth)
+    return "\\[\n" + lhs + " = " + latexMatrix(rows, cols, cells, v.symmetric) + "\n\\]\n";
+  // too wide: one entry a line, as the text output does
+  std::string stem = entryStem(item.label);
+  std::vector<std::pair<std::string, std::string>> entries;
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      if (v.symmetric && j > i) continue;
+      std::string idx = cols == 1 ? std::to_string(i + 1) : fmt::format("{},{}", i + 1, j + 1);
+      entries.emplace_back(stem.empty() ? "(" + idx + ")" : "\\bigl[" + stem + "\\bigr]_{" + idx + "}", cells[i * cols + j]);
+    }
+  std::string shape = cols == 1 ? fmt::format("{} entries", rows) : fmt::format("{} \\times {}", rows, cols);
+  return "$" + lhs + "$ ($" + shape + "$" + (v.symmetric ? ", symmetric" : "") + "), entry by entry:\n" + alignRows(entries);
+}
+
+// "where $c_{2-1} = \cos(q_{2} - q_{1})$, $c_{3} = \cos(q_{3})$." (one formula each, so that lines can break)
+std::string latexLegend(const Notation& nt) {
+  if (nt.legend.empty()) return "";
+  auto sorted = nt.legend;
+  std::sort(sorted.begin(), sorted.end());
+  std::string out = "where ";
+  for (size_t k = 0; k < sorted.size(); ++k) out += (k ? ", $" : "$") + sorted[k].first + " = " + sorted[k].second + "$";
+  return out + ".\n\n";
 }
 
 }  // namespace
@@ -426,43 +513,36 @@ nlohmann::json toJson(const Report& r) {
 }
 
 std::string toLatex(const Report& r, const PrintOptions& opt) {
-  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, r.name.empty() ? r.source : r.name);
-  for (const auto& n : r.notes) out += latexEscape(n) + "\n\n";
+  std::string title = r.name.empty() ? r.source : r.name;
+  std::replace(title.begin(), title.end(), '\n', ' ');
+  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, title);
+  out += "% needs \\usepackage{amsmath}; laid out for a 345 pt text width (article, 10 pt)\n";
+  for (const auto& n : r.notes) out += latexProse(n) + "\n\n";
   for (const auto& s : r.sections) {
-    out += "\\subsection*{" + latexEscape(s.title) + "}\n";
+    out += "\\subsection*{" + latexProse(s.title) + "}\n";
     for (const auto& item : s.items) {
       Notation nt;
       nt.latex = true;
       nt.full = opt.fullNotation;
-      const Value& v = item.value;
-      std::vector<std::string> cells = cellTexts(v, opt, nt, true);
-      std::string body;
-      if (v.kind == Value::Kind::Text || v.kind == Value::Kind::Boolean) {
-        for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexEscape(c);
-        out += latexEscape(item.label) + ": " + body + "\n\n";
-        continue;
-      }
-      if (v.shape == Value::Shape::Scalar) {
-        body = cells[0];
-      } else {
-        int rows = v.rows, cols = v.shape == Value::Shape::Matrix ? v.cols : 1;
-        body = "\\begin{pmatrix}\n";
-        for (int i = 0; i < rows; ++i) {
-          for (int j = 0; j < cols; ++j) {
-            std::string c = (v.symmetric && j > i) ? ((i == 0 && j == cols - 1) ? "\\text{symm}" : "") : cells[i * cols + j];
-            body += (j ? " & " : "  ") + c;
-          }
-          body += i + 1 < rows ? " \\\\\n" : "\n";
-        }
-        body += "\\end{pmatrix}";
-      }
-      out += "\\[\n" + texLabel(item.label) + " = " + body + "\n\\]\n";
-      if (std::string legend = nt.legendLine(); !legend.empty()) out += "where $" + legend + "$.\n\n";
-      if (!item.note.empty()) out += latexEscape(item.note) + "\n\n";
+      out += latexItem(item, opt, nt);
+      out += latexLegend(nt);
+      if (!item.note.empty()) out += latexProse(item.note) + "\n\n";
     }
-    for (const auto& n : s.notes) out += latexEscape(n) + "\n\n";
+    for (const auto& n : s.notes) out += latexProse(n) + "\n\n";
   }
   return out;
+}
+
+std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptions& opt) {
+  std::string title = reports.size() == 1 ? (reports[0].name.empty() ? reports[0].source : reports[0].name) : "robosolve";
+  std::replace(title.begin(), title.end(), '\n', ' ');
+  std::string out = "\\documentclass{article}\n\\usepackage{amsmath}\n\\title{" + latexProse(title) +
+                    "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
+  for (const auto& r : reports) {
+    if (reports.size() > 1) out += "\\section*{" + latexProse(r.name.empty() ? r.source : r.name) + "}\n";
+    out += toLatex(r, opt) + "\n";
+  }
+  return out + "\\end{document}\n";
 }
 
 }  // namespace robosolve::io
