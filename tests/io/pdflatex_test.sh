@@ -35,30 +35,31 @@ status=0
 inputs=()
 while IFS= read -r f; do inputs+=("$f"); done < <(find "$src/cases" -name '*.json' | sort)
 inputs+=("$work/gen-11r-inertia.json" "$work/gen-12r-tasks.json")
+# One document of all cases per mode (pdflatex runs are slow); a failure is traced back to its case
+# by the "% robosolve KIND: NAME" comment above the reported line.
+caseAt() { head -n "$2" "$1" | grep '^% robosolve ' | tail -1; }
 for mode in plain steps; do
   flags=(--dynamics)
-  [ "$mode" = steps ] && flags+=(--steps --simulate)
-  for f in "${inputs[@]}"; do
-    name=$(basename "${f%.json}")-$mode
-    if ! "$robosolve" solve "${flags[@]}" --latex-document "$f" > "$name.tex" 2> "$name.err"; then
-      # a case that needs a flag's data (e.g. --simulate without gains) is not a LaTeX failure
-      if [ ! -s "$name.tex" ]; then echo "SKIP $name: $(head -1 "$name.err")"; continue; fi
-    fi
-    if ! pdflatex -interaction=nonstopmode -halt-on-error "$name.tex" > /dev/null 2>&1; then
-      echo "FAIL $name: pdflatex error"
-      grep -A3 '^!' "$name.log" | head -8
-      status=1
-      continue
-    fi
-    # Overfull \hbox (12.3pt too wide) ...: only below 1 pt is tolerated
-    wide=$(grep -o 'Overfull \\hbox ([0-9.]*pt too wide)[^0-9]*[0-9-]*' "$name.log" |
-           awk '{w=$3; sub(/\(/, "", w); sub(/pt/, "", w); if (w + 0 >= 1) print}')
-    if [ -n "$wide" ]; then
-      echo "FAIL $name: lines wider than the text"
-      echo "$wide" | head -5
-      status=1
-    fi
-  done
+  [ "$mode" = steps ] && flags+=(--steps)
+  name=all-$mode
+  "$robosolve" solve "${flags[@]}" --latex-document "${inputs[@]}" > "$name.tex" 2> "$name.err"
+  [ -s "$name.err" ] && { echo "robosolve errors ($mode):"; cat "$name.err"; status=1; }
+  if ! pdflatex -interaction=nonstopmode -halt-on-error "$name.tex" > /dev/null 2>&1; then
+    echo "FAIL $name: pdflatex error"
+    grep -A3 '^!' "$name.log" | head -8
+    line=$(grep -o '^l\.[0-9]*' "$name.log" | head -1 | tr -d 'l.')
+    [ -n "$line" ] && echo "  in $(caseAt "$name.tex" "$line")"
+    status=1
+    continue
+  fi
+  # Overfull \hbox (12.3pt too wide) ... at line(s) N: only below 1 pt is tolerated
+  while read -r pts line; do
+    echo "FAIL $mode: a line ${pts} pt wider than the text at $name.tex:$line, in $(caseAt "$name.tex" "$line")"
+    status=1
+  done < <(grep -o 'Overfull \\hbox ([0-9.]*pt too wide)[^0-9]*[0-9]*' "$name.log" |
+           sed -E 's/.*\(([0-9.]+)pt too wide\)[^0-9]*([0-9]+)$/\1 \2/' | awk '$1 + 0 >= 1')
+  pages=$(grep -o 'Output written on .*(\([0-9]*\) page' "$name.log" | grep -o '([0-9]*' | tr -d '(')
+  echo "$mode: ${#inputs[@]} cases, ${pages:-?} pages"
 done
 [ $status -eq 0 ] && echo "all ${#inputs[@]} cases compile without errors or overfull lines (plain and with --steps)"
 exit $status

@@ -1,6 +1,7 @@
 #include "robosolve/io/format.hpp"
 
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/latex.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +112,8 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
   if (!st.latex) return s.get_name();
   std::ostringstream os;
   os << GiNaC::latex << ex(s) << GiNaC::dflt;
+  // a name without a TeX name of its own, such as vdot_d1: \dot{v}_{d1}
+  if (os.str() == s.get_name() && s.get_name().find('_') != std::string::npos) return latexMath(s.get_name());
   return os.str();
 }
 
@@ -169,6 +172,7 @@ std::string productText(const ex& e, const Style& st) {
     std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
     std::string d = join(den);
     if (!q.is_equal(1)) d = str(q) + (st.latex ? " " : "*") + d;
+    if (st.latex && num.size() == 1 && is_a<GiNaC::add>(num[0]) && p.is_equal(1)) n = print(num[0], st);  // \frac{a + b}{c}
     if (st.latex) return sign + "\\frac{" + n + "}{" + d + "}";
     bool multiDen = den.size() > 1 || !q.is_equal(1);
     bool multiNum = num.size() > 1 || (!p.is_equal(1) && !top.empty());

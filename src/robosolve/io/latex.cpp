@@ -131,7 +131,7 @@ bool isGreek(const std::string& w) { return greek().count(w) > 0; }
 // Operators written upright: \max, \operatorname{sign}.
 std::string operatorName(const std::string& w) {
   static const std::set<std::string> builtin = {"max", "min", "det", "cos", "sin", "tan", "exp", "log", "sup", "inf"};
-  static const std::set<std::string> named = {"sign", "adj", "diag", "dls", "rank", "sgn", "atan2"};
+  static const std::set<std::string> named = {"sign", "adj", "diag", "dls", "sgn", "atan2"};
   if (builtin.count(w)) return "\\" + w;
   if (named.count(w)) return "\\operatorname{" + w + "}";
   if (w == "sum") return "\\sum";
@@ -280,7 +280,7 @@ std::string identifierTex(const std::string& word) {
     stem = "\\" + letters;
   } else if (std::string op = operatorName(letters); !op.empty()) {
     stem = op;
-  } else if (shortName(letters, stem, pre)) {
+  } else if (!(letters == "dq" && digits.empty()) && shortName(letters, stem, pre)) {  // dq1 is a rate, dg/dq a derivative
   } else if (dotted(letters, dstem, twice)) {
     stem = std::string(twice ? "\\ddot{" : "\\dot{") + (isGreek(dstem) ? "\\" + dstem : dstem) + "}";
   } else if (!digits.empty() && letters.size() >= 2) {  // dc1 -> d_{c1}, as the symbols' TeX names
@@ -614,7 +614,13 @@ struct Width {
 }  // namespace
 
 std::string latexProse(const std::string& ascii) {
-  return render(ascii, [](const std::string& s) { return s; }, [](const std::string& m) { return "$" + m + "$"; });
+  return render(ascii, [](const std::string& s) { return s; },
+                [](const std::string& m) {
+                  // q = (1/10, ..., 1/10): a line may break after the commas of a formula in a paragraph
+                  std::string out;
+                  for (size_t i = 0; i < m.size(); ++i) out += m.compare(i, 2, ", ") == 0 ? ",\\allowbreak" : std::string(1, m[i]);
+                  return "$" + out + "$";
+                });
 }
 
 std::string latexMath(const std::string& ascii) {
@@ -662,8 +668,62 @@ std::vector<std::string> latexTerms(const std::string& tex, std::vector<int>* de
   return pieces;
 }
 
-std::vector<std::string> latexLines(const std::string& tex, double width) {
+namespace {
+
+size_t groupEnd(const std::string& s, size_t open) {
+  int depth = 0;
+  for (size_t i = open; i < s.size(); ++i) {
+    if (s[i] == '\\') {
+      ++i;
+      continue;
+    }
+    depth += s[i] == '{' ? 1 : s[i] == '}' ? -1 : 0;
+    if (depth == 0) return i;
+  }
+  return std::string::npos;
+}
+
+// \frac{N}{D} with a numerator wider than the line -> \frac{1}{D} (N); \sqrt{X} -> (X)^{1/2}: so that
+// the numerator's terms can go on separate lines (nothing inside braces can be broken).
+std::string openWide(const std::string& tex, double width) {
+  std::string out;
+  int brace = 0;
+  for (size_t i = 0; i < tex.size();) {
+    bool frac = tex.compare(i, 6, "\\frac{") == 0, root = tex.compare(i, 6, "\\sqrt{") == 0;
+    if (brace == 0 && (frac || root)) {
+      size_t a = i + 5, aEnd = groupEnd(tex, a), next = aEnd + 1;
+      std::string num = aEnd == std::string::npos ? "" : tex.substr(a + 1, aEnd - a - 1), den;
+      if (frac && aEnd != std::string::npos && next < tex.size() && tex[next] == '{') {
+        size_t dEnd = groupEnd(tex, next);
+        if (dEnd != std::string::npos) den = tex.substr(next + 1, dEnd - next - 1), next = dEnd + 1;
+      }
+      bool wideDen = frac && latexWidth(den) > 0.6 * width;
+      if (aEnd != std::string::npos && (root || !den.empty()) && (wideDen || latexWidth(num) > width)) {
+        std::string inner = "(" + openWide(num, width) + ")";
+        if (wideDen)  // N/D -> (N) (D)^{-1}
+          out += (num == "1" ? "" : inner + " ") + "(" + openWide(den, width) + ")^{-1}";
+        else
+          out += frac ? "\\frac{1}{" + den + "} " + inner : inner + "^{1/2}";
+        i = next;
+        continue;
+      }
+    }
+    if (tex[i] == '\\' && i + 1 < tex.size()) {
+      out += tex.substr(i, 2);
+      i += 2;
+      continue;
+    }
+    brace += tex[i] == '{' ? 1 : tex[i] == '}' ? -1 : 0;
+    out += tex[i++];
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> latexLines(const std::string& wide, double width) {
   std::vector<int> depth;
+  const std::string tex = latexWidth(wide) > width ? openWide(wide, width) : wide;
   std::vector<std::string> pieces = latexTerms(tex, &depth);
   std::vector<double> w(pieces.size());
   for (size_t k = 0; k < pieces.size(); ++k) w[k] = latexWidth(pieces[k]);

@@ -322,11 +322,12 @@ nlohmann::json jsonValue(const Value& v) {
 // ----------------------------------------------------------------------------------------- LaTeX
 // Laid out for the 345 pt text width of article at 10 pt: what is wider is broken over lines.
 constexpr double kTextWidth = 345.0;
-constexpr double kDisplayWidth = kTextWidth - 15.0;  // a little air for the estimate's errors
+constexpr double kDisplayWidth = kTextWidth - 40.0;  // air for the estimate's errors
 
 std::string latexNumberCell(const std::string& c) {
   if (c == "nan" || c == "inf" || c == "-inf") return "\\text{" + c + "}";
-  return latexMath(c);  // 1.2346e+09 -> 1.2346 \cdot 10^{9}
+  size_t e = c.find('e');  // 1.2346e+09 -> 1.2346 \cdot 10^{+09}
+  return e == std::string::npos ? c : c.substr(0, e) + " \\cdot 10^{" + c.substr(e + 1) + "}";
 }
 
 std::vector<std::string> latexCells(const Value& v, const PrintOptions& opt, Notation& nt) {
@@ -347,19 +348,20 @@ std::string entryStem(const std::string& label) {
 // Rows "lhs &= rhs" of an align*, each rhs broken over lines at its terms when it is too wide.
 std::string alignRows(const std::vector<std::pair<std::string, std::string>>& rows) {
   std::string out = "\\begin{align*}\n";
+  const std::string brk = " \\displaybreak[1]\\\\\n";  // a long formula may continue on the next page
   for (size_t r = 0; r < rows.size(); ++r) {
     const auto& [lhs, rhs] = rows[r];
     double lhsWidth = latexWidth(lhs) + 14;
     bool own = lhsWidth > 0.45 * kDisplayWidth;  // a long name: the formula starts on the next line
     std::vector<std::string> lines = latexLines(rhs, kDisplayWidth - (own ? 20 : lhsWidth + 10));
-    if (own) {
-      out += lhs + " &= \\\\\n";
-      for (size_t k = 0; k < lines.size(); ++k) out += "  &\\quad " + lines[k] + (k + 1 < lines.size() ? " \\\\\n" : "");
+    if (own) {  // all in the right column, so that the long name does not push the lines right
+      out += "&" + lhs + " = \\\\\n";
+      for (size_t k = 0; k < lines.size(); ++k) out += "  &\\quad " + lines[k] + (k + 1 < lines.size() ? brk : "");
     } else {
       for (size_t k = 0; k < lines.size(); ++k)
-        out += (k ? "  &\\quad " : lhs + " &= ") + lines[k] + (k + 1 < lines.size() ? " \\\\\n" : "");
+        out += (k ? "  &\\quad " : lhs + " &= ") + lines[k] + (k + 1 < lines.size() ? brk : "");
     }
-    if (r + 1 < rows.size()) out += rows.size() > 4 ? " \\displaybreak[1]\\\\\n" : " \\\\\n";
+    if (r + 1 < rows.size()) out += " \\displaybreak[1]\\\\\n";
   }
   return out + "\n\\end{align*}\n";
 }
@@ -423,8 +425,8 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
       std::string idx = cols == 1 ? std::to_string(i + 1) : fmt::format("{},{}", i + 1, j + 1);
       entries.emplace_back(stem.empty() ? "(" + idx + ")" : "\\bigl[" + stem + "\\bigr]_{" + idx + "}", cells[i * cols + j]);
     }
-  std::string shape = cols == 1 ? fmt::format("{} entries", rows) : fmt::format("{} \\times {}", rows, cols);
-  return "$" + lhs + "$ ($" + shape + "$" + (v.symmetric ? ", symmetric" : "") + "), entry by entry:\n" + alignRows(entries);
+  std::string shape = cols == 1 ? fmt::format("{} entries", rows) : fmt::format("${} \\times {}$", rows, cols);
+  return "$" + lhs + "$ (" + shape + (v.symmetric ? ", symmetric" : "") + "), entry by entry:\n" + alignRows(entries);
 }
 
 // "where $c_{2-1} = \cos(q_{2} - q_{1})$, $c_{3} = \cos(q_{3})$." (one formula each, so that lines can break)
@@ -517,7 +519,9 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   std::replace(title.begin(), title.end(), '\n', ' ');
   std::string out = fmt::format("% robosolve {}: {}\n", r.problem, title);
   out += "% needs \\usepackage{amsmath}; laid out for a 345 pt text width (article, 10 pt)\n";
-  for (const auto& n : r.notes) out += latexProse(n) + "\n\n";
+  // notes are paragraphs with formulas in them: sloppypar rather than a line running into the margin
+  auto para = [](const std::string& n) { return "\\begin{sloppypar}\n" + latexProse(n) + "\n\\end{sloppypar}\n\n"; };
+  for (const auto& n : r.notes) out += para(n);
   for (const auto& s : r.sections) {
     out += "\\subsection*{" + latexProse(s.title) + "}\n";
     for (const auto& item : s.items) {
@@ -526,9 +530,9 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
       nt.full = opt.fullNotation;
       out += latexItem(item, opt, nt);
       out += latexLegend(nt);
-      if (!item.note.empty()) out += latexProse(item.note) + "\n\n";
+      if (!item.note.empty()) out += para(item.note);
     }
-    for (const auto& n : s.notes) out += latexProse(n) + "\n\n";
+    for (const auto& n : s.notes) out += para(n);
   }
   return out;
 }
@@ -539,7 +543,7 @@ std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptio
   std::string out = "\\documentclass{article}\n\\usepackage{amsmath}\n\\title{" + latexProse(title) +
                     "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
   for (const auto& r : reports) {
-    if (reports.size() > 1) out += "\\section*{" + latexProse(r.name.empty() ? r.source : r.name) + "}\n";
+    if (reports.size() > 1) out += "\\section*{\\raggedright " + latexProse(r.name.empty() ? r.source : r.name) + "}\n";
     out += toLatex(r, opt) + "\n";
   }
   return out + "\\end{document}\n";
