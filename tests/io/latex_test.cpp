@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "robosolve/io/format.hpp"
 #include "robosolve/io/latex.hpp"
 #include "robosolve/io/report.hpp"
 #include "support/run.hpp"
@@ -91,7 +92,7 @@ TEST_CASE("notes' ASCII mathematics is written as LaTeX mathematics", "[latex]")
   CHECK(io::latexProse("10 x 3: full column rank, a is minimal") == "$10 \\times 3$: full column rank, a is minimal");
   CHECK(io::latexProse("tau = Y a") == "$\\tau = Y a$");
   CHECK(io::latexProse("Slotine-Li form, 20 rad/s") == "Slotine-Li form, 20 rad/s");
-  CHECK(io::latexProse("q = (pi/3, q2)") == "$q = (\\pi/3, q_{2})$");
+  CHECK(io::latexProse("q = (pi/3, q2)") == "$q = (\\pi/3,\\allowbreak q_{2})$");
   CHECK(io::latexProse("no \"gravity\"") == "no ``gravity''");
 }
 
@@ -139,7 +140,9 @@ TEST_CASE("matrices beyond 10 columns are arrays and too wide ones print entry b
   io::Report r;
   r.problem = "test";
   r.add("Wide", io::Item{"/J", "J", io::Value::numberMatrix(Eigen::MatrixXd::Ones(2, 12)), true, ""});
-  std::string wide = io::toLatex(r, io::PrintOptions{});
+  io::PrintOptions integers;
+  integers.precision = 0;
+  std::string wide = io::toLatex(r, integers);
   CHECK(wide.find("\\begin{array}{@{}*{12}{c}@{}}") != std::string::npos);
   CHECK(wide.find("pmatrix") == std::string::npos);
   io::Report s;

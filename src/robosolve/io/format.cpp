@@ -119,7 +119,8 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
 
 std::string powerText(const ex& e, const Style& st) {
   ex b = e.op(0), k = e.op(1);
-  bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer());
+  bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer()) ||
+                    (st.latex && is_a<GiNaC::constant>(b));  // \pi^{2}, not (\pi)^{2}
   if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
   std::string base = simpleBase || is_a<GiNaC::function>(b) ? print(b, st) : "(" + print(b, st) + ")";
   std::string expo = print(k, st);

@@ -183,6 +183,10 @@ bool isMathWordName(const std::string& w) {
 
 bool isProseWord(const std::string& w) {
   if (digit(w[0])) return true;                                                      // 4R
+  if (size_t a = w.find('\''); a != std::string::npos && a + 1 < w.size() && alpha(w[a + 1]))
+    return isProseWord(w.substr(0, a));                                              // the case's
+  if (w.size() == 2 && std::isupper(static_cast<unsigned char>(w[0])) && std::isupper(static_cast<unsigned char>(w[1])))
+    return true;                                                                     // PD, DH
   if (w.size() >= 2 && w.find_first_not_of("RP") == std::string::npos) return true;  // RR, RPR joints
   if (w.find('.') != std::string::npos) return isProseWord(w.substr(0, w.find('.')));  // values.vdot_d
   if (w.find_first_of("_{'") != std::string::npos) return false;
@@ -498,6 +502,13 @@ std::vector<Role> roles(const std::vector<Token>& t) {
       if (end >= i && endsRun(end, depth)) break;
       depth += t[end].kind == Tok::Open ? 1 : t[end].kind == Tok::Close ? -1 : 0;
     }
+    // a parenthesis that closes in the prose after it is a remark, not part of the formula
+    std::vector<size_t> opened;
+    for (size_t k = start; k < end; ++k) {
+      if (t[k].kind == Tok::Open) opened.push_back(k);
+      if (t[k].kind == Tok::Close && !opened.empty()) opened.pop_back();
+    }
+    if (!opened.empty() && opened.front() > i + 1 && t[opened.front() - 1].kind == Tok::Space) end = opened.front() - 1;
     while (end > i + 1 && (t[end - 1].kind == Tok::Space || t[end - 1].kind == Tok::Open)) --end;
     for (size_t k = start; k < end; ++k) role[k] = Role::Math;
     i = end;

@@ -342,7 +342,8 @@ std::string entryStem(const std::string& label) {
   size_t end = 0;
   while (end < label.size() && (std::isalnum(static_cast<unsigned char>(label[end])) || label[end] == '_')) ++end;
   if (end == 0 || !std::isalpha(static_cast<unsigned char>(label[0]))) return "";
-  return latexMath(label.substr(0, end));
+  std::string stem = latexMath(label.substr(0, end));
+  return stem.rfind("\\text", 0) == 0 ? "" : stem;  // "segment 1 [0, 1]: tau(t)" has no name
 }
 
 // Rows "lhs &= rhs" of an align*, each rhs broken over lines at its terms when it is too wide.
@@ -423,7 +424,7 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
     for (int j = 0; j < cols; ++j) {
       if (v.symmetric && j > i) continue;
       std::string idx = cols == 1 ? std::to_string(i + 1) : fmt::format("{},{}", i + 1, j + 1);
-      entries.emplace_back(stem.empty() ? "(" + idx + ")" : "\\bigl[" + stem + "\\bigr]_{" + idx + "}", cells[i * cols + j]);
+      entries.emplace_back("\\bigl[" + (stem.empty() ? "\\,\\cdot\\," : stem) + "\\bigr]_{" + idx + "}", cells[i * cols + j]);
     }
   std::string shape = cols == 1 ? fmt::format("{} entries", rows) : fmt::format("${} \\times {}$", rows, cols);
   return "$" + lhs + "$ (" + shape + (v.symmetric ? ", symmetric" : "") + "), entry by entry:\n" + alignRows(entries);
