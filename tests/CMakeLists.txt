@@ -19,3 +19,7 @@ set_tests_properties(schema_validates_cases PROPERTIES SKIP_RETURN_CODE 77 TIMEO
 # `cmake --install` puts bin/robosolve, the man page and the bash completion script under the prefix.
 add_test(NAME cli_install COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
          -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.cmake)
+# pdflatex compiles the LaTeX of every bundled case with no error and no overfull line (skipped without pdflatex).
+add_test(NAME latex_compiles_with_pdflatex
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/pdflatex_test.sh $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
+set_tests_properties(latex_compiles_with_pdflatex PROPERTIES SKIP_RETURN_CODE 77 LABELS latex)

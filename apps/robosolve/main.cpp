@@ -9,6 +9,7 @@
 #include "robosolve/check/check.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/latex.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/schema.hpp"
@@ -21,6 +22,7 @@ using namespace robosolve;
 
 struct Output {
   bool json = false, latex = false;
+  bool latexDocument = false;  // one complete document of every case
   io::PrintOptions print;
 };
 
@@ -29,6 +31,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
         const Output& out) {
   int status = 0;
   nlohmann::json all = nlohmann::json::array();
+  std::vector<io::Report> reports;  // --latex-document
   bool single = files.size() == 1, first = true;
   auto fail = [&](const std::string& source, const std::string& file, const Error& e) {
     std::cerr << file << ": " << e.what() << "\n";
@@ -47,6 +50,8 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
           s.report.source = source;
           if (out.json) {
             all.push_back(io::toJson(s.report));
+          } else if (out.latexDocument) {
+            reports.push_back(std::move(s.report));
           } else {
             if (!first) std::cout << "\n";
             std::cout << (out.latex ? io::toLatex(s.report, out.print) : io::toText(s.report, out.print));
@@ -62,6 +67,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
     }
   }
   if (out.json) std::cout << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (out.latexDocument && !reports.empty()) std::cout << io::toLatexDocument(reports, out.print);
   return status;
 }
 
@@ -118,7 +124,8 @@ int main(int argc, char** argv) {
   auto addCommon = [&](CLI::App* sub) {
     sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
-    sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
+    sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report (needs amsmath)");
+    sub->add_flag("--latex-document", out.latexDocument, "LaTeX output as a complete document (pdflatex)");
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
         ->check(CLI::Range(0, 17))
         ->capture_default_str();
@@ -174,8 +181,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (app.got_subcommand(generate)) return cli_docs::runGenerate(app, *generate, std::cout);
-  if (out.json && out.latex) {
-    std::cerr << "robosolve: choose one of --json and --latex\n";
+  if (static_cast<int>(out.json) + static_cast<int>(out.latex) + static_cast<int>(out.latexDocument) > 1) {
+    std::cerr << "robosolve: choose one of --json, --latex and --latex-document\n";
     return static_cast<int>(ExitCode::BadCommandLine);
   }
   out.print.fullNotation = notation == "full";

@@ -2,6 +2,7 @@
 
 #include "robosolve/core/surd.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/latex.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -163,6 +164,8 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
   if (!st.latex) return s.get_name();
   std::ostringstream os;
   os << GiNaC::latex << ex(s) << GiNaC::dflt;
+  // a name without a TeX name of its own, such as vdot_d1: \dot{v}_{d1}
+  if (os.str() == s.get_name() && s.get_name().find('_') != std::string::npos) return latexMath(s.get_name());
   return os.str();
 }
 
@@ -185,7 +188,8 @@ std::string powerText(const ex& e, const Style& st) {
   ex positive;
   if (int sign = negatedSumPower(e, positive)) return (sign < 0 ? "-" : "") + powerText(positive, st);
   ex b = e.op(0), k = e.op(1);
-  bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer());
+  bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer()) ||
+                    (st.latex && is_a<GiNaC::constant>(b));  // \pi^{2}, not (\pi)^{2}
   if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
   std::string base = simpleBase || is_a<GiNaC::function>(b) ? print(b, st) : "(" + print(b, st) + ")";
   std::string expo = print(k, st);
@@ -260,6 +264,7 @@ std::string productText(const ex& e, const Style& st) {
     std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
     std::string d = join(den);
     if (!q.is_equal(1)) d = str(q) + (st.latex ? " " : "*") + d;
+    if (st.latex && num.size() == 1 && is_a<GiNaC::add>(num[0]) && p.is_equal(1)) n = print(num[0], st);  // \frac{a + b}{c}
     if (st.latex) return sign + "\\frac{" + n + "}{" + d + "}";
     bool multiDen = den.size() > 1 || !q.is_equal(1);
     bool multiNum = num.size() > 1 || (!p.is_equal(1) && !top.empty());
