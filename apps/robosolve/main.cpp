@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "robosolve/batch/run.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
@@ -16,49 +17,23 @@ namespace {
 using namespace robosolve;
 
 struct Output {
-  bool json = false, latex = false;
+  bool json = false, latex = false, jsonl = false;
+  int jobs = 1;
   io::PrintOptions print;
 };
 
-// Solves every case of every file; prints results to stdout and one line per error to stderr.
+// Solves every case of every path (the library's batch runner: order, --jsonl streaming, --jobs workers).
 int run(const std::vector<std::string>& files, const std::string& kind, const problems::CommonOptions& common,
         const Output& out) {
-  int status = 0;
-  nlohmann::json all = nlohmann::json::array();
-  bool single = files.size() == 1, first = true;
-  auto fail = [&](const std::string& source, const std::string& file, const Error& e) {
-    std::cerr << file << ": " << e.what() << "\n";
-    if (out.json) all.push_back({{"source", source}, {"error", {{"path", e.where()}, {"message", e.message()}}}});
-    status = std::max(status, static_cast<int>(e.exitCode()));
-  };
-  for (const auto& path : files) {
-    try {
-      io::CaseFile file = io::loadCaseFile(path);
-      single = single && file.json.is_object();
-      for (const io::Node& root : io::casesOf(file)) {
-        const std::string source = path + root.path();
-        try {
-          problems::Solution s = problems::solveCase(root, kind, common);
-          problems::writeFiles(s);
-          s.report.source = source;
-          if (out.json) {
-            all.push_back(io::toJson(s.report));
-          } else {
-            if (!first) std::cout << "\n";
-            std::cout << (out.latex ? io::toLatex(s.report, out.print) : io::toText(s.report, out.print));
-          }
-          first = false;
-        } catch (const Error& e) {
-          fail(source, path, e);
-        }
-      }
-    } catch (const Error& e) {
-      single = false;
-      fail(path, path, e);
-    }
-  }
-  if (out.json) std::cout << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
-  return status;
+  batch::RunOptions run;
+  run.settings = {kind, common, batch::Format::Text, out.print};
+  if (out.json) run.settings.format = batch::Format::Json;
+  if (out.latex) run.settings.format = batch::Format::Latex;
+  if (out.jsonl) run.settings.format = batch::Format::Jsonl;
+  run.directories = kind.empty();
+  run.jobs = out.jobs;
+  run.fileOptions = batch::fileOptionsSet(kind);
+  return batch::run(files, run);
 }
 
 // Binds a kind's flags (plain data from the library) to CLI11 options of its subcommand.
@@ -70,7 +45,7 @@ void addKindFlags(CLI::App* sub, const std::vector<problems::Flag>& flags) {
           if constexpr (std::is_same_v<decltype(target), bool*>)
             return sub->add_flag(f.name, *target, f.help);
           else
-            return sub->add_option(f.name, *target, f.help);
+            return sub->add_option(f.name, *target, f.help + (f.file.empty() ? "" : " (several cases: DIR/ or a pattern with {})"));
         },
         f.target);
     added[f.name] = opt;
@@ -79,20 +54,36 @@ void addKindFlags(CLI::App* sub, const std::vector<problems::Flag>& flags) {
     if (!f.needs.empty() && added.count(f.needs)) added[f.name]->needs(added[f.needs]);
 }
 
-// `solve` passes every kind's on/off flags through (--dynamics, --simulate, ...).
+// `solve` passes every kind's options through: flags (--dynamics, --simulate) and values (--plot DIR/,
+// --csv DIR/, --plot-scheme S), each set in every kind that has it.
 void addBatchFlags(CLI::App* sub) {
-  std::map<std::string, std::pair<std::string, std::vector<bool*>>> byName;
+  struct Shared {
+    std::string help, kinds, needs;
+    std::vector<bool*> flags;
+    std::vector<std::string*> values;
+  };
+  std::map<std::string, Shared> byName;
   for (problems::Kind* k : problems::kinds())
-    for (const auto& f : k->flags())
-      if (auto* b = std::get_if<bool*>(&f.target); b && f.name != "--steps") {
-        auto& [help, targets] = byName[f.name];
-        if (help.empty()) help = k->name() + " cases: " + f.help;
-        targets.push_back(*b);
-      }
-  for (auto& [name, entry] : byName) {
-    std::vector<bool*> targets = entry.second;
-    sub->add_flag_callback(name, [targets] { for (bool* t : targets) *t = true; }, entry.first);
+    for (const auto& f : k->flags()) {
+      if (f.name == "--steps") continue;
+      Shared& s = byName[f.name];
+      if (s.help.empty()) s.help = f.help + (f.file.empty() ? "" : " (several cases: DIR/ or a pattern with {})");
+      s.kinds += (s.kinds.empty() ? "" : ", ") + k->name();
+      s.needs = f.needs;
+      if (auto* b = std::get_if<bool*>(&f.target)) s.flags.push_back(*b);
+      if (auto* v = std::get_if<std::string*>(&f.target)) s.values.push_back(*v);
+    }
+  std::map<std::string, CLI::Option*> added;
+  for (auto& [name, s] : byName) {
+    const std::string help = s.kinds + " cases: " + s.help;
+    if (!s.flags.empty())
+      added[name] = sub->add_flag_callback(name, [t = s.flags] { for (bool* b : t) *b = true; }, help);
+    else
+      added[name] = sub->add_option_function<std::string>(
+          name, [t = s.values](const std::string& v) { for (std::string* x : t) *x = v; }, help);
   }
+  for (auto& [name, s] : byName)
+    if (!s.needs.empty() && added.count(s.needs)) added[name]->needs(added[s.needs]);
 }
 
 }  // namespace
@@ -112,9 +103,13 @@ int main(int argc, char** argv) {
   Output out;
   std::string notation = "exam";
   auto addCommon = [&](CLI::App* sub) {
-    sub->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
+    sub->add_option("cases", files, "case files (JSON: one case or an array of cases; - reads standard input)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
     sub->add_flag("--latex", out.latex, "LaTeX output, ready to paste into a report");
+    sub->add_flag("--jsonl", out.jsonl, "JSON Lines: one compact object per case, printed as it is solved");
+    sub->add_option("--jobs", out.jobs, "solve in N worker processes (output order kept)")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
         ->check(CLI::Range(0, 17))
         ->capture_default_str();
@@ -129,7 +124,7 @@ int main(int argc, char** argv) {
     addCommon(sub);
     addKindFlags(sub, k->flags());
   }
-  CLI::App* solve = app.add_subcommand("solve", "solve case files of any problem kind (batch)");
+  CLI::App* solve = app.add_subcommand("solve", "solve cases of any problem kind: files, directories (every *.json under them, sorted), - (batch)");
   addCommon(solve);
   solve->add_flag("--steps", common.steps, "show the derivation, step by step");
   addBatchFlags(solve);
@@ -146,8 +141,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return static_cast<int>(ExitCode::BadCommandLine);
   }
-  if (out.json && out.latex) {
-    std::cerr << "robosolve: choose one of --json and --latex\n";
+  if (out.json + out.latex + out.jsonl > 1) {
+    std::cerr << "robosolve: choose one of --json, --jsonl and --latex\n";
     return static_cast<int>(ExitCode::BadCommandLine);
   }
   out.print.fullNotation = notation == "full";

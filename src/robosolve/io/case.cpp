@@ -348,10 +348,14 @@ CaseFile loadCaseFile(const std::string& path) {
   if (!in) throw InputError("", "cannot open the file");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parseCaseFile(path, ss.str());
+}
+
+CaseFile parseCaseFile(const std::string& path, const std::string& text) {
   CaseFile f{path, {}};
   try {
     DuplicateKeyGuard guard;
-    f.json = json::parse(ss.str(), std::ref(guard));
+    f.json = json::parse(text, std::ref(guard));
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
     std::string msg = e.what();
     for (const char* k : {"parse error", "number overflow"})

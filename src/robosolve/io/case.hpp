@@ -93,6 +93,8 @@ struct CaseFile {
   nlohmann::json json;
 };
 CaseFile loadCaseFile(const std::string& path);
+/// The same from text already read (standard input): `path` is the name errors give.
+CaseFile parseCaseFile(const std::string& path, const std::string& text);
 std::vector<Node> casesOf(const CaseFile& file);
 
 }  // namespace robosolve::io

@@ -28,15 +28,27 @@ struct Solution {
 /// Options every kind has (its own options struct has a `steps` field too, set from here).
 struct CommonOptions {
   bool steps = false;  // the derivation, step by step
+  std::string caseName;  // names this case's output files (outputPath): "ex1-inertia", "arr-2" ("" = "case")
 };
 
 /// A command-line flag of a kind, as data: `target` is a field of the kind's own options struct.
 struct Flag {
+  Flag(std::string name, std::string help, std::variant<bool*, std::string*> target, std::string needs = "",
+       std::string file = "")
+      : name(std::move(name)), help(std::move(help)), target(target), needs(std::move(needs)), file(std::move(file)) {}
   std::string name;  // "--plot"
   std::string help;
   std::variant<bool*, std::string*> target;
   std::string needs;  // another flag of the same kind this one needs ("--plot"), or ""
+  std::string file;   // the extension of the file this option names (".svg", ".csv"), "" if none: see outputPath
 };
+
+/// The file a file option (`--plot VALUE`) names for the case `caseName`: a VALUE with "{}" gets the name
+/// in its place (`out/{}-arm.svg`); a directory (`out/`, or an existing one) gets `<name><extension>` in
+/// it; any other VALUE is the file itself.
+std::string outputPath(const std::string& value, const std::string& caseName, const std::string& extension);
+/// Whether VALUE names one file per case (a "{}" pattern or a directory) rather than one file.
+bool namesFilePerCase(const std::string& value);
 
 class Kind {
  public:
@@ -67,6 +79,9 @@ class KindOf final : public Kind {
   Solution solve(const io::Node& root, const CommonOptions& common) const override {
     Options o = options_;
     o.steps = o.steps || common.steps;
+    for (const Flag& f : flags_(o))  // the same flags bound to this case's copy: per-case file names
+      if (auto* s = std::get_if<std::string*>(&f.target); s && !f.file.empty() && !(*s)->empty())
+        **s = outputPath(**s, common.caseName, f.file);
     return solve_(read_(root), o);
   }
   Options& options() { return options_; }

@@ -174,7 +174,7 @@ problems::OutputFile drawPlot(const Solved& s, const std::string& path) {
 
 std::vector<problems::Flag> accelerationFlags(AccelerationOptions& o) {
   return {{"--steps", "show J, h = Jdot qdot and the SNS iterations of every request", &o.steps, ""},
-          {"--plot", "draw the robot at q with the task accelerations into this SVG file", &o.plot, ""}};
+          {"--plot", "draw the robot at q with the task accelerations into this SVG file", &o.plot, "", ".svg"}};
 }
 
 }  // namespace

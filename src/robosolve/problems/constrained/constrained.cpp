@@ -644,8 +644,8 @@ namespace {
 std::vector<problems::Flag> constrainedFlags(ConstrainedOptions& o) {
   return {{"--steps", "show the derivation in the exam's order", &o.steps, ""},
           {"--simulate", "simulate the closed loop along the trajectory (duration one period, dt 1e-3 by default)", &o.simulate, ""},
-          {"--plot", "the robot with the guide and the path, p_d(t), vdot_d(t), lambda(t), tau(t) into this SVG file", &o.plot, ""},
-          {"--csv", "the simulated t, q, qdot, qdd, tau, lambda, y_d, y into this CSV file", &o.csv, ""}};
+          {"--plot", "the robot with the guide and the path, p_d(t), vdot_d(t), lambda(t), tau(t) into this SVG file", &o.plot, "", ".svg"},
+          {"--csv", "the simulated t, q, qdot, qdd, tau, lambda, y_d, y into this CSV file", &o.csv, "", ".csv"}};
 }
 
 }  // namespace

@@ -168,7 +168,7 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
 std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
   return {{"--steps", "show the derivation, link by link", &o.steps, ""},
           {"--dynamics", "also c(q, qdot), S(q, qdot) and g(q)", &o.dynamics, ""},
-          {"--plot", "draw the robot at q into this SVG file", &o.plot, ""}};
+          {"--plot", "draw the robot at q into this SVG file", &o.plot, "", ".svg"}};
 }
 
 }  // namespace

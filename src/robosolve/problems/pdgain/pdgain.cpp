@@ -701,8 +701,8 @@ namespace {
 
 std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
   return {{"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
-          {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, ""},
-          {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, ""}};
+          {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, "", ".svg"},
+          {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, "", ".csv"}};
 }
 
 }  // namespace

@@ -754,7 +754,7 @@ problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
 
 std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
   return {{"--steps", "show the derivation, level by level", &o.steps, ""},
-          {"--plot", "draw the robot at q with the task velocities into this SVG file", &o.plot, ""},
+          {"--plot", "draw the robot at q with the task velocities into this SVG file", &o.plot, "", ".svg"},
           {"--plot-scheme", "with --plot: also draw the velocities that this scheme yields", &o.plotScheme, "--plot"},
           {"--plot-request", "with --plot: draw this redundancy request (default: the first)", &o.plotRequest, "--plot"}};
 }

@@ -467,8 +467,8 @@ problems::Solution solveTrajectory(const TrajectoryCase& c, const TrajectoryOpti
 namespace {
 std::vector<problems::Flag> trajectoryFlags(TrajectoryOptions& o) {
   return {{"--steps", "show q', q'' per segment and the closed-form scaling check", &o.steps, ""},
-          {"--plot", "draw q(t), qdot(t), tau(t) with the bounds (original and scaled) into this SVG file", &o.plot, ""},
-          {"--csv", "write t, q, qdot, qddot, tau (original and scaled) into this CSV file", &o.csv, ""}};
+          {"--plot", "draw q(t), qdot(t), tau(t) with the bounds (original and scaled) into this SVG file", &o.plot, "", ".svg"},
+          {"--csv", "write t, q, qdot, qddot, tau (original and scaled) into this CSV file", &o.csv, "", ".csv"}};
 }
 }  // namespace
 

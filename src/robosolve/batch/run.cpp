@@ -1,0 +1,79 @@
+#include "robosolve/batch/run.hpp"
+
+#include <map>
+
+#include <unistd.h>
+
+#include "robosolve/batch/printer.hpp"
+#include "robosolve/batch/workers.hpp"
+#include "robosolve/problems/registry.hpp"
+
+namespace robosolve::batch {
+
+std::vector<std::pair<std::string, std::string>> fileOptionsSet(const std::string& kind) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (problems::Kind* k : problems::kinds()) {
+    if (!kind.empty() && k->name() != kind) continue;
+    for (const problems::Flag& f : k->flags())
+      if (auto* s = std::get_if<std::string*>(&f.target); s && !f.file.empty() && !(*s)->empty())
+        if (std::find(out.begin(), out.end(), std::make_pair(f.name, **s)) == out.end()) out.emplace_back(f.name, **s);
+  }
+  return out;
+}
+
+void checkFileOptions(const Batch& b, const std::vector<std::pair<std::string, std::string>>& fileOptions) {
+  bool perCase = false;
+  for (const auto& [name, value] : fileOptions) {
+    perCase = perCase || problems::namesFilePerCase(value);
+    if (!problems::namesFilePerCase(value) && b.items.size() > 1)
+      throw CommandLineError(name + " " + value + " names one file, but there are " + std::to_string(b.items.size()) +
+                             " cases: give a directory (" + name + " out/) or a pattern with {} for the case name");
+  }
+  if (!perCase) return;
+  std::map<std::string, std::string> seen;  // case name -> source
+  for (const CaseItem& it : b.items) {
+    if (!it.root) continue;
+    auto [at, fresh] = seen.emplace(it.name, it.source);
+    if (!fresh)
+      throw CommandLineError("the cases " + at->second + " and " + it.source + " would write the same output files (" +
+                             it.name + "): use a {} pattern in separate runs, or rename one");
+  }
+}
+
+int run(const std::vector<std::string>& paths, const RunOptions& options) {
+  const Batch b = loadBatch(expandPaths(paths, options.directories));
+  try {
+    checkFileOptions(b, options.fileOptions);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "robosolve: %s\n", e.what());
+    return static_cast<int>(e.exitCode());
+  }
+  const size_t n = b.items.size();
+  const Format format = options.settings.format;
+  PrinterSetup setup;
+  setup.cases = n;
+  setup.format = format;
+  setup.singleObject = b.singleObject;
+  setup.progress = n > 50 && ::isatty(STDERR_FILENO);
+  setup.summary = format == Format::Jsonl || setup.progress;
+  Printer printer(setup);
+  auto solve = [&](size_t k) { return solveItem(b.items[k], options.settings); };
+  const int jobs = static_cast<int>(std::min<size_t>(static_cast<size_t>(std::max(options.jobs, 1)), n));
+  if (jobs <= 1) {
+    for (size_t k = 0; k < n; ++k) printer.deliver(k, solve(k));
+  } else {
+    CaseWork work;
+    work.solve = solve;
+    work.fail = [&](size_t k, const Failure& f) {
+      CaseItem failed = b.items[k];
+      failed.root.reset();
+      failed.failure = f;
+      return solveItem(failed, options.settings);
+    };
+    work.deliver = [&](size_t k, Outcome o) { printer.deliver(k, std::move(o)); };
+    solveInWorkers(n, jobs, work);
+  }
+  return printer.finish();
+}
+
+}  // namespace robosolve::batch

@@ -1,0 +1,31 @@
+#pragma once
+// A whole solving command: load the paths, check the output file options, solve every case (in this
+// process, or in worker processes with jobs > 1), print in input order. The CLI's one library call.
+#include <string>
+#include <vector>
+
+#include "robosolve/batch/outcome.hpp"
+
+namespace robosolve::batch {
+
+struct RunOptions {
+  Settings settings;
+  bool directories = false;  // a directory names every *.json under it (`solve`)
+  int jobs = 1;              // worker processes (1: solve here)
+  /// The kinds' file options as given ("--plot" -> "out/"), to check before solving: a single file
+  /// name is refused when the batch has several cases.
+  std::vector<std::pair<std::string, std::string>> fileOptions;
+};
+
+/// Runs the command; returns the exit status (0, 1 when any case failed, 2 for a bad command line such
+/// as `--plot arm.svg` with several cases). Prints to stdout and stderr.
+int run(const std::vector<std::string>& paths, const RunOptions& options);
+
+/// The file options that are set among the kinds' flags (all kinds, or only `kind`): name and value.
+std::vector<std::pair<std::string, std::string>> fileOptionsSet(const std::string& kind);
+
+/// Refuses (CommandLineError) a single-file option when the batch has several cases, and per-case names
+/// that two cases share (`a/x.json` and `b/x.json` would both write `out/x.svg`).
+void checkFileOptions(const Batch& b, const std::vector<std::pair<std::string, std::string>>& fileOptions);
+
+}  // namespace robosolve::batch
