@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "robosolve/batch/inputs.hpp"
 #include "robosolve/problems/kind.hpp"
 
