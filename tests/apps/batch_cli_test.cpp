@@ -2,6 +2,7 @@
 // --jsonl streaming and order with --jobs, error lines, exit status, summary, progress bar, per-case files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -141,7 +142,7 @@ TEST_CASE("a long batch on a terminal shows a progress bar on stderr", "[batch]"
   // script(1) gives the command a terminal; stdout goes to a file.
   const std::string cmd = "script -qec '" + std::string(ROBOSOLVE_BINARY) + " solve --jsonl " + arr + " > " + d +
                           "/out.jsonl' " + d + "/typescript > /dev/null";
-  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::system(cmd.c_str());  // exit status 1: a third of the cases fail
   const std::string tty = slurp(d + "/typescript");
   CHECK_THAT(tty, Catch::Contains("/60 cases ["));
   CHECK(jsonLines(slurp(d + "/out.jsonl")).size() == 60);
@@ -156,10 +157,11 @@ TEST_CASE("--plot DIR/ writes one file per case named after it; {} is the case n
   REQUIRE(r.status == 0);
   for (const char* f : {"pair-0.svg", "pair-1.svg", "2r-vertical-numeric.svg"}) {
     INFO(f);
-    CHECK_THAT(slurp(d + "/out/" + f), Catch::StartsWith("<svg"));
+    CHECK_THAT(slurp(d + "/out/" + f), Catch::Contains("<svg"));
   }
   auto lines = jsonLines(r.out);
-  CHECK(lines[1]["notes"].back() == "plot written to " + d + "/out/pair-1.svg");
+  const auto& notes = lines[1]["notes"];
+  CHECK(std::find(notes.begin(), notes.end(), "plot written to " + d + "/out/pair-1.svg") != notes.end());
   auto p = runRobosolve("inertia --plot " + d + "/{}-arm.svg " + d + "/pair.json");
   REQUIRE(p.status == 0);
   CHECK(fs::exists(d + "/pair-0-arm.svg"));

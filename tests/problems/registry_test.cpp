@@ -86,7 +86,7 @@ TEST_CASE("solveCase sees each case of a file from its own root and puts the ind
 TEST_CASE("a --plot error of a case in an array keeps the case's index", "[registry][cli]") {
   std::string path = testing::tempCase("arr_plot", R"([{"problem": "inertia", "q": [0], "robot": {"joints": [{"l": 1, "m": 1}]}},
     {"problem": "inertia", "q": [0], "robot": {"joints": [{"l": "l1", "m": 1}]}}])");
-  auto r = testing::runRobosolve("inertia --plot /tmp/robosolve_arr_plot.svg " + path);
+  auto r = testing::runRobosolve("inertia --plot /tmp/robosolve_arr_plot_{}.svg " + path);
   CHECK(r.status == 1);
   CHECK(r.err == path + ": [1].robot: --plot: every length, offset and mass needs a value to draw the robot (missing: l1)\n");
 }
