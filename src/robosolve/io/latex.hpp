@@ -14,6 +14,12 @@ namespace robosolve::io {
 /// A complete document (article, amsmath) of the reports' LaTeX, titled with the case name when there is one.
 std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptions& opt);
 
+/// The pieces of such a document, for output that streams case by case: the preamble (with a title
+/// unless `title` is empty), one starred section per case, the end.
+std::string latexDocumentBegin(std::string title);
+std::string latexDocumentSection(const Report& r, const PrintOptions& opt);
+std::string latexDocumentEnd();
+
 /// Text-mode LaTeX of a mixed note: words as text, formulas in $...$.
 std::string latexProse(const std::string& ascii);
 

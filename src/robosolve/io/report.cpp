@@ -537,16 +537,27 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   return out;
 }
 
-std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptions& opt) {
-  std::string title = reports.size() == 1 ? (reports[0].name.empty() ? reports[0].source : reports[0].name) : "robosolve";
+std::string latexDocumentBegin(std::string title) {
+  std::string out = "\\documentclass{article}\n\\usepackage{amsmath}\n";
+  if (title.empty()) return out + "\\begin{document}\n\n";
   std::replace(title.begin(), title.end(), '\n', ' ');
-  std::string out = "\\documentclass{article}\n\\usepackage{amsmath}\n\\title{" + latexProse(title) +
-                    "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
-  for (const auto& r : reports) {
-    if (reports.size() > 1) out += "\\section*{\\raggedright " + latexProse(r.name.empty() ? r.source : r.name) + "}\n";
-    out += toLatex(r, opt) + "\n";
+  return out + "\\title{" + latexProse(title) + "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
+}
+
+std::string latexDocumentSection(const Report& r, const PrintOptions& opt) {
+  return "\\section*{\\raggedright " + latexProse(r.name.empty() ? r.source : r.name) + "}\n" + toLatex(r, opt) + "\n";
+}
+
+std::string latexDocumentEnd() { return "\\end{document}\n"; }
+
+std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptions& opt) {
+  if (reports.size() != 1) {
+    std::string out = latexDocumentBegin("robosolve");
+    for (const auto& r : reports) out += latexDocumentSection(r, opt);
+    return out + latexDocumentEnd();
   }
-  return out + "\\end{document}\n";
+  const Report& r = reports[0];
+  return latexDocumentBegin(r.name.empty() ? r.source : r.name) + toLatex(r, opt) + "\n" + latexDocumentEnd();
 }
 
 }  // namespace robosolve::io

@@ -896,8 +896,8 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
 std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
   return {{"--steps", "show the derivation: U_i, U, g, g(qd), dg/dq, the argument for alpha, the gain conditions", &o.steps, ""},
           {"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
-          {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, ""},
-          {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, ""}};
+          {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, "", ".svg"},
+          {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, "", ".csv"}};
 }
 
 }  // namespace
