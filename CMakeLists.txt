@@ -13,6 +13,7 @@ option(ROBOSOLVE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ROBOSOLVE_STATIC_CAS "Link GiNaC/CLN/GMP statically (halves process start-up)" ON)
 option(ROBOSOLVE_STATIC_EXE "Link the robosolve executable fully statically (no dynamic symbol lookup at start-up)" ON)
 option(ROBOSOLVE_WERROR "Treat compiler warnings as errors (CI turns it on)" OFF)
+option(ROBOSOLVE_FUZZ "Build the libFuzzer target case_fuzzer (fuzz/; clang only; see scripts/fuzz.sh)" OFF)
 set(ROBOSOLVE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (implies shared linking)")
 
 # Warnings (and, with ROBOSOLVE_WERROR, errors) on every target of the project: library, CLI, tests, benchmarks.
@@ -66,6 +67,16 @@ if(ROBOSOLVE_STATIC_EXE AND ROBOSOLVE_STATIC_CAS AND GINAC_STATIC)
   target_link_options(robosolve PRIVATE -static)
 elseif(ROBOSOLVE_STATIC_EXE)
   message(STATUS "robosolve: no static GiNaC archive: the executable is linked with shared libraries")
+endif()
+
+# The fuzzer: the library instrumented for libFuzzer's coverage and with ASan+UBSan (any UB aborts).
+if(ROBOSOLVE_FUZZ)
+  set(ROBOSOLVE_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(robosolve_lib PRIVATE -fsanitize=fuzzer-no-link ${ROBOSOLVE_FUZZ_FLAGS})
+  add_executable(case_fuzzer ${PROJECT_SOURCE_DIR}/fuzz/case_fuzzer.cpp)
+  target_compile_options(case_fuzzer PRIVATE -fsanitize=fuzzer ${ROBOSOLVE_FUZZ_FLAGS})
+  target_link_options(case_fuzzer PRIVATE -fsanitize=fuzzer ${ROBOSOLVE_FUZZ_FLAGS})
+  target_link_libraries(case_fuzzer PRIVATE robosolve_lib robosolve_warnings)
 endif()
 
 if(ROBOSOLVE_BUILD_TESTS)

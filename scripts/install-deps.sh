@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs robosolve's build and test dependencies from Debian packages, skipping what is present.
+# Installs robosolve's build and test dependencies from Debian packages, skipping what is present;
+# arguments are extra packages to install the same way.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libginac-dev libcli11-dev libfmt-dev nlohmann-json3-dev
       catch2 libboost-dev libbenchmark-dev)
+pkgs+=("$@")  # extra packages a script needs (scripts/fuzz.sh: clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -12,16 +12,19 @@ enum class ExitCode : int { Solved = 0, BadInput = 1, Unsolvable = 1, BadCommand
 
 /// Every error robosolve reports. `where()` is the JSON path of the offending field relative to the
 /// case (`robot.joints[2].m`), empty for the whole case or file; `message()` says what is wrong.
-/// what() is "where: message" (one line: control characters escaped).
+/// what() is "where: message" (one line: control characters escaped), followed by the `excerpt` lines when
+/// there are some (an expression and a caret under the offending character: "  2*μ\n    ^").
 class Error : public std::runtime_error {
  public:
-  Error(ExitCode code, std::string where, const std::string& message)
-      : std::runtime_error(message), code_(code), where_(std::move(where)), message_(core::oneLine(message)) {
+  Error(ExitCode code, std::string where, const std::string& message, std::string excerpt = "")
+      : std::runtime_error(message), code_(code), where_(std::move(where)), message_(core::oneLine(message)),
+        excerpt_(std::move(excerpt)) {
     compose();
   }
   ExitCode exitCode() const { return code_; }
   const std::string& where() const { return where_; }
   const std::string& message() const { return message_; }
+  const std::string& excerpt() const { return excerpt_; }
   const char* what() const noexcept override { return what_.c_str(); }
   /// Places the path under a case's root inside its file ("[1]" + "robot" -> "[1].robot").
   void within(const std::string& root) {
@@ -31,15 +34,19 @@ class Error : public std::runtime_error {
   }
 
  private:
-  void compose() { what_ = core::oneLine(where_).empty() ? message_ : core::oneLine(where_) + ": " + message_; }
+  void compose() {
+    what_ = core::oneLine(where_).empty() ? message_ : core::oneLine(where_) + ": " + message_;
+    if (!excerpt_.empty()) what_ += "\n" + excerpt_;
+  }
   ExitCode code_;
-  std::string where_, message_, what_;
+  std::string where_, message_, excerpt_, what_;
 };
 
 /// A case file is malformed: unknown field, wrong type, unparsable expression, missing value.
 class InputError : public Error {
  public:
-  InputError(std::string where, const std::string& what) : Error(ExitCode::BadInput, std::move(where), what) {}
+  InputError(std::string where, const std::string& what, std::string excerpt = "")
+      : Error(ExitCode::BadInput, std::move(where), what, std::move(excerpt)) {}
 };
 
 /// The case is well formed but has no answer (singular constraint, no global bound, ...).

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::core {
 namespace {
@@ -46,10 +47,16 @@ const symbol& indexed(const char* stem, const char* texPattern, int i) {
 
 // Rewrites decimal literals as exact fractions ("0.95" -> "(95/100)") and collects the identifiers
 // that are not followed by '(' (those are symbols or constants, the rest are function names).
-std::string rewriteLiterals(const std::string& text, std::vector<std::string>& names) {
+// `origin`, when given, receives for each output byte the text byte it comes from (error columns).
+std::string rewriteLiterals(const std::string& text, std::vector<std::string>& names,
+                            std::vector<size_t>* origin = nullptr) {
   std::string out;
   out.reserve(text.size() + 16);
+  const auto from = [&](size_t i) {
+    if (origin) origin->resize(out.size(), i);
+  };
   for (size_t i = 0; i < text.size();) {
+    const size_t start = i;
     char c = text[i];
     if (isIdentifierStart(c)) {
       size_t j = i;
@@ -100,6 +107,7 @@ std::string rewriteLiterals(const std::string& text, std::vector<std::string>& n
       out += c;
       ++i;
     }
+    from(start);
   }
   return out;
 }
@@ -157,6 +165,7 @@ void checkShape(const std::string& text, const std::string& where) {
     size_t j = i + 1;
     while (j < text.size() && text[j] == ' ') ++j;
     std::string expo;
+    const size_t expoStart = j;
     if (j < text.size() && text[j] == '(') {
       int d = 0;
       size_t k = j;
@@ -165,7 +174,10 @@ void checkShape(const std::string& text, const std::string& where) {
         if (text[k] == ')' && --d == 0) break;
       }
       expo = text.substr(j, k - j + 1);
-      if (expo.find('^') != std::string::npos) throw InputError(where, "a power of a power is not supported: " + text);
+      if (auto p = expo.find('^'); p != std::string::npos)
+        throw InputError(where, fmt::format("a power of a power is not supported: {} (column {})", text,
+                                            columnOf(text, expoStart + p)),
+                         caretExcerpt(text, expoStart + p));
     } else {
       // a sign only leads the exponent (x^-2); in t^3-8125*t the minus starts the next term
       while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '.' ||
@@ -176,18 +188,103 @@ void checkShape(const std::string& text, const std::string& where) {
       size_t e = k;
       while (e < expo.size() && std::isdigit(static_cast<unsigned char>(expo[e]))) ++e;
       if (e > k && (e - k > 2 || std::stoi(expo.substr(k, e - k)) > 64))
-        throw InputError(where, "exponents larger than 64 are not supported: " + text);
+        throw InputError(where, fmt::format("exponents larger than 64 are not supported: {} (column {})", text,
+                                            columnOf(text, expoStart + k)),
+                         caretExcerpt(text, expoStart + k));
       k = e > k ? e : k + 1;
     }
   }
 }
 
+namespace {
+
+// GiNaC's parse_error says "GiNaC: parse error at line 0, column 0: unexpected token, got: "*"\n[...]":
+// the position is always 0, the token a single byte. What the parser expected, and the token it got.
+struct ParseFailure {
+  std::string expected;  // "unexpected token", "expected ')'", "no function "foo" with 1 arguments"
+  std::string token;     // the token's text; empty at the end of the expression
+  bool atEnd = false;
+};
+
+ParseFailure splitParseError(const std::string& what) {
+  std::string msg = what.substr(0, what.find('\n'));
+  if (auto p = msg.find("column "); p != std::string::npos)
+    if (auto colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
+  ParseFailure f;
+  const auto got = msg.rfind(", got: ");
+  if (got == std::string::npos) {
+    f.expected = msg;
+    return f;
+  }
+  f.expected = msg.substr(0, got);
+  std::string tok = msg.substr(got + 7);
+  if (tok == "EOF") {
+    f.atEnd = true;
+  } else if (tok.size() >= 2 && tok.front() == '"' && tok.back() == '"') {
+    f.token = tok.substr(1, tok.size() - 2);
+  } else {
+    f.token = tok;
+  }
+  return f;
+}
+
+// The text byte of a syntax error. The parser read the bad token and one character after it (the text
+// is parsed with a trailing space, so there always is one): it ends one byte before `consumed`.
+size_t syntaxErrorByte(const std::string& text, const std::string& rewritten, const std::vector<size_t>& origin,
+                       const ParseFailure& f, long long consumed) {
+  if (f.atEnd || consumed < 0) return text.size();
+  const auto endRw = static_cast<size_t>(consumed) - 1;
+  const size_t len = std::max<size_t>(f.token.size(), 1);
+  size_t startRw = endRw >= len ? endRw - len : 0;
+  if (!f.token.empty() && rewritten.compare(startRw, f.token.size(), f.token) != 0) {
+    const auto p = rewritten.rfind(f.token, endRw);  // the token where it is, if the arithmetic is off
+    startRw = p == std::string::npos ? startRw : p;
+  }
+  if (startRw >= origin.size()) return text.size();
+  size_t at = origin[startRw];
+  while (at > 0 && at < text.size() && (static_cast<unsigned char>(text[at]) >> 6) == 0x2) --at;  // UTF-8 start
+  return at;
+}
+
+// "'μ'" (the whole UTF-8 character at `at`), "'*'", or "the end of the expression".
+std::string characterAt(const std::string& text, size_t at) {
+  if (at >= text.size()) return "the end of the expression";
+  const size_t len = std::max<size_t>(utf8Length(text, at), 1);
+  return "'" + oneLine(text.substr(at, len)) + "'";
+}
+
+[[noreturn]] void throwSyntaxError(const std::string& text, const std::string& where, const std::string& rewritten,
+                                   const std::vector<size_t>& origin, const std::string& what, long long consumed) {
+  const ParseFailure f = splitParseError(what);
+  size_t at;
+  std::string problem;
+  if (f.expected.rfind("no function", 0) == 0) {  // no function "foo" with 2 arguments: at its name
+    const auto q1 = f.expected.find('"'), q2 = f.expected.rfind('"');
+    const std::string name = q2 > q1 + 1 ? f.expected.substr(q1 + 1, q2 - q1 - 1) : "";
+    const auto p = name.empty() ? std::string::npos : text.find(name);
+    at = p == std::string::npos ? 0 : p;
+    problem = "unknown function " + f.expected.substr(std::string("no function ").size());
+  } else {
+    at = syntaxErrorByte(text, rewritten, origin, f, consumed);
+    std::string expected = f.expected == "unexpected token" ? "" : f.expected;
+    if (auto p = expected.find("EOF"); p != std::string::npos) expected.replace(p, 3, "the end");
+    problem = "unexpected " + characterAt(text, at);
+    if (!expected.empty()) problem = expected + ", got " + characterAt(text, at);
+  }
+  throw InputError(where,
+                   fmt::format("cannot parse expression '{}': {} at column {}", text, problem, columnOf(text, at)),
+                   caretExcerpt(text, at));
+}
+
+}  // namespace
+
 ex parseExpression(const std::string& text, const std::string& where) {
   checkShape(text, where);
   std::vector<std::string> names;
+  std::vector<size_t> origin;
   std::string rewritten;
   try {
-    rewritten = rewriteLiterals(text, names);
+    rewritten = rewriteLiterals(text, names, &origin);
   } catch (const std::range_error& e) {
     throw InputError(where, e.what());
   }
@@ -201,18 +298,75 @@ ex parseExpression(const std::string& text, const std::string& where) {
       table[name] = sym(name);
   }
   GiNaC::parser reader(table, /*strict=*/true);
+  std::istringstream in(rewritten + " ");  // the space: the parser's look-ahead after the last token
   try {
-    ex e = reader(rewritten);
+    ex e = reader(in);
     if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
     if (GiNaC::has(e, GiNaC::I)) throw InputError(where, fmt::format("'{}' is not a real expression", text));
     return e;
   } catch (const InputError&) {
     throw;
-  } catch (const std::exception& err) {
+  } catch (const GiNaC::parse_error& err) {
+    in.clear();
+    throwSyntaxError(text, where, rewritten, origin, err.what(), static_cast<long long>(in.tellg()));
+  } catch (const std::exception& err) {  // the parser evaluates as it reads: 1/0 fails here
     std::string msg = err.what();
     if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    if (msg.find("division by zero") != std::string::npos) {
+      in.clear();
+      const long long consumed = static_cast<long long>(in.tellg());
+      size_t at = consumed > 0 && static_cast<size_t>(consumed) - 1 < origin.size()
+                      ? origin[static_cast<size_t>(consumed) - 1] : text.size();
+      if (auto slash = text.rfind('/', at); slash != std::string::npos) at = slash;
+      throw InputError(where, fmt::format("cannot evaluate expression '{}': division by zero at column {}", text,
+                                          columnOf(text, at)),
+                       caretExcerpt(text, at));
+    }
     throw InputError(where, fmt::format("cannot parse expression '{}': {}", text, msg));
   }
+}
+
+std::size_t columnOf(const std::string& text, std::size_t at) {
+  std::size_t column = 1;
+  for (std::size_t i = 0; i < std::min(at, text.size()); ++column) i += std::max<std::size_t>(utf8Length(text, i), 1);
+  return column;
+}
+
+std::string caretExcerpt(const std::string& text, std::size_t at) {
+  // A window of about 60 characters around `at` in a long expression.
+  at = std::min(at, text.size());
+  std::size_t begin = 0, end = text.size();
+  if (text.size() > 100) {
+    begin = at > 50 ? at - 50 : 0;
+    end = std::min(text.size(), at + 50);
+    while (begin > 0 && (static_cast<unsigned char>(text[begin]) >> 6) == 0x2) --begin;
+    while (end < text.size() && (static_cast<unsigned char>(text[end]) >> 6) == 0x2) ++end;
+  }
+  const std::string before = (begin > 0 ? "..." : "") + oneLine(text.substr(begin, at - begin));
+  const std::string shown = before + oneLine(text.substr(at, end - at)) + (end < text.size() ? "..." : "");
+  return "  " + shown + "\n  " + std::string(columnOf(before, before.size()) - 1, ' ') + "^";
+}
+
+std::string numberProblem(const ex& e) {
+  if (!freeSymbols(e).empty()) return "";
+  ex v;
+  try {
+    v = e.evalf();
+  } catch (const std::exception& err) {
+    std::string msg = err.what();
+    return "it cannot be evaluated (" + msg.substr(0, msg.find('\n')) + ")";
+  }
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) return "";
+  const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
+  if (!n.is_real()) {
+    const double re = GiNaC::real(n).to_double(), im = GiNaC::imag(n).to_double();
+    return fmt::format("it is the complex number {:.6g}{:+.6g}*I, not a real number", re, im);
+  }
+  if (!std::isfinite(n.to_double())) {
+    const double digits = GiNaC::ex_to<GiNaC::numeric>(GiNaC::log(GiNaC::abs(n)).evalf()).to_double() / std::log(10.0);
+    return fmt::format("it is too large for floating point (about 1e{:.0f})", std::floor(digits));
+  }
+  return "";
 }
 
 ex exactNumber(long long value) { return GiNaC::numeric(static_cast<long>(value)); }

@@ -52,8 +52,19 @@ struct Values {
 /// expressions; `where` is the JSON path of the values object. A cycle is an InputError naming it.
 Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where);
 
-/// True when e evaluates to a real number; then `out` holds it.
+/// True when e evaluates to a real finite number; then `out` holds it.
 bool toDouble(const ex& e, double& out);
+
+/// Why e, an expression without symbols, is no real finite number: "it is the complex number 1.5708-1.317*I",
+/// "it is too large for floating point (about 1.97e434)"; "" when it is one (or is not a plain number).
+std::string numberProblem(const ex& e);
+
+/// The lines under an error about `text` at byte `at`: the text indented by two spaces (control
+/// characters escaped) and a caret under the character that starts at `at` (the end of the text when
+/// `at` is past it). "  2*μ\n    ^".
+std::string caretExcerpt(const std::string& text, std::size_t at);
+/// The 1-based column of byte `at` in `text`, counting UTF-8 characters.
+std::size_t columnOf(const std::string& text, std::size_t at);
 
 /// e in GiNaC's default notation.
 std::string toString(const ex& e);

@@ -32,8 +32,14 @@ Pinv filteredInverse(const Eigen::MatrixXd& A, double lambda, double absTol) {
   while (r < k && out.singularValues(r) > absTol) ++r;  // singular values are sorted, descending
   out.rank = static_cast<int>(r);
   if (r == 0) return out;
-  const Eigen::ArrayXd s = out.singularValues.head(r).array();
-  const Eigen::VectorXd f = (s / (s.square() + lambda * lambda)).matrix();
+  // sigma / (sigma^2 + lambda^2) without forming sigma^2 (it overflows for sigma > 1e154, giving 0):
+  // 1 / (sigma (1 + (lambda/sigma)^2)) for sigma >= lambda, sigma/lambda^2 / (1 + (sigma/lambda)^2) below.
+  Eigen::VectorXd f(r);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const double s = out.singularValues(i);
+    f(i) = s >= lambda ? 1.0 / (s * (1.0 + (lambda / s) * (lambda / s)))
+                       : (s / lambda) / (lambda * (1.0 + (s / lambda) * (s / lambda)));
+  }
   out.pinv.noalias() = svd.matrixV().leftCols(r) * f.asDiagonal() * svd.matrixU().leftCols(r).transpose();
   return out;
 }
@@ -62,10 +68,15 @@ Eigen::MatrixXd dampedPseudoInverse(const Eigen::MatrixXd& A, double lambda) {
     throw std::invalid_argument("damping factor must be a finite non-negative number, got " +
                                 std::to_string(lambda));
   if (A.size() == 0) return Eigen::MatrixXd::Zero(A.cols(), A.rows());
-  Eigen::MatrixXd G = A * A.transpose();
-  G.diagonal().array() += lambda * lambda;
-  // (A A^T + lambda^2 I) X = A  =>  X^T = A^T (A A^T + lambda^2 I)^-1  (G is symmetric)
-  return G.ldlt().solve(A).transpose();
+  // Scaled by c = max |a_ij| so that A A^T cannot overflow: A^T (A A^T + lambda^2 I)^-1
+  // = (1/c) B^T (B B^T + (lambda/c)^2 I)^-1 with B = A / c.
+  const double c = A.cwiseAbs().maxCoeff();
+  if (!(c > 0.0)) return Eigen::MatrixXd::Zero(A.cols(), A.rows());  // A = 0 (or NaN: no inverse)
+  const Eigen::MatrixXd B = A / c;
+  Eigen::MatrixXd G = B * B.transpose();
+  G.diagonal().array() += (lambda / c) * (lambda / c);
+  // (B B^T + mu^2 I) X = B  =>  X^T = B^T (B B^T + mu^2 I)^-1  (G is symmetric)
+  return G.ldlt().solve(B).transpose() / c;
 }
 
 Pinv truncatedDampedPseudoInverse(const Eigen::MatrixXd& A, double lambda, double absTol) {

@@ -318,6 +318,9 @@ TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
       for (long i = 0; i < k; ++i) p = p * base;
       return p;
     }
+    if (expo.info(GiNaC::info_flags::posint))  // the real reason: the limit, not the form
+      throw std::domain_error(toString(e) + ": exponents larger than 64 are not supported (the exponent is " +
+                              toString(expo) + ")");
     throw std::domain_error(toString(e) + " is not a polynomial in sines and cosines");
   }
   bool isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e), isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);

@@ -79,7 +79,10 @@ ex Node::scalar() const {
   if (j_->is_string()) {
     const auto& s = j_->get_ref<const std::string&>();
     if (s.find_first_not_of(" \t") == std::string::npos) throw InputError(path_, "empty expression");
-    return core::parseExpression(s, path_);
+    ex e = core::parseExpression(s, path_);
+    // a number must be real and finite: asin(2) and exp(1000) would silently drop numeric results
+    if (std::string why = core::numberProblem(e); !why.empty()) throw InputError(path_, "'" + s + "': " + why);
+    return e;
   }
   throw InputError(path_, "expected a number or expression, got " + describe(*j_));
 }
@@ -155,6 +158,10 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
       raw.emplace_back(it.key(), parameter(Node(it.value(), where)));
     }
     c.values = core::resolveValues(raw, v->path());
+    for (const auto& [name, value] : c.values.map)  // a = 2, b = "asin(a)": b is no real number
+      if (std::string why = core::numberProblem(value); !why.empty())
+        throw InputError(v->childPath(GiNaC::ex_to<core::symbol>(name).get_name()),
+                         "'" + core::toString(value) + "' with the other values: " + why);
   }
   if (auto q = root.find("q")) c.q = q->scalars();
   if (auto qd = root.find("qdot")) c.qdot = qd->scalars();
@@ -234,6 +241,87 @@ void checkMassesAndInertias(const model::Robot& robot, const core::Values& value
     check(robot.payload->m, rn.childPath("payload") + ".m", "mass");
     check(robot.payload->I, rn.childPath("payload") + ".I", "inertia");
   }
+  // every other parameter with a numeric value is real and finite (l = "sqrt(a)" with a = -1 is not)
+  const auto real = [&](const ex& e, const std::string& where) {
+    if (std::string why = core::numberProblem(values.subs(e)); !why.empty())
+      throw InputError(where, "with the values " + why);
+  };
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const auto& j = robot.joints[i];
+    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
+    for (const auto& [e, key] : {std::pair{j.l, "l"}, {j.offset, "offset"}, {j.dc, "dc"}, {j.dcy, "dcy"}})
+      real(e, jp + "." + key);
+  }
+  if (robot.gravity)
+    for (int k = 0; k < 2; ++k) real((*robot.gravity)[static_cast<std::size_t>(k)], fmt::format("{}[{}]", rn.childPath("gravity"), k));
+}
+
+namespace {
+
+// The first string or number field under `n` whose expression throws when the values are substituted.
+// Case fields nest a few levels deep; `depth` bounds the recursion on hostile nesting.
+std::optional<InputError> failingField(const Node& n, const core::Values& values, int depth = 0) {
+  const nlohmann::json& j = n.json();
+  if (depth > 32) return std::nullopt;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (auto e = failingField(Node(it.value(), n.childPath(it.key())), values, depth + 1)) return e;
+    return std::nullopt;
+  }
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (auto e = failingField(n.at(i), values, depth + 1)) return e;
+    return std::nullopt;
+  }
+  if (!j.is_string()) return std::nullopt;
+  const std::string& text = j.get_ref<const std::string&>();
+  ex e;
+  try {
+    e = core::parseExpression(text, n.path());
+  } catch (const std::exception&) {
+    return std::nullopt;  // not an expression (a name, a kind)
+  }
+  try {
+    (void)values.subs(e).evalf();
+    return std::nullopt;
+  } catch (const std::exception& err) {
+    std::string msg = err.what();
+    msg = msg.substr(0, msg.find('\n'));
+    if (auto p = msg.find("): "); p != std::string::npos) msg = msg.substr(p + 3);  // power::eval(): ...
+    // the column of the first symbol whose value is 0 (1/a with a = 0), else of the first '/'
+    std::vector<std::string> zeros;
+    std::size_t at = std::string::npos;
+    for (const auto& s : core::freeSymbols(e)) {
+      const auto v = values.map.find(s);
+      if (v == values.map.end() || !v->second.is_zero()) continue;
+      zeros.push_back(s.get_name() + " = 0");
+      static const std::regex word("[A-Za-z_][A-Za-z0-9_]*");
+      for (auto w = std::sregex_iterator(text.begin(), text.end(), word); w != std::sregex_iterator(); ++w)
+        if (w->str() == s.get_name()) {
+          at = std::min(at, static_cast<std::size_t>(w->position()));
+          break;
+        }
+    }
+    if (at == std::string::npos) at = std::min(text.find('/'), text.size());
+    return InputError(n.path(),
+                      fmt::format("cannot evaluate expression '{}' with the values{}: {} at column {}", text,
+                                  zeros.empty() ? "" : " (" + core::join(zeros, ", ") + ")", msg,
+                                  core::columnOf(text, at)),
+                      core::caretExcerpt(text, at));
+  }
+}
+
+}  // namespace
+
+std::optional<InputError> findFailingField(const Node& root) {
+  try {
+    const core::Values values = readCommon(root).values;
+    for (auto it = root.json().begin(); it != root.json().end(); ++it)
+      if (it.key() != "values")
+        if (auto e = failingField(Node(it.value(), root.childPath(it.key())), values)) return e;
+  } catch (const std::exception&) {  // readCommon refuses the case: no answer from here
+  }
+  return std::nullopt;
 }
 
 std::optional<double> number(const ex& e, const core::Values& values) {
@@ -348,10 +436,14 @@ CaseFile loadCaseFile(const std::string& path) {
   if (!in) throw InputError("", "cannot open the file");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parseCaseFile(path, ss.str());
+}
+
+CaseFile parseCaseFile(const std::string& path, const std::string& text) {
   CaseFile f{path, {}};
   try {
     DuplicateKeyGuard guard;
-    f.json = json::parse(ss.str(), std::ref(guard));
+    f.json = json::parse(text, std::ref(guard));
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
     std::string msg = e.what();
     for (const char* k : {"parse error", "number overflow"})

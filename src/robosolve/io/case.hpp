@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 #include "robosolve/model/robot.hpp"
 
@@ -87,12 +88,19 @@ std::string missingValuesMessage(const std::string& what, const std::vector<std:
 std::optional<double> number(const ex& e, const core::Values& values);
 std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values);
 
+/// After an evaluation error escaped a solver (GiNaC's "division by zero" while substituting values):
+/// the first field of the case whose expression fails the same way with the case's values, as an
+/// InputError naming the field, the column and the zero values; nullopt when no field does.
+std::optional<InputError> findFailingField(const Node& root);
+
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
 struct CaseFile {
   std::string path;
   nlohmann::json json;
 };
 CaseFile loadCaseFile(const std::string& path);
+/// The same from the file's text (`path` names it in messages): what loadCaseFile does after reading.
+CaseFile parseCaseFile(const std::string& path, const std::string& text);
 std::vector<Node> casesOf(const CaseFile& file);
 
 }  // namespace robosolve::io

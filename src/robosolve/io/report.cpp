@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/text.hpp"
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/format.hpp"
 
@@ -209,6 +210,8 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt) : textOf(e, nt));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
+    if (!latex)  // a name from the case: its control characters escaped (LaTeX: latexEscape does it)
+      for (auto& c : cells) c = core::oneLine(c);
   } else if (v.kind == Value::Kind::Boolean) {
     cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
   } else {
@@ -318,15 +321,21 @@ nlohmann::json jsonValue(const Value& v) {
   return nullptr;
 }
 
+// Text as LaTeX prose: every special character escaped; control characters (a newline would end a `%`
+// comment or a paragraph) written as their one-line escapes first (\n -> \textbackslash{}n).
 std::string latexEscape(const std::string& s) {
   std::string out;
-  for (char c : s) {
-    if (c == '^') {
-      out += "\\textasciicircum{}";
-      continue;
+  for (char c : core::oneLine(s)) {
+    switch (c) {
+      case '^': out += "\\textasciicircum{}"; break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '\\': out += "\\textbackslash{}"; break;
+      case '_': case '&': case '%': case '#': case '$': case '{': case '}':
+        out += '\\';
+        out += c;
+        break;
+      default: out += c;
     }
-    if (c == '_' || c == '&' || c == '%' || c == '#') out += '\\';
-    out += c;
   }
   return out;
 }
@@ -380,10 +389,12 @@ std::string sympyString(const ex& e) {
 }
 
 std::string toText(const Report& r, const PrintOptions& opt) {
-  std::string out = fmt::format("robosolve {}: {}", r.problem, r.name.empty() ? r.source : r.name);
-  if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", r.source);
+  // names, sources and notes may come from the case: one line each, control characters escaped
+  const auto line = [](const std::string& s) { return core::oneLine(s); };
+  std::string out = fmt::format("robosolve {}: {}", r.problem, line(r.name.empty() ? r.source : r.name));
+  if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", line(r.source));
   out += "\n";
-  for (const auto& n : r.notes) out += "  " + n + "\n";
+  for (const auto& n : r.notes) out += "  " + line(n) + "\n";
   for (const auto& s : r.sections) {
     out += "\n" + s.title + "\n" + std::string(s.title.size(), '-') + "\n";
     for (const auto& item : s.items) {
@@ -391,9 +402,9 @@ std::string toText(const Report& r, const PrintOptions& opt) {
       nt.full = opt.fullNotation;
       out += textValue(item, opt, nt);
       if (std::string legend = nt.legendLine(); !legend.empty()) out += "  where " + legend + "\n";
-      if (!item.note.empty()) out += "  " + item.note + "\n";
+      if (!item.note.empty()) out += "  " + line(item.note) + "\n";
     }
-    for (const auto& n : s.notes) out += "* " + n + "\n";
+    for (const auto& n : s.notes) out += "* " + line(n) + "\n";
   }
   return out;
 }
@@ -426,7 +437,8 @@ nlohmann::json toJson(const Report& r) {
 }
 
 std::string toLatex(const Report& r, const PrintOptions& opt) {
-  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, r.name.empty() ? r.source : r.name);
+  // a comment line: the name's newlines escaped, or the rest of it would be LaTeX source
+  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, core::oneLine(r.name.empty() ? r.source : r.name));
   for (const auto& n : r.notes) out += latexEscape(n) + "\n\n";
   for (const auto& s : r.sections) {
     out += "\\subsection*{" + latexEscape(s.title) + "}\n";

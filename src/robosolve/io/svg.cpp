@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/text.hpp"
+
 namespace robosolve::io::svg {
 namespace {
 
@@ -50,7 +52,12 @@ std::string escape(const std::string& s) {
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
-      default: out += c;
+      default:
+        // XML 1.0 has no control characters but tab and newline; a case's name may hold any: escaped
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+          out += core::oneLine(std::string(1, c));
+        else
+          out += c;
     }
   }
   return out;

@@ -51,18 +51,35 @@ Solution dispatch(const io::Node& root, const std::string& expected, const Commo
   return k->solve(root, common);
 }
 
+// No result is a complex number: an I left in one (sqrt(a) with a = -1 in a field) is an error, not output.
+void checkResultsAreReal(const io::Report& r) {
+  for (const auto& section : r.sections)
+    for (const auto& item : section.items)
+      for (const auto& e : item.value.exprs)
+        if (GiNaC::has(e, GiNaC::I))
+          throw UnsolvableError(item.label + " is a complex number (" + core::toString(e).substr(0, 80) +
+                                "): some value gives the square root of a negative number, an arcsine of more "
+                                "than 1, ...: check the values");
+}
+
 }  // namespace
 
 Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
   const io::Node relative(root.json(), "");
   try {
-    return dispatch(relative, expected, common);
+    Solution s = dispatch(relative, expected, common);
+    checkResultsAreReal(s.report);
+    return s;
   } catch (Error& e) {
     e.within(root.path());
     throw;
   } catch (const std::bad_alloc&) {
     throw UnsolvableError("out of memory: the case is too large to solve", root.path());
   } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
+    if (auto field = io::findFailingField(relative)) {  // 1/a with a = 0: name the field
+      field->within(root.path());
+      throw *field;
+    }
     throw UnsolvableError(std::string("cannot solve this case: ") + e.what(), root.path());
   }
 }

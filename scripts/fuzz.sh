@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Fuzzes the case reader and every kind's solver (fuzz/case_fuzzer.cpp: libFuzzer + ASan + UBSan) for
+# SECONDS (default 60). Builds the fuzzer in build-fuzz/ with clang-14 if needed (installing clang-14 and
+# libclang-rt-14-dev if missing), seeds it from cases/**/*.json and tests/fuzz-corpus/, keeps its working
+# corpus in build-fuzz/corpus/ (across runs), and afterwards
+#   - copies every crash/timeout/oom/leak input into tests/fuzz-corpus/ (the test suite replays them);
+#   - merges the inputs that add coverage (-merge=1) into tests/fuzz-corpus/, at most 300 files in all.
+# Environment: FUZZ_JOBS (default 1) parallel fuzzing processes; FUZZ_NICE (default 19).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+jobs=${FUZZ_JOBS:-1}
+nice=${FUZZ_NICE:-19}
+bash scripts/install-deps.sh clang-14 libclang-rt-14-dev
+
+if [ ! -f build-fuzz/CMakeCache.txt ]; then
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g" \
+    -DROBOSOLVE_FUZZ=ON -DROBOSOLVE_BUILD_TESTS=OFF -DROBOSOLVE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
+fi
+nice -n "$nice" cmake --build build-fuzz -j"$(nproc)" --target case_fuzzer
+fuzzer=build-fuzz/case_fuzzer
+
+mkdir -p build-fuzz/corpus build-fuzz/artifacts build-fuzz/seeds tests/fuzz-corpus
+rm -f build-fuzz/seeds/*
+find cases -name '*.json' | while read -r f; do cp "$f" "build-fuzz/seeds/$(echo "${f#cases/}" | tr / _)"; done
+
+# -fork: a crash, timeout or OOM is saved and fuzzing goes on (one process per job).
+log=build-fuzz/fuzz-$(date -u +%Y%m%dT%H%M%S).log
+echo "fuzzing for ${seconds}s (log: $log)"
+set +e
+ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+nice -n "$nice" "$fuzzer" -fork="$jobs" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+  -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 -dict=fuzz/case.dict \
+  -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1 \
+  build-fuzz/corpus build-fuzz/seeds tests/fuzz-corpus >"$log" 2>&1
+status=$?
+set -e
+grep -E '^#[0-9]+|INFO: fuzzed|stat::|crash|timeout|oom' "$log" | tail -5 || true
+[ $status -eq 0 ] || echo "libFuzzer exited with $status (see $log)"
+
+# Findings: every crash/timeout/oom/leak input goes into the replayed corpus (named as libFuzzer names them).
+found=0
+for a in build-fuzz/artifacts/*; do
+  [ -f "$a" ] || continue
+  name=$(basename "$a")
+  if [ ! -f "tests/fuzz-corpus/$name" ]; then cp "$a" "tests/fuzz-corpus/$name"; found=$((found + 1)); fi
+done
+echo "findings copied to tests/fuzz-corpus/: $found (all artifacts: $(find build-fuzz/artifacts -type f | wc -l))"
+
+# New coverage: merge the working corpus into what tests/fuzz-corpus and the seeds already cover.
+rm -rf build-fuzz/merge && mkdir -p build-fuzz/merge/base
+cp tests/fuzz-corpus/* build-fuzz/seeds/* build-fuzz/merge/base/ 2>/dev/null || true
+before=$(ls build-fuzz/merge/base | wc -l)
+nice -n "$nice" "$fuzzer" -merge=1 -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+  build-fuzz/merge/base build-fuzz/corpus >build-fuzz/merge.log 2>&1 || echo "merge failed (build-fuzz/merge.log)"
+room=$((300 - $(ls tests/fuzz-corpus | wc -l)))
+added=0
+for f in $(ls -S -r build-fuzz/merge/base); do  # smallest first
+  [ $added -lt $room ] || break
+  [ -f "tests/fuzz-corpus/$f" ] || [ -f "build-fuzz/seeds/$f" ] && continue
+  cp "build-fuzz/merge/base/$f" "tests/fuzz-corpus/cov-$f"
+  added=$((added + 1))
+done
+echo "corpus: $before inputs before the merge, $added new coverage inputs kept; tests/fuzz-corpus/ has $(ls tests/fuzz-corpus | wc -l) files"
