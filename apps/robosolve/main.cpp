@@ -143,6 +143,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // `robosolve inertiaa x.json`: CLI11 says "A subcommand is required"; name the word it did not know
+    std::vector<std::string> names;
+    for (const problems::Kind* k : problems::kinds()) names.push_back(k->name());
+    if (argc > 1 && argv[1][0] != '-' && argv[1] != std::string("solve") &&
+        std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::cerr << "robosolve: unknown subcommand '" << core::oneLine(argv[1]) << "' (kinds: " << core::join(names, ", ")
+                << "; or solve, for any kind)\nRun with --help for more information.\n";
+      return static_cast<int>(ExitCode::BadCommandLine);
+    }
     app.exit(e);
     return static_cast<int>(ExitCode::BadCommandLine);
   }

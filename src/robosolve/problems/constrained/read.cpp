@@ -138,6 +138,7 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
     // masses are needed only when the robot supplies dynamics
     const bool needMasses = !c.given || !c.given->g;
     c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
+    io::checkMassesAndInertias(*c.robot, c.common.values, root.at("robot"));
     if (c.given && c.robot->dof() != c.dof)
       throw InputError("robot.joints", fmt::format("the model has {} joints, the robot {}", c.dof, c.robot->dof()));
     std::vector<bool> pr;

@@ -1,0 +1,106 @@
+// Hostile case files: complex or overflowing numbers, divisions by zero in fields, control characters in
+// names. Each is refused with an error naming the field, or printed escaped; none is printed silently wrong.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
+#include "robosolve/io/svg.hpp"
+#include "robosolve/problems/registry.hpp"
+
+using namespace robosolve;
+
+namespace {
+
+// The error of the case's first solve ("(no error)" when it solves).
+std::string errorOf(const std::string& json) {
+  nlohmann::json j = nlohmann::json::parse(json);
+  io::Node root(j, "");
+  try {
+    problems::solveCase(root, "", {});
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+problems::Solution solve(const std::string& json) {
+  static nlohmann::json j;
+  j = nlohmann::json::parse(json);
+  return problems::solveCase(io::Node(j, ""), "", {});
+}
+
+std::string inertia(const std::string& values, const std::string& joint0) {
+  return R"({"problem": "inertia", "values": {)" + values + R"(}, "q": [0.3, 0.2], "robot": {"joints": [)" + joint0 +
+         R"(, {"l": 1, "m": 1, "dc": 0.5}]}})";
+}
+
+}  // namespace
+
+TEST_CASE("a value that is a complex number is refused naming it: asin(2), also through another value",
+          "[hardening]") {
+  CHECK(errorOf(inertia(R"("m1": "asin(2)")", R"({"l": 1, "m": "m1"})")) ==
+        "values.m1: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
+  CHECK(errorOf(inertia(R"("a": 2, "m1": "asin(a)")", R"({"l": 1, "m": "m1"})")) ==
+        "values.m1: 'asin(2)' with the other values: it is the complex number 1.5708-1.31696*I, not a real number");
+  CHECK(errorOf(inertia("", R"({"l": 1, "m": "asin(2)"})")) ==
+        "robot.joints[0].m: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
+}
+
+TEST_CASE("a number too large for floating point is refused naming its field, not left out of the numeric results",
+          "[hardening]") {
+  CHECK(errorOf(inertia(R"("m1": "exp(1000)")", R"({"l": 1, "m": "m1"})")) ==
+        "values.m1: 'exp(1000)': it is too large for floating point (about 1e434)");
+  CHECK(errorOf(inertia("", R"({"l": "exp(800)", "m": 1})")) ==
+        "robot.joints[0].l: 'exp(800)': it is too large for floating point (about 1e347)");
+}
+
+TEST_CASE("a robot parameter that is complex with the values is refused naming the parameter", "[hardening]") {
+  CHECK(errorOf(inertia(R"("a": -1)", R"({"l": "sqrt(a)", "m": 1})")) ==
+        "robot.joints[0].l: with the values it is the complex number 0+1*I, not a real number");
+}
+
+TEST_CASE("1/0 in a field and 1/a with a = 0 name the field, the column and the zero value", "[hardening]") {
+  CHECK(errorOf(inertia("", R"({"l": "1/0", "m": 1})")) ==
+        "robot.joints[0].l: cannot evaluate expression '1/0': division by zero at column 2\n  1/0\n   ^");
+  CHECK(errorOf(inertia(R"("a": 0)", R"({"l": 1, "m": "2 + 1/a"})")) ==
+        "robot.joints[0].m: cannot evaluate expression '2 + 1/a' with the values (a = 0): division by zero at column 7"
+        "\n  2 + 1/a\n        ^");
+}
+
+TEST_CASE("control characters of name and description are escaped in text, LaTeX and SVG output", "[hardening]") {
+  problems::Solution s =
+      solve(R"({"problem": "inertia", "name": "two\nlines \\input{x} $%&_~^ \u0001", "description": "a\rb",)"
+            R"( "robot": {"joints": [{"l": 1, "m": 1}]}})");
+  io::PrintOptions print;
+  const std::string text = io::toText(s.report, print);
+  CHECK(text.substr(0, text.find('\n')) == "robosolve inertia: two\\nlines \\input{x} $%&_~^ \\x01");
+  const std::string tex = io::toLatex(s.report, print);
+  const std::string first = tex.substr(0, tex.find('\n'));
+  CHECK(first == "% robosolve inertia: two\\nlines \\input{x} $%&_~^ \\x01");
+  CHECK(tex.find("\nlines") == std::string::npos);
+  CHECK(io::toJson(s.report)["name"] == "two\nlines \\input{x} $%&_~^ \x01");  // JSON keeps the text
+  CHECK(io::svg::escape("a\nb\x01<") == "a\\nb\\x01&lt;");
+}
+
+TEST_CASE("LaTeX prose escapes every special character and every control character", "[hardening]") {
+  io::Report r;
+  r.problem = "inertia";
+  r.notes.push_back("50% of $x_1$ {in} \\input ~ # & ^\nnext");
+  const std::string tex = io::toLatex(r, {});
+  CHECK(tex.find("50\\% of \\$x\\_1\\$ \\{in\\} \\textbackslash{}input \\textasciitilde{} \\# \\& "
+                 "\\textasciicircum{}\\textbackslash{}nnext") != std::string::npos);
+}
+
+TEST_CASE("negative masses are refused by every kind that reads masses: constrained and regressor too",
+          "[hardening]") {
+  for (const char* kase : {"constrained/2r-circle.json", "regressor/2r-motion.json"}) {
+    std::ifstream in(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/" + kase);
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["robot"]["joints"][0]["m"] = -3;
+    INFO(kase);
+    CHECK(errorOf(j.dump()) == "robot.joints[0].m: expected a nonnegative finite mass, got -3");
+  }
+}

@@ -1,0 +1,31 @@
+// tasks on Jacobians whose squares overflow: the task is still solved exactly, not answered with qdot = 0.
+#include <catch2/catch.hpp>
+
+#include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
+#include "robosolve/problems/registry.hpp"
+
+using namespace robosolve;
+
+namespace {
+
+nlohmann::json solveJson(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  return io::toJson(problems::solveCase(io::Node(j, ""), "", {}).report);
+}
+
+}  // namespace
+
+TEST_CASE("J = [1e160 1e160], v = 1 gives qdot = (0.5e-160, 0.5e-160) and no task error, damped or not",
+          "[hardening][tasks]") {
+  for (const char* damping : {"", R"(, "damping": 0.1)"}) {
+    INFO("damping" << damping);
+    const nlohmann::json out = solveJson(std::string(R"({"problem": "tasks", "tasks": [{"name": "a", "J": [[1e160, 1e160]], "v": [1]}])") +
+                                         damping + "}");
+    const auto& sol = out["numeric"]["solutions"][0];
+    // J qdot = v: 1e160 (qdot1 + qdot2) = 1 (lambda = 0.1 is nothing next to sigma = 1.4e160)
+    CHECK(sol["qdot"][0].get<double>() == Approx(0.5e-160).epsilon(1e-9));
+    CHECK(sol["qdot"][1].get<double>() == Approx(0.5e-160).epsilon(1e-9));
+    CHECK(std::abs(sol["errors"]["a"][0].get<double>()) < 1e-9);
+  }
+}
