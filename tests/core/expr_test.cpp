@@ -28,7 +28,8 @@ TEST_CASE("an unparsable expression names its JSON path", "[expr]") {
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).rfind("robot.joints[0].m: cannot parse expression 'm1 +* 2'", 0) == 0);
-    CHECK(std::string(e.what()).find('\n') == std::string::npos);
+    CHECK(e.message().find('\n') == std::string::npos);  // one line; the caret excerpt follows in what()
+    CHECK(e.excerpt() == "  m1 +* 2\n      ^");
   }
 }
 

@@ -39,5 +39,5 @@ TEST_CASE("a damped singular value far below lambda gets sigma/lambda^2, not 0 o
   A << 1e-170;
   const double lambda = 1e-150;
   const core::Pinv p = core::truncatedDampedPseudoInverse(A, lambda, 0.0);
-  CHECK(p.pinv(0, 0) == Approx(1e-170 / (1e-300 + 1e-340)).epsilon(1e-12));
+  CHECK(p.pinv(0, 0) == Approx(1e130).epsilon(1e-12));  // 1e-170 / (1e-300 + 1e-340): the 1e-340 is below rounding
 }

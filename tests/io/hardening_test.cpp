@@ -41,24 +41,24 @@ std::string inertia(const std::string& values, const std::string& joint0) {
 
 TEST_CASE("a value that is a complex number is refused naming it: asin(2), also through another value",
           "[hardening]") {
-  CHECK(errorOf(inertia(R"("m1": "asin(2)")", R"({"l": 1, "m": "m1"})")) ==
+  CHECK(errorOf(inertia(R"j("m1": "asin(2)")j", R"({"l": 1, "m": "m1"})")) ==
         "values.m1: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
-  CHECK(errorOf(inertia(R"("a": 2, "m1": "asin(a)")", R"({"l": 1, "m": "m1"})")) ==
+  CHECK(errorOf(inertia(R"j("a": 2, "m1": "asin(a)")j", R"({"l": 1, "m": "m1"})")) ==
         "values.m1: 'asin(2)' with the other values: it is the complex number 1.5708-1.31696*I, not a real number");
-  CHECK(errorOf(inertia("", R"({"l": 1, "m": "asin(2)"})")) ==
+  CHECK(errorOf(inertia("", R"j({"l": 1, "m": "asin(2)"})j")) ==
         "robot.joints[0].m: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
 }
 
 TEST_CASE("a number too large for floating point is refused naming its field, not left out of the numeric results",
           "[hardening]") {
-  CHECK(errorOf(inertia(R"("m1": "exp(1000)")", R"({"l": 1, "m": "m1"})")) ==
+  CHECK(errorOf(inertia(R"j("m1": "exp(1000)")j", R"({"l": 1, "m": "m1"})")) ==
         "values.m1: 'exp(1000)': it is too large for floating point (about 1e434)");
-  CHECK(errorOf(inertia("", R"({"l": "exp(800)", "m": 1})")) ==
+  CHECK(errorOf(inertia("", R"j({"l": "exp(800)", "m": 1})j")) ==
         "robot.joints[0].l: 'exp(800)': it is too large for floating point (about 1e347)");
 }
 
 TEST_CASE("a robot parameter that is complex with the values is refused naming the parameter", "[hardening]") {
-  CHECK(errorOf(inertia(R"("a": -1)", R"({"l": "sqrt(a)", "m": 1})")) ==
+  CHECK(errorOf(inertia(R"("a": -1)", R"j({"l": "sqrt(a)", "m": 1})j")) ==
         "robot.joints[0].l: with the values it is the complex number 0+1*I, not a real number");
 }
 
