@@ -73,6 +73,8 @@ endif()
 if(ROBOSOLVE_FUZZ)
   set(ROBOSOLVE_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(robosolve_lib PRIVATE -fsanitize=fuzzer-no-link ${ROBOSOLVE_FUZZ_FLAGS})
+  # whatever links the library (the CLI, the tests) gets the sanitizer runtimes: the same build can run the suite
+  target_link_options(robosolve_lib INTERFACE -fsanitize=address,undefined)
   add_executable(case_fuzzer ${PROJECT_SOURCE_DIR}/fuzz/case_fuzzer.cpp)
   target_compile_options(case_fuzzer PRIVATE -fsanitize=fuzzer ${ROBOSOLVE_FUZZ_FLAGS})
   target_link_options(case_fuzzer PRIVATE -fsanitize=fuzzer ${ROBOSOLVE_FUZZ_FLAGS})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzes the case reader and every kind's solver (fuzz/case_fuzzer.cpp: libFuzzer + ASan + UBSan) for
-# SECONDS (default 60). Builds the fuzzer in build-fuzz/ with clang-14 if needed (installing clang-14 and
+# SECONDS (default 60). Builds the fuzzer in build-fuzz/ with clang-14 (-O0 -gline-tables-only, assertions on) if needed (installing clang-14 and
 # libclang-rt-14-dev if missing), seeds it from cases/**/*.json and tests/fuzz-corpus/, keeps its working
 # corpus in build-fuzz/corpus/ (across runs), and afterwards
 #   - copies every crash/timeout/oom/leak input into tests/fuzz-corpus/ (the test suite replays them);
@@ -16,7 +16,7 @@ bash scripts/install-deps.sh clang-14 libclang-rt-14-dev
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g" \
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -gline-tables-only" \
     -DROBOSOLVE_FUZZ=ON -DROBOSOLVE_BUILD_TESTS=OFF -DROBOSOLVE_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 fi
 nice -n "$nice" cmake --build build-fuzz -j"$(nproc)" --target case_fuzzer

@@ -321,16 +321,16 @@ nlohmann::json jsonValue(const Value& v) {
   return nullptr;
 }
 
-// Text as LaTeX prose: every special character escaped; control characters (a newline would end a `%`
-// comment or a paragraph) written as their one-line escapes first (\n -> \textbackslash{}n).
+// Text as LaTeX prose: the characters that start commands, math or comments, or break alignment escaped
+// (braces only group, as in J_{e+t}); control characters (a newline would end a `%` comment or a
+// paragraph) written as their one-line escapes first (\n -> \textbackslash{}n).
 std::string latexEscape(const std::string& s) {
   std::string out;
   for (char c : core::oneLine(s)) {
     switch (c) {
       case '^': out += "\\textasciicircum{}"; break;
-      case '~': out += "\\textasciitilde{}"; break;
       case '\\': out += "\\textbackslash{}"; break;
-      case '_': case '&': case '%': case '#': case '$': case '{': case '}':
+      case '_': case '&': case '%': case '#': case '$':
         out += '\\';
         out += c;
         break;

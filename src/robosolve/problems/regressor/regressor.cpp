@@ -91,7 +91,7 @@ RegressorCase readRegressorCase(const io::Node& root) {
                      hasRobot ? "give either \"robot\" or \"model\", not both" : "missing field (or give a \"model\")");
   if (hasRobot) {
     c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
-    io::checkMassesAndInertias(*c.robot, c.common.values, root.at("robot"));
+    io::checkMassesAndInertias(c.robot, c.common.values, root.at("robot"));
   } else {
     if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
     c.given = problems::readGivenModel(root.at("model"));
