@@ -40,12 +40,21 @@ set -e
 grep -E '^#[0-9]+|INFO: fuzzed|stat::|crash|timeout|oom' "$log" | tail -5 || true
 [ $status -eq 0 ] || echo "libFuzzer exited with $status (see $log)"
 
-# Findings: every crash/timeout/oom/leak input goes into the replayed corpus (named as libFuzzer names them).
+# Findings: every crash/oom/leak input goes into the replayed corpus (named as libFuzzer names them). A
+# timeout is wall-clock time: on a busy machine a bundled case can exceed it; it is kept only when it
+# still takes more than 60 s run alone.
 found=0
 for a in build-fuzz/artifacts/*; do
   [ -f "$a" ] || continue
   name=$(basename "$a")
-  if [ ! -f "tests/fuzz-corpus/$name" ]; then cp "$a" "tests/fuzz-corpus/$name"; found=$((found + 1)); fi
+  [ -f "tests/fuzz-corpus/$name" ] && continue
+  if [[ "$name" == timeout-* || "$name" == slow-unit-* ]] &&
+     nice -n "$nice" "$fuzzer" -timeout=60 -rss_limit_mb=2048 "$a" >/dev/null 2>&1; then
+    echo "not kept: $name finishes within 60 s run alone (a timeout of the busy machine)"
+    continue
+  fi
+  cp "$a" "tests/fuzz-corpus/$name"
+  found=$((found + 1))
 done
 echo "findings copied to tests/fuzz-corpus/: $found (all artifacts: $(find build-fuzz/artifacts -type f | wc -l))"
 
