@@ -30,6 +30,7 @@ find cases -name '*.json' | while read -r f; do cp "$f" "build-fuzz/seeds/$(echo
 log=build-fuzz/fuzz-$(date -u +%Y%m%dT%H%M%S).log
 echo "fuzzing for ${seconds}s (log: $log)"
 set +e
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"  # GiNaC/CLN leak on exceptions
 ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
 nice -n "$nice" "$fuzzer" -fork="$jobs" -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
   -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 -dict=fuzz/case.dict \

@@ -13,5 +13,7 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Relea
   "${launcher[@]}" ${ROBOSOLVE_CMAKE_ARGS:-} >/dev/null
 cmake --build build-sanitize -j"$(nproc)" --target robosolve robosolve_tests
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1
+# GiNaC and CLN leak a few objects when an exception unwinds through them (fuzz/lsan.supp)
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
