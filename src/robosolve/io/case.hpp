@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 #include "robosolve/io/fields.hpp"
 #include "robosolve/model/robot.hpp"
@@ -100,6 +101,11 @@ std::string missingValuesMessage(const std::string& what, const std::vector<std:
 /// Evaluates a scalar (a vector of scalars) to numbers with the case's values; nullopt when symbolic.
 std::optional<double> number(const ex& e, const core::Values& values);
 std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Values& values);
+
+/// After an evaluation error escaped a solver (GiNaC's "division by zero" while substituting values):
+/// the first field of the case whose expression fails the same way with the case's values, as an
+/// InputError naming the field, the column and the zero values; nullopt when no field does.
+std::optional<InputError> findFailingField(const Node& root);
 
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
 struct CaseFile {

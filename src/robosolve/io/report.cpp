@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/text.hpp"
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/io/latex.hpp"
@@ -209,6 +210,8 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt, opt.precision) : textOf(e, nt, opt.precision));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
+    if (!latex)  // a name from the case: its control characters escaped (LaTeX: latexProse does it)
+      for (auto& c : cells) c = core::oneLine(c);
   } else if (v.kind == Value::Kind::Boolean) {
     cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
   } else {
@@ -469,10 +472,12 @@ std::string sympyString(const ex& e) {
 }
 
 std::string toText(const Report& r, const PrintOptions& opt) {
-  std::string out = fmt::format("robosolve {}: {}", r.problem, r.name.empty() ? r.source : r.name);
-  if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", r.source);
+  // names, sources and notes may come from the case: one line each, control characters escaped
+  const auto line = [](const std::string& s) { return core::oneLine(s); };
+  std::string out = fmt::format("robosolve {}: {}", r.problem, line(r.name.empty() ? r.source : r.name));
+  if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", line(r.source));
   out += "\n";
-  for (const auto& n : r.notes) out += "  " + n + "\n";
+  for (const auto& n : r.notes) out += "  " + line(n) + "\n";
   for (const auto& s : r.sections) {
     out += "\n" + s.title + "\n" + std::string(s.title.size(), '-') + "\n";
     for (const auto& item : s.items) {
@@ -480,9 +485,9 @@ std::string toText(const Report& r, const PrintOptions& opt) {
       nt.full = opt.fullNotation;
       out += textValue(item, opt, nt);
       if (std::string legend = nt.legendLine(); !legend.empty()) out += "  where " + legend + "\n";
-      if (!item.note.empty()) out += "  " + item.note + "\n";
+      if (!item.note.empty()) out += "  " + line(item.note) + "\n";
     }
-    for (const auto& n : s.notes) out += "* " + n + "\n";
+    for (const auto& n : s.notes) out += "* " + line(n) + "\n";
   }
   return out;
 }
@@ -516,8 +521,8 @@ nlohmann::json toJson(const Report& r) {
 
 std::string toLatex(const Report& r, const PrintOptions& opt) {
   std::string title = r.name.empty() ? r.source : r.name;
-  std::replace(title.begin(), title.end(), '\n', ' ');
-  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, title);
+  // a comment line: the name's newlines escaped, or the rest of it would be LaTeX source
+  std::string out = fmt::format("% robosolve {}: {}\n", r.problem, core::oneLine(title));
   out += "% needs \\usepackage{amsmath}; laid out for a 345 pt text width (article, 10 pt)\n";
   // notes are paragraphs with formulas in them: sloppypar rather than a line running into the margin
   auto para = [](const std::string& n) { return "\\begin{sloppypar}\n" + latexProse(n) + "\n\\end{sloppypar}\n\n"; };

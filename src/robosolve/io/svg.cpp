@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/text.hpp"
+
 namespace robosolve::io::svg {
 namespace {
 
@@ -53,7 +55,7 @@ std::string escape(const std::string& s) {
       case '\'': out += "&apos;"; break;
       case '\t': case '\n': case '\r': out += ' '; break;
       default:
-        if (static_cast<unsigned char>(c) >= 0x20) out += c;  // other control characters are not XML
+        if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7F) out += c;  // other control characters are not XML
     }
   }
   return out;

@@ -51,18 +51,36 @@ const Kind& kindFor(const io::Node& root, const std::string& expected) {
   return *k;
 }
 
+// No result is a complex number: an I left in one (sqrt(a) with a = -1 in a field) is an error, not output.
+void checkResultsAreReal(const io::Report& r) {
+  for (const auto& section : r.sections)
+    for (const auto& item : section.items)
+      for (const auto& e : item.value.exprs)
+        if (GiNaC::has(e, GiNaC::I))
+          throw UnsolvableError(item.label + " is a complex number (" + core::toString(e).substr(0, 80) +
+                                "): some value gives the square root of a negative number, an arcsine of more "
+                                "than 1, ...: check the values");
+}
+
 // Runs `work` on the case seen from its own root, without its "expect"; errors get the case's index back.
 template <class Work>
 Solution guarded(const io::Node& root, Work work) {
+  nlohmann::json stripped;
   try {
-    const nlohmann::json stripped = withoutExpect(io::Node(root.json(), ""));
-    return work(io::Node(stripped, ""));
+    stripped = withoutExpect(io::Node(root.json(), ""));
+    Solution s = work(io::Node(stripped, ""));
+    checkResultsAreReal(s.report);
+    return s;
   } catch (Error& e) {
     e.within(root.path());
     throw;
   } catch (const std::bad_alloc&) {
     throw UnsolvableError("out of memory: the case is too large to solve", root.path());
   } catch (const std::exception& e) {  // anything the algebra refuses (a division by zero, ...)
+    if (auto field = io::findFailingField(io::Node(stripped.is_null() ? root.json() : stripped, ""))) {  // 1/a with a = 0: name the field
+      field->within(root.path());
+      throw *field;
+    }
     throw UnsolvableError(std::string("cannot solve this case: ") + e.what(), root.path());
   }
 }
