@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   check::CheckOptions checkOpt;
   CLI::App* checkCmd = app.add_subcommand("check", "validate case files without solving; compare a case's \"expect\" "
                                                    "with robosolve's answer (docs/check.md)");
-  checkCmd->add_option("cases", files, "case files (JSON: one case or an array of cases)")->required();
+  checkCmd->add_option("cases", files, "case files, directories (every *.json under them), - (standard input)")->required();
   checkCmd->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
   checkCmd->add_option("--rtol", checkOpt.rtol, "relative tolerance of numbers and of expressions at random points")
       ->check(CLI::Range(0.0, 1.0))

@@ -65,7 +65,7 @@ TEST_CASE("solve DIR solves every *.json under it, recursively, in sorted path o
   CHECK(sources == std::vector<std::string>{d + "/a.json", d + "/b.json", d + "/b/a.json", d + "/b/c/z.json"});
 }
 
-TEST_CASE("- reads a case from standard input in a kind subcommand and in solve, as <stdin>", "[batch]") {
+TEST_CASE("the argument - reads a case from standard input in a kind subcommand and in solve, as <stdin>", "[batch]") {
   auto k = runRobosolve("inertia --json - < " + kNumeric);
   REQUIRE(k.status == 0);
   CHECK(nlohmann::json::parse(k.out)["source"] == "<stdin>");
@@ -80,7 +80,7 @@ TEST_CASE("- reads a case from standard input in a kind subcommand and in solve,
   CHECK_THAT(bad.err, Catch::StartsWith("<stdin>: not valid JSON"));
 }
 
-TEST_CASE("--jsonl prints one parsable line per case in input order, the same with --jobs 2", "[batch]") {
+TEST_CASE("option --jsonl prints one parsable line per case in input order, the same with --jobs 2", "[batch]") {
   const std::string arr = mixedArray(freshDir("order"), 30);
   auto one = runRobosolve("solve --jsonl " + arr);
   auto two = runRobosolve("solve --jsonl --jobs 2 " + arr);
@@ -104,7 +104,7 @@ TEST_CASE("--jsonl prints one parsable line per case in input order, the same wi
   CHECK(two.err.substr(0, two.err.rfind('\n', two.err.size() - 2)) == one.err.substr(0, one.err.rfind('\n', one.err.size() - 2)));
 }
 
-TEST_CASE("--jobs 2 keeps the --json array in input order and the error lines of --jobs 1", "[batch]") {
+TEST_CASE("option --jobs 2 keeps the --json array in input order and the error lines of --jobs 1", "[batch]") {
   const std::string arr = mixedArray(freshDir("same"), 7);
   auto one = runRobosolve("solve --json " + arr), two = runRobosolve("solve --json --jobs 2 " + arr);
   CHECK(one.err == two.err);
@@ -126,7 +126,7 @@ TEST_CASE("a failed case is an error line {source, error: {path, message}}, exit
   CHECK(runRobosolve("solve --jsonl " + kNumeric).status == 0);
 }
 
-TEST_CASE("--jsonl ends with a summary on stderr; no progress bar when stderr is not a terminal", "[batch]") {
+TEST_CASE("option --jsonl ends with a summary on stderr; no progress bar when stderr is not a terminal", "[batch]") {
   const std::string arr = mixedArray(freshDir("summary"), 60);
   auto r = runRobosolve("solve --jsonl --jobs 2 " + arr);
   CHECK(r.err.find('\r') == std::string::npos);
@@ -148,7 +148,7 @@ TEST_CASE("a long batch on a terminal shows a progress bar on stderr", "[batch]"
   CHECK(jsonLines(slurp(d + "/out.jsonl")).size() == 60);
 }
 
-TEST_CASE("--plot DIR/ writes one file per case named after it; {} is the case name", "[batch]") {
+TEST_CASE("option --plot DIR/ writes one file per case named after it; {} is the case name", "[batch]") {
   const std::string d = freshDir("plots");
   nlohmann::json numeric = nlohmann::json::parse(slurp(kNumeric));
   std::ofstream(d + "/pair.json") << nlohmann::json::array({numeric, numeric}).dump();

@@ -65,7 +65,7 @@ TEST_CASE("the summary counts solved and failed cases; no progress bar unless as
   CHECK_THAT(e, Catch::Matches("x\\.json: no answer\n1 solved, 1 failed, [0-9]+\\.[0-9] s\n"));
 }
 
-TEST_CASE("--json gathers the objects into one array, or one object for a single case", "[batch]") {
+TEST_CASE("option --json gathers the objects into one array, or one object for a single case", "[batch]") {
   for (bool single : {false, true}) {
     Streams s;
     batch::PrinterSetup setup;

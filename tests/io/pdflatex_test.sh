@@ -14,16 +14,20 @@ mkdir -p "$work"
 [ -n "${3:-}" ] || trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
 
+qs=$(printf '0.1, %.0s' $(seq 11))
 # Generated: an 11R arm (inertia: an 11 x 11 M) and a 12R arm with a task (a 2 x 12 Jacobian).
 joints() {
   local n=$1 out="" i
   for ((i = 1; i <= n; i++)); do out+="{\"l\": \"l$i\", \"dc\": \"dc$i\", \"m\": \"m$i\", \"I\": \"I$i\"}"; [ "$i" -lt "$n" ] && out+=", "; done
   echo "$out"
 }
+# (numbers: symbolic results stop at 10 joints; the numeric 11 x 11 M at q still needs more than
+# amsmath's 10 matrix columns)
+nums=$(for ((i = 1; i <= 11; i++)); do printf '"l%d": 0.3, "dc%d": 0.15, "m%d": 1, "I%d": 0.01, ' $i $i $i $i; done)
 cat > gen-11r-inertia.json <<EOF
-{"problem": "inertia", "name": "11R planar arm (generated)", "robot": {"joints": [$(joints 11)]}}
+{"problem": "inertia", "name": "11R planar arm (generated)", "robot": {"joints": [$(joints 11)]},
+ "values": {${nums%, }}, "q": [${qs%, }]}
 EOF
-qs=$(printf '0.1, %.0s' $(seq 11))
 ls12=$(printf '{"type": "R", "l": 0.3}, %.0s' $(seq 11))
 cat > gen-12r-tasks.json <<EOF
 {"problem": "tasks", "name": "12R planar arm with the tip velocity (generated)",

@@ -11,7 +11,7 @@ namespace svg = io::svg;
 
 TEST_CASE("escape makes any case name safe inside SVG text and attributes", "[pictures]") {
   CHECK(svg::escape("a<b & \"c\" 'd'") == "a&lt;b &amp; &quot;c&quot; &apos;d&apos;");
-  CHECK(svg::escape(std::string("tab\there\x01!")) == "tab here!");  // control characters are not XML
+  CHECK(svg::escape(std::string("tab\there\x01!")) == "tab\\there\\x01!");  // control characters are not XML: escaped
   CHECK(svg::escape("Ø ü") == "Ø ü");                                  // UTF-8 passes through
   svg::Canvas c(300, 200);
   c.setDocumentTitle("x < y");

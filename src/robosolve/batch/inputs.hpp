@@ -24,8 +24,13 @@ std::vector<std::string> expandPaths(const std::vector<std::string>& args, bool 
 struct Failure {
   ExitCode code = ExitCode::BadInput;
   std::string where, message;
-  static Failure of(const Error& e) { return {e.exitCode(), e.where(), e.message()}; }
-  std::string line() const { return where.empty() ? message : where + ": " + message; }  // Error::what()
+  std::string excerpt;  // the expression with a caret under the offending character, or ""
+  static Failure of(const Error& e) { return {e.exitCode(), e.where(), e.message(), e.excerpt()}; }
+  /// As Error::what(): "where: message", then the excerpt lines.
+  std::string line() const {
+    std::string s = where.empty() ? message : where + ": " + message;
+    return excerpt.empty() ? s : s + "\n" + excerpt;
+  }
 };
 
 /// One case of the batch, or a file that yields no case (`root` empty, `failure` set).

@@ -36,7 +36,17 @@ void Printer::print(const Outcome& o) {
       return;
     case Format::LatexDocument:
       if (o.out.empty()) return;
-      if (firstBlock_) std::fputs(io::latexDocumentBegin(setup_.cases > 1 ? "robosolve" : "").c_str(), setup_.out);
+      if (firstBlock_ && setup_.cases == 1) {  // one case: its heading is the document's title
+        static const std::string head = "\\section*{\\raggedright ";
+        const size_t end = o.out.find("}\n");
+        if (o.out.rfind(head, 0) == 0 && end != std::string::npos) {
+          std::fputs(io::latexDocumentBegin(o.out.substr(head.size(), end - head.size())).c_str(), setup_.out);
+          std::fputs(o.out.c_str() + end + 2, setup_.out);
+          firstBlock_ = false;
+          return;
+        }
+      }
+      if (firstBlock_) std::fputs(io::latexDocumentBegin("robosolve").c_str(), setup_.out);
       std::fwrite(o.out.data(), 1, o.out.size(), setup_.out);
       firstBlock_ = false;
       return;

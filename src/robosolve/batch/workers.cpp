@@ -164,7 +164,7 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
       if (!w.pending.empty()) {
         done[w.pending.front()] = true;
         work.deliver(w.pending.front(), work.fail(w.pending.front(), {ExitCode::Unsolvable, "",
-                                                   "the worker process solving this case " + deathMessage(status)}));
+                                                   "the worker process solving this case " + deathMessage(status), ""}));
         retry.insert(retry.end(), w.pending.begin() + 1, w.pending.end());
         w.pending.clear();
         for (Worker& other : workers) handOut(other);
@@ -172,7 +172,7 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
     }
   }
   for (size_t k = 0; k < n; ++k)  // every worker died
-    if (!done[k]) work.deliver(k, work.fail(k, {ExitCode::Unsolvable, "", "no worker process left to solve this case"}));
+    if (!done[k]) work.deliver(k, work.fail(k, {ExitCode::Unsolvable, "", "no worker process left to solve this case", ""}));
 }
 
 }  // namespace robosolve::batch

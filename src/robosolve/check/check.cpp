@@ -1,5 +1,7 @@
 #include "robosolve/check/check.hpp"
 
+#include "robosolve/batch/inputs.hpp"
+
 #include <ostream>
 
 #include "robosolve/core/error.hpp"
@@ -91,28 +93,25 @@ int checkFiles(const std::vector<std::string>& files, const problems::CommonOpti
                const CheckOptions& opt, bool json, std::ostream& out, std::ostream& err) {
   int status = 0;
   nlohmann::json all = nlohmann::json::array();
-  bool single = files.size() == 1;
-  for (const auto& path : files) {
-    try {
-      io::CaseFile file = io::loadCaseFile(path);
-      single = single && file.json.is_object();
-      for (const io::Node& root : io::casesOf(file)) {
-        CaseCheck c = checkCase(root, path + root.path(), common, opt);
-        for (const auto& p : c.problems()) err << path << ": " << (p.path.empty() ? "" : p.path + ": ") << p.message << "\n";
-        if (json)
-          all.push_back(toJson(c));
-        else
-          out << c.source << ": " << summary(c) << "\n";
-        if (!c.ok()) status = 1;
-      }
-    } catch (const Error& e) {
-      single = false;
-      err << path << ": " << e.what() << "\n";
-      if (json) all.push_back({{"source", path}, {"valid", false}, {"ok", false}, {"error", {{"path", e.where()}, {"message", e.message()}}}});
+  // the same inputs as `solve`: files, directories (every *.json under them), - (standard input)
+  const batch::Batch b = batch::loadBatch(batch::expandPaths(files, true));
+  for (const batch::CaseItem& item : b.items) {
+    if (!item.root) {
+      const batch::Failure& f = *item.failure;
+      err << item.file << ": " << f.line() << "\n";
+      if (json) all.push_back({{"source", item.source}, {"valid", false}, {"ok", false}, {"error", {{"path", f.where}, {"message", f.message}}}});
       status = 1;
+      continue;
     }
+    CaseCheck c = checkCase(*item.root, item.source, common, opt);
+    for (const auto& p : c.problems()) err << item.file << ": " << (p.path.empty() ? "" : p.path + ": ") << p.message << "\n";
+    if (json)
+      all.push_back(toJson(c));
+    else
+      out << c.source << ": " << summary(c) << "\n";
+    if (!c.ok()) status = 1;
   }
-  if (json) out << (single && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (json) out << (b.singleObject && all.size() == 1 ? all[0] : all).dump(2) << "\n";
   return status;
 }
 

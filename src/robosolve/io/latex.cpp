@@ -627,15 +627,8 @@ struct Width {
 }  // namespace
 
 std::string latexProse(const std::string& text) {
-  // control characters: line breaks and tabs are spaces, the others their one-line escapes (\x01), so that
-  // nothing from a case can end a comment or a paragraph
-  std::string ascii;
-  for (char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n' || c == '\r' || c == '\t') ascii += ' ';
-    else if (u < 0x20 || u == 0x7F) ascii += core::oneLine(std::string(1, c));
-    else ascii += c;
-  }
+  // control characters as their one-line escapes (\n, \x01): nothing from a case ends a comment or a paragraph
+  const std::string ascii = core::oneLine(text);
   return render(ascii, [](const std::string& s) { return s; },
                 [](const std::string& m) {
                   // q = (1/10, ..., 1/10): a line may break after the commas of a formula in a paragraph

@@ -14,9 +14,10 @@ namespace robosolve::io {
 /// A complete document (article, amsmath) of the reports' LaTeX, titled with the case name when there is one.
 std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptions& opt);
 
-/// The pieces of such a document, for output that streams case by case: the preamble (with a title
-/// unless `title` is empty), one starred section per case, the end.
-std::string latexDocumentBegin(std::string title);
+/// The pieces of such a document, for output that streams case by case: the preamble with its title (LaTeX),
+/// one starred section per case (its heading: the case name as LaTeX), the end.
+std::string latexDocumentBegin(const std::string& titleTex);
+std::string latexDocumentHeading(const Report& r);
 std::string latexDocumentSection(const Report& r, const PrintOptions& opt);
 std::string latexDocumentEnd();
 

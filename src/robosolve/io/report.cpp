@@ -402,7 +402,7 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
     if (v.shape != Value::Shape::List) {
       std::string body;
       for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexProse(c);
-      return label + ": " + body + "\n\n";
+      return "\\begin{sloppypar}\n" + label + ": " + body + "\n\\end{sloppypar}\n\n";  // a long sentence breaks
     }
     if (cells.empty()) return label + ": none\n\n";
     std::string out = label + ":\n\\begin{itemize}\n";
@@ -542,15 +542,15 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   return out;
 }
 
-std::string latexDocumentBegin(std::string title) {
-  std::string out = "\\documentclass{article}\n\\usepackage{amsmath}\n";
-  if (title.empty()) return out + "\\begin{document}\n\n";
-  std::replace(title.begin(), title.end(), '\n', ' ');
-  return out + "\\title{" + latexProse(title) + "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
+std::string latexDocumentBegin(const std::string& titleTex) {
+  return "\\documentclass{article}\n\\usepackage{amsmath}\n\\title{" + titleTex +
+         "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
 }
 
+std::string latexDocumentHeading(const Report& r) { return latexProse(r.name.empty() ? r.source : r.name); }
+
 std::string latexDocumentSection(const Report& r, const PrintOptions& opt) {
-  return "\\section*{\\raggedright " + latexProse(r.name.empty() ? r.source : r.name) + "}\n" + toLatex(r, opt) + "\n";
+  return "\\section*{\\raggedright " + latexDocumentHeading(r) + "}\n" + toLatex(r, opt) + "\n";
 }
 
 std::string latexDocumentEnd() { return "\\end{document}\n"; }
@@ -562,7 +562,7 @@ std::string toLatexDocument(const std::vector<Report>& reports, const PrintOptio
     return out + latexDocumentEnd();
   }
   const Report& r = reports[0];
-  return latexDocumentBegin(r.name.empty() ? r.source : r.name) + toLatex(r, opt) + "\n" + latexDocumentEnd();
+  return latexDocumentBegin(latexDocumentHeading(r)) + toLatex(r, opt) + "\n" + latexDocumentEnd();
 }
 
 }  // namespace robosolve::io

@@ -53,9 +53,12 @@ std::string escape(const std::string& s) {
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
-      case '\t': case '\n': case '\r': out += ' '; break;
       default:
-        if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7F) out += c;  // other control characters are not XML
+        // XML 1.0 has no control characters but tab and newline; a case's name may hold any: escaped
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+          out += core::oneLine(std::string(1, c));
+        else
+          out += c;
     }
   }
   return out;

@@ -411,16 +411,16 @@ TEST_CASE("odd limits keys get one-line errors naming them: a huge joint number,
   CHECK(readError(R"({"problem": "pdgain", "limits": {"q\n2": [0, 1]}, )" + robot + "}") ==
         "limits[\"q\\n2\"]: expected a joint variable name q1..q2");
   CHECK(readError(R"({"problem": "pdgain", "limits": {"q2": [0, "1e400"]}, )" + robot + "}") ==
-        "limits.q2: expected finite limits, got [0,\"1e400\"]");
+        "limits.q2[1]: '1e400': it is too large for floating point (about 1e400)");
 }
 
 TEST_CASE("gains, qd and q0 that are not finite numbers are refused naming the entry", "[pdgain][errors]") {
   const std::string robot = R"("robot": {"gravity": [0, -9.81], "joints": [{"m": 1, "l": 1}, {"m": 1, "l": 1}]})";
   CHECK(readError(R"({"problem": "pdgain", "kp": ["1e400", 1], )" + robot + "}") ==
-        "kp[0]: expected a finite real number, got \"1e400\"");
+        "kp[0]: '1e400': it is too large for floating point (about 1e400)");
   CHECK_THAT(readError(R"({"problem": "pdgain", "kd": "1e999", )" + robot + "}"), Catch::StartsWith("kd: "));  // refused as it is read, or here
   CHECK(readError(R"x({"problem": "pdgain", "qd": [0, "exp(10000)"], )x" + robot + "}") ==
-        R"x(qd[1]: expected a finite real number, got "exp(10000)")x");
+        R"x(qd[1]: 'exp(10000)': it is too large for floating point (about 1e4342))x");
   CHECK(readError(R"({"problem": "pdgain", "kp": ["k", 1], )" + robot + "}").empty());  // symbolic: undecided, no error
 }
 
