@@ -248,7 +248,8 @@ void Canvas::legend(const std::vector<std::pair<Style, std::string>>& entries, d
   const std::pair<double, double> corners[] = {{xr, yt}, {xl, yt}, {xr, yb}, {xl, yb}};
   double x = xr, y = yt;
   long fewest = -1;
-  for (const auto& [cx, cy] : corners) {
+  for (const auto& corner : corners) {
+    const double cx = corner.first, cy = corner.second;  // (a lambda cannot capture structured bindings in C++17)
     long covered = std::count_if(drawn_.begin(), drawn_.end(), [&](const Eigen::Vector2d& p) {
       return p.x() >= cx - 4 && p.x() <= cx + boxW + 4 && p.y() >= cy - 4 && p.y() <= cy + boxH + 4;
     });

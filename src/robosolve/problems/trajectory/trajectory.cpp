@@ -23,7 +23,6 @@ using core::sign;  // the Coulomb factor of a segment whose sign is not known in
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 const core::symbol& tSym() { return timeSymbol(); }
 
 struct ModelTerms {
