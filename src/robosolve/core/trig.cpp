@@ -2,6 +2,7 @@
 
 #include "robosolve/core/budget.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -284,11 +285,38 @@ ex TrigPoly::toEx(const std::vector<symbol>& vars) const {
 
 ex waveOf(const TrigKey& k, const std::vector<symbol>& vars) {
   if (k.isConstant()) return 1;
-  GiNaC::exvector lin;
-  for (size_t i = 0; i < k.angle.size(); ++i)
-    if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
-  ex arg = GiNaC::add(lin);
-  return k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg);
+  // Building cos(a.q) evaluates the function (multiples of pi, parity, ...) every time: memoized per
+  // variable list and angle (the joint symbols are shared, so across cases too). A symbol's hash is its
+  // serial number, checked on a hit. Never destroyed: it holds GiNaC objects, which must not outlive the
+  // library at exit. GiNaC is single-threaded here.
+  struct Waves {
+    std::vector<symbol> vars;
+    std::map<std::pair<AngleCoeffs, Wave>, ex> byAngle;
+  };
+  static auto* memo = new std::map<std::vector<unsigned>, Waves>;
+  std::vector<unsigned> id;
+  id.reserve(vars.size());
+  for (const auto& v : vars) id.push_back(v.gethash());
+  auto list = memo->find(id);
+  const auto same = [&](const Waves& w) {
+    return std::equal(vars.begin(), vars.end(), w.vars.begin(), w.vars.end(),
+                      [](const symbol& a, const symbol& b) { return a.is_equal(b); });
+  };
+  if (list == memo->end() || !same(list->second)) {
+    if (memo->size() >= 16) memo->clear();
+    list = memo->insert_or_assign(std::move(id), Waves{vars, {}}).first;
+  } else if (list->second.byAngle.size() > 4096) {
+    list->second.byAngle.clear();
+  }
+  auto [it, inserted] = list->second.byAngle.try_emplace({k.angle, k.wave});
+  if (inserted) {
+    GiNaC::exvector lin;
+    for (size_t i = 0; i < k.angle.size(); ++i)
+      if (k.angle[i] != 0) lin.push_back(k.angle[i] * vars[i]);
+    ex arg = GiNaC::add(lin);
+    it->second = k.wave == Wave::Cos ? GiNaC::cos(arg) : GiNaC::sin(arg);
+  }
+  return it->second;
 }
 
 ex TrigPoly::atAngles(const std::vector<ex>& values) const {

@@ -232,7 +232,7 @@ class Search {
     if (k0 < 0) {
       k0 = 0;
       for (int k = 1; k <= 6; ++k)
-        if (std::pow(std::ldexp(1.0, k) + 1.0, d_) <= 20000.0) k0 = k;
+        if (std::pow(std::ldexp(1.0, k) + 1.0, d_) <= 1000.0) k0 = k;
     }
     return std::min(k0, bits_);
   }
