@@ -126,18 +126,27 @@ ex ExamForm::polynomial(const ex& poly) const {
 
 namespace {
 
-// k with c = k * P for a number k, or 0. Both are expanded, so their terms come in the same order.
-ex numericRatio(const ex& c, const ex& P) {
-  bool ca = GiNaC::is_a<GiNaC::add>(c), pa = GiNaC::is_a<GiNaC::add>(P);
-  if (ca != pa || (ca && c.nops() != P.nops())) return 0;
-  ex k = ca ? c.op(0) / P.op(0) : c / P;
-  if (!GiNaC::is_a<GiNaC::numeric>(k)) {
-    if (!ca) return 0;
-    // the orders may differ by the numeric factors: try every term of P against c's first
-    for (size_t i = 1; i < P.nops() && !GiNaC::is_a<GiNaC::numeric>(k); ++i) k = c.op(0) / P.op(i);
-    if (!GiNaC::is_a<GiNaC::numeric>(k)) return 0;
+// The numeric factor of one term of an expanded sum (2*m2*dc2 -> 2, m2 -> 1).
+GiNaC::numeric termCoefficient(const ex& t) {
+  if (GiNaC::is_exactly_a<GiNaC::numeric>(t)) return GiNaC::ex_to<GiNaC::numeric>(t);
+  if (GiNaC::is_exactly_a<GiNaC::mul>(t)) {
+    const ex last = t.op(t.nops() - 1);  // a mul lists its numeric factor last
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(last)) return GiNaC::ex_to<GiNaC::numeric>(last);
   }
-  return (c - k * P).expand().is_zero() ? k : ex(0);
+  return 1;
+}
+
+// k with c = k * P for a number k, or 0. Both are expanded: a sum's terms are ordered by their
+// non-numeric part, so the first terms give k, and k * P (GiNaC distributes a number over a sum) is
+// then equal to c term by term.
+ex numericRatio(const ex& c, const ex& P) {
+  const bool ca = GiNaC::is_exactly_a<GiNaC::add>(c), pa = GiNaC::is_exactly_a<GiNaC::add>(P);
+  if (ca != pa || (ca && c.nops() != P.nops())) return 0;
+  const ex ct = ca ? c.op(0) : c, pt = ca ? P.op(0) : P;
+  const GiNaC::numeric pc = termCoefficient(pt);
+  if (pc.is_zero()) return 0;
+  const ex k = termCoefficient(ct) / pc;
+  return !k.is_zero() && c.is_equal((k * P).expand()) ? k : ex(0);
 }
 
 }  // namespace

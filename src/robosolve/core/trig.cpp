@@ -55,10 +55,21 @@ RateExponents addRates(const RateExponents& a, const RateExponents& b) {
 }  // namespace
 
 ex rateMonomial(const RateExponents& r) {
-  GiNaC::exvector f;
-  for (size_t i = 0; i < r.size(); ++i)
-    if (r[i]) f.push_back(GiNaC::pow(dq(static_cast<int>(i)), r[i]));
-  return GiNaC::mul(f);
+  // Memoized: the rate symbols are shared, and the products are built again for every entry shown.
+  // Never destroyed, as the wave memo below.
+  static auto* memo = new std::map<RateExponents, ex>;
+  auto [it, inserted] = memo->try_emplace(r);
+  if (inserted) {
+    if (memo->size() > 4096) {
+      memo->clear();
+      it = memo->try_emplace(r).first;
+    }
+    GiNaC::exvector f;
+    for (size_t i = 0; i < r.size(); ++i)
+      if (r[i]) f.push_back(GiNaC::pow(dq(static_cast<int>(i)), r[i]));
+    it->second = GiNaC::mul(f);
+  }
+  return it->second;
 }
 
 bool TrigKey::operator<(const TrigKey& o) const {
@@ -197,9 +208,11 @@ TrigPoly TrigPoly::operator-() const {
 
 TrigPoly TrigPoly::scaled(const ex& factor) const {
   if (factor.is_zero()) return TrigPoly(n_);
+  // A number times an expanded polynomial is expanded already (GiNaC distributes it over the sum).
+  const bool number = GiNaC::is_exactly_a<GiNaC::numeric>(factor);
   return mapCoefficients([&](const ex& c) {
     TermBudget::chargeProduct(c, factor);
-    return (c * factor).expand();
+    return number ? c * factor : (c * factor).expand();
   });
 }
 
