@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "robosolve/check/check.hpp"
+#include "robosolve/check/same_function.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/problems/registry.hpp"
 #include "support/run.hpp"
@@ -57,25 +59,30 @@ TEST_CASE("solve and the kind subcommands ignore expect and give the case's answ
   auto without = testing::runRobosolve("inertia --json cases/june-2023/ex1-inertia.json", kRoot);
   REQUIRE(with.status == 0);
   REQUIRE(kind.status == 0);
-  // the same results: the same keys, and the same strings once each is put in one canonical order (the
-  // term order of GiNaC's strings may differ between processes of a dynamically linked build)
-  auto canonical = [](const json& j) {
-    std::vector<std::string> out;
-    std::function<void(const std::string&, const json&)> walk = [&](const std::string& at, const json& v) {
-      if (v.is_object() || v.is_array()) {
-        for (auto it = v.begin(); it != v.end(); ++it) walk(at + "/" + (v.is_object() ? it.key() : ""), *it);
-      } else {
-        std::string s = v.dump();
-        std::sort(s.begin(), s.end());
-        out.push_back(at + "=" + s);
+  // the same results: the same keys and shapes, every string the same function (the term order and grouping
+  // of GiNaC's strings may differ between processes of a dynamically linked build)
+  std::function<void(const json&, const json&, const std::string&)> same = [&](const json& a, const json& b,
+                                                                               const std::string& at) {
+    INFO("at " << at);
+    REQUIRE(a.type() == b.type());
+    if (a.is_object()) {
+      REQUIRE(a.size() == b.size());
+      for (auto it = a.begin(); it != a.end(); ++it) {
+        REQUIRE(b.contains(it.key()));
+        same(*it, b.at(it.key()), at + "/" + it.key());
       }
-    };
-    walk("", j);
-    std::sort(out.begin(), out.end());
-    return out;
+    } else if (a.is_array()) {
+      REQUIRE(a.size() == b.size());
+      for (size_t i = 0; i < a.size(); ++i) same(a[i], b[i], at + "/" + std::to_string(i));
+    } else if (a.is_string()) {
+      CHECK(check::sameFunction(check::parseAnswer(a.get<std::string>(), at), check::parseAnswer(b.get<std::string>(), at),
+                                1e-12) == check::Sameness::Exact);
+    } else {
+      CHECK(a == b);
+    }
   };
-  CHECK(canonical(json::parse(with.out)["symbolic"]) == canonical(json::parse(without.out)["symbolic"]));
-  CHECK(canonical(json::parse(kind.out)["symbolic"]) == canonical(json::parse(without.out)["symbolic"]));
+  same(json::parse(with.out)["symbolic"], json::parse(without.out)["symbolic"], "symbolic");
+  same(json::parse(kind.out)["symbolic"], json::parse(without.out)["symbolic"], "symbolic");
   std::string bad = testing::tempCase("expect_not_object", R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": 1}]},
     "expect": [1]})");
   auto r = testing::runRobosolve("solve " + bad);
@@ -94,9 +101,10 @@ TEST_CASE("check without expect only validates: a bad case exits 1 with its path
     {"problem": "pdgain", "robot": {"joints": [{"l": 1, "m": 1, "colour": 2}]}}])");
   auto r = testing::runRobosolve("check " + arr);
   CHECK(r.status == 1);
-  CHECK(lines(r.err) == 2);  // every failing case of the file
+  CHECK(lines(r.err) == 3);  // every failing case of the file, every problem of each
   CHECK_THAT(r.err, Catch::Contains(arr + ": [0].robot.joints[0].m: missing mass"));
   CHECK_THAT(r.err, Catch::Contains(arr + ": [2].robot.joints[0]"));
+  CHECK_THAT(r.err, Catch::Contains(arr + ": [2].robot.gravity"));  // found once colour is set aside
   CHECK_THAT(r.out, Catch::Contains(arr + "[1]: valid"));
   auto j = testing::runRobosolve("check --json " + arr);
   json o = json::parse(j.out);
@@ -127,4 +135,34 @@ TEST_CASE("validateCase runs the reader only and keeps the case's index in error
   } catch (const InputError& e) {
     CHECK(e.where() == "[1].robot.joints[0].m");
   }
+}
+
+TEST_CASE("check lists every independent problem of a case, not only the reader's first", "[check]") {
+  std::string f = testing::tempCase("check_many", R"({"problem": "inertia", "colour": "red",
+    "robot": {"joints": [{"l": 1, "m": 1, "mass": 2}, {"l": "2*", "m": 1}]}, "values": {"a": 1, "b": "1/0"}})");
+  auto r = testing::runRobosolve("check " + f);
+  CHECK(r.status == 1);
+  CHECK(lines(r.err) == 4);
+  CHECK_THAT(r.err, Catch::Contains(f + ": colour: "));
+  CHECK_THAT(r.err, Catch::Contains(f + ": robot.joints[0].mass: "));
+  CHECK_THAT(r.err, Catch::Contains(f + ": robot.joints[1].l: "));
+  CHECK_THAT(r.err, Catch::Contains(f + ": values.b: "));
+  CHECK_THAT(r.out, Catch::Contains("invalid (4 problems)"));
+  json o = json::parse(testing::runRobosolve("check --json " + f).out);
+  CHECK(o["input_errors"].size() == 4);
+  CHECK(o["error"] == o["input_errors"][0]);
+  // A required field that is missing is listed once; the listing stops there (erasing cannot fix it).
+  std::string g = testing::tempCase("check_required", R"({"problem": "inertia", "robot": {"joints": [{"l": 1}]}})");
+  CHECK(lines(testing::runRobosolve("check " + g).err) == 1);
+}
+
+TEST_CASE("laterInputErrors places paths under the case's root and leaves the first problem out", "[check]") {
+  json c = json::parse(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": 1, "x": 0, "y": 0}]}})");
+  auto all = check::laterInputErrors(c, "[3]", check::Problem{});
+  REQUIRE(all.size() == 2);  // x and y
+  CHECK(all[0].path == "[3].robot.joints[0].x");
+  CHECK(all[1].path == "[3].robot.joints[0].y");
+  auto later = check::laterInputErrors(c, "[3]", all[0]);
+  REQUIRE(later.size() == 1);
+  CHECK(later[0].path == all[1].path);
 }

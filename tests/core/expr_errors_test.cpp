@@ -39,6 +39,7 @@ TEST_CASE("a non-ASCII character is shown whole (UTF-8), its column counted in c
 TEST_CASE("syntax errors are placed where they are: extra token, missing parenthesis, unknown function",
           "[hardening]") {
   CHECK(errorOf("a b").message() == "cannot parse expression 'a b': expected the end, got 'b' at column 3");
+  CHECK(errorOf("2*").message() == "cannot parse expression '2*': the expression ends too early at column 3");
   CHECK(errorOf("a b").excerpt() == "  a b\n    ^");
   CHECK(errorOf("(a+b").message() ==
         "cannot parse expression '(a+b': expected ')', got the end of the expression at column 5");

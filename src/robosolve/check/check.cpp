@@ -2,6 +2,7 @@
 
 #include "robosolve/batch/inputs.hpp"
 
+#include <algorithm>
 #include <ostream>
 
 #include "robosolve/core/error.hpp"
@@ -22,10 +23,68 @@ std::string plural(size_t n, const std::string& one, const std::string& many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
+// Erases the object key that `where` ("robot.joints[2].m") ends in; false when there is none to erase.
+bool eraseField(nlohmann::json& j, const std::string& where) {
+  nlohmann::json* node = &j;
+  nlohmann::json* parent = nullptr;
+  std::string key;
+  for (size_t i = 0; i < where.size();) {
+    if (where[i] == '[') {
+      const size_t close = where.find(']', i);
+      if (close == std::string::npos || !node->is_array()) return false;
+      const std::string digits = where.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return false;
+      const size_t index = std::stoul(digits);
+      if (index >= node->size()) return false;
+      parent = nullptr;
+      node = &(*node)[index];
+      i = close + 1;
+      continue;
+    }
+    if (where[i] == '.') ++i;
+    const size_t end = std::min(where.find_first_of(".[", i), where.size());
+    key = where.substr(i, end - i);
+    if (!node->is_object() || !node->contains(key)) return false;
+    parent = node;
+    node = &(*node)[key];
+    i = end;
+  }
+  if (!parent) return false;
+  parent->erase(key);
+  return true;
+}
+
 }  // namespace
 
+std::vector<Problem> laterInputErrors(const nlohmann::json& caseJson, const std::string& root, const Problem& first) {
+  std::vector<Problem> out;
+  if (!caseJson.is_object()) return out;
+  nlohmann::json j = caseJson;
+  j.erase("expect");
+  std::vector<std::string> seen;
+  for (int k = 0; k < 20; ++k) {
+    try {
+      problems::validateCase(io::Node(j, ""), "");
+      break;
+    } catch (const InputError& e) {
+      if (std::find(seen.begin(), seen.end(), e.where()) != seen.end()) break;
+      seen.push_back(e.where());
+      Problem p{within(root, e.where()), e.message()};
+      if (p.path != first.path || p.message != first.message) out.push_back(p);
+      if (!eraseField(j, e.where())) break;
+    } catch (const Error&) {
+      break;
+    }
+  }
+  return out;
+}
+
 std::vector<Problem> CaseCheck::problems() const {
-  if (invalid) return {*invalid};
+  if (invalid) {
+    std::vector<Problem> all{*invalid};
+    all.insert(all.end(), moreInvalid.begin(), moreInvalid.end());
+    return all;
+  }
   std::vector<Problem> all;
   for (const auto& e : comparison.errors) all.push_back({within(root, e.expectPath), e.message});
   for (const auto& m : comparison.mismatches) all.push_back({within(root, m.expectPath), m.message});
@@ -52,12 +111,13 @@ CaseCheck checkCase(const io::Node& root, const std::string& source, const probl
     c.comparison = compareExpect(j.at("expect"), io::toJson(s.report), opt.rtol);
   } catch (const Error& e) {
     c.invalid = Problem{e.where(), e.message()};
+    if (dynamic_cast<const InputError*>(&e)) c.moreInvalid = laterInputErrors(j, root.path(), *c.invalid);
   }
   return c;
 }
 
 std::string summary(const CaseCheck& c) {
-  if (c.invalid) return "invalid";
+  if (c.invalid) return c.moreInvalid.empty() ? "invalid" : "invalid (" + plural(1 + c.moreInvalid.size(), "problem", "problems") + ")";
   if (!c.compared) return "valid (" + c.problem + " case; no \"expect\" to compare)";
   const Comparison& r = c.comparison;
   const size_t given = r.matches.size() + r.mismatches.size();
@@ -77,6 +137,9 @@ nlohmann::json toJson(const CaseCheck& c) {
   nlohmann::json j = {{"source", c.source}, {"problem", c.problem}, {"name", c.name}, {"valid", !c.invalid},
                       {"compared", c.compared}, {"ok", c.ok()}};
   if (c.invalid) j["error"] = {{"path", c.invalid->path}, {"message", c.invalid->message}};
+  j["input_errors"] = nlohmann::json::array();
+  if (c.invalid)
+    for (const auto& p : c.problems()) j["input_errors"].push_back({{"path", p.path}, {"message", p.message}});
   const std::string& root = c.root;
   j["matches"] = c.comparison.matches;
   j["mismatches"] = nlohmann::json::array();

@@ -30,12 +30,19 @@ struct CaseCheck {
   std::string root;    // the case's path in its file: "" or "[2]"
   std::string problem, name;
   std::optional<Problem> invalid;  // the reader's (or solver's) first error: the case is not valid
+  std::vector<Problem> moreInvalid;  // the reader's further errors (laterInputErrors)
   bool compared = false;           // the case has "expect": it was solved and compared
   Comparison comparison;
   bool ok() const { return !invalid && comparison.ok(); }
-  /// Every problem: the invalid case's error, or each mismatch and expect error.
+  /// Every problem: the invalid case's errors, or each mismatch and expect error.
   std::vector<Problem> problems() const;
 };
+
+/// The reader stops at a case's first error; the others come from reading it again without the field at
+/// fault (erased when it is a key of an object: an unknown or malformed field), until the case reads,
+/// a path fails twice (a required field), the path ends in an array index, or 20 problems are listed.
+/// Paths are placed under `root`; `first` (already reported) is left out.
+std::vector<Problem> laterInputErrors(const nlohmann::json& caseJson, const std::string& root, const Problem& first);
 
 /// Checks one case: without "expect" it runs only the kind's reader (problems::validateCase); with
 /// "expect" it solves the case (`common` as `solve` would) and compares (compareExpect).
@@ -46,8 +53,9 @@ CaseCheck checkCase(const io::Node& root, const std::string& source, const probl
 /// what the expect does not cover (briefly).
 std::string summary(const CaseCheck& c);
 
-/// {"source", "problem", "name", "valid", "compared", "ok", "matches", "mismatches": [{path, output,
-/// expected, got, message}], "errors": [{path, message}], "not_given"}.
+/// {"source", "problem", "name", "valid", "compared", "ok", "error": {path, message} (the first input error),
+/// "input_errors": [{path, message}] (all of them), "matches", "mismatches": [{path, output, expected, got,
+/// message}], "errors": [{path, message}] (of expect keys), "not_given"}.
 nlohmann::json toJson(const CaseCheck& c);
 
 /// Checks every case of every file: summaries (or the JSON) to `out`, one line per problem to `err`

@@ -268,7 +268,7 @@ std::string characterAt(const std::string& text, size_t at) {
     at = syntaxErrorByte(text, rewritten, origin, f, consumed);
     std::string expected = f.expected == "unexpected token" ? "" : f.expected;
     if (auto p = expected.find("EOF"); p != std::string::npos) expected.replace(p, 3, "the end");
-    problem = "unexpected " + characterAt(text, at);
+    problem = at >= text.size() ? "the expression ends too early" : "unexpected " + characterAt(text, at);
     if (!expected.empty()) problem = expected + ", got " + characterAt(text, at);
   }
   throw InputError(where,

@@ -40,6 +40,33 @@ int exponentOf(const ex& t, const symbol& s) {
   return 0;
 }
 
+// t / s^k for a term t holding the factor s^k (exponentOf(t, s) >= k): the factor removed from t's
+// factors, which costs far less than GiNaC's division (a new power, then the product re-evaluated).
+ex withoutFactor(const ex& t, const symbol& s, int k) {
+  auto reduced = [&](const ex& f, bool& done) -> ex {
+    if (done) return f;
+    if (f.is_equal(s)) {
+      done = true;
+      return k == 1 ? ex(1) : GiNaC::pow(s, 1 - k);
+    }
+    if (GiNaC::is_a<GiNaC::power>(f) && f.op(0).is_equal(s) && f.op(1).info(GiNaC::info_flags::posint)) {
+      done = true;
+      const int e = GiNaC::ex_to<GiNaC::numeric>(f.op(1)).to_int();
+      return e == k ? ex(1) : GiNaC::pow(s, e - k);
+    }
+    return f;
+  };
+  bool done = false;
+  if (!GiNaC::is_a<GiNaC::mul>(t)) {
+    ex r = reduced(t, done);
+    return done ? r : t / GiNaC::pow(s, k);
+  }
+  GiNaC::exvector factors;
+  factors.reserve(t.nops());
+  for (size_t i = 0; i < t.nops(); ++i) factors.push_back(reduced(t.op(i), done));
+  return done ? ex(GiNaC::mul(factors)) : t / GiNaC::pow(s, k);
+}
+
 // Recursive collection of a flat sum on `by` (in order): terms sharing a power of by[i] are grouped,
 // s^k (t1 + t2 + ...). One pass per level; GiNaC's collect() re-scans the sum once per power and symbol.
 ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from) {
@@ -50,7 +77,7 @@ ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_
     for (const auto& t : terms) {
       int k = exponentOf(t, by[i]);
       with += k > 0;
-      byPower[k].push_back(k ? t / GiNaC::pow(by[i], k) : t);
+      byPower[k].push_back(k ? withoutFactor(t, by[i], k) : t);
     }
     if (with < 2) continue;
     GiNaC::exvector out;
@@ -110,6 +137,7 @@ ex presentPolynomial(const ex& input, const GiNaC::lst& groupBy) {
   for (const auto& [s, k] : common) content *= GiNaC::pow(s, k);
   if (allInteger && g > 1) content *= g;
   if (allNegative) content *= -1;
+  if (content.is_equal(1)) return collectOn(poly, groupBy);  // nothing to divide out
   GiNaC::exvector rest;
   for (size_t i = 0; i < poly.nops(); ++i) rest.push_back(poly.op(i) / content);
   ex inner = GiNaC::add(rest);

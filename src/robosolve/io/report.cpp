@@ -481,6 +481,7 @@ std::string toText(const Report& r, const PrintOptions& opt) {
   for (const auto& s : r.sections) {
     out += "\n" + s.title + "\n" + std::string(s.title.size(), '-') + "\n";
     for (const auto& item : s.items) {
+      if (item.jsonOnly) continue;
       Notation nt;
       nt.full = opt.fullNotation;
       out += textValue(item, opt, nt);
@@ -530,6 +531,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   for (const auto& s : r.sections) {
     out += "\\subsection*{" + latexProse(s.title) + "}\n";
     for (const auto& item : s.items) {
+      if (item.jsonOnly) continue;
       Notation nt;
       nt.latex = true;
       nt.full = opt.fullNotation;

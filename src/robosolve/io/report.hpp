@@ -46,6 +46,7 @@ struct Item {
   Value value;
   bool numeric = false;
   std::string note;  // printed after the value, e.g. "rank 3 < 4: algorithmic singularity"
+  bool jsonOnly = false;  // already said by the labels around it ("joint 1: ..."): kept for scripts only
 };
 
 struct Section {

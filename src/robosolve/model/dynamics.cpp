@@ -95,7 +95,7 @@ CoriolisTerms coriolisTerms(const TrigMatrix& M, const std::vector<bool>& inCoef
       R[j][i] = b.build();
     }
   CoriolisTerms out{TrigMatrix(n, n, n), std::vector<TrigPoly>(n, TrigPoly(n))};
-  // 2 S first (integer coefficients only), halved once at the end.
+  // 2 S first (integer coefficients only), halved once.
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       TrigPoly::Builder b(n);
@@ -104,12 +104,13 @@ CoriolisTerms coriolisTerms(const TrigMatrix& M, const std::vector<bool>& inCoef
       b.add(R[i][j], -1);
       out.S(i, j) = b.build();
     }
+  for (auto& s : out.S.data) s = s.scaled(GiNaC::numeric(1, 2));
+  // c = S qdot from the halved S: rates live in the keys, so no coefficient is multiplied again.
   for (int i = 0; i < n; ++i) {
     TrigPoly::Builder b(n);
     for (int j = 0; j < n; ++j) b.addTimesRate(out.S(i, j), j);
-    out.c[i] = b.build().scaled(GiNaC::numeric(1, 2));
+    out.c[i] = b.build();
   }
-  for (auto& s : out.S.data) s = s.scaled(GiNaC::numeric(1, 2));
   return out;
 }
 

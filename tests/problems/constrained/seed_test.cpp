@@ -94,7 +94,7 @@ TEST_CASE("the reduced inertia is printed in the exam's product form, over s2^2"
   const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
   for (const char* part : {"a3*s1^2", "a1", "*s12^2", "2*a2*c2*s1*s12", ")/s2^2"}) CHECK(line.find(part) != std::string::npos);
   CHECK(line.find("cos(") == std::string::npos);
-  CHECK(r.out.find("det [A; D] [E F] = adj [A; D] =") != std::string::npos);
+  CHECK(r.out.find("adj [A; D] = det [A; D] [E F] =") != std::string::npos);
 }
 
 TEST_CASE("the exam's control law (4) written out equals M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g at random states",

@@ -264,7 +264,7 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
   const std::string sec = "Completion and inverse";
   rep.add(sec, Item{"/D", "D(q)", presentedMatrix(x, m.D), false, comp.note});
   rep.add(sec, Item{"/det_AD", "det [A; D]", x.pr.scalar(m.det), false, ""});
-  rep.add(sec, Item{"/adj_AD", "det [A; D] [E F] = adj [A; D]", presentedMatrix(x, m.adj), false,
+  rep.add(sec, Item{"/adj_AD", "adj [A; D] = det [A; D] [E F]", presentedMatrix(x, m.adj), false,
                     "[A; D]^-1 = [E F] = 1/det [A; D] adj [A; D]"});
   rep.add(sec, Item{"/E", "E(q)", overDet(x, m.adjE), false, ""});
   rep.add(sec, Item{"/F", "F(q)", overDet(x, m.adjF), false, ""});

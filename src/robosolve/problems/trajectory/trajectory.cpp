@@ -147,8 +147,7 @@ std::optional<MotionEvaluator> Solver::addInverseDynamics(const Motion& m, const
           if (sg.is_equal(2)) sg = sign(s.q[i].diff(tSym()));
           tau[i] = tau[i] + c.friction->coulomb[i] * sg;
         }
-      const std::string p = fmt::format("/trajectory/{}", k), seg = fmt::format("segment {} [{}, {}]", k + 1,
-                                                                                 io::formatText(s.from), io::formatText(s.to));
+      const std::string p = fmt::format("/trajectory/{}", k), seg = fmt::format("segment {}", k + 1);
       rep.add(sec, Item{p + "/from", seg + ": from", Value::expr(s.from), false, ""});
       rep.add(sec, Item{p + "/to", seg + ": to", Value::expr(s.to), false, ""});
       rep.add(sec, Item{p + "/q", seg + ": q(t)", Value::exprVector(s.q), false, ""});
@@ -221,12 +220,12 @@ void Solver::addTauAt(const Motion& m, const std::optional<MotionEvaluator>& ev)
       tau[i] = tau[i].expand();
     }
     const std::string lab = "t = " + io::formatText(instant);
-    rep.add(sec, Item{fmt::format("/tau_at/{}/t", k), lab + ": t", Value::expr(instant), false, ""});
+    rep.add(sec, Item{fmt::format("/tau_at/{}/t", k), lab + ": t", Value::expr(instant), false, "", true});
     rep.add(sec, Item{fmt::format("/tau_at/{}/tau", k), lab + ": tau", Value::exprVector(tau), false, ""});
     if (!ev || !isNum) continue;
     State st = ev->at(seg, x);
     const std::string p = fmt::format("/tau_at/{}", k);
-    rep.add(sec, Item{p + "/t", lab + ": t", Value::number(x), true, ""});
+    rep.add(sec, Item{p + "/t", lab + ": t", Value::number(x), true, "", true});
     rep.add(sec, Item{p + "/q", lab + ": q", Value::numberVector(st.q), true, ""});
     rep.add(sec, Item{p + "/qdot", lab + ": qdot", Value::numberVector(st.qdot), true, ""});
     rep.add(sec, Item{p + "/qddot", lab + ": qddot", Value::numberVector(st.qddot), true, ""});
@@ -339,7 +338,7 @@ void Solver::addSamples() {
   if (r.critical.empty()) rep.add(sec, Item{"/samples/critical", "critical samples", Value::numberVector(Eigen::VectorXd()), true, ""});
   for (size_t k = 0; k < r.critical.size(); ++k) {
     const std::string p = fmt::format("/samples/critical/{}", k), lab = fmt::format("critical {}", k + 1);
-    rep.add(sec, Item{p + "/index", lab + ": point", Value::integer(r.critical[k].index), true, ""});
+    rep.add(sec, Item{p + "/index", lab + ": at point", Value::integer(r.critical[k].index), true, ""});
     rep.add(sec, Item{p + "/joint", lab + ": joint", Value::integer(r.critical[k].joint + 1), true, ""});
     rep.add(sec, Item{p + "/bound", lab + ": bound", Value::text(boundName(r.critical[k].bound)), true, ""});
   }
@@ -369,7 +368,7 @@ void Solver::addMinimumTime() {
     auto num = [&](const char* key, const std::string& label, Value v) {
       rep.add(sec, Item{p + "/" + key, lab + ": " + label, std::move(v), true, ""});
     };
-    num("joint", "joint", Value::integer(o.joint + 1));
+    rep.add(sec, Item{p + "/joint", lab + ": joint", Value::integer(o.joint + 1), true, "", true});
     num("T", "T", Value::number(o.T));
     num("t_switch", "t_switch", Value::number(o.tSwitch));
     num("t_dec_start", "t_dec_start", Value::number(o.tDecStart));
