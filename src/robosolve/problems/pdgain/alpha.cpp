@@ -226,7 +226,7 @@ class Search {
     }
   }
 
-  /// The initial grid: 2^k0 cells per coordinate, k0 <= 6 and at most ~20000 vertices (or as asked).
+  /// The initial grid: 2^k0 cells per coordinate, k0 <= 6 and at most ~1000 vertices (or as asked).
   int initialLevel() const {
     int k0 = opt_.initialCellsLog2;
     if (k0 < 0) {

@@ -35,7 +35,7 @@ struct AlphaOptions {
   double relTol = 1e-9;          // stop when upper bound - best <= relTol * best + absTol
   double absTol = 1e-300;
   long maxEvaluations = 2000000;  // budget of H evaluations (then converged = false)
-  int initialCellsLog2 = -1;      // initial grid: 2^k cells per coordinate (-1: automatic, <= ~20000 vertices)
+  int initialCellsLog2 = -1;      // initial grid: 2^k cells per coordinate (-1: automatic, <= ~1000 vertices)
   bool polish = true;             // local refinement (quasi-Newton + compass search) of new best points
   int maxPolish = 40;
   bool symmetric = true;          // H(x) symmetric: ||H|| = max |eigenvalue| (else the largest singular value)
