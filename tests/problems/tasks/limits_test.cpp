@@ -6,6 +6,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 
 using namespace robosolve;
@@ -70,5 +71,38 @@ TEST_CASE("a symbolic chain above 10 joints in tasks is an error naming robot.jo
   } catch (const InputError& e) {
     CHECK(e.where() == "robot.joints");
     CHECK_THAT(e.message(), Catch::StartsWith("30 joints: symbolic results are given up to 10 joints"));
+  }
+}
+
+TEST_CASE("a manipulability objective above 8 joints is refused at once, naming its type field", "[limits][tasks]") {
+  json j = longChain(9, true);
+  j.erase("solve");
+  j["redundancy"] = {{{"name", "pg"}, {"task", "e"}, {"null", {{"objective", {{"type", "manipulability"}}}, {"goal", "max"}}}}};
+  try {
+    tasks::readTasksCase(io::Node(j, ""));
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.where() == "redundancy[0].null.objective.type");
+    CHECK_THAT(e.message(), Catch::StartsWith("9 joints: the manipulability objective is derived symbolically"));
+  }
+  json small = longChain(3, true);
+  small.erase("solve");
+  small["redundancy"] = j["redundancy"];
+  CHECK_NOTHROW(tasks::readTasksCase(io::Node(small, "")));
+}
+
+TEST_CASE("an acceleration case above 20 joints is refused at once, naming robot.joints", "[limits][acceleration]") {
+  json j = longChain(21, true);
+  j["problem"] = "acceleration";
+  j.erase("solve");
+  j["qdot"] = j["q"];
+  j["tasks"] = {{{"name", "e"}, {"link", 21}, {"a", {0.1, 0.2}}}};
+  j["redundancy"] = {{{"name", "d"}, {"task", "e"}}};
+  try {
+    problems::validateCase(io::Node(j, ""), "");
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.where() == "robot.joints");
+    CHECK_THAT(e.message(), Catch::StartsWith("21 joints: the acceleration level is solved for at most 20 joints"));
   }
 }

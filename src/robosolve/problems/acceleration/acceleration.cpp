@@ -63,6 +63,14 @@ AccelerationCase readAccelerationCase(const Node& root) {
   if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (the acceleration level needs qdot)");
   c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
   if (c.dof == 0) throw InputError(root.childPath("q"), "expected one entry per joint, got none");
+  // The task Jacobians and their drift terms are derived symbolically before the state is put in: 20 joints
+  // take about 2 s, 60 joints minutes.
+  constexpr int kAccelerationJoints = 20;
+  if (c.dof > kAccelerationJoints)
+    throw InputError(root.childPath(c.robot ? "robot.joints" : "q"),
+                     fmt::format("{} joints: the acceleration level is solved for at most {} joints (its task "
+                                 "Jacobians and drift terms J_dot qdot are derived symbolically)",
+                                 c.dof, kAccelerationJoints));
   problems::checkJointVectors(c.common, c.dof, root);
   if (static_cast<int>(c.common.q->size()) != c.dof || static_cast<int>(c.common.qdot->size()) != c.dof)
     throw InputError(root.childPath(static_cast<int>(c.common.q->size()) != c.dof ? "q" : "qdot"),

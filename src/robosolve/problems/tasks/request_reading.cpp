@@ -217,6 +217,13 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
     }
   } else if (type == "manipulability") {
     o.allowOnly(objectiveTables().manipulability);
+    // det(J J^T) and its gradient are derived symbolically: about n^4 terms (10 joints: 7 s, 16: minutes).
+    constexpr int kManipulabilityJoints = 8;
+    if (c.dof > kManipulabilityJoints)
+      throw InputError(o.childPath("type"),
+                       fmt::format("{} joints: the manipulability objective is derived symbolically (det(J J^T) has "
+                                   "about n^4 terms) for at most {} joints; use joint_range or an expression objective",
+                                   c.dof, kManipulabilityJoints));
     spec.type = ObjectiveType::Manipulability;
     if (auto t = o.find("task")) spec.task = readLevel(*t, names);
   } else if (type == "obstacle") {
