@@ -63,7 +63,7 @@ echo "findings copied to tests/fuzz-corpus/: $found (all artifacts: $(find build
 rm -rf build-fuzz/merge && mkdir -p build-fuzz/merge/base
 cp tests/fuzz-corpus/* build-fuzz/seeds/* build-fuzz/merge/base/ 2>/dev/null || true
 before=$(ls build-fuzz/merge/base | wc -l)
-nice -n "$nice" "$fuzzer" -merge=1 -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+nice -n "$nice" "$fuzzer" -merge=1 -timeout=30 -rss_limit_mb=2048 -max_len=4096 \
   build-fuzz/merge/base build-fuzz/corpus >build-fuzz/merge.log 2>&1 || echo "merge failed (build-fuzz/merge.log)"
 room=$((300 - $(ls tests/fuzz-corpus | wc -l)))
 added=0
