@@ -22,3 +22,17 @@ TEST_CASE("text expressions read as an examiner writes them", "[report]") {
   CHECK(io::formatText((m1 + 3 * m2) * GiNaC::pow(l1, 2) / 3) == "1/3*(m1 + 3*m2)*l1^2");
   CHECK(io::formatLatex(GiNaC::Pi / 6) == "\\frac{\\pi}{6}");
 }
+
+TEST_CASE("an item marked jsonOnly is in the JSON output and printed in neither text nor LaTeX", "[report]") {
+  io::Report r;
+  r.problem = "trajectory";
+  r.add("Minimum time", io::Item{"/minimum_time/joints/0/joint", "joint 1: joint", io::Value::integer(1), true, "", true});
+  r.add("Minimum time", io::Item{"/minimum_time/joints/0/T", "joint 1: T", io::Value::number(2.5), true, ""});
+  const std::string text = io::toText(r, {}), latex = io::toLatex(r, {});
+  CHECK(text.find("joint 1: T = 2.5000") != std::string::npos);
+  CHECK(text.find("joint 1: joint") == std::string::npos);
+  CHECK(latex.find("joint") != std::string::npos);  // the T line
+  CHECK(latex.find("joint 1: joint") == std::string::npos);
+  CHECK(latex.find("\\text{joint}") == std::string::npos);
+  CHECK(io::toJson(r)["numeric"]["minimum_time"]["joints"][0]["joint"] == 1);
+}
