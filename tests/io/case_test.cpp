@@ -5,21 +5,13 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 
 namespace {
 
-std::string errorOf(const std::string& json) {
-  nlohmann::json j = nlohmann::json::parse(json);
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, "", {});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const std::string& json) { return testing::solveError(nlohmann::json::parse(json)); }
 
 const char* kTwoLinks = R"("joints": [{"l": 1, "m": 1, "dc": 0.5}, {"l": 1, "m": 1, "dc": 0.5}])";
 

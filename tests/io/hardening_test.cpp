@@ -9,22 +9,14 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/io/svg.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 
 namespace {
 
 // The error of the case's first solve ("(no error)" when it solves).
-std::string errorOf(const std::string& json) {
-  nlohmann::json j = nlohmann::json::parse(json);
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, "", {});
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const std::string& json) { return testing::solveError<Error>(nlohmann::json::parse(json)); }
 
 problems::Solution solve(const std::string& json) {
   static nlohmann::json j;

@@ -9,21 +9,14 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/schema.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
 
 namespace {
 
-std::string errorOf(const json& j) {
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, "", {});
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const json& j) { return testing::solveError<Error>(j); }
 
 std::vector<std::string> namesOf(const io::Table& t) {
   std::vector<std::string> out;

@@ -15,6 +15,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
@@ -26,15 +27,7 @@ json solve(const json& j) {
   return io::toJson(problems::solveCase(root, "acceleration", {}).report);
 }
 
-std::string errorOf(const json& j) {
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, "acceleration", {});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const json& j) { return testing::solveError(j, "acceleration"); }
 
 Eigen::VectorXd vec(const json& j) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));

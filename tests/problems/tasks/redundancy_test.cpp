@@ -20,6 +20,7 @@
 #include "robosolve/problems/tasks/redundancy.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/run.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
@@ -59,15 +60,7 @@ json solve(const json& j, const std::string& kind = "tasks", bool steps = false)
   return io::toJson(problems::solveCase(root, kind, opt).report);
 }
 
-std::string errorOf(const json& j, const std::string& kind = "tasks") {
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, kind, {});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const json& j, const std::string& kind = "tasks") { return testing::solveError(j, kind); }
 
 Eigen::VectorXd vec(const json& j) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));

@@ -23,6 +23,7 @@
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/random_robot.hpp"
 #include "support/run.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
@@ -77,16 +78,7 @@ void checkSolution(std::size_t i, const std::string& scheme, const std::vector<d
   CHECK(s["total_error_norm"].get<double>() == Approx(total).margin(kPrinted));
 }
 
-std::string errorOf(const std::string& text) {
-  json j = json::parse(text);
-  io::Node root(j, "");
-  try {
-    problems::solveCase(root, "tasks", {});
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string errorOf(const std::string& text) { return testing::solveError(json::parse(text), "tasks"); }
 
 /// A 4R case (unit links, absolute angles) with the given tasks and extra top-level fields.
 std::string fourR(const std::string& tasksJson, const std::string& extra = "", const std::string& q = R"([0, "pi/6", "-pi/3", "-pi/3"])") {

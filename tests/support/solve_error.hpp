@@ -1,0 +1,26 @@
+#pragma once
+// The error a case gets from problems::solveCase, as the CLI prints it ("(no error)" when it solves).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/problems/registry.hpp"
+
+namespace robosolve::testing {
+
+/// e.what() of the case's error of type E: InputError (the default) lets any other error escape and fail
+/// the test; Error takes every robosolve error. `kind` as problems::solveCase expects it ("" for any).
+template <class E = InputError>
+std::string solveError(const nlohmann::json& j, const std::string& kind = "") {
+  io::Node root(j, "");
+  try {
+    problems::solveCase(root, kind, {});
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace robosolve::testing
