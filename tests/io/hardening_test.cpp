@@ -54,6 +54,15 @@ TEST_CASE("a robot parameter that is complex with the values is refused naming t
         "robot.joints[0].l: with the values it is the complex number 0+1*I, not a real number");
 }
 
+TEST_CASE("the root of a negative number times a symbol is refused, as typed or through the values", "[hardening]") {
+  // (-3)^(1/2)*l1 holds no complex number: once squared in M it would give a negative inertia, silently
+  CHECK(errorOf(inertia("", R"j({"l": 1, "m": 1, "dc": "sqrt(-3)*l1"})j")) ==
+        "robot.joints[0].dc: 'sqrt(-3)*l1' is not a real expression (a complex number, or the root of a negative number)");
+  CHECK(errorOf(inertia(R"("a": -3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) ==
+        "robot.joints[0].dc: with the values it holds the root of a negative number, not a real number");
+  CHECK(errorOf(inertia(R"("a": 3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "(no error)");
+}
+
 TEST_CASE("1/0 in a field and 1/a with a = 0 name the field, the column and the zero value", "[hardening]") {
   CHECK(errorOf(inertia("", R"({"l": "1/0", "m": 1})")) ==
         "robot.joints[0].l: cannot evaluate expression '1/0': division by zero at column 2\n  1/0\n   ^");

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/pairs.hpp"
 #include "robosolve/core/text.hpp"
 
 namespace robosolve::core {
@@ -302,7 +303,8 @@ ex parseExpression(const std::string& text, const std::string& where) {
   try {
     ex e = reader(in);
     if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
-    if (GiNaC::has(e, GiNaC::I)) throw InputError(where, fmt::format("'{}' is not a real expression", text));
+    if (hasNonRealNumber(e))
+      throw InputError(where, fmt::format("'{}' is not a real expression (a complex number, or the root of a negative number)", text));
     if (const double t = estimatedTerms(e); t > kTermBudget)  // checked before anything expands it
       throw InputError(where, fmt::format("the symbolic model would exceed {} terms (expression too large: expanded it "
                                           "has about {} terms); give numbers in values, or a smaller expression",
@@ -352,7 +354,8 @@ std::string caretExcerpt(const std::string& text, std::size_t at) {
 }
 
 std::string numberProblem(const ex& e) {
-  if (!freeSymbols(e).empty()) return "";
+  if (!freeSymbols(e).empty())  // sqrt(a)*l with a = -3: (-3)^(1/2)*l, no complex number yet
+    return hasNonRealNumber(e) ? "it holds the root of a negative number, not a real number" : "";
   ex v;
   try {
     v = e.evalf();
@@ -458,6 +461,33 @@ std::string toString(const ex& e) {
   std::ostringstream os;
   os << e;
   return os.str();
+}
+
+namespace {
+bool isNegativeRootOf(const ex& basis, const ex& exponent) {  // (-3)^(1/2), not (-3)^2
+  return GiNaC::is_exactly_a<GiNaC::numeric>(basis) && GiNaC::ex_to<GiNaC::numeric>(basis).is_real() &&
+         GiNaC::ex_to<GiNaC::numeric>(basis).is_negative() && GiNaC::is_exactly_a<GiNaC::numeric>(exponent) &&
+         !GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer();
+}
+}  // namespace
+
+bool hasNonRealNumber(const ex& e) {
+  using namespace GiNaC;
+  if (is_exactly_a<numeric>(e)) return !ex_to<numeric>(e).is_real();
+  const bool isMul = is_exactly_a<mul>(e);
+  if (isMul || is_exactly_a<add>(e)) {  // the stored pairs: no term is rebuilt
+    const auto& s = ex_to<expairseq>(e);
+    if (hasNonRealNumber(overallCoeffOf(s))) return true;
+    for (const auto& p : pairsOf(s)) {
+      if (isMul && isNegativeRootOf(p.rest, p.coeff)) return true;
+      if (hasNonRealNumber(p.rest) || hasNonRealNumber(p.coeff)) return true;
+    }
+    return false;
+  }
+  if (is_exactly_a<power>(e) && isNegativeRootOf(e.op(0), e.op(1))) return true;
+  for (size_t i = 0; i < e.nops(); ++i)
+    if (hasNonRealNumber(e.op(i))) return true;
+  return false;
 }
 
 std::vector<symbol> freeSymbols(const ex& e) {

@@ -56,7 +56,8 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
 bool toDouble(const ex& e, double& out);
 
 /// Why e, an expression without symbols, is no real finite number: "it is the complex number 1.5708-1.317*I",
-/// "it is too large for floating point (about 1.97e434)"; "" when it is one (or is not a plain number).
+/// "it is too large for floating point (about 1.97e434)"; "" when it is one. With symbols, only a complex
+/// number or the root of a negative number in it is a problem.
 std::string numberProblem(const ex& e);
 
 /// The lines under an error about `text` at byte `at`: the text indented by two spaces (control
@@ -65,6 +66,10 @@ std::string numberProblem(const ex& e);
 std::string caretExcerpt(const std::string& text, std::size_t at);
 /// The 1-based column of byte `at` in `text`, counting UTF-8 characters.
 std::size_t columnOf(const std::string& text, std::size_t at);
+
+/// True when e holds a number that is not real: a complex number, or a root of a negative number such as
+/// sqrt(-3) (GiNaC keeps (-3)^(1/2) as it is, so it is no complex number to look for).
+bool hasNonRealNumber(const ex& e);
 
 /// e in GiNaC's default notation.
 std::string toString(const ex& e);

@@ -444,33 +444,6 @@ std::string latexLegend(const Notation& nt) {
 
 }  // namespace
 
-std::string sympyString(const ex& e) {
-  std::ostringstream os;
-  os << GiNaC::python << e << GiNaC::dflt;
-  // GiNaC writes 3**(1/2) and Pi; SymPy's spelling is sqrt(3) and pi.
-  std::string s = os.str(), out;
-  out.reserve(s.size());
-  for (size_t i = 0; i < s.size();) {
-    if (std::isdigit(static_cast<unsigned char>(s[i])) && (i == 0 || !core::isIdentifierChar(s[i - 1]))) {
-      size_t j = i;
-      while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
-      if (s.compare(j, 7, "**(1/2)") == 0) {
-        out += "sqrt(" + s.substr(i, j - i) + ")";
-        i = j + 7;
-        continue;
-      }
-      out.append(s, i, j - i);
-      i = j;
-    } else if (s.compare(i, 2, "Pi") == 0 && (i == 0 || !core::isIdentifierChar(s[i - 1])) && (i + 2 >= s.size() || !core::isIdentifierChar(s[i + 2]))) {
-      out += "pi";
-      i += 2;
-    } else {
-      out += s[i++];
-    }
-  }
-  return out;
-}
-
 std::string toText(const Report& r, const PrintOptions& opt) {
   // names, sources and notes may come from the case: one line each, control characters escaped
   const auto line = [](const std::string& s) { return core::oneLine(s); };

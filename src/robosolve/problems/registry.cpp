@@ -56,7 +56,7 @@ void checkResultsAreReal(const io::Report& r) {
   for (const auto& section : r.sections)
     for (const auto& item : section.items)
       for (const auto& e : item.value.exprs)
-        if (GiNaC::has(e, GiNaC::I))
+        if (core::hasNonRealNumber(e))
           throw UnsolvableError(item.label + " is a complex number (" + core::toString(e).substr(0, 80) +
                                 "): some value gives the square root of a negative number, an arcsine of more "
                                 "than 1, ...: check the values");
