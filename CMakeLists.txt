@@ -58,7 +58,8 @@ target_link_libraries(robosolve_lib PUBLIC robosolve_cas Eigen3::Eigen fmt::fmt-
                       Boost::boost)
 target_link_libraries(robosolve_lib PRIVATE robosolve_warnings)
 
-add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp ${PROJECT_SOURCE_DIR}/apps/robosolve/cli_docs.cpp)
+add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp ${PROJECT_SOURCE_DIR}/apps/robosolve/cli_docs.cpp
+                         ${PROJECT_SOURCE_DIR}/apps/robosolve/heap_pages.cpp)
 target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
 target_link_libraries(robosolve PRIVATE robosolve_warnings)
 # A single case must solve in milliseconds: with shared libraries the dynamic loader's symbol lookups

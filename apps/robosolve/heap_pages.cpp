@@ -1,0 +1,48 @@
+// The heap in 2 MB pages. On the virtual machines robosolve is measured on, one page fault costs about
+// as much as 10 us of computing, and a symbolic 8R case touches about 5 MB of heap: 1,200 faults of
+// 4 KB pages, a fifth of its time. So, before the libraries' own start-up allocates (priority 101 runs
+// first), the heap is moved to a 2 MB boundary and made to grow 64 MB at a time (address space only:
+// a page costs nothing until it is touched), and the kernel is asked for transparent huge pages there.
+// Where THP is off or sbrk fails, nothing changes but the padding. Measured in docs/benchmarks.md.
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizers' allocator does not use the program break.
+#else
+__attribute__((constructor(101))) void hugePageHeap() {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  constexpr std::uintptr_t kPage = 4096;
+  constexpr int kGrowth = 64 << 20;
+  void* const failed = reinterpret_cast<void*>(-1);  // NOLINT(performance-no-int-to-ptr): sbrk's error value
+  // Use up what is left of malloc's first heap (its pages stay untouched), so that the next allocation
+  // extends the heap from the aligned break.
+  const std::size_t left = mallinfo2().keepcost;
+  static void* volatile rest = nullptr;  // volatile: an unused malloc would be optimized away
+  if (left > 256) rest = malloc(left - 256);  // kept for the life of the process
+
+  void* const brk = sbrk(0);
+  if (brk == failed) return;
+  // The new heap starts one page below a 2 MB boundary: malloc writes its first headers in that page
+  // before madvise can be called, and a 2 MB range with a page already mapped gets no huge page.
+  const auto at = reinterpret_cast<std::uintptr_t>(brk);
+  const std::uintptr_t boundary = (at + kPage + kHuge - 1) & ~(kHuge - 1), start = boundary - kPage;
+  if (start != at && sbrk(static_cast<std::intptr_t>(start - at)) == failed) return;
+  mallopt(M_TOP_PAD, kGrowth);
+  mallopt(M_MMAP_THRESHOLD, kGrowth / 2);  // large blocks from the heap too (setting the pad fixed the threshold)
+  void* volatile first = malloc(512);  // the extension, kGrowth of address space from `start`
+  free(first);
+  void* const top = sbrk(0);
+  if (top == failed || reinterpret_cast<std::uintptr_t>(top) <= boundary) return;
+  madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(top) - start, MADV_HUGEPAGE);
+  (void)rest;
+}
+#endif
+
+}  // namespace
