@@ -9,20 +9,22 @@ each entry brought to a canonical trigonometric form by its fastest route (expan
 expand, collect), which is what robosolve prints. The ratios printed are, measured in the same run as CPU time (user + system):
   SymPy / robosolve   (the derivation in SymPy, import excluded, against the whole robosolve command)
   robosolve / floor   (the whole command against the process floor /bin/true, both spawned the same way)
+Each time is the fastest of its runs (--sympy-runs for SymPy, --runs for the commands), taken in turns: on a
+shared machine the other load only ever adds time, so the minimum is the steadiest estimate of the cost.
 
-Usage: bench/sympy_anchor.py [--robosolve build/robosolve] [--runs 20] [CASE.json ...]
+Usage: bench/sympy_anchor.py [--robosolve build/robosolve] [--runs 20] [--sympy-runs 3] [CASE.json ...]
 Needs Debian's python3-sympy (only for this benchmark).
 """
 import argparse
 import json
 import os
 import resource
-import statistics
 import subprocess
 import sys
 import time
 
 import sympy as sp
+from sympy.core.cache import clear_cache
 from sympy.simplify.fu import TR8
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -80,33 +82,39 @@ def children_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def spawn_seconds(cmd, runs):
-    """Median CPU time (user + system) of running cmd (output discarded), after one warm-up run.
-    CPU time rather than wall time: on a shared machine it depends far less on the other load."""
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, check=True)
-    times = []
-    for _ in range(runs):
-        t = children_cpu()
+def spawn_seconds(cmds, runs):
+    """Fastest CPU time (user + system) of each command (output discarded) over `runs` rounds, the commands
+    run in turns after one warm-up run each. CPU time rather than wall time: on a shared machine it depends
+    far less on the other load."""
+    for cmd in cmds:
         subprocess.run(cmd, stdout=subprocess.DEVNULL, check=True)
-        times.append(children_cpu() - t)
-    return statistics.median(times)
+    times = [[] for _ in cmds]
+    for _ in range(runs):
+        for k, cmd in enumerate(cmds):
+            t = children_cpu()
+            subprocess.run(cmd, stdout=subprocess.DEVNULL, check=True)
+            times[k].append(children_cpu() - t)
+    return [min(t) for t in times]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robosolve", default=os.path.join(HERE, "..", "build", "robosolve"))
     ap.add_argument("--runs", type=int, default=20)
+    ap.add_argument("--sympy-runs", type=int, default=3)
     ap.add_argument("cases", nargs="*")
     a = ap.parse_args()
     cases = a.cases or [os.path.join(HERE, "cases", c) for c in DEFAULT_CASES]
-    floor = spawn_seconds(["/bin/true"], a.runs)
     print(f"{'case':<28} {'SymPy':>9} {'robosolve':>10} {'/bin/true':>10} {'SymPy/robosolve':>16} {'robosolve/floor':>16}")
     for path in cases:
         case = json.load(open(path))
-        t = time.process_time()
-        sympy_dynamics(case)
-        t_sympy = time.process_time() - t
-        t_rs = spawn_seconds([a.robosolve, "inertia", "--dynamics", "--json", path], a.runs)
+        t_sympy = float("inf")
+        for _ in range(a.sympy_runs):
+            clear_cache()  # each run derives from scratch: SymPy remembers earlier results
+            t = time.process_time()
+            sympy_dynamics(case)
+            t_sympy = min(t_sympy, time.process_time() - t)
+        floor, t_rs = spawn_seconds([["/bin/true"], [a.robosolve, "inertia", "--dynamics", "--json", path]], a.runs)
         print(f"{os.path.basename(path):<28} {t_sympy * 1e3:8.0f}ms {t_rs * 1e3:8.1f}ms {floor * 1e3:8.1f}ms"
               f" {t_sympy / t_rs:16.0f} {t_rs / floor:16.1f}")
     sys.stdout.flush()

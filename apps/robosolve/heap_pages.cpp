@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "sanitized.hpp"
+
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-// The sanitizers' allocator does not use the program break.
-#else
+#if !defined(ROBOSOLVE_ASAN)
 __attribute__((constructor(101))) void hugePageHeap() {
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   constexpr std::uintptr_t kPage = 4096;

@@ -1,6 +1,8 @@
 // robosolve: the command line. It only parses arguments, calls the library and prints.
 // One subcommand per registered problem kind, plus `solve` (any kind, batch).
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -16,6 +18,7 @@
 #include "robosolve/problems/schema.hpp"
 
 #include "cli_docs.hpp"
+#include "sanitized.hpp"
 
 namespace {
 
@@ -99,7 +102,9 @@ const char* const kExitCodes =
     "Exit status: 0 solved; 1 bad input or unsolvable case (one line FILE: json.path: message on stderr per\n"
     "error, the other cases are still solved); 2 bad command line.";
 
-int main(int argc, char** argv) {
+namespace {
+
+int runCommand(int argc, char** argv) {
   CLI::App app{"robosolve: Robotics 2 exam problems (robot dynamics and control) from JSON case files"};
   app.footer(kExitCodes);
   app.set_version_flag("--version", std::string("robosolve ") + ROBOSOLVE_VERSION);
@@ -127,33 +132,45 @@ int main(int argc, char** argv) {
     sub->footer(kExitCodes);
   };
 
+  // Only the subcommand named first gets its options: building every kind's is a third of the start-up of
+  // a small case. --help, a mistyped name and the generator (completion, man page) get them all.
+  std::vector<std::string> commands{"solve", "check", "schema"};
+  for (const problems::Kind* k : problems::kinds()) commands.push_back(k->name());
+  const std::string named = argc > 1 ? argv[1] : "";
+  const bool onlyNamed = std::find(commands.begin(), commands.end(), named) != commands.end();
+  const auto built = [&](const std::string& name) { return !onlyNamed || name == named; };
+
   for (problems::Kind* k : problems::kinds()) {
     CLI::App* sub = app.add_subcommand(k->name(), k->help());
+    if (!built(k->name())) continue;
     addCommon(sub);
     addKindFlags(sub, k->flags());
   }
   CLI::App* solve = app.add_subcommand("solve", "solve cases of any problem kind: files, directories (every *.json under them, sorted), - (batch)");
-  addCommon(solve);
-  solve->add_flag("--steps", common.steps, "show the derivation, step by step");
-  addBatchFlags(solve);
+  if (built("solve")) {
+    addCommon(solve);
+    solve->add_flag("--steps", common.steps, "show the derivation, step by step");
+    addBatchFlags(solve);
+  }
   // `check`: validates cases (the kinds' readers only); a case with "expect" is solved and compared.
   check::CheckOptions checkOpt;
   CLI::App* checkCmd = app.add_subcommand("check", "validate case files without solving; compare a case's \"expect\" "
                                                    "with robosolve's answer (docs/check.md)");
-  checkCmd->add_option("cases", files, "case files, directories (every *.json under them), - (standard input)")->required();
-  checkCmd->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
-  checkCmd->add_option("--rtol", checkOpt.rtol, "relative tolerance of numbers and of expressions at random points")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  checkCmd->add_flag("--steps", common.steps, "solve with the derivation (to compare \"steps\")");
-  addBatchFlags(checkCmd);
+  if (built("check")) {
+    checkCmd->add_option("cases", files, "case files, directories (every *.json under them), - (standard input)")->required();
+    checkCmd->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
+    checkCmd->add_option("--rtol", checkOpt.rtol, "relative tolerance of numbers and of expressions at random points")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    checkCmd->add_flag("--steps", common.steps, "solve with the derivation (to compare \"steps\")");
+    addBatchFlags(checkCmd);
+  }
   checkCmd->footer("Exit status: 0 every case valid and every expected entry matches; 1 otherwise (one line\n"
                    "FILE: json.path: message on stderr per problem); 2 bad command line.");
   std::string schemaKind;
-  std::vector<std::string> kindNames;
-  for (const problems::Kind* k : problems::kinds()) kindNames.push_back(k->name());
+  std::vector<std::string> kindNames(commands.begin() + 3, commands.end());
   CLI::App* schema = app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of the case files (docs/schema.md)");
-  schema->add_option("kind", schemaKind, "only this problem kind's cases")->check(CLI::IsMember(kindNames));
+  if (built("schema")) schema->add_option("kind", schemaKind, "only this problem kind's cases")->check(CLI::IsMember(kindNames));
   CLI::App* generate = cli_docs::addGenerateCommand(app);  // hidden: completion script, man page
 
   try {
@@ -166,8 +183,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // `robosolve inertiaa x.json`: CLI11 says "A subcommand is required"; name the word it did not know
-    std::vector<std::string> names;
-    for (const problems::Kind* k : problems::kinds()) names.push_back(k->name());
+    const std::vector<std::string>& names = kindNames;
     if (argc > 1 && argv[1][0] != '-' && argv[1] != std::string("solve") &&
         std::find(names.begin(), names.end(), argv[1]) == names.end()) {
       std::cerr << "robosolve: unknown subcommand '" << core::oneLine(argv[1]) << "' (kinds: " << core::join(names, ", ")
@@ -190,4 +206,19 @@ int main(int argc, char** argv) {
   if (app.got_subcommand(checkCmd)) return check::checkFiles(files, common, checkOpt, out.json, std::cout, std::cerr);
   std::string kind = app.got_subcommand(solve) ? "" : app.get_subcommands().front()->get_name();
   return run(files, kind, common, out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int status = runCommand(argc, argv);
+  // The output flushed, the process ends without running the static destructors of GiNaC, CLN and the
+  // rest (a tenth of a small case's instructions); AddressSanitizer's leak check needs the normal exit.
+  std::cout.flush();
+  std::fflush(nullptr);
+#if defined(ROBOSOLVE_ASAN)
+  return status;
+#else
+  std::_Exit(status);
+#endif
 }
