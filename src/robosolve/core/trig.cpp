@@ -260,19 +260,24 @@ TrigPoly TrigPoly::operator*(const TrigPoly& o) const {
 }
 
 TrigPoly TrigPoly::diff(int j, const symbol& var, bool inCoefficients) const {
+  return diff(j, var, inCoefficients, GiNaC::numeric(1));
+}
+
+TrigPoly TrigPoly::diff(int j, const symbol& var, bool inCoefficients, const GiNaC::numeric& factor) const {
   Builder b(n_);
+  const auto times = [](const ex& c, const GiNaC::numeric& f) { return f.is_equal(GiNaC::numeric(1)) ? c : c * f; };
   for (const auto& [k, c] : terms_) {
     if (inCoefficients) {
       ex dc = c.diff(var);
-      if (!dc.is_zero()) b.add(k, dc.expand());
+      if (!dc.is_zero()) b.add(k, times(dc.expand(), factor));
     }
     int a = k.angle[j];
     if (a == 0) continue;
     // d/dx c cos(a x + ...) = -a c sin(...);  d/dx c sin(...) = a c cos(...)
     if (k.wave == Wave::Cos)
-      b.add(TrigKey{k.angle, Wave::Sin, k.rates}, (-a) * c);
+      b.add(TrigKey{k.angle, Wave::Sin, k.rates}, times(c, factor * (-a)));
     else
-      b.add(TrigKey{k.angle, Wave::Cos, k.rates}, a * c);
+      b.add(TrigKey{k.angle, Wave::Cos, k.rates}, times(c, factor * a));
   }
   return b.build();
 }

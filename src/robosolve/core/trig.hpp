@@ -67,6 +67,8 @@ class TrigPoly {
   /// the keys), so coefficients are differentiated only when `inCoefficients` says var may be there
   /// (a prismatic joint position, say).
   TrigPoly diff(int j, const symbol& var, bool inCoefficients = true) const;
+  /// factor * d/d(variable j): the factor joins the one multiplication each term needs anyway.
+  TrigPoly diff(int j, const symbol& var, bool inCoefficients, const GiNaC::numeric& factor) const;
 
   /// Change of angle variables q = T theta: a.q = (T^T a).theta.
   TrigPoly changeAngles(const Eigen::MatrixXi& T) const;

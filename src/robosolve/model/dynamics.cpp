@@ -78,34 +78,34 @@ TrigMatrix timeDerivative(const TrigMatrix& A, const std::vector<bool>& inCoeffi
 
 CoriolisTerms coriolisTerms(const TrigMatrix& M, const std::vector<bool>& inCoefficients) {
   const int n = M.rows;
-  // D[k] = dM/dq_k (symmetric; upper half computed).
-  std::vector<TrigMatrix> D(n, TrigMatrix(n, n, n));
+  // H[k] = 1/2 dM/dq_k and N[k] = -H[k] (symmetric; upper half computed): the Christoffel symbols' 1/2
+  // and sign ride on the one multiplication a derivative makes of each term, so S needs none.
+  const GiNaC::numeric half(1, 2), minusHalf(-1, 2);
+  std::vector<TrigMatrix> H(n, TrigMatrix(n, n, n)), N(n, TrigMatrix(n, n, n));
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < n; ++i)
       for (int j = i; j < n; ++j) {
-        D[k](i, j) = M(i, j).diff(k, core::q(k), inCoefficients[k]);
-        if (i != j) D[k](j, i) = D[k](i, j);
+        H[k](i, j) = M(i, j).diff(k, core::q(k), inCoefficients[k], half);
+        N[k](i, j) = M(i, j).diff(k, core::q(k), inCoefficients[k], minusHalf);
+        if (i != j) {
+          H[k](j, i) = H[k](i, j);
+          N[k](j, i) = N[k](i, j);
+        }
       }
-  // S_ij = 1/2 (Mdot_ij + (D[j] qdot)_i - (D[i] qdot)_j), with (D[j] qdot)_i = sum_k dM_ik/dq_j qdot_k.
-  std::vector<std::vector<TrigPoly>> R(n, std::vector<TrigPoly>(n, TrigPoly(n)));  // R[j][i] = (D[j] qdot)_i
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      TrigPoly::Builder b(n);
-      for (int k = 0; k < n; ++k) b.addTimesRate(D[j](i, k), k);
-      R[j][i] = b.build();
-    }
+  // S_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qdot_k; for i = j the last two cancel.
   CoriolisTerms out{TrigMatrix(n, n, n), std::vector<TrigPoly>(n, TrigPoly(n))};
-  // 2 S first (integer coefficients only), halved once.
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       TrigPoly::Builder b(n);
-      for (int k = 0; k < n; ++k) b.addTimesRate(D[k](i, j), k);  // Mdot_ij
-      b.add(R[j][i]);
-      b.add(R[i][j], -1);
+      for (int k = 0; k < n; ++k) {
+        b.addTimesRate(H[k](i, j), k);
+        if (i == j) continue;
+        b.addTimesRate(H[j](i, k), k);
+        b.addTimesRate(N[i](j, k), k);
+      }
       out.S(i, j) = b.build();
     }
-  for (auto& s : out.S.data) s = s.scaled(GiNaC::numeric(1, 2));
-  // c = S qdot from the halved S: rates live in the keys, so no coefficient is multiplied again.
+  // c = S qdot: rates live in the keys, so no coefficient is multiplied again.
   for (int i = 0; i < n; ++i) {
     TrigPoly::Builder b(n);
     for (int j = 0; j < n; ++j) b.addTimesRate(out.S(i, j), j);
