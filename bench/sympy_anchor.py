@@ -9,6 +9,8 @@ each entry brought to a canonical trigonometric form by its fastest route (expan
 expand, collect), which is what robosolve prints. The ratios printed are, measured in the same run as CPU time (user + system):
   SymPy / robosolve   (the derivation in SymPy, import excluded, against the whole robosolve command)
   robosolve / floor   (the whole command against the process floor /bin/true, both spawned the same way)
+  GiNaC / floor       (bench/ginac_floor.cpp: a program that only starts GiNaC, linked as robosolve is; no
+                       robosolve command can cost less, so this is the lowest robosolve / floor can reach)
 Each time is the fastest of its runs (--sympy-runs for SymPy, --runs for the commands), taken in turns: on a
 shared machine the other load only ever adds time, so the minimum is the steadiest estimate of the cost.
 
@@ -102,10 +104,13 @@ def main():
     ap.add_argument("--robosolve", default=os.path.join(HERE, "..", "build", "robosolve"))
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--sympy-runs", type=int, default=3)
+    ap.add_argument("--ginac-floor", default=os.path.join(HERE, "..", "build", "bench", "robosolve_ginac_floor"))
     ap.add_argument("cases", nargs="*")
     a = ap.parse_args()
     cases = a.cases or [os.path.join(HERE, "cases", c) for c in DEFAULT_CASES]
-    print(f"{'case':<28} {'SymPy':>9} {'robosolve':>10} {'/bin/true':>10} {'SymPy/robosolve':>16} {'robosolve/floor':>16}")
+    ginac = [a.ginac_floor] if os.path.exists(a.ginac_floor) else ["/bin/true"]  # not built: no column
+    print(f"{'case':<28} {'SymPy':>9} {'robosolve':>10} {'/bin/true':>10} {'SymPy/robosolve':>16} {'robosolve/floor':>16}"
+          f" {'GiNaC/floor':>12}")
     for path in cases:
         case = json.load(open(path))
         t_sympy = float("inf")
@@ -114,9 +119,11 @@ def main():
             t = time.process_time()
             sympy_dynamics(case)
             t_sympy = min(t_sympy, time.process_time() - t)
-        floor, t_rs = spawn_seconds([["/bin/true"], [a.robosolve, "inertia", "--dynamics", "--json", path]], a.runs)
+        floor, t_ginac, t_rs = spawn_seconds([["/bin/true"], ginac, [a.robosolve, "inertia", "--dynamics", "--json", path]],
+                                             a.runs)
+        ginac_ratio = f"{t_ginac / floor:12.1f}" if ginac[0] != "/bin/true" else f"{'-':>12}"
         print(f"{os.path.basename(path):<28} {t_sympy * 1e3:8.0f}ms {t_rs * 1e3:8.1f}ms {floor * 1e3:8.1f}ms"
-              f" {t_sympy / t_rs:16.0f} {t_rs / floor:16.1f}")
+              f" {t_sympy / t_rs:16.0f} {t_rs / floor:16.1f} {ginac_ratio}")
     sys.stdout.flush()
 
 
