@@ -83,3 +83,17 @@ TEST_CASE("a presented polynomial has its roots of numbers combined", "[format]"
   CHECK(core::combineSurds((shown - p).expand()).is_zero());
   CHECK(valueOf((shown - p).subs(GiNaC::lst{m2 == 2, dc2 == 3, g0 == 5})) == Approx(0).margin(1e-12));
 }
+
+TEST_CASE("the terms grouped on a symbol have the symbols they all share taken out", "[format]") {
+  // g(qd) of the vertical 2R: (sqrt(2) m2 + sqrt(6) m2) dc2 reads (sqrt(2) + sqrt(6)) m2 dc2
+  ex m1 = core::sym("m1"), m2 = core::sym("m2"), dc1 = core::sym("dc1"), dc2 = core::sym("dc2"), l1 = core::sym("l1");
+  const ex r2 = GiNaC::sqrt(ex(2)), r6 = GiNaC::sqrt(ex(6));
+  ex p = ((r2 * m2 + r6 * m2) * dc2 + 2 * r2 * m1 * dc1 + 2 * r2 * m2 * l1).expand();
+  ex shown = core::presentPolynomial(p, GiNaC::lst{dc2});
+  INFO(shown);
+  bool found = false;  // a term dc2 * m2 * (sqrt(2) + sqrt(6)), m2 once
+  for (const auto& t : GiNaC::is_a<GiNaC::add>(shown) ? GiNaC::exvector(shown.begin(), shown.end()) : GiNaC::exvector{shown})
+    if (t.has(dc2)) found = GiNaC::is_a<GiNaC::mul>(t) && t.degree(m2) == 1 && t.has(r2 + r6);
+  CHECK(found);
+  CHECK((shown - p).expand().is_zero());
+}

@@ -67,6 +67,39 @@ ex withoutFactor(const ex& t, const symbol& s, int k) {
   return done ? ex(GiNaC::mul(factors)) : t / GiNaC::pow(s, k);
 }
 
+ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from);
+
+// The symbols every term shares, taken out: m2 dc2 (sqrt(2) + sqrt(6)) rather than (sqrt(2) m2 + sqrt(6) m2) dc2.
+ex withCommonSymbolsOut(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from) {
+  std::map<symbol, int, GiNaC::ex_is_less> common;
+  for (size_t t = 0; t < terms.size(); ++t) {
+    GiNaC::numeric c;
+    std::map<symbol, int, GiNaC::ex_is_less> pw;
+    splitTerm(terms[t], c, pw);
+    if (t == 0) {
+      common = pw;
+      continue;
+    }
+    for (auto it = common.begin(); it != common.end();) {
+      auto f = pw.find(it->first);
+      if (f == pw.end()) {
+        it = common.erase(it);
+      } else {
+        it->second = std::min(it->second, f->second);
+        ++it;
+      }
+    }
+  }
+  if (common.empty()) return groupTerms(terms, by, from);
+  GiNaC::exvector rest = terms;
+  ex monomial = 1;
+  for (const auto& [s, k] : common) {
+    for (auto& t : rest) t = withoutFactor(t, s, k);
+    monomial *= GiNaC::pow(s, k);
+  }
+  return monomial * groupTerms(rest, by, from);
+}
+
 // Recursive collection of a flat sum on `by` (in order): terms sharing a power of by[i] are grouped,
 // s^k (t1 + t2 + ...). One pass per level; GiNaC's collect() re-scans the sum once per power and symbol.
 ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from) {
@@ -82,7 +115,7 @@ ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_
     if (with < 2) continue;
     GiNaC::exvector out;
     for (auto& [k, group] : byPower) {
-      ex inner = groupTerms(group, by, i + 1);
+      ex inner = k && group.size() > 1 ? withCommonSymbolsOut(group, by, i + 1) : groupTerms(group, by, i + 1);
       out.push_back(k ? GiNaC::pow(by[i], k) * inner : inner);
     }
     return GiNaC::add(out);
