@@ -125,6 +125,24 @@ TEST_CASE("huge and tiny numbers print in scientific notation", "[format]") {
   CHECK(io::sympyString(huge).size() == 309);
 }
 
+TEST_CASE("a text or LaTeX item with an exact number printed rounded says so; 15 digits print exact", "[format]") {
+  ex m1 = core::sym("m1");
+  bool rounded = false;
+  io::formatText(GiNaC::numeric(123456789012345LL) * m1, 4, &rounded);
+  CHECK_FALSE(rounded);
+  io::formatText(GiNaC::numeric("1234567890123456789") * m1, 4, &rounded);
+  CHECK(rounded);
+  io::Report r;
+  r.problem = "inertia";
+  r.add("Inertia matrix", io::Item{"/M", "M(q)", io::Value::expr(GiNaC::numeric("1234567890123456789") * m1), false, ""});
+  r.add("Inertia matrix", io::Item{"/T", "T", io::Value::expr(GiNaC::numeric(12) * m1), false, ""});
+  const std::string text = io::toText(r, {}), note = "exact numbers of more than 15 digits are printed rounded";
+  CHECK(text.find(note) != std::string::npos);
+  CHECK(text.find(note) == text.rfind(note));  // under M(q) only
+  CHECK(io::toLatex(r, {}).find(note) != std::string::npos);
+  CHECK(io::toJson(r).dump().find("1234567890123456789") != std::string::npos);
+}
+
 TEST_CASE("a tiny float factor in an expression is not printed as zero", "[format]") {
   CHECK(io::formatText(GiNaC::numeric(1e-17) * core::sym("m2")) == "1e-17*m2");
   CHECK(io::formatFloat(0.0, 4) == "0");

@@ -23,6 +23,7 @@ struct Style {
   bool latex = false;
   int decimals = 4;  // of floating-point numbers
   mutable bool rootsCombined = false;  // a product of roots of numbers was printed combined
+  mutable bool roundedExact = false;   // an exact number of more than 15 digits was printed rounded
 };
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
@@ -133,6 +134,7 @@ std::string floatText(const GiNaC::numeric& n, const Style& st) {
 // A huge (or tiny) exact number in scientific notation, also beyond the range of a double (1e616):
 // n = m 10^k with the mantissa m from the exact quotient.
 std::string hugeText(const GiNaC::numeric& n, const Style& st) {
+  st.roundedExact = true;
   int k = static_cast<int>(str(GiNaC::abs(n.numer())).size()) - static_cast<int>(str(n.denom()).size());
   double m = (n / GiNaC::pow(GiNaC::numeric(10), GiNaC::numeric(k))).to_double();  // 0.1 < |m| < 10
   if (std::fabs(m) < 1) {
@@ -355,8 +357,18 @@ std::string print(const ex& e, const Style& st, bool) {
 
 }  // namespace
 
-std::string formatText(const core::ex& e, int decimals) { return print(e, Style{false, decimals}); }
-std::string formatLatex(const core::ex& e, int decimals) { return print(e, Style{true, decimals}); }
+std::string formatText(const core::ex& e, int decimals, bool* roundedExact) {
+  Style st{false, decimals};
+  std::string out = print(e, st);
+  if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
+  return out;
+}
+std::string formatLatex(const core::ex& e, int decimals, bool* roundedExact) {
+  Style st{true, decimals};
+  std::string out = print(e, st);
+  if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
+  return out;
+}
 
 namespace {
 // The fewest decimals d < maxDecimals with which x printed reads back as the same double, else maxDecimals.

@@ -9,9 +9,10 @@
 namespace robosolve::io {
 
 /// Square roots of numbers are combined (sqrt(3)*sqrt(6) -> 3*sqrt(2)); floating-point numbers inside e get
-/// `decimals` decimals at most (formatFloat); exact numbers of more than 15 digits print as floats too.
-std::string formatText(const core::ex& e, int decimals = 4);
-std::string formatLatex(const core::ex& e, int decimals = 4);
+/// `decimals` decimals at most (formatFloat); exact numbers of more than 15 digits print as floats too, and
+/// then *roundedExact (when given) is set.
+std::string formatText(const core::ex& e, int decimals = 4, bool* roundedExact = nullptr);
+std::string formatLatex(const core::ex& e, int decimals = 4, bool* roundedExact = nullptr);
 
 /// A number with `decimals` decimals (trailing zeros kept: 250.0000); tiny values print as 0, |x| >= 1e6 and
 /// nonzero |x| < 1e-4 in scientific notation; from 15 decimals on, the shortest decimal that reads back as x

@@ -134,6 +134,7 @@ struct Notation {
   bool full = false;
   std::map<std::string, core::symbol> symbols;            // display name -> symbol
   std::vector<std::pair<std::string, std::string>> legend;  // display name -> meaning
+  bool roundedExact = false;  // an exact number of more than 15 digits was printed rounded
 
   struct Recurse : GiNaC::map_function {
     Notation* nt;
@@ -200,8 +201,10 @@ struct Notation {
   }
 };
 
-std::string textOf(const ex& e, Notation& nt, int decimals) { return formatText(nt.convert(e), decimals); }
-std::string latexOf(const ex& e, Notation& nt, int decimals) { return formatLatex(nt.convert(e), decimals); }
+std::string textOf(const ex& e, Notation& nt, int decimals) { return formatText(nt.convert(e), decimals, &nt.roundedExact); }
+std::string latexOf(const ex& e, Notation& nt, int decimals) { return formatLatex(nt.convert(e), decimals, &nt.roundedExact); }
+
+constexpr const char* kRoundedExactNote = "exact numbers of more than 15 digits are printed rounded (the JSON output has them exact)";
 
 
 std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Notation& nt, bool latex) {
@@ -459,6 +462,7 @@ std::string toText(const Report& r, const PrintOptions& opt) {
       nt.full = opt.fullNotation;
       out += textValue(item, opt, nt);
       if (std::string legend = nt.legendLine(); !legend.empty()) out += "  where " + legend + "\n";
+      if (nt.roundedExact) out += std::string("  ") + kRoundedExactNote + "\n";
       if (!item.note.empty()) out += "  " + line(item.note) + "\n";
     }
     for (const auto& n : s.notes) out += "* " + line(n) + "\n";
@@ -510,6 +514,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
       nt.full = opt.fullNotation;
       out += latexItem(item, opt, nt);
       out += latexLegend(nt);
+      if (nt.roundedExact) out += para(kRoundedExactNote);
       if (!item.note.empty()) out += para(item.note);
     }
     for (const auto& n : s.notes) out += para(n);
