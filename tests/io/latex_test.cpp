@@ -82,6 +82,7 @@ TEST_CASE("notes' ASCII mathematics is written as LaTeX mathematics", "[latex]")
         "$K_{P,\\min} > \\alpha \\geq \\lVert dg/dq\\rVert$ for all $q$");
   CHECK(io::latexProse("qdot = pinv(J_e) v_e") == "$\\dot{q} = J_{e}^{\\#} v_{e}$");
   CHECK(io::latexProse("qdot = pinv(J W) v") == "$\\dot{q} = (J W)^{\\#} v$");
+  CHECK(io::latexProse("[A; D]^-1 = [E F]").find("[E\\; F]") != std::string::npos);  // blocks side by side, not EF
   CHECK(io::latexProse("qdot = pinv_W(J) v") == "$\\dot{q} = J_{W}^{\\#} v$");
   CHECK(io::latexProse("|w_t| <= 1") == "$|w_{t}| \\leq 1$");
   CHECK(io::latexProse("T = 1/2 qdot^T M(q) qdot") == "$T = 1/2 \\dot{q}^{T} M(q) \\dot{q}$");

@@ -348,9 +348,19 @@ struct MathWriter {
     for (size_t k = from; k < to; ++k) {
       const Token& tok = t[k];
       switch (tok.kind) {
-        case Tok::Space:
-          if (!out.empty() && out.back() != ' ') out += ' ';
+        case Tok::Space: {
+          // [E F]: the blocks of a bracketed matrix keep their space, which math mode would drop (J W is a product)
+          const auto matrixName = [&](size_t i) {
+            return t[i].kind == Tok::Word && t[i].s.size() == 1 && std::isupper(static_cast<unsigned char>(t[i].s[0]));
+          };
+          int brackets = 0;
+          for (size_t i = from; i < k; ++i) brackets += t[i].s == "[" ? 1 : t[i].s == "]" ? -1 : 0;
+          if (brackets > 0 && k > from && k + 1 < to && matrixName(k - 1) && matrixName(k + 1))
+            out += "\\; ";
+          else if (!out.empty() && out.back() != ' ')
+            out += ' ';
           break;
+        }
         case Tok::Word: {
           size_t nx = k + 1 < to && t[k + 1].kind == Tok::Open && t[k + 1].s == "(" ? k + 1 : SIZE_MAX;
           size_t close = nx == SIZE_MAX ? SIZE_MAX : matching(nx, to);
