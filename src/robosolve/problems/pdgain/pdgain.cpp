@@ -419,7 +419,7 @@ void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, 
   for (int k = 0; k < n; ++k)
     rep.add(kSecD, Item{fmt::format("/steps/U_links/{}", k), fmt::format("U{}", k + 1), pr.scalar(Ui[static_cast<size_t>(k)]),
                         false, k == n - 1 && robot.payload ? "U_i = -m_i g^T p_ci (payload included)" : "U_i = -m_i g^T p_ci"});
-  rep.add(kSecD, Item{"/steps/U", "U = " + std::string(n > 1 ? "U1 + ... + U" + std::to_string(n) : "U1"), pr.scalar(m.U), false, ""});
+  rep.add(kSecD, Item{"/steps/U", "U = " + std::string(n > 2 ? "U1 + ... + U" + std::to_string(n) : n == 2 ? "U1 + U2" : "U1"), pr.scalar(m.U), false, ""});
   rep.add(kSecD, Item{"/steps/g", "g(q) = (dU/dq)^T", pr.vector(m.g), false, "component i: dU/dq_i"});
   rep.add(kSecD, Item{"/steps/g_qd", "g(qd)", Value::exprVector(feedforwardSymbolic(c, m, pr.groupBy())), false,
                       "g(q) at q = qd (direct substitution): the feedforward"});
