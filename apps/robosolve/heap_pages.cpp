@@ -3,19 +3,23 @@
 // 4 KB pages, a fifth of its time. So, before the libraries' own start-up allocates (priority 101 runs
 // first), the heap is moved to a 2 MB boundary and made to grow 64 MB at a time (address space only:
 // a page costs nothing until it is touched), and the kernel is asked for transparent huge pages there.
-// Where THP is off or sbrk fails, nothing changes but the padding. Measured in docs/benchmarks.md.
-#include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
-
+// Where THP is off or sbrk fails, nothing changes but the padding; without glibc (or under
+// AddressSanitizer, whose allocator ignores the break) this file does nothing. Measured in docs/benchmarks.md.
 #include <cstdint>
-#include <cstdlib>
+#include <cstdlib>  // defines __GLIBC__ with glibc
 
 #include "sanitized.hpp"
 
+#if defined(__linux__) && defined(__GLIBC__) && !defined(ROBOSOLVE_ASAN)  // glibc's malloc and the program break
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#define ROBOSOLVE_HUGE_PAGE_HEAP 1
+#endif
+
 namespace {
 
-#if !defined(ROBOSOLVE_ASAN)
+#if defined(ROBOSOLVE_HUGE_PAGE_HEAP)
 __attribute__((constructor(101))) void hugePageHeap() {
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   constexpr std::uintptr_t kPage = 4096;
