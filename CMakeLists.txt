@@ -61,6 +61,9 @@ target_link_libraries(robosolve_lib PRIVATE robosolve_warnings)
 add_executable(robosolve ${PROJECT_SOURCE_DIR}/apps/robosolve/main.cpp ${PROJECT_SOURCE_DIR}/apps/robosolve/cli_docs.cpp
                          ${PROJECT_SOURCE_DIR}/apps/robosolve/heap_pages.cpp)
 target_link_libraries(robosolve PRIVATE robosolve_lib CLI11::CLI11)
+if(ROBOSOLVE_SANITIZE OR ROBOSOLVE_FUZZ)  # apps/robosolve/sanitized.hpp
+  target_compile_definitions(robosolve PRIVATE ROBOSOLVE_INSTRUMENTED=1)
+endif()
 target_link_libraries(robosolve PRIVATE robosolve_warnings)
 # A single case must solve in milliseconds: with shared libraries the dynamic loader's symbol lookups
 # (libstdc++ above all) cost more than the whole 4R derivation.

@@ -10,11 +10,14 @@
 
 #include "sanitized.hpp"
 
-#if defined(__linux__) && defined(__GLIBC__) && !defined(ROBOSOLVE_ASAN)  // glibc's malloc and the program break
+// glibc's malloc (mallinfo2 from 2.33) and the program break; not in instrumented builds
+#if defined(__linux__) && defined(__GLIBC__) && !defined(__UCLIBC__) && !defined(ROBOSOLVE_INSTRUMENTED)
+#if __GLIBC_PREREQ(2, 33)
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
 #define ROBOSOLVE_HUGE_PAGE_HEAP 1
+#endif
 #endif
 
 namespace {
@@ -22,8 +25,10 @@ namespace {
 #if defined(ROBOSOLVE_HUGE_PAGE_HEAP)
 __attribute__((constructor(101))) void hugePageHeap() {
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  constexpr std::uintptr_t kPage = 4096;
   constexpr int kGrowth = 64 << 20;
+  const long pageSize = sysconf(_SC_PAGESIZE);
+  if (pageSize <= 0 || kHuge % static_cast<std::uintptr_t>(pageSize) != 0) return;
+  const auto kPage = static_cast<std::uintptr_t>(pageSize);
   void* const failed = reinterpret_cast<void*>(-1);  // NOLINT(performance-no-int-to-ptr): sbrk's error value
   // Use up what is left of malloc's first heap (its pages stay untouched), so that the next allocation
   // extends the heap from the aligned break.
@@ -38,11 +43,18 @@ __attribute__((constructor(101))) void hugePageHeap() {
   const auto at = reinterpret_cast<std::uintptr_t>(brk);
   const std::uintptr_t boundary = (at + kPage + kHuge - 1) & ~(kHuge - 1), start = boundary - kPage;
   if (start != at && sbrk(static_cast<std::intptr_t>(start - at)) == failed) return;
+  // A memory limit (ulimit -v, RLIMIT_DATA) may refuse the growth: then malloc keeps its usual steps.
+  if (sbrk(kGrowth) == failed) return;
+  if (sbrk(-kGrowth) == failed) return;
   mallopt(M_TOP_PAD, kGrowth);
-  mallopt(M_MMAP_THRESHOLD, kGrowth / 2);  // large blocks from the heap too (setting the pad fixed the threshold)
   void* volatile first = malloc(512);  // the extension, kGrowth of address space from `start`
   free(first);
   void* const top = sbrk(0);
+  // Later growth in the usual steps, large blocks from the heap too (setting the pad fixed malloc's
+  // thresholds), and the advised region never given back.
+  mallopt(M_TOP_PAD, 128 * 1024);
+  mallopt(M_MMAP_THRESHOLD, kGrowth / 2);
+  mallopt(M_TRIM_THRESHOLD, kGrowth);
   if (top == failed || reinterpret_cast<std::uintptr_t>(top) <= boundary) return;
   madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(top) - start, MADV_HUGEPAGE);
   (void)rest;

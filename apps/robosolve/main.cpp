@@ -184,8 +184,8 @@ int runCommand(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // `robosolve inertiaa x.json`: CLI11 says "A subcommand is required"; name the word it did not know
     const std::vector<std::string>& names = kindNames;
-    if (argc > 1 && argv[1][0] != '-' && argv[1] != std::string("solve") &&
-        std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    if (argc > 1 && argv[1][0] != '-' && argv[1] != std::string("generate") &&
+        std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
       std::cerr << "robosolve: unknown subcommand '" << core::oneLine(argv[1]) << "' (kinds: " << core::join(names, ", ")
                 << "; or solve, for any kind)\nRun with --help for more information.\n";
       return static_cast<int>(ExitCode::BadCommandLine);
@@ -213,10 +213,10 @@ int runCommand(int argc, char** argv) {
 int main(int argc, char** argv) {
   const int status = runCommand(argc, argv);
   // The output flushed, the process ends without running the static destructors of GiNaC, CLN and the
-  // rest (a tenth of a small case's instructions); AddressSanitizer's leak check needs the normal exit.
+  // rest (a tenth of a small case's instructions); instrumented builds need the normal exit.
   std::cout.flush();
   std::fflush(nullptr);
-#if defined(ROBOSOLVE_ASAN)
+#if defined(ROBOSOLVE_INSTRUMENTED)
   return status;
 #else
   std::_Exit(status);

@@ -57,9 +57,12 @@ TEST_CASE("a robot parameter that is complex with the values is refused naming t
 TEST_CASE("the root of a negative number times a symbol is refused, as typed or through the values", "[hardening]") {
   // (-3)^(1/2)*l1 holds no complex number: once squared in M it would give a negative inertia, silently
   CHECK(errorOf(inertia("", R"j({"l": 1, "m": 1, "dc": "sqrt(-3)*l1"})j")) ==
-        "robot.joints[0].dc: 'sqrt(-3)*l1' is not a real expression (a complex number, or the root of a negative number)");
-  CHECK(errorOf(inertia(R"("a": -3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) ==
-        "robot.joints[0].dc: with the values it holds the root of a negative number, not a real number");
+        "robot.joints[0].dc: 'sqrt(-3)*l1' is not a real expression (it holds a complex number, the root of a negative "
+        "number, an arcsine of more than 1, ...)");
+  const std::string notReal = "it holds a number that is not real (the root of a negative number, an arcsine of more than 1, ...)";
+  CHECK(errorOf(inertia(R"("a": -3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "robot.joints[0].dc: with the values " + notReal);
+  CHECK(errorOf(inertia(R"("a": "-pi")", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "robot.joints[0].dc: with the values " + notReal);
+  CHECK(errorOf(inertia("", R"j({"l": 1, "m": 1, "dc": "asin(2)*l1"})j")).find("not a real expression") != std::string::npos);
   CHECK(errorOf(inertia(R"("a": 3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "(no error)");
 }
 

@@ -87,4 +87,9 @@ TEST_CASE("sympyString writes square roots of integers as sqrt and only those", 
   INFO(s32);
   CHECK(s32.find("/sqrt(2)") == std::string::npos);
   CHECK(io::sympyString(pow(ex(-3), GiNaC::numeric(1, 2)) * x).find("(-3)**(1/2)") != std::string::npos);
+  // also inside what GiNaC prints itself (functions of its own printing, sign here)
+  const std::string sg = io::sympyString(core::sign(x - pow(ex(2), GiNaC::numeric(1, 2))));
+  INFO(sg);
+  CHECK(sg.find("sqrt(2)") != std::string::npos);
+  CHECK(sg.find("**(1/2)") == std::string::npos);
 }

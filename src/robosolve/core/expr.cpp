@@ -303,8 +303,11 @@ ex parseExpression(const std::string& text, const std::string& where) {
   try {
     ex e = reader(in);
     if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
-    if (hasNonRealNumber(e))
-      throw InputError(where, fmt::format("'{}' is not a real expression (a complex number, or the root of a negative number)", text));
+    // a plain number is left to numberProblem, which names its value (asin(2) = 1.5708-1.317*I)
+    if (freeSymbols(e).empty() ? GiNaC::has(e, GiNaC::I) : hasNonRealNumber(e))
+      throw InputError(where, fmt::format("'{}' is not a real expression (it holds a complex number, the root of a "
+                                          "negative number, an arcsine of more than 1, ...)",
+                                          text));
     if (const double t = estimatedTerms(e); t > kTermBudget)  // checked before anything expands it
       throw InputError(where, fmt::format("the symbolic model would exceed {} terms (expression too large: expanded it "
                                           "has about {} terms); give numbers in values, or a smaller expression",
@@ -355,7 +358,9 @@ std::string caretExcerpt(const std::string& text, std::size_t at) {
 
 std::string numberProblem(const ex& e) {
   if (!freeSymbols(e).empty())  // sqrt(a)*l with a = -3: (-3)^(1/2)*l, no complex number yet
-    return hasNonRealNumber(e) ? "it holds the root of a negative number, not a real number" : "";
+    return hasNonRealNumber(e) ? "it holds a number that is not real (the root of a negative number, an arcsine of more "
+                                 "than 1, ...)"
+                               : "";
   ex v;
   try {
     v = e.evalf();
@@ -464,30 +469,68 @@ std::string toString(const ex& e) {
 }
 
 namespace {
-bool isNegativeRootOf(const ex& basis, const ex& exponent) {  // (-3)^(1/2), not (-3)^2
-  return GiNaC::is_exactly_a<GiNaC::numeric>(basis) && GiNaC::ex_to<GiNaC::numeric>(basis).is_real() &&
-         GiNaC::ex_to<GiNaC::numeric>(basis).is_negative() && GiNaC::is_exactly_a<GiNaC::numeric>(exponent) &&
-         !GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer();
-}
-}  // namespace
 
-bool hasNonRealNumber(const ex& e) {
+// A number that GiNaC keeps unevaluated and that is not real: asin(2), acos(3).
+bool evaluatesNonReal(const ex& e) {
+  try {
+    const ex v = e.evalf();
+    return GiNaC::is_exactly_a<GiNaC::numeric>(v) && !GiNaC::ex_to<GiNaC::numeric>(v).is_real();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// basis^exponent with a negative number basis and a non-integer exponent: (-3)^(1/2), (-pi)^(1/2).
+bool isNegativeRootOf(const ex& basis, const ex& exponent, bool basisHasSymbols) {
   using namespace GiNaC;
+  if (basisHasSymbols || !is_exactly_a<numeric>(exponent) || ex_to<numeric>(exponent).is_integer()) return false;
+  try {
+    const ex v = is_exactly_a<numeric>(basis) ? basis : basis.evalf();
+    return is_exactly_a<numeric>(v) && ex_to<numeric>(v).is_real() && ex_to<numeric>(v).is_negative();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// One pass for hasNonRealNumber; `symbols` is set when e holds a symbol (its numbers then stay unevaluated).
+bool scanNonReal(const ex& e, bool& symbols) {
+  using namespace GiNaC;
+  if (is_exactly_a<symbol>(e)) {
+    symbols = true;
+    return false;
+  }
   if (is_exactly_a<numeric>(e)) return !ex_to<numeric>(e).is_real();
   const bool isMul = is_exactly_a<mul>(e);
   if (isMul || is_exactly_a<add>(e)) {  // the stored pairs: no term is rebuilt
-    const auto& s = ex_to<expairseq>(e);
-    if (hasNonRealNumber(overallCoeffOf(s))) return true;
-    for (const auto& p : pairsOf(s)) {
-      if (isMul && isNegativeRootOf(p.rest, p.coeff)) return true;
-      if (hasNonRealNumber(p.rest) || hasNonRealNumber(p.coeff)) return true;
+    const auto& seq = ex_to<expairseq>(e);
+    if (scanNonReal(overallCoeffOf(seq), symbols)) return true;
+    for (const auto& p : pairsOf(seq)) {
+      bool restSymbols = false;
+      if (scanNonReal(p.rest, restSymbols) || scanNonReal(p.coeff, symbols)) return true;
+      if (isMul && isNegativeRootOf(p.rest, p.coeff, restSymbols)) return true;
+      symbols = symbols || restSymbols;
     }
     return false;
   }
-  if (is_exactly_a<power>(e) && isNegativeRootOf(e.op(0), e.op(1))) return true;
+  bool inner = false;
   for (size_t i = 0; i < e.nops(); ++i)
-    if (hasNonRealNumber(e.op(i))) return true;
+    if (scanNonReal(e.op(i), inner)) return true;
+  if (is_exactly_a<power>(e)) {
+    bool basisSymbols = false;
+    scanNonReal(e.op(0), basisSymbols);  // already known real
+    if (isNegativeRootOf(e.op(0), e.op(1), basisSymbols)) return true;
+  } else if (!inner && is_a<function>(e) && evaluatesNonReal(e)) {
+    return true;
+  }
+  symbols = symbols || inner;
   return false;
+}
+
+}  // namespace
+
+bool hasNonRealNumber(const ex& e) {
+  bool symbols = false;
+  return scanNonReal(e, symbols);
 }
 
 std::vector<symbol> freeSymbols(const ex& e) {

@@ -67,8 +67,9 @@ std::string caretExcerpt(const std::string& text, std::size_t at);
 /// The 1-based column of byte `at` in `text`, counting UTF-8 characters.
 std::size_t columnOf(const std::string& text, std::size_t at);
 
-/// True when e holds a number that is not real: a complex number, or a root of a negative number such as
-/// sqrt(-3) (GiNaC keeps (-3)^(1/2) as it is, so it is no complex number to look for).
+/// True when e holds a number that is not real: a complex number, a root of a negative number such as
+/// sqrt(-3) or sqrt(-pi) (GiNaC keeps (-3)^(1/2) as it is, so it is no complex number to look for), or a
+/// function of numbers that GiNaC leaves unevaluated and is not real (asin(2)).
 bool hasNonRealNumber(const ex& e);
 
 /// e in GiNaC's default notation.

@@ -5,6 +5,7 @@
 // text is GiNaC's print_python text; what it does not know (floats, complex numbers, other classes) it
 // leaves to GiNaC's printer.
 #include <cctype>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -35,8 +36,8 @@ const numeric& half() {
 }
 bool isUnit(const numeric& c) { return c.is_equal(one()) || c.is_equal(minusOne()); }
 bool fitsLong(const numeric& n) {
-  static const numeric* limit = new numeric(1L << 62);
-  return n.is_integer() && n < *limit && -n < *limit;
+  static const numeric* limit = new numeric(std::numeric_limits<long>::max());
+  return n.is_integer() && n <= *limit && -n <= *limit;
 }
 
 void print(const ex& e, unsigned level, std::string& out);
@@ -52,7 +53,7 @@ void printByGiNaC(const ex& e, unsigned level, std::string& out) {
     if (tokenStart && std::isdigit(static_cast<unsigned char>(s[i]))) {
       size_t j = i;
       while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
-      if (s.compare(j, 7, "**(1/2)") == 0 && (i == 0 || (s[i - 1] != '/' && s[i - 1] != '.' && s[i - 1] != '-'))) {
+      if (s.compare(j, 7, "**(1/2)") == 0 && (i == 0 || s[i - 1] != '.')) {  // (-3)**(1/2): ")" follows
         out += "sqrt(" + s.substr(i, j - i) + ")";
         i = j + 7;
       } else {
@@ -181,7 +182,7 @@ void print(const ex& e, unsigned level, std::string& out) {
     printAdd(ex_to<add>(e), level, out);
   } else if (is_exactly_a<power>(e)) {
     printPower(e.op(0), e.op(1), level, out);
-  } else if (is_a<function>(e) && printedAsCall(ex_to<function>(e).get_name())) {
+  } else if (is_exactly_a<function>(e) && printedAsCall(ex_to<function>(e).get_name())) {
     out += ex_to<function>(e).get_name();
     out += '(';
     for (size_t i = 0; i < e.nops(); ++i) {
