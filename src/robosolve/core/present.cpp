@@ -69,6 +69,21 @@ ex withoutFactor(const ex& t, const symbol& s, int k) {
 
 ex groupTerms(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from);
 
+using Powers = std::map<symbol, int, GiNaC::ex_is_less>;
+
+// common := the symbols of both, each to the smaller power.
+void keepShared(Powers& common, const Powers& pw) {
+  for (auto it = common.begin(); it != common.end();) {
+    auto f = pw.find(it->first);
+    if (f == pw.end()) {
+      it = common.erase(it);
+    } else {
+      it->second = std::min(it->second, f->second);
+      ++it;
+    }
+  }
+}
+
 // The symbols every term shares, taken out: m2 dc2 (sqrt(2) + sqrt(6)) rather than (sqrt(2) m2 + sqrt(6) m2) dc2.
 ex withCommonSymbolsOut(const GiNaC::exvector& terms, const std::vector<symbol>& by, size_t from) {
   std::map<symbol, int, GiNaC::ex_is_less> common;
@@ -76,19 +91,10 @@ ex withCommonSymbolsOut(const GiNaC::exvector& terms, const std::vector<symbol>&
     GiNaC::numeric c;
     std::map<symbol, int, GiNaC::ex_is_less> pw;
     splitTerm(terms[t], c, pw);
-    if (t == 0) {
+    if (t == 0)
       common = pw;
-      continue;
-    }
-    for (auto it = common.begin(); it != common.end();) {
-      auto f = pw.find(it->first);
-      if (f == pw.end()) {
-        it = common.erase(it);
-      } else {
-        it->second = std::min(it->second, f->second);
-        ++it;
-      }
-    }
+    else
+      keepShared(common, pw);
   }
   if (common.empty()) return groupTerms(terms, by, from);
   GiNaC::exvector rest = terms;
@@ -150,15 +156,7 @@ ex presentPolynomial(const ex& input, const GiNaC::lst& groupBy) {
       common = pw;
       first = false;
     } else {
-      for (auto it = common.begin(); it != common.end();) {
-        auto f = pw.find(it->first);
-        if (f == pw.end()) {
-          it = common.erase(it);
-        } else {
-          it->second = std::min(it->second, f->second);
-          ++it;
-        }
-      }
+      keepShared(common, pw);
     }
     if (c.is_integer())
       g = GiNaC::gcd(g, GiNaC::abs(c));
