@@ -3,7 +3,7 @@
 # arguments are extra packages to install the same way.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libginac-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-      catch2 libboost-dev libbenchmark-dev python3-jsonschema texlive-latex-base)
+      catch2 libboost-dev libbenchmark-dev python3-jsonschema python3-sympy texlive-latex-base)
 pkgs+=("$@")  # extra packages a script needs (scripts/fuzz.sh: clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do

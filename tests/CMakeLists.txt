@@ -3,6 +3,7 @@ include(Catch)
 
 # One test program; test files mirror src/ (tests/core, tests/model, tests/io, tests/problems/...).
 file(GLOB_RECURSE ROBOSOLVE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ROBOSOLVE_TEST_SOURCES EXCLUDE REGEX "/tools/")
 add_executable(robosolve_tests ${ROBOSOLVE_TEST_SOURCES})
 target_link_libraries(robosolve_tests PRIVATE robosolve_lib Catch2::Catch2 robosolve_warnings)
 target_include_directories(robosolve_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -10,6 +11,20 @@ target_compile_definitions(robosolve_tests PRIVATE
   ROBOSOLVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROBOSOLVE_BINARY="$<TARGET_FILE:robosolve>")
 add_dependencies(robosolve_tests robosolve)
 catch_discover_tests(robosolve_tests)
+
+# The expression reader against SymPy: 10,000 random expressions (fixed seed) read and evaluated by both
+# (tests/core/reader_sympy_test.py; --count/--seed for longer runs). Skipped (exit 77) without python3-sympy.
+add_executable(robosolve_read_expressions ${CMAKE_CURRENT_SOURCE_DIR}/tools/read_expressions.cpp)
+target_link_libraries(robosolve_read_expressions PRIVATE robosolve_lib robosolve_warnings)
+add_test(NAME reader_agrees_with_sympy_on_random_expressions
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/core/reader_sympy_test.py
+                 $<TARGET_FILE:robosolve_read_expressions> --count 10000 --seed 1)
+set_tests_properties(reader_agrees_with_sympy_on_random_expressions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# Every name the reader takes as a symbol reads back through SymPy's parse_expr with the "symbols" list.
+add_test(NAME reader_names_round_trip_through_sympy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/core/reader_names_test.py
+                 $<TARGET_FILE:robosolve_read_expressions>)
+set_tests_properties(reader_names_round_trip_through_sympy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The JSON Schema (`robosolve schema`) against every bundled case and the bad-input fixtures (docs/schema.md).
 # Skipped (exit 77) where Debian's python3-jsonschema is missing.

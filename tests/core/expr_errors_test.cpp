@@ -38,15 +38,17 @@ TEST_CASE("a non-ASCII character is shown whole (UTF-8), its column counted in c
 
 TEST_CASE("syntax errors are placed where they are: extra token, missing parenthesis, unknown function",
           "[hardening]") {
-  CHECK(errorOf("a b").message() == "cannot parse expression 'a b': expected the end, got 'b' at column 3");
+  CHECK(errorOf("a b").message() ==
+        "cannot parse expression 'a b': expected an operator, got 'b' (a product is written with '*': 2*a) at column 3");
   CHECK(errorOf("2*").message() == "cannot parse expression '2*': the expression ends too early at column 3");
   CHECK(errorOf("a b").excerpt() == "  a b\n    ^");
   CHECK(errorOf("(a+b").message() ==
         "cannot parse expression '(a+b': expected ')', got the end of the expression at column 5");
   CHECK(errorOf("(a+b").excerpt() == "  (a+b\n      ^");
-  CHECK(errorOf("a + 0.5 $ b").message() == "cannot parse expression 'a + 0.5 $ b': expected the end, got '$' at column 9");
+  CHECK(errorOf("a + 0.5 $ b").message() == "cannot parse expression 'a + 0.5 $ b': unexpected '$' at column 9");
   CHECK(errorOf("1 + foo(a)").message() ==
-        "cannot parse expression '1 + foo(a)': unknown function \"foo\" with 1 arguments at column 5");
+        "cannot parse expression '1 + foo(a)': unknown function 'foo' (the functions are sqrt, sin, cos, tan, asin, "
+        "acos, atan, atan2, sinh, cosh, tanh, asinh, acosh, atanh, exp, log, abs, sign) at column 5");
   CHECK(errorOf("1 + foo(a)").excerpt() == "  1 + foo(a)\n      ^");
 }
 

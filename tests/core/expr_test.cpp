@@ -70,7 +70,7 @@ TEST_CASE("expressions that would crash or hang the algebra are refused with the
   CHECK_THAT(msg(std::string(500, '(') + "1" + std::string(500, ')')), Catch::Contains("nested too deeply"));
   CHECK_THAT(msg(std::string(30000, '1')), Catch::Contains("too long"));
   CHECK_THAT(msg(std::string(1000, '-') + "1"), Catch::Contains("too many signs"));
-  CHECK_THAT(msg("2^(10^10)"), Catch::Contains("power of a power"));
+  CHECK_THAT(msg("2^(10^10)"), Catch::Contains("too large to compute exactly"));
   CHECK_THAT(msg("(a+b+c)^300"), Catch::Contains("exponents larger than 64"));
   CHECK_THAT(msg("1e999999999"), Catch::StartsWith("robot.joints[0].m: the number 1e999999999"));
   CHECK_THAT(msg("1e99999999999999999999"), Catch::StartsWith("robot.joints[0].m: the number"));

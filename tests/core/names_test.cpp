@@ -31,14 +31,21 @@ TEST_CASE("the exam notation c2, s12 is recognised and refused as a parameter na
                     Catch::StartsWith("robot.joints[0].l: 'c2' is how the output writes cos"));
 }
 
-TEST_CASE("names SymPy reads as something else are refused, ordinary parameter names are not", "[names]") {
-  for (const char* n : {"oo", "zoo", "nan", "gamma", "Si", "sin", "exp", "true", "Sum", "ln", "E", "I", "S", "N", "O",
-                        "Q", "lambda", "e", "beta", "re"})
+TEST_CASE("exam names are symbols; Python keywords, e, pi, the grammar's functions and parse_expr's own names are not",
+          "[names]") {
+  for (const char* n : {"lambda", "None", "True", "e", "E", "pi", "Pi", "sin", "sqrt", "sign", "atan2", "Integer",
+                        "Float", "Rational", "Symbol", "Function", "__debug__"})
     CHECK(core::isReservedName(n));
-  for (const char* n : {"m1", "l2", "dc1", "Ic1", "g0", "alpha", "theta", "mu", "a1", "kp", "T", "t", "mp", "pi"})
+  for (const char* n : {"m1", "l2", "dc1", "Ic1", "g0", "alpha", "theta", "mu", "a1", "kp", "T", "t", "mp", "I", "S",
+                        "N", "O", "Q", "beta", "gamma", "zeta", "oo", "nan", "Si", "max", "len", "binomial"})
     CHECK_FALSE(core::isReservedName(n));
-  CHECK_THROWS_WITH(core::parseExpression("gamma + 1", "values.x"),
-                    "values.x: 'gamma' cannot be a symbol: SymPy, which reads the JSON output, gives it another meaning");
-  CHECK(core::parameterNameProblem("pi") == "not a symbol name");
+  CHECK_THROWS_WITH(core::parseExpression("lambda + 1", "values.x"),
+                    Catch::StartsWith("values.x: 'lambda' cannot be a symbol: it is a Python keyword"));
+  CHECK_THROWS_WITH(core::parseExpression("2*e", "values.x"),
+                    Catch::StartsWith("values.x: 'e' cannot be a symbol: SymPy reads it as Euler's number"));
+  CHECK(core::parseExpression("I*beta + gamma", "values.x").is_equal(core::sym("I") * core::sym("beta") + core::sym("gamma")));
+  CHECK_THAT(core::parameterNameProblem("pi"), Catch::Contains("pi is the constant"));
+  CHECK_THAT(core::parameterNameProblem("sin"), Catch::Contains("function"));
+  CHECK(core::parameterNameProblem("I").empty());
   CHECK(core::parameterNameProblem("m1").empty());
 }

@@ -110,7 +110,7 @@ TEST_CASE("messages stay on one line whatever the keys and strings hold", "[case
   CHECK_THAT(e, Catch::StartsWith("fo\\no: unknown field"));
   std::string p = errorOf("{\"problem\": \"inertia\", \"robot\": {\"joints\": [{\"m\": \"a\\nb\"}]}}");
   // the message line, then the expression (escaped too) with a caret under the bad character
-  CHECK(p == "robot.joints[0].m: cannot parse expression 'a\\nb': expected the end, got 'b' at column 3\n  a\\nb\n     ^");
+  CHECK(p == "robot.joints[0].m: cannot parse expression 'a\\nb': expected an operator, got 'b' (a product is written with '*': 2*a) at column 3\n  a\\nb\n     ^");
 }
 
 TEST_CASE("joint positions too large for double precision trigonometry are refused", "[case]") {

@@ -66,8 +66,7 @@ Sameness sameFunction(const core::ex& a, const core::ex& b, double rtol, int poi
 }
 
 core::ex parseAnswer(const std::string& text, const std::string& where) {
-  std::string s = text;
-  for (size_t p; (p = s.find("**")) != std::string::npos;) s.replace(p, 2, "^");
+  const std::string& s = text;
   // exam notation: c12 -> cos(q1+q2), s3 -> sin(q3) (a whole name; c_{2-1} is not accepted)
   static const std::regex exam("\\b([cs])([1-9]+)\\b");
   std::string out;

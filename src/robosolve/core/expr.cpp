@@ -47,73 +47,6 @@ const symbol& indexed(const char* stem, const char* texPattern, int i) {
 }
 
 
-// Rewrites decimal literals as exact fractions ("0.95" -> "(95/100)") and collects the identifiers
-// that are not followed by '(' (those are symbols or constants, the rest are function names).
-// `origin`, when given, receives for each output byte the text byte it comes from (error columns).
-std::string rewriteLiterals(const std::string& text, std::vector<std::string>& names,
-                            std::vector<size_t>* origin = nullptr) {
-  std::string out;
-  out.reserve(text.size() + 16);
-  const auto from = [&](size_t i) {
-    if (origin) origin->resize(out.size(), i);
-  };
-  for (size_t i = 0; i < text.size();) {
-    const size_t start = i;
-    char c = text[i];
-    if (isIdentifierStart(c)) {
-      size_t j = i;
-      while (j < text.size() && isIdentifierChar(text[j])) ++j;
-      size_t k = j;
-      while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
-      if (k >= text.size() || text[k] != '(') names.push_back(text.substr(i, j - i));
-      out.append(text, i, j - i);
-      i = j;
-    } else if (std::isdigit(static_cast<unsigned char>(c)) || (c == '.' && i + 1 < text.size() &&
-                                                               std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
-      size_t j = i;
-      std::string intPart, fracPart, expPart;
-      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) intPart += text[j++];
-      bool decimal = false;
-      if (j < text.size() && text[j] == '.') {
-        decimal = true;
-        ++j;
-        while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) fracPart += text[j++];
-      }
-      if (j < text.size() && (text[j] == 'e' || text[j] == 'E')) {
-        size_t k = j + 1;
-        std::string sign;
-        if (k < text.size() && (text[k] == '+' || text[k] == '-')) sign = text[k++];
-        if (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) {
-          decimal = true;
-          while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) expPart += text[k++];
-          expPart = sign + expPart;
-          j = k;
-        }
-      }
-      if (intPart.size() + fracPart.size() > 60 || expPart.size() > 5)
-        throw std::range_error("the number " + text.substr(i, j - i) + " is too large to handle exactly");
-      if (!decimal) {
-        out += intPart;
-      } else {
-        std::string digits = (intPart.empty() ? "0" : intPart) + fracPart;
-        long long e10 = -static_cast<long long>(fracPart.size()) + (expPart.empty() ? 0 : std::stoll(expPart));
-        if (e10 > 400 || e10 < -400)
-          throw std::range_error("the number " + text.substr(i, j - i) + " is out of range (exponents up to 400)");
-        if (e10 >= 0)
-          out += fmt::format("({}*10^{})", digits, e10);
-        else
-          out += fmt::format("({}/10^{})", digits, -e10);
-      }
-      i = j;
-    } else {
-      out += c;
-      ++i;
-    }
-    from(start);
-  }
-  return out;
-}
-
 }  // namespace
 
 const symbol& sym(const std::string& name) {
@@ -147,193 +80,6 @@ static std::vector<symbol> symbols(int n, const symbol& (*f)(int)) {
 std::vector<symbol> qSymbols(int n) { return symbols(n, q); }
 std::vector<symbol> dqSymbols(int n) { return symbols(n, dq); }
 std::vector<symbol> thSymbols(int n) { return symbols(n, th); }
-
-// Guards against inputs that would crash or hang the CAS: deep nesting (the parser recurses) and
-// powers whose exponent is large or itself a power (2^(10^10), (a+b)^300 to expand).
-void checkShape(const std::string& text, const std::string& where) {
-  if (text.size() > 20000) throw InputError(where, "expression too long (more than 20000 characters)");
-  int depth = 0, maxDepth = 0;
-  for (char c : text) {
-    if (c == '(') maxDepth = std::max(maxDepth, ++depth);
-    if (c == ')') --depth;
-  }
-  if (maxDepth > 100) throw InputError(where, "expression nested too deeply (more than 100 parentheses)");
-  size_t unary = 0;
-  for (size_t i = 0; i + 1 < text.size(); ++i) unary = (text[i] == '-' || text[i] == '+') ? unary + 1 : 0;
-  if (unary > 100) throw InputError(where, "too many signs in a row");
-  for (size_t i = 0; i < text.size(); ++i) {
-    if (text[i] != '^') continue;
-    size_t j = i + 1;
-    while (j < text.size() && text[j] == ' ') ++j;
-    std::string expo;
-    const size_t expoStart = j;
-    if (j < text.size() && text[j] == '(') {
-      int d = 0;
-      size_t k = j;
-      for (; k < text.size(); ++k) {
-        if (text[k] == '(') ++d;
-        if (text[k] == ')' && --d == 0) break;
-      }
-      expo = text.substr(j, k - j + 1);
-      if (auto p = expo.find('^'); p != std::string::npos)
-        throw InputError(where, fmt::format("a power of a power is not supported: {} (column {})", text,
-                                            columnOf(text, expoStart + p)),
-                         caretExcerpt(text, expoStart + p));
-    } else {
-      // a sign only leads the exponent (x^-2); in t^3-8125*t the minus starts the next term
-      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '.' ||
-                                 (text[j] == '-' && expo.empty()) || text[j] == '_'))
-        expo += text[j++];
-    }
-    for (size_t k = 0; k < expo.size();) {  // every integer in the exponent is at most 64
-      size_t e = k;
-      while (e < expo.size() && std::isdigit(static_cast<unsigned char>(expo[e]))) ++e;
-      if (e > k && (e - k > 2 || std::stoi(expo.substr(k, e - k)) > 64))
-        throw InputError(where, fmt::format("exponents larger than 64 are not supported: {} (column {})", text,
-                                            columnOf(text, expoStart + k)),
-                         caretExcerpt(text, expoStart + k));
-      k = e > k ? e : k + 1;
-    }
-  }
-}
-
-namespace {
-
-// GiNaC's parse_error says "GiNaC: parse error at line 0, column 0: unexpected token, got: "*"\n[...]":
-// the position is always 0, the token a single byte. What the parser expected, and the token it got.
-struct ParseFailure {
-  std::string expected;  // "unexpected token", "expected ')'", "no function "foo" with 1 arguments"
-  std::string token;     // the token's text; empty at the end of the expression
-  bool atEnd = false;
-};
-
-ParseFailure splitParseError(const std::string& what) {
-  std::string msg = what.substr(0, what.find('\n'));
-  if (auto p = msg.find("column "); p != std::string::npos)
-    if (auto colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
-  ParseFailure f;
-  const auto got = msg.rfind(", got: ");
-  if (got == std::string::npos) {
-    f.expected = msg;
-    return f;
-  }
-  f.expected = msg.substr(0, got);
-  std::string tok = msg.substr(got + 7);
-  if (tok == "EOF") {
-    f.atEnd = true;
-  } else if (tok.size() >= 2 && tok.front() == '"' && tok.back() == '"') {
-    f.token = tok.substr(1, tok.size() - 2);
-  } else {
-    f.token = tok;
-  }
-  return f;
-}
-
-// The text byte of a syntax error. The parser read the bad token and one character after it (the text
-// is parsed with a trailing space, so there always is one): it ends one byte before `consumed`.
-size_t syntaxErrorByte(const std::string& text, const std::string& rewritten, const std::vector<size_t>& origin,
-                       const ParseFailure& f, long long consumed) {
-  if (f.atEnd || consumed < 0) return text.size();
-  const auto endRw = static_cast<size_t>(consumed) - 1;
-  const size_t len = std::max<size_t>(f.token.size(), 1);
-  size_t startRw = endRw >= len ? endRw - len : 0;
-  if (!f.token.empty() && rewritten.compare(startRw, f.token.size(), f.token) != 0) {
-    const auto p = rewritten.rfind(f.token, endRw);  // the token where it is, if the arithmetic is off
-    startRw = p == std::string::npos ? startRw : p;
-  }
-  if (startRw >= origin.size()) return text.size();
-  size_t at = origin[startRw];
-  while (at > 0 && at < text.size() && (static_cast<unsigned char>(text[at]) >> 6) == 0x2) --at;  // UTF-8 start
-  return at;
-}
-
-// "'μ'" (the whole UTF-8 character at `at`), "'*'", or "the end of the expression".
-std::string characterAt(const std::string& text, size_t at) {
-  if (at >= text.size()) return "the end of the expression";
-  const size_t len = std::max<size_t>(utf8Length(text, at), 1);
-  return "'" + oneLine(text.substr(at, len)) + "'";
-}
-
-[[noreturn]] void throwSyntaxError(const std::string& text, const std::string& where, const std::string& rewritten,
-                                   const std::vector<size_t>& origin, const std::string& what, long long consumed) {
-  const ParseFailure f = splitParseError(what);
-  size_t at;
-  std::string problem;
-  if (f.expected.rfind("no function", 0) == 0) {  // no function "foo" with 2 arguments: at its name
-    const auto q1 = f.expected.find('"'), q2 = f.expected.rfind('"');
-    const std::string name = q2 > q1 + 1 ? f.expected.substr(q1 + 1, q2 - q1 - 1) : "";
-    const auto p = name.empty() ? std::string::npos : text.find(name);
-    at = p == std::string::npos ? 0 : p;
-    problem = "unknown function " + f.expected.substr(std::string("no function ").size());
-  } else {
-    at = syntaxErrorByte(text, rewritten, origin, f, consumed);
-    std::string expected = f.expected == "unexpected token" ? "" : f.expected;
-    if (auto p = expected.find("EOF"); p != std::string::npos) expected.replace(p, 3, "the end");
-    problem = at >= text.size() ? "the expression ends too early" : "unexpected " + characterAt(text, at);
-    if (!expected.empty()) problem = expected + ", got " + characterAt(text, at);
-  }
-  throw InputError(where,
-                   fmt::format("cannot parse expression '{}': {} at column {}", text, problem, columnOf(text, at)),
-                   caretExcerpt(text, at));
-}
-
-}  // namespace
-
-ex parseExpression(const std::string& text, const std::string& where) {
-  checkShape(text, where);
-  std::vector<std::string> names;
-  std::vector<size_t> origin;
-  std::string rewritten;
-  try {
-    rewritten = rewriteLiterals(text, names, &origin);
-  } catch (const std::range_error& e) {
-    throw InputError(where, e.what());
-  }
-  GiNaC::symtab table;
-  for (const auto& name : names) {
-    if (name == "pi" || name == "Pi")
-      table[name] = GiNaC::Pi;
-    else if (std::string why = symbolNameProblem(name); !why.empty())
-      throw InputError(where, why);
-    else
-      table[name] = sym(name);
-  }
-  GiNaC::parser reader(table, /*strict=*/true);
-  std::istringstream in(rewritten + " ");  // the space: the parser's look-ahead after the last token
-  try {
-    ex e = reader(in);
-    if (e.info(GiNaC::info_flags::has_indices)) throw InputError(where, "indexed expressions are not supported");
-    // a plain number is left to numberProblem, which names its value (asin(2) = 1.5708-1.317*I)
-    if (freeSymbols(e).empty() ? GiNaC::has(e, GiNaC::I) : hasNonRealNumber(e))
-      throw InputError(where, fmt::format("'{}' is not a real expression (it holds a complex number, the root of a "
-                                          "negative number, an arcsine of more than 1, ...)",
-                                          text));
-    if (const double t = estimatedTerms(e); t > kTermBudget)  // checked before anything expands it
-      throw InputError(where, fmt::format("the symbolic model would exceed {} terms (expression too large: expanded it "
-                                          "has about {} terms); give numbers in values, or a smaller expression",
-                                          termCount(kTermBudget), termCount(t)));
-    return e;
-  } catch (const InputError&) {
-    throw;
-  } catch (const GiNaC::parse_error& err) {
-    in.clear();
-    throwSyntaxError(text, where, rewritten, origin, err.what(), static_cast<long long>(in.tellg()));
-  } catch (const std::exception& err) {  // the parser evaluates as it reads: 1/0 fails here
-    std::string msg = err.what();
-    if (auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
-    if (msg.find("division by zero") != std::string::npos) {
-      in.clear();
-      const long long consumed = static_cast<long long>(in.tellg());
-      size_t at = consumed > 0 && static_cast<size_t>(consumed) - 1 < origin.size()
-                      ? origin[static_cast<size_t>(consumed) - 1] : text.size();
-      if (auto slash = text.rfind('/', at); slash != std::string::npos) at = slash;
-      throw InputError(where, fmt::format("cannot evaluate expression '{}': division by zero at column {}", text,
-                                          columnOf(text, at)),
-                       caretExcerpt(text, at));
-    }
-    throw InputError(where, fmt::format("cannot parse expression '{}': {}", text, msg));
-  }
-}
 
 std::size_t columnOf(const std::string& text, std::size_t at) {
   std::size_t column = 1;
@@ -386,13 +132,11 @@ ex exactNumber(long long value) { return GiNaC::numeric(static_cast<long>(value)
 ex exactNumber(double value) {
   if (!std::isfinite(value)) throw std::invalid_argument("non-finite number");
   if (value == std::floor(value) && std::fabs(value) < 9e15) return GiNaC::numeric(static_cast<long>(value));
-  std::vector<std::string> ignored;
-  std::string text = rewriteLiterals(fmt::format("{}", value), ignored);
-  GiNaC::symtab table;
-  return GiNaC::parser(table, true)(text);
+  const ex magnitude = exactDecimal(fmt::format("{}", std::fabs(value)));  // the shortest decimal that reads back
+  return value < 0 ? -magnitude : magnitude;
 }
 
-ex Values::subs(const ex& e) const { return map.empty() ? e : e.subs(map, GiNaC::subs_options::no_pattern); }
+ex Values::subs(const ex& e) const { return map.empty() ? e : substitute(e, map); }
 
 Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where) {
   std::map<std::string, ex> byName(raw.begin(), raw.end());
@@ -419,7 +163,7 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
     for (const auto& d : f.deps) inner[sym(d)] = done.at(d);
     if (!inner.empty()) {
       try {
-        value = value.subs(inner, GiNaC::subs_options::no_pattern);
+        value = substitute(value, inner);
       } catch (const std::exception& e) {
         throw InputError(where + "." + f.name, std::string("cannot be evaluated: ") + e.what());
       }

@@ -1,5 +1,5 @@
 #pragma once
-// GiNaC glue: one symbol per name, parsing of case-file expressions, values and their resolution.
+// GiNaC glue: one symbol per name, values and their resolution (expressions are read by core/reader).
 #include <ginac/ginac.h>
 
 #include <map>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robosolve/core/names.hpp"
+#include "robosolve/core/reader.hpp"  // parseExpression: the one reader of case-file expressions
 
 namespace robosolve::core {
 
@@ -31,10 +32,6 @@ const symbol& ddqr(int i);
 std::vector<symbol> qSymbols(int n);
 std::vector<symbol> dqSymbols(int n);
 std::vector<symbol> thSymbols(int n);
-
-/// Parses a case-file expression: GiNaC syntax, `pi` the constant, every other name a free symbol,
-/// decimals exact ("0.95" is 19/20). Throws InputError(where, ...) when it is not an expression.
-ex parseExpression(const std::string& text, const std::string& where);
 
 /// A JSON number as an exact value: integers stay integers, a double is read as its shortest decimal.
 ex exactNumber(double value);

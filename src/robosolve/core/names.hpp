@@ -4,7 +4,7 @@
 //    reference rates dqr1.. and accelerations ddqr1.. (Slotine-Li), pseudo-accelerations vdot_d1..;
 //  - time t of motion expressions;
 //  - exam notation of the output: c2 = cos(q2), s12 = sin(q1 + q2), c_{2-1} = cos(q2 - q1);
-//  - names SymPy reads as something else (the JSON output must read back as written).
+//  - names that cannot be symbols because SymPy's parser, which reads the JSON output, reads them otherwise.
 #include <string>
 #include <string_view>
 
@@ -29,8 +29,10 @@ bool isJointVariable(const std::string& name);
 /// print ambiguously ("2*m2*d2*c2*c2 where c2 = cos(q2)"), so it is refused.
 bool isExamNotation(const std::string& name);
 
-/// Names SymPy's sympify reads as something other than a plain symbol: Python keywords, E, I, S, N, O, Q,
-/// and the objects of SymPy's default namespace (oo, zoo, nan, gamma, Si, sin, exp, Sum, ln, ...).
+/// Names that cannot be symbols: Python keywords (lambda, None, ...), e and E (Euler's number for SymPy), the
+/// names SymPy's parse_expr writes into its own code (Integer, Float, Rational, Symbol, Function), and the
+/// grammar's constant and functions (pi, sin, sqrt, ...). Every other identifier is a symbol (I, S, beta, gamma,
+/// max): scripts read the JSON output exactly with parse_expr and the result's "symbols" list.
 bool isReservedName(const std::string& name);
 
 /// Why `name` cannot be a symbol of an expression (reserved by SymPy, or exam notation), or "".

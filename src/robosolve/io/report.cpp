@@ -285,6 +285,13 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   return "";
 }
 
+// The symbol names of the strings of a JSON value made by jsonValue from expressions.
+void addSymbolsOf(const nlohmann::json& j, std::set<std::string>& names) {
+  if (j.is_string()) addSymbolNames(j.get_ref<const std::string&>(), names);
+  if (j.is_array())
+    for (const auto& x : j) addSymbolsOf(x, names);
+}
+
 nlohmann::json jsonValue(const Value& v) {
   using nlohmann::json;
   auto cell = [&](int i, int j) -> json {
@@ -477,6 +484,7 @@ nlohmann::json toJson(const Report& r) {
             {"source", r.source},   {"symbolic", json::object()}, {"numeric", json::object()},
             {"checks", json::object()}, {"steps", json::object()}};
   std::vector<std::string> notes = r.notes;
+  std::set<std::string> symbols;  // every free symbol of the expressions: how a script reads them exactly
   for (const auto& s : r.sections) {
     for (const auto& item : s.items) {
       json* part = item.numeric ? &j["numeric"] : &j["symbolic"];
@@ -488,12 +496,14 @@ nlohmann::json toJson(const Report& r) {
           pointer = pointer.substr(prefix.size() - 1);
         }
       }
-      (*part)[json::json_pointer(pointer)] = jsonValue(item.value);
+      json& value = (*part)[json::json_pointer(pointer)] = jsonValue(item.value);
+      if (item.value.kind == Value::Kind::Expr) addSymbolsOf(value, symbols);
       if (!item.note.empty()) notes.push_back(item.label + ": " + item.note);
     }
     notes.insert(notes.end(), s.notes.begin(), s.notes.end());
   }
   j["notes"] = notes;
+  j["symbols"] = symbols;
   return j;
 }
 

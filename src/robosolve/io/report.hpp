@@ -1,6 +1,7 @@
 #pragma once
 // One Report type for every problem kind: ordered sections of named results (symbolic or numeric),
 // and three printers that render any Report as text, JSON or LaTeX.
+#include <set>
 #include <string>
 #include <vector>
 
@@ -73,7 +74,12 @@ std::string toText(const Report& r, const PrintOptions& opt);
 nlohmann::json toJson(const Report& r);
 std::string toLatex(const Report& r, const PrintOptions& opt);
 
-/// An expression as a string that SymPy's sympify reads as it is (** powers, pi, sqrt(3)).
+/// An expression as a string that SymPy reads as it is (** powers, pi, sqrt(3)), given its symbols (the names of
+/// the "symbols" list of the JSON output: parse_expr(s, local_dict={n: Symbol(n) for n in symbols})).
 std::string sympyString(const ex& e);
+
+/// Adds the symbol names of `text`, a string of sympyString, to `names`: its identifiers that are not a function
+/// name (followed by '(') and not pi.
+void addSymbolNames(const std::string& text, std::set<std::string>& names);
 
 }  // namespace robosolve::io

@@ -205,4 +205,30 @@ std::string sympyString(const ex& e) {
   return out;
 }
 
+void addSymbolNames(const std::string& text, std::set<std::string>& names) {
+  for (std::size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {  // a number: 2, 0.25, 1.5e-05
+      while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.')) ++i;
+      if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+        std::size_t k = i + 1;
+        if (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+        if (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) {
+          i = k;
+          while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+        }
+      }
+    } else if (core::isIdentifierStart(c)) {
+      std::size_t j = i;
+      while (j < text.size() && core::isIdentifierChar(text[j])) ++j;
+      std::size_t k = j;
+      while (k < text.size() && text[k] == ' ') ++k;
+      if ((k >= text.size() || text[k] != '(') && text.compare(i, j - i, "pi") != 0) names.insert(text.substr(i, j - i));
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+}
+
 }  // namespace robosolve::io

@@ -251,7 +251,8 @@ TEST_CASE("Symbolic link-point and link-angle Jacobians agree with numeric_dynam
   CHECK(checked == 2 * (1 + 2 + 3 + 4 + 5 + 1 + 2 + 3 + 4 + 5 + 1 + 2));
 }
 
-TEST_CASE("An explicit Jacobian is evaluated at q with the case's values", "[tasks]") {
+TEST_CASE("An explicit Jacobian keeps the case's symbols in its formula and is evaluated at q with their values",
+          "[tasks]") {
   json j = json::parse(R"J({"problem": "tasks", "values": {"k": 2}, "q": ["pi/2", 0],
                            "tasks": [{"name": "x", "J": [["-k*sin(q1)", "cos(q2)"]], "v": [1]}]})J");
   io::Node root(j, "");
@@ -262,7 +263,9 @@ TEST_CASE("An explicit Jacobian is evaluated at q with the case's values", "[tas
   CHECK(ts[0].J(0, 0) == Approx(-2.0));
   CHECK(ts[0].J(0, 1) == Approx(1.0));
   json r = io::toJson(problems::solveCase(root, "tasks", {}).report);
-  CHECK(r["symbolic"]["jacobians"]["x"] == json::parse(R"J([["-2*sin(q1)", "cos(q2)"]])J"));
+  CHECK(r["symbolic"]["jacobians"]["x"] == json::parse(R"J([["-k*sin(q1)", "cos(q2)"]])J"));
+  CHECK(r["numeric"]["jacobians"]["x"][0][0].get<double>() == Approx(-2.0));
+  CHECK(r["symbols"] == json::parse(R"J(["k", "q1", "q2"])J"));
   checkVector(r["numeric"]["solutions"][0]["qdot"], {-0.4, 0.2}, 1e-12);
 }
 

@@ -606,7 +606,8 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
       sym = pr.matrix(*J.trig, false);
     } else {
       std::vector<ex> cells;
-      for (const auto& e : J.entries) cells.push_back(core::simplifyTrig(c.common.values.subs(e), qs, pr.groupBy()));
+      // in the case's symbols, as every kind prints them; their values go to the numeric J
+      for (const auto& e : J.entries) cells.push_back(core::simplifyTrig(e, qs, pr.groupBy()));
       sym = Value::exprMatrix(J.rows, J.cols, cells);
     }
     rep.add(secJ, Item{"/jacobians/" + t.name, label + "(q)", sym, false, ""});
