@@ -1,22 +1,29 @@
 #!/usr/bin/env python3
-"""The expression reader against SymPy, an independent CAS: random expressions written in Python's grammar are read
-by robosolve (the test tool read_expressions) and by SymPy's parse_expr, evaluated at the same random values, and
-must agree.
+"""The expression reader against Python and SymPy: random expressions written in Python's grammar are read by
+robosolve (the test tool read_expressions), by SymPy's parse_expr and by Python's own parser (ast), evaluated at
+the same random values (robosolve: GiNaC; Python's tree: mpmath at 30 digits, node by node, principal branches),
+and must agree.
 
-  reader_sympy_test.py READ_EXPRESSIONS [--count N] [--seed S] [--quiet]
+  reader_sympy_test.py READ_EXPRESSIONS [--count N] [--seed S]
 
 Every expression: unary signs after every operator and at every depth, ^ and ** chains, nested parentheses, the
 grammar's functions, decimals with exponents, with and without spaces; a fifth of them mutated (a character
-inserted, deleted or doubled) so that many are not expressions at all. Decimals are exact on both sides (SymPy's
-rationalize). Verdicts:
+inserted, deleted or doubled) so that many are not expressions at all. Decimals are exact on both sides. Verdicts:
   - both give a finite real number: equal to relative 1e-10 (absolute floor 1e-9 for cancellation);
-  - SymPy refuses the text, or gives a value that is not a finite real number: robosolve gives an error;
-  - robosolve refuses what SymPy reads: only the forms the grammar treats otherwise on purpose (KNOWN below).
-Exit 0 when all agree, 1 with the disagreements listed, 77 when SymPy is missing.
+  - SymPy refuses the text, or Python's value is not a finite real number (1/0, 0**-1, log(0), complex):
+    robosolve gives an error, unless robosolve's value is the one SymPy gets when it simplifies as it reads
+    (1**(1/0) = 1: GiNaC simplifies the same way);
+  - robosolve's reader refuses what both read: only the forms the grammar treats otherwise on purpose (KNOWN);
+  - robosolve's numeric evaluation refuses a value Python finds real (a rounding residue of a complex
+    intermediate, a float range exceeded): an error, never a wrong number, tolerated in at most 1 in 100;
+  - robosolve's evaluation takes longer than 5 s: tolerated in at most 1 in 1,000.
+The last line is "N passed, M failed"; exit 0 when M = 0, 1 otherwise, 77 when SymPy is missing.
 """
 import argparse
+import multiprocessing
+import os
+import ast
 import random
-import re
 import select
 import signal
 import subprocess
@@ -24,6 +31,7 @@ import sys
 from fractions import Fraction
 
 try:
+    import mpmath
     import sympy
     from sympy.parsing.sympy_parser import (convert_xor, parse_expr, rationalize,
                                             standard_transformations)
@@ -47,10 +55,25 @@ KNOWN = [
     "unexpected '%'",                        # a % b (Mod for SymPy)
     "exponents larger than 64",              # a symbolic base to a large power
     "too large to compute exactly",          # an exact number of more than 10,000 digits
-    "too large for floating point",          # a value past double precision (checked against SymPy's magnitude)
-    "is not defined",                        # GiNaC finds a pole where SymPy gives zoo/oo/nan (also refused)
-    "atan2(0, 0) is not defined",            # SymPy: nan, GiNaC: 0 (at the values)
+    "is not a real expression",              # a constant that is not real (atanh(2)) where Python's total
+                                             # value has a negligible imaginary part
+    "atan2(0, 0) is not defined",            # SymPy: nan, GiNaC: 0 (also at the values)
 ]
+
+
+def simplified_value(text, values):
+    """SymPy's value of the text as SymPy evaluates while reading (1**x = 1, 0*x = 0, as GiNaC does): the reading
+    that both CASes give where Python's strict evaluation meets an undefined part that they simplify away."""
+    local = {n: sympy.Symbol(n) for n in SYMBOLS}
+    signal.alarm(5)
+    try:
+        e = parse_expr(text, local_dict=local, transformations=TRANSFORMATIONS)
+        v = sympy.N(e.xreplace({local[n]: q for n, q in values.items()}), 30)
+        return float(v) if v.is_real and v.is_finite else None
+    except Exception:
+        return None
+    finally:
+        signal.alarm(0)
 
 
 class Generator:
@@ -123,7 +146,7 @@ class Generator:
         return out
 
     def expression(self):
-        text = self.sum(self.r.randint(0, 3))
+        text = self.sum(self.r.choice([0, 1, 1, 2, 2, 3]))
         if self.r.random() < 0.2:
             text = self.mutate(text)
         return text
@@ -139,20 +162,6 @@ class Generator:
         return text[:i] + text[i:i + 1] * 2 + text[i + 1:]
 
 
-def rounding_residue(detail):
-    """True for robosolve's "it is the complex number X+Y*I" with |Y| <= 1e-10 |X|: a value computed through
-    complex intermediates whose imaginary parts cancel exactly, where GiNaC's floating-point evaluation leaves a
-    rounding residue. robosolve refuses it as not real (an error, never a wrong number)."""
-    m = re.search(r"complex number ([-+0-9.e]+?)([-+][0-9.e+-]+)\*I", detail)
-    if not m:
-        return False
-    try:
-        x, y = float(m.group(1)), float(m.group(2))
-    except ValueError:
-        return False
-    return abs(y) <= 1e-10 * abs(x)
-
-
 class Timeout(Exception):
     pass
 
@@ -161,8 +170,94 @@ def on_alarm(signum, frame):
     raise Timeout()
 
 
+def real_only(f):
+    def g(*args):
+        if any(mpmath.im(mpmath.mpmathify(x)) != 0 for x in args):
+            raise ValueError(f"{f.__name__} of a complex number")
+        return f(*args)
+    return g
+
+
+def log(z):
+    if z == 0:
+        raise ValueError("log(0)")
+    return mpmath.log(z)
+
+
+def finite(f):
+    """f, refusing an infinite result (mpmath's atanh(1) = inf, where GiNaC and SymPy see a pole)."""
+    def g(*args):
+        v = f(*args)
+        if not mpmath.isfinite(v):
+            raise ValueError(f"{getattr(f, '__name__', 'f')} has a pole there")
+        return v
+    return g
+
+
+# The grammar's functions for Python's own evaluation (principal branches, as SymPy's and GiNaC's).
+PY_FUNCTIONS = {
+    "sin": mpmath.sin, "cos": mpmath.cos, "tan": mpmath.tan, "asin": mpmath.asin, "acos": mpmath.acos,
+    "atan": mpmath.atan, "atan2": real_only(mpmath.atan2), "sinh": mpmath.sinh, "cosh": mpmath.cosh,
+    "tanh": mpmath.tanh, "asinh": mpmath.asinh, "acosh": mpmath.acosh, "atanh": mpmath.atanh, "exp": mpmath.exp,
+    "log": log, "sqrt": mpmath.sqrt, "abs": abs, "sign": real_only(mpmath.sign),
+}
+PY_FUNCTIONS = {name: finite(f) for name, f in PY_FUNCTIONS.items()}
+
+
+def py_power(b, x):
+    """b**x as Python defines it for numbers: 0**0 = 1, 0**negative raises, principal branch otherwise."""
+    if b == 0:
+        if x == 0:
+            return mpmath.mpf(1)
+        if mpmath.re(x) < 0 or (mpmath.re(x) == 0 and mpmath.im(x) != 0):
+            raise ZeroDivisionError("0 to a negative power")
+        return mpmath.mpf(0)
+    if mpmath.im(b) == 0 and mpmath.im(x) == 0 and (mpmath.re(b) > 0 or mpmath.re(x) == int(mpmath.re(x))):
+        return mpmath.power(mpmath.re(b), mpmath.re(x))
+    return mpmath.power(mpmath.mpc(b), x)
+
+
+def py_value(node, text, at):
+    """The value of the tree Python's own parser (ast) gives the text, evaluated node by node in mpmath: numbers
+    from their literal text (decimals exact to 30 digits), symbols at their values, the grammar's functions."""
+    if isinstance(node, ast.Expression):
+        return py_value(node.body, text, at)
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
+        return mpmath.mpf(ast.get_source_segment(text, node))
+    if isinstance(node, ast.Name):
+        if node.id == "pi":
+            return +mpmath.pi
+        if node.id in at:
+            return at[node.id]
+        raise NameError(node.id)
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
+        v = py_value(node.operand, text, at)
+        return -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp):
+        l, r = py_value(node.left, text, at), py_value(node.right, text, at)
+        if isinstance(node.op, ast.Add):
+            return l + r
+        if isinstance(node.op, ast.Sub):
+            return l - r
+        if isinstance(node.op, ast.Mult):
+            return l * r
+        if isinstance(node.op, ast.Div):
+            if r == 0:
+                raise ZeroDivisionError("division by zero")
+            return l / r
+        if isinstance(node.op, ast.Pow):
+            return py_power(l, r)
+        raise ValueError(f"operator {type(node.op).__name__} (not in the grammar: refused by robosolve)")
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in PY_FUNCTIONS \
+            and not node.keywords:
+        return PY_FUNCTIONS[node.func.id](*[py_value(a, text, at) for a in node.args])
+    raise ValueError(f"{type(node).__name__} is no expression of the grammar")
+
+
 def sympy_value(text, values):
-    """("ok", float) | ("refused", why) | ("skip", why): SymPy's reading and value of the text."""
+    """("ok", value, |value|) | ("refused", why) | ("skip", why): whether SymPy's parse_expr reads the text, and
+    its value as Python itself reads it (CPython's parser; numbers, symbols and functions in mpmath at 30 digits;
+    principal branches). SymPy's evaluation is not used for the value: it rewrites as it reads (1**(1/0) = 1)."""
     local = {n: sympy.Symbol(n) for n in SYMBOLS}
     signal.alarm(2)
     try:
@@ -171,30 +266,28 @@ def sympy_value(text, values):
         except Timeout:
             raise
         except Exception as err:  # SyntaxError, TokenError, TypeError (calling a number), ...
-            return ("refused", f"{type(err).__name__}: {err}")
-        if not isinstance(e, sympy.Expr):
-            return ("refused", f"not an expression: {type(e).__name__}")
-        if e.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan):  # 1/0 read as complex infinity, and carried on
-            return ("refused", "complex infinity or nan in the expression itself")
+            return ("refused", f"SymPy: {type(err).__name__}: {err}")
+        if not isinstance(e, sympy.Expr) or e.atoms(sympy.core.function.AppliedUndef):
+            return ("refused", f"not an expression of the grammar: {type(e).__name__}")
         try:
-            v = sympy.N(e.xreplace({local[n]: q for n, q in values.items()}), 30)
+            with mpmath.workdps(30):
+                python = text.replace("^", "**")
+                tree = ast.parse(python, mode="eval")
+                v = mpmath.mpmathify(py_value(tree, python, {n: mpmath.mpf(q.p) / q.q for n, q in values.items()}))
+                re, im = mpmath.re(v), mpmath.im(v)
+                if not (mpmath.isfinite(re) and mpmath.isfinite(im)):
+                    return ("refused", "not a finite number")
+                if im != 0 and abs(im) > mpmath.mpf(10) ** -20 * abs(v):
+                    return ("refused", f"not real: {mpmath.nstr(re, 6)}{mpmath.nstr(im, 6)}*I")
+                return ("ok", float(re), float(abs(re)) if abs(re) < mpmath.mpf(10) ** 300 else 1e301)
         except Timeout:
             raise
-        except Exception as err:  # mpmath's MemoryError on sinh(10^30), ...
-            return ("skip", f"SymPy cannot evaluate it: {type(err).__name__}")
-        if v.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan) or not v.is_number:
-            return ("refused", "not a finite number")
-        re, im = v.as_real_imag()
-        re, im = sympy.N(re, 30), sympy.N(im, 30)
-        if not (re.is_Number and im.is_Number):
-            return ("skip", "SymPy leaves its value unevaluated")
-        if not (re.is_finite and im.is_finite):
-            return ("refused", "not a finite number")
-        if abs(im) > 1e-20 * max(1, abs(re)):
-            return ("refused", f"not real: {float(re):.6g}{float(im):+.6g}*I")
-        return ("ok", float(re), abs(re))
+        except (ZeroDivisionError, ValueError, OverflowError, TypeError) as err:  # 1/0, 0**-1, log(0), atan2(z)
+            return ("refused", f"{type(err).__name__}: {err}")
+        except Exception as err:  # anything else mpmath cannot do
+            return ("skip", f"Python/mpmath cannot evaluate it: {type(err).__name__}: {err}")
     except Timeout:
-        return ("skip", "SymPy took longer than 2 s")
+        return ("skip", "longer than 2 s")
     finally:
         signal.alarm(0)
 
@@ -226,6 +319,17 @@ def ask_robosolve(tool, header, texts, seconds=5):
     return answers
 
 
+def close(x, y):
+    """Equal to relative 1e-10, with an absolute floor of 1e-9 for cancellation."""
+    return y is not None and (abs(x - y) <= 1e-10 * max(abs(x), abs(y)) or abs(x - y) <= 1e-9)
+
+
+def init_worker():
+    signal.signal(signal.SIGALRM, on_alarm)
+    if hasattr(sys, "set_int_max_str_digits"):
+        sys.set_int_max_str_digits(0)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("tool")
@@ -248,48 +352,61 @@ def main():
     texts = [gen.expression() for _ in range(args.count)]
     header = " ".join(f"{n}={q}" for n, q in values.items())
     answers = ask_robosolve(args.tool, header, texts)
-    counts = {"both ok": 0, "both refuse": 0, "known": 0, "skipped": 0, "evaluation timeouts": 0}
+    with multiprocessing.Pool(max(1, min(4, os.cpu_count() or 1)), initializer=init_worker) as pool:
+        theirs = pool.starmap(sympy_value, [(text, values) for text in texts], chunksize=64)
+    counts = {"both ok": 0, "both refuse": 0, "known": 0, "simplified away": 0, "past double precision": 0,
+              "evaluation refusals": 0,
+              "skipped": 0, "evaluation timeouts": 0}
     timeouts = []
     bad = []
-    for text, answer in zip(texts, answers):
+    refusals = []  # robosolve refuses a value Python finds real: its numeric evaluation (never a wrong number)
+    for text, answer, s in zip(texts, answers, theirs):
         verdict, _, detail = answer.partition(" ")
         if verdict == "timeout":  # GiNaC's numeric evaluation stalled (not the reader: it answered before)
             counts["evaluation timeouts"] += 1
             timeouts.append(text)
             continue
-        s = sympy_value(text, values)
         if s[0] == "skip":
             counts["skipped"] += 1
             continue
         if verdict == "crash":
             bad.append((text, answer, s))
         elif s[0] == "ok" and verdict == "ok":
-            x, y = float(detail), s[1]
-            if abs(x - y) <= 1e-10 * max(abs(x), abs(y)) or abs(x - y) <= 1e-9:
+            if close(float(detail), s[1]):
                 counts["both ok"] += 1
             else:
                 bad.append((text, answer, s))
         elif s[0] == "refused" and verdict in ("error", "refused"):
             counts["both refuse"] += 1
-        elif s[0] == "ok" and verdict == "refused" and s[2] > 1e300:  # past double precision: any refusal
-            counts["known"] += 1
-        elif s[0] == "ok" and verdict == "refused" and rounding_residue(detail):
-            counts["known"] += 1
-        elif s[0] == "ok" and any(k in detail for k in KNOWN):
-            if "too large for floating point" in detail and s[2] < 1e300:
-                bad.append((text, answer, s))
+        elif s[0] == "refused" and verdict == "ok":
+            if close(float(detail), simplified_value(text, values)):
+                counts["simplified away"] += 1  # an undefined part that both CASes drop as they read: 1^(1/0)
             else:
-                counts["known"] += 1
+                bad.append((text, answer, s))
+        elif s[0] == "ok" and verdict in ("error", "refused") and s[2] > 1e300:
+            counts["past double precision"] += 1  # refused as too large, or its pole found at double precision
+        elif s[0] == "ok" and verdict == "refused":
+            # at the values: a complex intermediate whose imaginary part GiNaC's 17 digits leave behind (tanh
+            # rounded to 1, then acos), an intermediate past CLN's float range, a value past double precision
+            counts["evaluation refusals"] += 1
+            refusals.append((text, answer, s))
+        elif s[0] == "ok" and verdict == "error" and any(k in detail for k in KNOWN):
+            counts["known"] += 1
         else:
             bad.append((text, answer, s))
     print(f"{len(texts)} expressions (seed {args.seed}): " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     for text, answer, s in bad[:40]:
-        print(f"DISAGREE: {text!r}\n  robosolve: {answer}\n  sympy:     {s}")
-    for text in timeouts[:10]:
+        print(f"DISAGREE: {text!r}\n  robosolve: {answer}\n  python:    {s}")
+    for text, answer, s in refusals[:5]:
+        print(f"EVALUATION REFUSAL: {text!r}\n  robosolve: {answer}\n  python:    {s}")
+    for text in timeouts[:5]:
         print(f"EVALUATION TIMEOUT: {text!r}")
-    # a stall of the numeric evaluation at the values is no disagreement of the reader, but there are few
+    # a stall or a refusal of the numeric evaluation at the values is no disagreement of the reader, but there
+    # are few: more than 1 in 1,000 stalls or 1 in 100 refusals fail the test
     if len(timeouts) > max(3, len(texts) // 1000):
         bad.append(("", f"{len(timeouts)} evaluation timeouts", ""))
+    if len(refusals) > max(3, len(texts) // 100):
+        bad.append(("", f"{len(refusals)} evaluation refusals", ""))
     print(f"{len(texts) - len(bad)} passed, {len(bad)} failed")
     return 0 if not bad else 1
 

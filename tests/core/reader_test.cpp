@@ -69,7 +69,9 @@ TEST_CASE("numbers are read as Python writes them, decimals exactly", "[reader]"
   CHECK(core::parseExpression("3E+2", "x").is_equal(ex(300)));
   CHECK(core::parseExpression("2.5e1", "x").is_equal(ex(25)));
   CHECK(core::parseExpression("0.95", "x").is_equal(numeric(19, 20)));
-  CHECK(core::parseExpression("007", "x").is_equal(ex(7)));
+  CHECK(core::parseExpression("00", "x").is_equal(ex(0)));
+  CHECK(core::parseExpression("007.5", "x").is_equal(numeric(15, 2)));  // a decimal may have leading zeros
+  CHECK(errorOf("007") == "the number 007 has a leading zero, which Python refuses: write 7");
 }
 
 TEST_CASE("a function name followed by a space and '(' is a call, as in Python", "[reader]") {

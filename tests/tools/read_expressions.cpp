@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
         std::snprintf(buf, sizeof buf, "%.17g", x);
         out = why.empty() ? std::string("ok ") + buf : "refused " + why;
       } catch (const std::exception& err) {
-        out = std::string("refused ") + err.what();
+        out = "refused " + core::evaluationFailure(err);
       }
     } catch (const Error& err) {
       out = "error " + err.message();

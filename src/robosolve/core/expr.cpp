@@ -102,6 +102,17 @@ std::string caretExcerpt(const std::string& text, std::size_t at) {
   return "  " + shown + "\n  " + std::string(columnOf(before, before.size()) - 1, ' ') + "^";
 }
 
+std::string evaluationFailure(const std::exception& err) {
+  std::string msg = err.what();
+  msg = msg.substr(0, msg.find('\n'));
+  if (msg.find("division by zero") != std::string::npos) return "division by zero";
+  if (msg.find("floating point underflow") != std::string::npos)
+    return "an intermediate value underflows floating point (below 1e-600000000)";
+  if (msg.find("floating point overflow") != std::string::npos) return "an intermediate value overflows floating point";
+  if (const auto p = msg.find("(): "); p != std::string::npos) msg = msg.substr(p + 4);  // power::eval(): ...
+  return msg;
+}
+
 std::string numberProblem(const ex& e) {
   if (!freeSymbols(e).empty())  // sqrt(a)*l with a = -3: (-3)^(1/2)*l, no complex number yet
     return hasNonRealNumber(e) ? "it holds a number that is not real (the root of a negative number, an arcsine of more "
@@ -111,10 +122,12 @@ std::string numberProblem(const ex& e) {
   try {
     v = e.evalf();
   } catch (const std::exception& err) {
-    std::string msg = err.what();
-    return "it cannot be evaluated (" + msg.substr(0, msg.find('\n')) + ")";
+    return "it cannot be evaluated: " + evaluationFailure(err);
   }
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return "";
+  if (precisionDependent(e, v))
+    return "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or "
+           "a cancellation of too many digits)";
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) {
     const double re = GiNaC::real(n).to_double(), im = GiNaC::imag(n).to_double();
@@ -197,9 +210,65 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
   return out;
 }
 
+namespace {
+
+// True when e holds a function (sin, exp, ...): its floating-point value may depend on the precision.
+bool hasFunction(const ex& e) {
+  if (GiNaC::is_a<GiNaC::function>(e)) return true;
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasFunction(e.op(i))) return true;
+  return false;
+}
+
+}  // namespace
+
+// True when e holds sin, cos or tan of a number beyond 1e15 (no digit of its value is known in floating point:
+// CLN reduces the float argument, not the number it stands for), or tanh beyond 1e4 (CLN gets it wrong).
+bool hasHugePeriodicArgument(const ex& e) {
+  if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    // tanh: CLN's value of tanh(1e800) is 0
+    const double limit = name == "sin" || name == "cos" || name == "tan" ? 1e15 : name == "tanh" ? 1e4 : 0;
+    if (limit > 0 && e.nops() == 1) {
+      try {
+        const ex v = GiNaC::abs(e.op(0)).evalf();
+        if (GiNaC::is_exactly_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_real() &&
+            !(GiNaC::ex_to<GiNaC::numeric>(v).to_double() <= limit))
+          return true;
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasHugePeriodicArgument(e.op(i))) return true;
+  return false;
+}
+
+bool precisionDependent(const ex& e, const ex& value) {
+  if (!GiNaC::is_exactly_a<GiNaC::numeric>(value) || !hasFunction(e)) return false;
+  if (hasHugePeriodicArgument(e)) return true;
+  // sin(1e20) has no correct digit at 17 digits of precision: the value at 40 digits tells
+  const long digits = GiNaC::Digits;
+  ex precise;
+  try {
+    GiNaC::Digits = 40;
+    precise = e.evalf();
+    GiNaC::Digits = digits;
+  } catch (const std::exception&) {
+    GiNaC::Digits = digits;
+    return true;
+  }
+  if (!GiNaC::is_exactly_a<GiNaC::numeric>(precise)) return true;
+  const GiNaC::numeric& a = GiNaC::ex_to<GiNaC::numeric>(value);
+  const GiNaC::numeric& b = GiNaC::ex_to<GiNaC::numeric>(precise);
+  const double gap = GiNaC::abs(a - b).to_double(), size = GiNaC::abs(b).to_double();
+  return !(gap <= 1e-12 * size || gap <= 1e-300);
+}
+
 bool toDouble(const ex& e, double& out) {
   ex v = e.evalf();
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
+  if (precisionDependent(e, v)) return false;
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) return false;
   out = n.to_double();

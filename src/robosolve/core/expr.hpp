@@ -49,13 +49,21 @@ struct Values {
 /// expressions; `where` is the JSON path of the values object. A cycle is an InputError naming it.
 Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const std::string& where);
 
-/// True when e evaluates to a real finite number; then `out` holds it.
+/// True when `value`, e evaluated at GiNaC's default precision, differs from e evaluated at 40 digits by more than
+/// 1e-12 relative: its digits are not known (sin(1e20), tan of a huge number, a cancellation too large).
+bool precisionDependent(const ex& e, const ex& value);
+
+/// True when e evaluates to a real finite number whose digits do not depend on the precision; then `out` holds it.
 bool toDouble(const ex& e, double& out);
 
 /// Why e, an expression without symbols, is no real finite number: "it is the complex number 1.5708-1.317*I",
 /// "it is too large for floating point (about 1.97e434)"; "" when it is one. With symbols, only a complex
 /// number or the root of a negative number in it is a problem.
 std::string numberProblem(const ex& e);
+
+/// What went wrong when GiNaC evaluated an expression, in a user's words ("division by zero", "an intermediate
+/// value underflows floating point ..."), without GiNaC's function names.
+std::string evaluationFailure(const std::exception& err);
 
 /// The lines under an error about `text` at byte `at`: the text indented by two spaces (control
 /// characters escaped) and a caret under the character that starts at `at` (the end of the text when

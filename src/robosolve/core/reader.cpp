@@ -27,6 +27,29 @@ constexpr double kMaxDigits = 10000;       // digits of an exact number that a p
 constexpr long kMaxSymbolicExponent = 64;  // numerator and denominator of the exponent of a symbolic base
 
 const char* const kAtan2AtOrigin = "atan2(0, 0) is not defined (SymPy reads nan, GiNaC 0)";
+const char* const kAtan2OfComplex = "atan2 of a number that is not real is not defined";
+
+// 0 to a constant power whose real part is negative (0^-1, 0^(-pi)): a division by zero.
+bool zeroToNegativePower(const ex& base, const ex& exponent) {
+  if (!base.is_zero() || !freeSymbols(exponent).empty()) return false;
+  try {
+    const ex v = exponent.evalf();
+    return GiNaC::is_exactly_a<numeric>(v) && GiNaC::real(GiNaC::ex_to<numeric>(v)) < 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// A constant (no symbols) whose value is not a real number: atan2 takes real numbers only.
+bool hasNonRealValue(const ex& e) {
+  if (!freeSymbols(e).empty()) return false;
+  try {
+    const ex v = e.evalf();
+    return GiNaC::is_exactly_a<numeric>(v) && !GiNaC::ex_to<numeric>(v).is_real();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 struct Function {
   const char* name;
@@ -100,6 +123,9 @@ ex lexNumber(const std::string& text, std::size_t i, std::size_t& end) {
   if (intPart.empty() && fracPart.empty()) throw std::invalid_argument("not a number");
   if (intPart.size() + fracPart.size() > 60)
     throw std::range_error("the number " + text.substr(i, j - i) + " is too large to handle exactly");
+  if (!decimal && intPart.size() > 1 && intPart[0] == '0' && intPart.find_first_not_of('0') != std::string::npos)
+    throw std::range_error("the number " + intPart + " has a leading zero, which Python refuses: write " +
+                           intPart.substr(intPart.find_first_not_of('0')));
   std::string digits = intPart + fracPart;
   const auto nonZero = digits.find_first_not_of('0');
   digits = nonZero == std::string::npos ? "0" : digits.substr(nonZero);
@@ -302,6 +328,7 @@ class Reader {
   ex raise(const ex& base, const ex& exponent, std::size_t at, std::size_t exponentAt) const {
     if (base.is_zero() && exponent.is_zero())
       failEvaluation(at, "0^0 is not defined (SymPy reads it as 1; write 1 or leave the power out)");
+    if (zeroToNegativePower(base, exponent)) failEvaluation(at, "division by zero (0 to a negative power)");
     if (GiNaC::is_exactly_a<numeric>(exponent)) {
       const numeric& x = GiNaC::ex_to<numeric>(exponent);
       if (freeSymbols(base).empty()) {
@@ -391,12 +418,14 @@ ex substitute(const ex& e, const exmap& values) {
       if (GiNaC::is_exactly_a<GiNaC::power>(e)) {
         const ex base = (*this)(e.op(0)), exponent = (*this)(e.op(1));
         if (base.is_zero() && exponent.is_zero()) throw std::domain_error("0^0 is not defined (SymPy reads it as 1)");
+        if (zeroToNegativePower(base, exponent)) throw std::domain_error("division by zero (0 to a negative power)");
         if (std::string why = powerSizeProblem(base, exponent); !why.empty()) throw std::range_error(why);
         return GiNaC::pow(base, exponent);
       }
       if (is_ex_the_function(e, GiNaC::atan2)) {
         const ex y = (*this)(e.op(0)), x = (*this)(e.op(1));
         if (y.is_zero() && x.is_zero()) throw std::domain_error(kAtan2AtOrigin);
+        if (hasNonRealValue(y) || hasNonRealValue(x)) throw std::domain_error(kAtan2OfComplex);
         return GiNaC::atan2(y, x);
       }
       return e.map(*this);
@@ -405,21 +434,30 @@ ex substitute(const ex& e, const exmap& values) {
   return substitution(e);
 }
 
+namespace {
+
+// Decimal digits of the exact number GiNaC makes of e: a rational's larger part, a rational's root raised to a
+// power (sqrt(2)^100 = 2^50), a product of such; 0 for what GiNaC keeps as it is (pi^100, sinh(1000)).
+double exactDigits(const ex& e) {
+  if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) {
+    const numeric& b = GiNaC::ex_to<numeric>(e);
+    return (std::max(GiNaC::abs(b.numer()).int_length(), b.denom().int_length()) - 1) * std::log10(2.0);
+  }
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1)))
+    return std::fabs(GiNaC::ex_to<numeric>(e.op(1)).to_double()) * exactDigits(e.op(0));
+  if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
+    double sum = 0;
+    for (std::size_t i = 0; i < e.nops(); ++i) sum += exactDigits(e.op(i));
+    return sum;
+  }
+  return 0;
+}
+
+}  // namespace
+
 std::string powerSizeProblem(const ex& base, const ex& exponent) {
   if (!GiNaC::is_exactly_a<numeric>(exponent)) return "";
-  // digits of the exact result: |x| log10 of the larger of numerator and denominator of the base
-  double logBase = 0;
-  if (GiNaC::is_exactly_a<numeric>(base) && GiNaC::ex_to<numeric>(base).is_rational()) {
-    const numeric& b = GiNaC::ex_to<numeric>(base);
-    logBase = (std::max(GiNaC::abs(b.numer()).int_length(), b.denom().int_length()) - 1) * std::log10(2.0);
-  } else {
-    if (!freeSymbols(base).empty()) return "";
-    double v = 0;
-    const ex value = GiNaC::abs(base).evalf();
-    if (GiNaC::is_exactly_a<numeric>(value) && (v = GiNaC::ex_to<numeric>(value).to_double()) > 0)
-      logBase = std::fabs(std::log10(v));
-  }
-  const double size = std::fabs(GiNaC::ex_to<numeric>(exponent).to_double()) * logBase;
+  const double size = std::fabs(GiNaC::ex_to<numeric>(exponent).to_double()) * exactDigits(base);
   if (std::isfinite(size) && size <= kMaxDigits) return "";
   return fmt::format("the power is too large to compute exactly (about 10^{:.0f})", size);
 }

@@ -354,9 +354,7 @@ std::optional<InputError> failingField(const Node& n, const core::Values& values
     (void)values.subs(e).evalf();
     return std::nullopt;
   } catch (const std::exception& err) {
-    std::string msg = err.what();
-    msg = msg.substr(0, msg.find('\n'));
-    if (auto p = msg.find("): "); p != std::string::npos) msg = msg.substr(p + 3);  // power::eval(): ...
+    const std::string msg = core::evaluationFailure(err);
     // the column of the first symbol whose value is 0 (1/a with a = 0), else of the first '/'
     std::vector<std::string> zeros;
     std::size_t at = std::string::npos;
