@@ -14,12 +14,18 @@ catch_discover_tests(robosolve_tests)
 
 # The expression reader against SymPy: 10,000 random expressions (fixed seed) read and evaluated by both
 # (tests/core/reader_sympy_test.py; --count/--seed for longer runs). Skipped (exit 77) without python3-sympy.
+# The sanitized suite (scripts/sanitize.sh) reads 2,000: GiNaC under ASan is several times slower.
 add_executable(robosolve_read_expressions ${CMAKE_CURRENT_SOURCE_DIR}/tools/read_expressions.cpp)
 target_link_libraries(robosolve_read_expressions PRIVATE robosolve_lib robosolve_warnings)
+add_dependencies(robosolve_tests robosolve_read_expressions)  # built with the tests
+set(ROBOSOLVE_READER_COUNT 10000)
+if(ROBOSOLVE_SANITIZE)
+  set(ROBOSOLVE_READER_COUNT 2000)
+endif()
 add_test(NAME reader_agrees_with_sympy_on_random_expressions
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/core/reader_sympy_test.py
-                 $<TARGET_FILE:robosolve_read_expressions> --count 10000 --seed 1)
-set_tests_properties(reader_agrees_with_sympy_on_random_expressions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+                 $<TARGET_FILE:robosolve_read_expressions> --count ${ROBOSOLVE_READER_COUNT} --seed 1)
+set_tests_properties(reader_agrees_with_sympy_on_random_expressions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
 # Every name the reader takes as a symbol reads back through SymPy's parse_expr with the "symbols" list.
 add_test(NAME reader_names_round_trip_through_sympy
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/core/reader_names_test.py
