@@ -18,7 +18,10 @@ json ref(const std::string& name) { return {{"$ref", "#/$defs/" + name}}; }
 
 // A scalar: a JSON number, or a non-blank string that robosolve parses as an expression.
 void addScalarDef(json& defs) {
-  defs["scalar"] = {{"description", "a number, or an expression string such as \"pi/6\" or \"m1 + m2\""},
+  defs["scalar"] = {{"description", "a number, or an expression string in Python's (SymPy's) grammar such as \"pi/6\", "
+                                    "\"m1 + m2\" or \"l1**2*-sin(q1)\" (^ or ** for powers, decimals exact); every name but "
+                                    "pi, the functions, e, E and Python keywords is a symbol (I, beta, S too): the output "
+                                    "lists them in \"symbols\""},
                     {"anyOf", json::array({{{"type", "number"}}, {{"type", "string"}, {"pattern", "\\S"}}})}};
 }
 
