@@ -263,7 +263,10 @@ TEST_CASE("An explicit Jacobian keeps the case's symbols in its formula and is e
   CHECK(ts[0].J(0, 0) == Approx(-2.0));
   CHECK(ts[0].J(0, 1) == Approx(1.0));
   json r = io::toJson(problems::solveCase(root, "tasks", {}).report);
-  CHECK(r["symbolic"]["jacobians"]["x"] == json::parse(R"J([["-k*sin(q1)", "cos(q2)"]])J"));
+  // as expressions: the term order of the strings differs between the static and the sanitized build
+  const auto read = [](const json& e) { return core::parseExpression(e.get<std::string>(), "x"); };
+  CHECK(read(r["symbolic"]["jacobians"]["x"][0][0]).is_equal(-core::sym("k") * GiNaC::sin(core::q(0))));
+  CHECK(read(r["symbolic"]["jacobians"]["x"][0][1]).is_equal(GiNaC::cos(core::q(1))));
   CHECK(r["numeric"]["jacobians"]["x"][0][0].get<double>() == Approx(-2.0));
   CHECK(r["symbols"] == json::parse(R"J(["k", "q1", "q2"])J"));
   checkVector(r["numeric"]["solutions"][0]["qdot"], {-0.4, 0.2}, 1e-12);
