@@ -145,3 +145,38 @@ TEST_CASE("negative masses and inertias are refused by inertia as by pdgain, als
         "robot.payload.m: expected a nonnegative finite mass, got -1");
   CHECK(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"l": 1, "m": "m1"}]}})") == "(no error)");
 }
+
+TEST_CASE("a per-joint field has one message for a wrong count, in every kind", "[case]") {
+  const std::string robot = std::string(R"("robot": {)") + kTwoLinks + "}";
+  const std::string robotWithGravity = std::string(R"("robot": {"gravity": [0, -9.81], )") + kTwoLinks + "}";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"problem": "inertia", "q": [0, 1, 2], )" + robot + "}", "q: expected 2 entries (one per joint), got 3"},
+      {R"({"problem": "regressor", "qddot": [1], )" + robot + "}", "qddot: expected 2 entries (one per joint), got 1"},
+      {R"({"problem": "pdgain", "qd": [0, 1, 2], )" + robotWithGravity + "}", "qd: expected 2 entries (one per joint), got 3"},
+      {R"({"problem": "pdgain", "qd": {"a": 1}, )" + robotWithGravity + "}",
+       "qd: expected an array of 2 entries (one per joint), got an object"},
+      {R"({"problem": "trajectory", "trajectory": {"T": 1, "joints": [0, 1, 2]}, )" + robot + "}",
+       "trajectory.joints: expected 2 entries (one per joint), got 3"},
+      {R"({"problem": "trajectory", "trajectory": {"T": 1, "joints": "t"}, )" + robot + "}",
+       "trajectory.joints: expected an array of 2 entries (one per joint), got \"t\""},
+  };
+  for (const auto& [json, message] : cases) {
+    INFO(json);
+    CHECK(errorOf(json) == message);
+  }
+}
+
+TEST_CASE("jointEntries repeats one scalar for all joints and keeps nulls only where allowed", "[case]") {
+  const nlohmann::json one = 2, list = nlohmann::json::parse("[1, null, 3]"), null = nullptr;
+  const auto all = io::jointEntries(io::Node(one, "b"), 3, {.oneForAll = true});
+  REQUIRE(all.size() == 3);
+  CHECK(all[2]->number() == 2);
+  const auto some = io::jointEntries(io::Node(list, "b"), 3, {.nulls = true});
+  CHECK((some[0] && !some[1] && some[2]));
+  CHECK(some[2]->path() == "b[2]");
+  const auto none = io::jointEntries(io::Node(null, "b"), 2, {.nulls = true});
+  CHECK((none.size() == 2 && !none[0] && !none[1]));
+  CHECK_THROWS_WITH(io::jointEntries(io::Node(one, "b"), 3), "b: expected an array of 3 entries (one per joint), got 2");
+  CHECK_THROWS_WITH(io::jointEntries(io::Node(list, "b"), 2, {.oneForAll = true}),
+                    "b: expected 2 entries (one per joint) or one for all, got 3");
+}

@@ -35,6 +35,41 @@ std::string Node::childPath(const std::string& key) const { return path_.empty()
 void Node::requireObject() const {
   if (!j_->is_object()) throw InputError(path_, "expected an object, got " + describe(*j_));
 }
+InputError jointCountError(const std::string& path, int joints, std::size_t got, bool oneForAll,
+                           const std::string& noun) {
+  return InputError(path, fmt::format("expected {} {} (one per joint){}, got {}", joints, noun,
+                                      oneForAll ? " or one for all" : "", got));
+}
+
+InputError jointCountError(const Node& n, int joints, bool oneForAll) {
+  if (n.json().is_array()) return jointCountError(n.path(), joints, n.size(), oneForAll);
+  return InputError(n.path(), fmt::format("expected an array of {} entries (one per joint){}, got {}", joints,
+                                          oneForAll ? " or one for all" : "", describe(n.json())));
+}
+
+void requireJointEntries(const Node& n, int joints) {
+  if (!n.json().is_array() || static_cast<int>(n.size()) != joints) throw jointCountError(n, joints);
+}
+
+std::vector<std::optional<Node>> jointEntries(const Node& n, int joints, JointEntriesAllow allow) {
+  const std::size_t count = static_cast<std::size_t>(std::max(joints, 0));
+  if (!n.json().is_array()) {
+    if (allow.nulls && n.json().is_null()) return std::vector<std::optional<Node>>(count);
+    if (allow.oneForAll && !n.json().is_object()) return std::vector<std::optional<Node>>(count, n);
+    throw jointCountError(n, joints, allow.oneForAll);
+  }
+  if (n.size() != count) throw jointCountError(n, joints, allow.oneForAll);
+  std::vector<std::optional<Node>> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    Node e = n.at(i);
+    if (allow.nulls && e.json().is_null())
+      out.emplace_back(std::nullopt);
+    else
+      out.emplace_back(e);
+  }
+  return out;
+}
+
 void Node::requireArray() const {
   if (!j_->is_array()) throw InputError(path_, "expected an array, got " + describe(*j_));
 }

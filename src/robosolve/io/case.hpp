@@ -54,6 +54,23 @@ class Node {
 /// "got true", "got an object", ... for messages.
 std::string describe(const nlohmann::json& j);
 
+/// The one message for a per-joint list of the wrong length, "expected 3 entries (one per joint), got 2"
+/// (`noun` "columns" for a matrix's columns; `oneForAll`: "... or one for all" where a single scalar is allowed).
+InputError jointCountError(const std::string& path, int joints, std::size_t got, bool oneForAll = false,
+                           const std::string& noun = "entries");
+/// The same for a node: its length, or what it is when it is no array ("expected an array of 3 entries ...").
+InputError jointCountError(const Node& n, int joints, bool oneForAll = false);
+/// Throws jointCountError unless n is an array of `joints` entries.
+void requireJointEntries(const Node& n, int joints);
+/// What a per-joint field may be besides an array of one entry per joint.
+struct JointEntriesAllow {
+  bool oneForAll = false;  // one scalar for every joint
+  bool nulls = false;      // null entries, or null for all: nullopt (no bound, not counted)
+};
+/// The entries of a per-joint field, one per joint (the one scalar repeated where oneForAll); the caller reads
+/// each as it needs (a number, a parameter). jointCountError otherwise.
+std::vector<std::optional<Node>> jointEntries(const Node& n, int joints, JointEntriesAllow allow = {});
+
 /// A robot parameter or a value: a scalar that is not a joint variable (its derivatives would be
 /// silently missed). InputError naming the node otherwise.
 ex parameter(const Node& n);

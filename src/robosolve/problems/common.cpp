@@ -21,7 +21,7 @@ io::Report newReport(const std::string& problem, const io::CaseCommon& c) {
 void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root) {
   auto check = [&](const std::optional<std::vector<ex>>& v, const char* key) {
     if (v && static_cast<int>(v->size()) != dof)
-      throw InputError(root.childPath(key), fmt::format("expected {} entries (one per joint), got {}", dof, v->size()));
+      throw io::jointCountError(root.childPath(key), dof, v->size());
   };
   check(c.q, "q");
   check(c.qdot, "qdot");

@@ -71,9 +71,7 @@ GivenModel readGivenModel(const io::Node& node) {
       if (!(g.M(i, k) - g.M(k, i)).isZero())
         throw InputError(Mn.path(), fmt::format("an inertia matrix is symmetric, but M[{0}][{1}] != M[{1}][{0}]", i, k));
   if (auto gn = node.find("g")) {
-    gn->requireArray();
-    if (static_cast<int>(gn->size()) != n)
-      throw InputError(gn->path(), fmt::format("expected {} entries (one per joint), got {}", n, gn->size()));
+    io::requireJointEntries(*gn, n);
     std::vector<core::TrigPoly> gv;
     for (int i = 0; i < n; ++i) gv.push_back(readTrig(gn->at(i), vars));
     g.g = gv;

@@ -389,7 +389,7 @@ TEST_CASE("Task names must be unique identifiers and each task has exactly one o
 }
 
 TEST_CASE("Bad weights, damping, tolerance and unevaluable Jacobians are errors naming the field", "[tasks][errors]") {
-  CHECK(errorOf(fourR(kExamTasks, R"("weights": [1, 2, 3])")) == "weights: expected 4 weights (one per joint), got 3");
+  CHECK(errorOf(fourR(kExamTasks, R"("weights": [1, 2, 3])")) == "weights: expected 4 entries (one per joint), got 3");
   CHECK(errorOf(fourR(kExamTasks, R"("weights": [1, 0, 3, 4])")) == "weights[1]: expected a positive weight, got 0");
   CHECK(errorOf(fourR(kExamTasks, R"("weights": [[1, 2, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])")) ==
         "weights: expected a symmetric positive definite matrix: the matrix is not symmetric");

@@ -370,7 +370,7 @@ TEST_CASE("every input error of the contract is one line naming its path", "[tra
        "robot.joints[0].m: expected a nonnegative finite mass, got -2"},
       {kase(robot), "trajectory: missing (give \"trajectory\", \"samples\" or \"minimum_time\")"},
       {kase(robot + R"(, "trajectory": {"joints": ["t", 0]})"), "trajectory.T: missing field (needed by expression joints)"},
-      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [0]})"), "trajectory.joints: expected 2 entries (one per joint)"},
+      {kase(robot + R"(, "trajectory": {"T": 1, "joints": [0]})"), "trajectory.joints: expected 2 entries (one per joint), got 1"},
       {kase(robot + R"(, "trajectory": {"T": 1, "joints": ["q1*t", 0]})"),
        "trajectory.joints[0]: joint variables ['q1'] in a motion expression (use t)"},
       {kase(robot + R"(, "trajectory": {"T": 1, "joints": [{"profile": "cubicc", "q_i": 0, "q_f": 1}, 0]})"),

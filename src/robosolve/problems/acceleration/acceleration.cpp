@@ -72,9 +72,6 @@ AccelerationCase readAccelerationCase(const Node& root) {
                                  "Jacobians and drift terms J_dot qdot are derived symbolically)",
                                  c.dof, kAccelerationJoints));
   problems::checkJointVectors(c.common, c.dof, root);
-  if (static_cast<int>(c.common.q->size()) != c.dof || static_cast<int>(c.common.qdot->size()) != c.dof)
-    throw InputError(root.childPath(static_cast<int>(c.common.q->size()) != c.dof ? "q" : "qdot"),
-                     fmt::format("expected {} entries (one per joint)", c.dof));
   c.q = numericJointVector(root.at("q"), *c.common.q, c.common.values, c.dof, "configuration");
   out.qdot = numericJointVector(root.at("qdot"), *c.common.qdot, c.common.values, c.dof, "joint velocity");
   c.tasks = tasks::readTaskList(root.at("tasks"), c, tasks::Level::Acceleration);

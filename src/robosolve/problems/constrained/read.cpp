@@ -110,9 +110,7 @@ core::TrigMatrix readCompletion(const io::Node& n, const ConstrainedCase& c, int
   core::TrigMatrix D(rows, n_, n_);
   for (int i = 0; i < rows; ++i) {
     io::Node row = flat ? Dn : Dn.at(i);
-    row.requireArray();
-    if (static_cast<int>(row.size()) != n_)
-      throw InputError(row.path(), fmt::format("expected {} entries (one per joint), got {}", n_, row.size()));
+    io::requireJointEntries(row, n_);
     for (int j = 0; j < n_; ++j) D(i, j) = problems::readTrig(row.at(j), vars);
   }
   return D;
@@ -168,9 +166,8 @@ SimulateSpec readSimulate(const io::Node& n, int dof) {
     }
   }
   if (auto q0 = n.find("q0")) {
+    io::requireJointEntries(*q0, dof);
     s.q0 = q0->scalars();
-    if (static_cast<int>(s.q0->size()) != dof)
-      throw InputError(q0->path(), fmt::format("expected {} entries (one per joint), got {}", dof, s.q0->size()));
   }
   return s;
 }

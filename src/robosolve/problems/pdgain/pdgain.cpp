@@ -117,13 +117,8 @@ std::vector<std::string> desiredValueNames(const io::Node& root) {
 std::optional<std::vector<ex>> jointVector(const io::Node& root, const char* key, int n, bool scalarForAll) {
   auto node = root.find(key);
   if (!node) return std::nullopt;
-  if (scalarForAll && !node->json().is_array()) return std::vector<ex>(static_cast<size_t>(n), node->scalar());
-  if (!node->json().is_array())
-    throw InputError(node->path(), fmt::format("expected an array of {} entries (one per joint), got {}", n,
-                                               io::describe(node->json())));
-  auto v = node->scalars();
-  if (static_cast<int>(v.size()) != n)
-    throw InputError(node->path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
+  std::vector<ex> v;
+  for (const auto& e : io::jointEntries(*node, n, {.oneForAll = scalarForAll})) v.push_back(e->scalar());
   return v;
 }
 

@@ -28,9 +28,7 @@ namespace {
 // A case-file parameter: any scalar but a joint variable.
 
 std::vector<ex> perJoint(const io::Node& node, int n) {
-  node.requireArray();
-  if (static_cast<int>(node.size()) != n)
-    throw InputError(node.path(), fmt::format("expected {} entries (one per joint), got {}", n, node.size()));
+  io::requireJointEntries(node, n);
   std::vector<ex> out;
   for (int i = 0; i < n; ++i) out.push_back(io::parameter(node.at(i)));
   return out;
@@ -78,9 +76,7 @@ Motion readMotion(const io::Node& node, int n) {
   node.allowOnly(motionTable());
   Motion m;
   io::Node qn = node.at("q");
-  qn.requireArray();
-  if (static_cast<int>(qn.size()) != n)
-    throw InputError(qn.path(), fmt::format("expected {} entries (one per joint), got {}", n, qn.size()));
+  io::requireJointEntries(qn, n);
   for (int i = 0; i < n; ++i) m.q.push_back(io::parameter(qn.at(i)));
   io::Node tn = node.at("times");
   tn.requireArray();
@@ -129,9 +125,8 @@ RegressorCase readRegressorCase(const io::Node& root) {
   if (auto k = root.find("known")) c.known = readKnown(*k);
   if (auto r = root.find("reference")) c.reference = r->boolean();
   if (auto q = root.find("qddot")) {
+    io::requireJointEntries(*q, n);
     c.qddot = q->scalars();
-    if (static_cast<int>(c.qddot->size()) != n)
-      throw InputError(q->path(), fmt::format("expected {} entries (one per joint), got {}", n, c.qddot->size()));
   }
   if (auto m = root.find("motion")) c.motion = readMotion(*m, n);
   if (c.motion && c.reference) throw InputError(root.childPath("motion"), "a motion gives tau, not the Slotine-Li form (drop \"reference\")");

@@ -159,22 +159,17 @@ Scheme readLevel(const Node& n, const std::vector<std::string>& names) {
 
 /// n numbers, or one number for every joint; null entries (or null) are `none` (no bound).
 Eigen::VectorXd readBoundVector(const Node& b, const TasksCase& c, double none) {
-  if (b.json().is_null()) return Eigen::VectorXd::Constant(c.dof, none);
-  if (!b.json().is_array()) return Eigen::VectorXd::Constant(c.dof, numberWithValues(b, c.common.values));
-  if (static_cast<int>(b.size()) != c.dof)
-    throw InputError(b.path(), fmt::format("expected {} entries (one per joint) or one number, got {}", c.dof, b.size()));
+  const auto entries = io::jointEntries(b, c.dof, {.oneForAll = true, .nulls = true});
   Eigen::VectorXd v(c.dof);
   for (int i = 0; i < c.dof; ++i) {
-    Node bi = b.at(static_cast<std::size_t>(i));
-    v[i] = bi.json().is_null() ? none : numberWithValues(bi, c.common.values);
+    const auto& bi = entries[static_cast<std::size_t>(i)];
+    v[i] = bi ? numberWithValues(*bi, c.common.values) : none;
   }
   return v;
 }
 
 std::vector<std::optional<core::ex>> readOptionalScalars(const Node& n, int dof) {
-  n.requireArray();
-  if (static_cast<int>(n.size()) != dof)
-    throw InputError(n.path(), fmt::format("expected {} entries (one per joint, null = not counted), got {}", dof, n.size()));
+  io::requireJointEntries(n, dof);
   std::vector<std::optional<core::ex>> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     Node e = n.at(i);
@@ -306,9 +301,7 @@ NullSpec readNull(const Node& nn, const TasksCase& c, Level level, const std::ve
       if (nn.has(k)) throw InputError(nn.childPath(k), fmt::format("\"{}\" goes with an \"objective\"", k));
   }
   if (auto v = nn.find("vector")) {
-    v->requireArray();
-    if (static_cast<int>(v->size()) != c.dof)
-      throw InputError(v->path(), fmt::format("expected {} entries (one per joint), got {}", c.dof, v->size()));
+    io::requireJointEntries(*v, c.dof);
     spec.vector = v->scalars();
   }
   return spec;

@@ -94,7 +94,7 @@ Eigen::MatrixXd readWeights(const Node& w, const core::Values& values, int n) {
     return W;
   }
   if (static_cast<int>(w.size()) != n)
-    throw InputError(w.path(), fmt::format("expected {} weights (one per joint), got {}", n, w.size()));
+    throw io::jointCountError(w, n);
   W = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
     Node wi = w.at(static_cast<std::size_t>(i));
@@ -168,7 +168,7 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
     task.J = jn.scalarMatrix();
     const int cols = static_cast<int>(task.J.front().size());
     if (cols != c.dof)
-      throw InputError(jn.path(), fmt::format("expected {} columns (one per joint), got {}", c.dof, cols));
+      throw io::jointCountError(jn.path(), c.dof, static_cast<std::size_t>(cols), false, "columns");
     if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
       throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
     if (auto jd = t.find("Jdot")) {

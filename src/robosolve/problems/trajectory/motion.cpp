@@ -194,9 +194,7 @@ const io::Table& motionTable() {
 Motion readMotion(const io::Node& node, int n, const core::Values& values) {
   node.allowOnly(motionTable());
   io::Node jn = node.at("joints");
-  jn.requireArray();
-  if (static_cast<int>(jn.size()) != n)
-    throw InputError(jn.path(), fmt::format("expected {} entries (one per joint)", n));
+  io::requireJointEntries(jn, n);
   Motion m;
   bool anyExpression = false;
   for (size_t i = 0; i < jn.size(); ++i) anyExpression = anyExpression || !jn.at(i).json().is_object();

@@ -113,22 +113,13 @@ inertia::GivenModel readModelBlock(const io::Node& root) {
 // n scalars (or one for all joints); `nulls`: null entries allowed (no bound).
 std::vector<std::optional<ex>> perJoint(const io::Node& node, int n, bool nulls) {
   std::vector<std::optional<ex>> out;
-  if (!node.json().is_array()) {
-    if (nulls && node.json().is_null()) return std::vector<std::optional<ex>>(n);
-    ex e = node.scalar();
-    checkParameter(e, node.path());
-    return std::vector<std::optional<ex>>(n, e);
-  }
-  if (static_cast<int>(node.size()) != n)
-    throw InputError(node.path(), fmt::format("expected {} entries (one per joint), got {}", n, node.size()));
-  for (int i = 0; i < n; ++i) {
-    io::Node e = node.at(i);
-    if (nulls && e.json().is_null()) {
-      out.push_back(std::nullopt);
+  for (const auto& e : io::jointEntries(node, n, {.oneForAll = true, .nulls = nulls})) {
+    if (!e) {
+      out.emplace_back(std::nullopt);
       continue;
     }
-    ex v = e.scalar();
-    checkParameter(v, e.path());
+    ex v = e->scalar();
+    checkParameter(v, e->path());
     out.push_back(v);
   }
   return out;
@@ -249,8 +240,8 @@ SamplesSpec readSamples(const io::Node& node, int n) {
     io::Node p = pts.at(k);
     p.allowOnly(pointTable());
     SamplesSpec::Point pt;
+    io::requireJointEntries(p.at("q"), n);
     for (const auto& e : perJoint(p.at("q"), n, false)) pt.q.push_back(*e);
-    if (!p.at("q").json().is_array()) throw InputError(p.childPath("q"), fmt::format("expected {} entries (one per joint)", n));
     pt.tau = perJoint(p.at("tau"), n, true);
     if (auto t = p.find("t")) {
       pt.t = t->scalar();
@@ -266,9 +257,7 @@ MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values&
   MinimumTimeSpec m;
   for (const char* key : {"q_i", "q_f"}) {
     io::Node v = node.at(key);
-    v.requireArray();
-    if (static_cast<int>(v.size()) != n)
-      throw InputError(v.path(), fmt::format("expected {} entries (one per joint), got {}", n, v.size()));
+    io::requireJointEntries(v, n);
     for (auto& e : perJoint(v, n, false)) (std::string(key) == "q_i" ? m.qi : m.qf).push_back(*e);
   }
   bool moves = false;
