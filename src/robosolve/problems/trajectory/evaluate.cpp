@@ -16,9 +16,9 @@ std::vector<core::symbol> modelVariables(int n) {
   return v;
 }
 
-std::optional<std::vector<CompiledExpr>> compileAll(const std::vector<ex>& es, const std::vector<core::symbol>& vars,
+std::optional<std::vector<core::CompiledExpr>> compileAll(const std::vector<ex>& es, const std::vector<core::symbol>& vars,
                                                     const core::Values& values) {
-  std::vector<CompiledExpr> out;
+  std::vector<core::CompiledExpr> out;
   try {
     for (const auto& e : es) out.emplace_back(values.subs(e), vars);
   } catch (const std::domain_error&) {

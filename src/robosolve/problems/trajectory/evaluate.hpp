@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "robosolve/problems/trajectory/compiled.hpp"
+#include "robosolve/core/compiled.hpp"
 #include "robosolve/problems/trajectory/motion.hpp"
 
 namespace robosolve::trajectory {
@@ -28,7 +28,7 @@ struct Friction {
 
 struct NumericModel {
   int n = 0;
-  std::vector<CompiledExpr> M, c, g;  // variables q1..qn, dq1..dqn
+  std::vector<core::CompiledExpr> M, c, g;  // variables q1..qn, dq1..dqn
   /// nullopt when some symbol has no value.
   static std::optional<NumericModel> compile(const SymbolicModel& m, const core::Values& values);
   void eval(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, Eigen::MatrixXd& Mq, Eigen::VectorXd& cq,
@@ -45,7 +45,7 @@ struct State {
 
 struct NumericSegment {
   double a = 0, b = 0;
-  std::vector<CompiledExpr> q, qdot, qddot;  // variable t
+  std::vector<core::CompiledExpr> q, qdot, qddot;  // variable t
   /// sign of qdot_i on the segment: -1, 0, +1, or 2 when it changes inside (then taken pointwise).
   std::vector<int> coulombSign;
 };

@@ -1,14 +1,13 @@
-#include "robosolve/problems/trajectory/compiled.hpp"
+#include "robosolve/core/compiled.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace robosolve::trajectory {
+namespace robosolve::core {
 
-using core::ex;
 
-CompiledExpr::CompiledExpr(const ex& e, const std::vector<core::symbol>& vars) {
+CompiledExpr::CompiledExpr(const ex& e, const std::vector<symbol>& vars) {
   emit(e, vars);
   int top = 0;
   for (const Instr& in : code_) {
@@ -19,10 +18,10 @@ CompiledExpr::CompiledExpr(const ex& e, const std::vector<core::symbol>& vars) {
   }
 }
 
-void CompiledExpr::emit(const ex& e, const std::vector<core::symbol>& vars) {
-  if (core::freeSymbols(e).empty()) {
+void CompiledExpr::emit(const ex& e, const std::vector<symbol>& vars) {
+  if (freeSymbols(e).empty()) {
     double v;
-    if (!core::toDouble(e, v)) throw std::domain_error("not a real number: " + core::toString(e));
+    if (!toDouble(e, v)) throw std::domain_error("not a real number: " + toString(e));
     code_.push_back({Op::Const, 0, v});
     return;
   }
@@ -32,7 +31,7 @@ void CompiledExpr::emit(const ex& e, const std::vector<core::symbol>& vars) {
         code_.push_back({Op::Var, static_cast<int>(k), 0});
         return;
       }
-    throw std::domain_error("the symbol " + core::toString(e) + " has no value");
+    throw std::domain_error("the symbol " + toString(e) + " has no value");
   }
   if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
     for (size_t k = 0; k < e.nops(); ++k) emit(e.op(k), vars);
@@ -64,7 +63,7 @@ void CompiledExpr::emit(const ex& e, const std::vector<core::symbol>& vars) {
         return;
       }
   }
-  throw std::domain_error("cannot evaluate numerically: " + core::toString(e));
+  throw std::domain_error("cannot evaluate numerically: " + toString(e));
 }
 
 double CompiledExpr::operator()(const double* x) const {
@@ -121,4 +120,4 @@ double CompiledExpr::operator()(const double* x) const {
   return st[0];
 }
 
-}  // namespace robosolve::trajectory
+}  // namespace robosolve::core

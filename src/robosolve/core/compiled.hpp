@@ -1,6 +1,6 @@
 #pragma once
-// A GiNaC expression compiled once into a flat postfix program over numbered variables, so that the
-// sampled searches (2000 instants per segment, Brent refinement) evaluate it without the CAS.
+// A GiNaC expression compiled once into a flat postfix program over numbered variables, so that sampled
+// searches and simulations (trajectory: 2000 instants per segment, Brent refinement) evaluate it without the CAS.
 // Supported: numbers and constants (evaluated once), + * ^, and sin cos tan exp log asin acos atan
 // sinh cosh tanh abs; anything else throws std::domain_error.
 #include <string>
@@ -8,13 +8,13 @@
 
 #include "robosolve/core/expr.hpp"
 
-namespace robosolve::trajectory {
+namespace robosolve::core {
 
 class CompiledExpr {
  public:
   CompiledExpr() = default;
   /// `vars[k]` is read from x[k] at evaluation. Throws std::domain_error on a free symbol not in vars.
-  CompiledExpr(const core::ex& e, const std::vector<core::symbol>& vars);
+  CompiledExpr(const ex& e, const std::vector<symbol>& vars);
   double operator()(const double* x) const;
   bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::Const; }
 
@@ -25,9 +25,9 @@ class CompiledExpr {
     int arg = 0;       // variable index, operand count or integer exponent
     double value = 0;  // constant
   };
-  void emit(const core::ex& e, const std::vector<core::symbol>& vars);
+  void emit(const ex& e, const std::vector<symbol>& vars);
   std::vector<Instr> code_;
   int depth_ = 0;
 };
 
-}  // namespace robosolve::trajectory
+}  // namespace robosolve::core
