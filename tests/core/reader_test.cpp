@@ -102,6 +102,10 @@ TEST_CASE("the forms the grammar refuses get a one-line error at their column", 
   CHECK(errorOf("sin(a, b)") == "cannot parse expression 'sin(a, b)': sin takes 1 argument, got 2 at column 1");
   CHECK(errorOf("log(0)") == "cannot evaluate expression 'log(0)': log of this argument is not defined at column 1");
   CHECK(errorOf("2^2^2^2^2").find("too large to compute exactly (about 10^19728)") != std::string::npos);
+  // GiNaC raises a sum's numeric content on its own ((sin(1) + 1/5)^n = 5^-n (5 sin(1) + 1)^n): found by the fuzzer
+  CHECK(errorOf("(sin(165) + 15.6)**10**20").find("too large to compute exactly") != std::string::npos);
+  CHECK(errorOf("(sqrt(2) + 1/3)^(10^6)").find("too large to compute exactly") != std::string::npos);
+  CHECK(errorOf("(sin(1) + 1)^100") == "(no error)");
   CHECK(errorOf("a**") == "cannot parse expression 'a**': the expression ends too early at column 4");
   CHECK(errorOf("a***b") == "cannot parse expression 'a***b': unexpected '*' at column 4");
   CHECK(errorOf("()") == "cannot parse expression '()': unexpected ')' at column 2");
@@ -127,6 +131,9 @@ TEST_CASE("a substituted value that makes 0^0, atan2(0, 0) or a huge exact power
   const core::Values big = core::resolveValues({{"a", 7}, {"b", core::parseExpression("10^8", "x")}}, "values");
   CHECK_THROWS_WITH(big.subs(GiNaC::pow(a, b)), Catch::Contains("too large to compute exactly"));
   CHECK(big.subs(GiNaC::pow(b, 2)).is_equal(core::parseExpression("10^16", "x")));
+  const core::Values third = core::resolveValues({{"a", core::parseExpression("10^8", "x")}}, "values");
+  CHECK_THROWS_WITH(third.subs(GiNaC::pow(GiNaC::sin(ex(1)) + GiNaC::numeric(1, 3), a)),
+                    Catch::Contains("too large to compute exactly"));
 }
 
 namespace {

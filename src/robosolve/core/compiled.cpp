@@ -13,7 +13,7 @@ CompiledExpr::CompiledExpr(const ex& e, const std::vector<symbol>& vars) {
   for (const Instr& in : code_) {
     if (in.op == Op::Const || in.op == Op::Var) ++top;
     else if (in.op == Op::Add || in.op == Op::Mul) top -= in.arg - 1;
-    else if (in.op == Op::Pow) --top;
+    else if (in.op == Op::Pow || in.op == Op::Atan2) --top;
     depth_ = std::max(depth_, top);
   }
 }
@@ -50,11 +50,30 @@ void CompiledExpr::emit(const ex& e, const std::vector<symbol>& vars) {
     code_.push_back({Op::Pow, 0, 0});
     return;
   }
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 2 && GiNaC::ex_to<GiNaC::function>(e).get_name() == "atan2") {
+    emit(e.op(0), vars);
+    emit(e.op(1), vars);
+    code_.push_back({Op::Atan2, 0, 0});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
+    // the variables are real: GiNaC writes these in derivatives of abs and in powers of abs
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    if (name == "conjugate" || name == "real_part") {
+      emit(e.op(0), vars);
+      return;
+    }
+    if (name == "imag_part") {
+      code_.push_back({Op::Const, 0, 0.0});
+      return;
+    }
+  }
   if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
     static const std::vector<std::pair<std::string, Op>> table = {
-        {"sin", Op::Sin},   {"cos", Op::Cos},   {"tan", Op::Tan},   {"exp", Op::Exp},   {"log", Op::Log},
-        {"asin", Op::Asin}, {"acos", Op::Acos}, {"atan", Op::Atan}, {"sinh", Op::Sinh}, {"cosh", Op::Cosh},
-        {"tanh", Op::Tanh}, {"abs", Op::Abs}};
+        {"sin", Op::Sin},     {"cos", Op::Cos},     {"tan", Op::Tan},     {"exp", Op::Exp},   {"log", Op::Log},
+        {"asin", Op::Asin},   {"acos", Op::Acos},   {"atan", Op::Atan},   {"sinh", Op::Sinh}, {"cosh", Op::Cosh},
+        {"tanh", Op::Tanh},   {"asinh", Op::Asinh}, {"acosh", Op::Acosh}, {"atanh", Op::Atanh},
+        {"abs", Op::Abs},     {"sign", Op::Sign}};
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
     for (const auto& [n, op] : table)
       if (n == name) {
@@ -103,6 +122,11 @@ double CompiledExpr::operator()(const double* x) const {
         st[top - 1] = std::pow(st[top - 1], p);
         break;
       }
+      case Op::Atan2: {
+        double x = st[--top];
+        st[top - 1] = std::atan2(st[top - 1], x);
+        break;
+      }
       case Op::Sin: st[top - 1] = std::sin(st[top - 1]); break;
       case Op::Cos: st[top - 1] = std::cos(st[top - 1]); break;
       case Op::Tan: st[top - 1] = std::tan(st[top - 1]); break;
@@ -114,7 +138,15 @@ double CompiledExpr::operator()(const double* x) const {
       case Op::Sinh: st[top - 1] = std::sinh(st[top - 1]); break;
       case Op::Cosh: st[top - 1] = std::cosh(st[top - 1]); break;
       case Op::Tanh: st[top - 1] = std::tanh(st[top - 1]); break;
+      case Op::Asinh: st[top - 1] = std::asinh(st[top - 1]); break;
+      case Op::Acosh: st[top - 1] = std::acosh(st[top - 1]); break;
+      case Op::Atanh: st[top - 1] = std::atanh(st[top - 1]); break;
       case Op::Abs: st[top - 1] = std::fabs(st[top - 1]); break;
+      case Op::Sign: {
+        const double v = st[top - 1];
+        st[top - 1] = std::isnan(v) ? v : static_cast<double>((v > 0) - (v < 0));
+        break;
+      }
     }
   }
   return st[0];

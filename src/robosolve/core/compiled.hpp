@@ -1,8 +1,10 @@
 #pragma once
 // A GiNaC expression compiled once into a flat postfix program over numbered variables, so that sampled
 // searches and simulations (trajectory: 2000 instants per segment, Brent refinement) evaluate it without the CAS.
-// Supported: numbers and constants (evaluated once), + * ^, and sin cos tan exp log asin acos atan
-// sinh cosh tanh abs; anything else throws std::domain_error.
+// Supported: the reader's whole grammar - numbers and constants (evaluated once), + * ^, and sin cos tan exp
+// log asin acos atan atan2 sinh cosh tanh asinh acosh atanh abs sign, and what GiNaC writes for real variables
+// (conjugate(x) = real_part(x) = x, imag_part(x) = 0); anything else throws std::domain_error.
+// Evaluation is IEEE double: outside a function's real domain the result is NaN (log(-1)), as std::log gives.
 #include <string>
 #include <vector>
 
@@ -19,7 +21,10 @@ class CompiledExpr {
   bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::Const; }
 
  private:
-  enum class Op : unsigned char { Const, Var, Add, Mul, Pow, PowInt, Sin, Cos, Tan, Exp, Log, Asin, Acos, Atan, Sinh, Cosh, Tanh, Abs };
+  enum class Op : unsigned char {
+    Const, Var, Add, Mul, Pow, PowInt, Atan2,
+    Sin, Cos, Tan, Exp, Log, Asin, Acos, Atan, Sinh, Cosh, Tanh, Asinh, Acosh, Atanh, Abs, Sign
+  };
   struct Instr {
     Op op;
     int arg = 0;       // variable index, operand count or integer exponent

@@ -437,7 +437,9 @@ ex substitute(const ex& e, const exmap& values) {
 namespace {
 
 // Decimal digits of the exact number GiNaC makes of e: a rational's larger part, a rational's root raised to a
-// power (sqrt(2)^100 = 2^50), a product of such; 0 for what GiNaC keeps as it is (pi^100, sinh(1000)).
+// power (sqrt(2)^100 = 2^50), a product of such, a sum's numeric content (GiNaC raises it on its own:
+// (sin(1) + 1/5)^n = (1/5)^n (5 sin(1) + 1)^n, bounded by the digits of all the coefficients); 0 for what GiNaC
+// keeps as it is (pi^100, sinh(1000)).
 double exactDigits(const ex& e) {
   if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) {
     const numeric& b = GiNaC::ex_to<numeric>(e);
@@ -445,7 +447,7 @@ double exactDigits(const ex& e) {
   }
   if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1)))
     return std::fabs(GiNaC::ex_to<numeric>(e.op(1)).to_double()) * exactDigits(e.op(0));
-  if (GiNaC::is_exactly_a<GiNaC::mul>(e)) {
+  if (GiNaC::is_exactly_a<GiNaC::mul>(e) || GiNaC::is_exactly_a<GiNaC::add>(e)) {
     double sum = 0;
     for (std::size_t i = 0; i < e.nops(); ++i) sum += exactDigits(e.op(i));
     return sum;
@@ -460,6 +462,12 @@ std::string powerSizeProblem(const ex& base, const ex& exponent) {
   const double size = std::fabs(GiNaC::ex_to<numeric>(exponent).to_double()) * exactDigits(base);
   if (std::isfinite(size) && size <= kMaxDigits) return "";
   return fmt::format("the power is too large to compute exactly (about 10^{:.0f})", size);
+}
+
+std::vector<std::string> functionNames() {
+  std::vector<std::string> out;
+  for (const auto& f : kFunctions) out.emplace_back(f.name);
+  return out;
 }
 
 int functionArity(const std::string& name) {

@@ -16,6 +16,7 @@
 #include <ginac/ginac.h>
 
 #include <string>
+#include <vector>
 
 namespace robosolve::core {
 
@@ -34,6 +35,7 @@ GiNaC::ex substitute(const GiNaC::ex& e, const GiNaC::exmap& values);
 
 /// The functions of the grammar, by name ("sin", ..., "sign"), and the number of arguments each takes.
 int functionArity(const std::string& name);  // 0 when `name` is no function of the grammar
+std::vector<std::string> functionNames();    // every function of the grammar, in the README's order
 
 /// A decimal literal of the grammar ("0.95", "1e-3", "2.") as an exact rational. Throws std::range_error when it
 /// has more than 60 digits or an exponent beyond 400, std::invalid_argument when it is no such literal.
