@@ -89,7 +89,7 @@ std::string inferJointTypes(const io::Node& mn) {
   return types;
 }
 
-inertia::GivenModel readModelBlock(const io::Node& root) {
+problems::GivenModel readModelBlock(const io::Node& root) {
   if (root.has("coordinates"))
     throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
   io::Node mn = root.at("model");

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "robosolve/io/case.hpp"
-#include "robosolve/problems/inertia/inertia.hpp"
+#include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/trajectory/minimum_time.hpp"
 #include "robosolve/problems/trajectory/motion.hpp"
@@ -29,7 +29,7 @@ struct TrajectoryCase {
   io::CaseCommon common;
   std::string source;
   model::Robot robot;                        // empty with a given model
-  std::optional<inertia::GivenModel> given;  // "model" instead of "robot"
+  std::optional<problems::GivenModel> given;  // "model" instead of "robot"
   std::optional<Friction> friction;
   std::optional<Motion> trajectory;
   std::vector<ex> at;
