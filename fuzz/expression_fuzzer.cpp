@@ -1,119 +1,20 @@
-// libFuzzer target over the expression reader (core/reader), with an oracle: scripts/fuzz.sh builds and runs it
-// as FUZZ_TARGET=expression_fuzzer. The first byte chooses what the rest is:
-//  - even: an expression's text, read as a case field is (InputError is the expected answer to bad text; a crash,
-//    a hang, a sanitizer report or another exception is a finding);
-//  - odd: the choices of a random expression tree. The tree is printed with the fewest parentheses the grammar
-//    allows and read back; it must equal the tree built with GiNaC's operators (the tree evaluator), or be refused
-//    for what the tree itself is (0^0, a division by zero, a number too large, not real). A disagreement aborts.
+// libFuzzer target over the expression reader (core/reader) with the tree evaluator as its oracle: see
+// fuzz/expression_replay.hpp for what one input does, scripts/fuzz.sh (FUZZ_TARGET=expression_fuzzer) for how it
+// is built and run. Findings go to tests/fuzz-corpus-expression/, which the test suite replays
+// (tests/fuzz/expression_corpus_test.cpp). A disagreement aborts.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
-#include <string>
 
-#include "robosolve/core/error.hpp"
-#include "robosolve/core/expr.hpp"
-
-namespace {
-
-using robosolve::core::ex;
-
-struct Tree {
-  std::string text;
-  ex value;
-  int precedence;  // 1 sum, 2 term, 3 unary, 4 power, 5 atom
-};
-
-class Choices {
- public:
-  Choices(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  unsigned next(unsigned n) { return pos_ < size_ ? data_[pos_++] % n : 0; }
-  bool empty() const { return pos_ >= size_; }
-
- private:
-  const uint8_t* data_;
-  size_t size_, pos_ = 0;
-};
-
-std::string wrap(const Tree& t, int atLeast) { return t.precedence >= atLeast ? t.text : "(" + t.text + ")"; }
-
-Tree make(Choices& c, int depth) {
-  const unsigned k = depth <= 0 || c.empty() ? c.next(3) : c.next(10);
-  switch (k) {
-    case 0: {
-      const int n = static_cast<int>(c.next(30));
-      return {std::to_string(n), ex(n), 5};
-    }
-    case 1: {
-      const int n = static_cast<int>(c.next(100));
-      return {std::to_string(n / 10) + "." + std::to_string(n % 10), GiNaC::numeric(n, 10), 5};
-    }
-    case 2: {
-      static const char* names[] = {"a", "b", "I", "beta", "m1", "q1"};
-      const char* n = names[c.next(6)];
-      return {n, robosolve::core::sym(n), 5};
-    }
-    case 3: case 4: case 5: case 6: {
-      static const char* ops[] = {"+", "-", "*", "/"};
-      const std::string op = ops[k - 3];
-      const int p = k <= 4 ? 1 : 2;
-      const Tree l = make(c, depth - 1), r = make(c, depth - 1);
-      const ex v = op == "+" ? l.value + r.value : op == "-" ? l.value - r.value : op == "*" ? l.value * r.value
-                                                                               : l.value / r.value;
-      return {wrap(l, p) + op + wrap(r, p + 1), v, p};
-    }
-    case 7: {
-      const Tree x = make(c, depth - 1);
-      const bool minus = c.next(2);
-      return {(minus ? "-" : "+") + wrap(x, 3), minus ? -x.value : x.value, 3};
-    }
-    case 8: {  // a right-associative chain: b ^ (signed exponent), the exponent itself a power or an atom
-      const Tree b = make(c, depth - 1), e = make(c, depth - 1);
-      const bool minus = c.next(2);
-      const std::string op = c.next(2) ? "^" : "**";
-      return {wrap(b, 5) + op + (minus ? "-" : "") + wrap(e, 4), GiNaC::pow(b.value, minus ? -e.value : e.value), 4};
-    }
-    default: {
-      static const char* fs[] = {"sin", "cos", "exp", "sqrt", "atan", "abs"};
-      const unsigned f = c.next(6);
-      const Tree x = make(c, depth - 1);
-      const ex v = f == 0 ? GiNaC::sin(x.value) : f == 1 ? GiNaC::cos(x.value) : f == 2 ? GiNaC::exp(x.value)
-                 : f == 3 ? GiNaC::sqrt(x.value) : f == 4 ? GiNaC::atan(x.value) : GiNaC::abs(x.value);
-      return {std::string(fs[f]) + "(" + x.text + ")", v, 5};
-    }
-  }
-}
-
-bool refusedForWhatItIs(const std::string& message) {
-  for (const char* k : {"0^0", "division by zero", "too large", "exponents larger", "not a real", "terms",
-                        "not defined", "too long", "nested too deeply", "too many signs"})
-    if (message.find(k) != std::string::npos) return true;
-  return false;
-}
-
-}  // namespace
+#include "expression_replay.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  if (size == 0) return 0;
-  if (data[0] % 2 == 0) {
-    try {
-      const ex e = robosolve::core::parseExpression(std::string(reinterpret_cast<const char*>(data + 1), size - 1), "x");
-      (void)robosolve::core::numberProblem(e);
-    } catch (const robosolve::Error&) {
-    }
-    return 0;
-  }
-  Choices choices(data + 1, size - 1);
-  Tree t;
   try {
-    t = make(choices, 5);
-  } catch (const std::exception&) {
-    return 0;  // the tree itself cannot be built (1/0, 0^-1): nothing to compare
-  }
-  try {
-    const ex read = robosolve::core::parseExpression(t.text, "x");
-    if (!(read - t.value).is_zero()) std::abort();  // the reader disagrees with the tree: a finding
-  } catch (const robosolve::InputError& e) {
-    if (!refusedForWhatItIs(e.message())) std::abort();
+    robosolve::fuzz::replayExpression(data, size);
+  } catch (const robosolve::fuzz::ExpressionDisagreement& e) {
+    std::fprintf(stderr, "expression fuzzer: the reader disagrees with the tree: %s\n", e.what());
+    std::abort();
   }
   return 0;
 }

@@ -4,7 +4,7 @@ robosolve (the test tool read_expressions), by SymPy's parse_expr and by Python'
 the same random values (robosolve: GiNaC; Python's tree: mpmath at 30 digits, node by node, principal branches),
 and must agree.
 
-  reader_sympy_test.py READ_EXPRESSIONS [--count N] [--seed S]
+  reader_sympy_test.py READ_EXPRESSIONS [--count N] [--seed S] [--jobs J] [--gate full|tokens]
 
 Every expression: unary signs after every operator and at every depth, ^ and ** chains, nested parentheses, the
 grammar's functions, decimals with exponents, with and without spaces; a fifth of them mutated (a character
@@ -34,7 +34,7 @@ try:
     import mpmath
     import sympy
     from sympy.parsing.sympy_parser import (convert_xor, parse_expr, rationalize,
-                                            standard_transformations)
+                                            standard_transformations, stringify_expr)
 except ImportError:
     print("python3-sympy is missing: skipped")
     sys.exit(77)
@@ -254,20 +254,30 @@ def py_value(node, text, at):
     raise ValueError(f"{type(node).__name__} is no expression of the grammar")
 
 
-def sympy_value(text, values):
+SYMPY_GLOBALS = {}
+exec("from sympy import *", SYMPY_GLOBALS)  # what parse_expr's code sees
+
+
+def sympy_value(text, values, gate="full"):
     """("ok", value, |value|) | ("refused", why) | ("skip", why): whether SymPy's parse_expr reads the text, and
     its value as Python itself reads it (CPython's parser; numbers, symbols and functions in mpmath at 30 digits;
-    principal branches). SymPy's evaluation is not used for the value: it rewrites as it reads (1**(1/0) = 1)."""
+    principal branches). SymPy's evaluation is not used for the value: it rewrites as it reads (1**(1/0) = 1).
+    gate "full": parse_expr as a user calls it; "tokens": parse_expr's own first step alone (SymPy's tokenizer and
+    the same transformations, stringify_expr) and Python's compiler on the code it writes, without building SymPy's
+    objects - a hundred times faster, for long runs (docs/robustness.md: the same verdicts)."""
     local = {n: sympy.Symbol(n) for n in SYMBOLS}
     signal.alarm(2)
     try:
         try:
-            e = parse_expr(text, local_dict=local, transformations=TRANSFORMATIONS)
+            if gate == "tokens":
+                compile(stringify_expr(text, dict(local), dict(SYMPY_GLOBALS), TRANSFORMATIONS), "<text>", "eval")
+            else:
+                e = parse_expr(text, local_dict=local, transformations=TRANSFORMATIONS)
         except Timeout:
             raise
         except Exception as err:  # SyntaxError, TokenError, TypeError (calling a number), ...
             return ("refused", f"SymPy: {type(err).__name__}: {err}")
-        if not isinstance(e, sympy.Expr) or e.atoms(sympy.core.function.AppliedUndef):
+        if gate != "tokens" and (not isinstance(e, sympy.Expr) or e.atoms(sympy.core.function.AppliedUndef)):
             return ("refused", f"not an expression of the grammar: {type(e).__name__}")
         try:
             with mpmath.workdps(30):
@@ -284,6 +294,8 @@ def sympy_value(text, values):
             raise
         except (ZeroDivisionError, ValueError, OverflowError, TypeError) as err:  # 1/0, 0**-1, log(0), atan2(z)
             return ("refused", f"{type(err).__name__}: {err}")
+        except NameError as err:  # a name without a value (a mutated one, E, a function as a value): no number
+            return ("refused", f"no value for the name {err}")
         except Exception as err:  # anything else mpmath cannot do
             return ("skip", f"Python/mpmath cannot evaluate it: {type(err).__name__}: {err}")
     except Timeout:
@@ -336,6 +348,11 @@ def main():
     ap.add_argument("--count", type=int, default=10000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--jobs", type=int, default=max(1, min(4, os.cpu_count() or 1)),
+                    help="SymPy processes (default: the cores, at most 4)")
+    ap.add_argument("--gate", choices=["full", "tokens"], default="full",
+                    help="full: SymPy's parse_expr reads each text; tokens: its tokenizer and transformations "
+                         "alone, without building SymPy's objects (for long runs: docs/robustness.md)")
     args = ap.parse_args()
     signal.signal(signal.SIGALRM, on_alarm)
     if hasattr(sys, "set_int_max_str_digits"):
@@ -351,9 +368,11 @@ def main():
     gen = Generator(rng)
     texts = [gen.expression() for _ in range(args.count)]
     header = " ".join(f"{n}={q}" for n, q in values.items())
-    answers = ask_robosolve(args.tool, header, texts)
-    with multiprocessing.Pool(max(1, min(4, os.cpu_count() or 1)), initializer=init_worker) as pool:
-        theirs = pool.starmap(sympy_value, [(text, values) for text in texts], chunksize=64)
+    with multiprocessing.Pool(max(1, args.jobs), initializer=init_worker) as pool:
+        # Python's side in the pool while robosolve answers here
+        pending = pool.starmap_async(sympy_value, [(text, values, args.gate) for text in texts], chunksize=64)
+        answers = ask_robosolve(args.tool, header, texts)
+        theirs = pending.get()
     counts = {"both ok": 0, "both refuse": 0, "known": 0, "simplified away": 0, "past double precision": 0,
               "evaluation refusals": 0,
               "skipped": 0, "evaluation timeouts": 0}

@@ -106,6 +106,10 @@ TEST_CASE("the forms the grammar refuses get a one-line error at their column", 
   CHECK(errorOf("(sin(165) + 15.6)**10**20").find("too large to compute exactly") != std::string::npos);
   CHECK(errorOf("(sqrt(2) + 1/3)^(10^6)").find("too large to compute exactly") != std::string::npos);
   CHECK(errorOf("(sin(1) + 1)^100") == "(no error)");
+  // a complex exact base: GiNaC computed (1.7 - (3i)^-263)^13000 exactly for 42 s (found by the fuzzer)
+  CHECK(errorOf("(1.7-sqrt(-9)^-(11*22+21))**(13*1.0*10*10*10)").find("too large to compute exactly") !=
+        std::string::npos);
+  CHECK(errorOf("(1+sqrt(-1))^100000").find("too large to compute exactly") != std::string::npos);
   CHECK(errorOf("a**") == "cannot parse expression 'a**': the expression ends too early at column 4");
   CHECK(errorOf("a***b") == "cannot parse expression 'a***b': unexpected '*' at column 4");
   CHECK(errorOf("()") == "cannot parse expression '()': unexpected ')' at column 2");

@@ -436,7 +436,7 @@ ex substitute(const ex& e, const exmap& values) {
 
 namespace {
 
-// Decimal digits of the exact number GiNaC makes of e: a rational's larger part, a rational's root raised to a
+// Decimal digits of the exact number GiNaC makes of e: a rational's larger part (a complex rational's), a rational's root raised to a
 // power (sqrt(2)^100 = 2^50), a product of such, a sum's numeric content (GiNaC raises it on its own:
 // (sin(1) + 1/5)^n = (1/5)^n (5 sin(1) + 1)^n, bounded by the digits of all the coefficients); 0 for what GiNaC
 // keeps as it is (pi^100, sinh(1000)).
@@ -444,6 +444,11 @@ double exactDigits(const ex& e) {
   if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) {
     const numeric& b = GiNaC::ex_to<numeric>(e);
     return (std::max(GiNaC::abs(b.numer()).int_length(), b.denom().int_length()) - 1) * std::log10(2.0);
+  }
+  if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).real().is_rational() &&
+      GiNaC::ex_to<numeric>(e).imag().is_rational()) {  // a Gaussian rational: |z| <= sqrt(2) max(|re|, |im|)
+    const numeric& z = GiNaC::ex_to<numeric>(e);
+    return std::max(exactDigits(z.real()), exactDigits(z.imag())) + 0.5 * std::log10(2.0);
   }
   if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1)))
     return std::fabs(GiNaC::ex_to<numeric>(e.op(1)).to_double()) * exactDigits(e.op(0));
