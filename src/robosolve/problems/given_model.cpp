@@ -79,4 +79,27 @@ GivenModel readGivenModel(const io::Node& node) {
   return g;
 }
 
+DynamicsFrom robotOrModel(const io::Node& root, bool bothAllowed) {
+  const bool hasRobot = root.has("robot"), hasModel = root.has("model");
+  if (!hasRobot && !hasModel)
+    throw InputError(root.childPath("robot"), bothAllowed ? "missing field (give a \"robot\", a \"model\" or both)"
+                                                          : "missing field (or give a \"model\")");
+  if (hasRobot && hasModel && !bothAllowed)
+    throw InputError(root.childPath("model"), "give either \"robot\" or \"model\", not both");
+  if (!hasRobot && root.has("coordinates"))
+    throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
+  return hasRobot && hasModel ? DynamicsFrom::Both : hasRobot ? DynamicsFrom::Robot : DynamicsFrom::Model;
+}
+
+RobotOrModel readRobotOrModel(const io::Node& root, const core::Values& values, bool needMasses) {
+  RobotOrModel out;
+  if (robotOrModel(root) == DynamicsFrom::Robot) {
+    out.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
+    io::checkMassesAndInertias(*out.robot, values, root.at("robot"));
+  } else {
+    out.given = readGivenModel(root.at("model"));
+  }
+  return out;
+}
+
 }  // namespace robosolve::problems

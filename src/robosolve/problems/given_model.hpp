@@ -30,4 +30,19 @@ io::Field modelField();
 /// Reads "model": {"M", "g", "joints"} (M square and symmetric, g one entry per joint).
 GivenModel readGivenModel(const io::Node& node);
 
+/// Which of "robot" and "model" a case gives.
+enum class DynamicsFrom { Robot, Model, Both };
+/// The one rule for every kind: a "robot" or a "model" (both only where `bothAllowed`), "coordinates" only with a
+/// robot. InputError naming the field otherwise ("robot: missing field (or give a \"model\")").
+DynamicsFrom robotOrModel(const io::Node& root, bool bothAllowed = false);
+
+/// A kind's dynamics as the case gives them: the robot (masses checked nonnegative) or the given model.
+struct RobotOrModel {
+  std::optional<model::Robot> robot;
+  std::optional<GivenModel> given;
+  int dof() const { return robot ? robot->dof() : given->M.rows; }
+};
+/// Reads "robot" (every mass needed where `needMasses`) or "model", by robotOrModel's rule (one of them).
+RobotOrModel readRobotOrModel(const io::Node& root, const core::Values& values, bool needMasses);
+
 }  // namespace robosolve::problems

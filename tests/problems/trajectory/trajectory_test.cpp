@@ -359,7 +359,8 @@ TEST_CASE("every input error of the contract is one line naming its path", "[tra
   const std::string traj = R"("trajectory": {"T": 2, "joints": [{"profile": "cubic", "q_i": 0, "q_f": 1}, 0]})";
   auto kase = [&](const std::string& body) { return "{\"problem\": \"trajectory\", " + body + "}"; };
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {kase(traj), "robot: give exactly one of \"robot\" and \"model\""},
+      {kase(traj), "robot: missing field (or give a \"model\")"},
+      {kase(robot + R"(, "model": {"M": [[1, 0], [0, 1]]}, )" + traj), "model: give either \"robot\" or \"model\", not both"},
       {kase(R"("robot": {"joints": [{"l": 1}]}, "trajectory": {"T": 1, "joints": [0]})"),
        "robot.joints[0].m: missing mass (the inverse dynamics needs every link's mass)"},
       {kase(R"("model": {"M": [[1, "q2"], [0, 1]]}, )" + traj), "model.M: expected a symmetric matrix"},

@@ -173,8 +173,8 @@ SimulateSpec readSimulate(const io::Node& n, int dof) {
 }
 
 void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
-  const bool hasRobot = root.has("robot"), hasModel = root.has("model");
-  if (!hasRobot && !hasModel) throw InputError("robot", "missing field (give a \"robot\", a \"model\" or both)");
+  const problems::DynamicsFrom from = problems::robotOrModel(root, /*bothAllowed=*/true);
+  const bool hasRobot = from != problems::DynamicsFrom::Model, hasModel = from != problems::DynamicsFrom::Robot;
   if (hasModel) {
     c.given = problems::readGivenModel(root.at("model"));
     c.dof = c.given->M.rows;

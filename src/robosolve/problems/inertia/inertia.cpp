@@ -35,20 +35,10 @@ InertiaCase readInertiaCase(const io::Node& root) {
   root.allowOnly(caseTable());
   InertiaCase c;
   c.common = io::readCommon(root);
-  bool hasRobot = root.has("robot"), hasModel = root.has("model");
-  if (hasRobot == hasModel)
-    throw InputError(root.childPath(hasRobot ? "model" : "robot"),
-                     hasRobot ? "give either \"robot\" or \"model\", not both" : "missing field (or give a \"model\")");
-  int dof;
-  if (hasRobot) {
-    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
-    io::checkMassesAndInertias(c.robot, c.common.values, root.at("robot"));
-    dof = c.robot.dof();
-  } else {
-    if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
-    c.given = problems::readGivenModel(root.at("model"));
-    dof = c.given->M.rows;
-  }
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common.values, /*needMasses=*/true);
+  const int dof = source.dof();
+  if (source.robot) c.robot = std::move(*source.robot);
+  c.given = std::move(source.given);
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
   problems::checkJointVectors(c.common, dof, root);
   return c;

@@ -109,17 +109,9 @@ RegressorCase readRegressorCase(const io::Node& root) {
   root.allowOnly(caseTable());
   RegressorCase c;
   c.common = io::readCommon(root);
-  bool hasRobot = root.has("robot"), hasModel = root.has("model");
-  if (hasRobot == hasModel)
-    throw InputError(root.childPath(hasRobot ? "model" : "robot"),
-                     hasRobot ? "give either \"robot\" or \"model\", not both" : "missing field (or give a \"model\")");
-  if (hasRobot) {
-    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), /*needMasses=*/true);
-    io::checkMassesAndInertias(c.robot, c.common.values, root.at("robot"));
-  } else {
-    if (root.has("coordinates")) throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
-    c.given = problems::readGivenModel(root.at("model"));
-  }
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common.values, /*needMasses=*/true);
+  if (source.robot) c.robot = std::move(*source.robot);
+  c.given = std::move(source.given);
   const int n = c.dof();
   if (auto f = root.find("friction")) c.friction = readFriction(*f, n);
   if (auto k = root.find("known")) c.known = readKnown(*k);

@@ -90,8 +90,6 @@ std::string inferJointTypes(const io::Node& mn) {
 }
 
 problems::GivenModel readModelBlock(const io::Node& root) {
-  if (root.has("coordinates"))
-    throw InputError(root.childPath("coordinates"), "applies to a \"robot\", not to a \"model\"");
   io::Node mn = root.at("model");
   if (auto Mn = mn.find("M"); Mn && Mn->json().is_array()) {
     auto rows = Mn->scalarMatrix();
@@ -307,9 +305,7 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   TrajectoryCase c;
   c.common = io::readCommon(root);
   if (auto s = root.find("source")) c.source = s->string();
-  if (root.has("robot") == root.has("model"))
-    throw InputError(root.childPath("robot"), "give exactly one of \"robot\" and \"model\"");
-  if (root.has("robot")) c.robot = readRobotBlock(root, c.common.values);
+  if (problems::robotOrModel(root) == problems::DynamicsFrom::Robot) c.robot = readRobotBlock(root, c.common.values);
   else c.given = readModelBlock(root);
   const int n = c.dof();
   const core::Values& values = c.common.values;
