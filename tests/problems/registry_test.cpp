@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -101,4 +102,23 @@ TEST_CASE("errors carry their exit codes: bad input 1, unsolvable 1, command lin
   Error whole = UnsolvableError("no answer");
   whole.within("[0]");
   CHECK(std::string(whole.what()) == "[0]: no answer");
+}
+
+TEST_CASE("a symbolic blow-up stops at the registry's term budget in every kind that builds a model, naming the field",
+          "[registry][limits]") {
+  for (const char* file : {"inertia/2r-vertical-numeric.json", "regressor/2r-gravity-dh.json", "trajectory/cubic-2r-gravity.json",
+                           "constrained/2r-circle.json", "pdgain/2r-symbolic.json"}) {
+    INFO(file);
+    std::ifstream in(fs::path(ROBOSOLVE_SOURCE_DIR) / "cases" / file);
+    nlohmann::json j = nlohmann::json::parse(in);
+    if (j.is_array()) j = j[0];
+    j["robot"]["joints"][1]["dc"] = "(a+b+c+d)^60";  // 39,711 terms: readable, its square in M is not
+    try {
+      robosolve::problems::solveCase(robosolve::io::Node(j, ""), "", {});
+      FAIL("solved");
+    } catch (const robosolve::InputError& e) {
+      CHECK(e.where() == "robot.joints[1].dc");
+      CHECK(e.message().rfind("the symbolic model would exceed 200000 terms", 0) == 0);
+    }
+  }
 }

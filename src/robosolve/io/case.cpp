@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
 
@@ -424,6 +425,31 @@ std::optional<InputError> findFailingField(const Node& root) {
   } catch (const std::exception&) {  // readCommon refuses the case: no answer from here
   }
   return std::nullopt;
+}
+
+std::string largestExpressionField(const Node& root) {
+  std::string where = root.has("robot") ? root.childPath("robot.joints") : "";
+  double largest = 9;
+  const std::function<void(const Node&)> walk = [&](const Node& n) {
+    const nlohmann::json& j = n.json();
+    if (j.is_string()) {
+      try {
+        const double t = core::estimatedTerms(core::parseExpression(j.get<std::string>(), n.path()));
+        if (t > largest) {
+          largest = t;
+          where = n.path();
+        }
+      } catch (const std::exception&) {  // a name or a keyword, not an expression
+      }
+    } else if (j.is_array()) {
+      for (std::size_t i = 0; i < j.size(); ++i) walk(n.at(i));
+    } else if (j.is_object()) {
+      for (auto it = j.begin(); it != j.end(); ++it)
+        if (it.key() != "expect") walk(Node(it.value(), n.childPath(it.key())));
+    }
+  };
+  walk(root);
+  return where;
 }
 
 std::optional<double> number(const ex& e, const core::Values& values) {

@@ -124,6 +124,10 @@ std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const core::Val
 /// InputError naming the field, the column and the zero values; nullopt when no field does.
 std::optional<InputError> findFailingField(const Node& root);
 
+/// After the term budget was exceeded: the JSON path of the case's expression field whose expansion is the
+/// largest (at least 10 terms: one that multiplies out), else "robot.joints" (a chain too long), else "".
+std::string largestExpressionField(const Node& root);
+
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
 struct CaseFile {
   std::string path;

@@ -2,8 +2,10 @@
 
 #include <fstream>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/acceleration/acceleration.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
@@ -68,9 +70,14 @@ Solution guarded(const io::Node& root, Work work) {
   nlohmann::json stripped;
   try {
     stripped = withoutExpect(io::Node(root.json(), ""));
+    core::TermBudget budget;  // core/budget.hpp: a symbolic blow-up in any kind stops within seconds
     Solution s = work(io::Node(stripped, ""));
     checkResultsAreReal(s.report);
     return s;
+  } catch (const core::TermBudgetExceeded& e) {
+    InputError err(io::largestExpressionField(io::Node(stripped, "")), model::budgetMessage(e));
+    err.within(root.path());
+    throw err;
   } catch (Error& e) {
     e.within(root.path());
     throw;

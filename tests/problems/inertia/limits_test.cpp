@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robosolve/core/budget.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
@@ -50,9 +51,10 @@ bool hasSymbolic(const io::Report& r) {
   return false;
 }
 
+// Through the registry, as the CLI solves a case: the term budget is opened there, for every kind.
 InputError errorOf(const json& j) {
   try {
-    inertia::solveInertia(readCase(j), {});
+    problems::solveCase(io::Node(j, ""), "inertia", {});
   } catch (const InputError& e) {
     return e;
   }

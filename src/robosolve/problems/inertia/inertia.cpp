@@ -181,12 +181,7 @@ io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
                                        std::to_string(core::kSymbolicJoints) + " joints");
     return rep;
   }
-  core::TermBudget budget;
-  try {
-    return solveRobot(c, opt);
-  } catch (const core::TermBudgetExceeded& e) {
-    throw InputError(model::largestField(c.robot), model::budgetMessage(e));
-  }
+  return solveRobot(c, opt);  // within the registry's term budget
 }
 
 std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {

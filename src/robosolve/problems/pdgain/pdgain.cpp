@@ -855,12 +855,7 @@ problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
                      fmt::format("{} joints: pdgain is solved for chains of at most {} joints (dg/dq has about n^3 "
                                  "terms); use at most {} joints",
                                  c.robot.dof(), kPdgainJoints, kPdgainJoints));
-  core::TermBudget budget;  // core/budget.hpp: a blow-up is an error naming the field, within seconds
-  try {
-    return solveWithinBudget(c, opt);
-  } catch (const core::TermBudgetExceeded& e) {
-    throw InputError(childPath(c.path, model::largestField(c.robot)), model::budgetMessage(e));
-  }
+  return solveWithinBudget(c, opt);  // within the registry's term budget
 }
 
 namespace {

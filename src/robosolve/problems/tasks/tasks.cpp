@@ -832,7 +832,6 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
   const GiNaC::exmap at = atQ(c);
   // Above core::kSymbolicJoints joints the link tasks' Jacobians are numeric only (the Eigen path).
   const std::optional<model::NumericRobot> nr = numericOnlyRobot(c);
-  core::TermBudget budget;
   for (const auto& t : c.tasks) {
     s.names.push_back(t.name);
     if (nr && t.kind != TaskKind::Explicit) {
@@ -840,11 +839,7 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
       s.tasks.push_back({t.name, numericLinkJacobian(c, *nr, t), t.v});
       continue;
     }
-    try {
-      s.symJ.push_back(symbolicJacobian(c, t));
-    } catch (const core::TermBudgetExceeded& e) {
-      throw InputError(c.robot ? model::largestField(*c.robot) : t.path, model::budgetMessage(e));
-    }
+    s.symJ.push_back(symbolicJacobian(c, t));  // within the registry's term budget
     s.tasks.push_back({t.name, numericJacobianAt(t, s.symJ.back(), at), t.v});
   }
   // Entries that are finite but so large that the SVD overflows (sigma_max = inf) cannot be solved.
