@@ -79,6 +79,17 @@ TEST_CASE("numberProblem names complex and overflowing numbers and accepts real 
   CHECK(core::numberProblem(core::parseExpression("asin(a)", "x")).empty());  // symbolic: not decided here
 }
 
+TEST_CASE("sin of a number of billions of digits is refused before it is evaluated", "[hardening]") {
+  // CLN reduced sin(17.6^(13^8.8)) with pi to 10^10 digits: 6.4 GB (found by the expression fuzzer)
+  for (const char* text : {"sin((8.8+8.8)**13**8.8)", "cos(sin(17.6**13**8.8))", "tan(pi^(10^9)) + 1"}) {
+    INFO(text);
+    const core::ex e = core::parseExpression(text, "x");
+    CHECK(core::numberProblem(e).rfind("its value depends on the floating-point precision", 0) == 0);
+    double x = 0;
+    CHECK_FALSE(core::toDouble(e, x));
+  }
+}
+
 TEST_CASE("columnOf counts UTF-8 characters; caretExcerpt windows long expressions", "[hardening]") {
   CHECK(core::columnOf("μμa", 4) == 3);
   CHECK(core::columnOf("abc", 10) == 4);

@@ -110,6 +110,12 @@ TEST_CASE("the forms the grammar refuses get a one-line error at their column", 
   CHECK(errorOf("(1.7-sqrt(-9)^-(11*22+21))**(13*1.0*10*10*10)").find("too large to compute exactly") !=
         std::string::npos);
   CHECK(errorOf("(1+sqrt(-1))^100000").find("too large to compute exactly") != std::string::npos);
+  // GiNaC combines (x^-29)^29 into x^-841, and abs of it expanded for 14 s: the limit holds for the argument
+  CHECK(errorOf("abs(5.6^-((I*q1)**-29)**29)").find("exponents larger than 64 are not supported") !=
+        std::string::npos);
+  CHECK(errorOf("sin(x^60*x^60)").find("the argument of sin at column 1 has one once its powers are combined") !=
+        std::string::npos);
+  CHECK(errorOf("sin(x^60)*x^4") == "(no error)");
   CHECK(errorOf("a**") == "cannot parse expression 'a**': the expression ends too early at column 4");
   CHECK(errorOf("a***b") == "cannot parse expression 'a***b': unexpected '*' at column 4");
   CHECK(errorOf("()") == "cannot parse expression '()': unexpected ')' at column 2");

@@ -113,11 +113,19 @@ std::string evaluationFailure(const std::exception& err) {
   return msg;
 }
 
+namespace {
+bool hasFunction(const ex& e);
+}  // namespace
+
 std::string numberProblem(const ex& e) {
   if (!freeSymbols(e).empty())  // sqrt(a)*l with a = -3: (-3)^(1/2)*l, no complex number yet
     return hasNonRealNumber(e) ? "it holds a number that is not real (the root of a negative number, an arcsine of more "
                                  "than 1, ...)"
                                : "";
+  // before evalf: CLN reduces sin(17.6^(13^8.8)) with pi to 10^10 digits (gigabytes)
+  if (hasFunction(e) && hasHugePeriodicArgument(e))
+    return "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or "
+           "a cancellation of too many digits)";
   ex v;
   try {
     v = e.evalf();
@@ -225,6 +233,9 @@ bool hasFunction(const ex& e) {
 // True when e holds sin, cos or tan of a number beyond 1e15 (no digit of its value is known in floating point:
 // CLN reduces the float argument, not the number it stands for), or tanh beyond 1e4 (CLN gets it wrong).
 bool hasHugePeriodicArgument(const ex& e) {
+  // inner functions first: evaluating an outer argument evaluates them (sin(sin(10^(10^9))))
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasHugePeriodicArgument(e.op(i))) return true;
   if (GiNaC::is_a<GiNaC::function>(e)) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
     // tanh: CLN's value of tanh(1e800) is 0
@@ -239,8 +250,6 @@ bool hasHugePeriodicArgument(const ex& e) {
       }
     }
   }
-  for (std::size_t i = 0; i < e.nops(); ++i)
-    if (hasHugePeriodicArgument(e.op(i))) return true;
   return false;
 }
 
@@ -266,6 +275,7 @@ bool precisionDependent(const ex& e, const ex& value) {
 }
 
 bool toDouble(const ex& e, double& out) {
+  if (hasFunction(e) && hasHugePeriodicArgument(e)) return false;  // before evalf: see numberProblem
   ex v = e.evalf();
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
   if (precisionDependent(e, v)) return false;

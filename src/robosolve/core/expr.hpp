@@ -51,6 +51,10 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
 
 /// True when `value`, e evaluated at GiNaC's default precision, differs from e evaluated at 40 digits by more than
 /// 1e-12 relative: its digits are not known (sin(1e20), tan of a huge number, a cancellation too large).
+/// True when e holds sin, cos or tan of a number beyond 1e15, or tanh beyond 1e4 (no digit of the value is
+/// right in floating point); decided before evaluating e (inner functions first), since CLN would reduce such an
+/// argument with pi to as many digits as it has.
+bool hasHugePeriodicArgument(const ex& e);
 bool precisionDependent(const ex& e, const ex& value);
 
 /// True when e evaluates to a real finite number whose digits do not depend on the precision; then `out` holds it.

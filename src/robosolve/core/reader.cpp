@@ -147,6 +147,8 @@ struct Token {
 
 // One expression read by recursive descent; the recursion is one level per parenthesis (bounded), and power
 // chains and sign runs are loops, so no input can overflow the stack.
+bool hasLargeSymbolicPower(const ex& e);  // below
+
 class Reader {
  public:
   Reader(const std::string& text, const std::string& where) : text_(text), where_(where) {}
@@ -390,6 +392,15 @@ class Reader {
     if (static_cast<int>(args.size()) != f->arity)
       fail(at, fmt::format("{} takes {} argument{}, got {}", name, f->arity, f->arity == 1 ? "" : "s", args.size()));
     if (name == "atan2" && args[0].is_zero() && args[1].is_zero()) failEvaluation(at, kAtan2AtOrigin);
+    // GiNaC combines powers as it builds ((x^-29)^29 = x^-841), and abs of such a power expands its real part
+    // for seconds: the exponent limit holds for what the argument became
+    for (const ex& a : args)
+      if (hasLargeSymbolicPower(a))
+        throw InputError(where_,
+                         fmt::format("exponents larger than {} are not supported: {} (the argument of {} at column {} "
+                                     "has one once its powers are combined)",
+                                     kMaxSymbolicExponent, text_, name, columnOf(text_, at)),
+                         caretExcerpt(text_, at));
     return evaluated(at, [&] { return f->apply(args); }, name + " of this argument");
   }
 
@@ -435,6 +446,19 @@ ex substitute(const ex& e, const exmap& values) {
 }
 
 namespace {
+
+// A power of a symbolic base with an exponent beyond the limit (numerator or denominator over 64).
+bool hasLargeSymbolicPower(const ex& e) {
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1))) {
+    const numeric& x = GiNaC::ex_to<numeric>(e.op(1));
+    if ((GiNaC::abs(x.numer()) > kMaxSymbolicExponent || x.denom() > kMaxSymbolicExponent) &&
+        !freeSymbols(e.op(0)).empty())
+      return true;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasLargeSymbolicPower(e.op(i))) return true;
+  return false;
+}
 
 // Decimal digits of the exact number GiNaC makes of e: a rational's larger part (a complex rational's), a rational's root raised to a
 // power (sqrt(2)^100 = 2^50), a product of such, a sum's numeric content (GiNaC raises it on its own:
