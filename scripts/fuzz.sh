@@ -66,7 +66,7 @@ for a in "$artifacts"/*; do
   name=$(basename "$a")
   [ -f "$kept/$name" ] && continue
   if [[ "$name" == timeout-* || "$name" == slow-unit-* ]] &&
-     nice -n "$nice" "$fuzzer" -timeout=60 -rss_limit_mb=2048 "$a" >/dev/null 2>&1; then
+     nice -n "$nice" "$fuzzer" -timeout=60 -rss_limit_mb=2048 -artifact_prefix=build-fuzz/recheck- "$a" >/dev/null 2>&1; then
     echo "not kept: $name finishes within 60 s run alone (a timeout of the busy machine)"
     continue
   fi
@@ -79,7 +79,7 @@ echo "findings copied to $kept/: $found (all artifacts: $(find "$artifacts" -typ
 rm -rf build-fuzz/merge && mkdir -p build-fuzz/merge/base
 cp "$kept"/* "$seeds"/* build-fuzz/merge/base/ 2>/dev/null || true
 before=$(ls build-fuzz/merge/base | wc -l)
-nice -n "$nice" "$fuzzer" -merge=1 -timeout=30 -rss_limit_mb=2048 -max_len=4096 \
+nice -n "$nice" "$fuzzer" -merge=1 -artifact_prefix=build-fuzz/merge- -timeout=30 -rss_limit_mb=2048 -max_len=4096 \
   build-fuzz/merge/base "$work" >build-fuzz/merge.log 2>&1 || echo "merge failed (build-fuzz/merge.log)"
 room=$((300 - $(ls "$kept" | wc -l)))
 added=0

@@ -99,6 +99,10 @@ TEST_CASE("the forms the grammar refuses get a one-line error at their column", 
   CHECK(errorOf("tgamma(3)").find("unknown function 'tgamma'") != std::string::npos);
   CHECK(errorOf("sin x") == "cannot parse expression 'sin x': 'sin' is a function: write sin(x) at column 1");
   CHECK(errorOf("atan2(a)") == "cannot parse expression 'atan2(a)': atan2 takes 2 arguments, got 1 at column 1");
+  CHECK(errorOf("sin(a,)") == "(no error)");  // Python's trailing comma
+  CHECK(errorOf("atan2(a, b,)") == "(no error)");
+  CHECK(errorOf("sin(a,,)") == "cannot parse expression 'sin(a,,)': unexpected ',' at column 7");
+  CHECK(errorOf("sin(,)").rfind("cannot parse expression 'sin(,)': unexpected ','", 0) == 0);
   CHECK(errorOf("sin(a, b)") == "cannot parse expression 'sin(a, b)': sin takes 1 argument, got 2 at column 1");
   CHECK(errorOf("log(0)") == "cannot evaluate expression 'log(0)': log of this argument is not defined at column 1");
   CHECK(errorOf("2^2^2^2^2").find("too large to compute exactly (about 10^19728)") != std::string::npos);

@@ -295,6 +295,7 @@ namespace {
 
 // A number that GiNaC keeps unevaluated and that is not real: asin(2), acos(3).
 bool evaluatesNonReal(const ex& e) {
+  if (hasFunction(e) && hasHugePeriodicArgument(e)) return false;  // not evaluated: numberProblem refuses it
   try {
     const ex v = e.evalf();
     return GiNaC::is_exactly_a<GiNaC::numeric>(v) && !GiNaC::ex_to<GiNaC::numeric>(v).is_real();
@@ -308,6 +309,7 @@ bool isNegativeRootOf(const ex& basis, const ex& exponent, bool basisHasSymbols)
   using namespace GiNaC;
   if (basisHasSymbols || !is_exactly_a<numeric>(exponent) || ex_to<numeric>(exponent).is_integer()) return false;
   try {
+    if (!is_exactly_a<numeric>(basis) && hasFunction(basis) && hasHugePeriodicArgument(basis)) return false;
     const ex v = is_exactly_a<numeric>(basis) ? basis : basis.evalf();
     return is_exactly_a<numeric>(v) && ex_to<numeric>(v).is_real() && ex_to<numeric>(v).is_negative();
   } catch (const std::exception&) {

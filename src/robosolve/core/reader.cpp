@@ -147,8 +147,6 @@ struct Token {
 
 // One expression read by recursive descent; the recursion is one level per parenthesis (bounded), and power
 // chains and sign runs are loops, so no input can overflow the stack.
-bool hasLargeSymbolicPower(const ex& e);  // below
-
 class Reader {
  public:
   Reader(const std::string& text, const std::string& where) : text_(text), where_(where) {}
@@ -386,6 +384,7 @@ class Reader {
     std::vector<ex> args{sum()};
     while (tok_.kind == Token::Comma) {
       next();
+      if (tok_.kind == Token::RParen) break;  // f(x,): a trailing comma, as Python reads it
       args.push_back(sum());
     }
     close(static_cast<int>(args.size()) < f->arity ? "','" : "')'");
@@ -447,19 +446,6 @@ ex substitute(const ex& e, const exmap& values) {
 
 namespace {
 
-// A power of a symbolic base with an exponent beyond the limit (numerator or denominator over 64).
-bool hasLargeSymbolicPower(const ex& e) {
-  if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1))) {
-    const numeric& x = GiNaC::ex_to<numeric>(e.op(1));
-    if ((GiNaC::abs(x.numer()) > kMaxSymbolicExponent || x.denom() > kMaxSymbolicExponent) &&
-        !freeSymbols(e.op(0)).empty())
-      return true;
-  }
-  for (std::size_t i = 0; i < e.nops(); ++i)
-    if (hasLargeSymbolicPower(e.op(i))) return true;
-  return false;
-}
-
 // Decimal digits of the exact number GiNaC makes of e: a rational's larger part (a complex rational's), a rational's root raised to a
 // power (sqrt(2)^100 = 2^50), a product of such, a sum's numeric content (GiNaC raises it on its own:
 // (sin(1) + 1/5)^n = (1/5)^n (5 sin(1) + 1)^n, bounded by the digits of all the coefficients); 0 for what GiNaC
@@ -485,6 +471,18 @@ double exactDigits(const ex& e) {
 }
 
 }  // namespace
+
+bool hasLargeSymbolicPower(const ex& e) {
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1))) {
+    const numeric& x = GiNaC::ex_to<numeric>(e.op(1));
+    if ((GiNaC::abs(x.numer()) > kMaxSymbolicExponent || x.denom() > kMaxSymbolicExponent) &&
+        !freeSymbols(e.op(0)).empty())
+      return true;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasLargeSymbolicPower(e.op(i))) return true;
+  return false;
+}
 
 std::string powerSizeProblem(const ex& base, const ex& exponent) {
   if (!GiNaC::is_exactly_a<numeric>(exponent)) return "";

@@ -29,6 +29,10 @@ GiNaC::ex parseExpression(const std::string& text, const std::string& where);
 /// digits), or "": the reader and the substitution of values both ask before GiNaC computes it.
 std::string powerSizeProblem(const GiNaC::ex& base, const GiNaC::ex& exponent);
 
+/// Whether e holds a power of a symbolic base whose exponent is beyond the grammar's limit (numerator or denominator
+/// over 64), as GiNaC may build one by combining powers ((x^-29)^29 = x^-841).
+bool hasLargeSymbolicPower(const GiNaC::ex& e);
+
 /// e with the symbols of `values` replaced (GiNaC's subs), refusing what GiNaC would compute differently from
 /// SymPy or not finish: 0^0 and atan2(0, 0) (std::domain_error), a power too large to compute (std::range_error).
 GiNaC::ex substitute(const GiNaC::ex& e, const GiNaC::exmap& values);
