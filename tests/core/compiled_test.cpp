@@ -101,6 +101,13 @@ TEST_CASE("a compiled expression equals GiNaC's evaluation at 40 digits on 20,00
       const GiNaC::exmap at = {{random.vars()[0], x[0]}, {random.vars()[1], x[1]}, {random.vars()[2], x[2]}};
       const auto want = ginacValue(e, at);
       if (!want || std::fabs(*want) > 1e8) continue;  // a pole: double's answer there is rounding
+      // ill-conditioned there (sin of atan(z/4)^-2 near z = 0): a relative change of 1e-13 in the point moves
+      // the value by more than double's rounding can be told from
+      const GiNaC::exmap nudged = {{random.vars()[0], x[0] * (1 + 1e-13)},
+                                   {random.vars()[1], x[1] * (1 + 1e-13)},
+                                   {random.vars()[2], x[2] * (1 + 1e-13)}};
+      const auto near = ginacValue(e, nudged);
+      if (!near || std::fabs(*near - *want) > 1e-11 * (1 + std::fabs(*want))) continue;
       const double got = f(x);
       INFO(core::toString(e) << " at (" << x[0] << ", " << x[1] << ", " << x[2] << ")");
       CHECK(std::fabs(got - *want) <= 1e-9 * (1 + std::fabs(*want)));
