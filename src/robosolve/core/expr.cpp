@@ -115,6 +115,9 @@ std::string evaluationFailure(const std::exception& err) {
 
 namespace {
 bool hasFunction(const ex& e);
+constexpr const char* kPrecisionDependent =
+    "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or a "
+    "cancellation of too many digits)";
 }  // namespace
 
 std::string numberProblem(const ex& e) {
@@ -123,9 +126,7 @@ std::string numberProblem(const ex& e) {
                                  "than 1, ...)"
                                : "";
   // before evalf: CLN reduces sin(17.6^(13^8.8)) with pi to 10^10 digits (gigabytes)
-  if (hasFunction(e) && hasHugePeriodicArgument(e))
-    return "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or "
-           "a cancellation of too many digits)";
+  if (hasHugePeriodicArgument(e)) return kPrecisionDependent;
   ex v;
   try {
     v = e.evalf();
@@ -133,9 +134,7 @@ std::string numberProblem(const ex& e) {
     return "it cannot be evaluated: " + evaluationFailure(err);
   }
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return "";
-  if (precisionDependent(e, v))
-    return "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or "
-           "a cancellation of too many digits)";
+  if (precisionDependent(e, v)) return kPrecisionDependent;
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) {
     const double re = GiNaC::real(n).to_double(), im = GiNaC::imag(n).to_double();
@@ -275,7 +274,7 @@ bool precisionDependent(const ex& e, const ex& value) {
 }
 
 bool toDouble(const ex& e, double& out) {
-  if (hasFunction(e) && hasHugePeriodicArgument(e)) return false;  // before evalf: see numberProblem
+  if (hasHugePeriodicArgument(e)) return false;  // before evalf: see numberProblem
   ex v = e.evalf();
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
   if (precisionDependent(e, v)) return false;
@@ -295,7 +294,7 @@ namespace {
 
 // A number that GiNaC keeps unevaluated and that is not real: asin(2), acos(3).
 bool evaluatesNonReal(const ex& e) {
-  if (hasFunction(e) && hasHugePeriodicArgument(e)) return false;  // not evaluated: numberProblem refuses it
+  if (hasHugePeriodicArgument(e)) return false;  // not evaluated: numberProblem refuses it
   try {
     const ex v = e.evalf();
     return GiNaC::is_exactly_a<GiNaC::numeric>(v) && !GiNaC::ex_to<GiNaC::numeric>(v).is_real();
@@ -309,7 +308,7 @@ bool isNegativeRootOf(const ex& basis, const ex& exponent, bool basisHasSymbols)
   using namespace GiNaC;
   if (basisHasSymbols || !is_exactly_a<numeric>(exponent) || ex_to<numeric>(exponent).is_integer()) return false;
   try {
-    if (!is_exactly_a<numeric>(basis) && hasFunction(basis) && hasHugePeriodicArgument(basis)) return false;
+    if (!is_exactly_a<numeric>(basis) && hasHugePeriodicArgument(basis)) return false;
     const ex v = is_exactly_a<numeric>(basis) ? basis : basis.evalf();
     return is_exactly_a<numeric>(v) && ex_to<numeric>(v).is_real() && ex_to<numeric>(v).is_negative();
   } catch (const std::exception&) {
