@@ -90,6 +90,56 @@ TEST_CASE("sin of a number of billions of digits is refused before it is evaluat
   }
 }
 
+TEST_CASE("exp, sinh, cosh and powers beyond CLN's exponent range are refused, not wrapped into wrong numbers",
+          "[hardening]") {
+  // CLN's binary exponent wraps near 2^62: exp(1e30) was 2.9e1631971461401004736, cosh(4.6e284) and pi^(2e134)
+  // were 1, atan(cosh(1e285)) was pi/4 (found by the 1,000,000-expression differential run)
+  for (const char* text : {"exp(1e30)", "cosh(4.6e284)", "sinh(-1e100)", "pi^(2e134)", "pi^(-1e30)",
+                           "atan(cosh(1e285))", "1/(1 + exp(10^20)^(1/2))"}) {
+    INFO(text);
+    const core::ex e = core::parseExpression(text, "x");
+    CHECK(core::numberProblem(e).rfind("an intermediate value overflows floating point (", 0) == 0);
+    double x = 0;
+    CHECK_FALSE(core::toDouble(e, x));
+  }
+  // far beyond double precision, still within CLN's range: exact to the last digit
+  double x = 0;
+  CHECK(core::toDouble(core::parseExpression("exp(10^9)*exp(-10^9) + cosh(1e5)/cosh(1e5)", "x"), x));
+  CHECK(x == 2);
+  CHECK(core::toDouble(core::parseExpression("atan(exp(1e14))", "x"), x));
+  CHECK(x == Approx(1.5707963267948966));
+}
+
+TEST_CASE("a value is computed in the reals: a complex intermediate is refused even when the result is real",
+          "[hardening]") {
+  // GiNaC's acosh(-40) is I*pi - acosh(40), mpmath's and SymPy's acosh(40) + I*pi: abs and squares of them differ
+  // by nothing, but sign(acosh(-40)) and a following acosh do; GiNaC evaluates sign((-4)^(1/2)) = sign(2*I) = 1
+  const core::Values values = core::resolveValues(
+      {{"b", core::exactNumber(-40LL)}, {"a", core::exactDecimal("0.5")}, {"c", core::exactNumber(-4LL)}}, "values");
+  const std::vector<std::pair<const char*, const char*>> refused = {
+      {"abs(acosh(b))", "acosh(-40) is not a real number"},  {"sign(acosh(b))", "acosh(-40) is not a real number"},
+      {"abs(log(b))", "log(-40) is not a real number"},      {"sign(c^a)", "(-4)^(1/2) is not a real number"},
+      {"abs(c^a)^2 + 1", "(-4)^(1/2) is not a real number"}, {"abs(asin(b/a))", "asin(-80) is not a real number"},
+      {"atanh(b)^2", "atanh(-40) is not a real number"},     {"acos(-b) + 1", "acos(40) is not a real number"},
+      {"sign(log(b*a))", "log(-20) is not a real number"}};
+  for (const auto& [text, message] : refused) {
+    INFO(text);
+    const core::ex e = core::parseExpression(text, "x");
+    CHECK_THROWS_WITH(values.subs(e), message);
+  }
+  // real all the way: accepted, with the value Python's math module gives
+  const std::vector<std::pair<const char*, double>> real = {{"acosh(-b)", 4.381870348040067},
+                                                            {"log(-b) + sqrt(-b*a)", 8.161015409113515},
+                                                            {"abs(b)^a", 6.324555320336759},
+                                                            {"asin(1/b) + atanh(1/b)", -0.050007815186691826}};
+  for (const auto& [text, value] : real) {
+    INFO(text);
+    double x = 0;
+    CHECK(core::toDouble(values.subs(core::parseExpression(text, "x")), x));
+    CHECK(x == Approx(value).epsilon(1e-14));
+  }
+}
+
 TEST_CASE("columnOf counts UTF-8 characters; caretExcerpt windows long expressions", "[hardening]") {
   CHECK(core::columnOf("μμa", 4) == 3);
   CHECK(core::columnOf("abc", 10) == 4);

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The expression reader against Python and SymPy: random expressions written in Python's grammar are read by
 robosolve (the test tool read_expressions), by SymPy's parse_expr and by Python's own parser (ast), evaluated at
-the same random values (robosolve: GiNaC; Python's tree: mpmath at 30 digits, node by node, principal branches),
-and must agree.
+the same random values (robosolve: GiNaC; Python's tree: mpmath at 30 digits, node by node, in the reals as
+Python's math module: a negative number to a power that is no integer, asin(2), acosh(-40) are refused), and must
+agree.
 
   reader_sympy_test.py READ_EXPRESSIONS [--count N] [--seed S] [--jobs J] [--gate full|tokens]
 
@@ -10,12 +11,14 @@ Every expression: unary signs after every operator and at every depth, ^ and ** 
 grammar's functions, decimals with exponents, with and without spaces; a fifth of them mutated (a character
 inserted, deleted or doubled) so that many are not expressions at all. Decimals are exact on both sides. Verdicts:
   - both give a finite real number: equal to relative 1e-10 (absolute floor 1e-9 for cancellation);
-  - SymPy refuses the text, or Python's value is not a finite real number (1/0, 0**-1, log(0), complex):
+  - Python's value depends on its precision (30 and 50 digits differ: 8/sin(pi), an exact zero the reference
+    rounds): no verdict (skipped);
+  - SymPy refuses the text, or Python's value is not a finite real number (1/0, 0**-1, log(0), not real):
     robosolve gives an error, unless robosolve's value is the one SymPy gets when it simplifies as it reads
     (1**(1/0) = 1: GiNaC simplifies the same way);
   - robosolve's reader refuses what both read: only the forms the grammar treats otherwise on purpose (KNOWN);
-  - robosolve's numeric evaluation refuses a value Python finds real (a rounding residue of a complex
-    intermediate, a float range exceeded): an error, never a wrong number, tolerated in at most 2 in 100;
+  - robosolve's numeric evaluation refuses a value Python finds real (a float range exceeded, a value whose digits
+    depend on the precision): an error, never a wrong number, tolerated in at most 2 in 100;
   - robosolve's evaluation takes longer than 5 s: tolerated in at most 1 in 1,000.
 The last line is "N passed, M failed"; exit 0 when M = 0, 1 otherwise, 77 when SymPy is missing.
 """
@@ -196,28 +199,41 @@ def finite(f):
     return g
 
 
-# The grammar's functions for Python's own evaluation (principal branches, as SymPy's and GiNaC's).
+def in_the_reals(name, f):
+    """f of real numbers, refusing a value that is not real (asin(2), acosh(-40), log(-1)): robosolve computes in
+    the reals, as Python's math module does, also inside an expression (README, "The expression grammar")."""
+    def g(*args):
+        v = f(*args)
+        if mpmath.im(mpmath.mpmathify(v)) != 0:
+            raise ValueError(f"{name} of this argument is not real")
+        return v
+    g.__name__ = name
+    return g
+
+
+# The grammar's functions for Python's own evaluation, in the reals as Python's math module.
 PY_FUNCTIONS = {
     "sin": mpmath.sin, "cos": mpmath.cos, "tan": mpmath.tan, "asin": mpmath.asin, "acos": mpmath.acos,
     "atan": mpmath.atan, "atan2": real_only(mpmath.atan2), "sinh": mpmath.sinh, "cosh": mpmath.cosh,
     "tanh": mpmath.tanh, "asinh": mpmath.asinh, "acosh": mpmath.acosh, "atanh": mpmath.atanh, "exp": mpmath.exp,
     "log": log, "sqrt": mpmath.sqrt, "abs": abs, "sign": real_only(mpmath.sign),
 }
-PY_FUNCTIONS = {name: finite(f) for name, f in PY_FUNCTIONS.items()}
+PY_FUNCTIONS = {name: finite(in_the_reals(name, f)) for name, f in PY_FUNCTIONS.items()}
 
 
 def py_power(b, x):
-    """b**x as Python defines it for numbers: 0**0 = 1, 0**negative raises, principal branch otherwise."""
+    """b**x of real numbers as Python's math.pow: 0**0 = 1, 0**negative and a negative base to a power that is not
+    an integer raise."""
     if b == 0:
         if x == 0:
             return mpmath.mpf(1)
-        if mpmath.re(x) < 0 or (mpmath.re(x) == 0 and mpmath.im(x) != 0):
+        if x < 0:
             raise ZeroDivisionError("0 to a negative power")
         return mpmath.mpf(0)
     # isint, not int(): int() of an exponent of 10^(10^8) builds a Python integer of 10^8 digits
-    if mpmath.im(b) == 0 and mpmath.im(x) == 0 and (mpmath.re(b) > 0 or mpmath.isint(mpmath.re(x))):
-        return mpmath.power(mpmath.re(b), mpmath.re(x))
-    return mpmath.power(mpmath.mpc(b), x)
+    if b > 0 or mpmath.isint(x):
+        return mpmath.power(b, x)
+    raise ValueError("a negative number to a power that is not an integer is not real")  # math.pow's refusal
 
 
 def py_value(node, text, at):
@@ -226,7 +242,8 @@ def py_value(node, text, at):
     if isinstance(node, ast.Expression):
         return py_value(node.body, text, at)
     if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
-        return mpmath.mpf(ast.get_source_segment(text, node))
+        literal = ast.get_source_segment(text, node)
+        return mpmath.mpf("0" + literal if literal.startswith(".") else literal)  # mpmath cannot read ".0"
     if isinstance(node, ast.Name):
         if node.id == "pi":
             return +mpmath.pi
@@ -257,6 +274,13 @@ def py_value(node, text, at):
     raise ValueError(f"{type(node).__name__} is no expression of the grammar")
 
 
+def tree_value(tree, python, values, digits):
+    """The value of Python's tree at `digits` digits, real (py_value refuses what leaves the reals)."""
+    with mpmath.workdps(digits):
+        v = mpmath.mpmathify(py_value(tree, python, {n: mpmath.mpf(q.p) / q.q for n, q in values.items()}))
+        return +mpmath.re(v)
+
+
 SYMPY_GLOBALS = {}
 exec("from sympy import *", SYMPY_GLOBALS)  # what parse_expr's code sees
 
@@ -283,16 +307,20 @@ def sympy_value(text, values, gate="full"):
         if gate != "tokens" and (not isinstance(e, sympy.Expr) or e.atoms(sympy.core.function.AppliedUndef)):
             return ("refused", f"not an expression of the grammar: {type(e).__name__}")
         try:
-            with mpmath.workdps(30):
-                python = text.replace("^", "**")
-                tree = ast.parse(python, mode="eval")
-                v = mpmath.mpmathify(py_value(tree, python, {n: mpmath.mpf(q.p) / q.q for n, q in values.items()}))
-                re, im = mpmath.re(v), mpmath.im(v)
-                if not (mpmath.isfinite(re) and mpmath.isfinite(im)):
-                    return ("refused", "not a finite number")
-                if im != 0 and abs(im) > mpmath.mpf(10) ** -20 * abs(v):
-                    return ("refused", f"not real: {mpmath.nstr(re, 6)}{mpmath.nstr(im, 6)}*I")
-                return ("ok", float(re), float(abs(re)) if abs(re) < mpmath.mpf(10) ** 300 else 1e301)
+            python = text.replace("^", "**")
+            tree = ast.parse(python, mode="eval")
+            v = tree_value(tree, python, values, 30)
+            if not mpmath.isfinite(v):
+                return ("refused", "not a finite number")
+            # the reference's own rounding: 8/sin(pi) is 1e31 at 30 digits, 1e51 at 50; robosolve's exact zero
+            # is right there, so the value is no verdict
+            try:
+                precise = tree_value(tree, python, values, 50)
+            except (ZeroDivisionError, ValueError, OverflowError, TypeError):
+                precise = None
+            if precise is None or not (abs(precise - v) <= mpmath.mpf(10) ** -15 * abs(v) or abs(precise - v) <= mpmath.mpf(10) ** -25):
+                return ("skip", "Python's value depends on its precision (an exact zero that 30 digits round)")
+            return ("ok", float(v), float(abs(v)) if abs(v) < mpmath.mpf(10) ** 300 else 1e301)
         except Timeout:
             raise
         except (ZeroDivisionError, ValueError, OverflowError, TypeError) as err:  # 1/0, 0**-1, log(0), atan2(z)

@@ -36,7 +36,7 @@ TEST_CASE("a value that is a complex number is refused naming it: asin(2), also 
   CHECK(errorOf(inertia(R"j("m1": "asin(2)")j", R"({"l": 1, "m": "m1"})")) ==
         "values.m1: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
   CHECK(errorOf(inertia(R"j("a": 2, "m1": "asin(a)")j", R"({"l": 1, "m": "m1"})")) ==
-        "values.m1: 'asin(2)' with the other values: it is the complex number 1.5708-1.31696*I, not a real number");
+        "values.m1: cannot be evaluated with the other values: asin(2) is not a real number");
   CHECK(errorOf(inertia("", R"j({"l": 1, "m": "asin(2)"})j")) ==
         "robot.joints[0].m: 'asin(2)': it is the complex number 1.5708-1.31696*I, not a real number");
 }
@@ -51,7 +51,7 @@ TEST_CASE("a number too large for floating point is refused naming its field, no
 
 TEST_CASE("a robot parameter that is complex with the values is refused naming the parameter", "[hardening]") {
   CHECK(errorOf(inertia(R"("a": -1)", R"j({"l": "sqrt(a)", "m": 1})j")) ==
-        "robot.joints[0].l: with the values it is the complex number 0+1*I, not a real number");
+        "robot.joints[0].l: cannot evaluate expression 'sqrt(a)' with the values: (-1)^(1/2) is not a real number");
 }
 
 TEST_CASE("the root of a negative number times a symbol is refused, as typed or through the values", "[hardening]") {
@@ -59,9 +59,17 @@ TEST_CASE("the root of a negative number times a symbol is refused, as typed or 
   CHECK(errorOf(inertia("", R"j({"l": 1, "m": 1, "dc": "sqrt(-3)*l1"})j")) ==
         "robot.joints[0].dc: 'sqrt(-3)*l1' is not a real expression (it holds a complex number, the root of a negative "
         "number, an arcsine of more than 1, ...)");
-  const std::string notReal = "it holds a number that is not real (the root of a negative number, an arcsine of more than 1, ...)";
-  CHECK(errorOf(inertia(R"("a": -3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "robot.joints[0].dc: with the values " + notReal);
-  CHECK(errorOf(inertia(R"("a": "-pi")", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "robot.joints[0].dc: with the values " + notReal);
+  CHECK(errorOf(inertia(R"("a": -3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) ==
+        "robot.joints[0].dc: cannot evaluate expression 'sqrt(a)*l1' with the values: (-3)^(1/2) is not a real number");
+  CHECK(errorOf(inertia(R"("a": "-pi")", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) ==
+        "robot.joints[0].dc: cannot evaluate expression 'sqrt(a)*l1' with the values: (-3.14159)^(1/2) is not a real "
+        "number");
+  // a complex intermediate that the result squares away: refused too (robosolve computes in the reals)
+  CHECK(errorOf(inertia(R"("a": -40)", R"j({"l": 1, "m": "abs(acosh(a))"})j")) ==
+        "robot.joints[0].m: cannot evaluate expression 'abs(acosh(a))' with the values: acosh(-40) is not a real "
+        "number");
+  CHECK(errorOf(inertia(R"j("a": -40, "b": "sign(log(a))")j", R"j({"l": 1, "m": "b + 2"})j")) ==
+        "values.b: cannot be evaluated with the other values: log(-40) is not a real number");
   CHECK(errorOf(inertia("", R"j({"l": 1, "m": 1, "dc": "asin(2)*l1"})j")).find("not a real expression") != std::string::npos);
   CHECK(errorOf(inertia(R"("a": 3)", R"j({"l": 1, "m": 1, "dc": "sqrt(a)*l1"})j")) == "(no error)");
 }

@@ -6,6 +6,8 @@
 //   text).
 // With --sympy: no values line; each answer is "sym <symbols, comma-separated>|<the JSON output's string>" or
 // "error <message>".
+// With --complex: as without, but each value is GiNaC's own numeric value, complex allowed: "c <re> <im>" (for
+// locating the node where robosolve's and Python's values part, tests/core/reader_disagreement.py).
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -39,6 +41,7 @@ int printSympy() {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--sympy") return printSympy();
+  const bool complexValues = argc > 1 && std::string(argv[1]) == "--complex";
   std::string line;
   if (!std::getline(std::cin, line)) return 2;
   std::vector<std::pair<std::string, core::ex>> raw;
@@ -55,6 +58,14 @@ int main(int argc, char** argv) {
       core::ex v;
       try {
         v = values.subs(e);
+        if (complexValues) {
+          if (std::string why = core::hugeArgumentProblem(v); !why.empty()) throw std::runtime_error(why);
+          const core::ex n = GiNaC::evalf(v);
+          if (!GiNaC::is_a<GiNaC::numeric>(n)) throw std::runtime_error("not a number");
+          const auto& z = GiNaC::ex_to<GiNaC::numeric>(n);
+          std::cout << "c " << GiNaC::real(z) << ' ' << GiNaC::imag(z) << '\n';
+          continue;
+        }
         std::string why = core::numberProblem(v);
         double x = 0;
         if (why.empty() && !core::toDouble(v, x)) why = "no real finite number";

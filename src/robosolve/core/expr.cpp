@@ -118,15 +118,18 @@ bool hasFunction(const ex& e);
 constexpr const char* kPrecisionDependent =
     "its value depends on the floating-point precision (an argument too large for sin, cos, tan or tanh, or a "
     "cancellation of too many digits)";
+// Computed in the reals, as Python's math module does, also inside: a complex intermediate that abs or a power
+// brings back to the reals is no physical quantity, and acosh(-40) has one value in GiNaC, another in mpmath.
+constexpr const char* kNotReal =
+    "it holds a number that is not real (the root of a negative number, an arcsine of more than 1, acosh of less "
+    "than 1, the log of a negative number)";
 }  // namespace
 
 std::string numberProblem(const ex& e) {
   if (!freeSymbols(e).empty())  // sqrt(a)*l with a = -3: (-3)^(1/2)*l, no complex number yet
-    return hasNonRealNumber(e) ? "it holds a number that is not real (the root of a negative number, an arcsine of more "
-                                 "than 1, ...)"
-                               : "";
+    return hasNonRealNumber(e) ? kNotReal : "";
   // before evalf: CLN reduces sin(17.6^(13^8.8)) with pi to 10^10 digits (gigabytes)
-  if (hasHugePeriodicArgument(e)) return kPrecisionDependent;
+  if (std::string why = hugeArgumentProblem(e); !why.empty()) return why;
   ex v;
   try {
     v = e.evalf();
@@ -185,7 +188,7 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
       try {
         value = substitute(value, inner);
       } catch (const std::exception& e) {
-        throw InputError(where + "." + f.name, std::string("cannot be evaluated: ") + e.what());
+        throw InputError(where + "." + f.name, "cannot be evaluated with the other values: " + evaluationFailure(e));
       }
     }
     done[f.name] = value;
@@ -229,32 +232,61 @@ bool hasFunction(const ex& e) {
 
 }  // namespace
 
-// True when e holds sin, cos or tan of a number beyond 1e15 (no digit of its value is known in floating point:
-// CLN reduces the float argument, not the number it stands for), or tanh beyond 1e4 (CLN gets it wrong).
-bool hasHugePeriodicArgument(const ex& e) {
+namespace {
+
+// |log|x|| beyond which CLN's floats are wrong: their binary exponent wraps near 2^62, so that exp(1e30) evaluates
+// to 2.9e1631971461401004736 and pi^(1e100) to 1. Far beyond anything a double holds (1e308 = e^709).
+constexpr double kMaxLogMagnitude = 1e15;
+
+// |x| of a real or complex number as a double (inf beyond double precision), or -1 when e is no number.
+double magnitudeOf(const ex& e) {
+  try {
+    const ex v = GiNaC::abs(e).evalf();
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+      return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+  } catch (const std::exception&) {
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::string hugeArgumentProblem(const ex& e) {
   // inner functions first: evaluating an outer argument evaluates them (sin(sin(10^(10^9))))
   for (std::size_t i = 0; i < e.nops(); ++i)
-    if (hasHugePeriodicArgument(e.op(i))) return true;
-  if (GiNaC::is_a<GiNaC::function>(e)) {
+    if (std::string why = hugeArgumentProblem(e.op(i)); !why.empty()) return why;
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    // tanh: CLN's value of tanh(1e800) is 0
-    const double limit = name == "sin" || name == "cos" || name == "tan" ? 1e15 : name == "tanh" ? 1e4 : 0;
-    if (limit > 0 && e.nops() == 1) {
-      try {
-        const ex v = GiNaC::abs(e.op(0)).evalf();
-        if (GiNaC::is_exactly_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_real() &&
-            !(GiNaC::ex_to<GiNaC::numeric>(v).to_double() <= limit))
-          return true;
-      } catch (const std::exception&) {
-      }
+    // sin, cos, tan: no digit is known beyond 1e15 (CLN reduces the float argument, not the number it stands
+    // for); tanh: CLN's value of tanh(1e800) is 0
+    const bool periodic = name == "sin" || name == "cos" || name == "tan" || name == "tanh";
+    const bool growing = name == "exp" || name == "sinh" || name == "cosh";
+    const double limit = name == "tanh" ? 1e4 : periodic ? 1e15 : kMaxLogMagnitude;
+    if (periodic || growing) {
+      const double size = magnitudeOf(e.op(0));
+      if (size >= 0 && !(size <= limit))
+        return periodic ? kPrecisionDependent
+                        : fmt::format("an intermediate value overflows floating point ({} of about {:.2g})", name, size);
     }
+  } else if (GiNaC::is_exactly_a<GiNaC::power>(e)) {
+    // b^x = exp(x log b); an integer power up to 64 of a checked base stays within CLN's range
+    const ex& x = e.op(1);
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_integer() &&
+        GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(x)) <= 64)
+      return "";
+    const double exponent = magnitudeOf(x), base = magnitudeOf(e.op(0));
+    if (exponent < 0 || base <= 0) return "";
+    const double logSize = exponent * std::fabs(std::isfinite(base) ? std::log(base) : magnitudeOf(GiNaC::log(GiNaC::abs(e.op(0)))));
+    if (!(logSize <= kMaxLogMagnitude))
+      return fmt::format("an intermediate value overflows floating point (a power of about 10^({:.2g}))",
+                         logSize / std::log(10.0));
   }
-  return false;
+  return "";
 }
 
 bool precisionDependent(const ex& e, const ex& value) {
   if (!GiNaC::is_exactly_a<GiNaC::numeric>(value) || !hasFunction(e)) return false;
-  if (hasHugePeriodicArgument(e)) return true;
+  if (!hugeArgumentProblem(e).empty()) return true;
   // sin(1e20) has no correct digit at 17 digits of precision: the value at 40 digits tells
   const long digits = GiNaC::Digits;
   ex precise;
@@ -274,7 +306,7 @@ bool precisionDependent(const ex& e, const ex& value) {
 }
 
 bool toDouble(const ex& e, double& out) {
-  if (hasHugePeriodicArgument(e)) return false;  // before evalf: see numberProblem
+  if (!hugeArgumentProblem(e).empty()) return false;  // before evalf: see numberProblem
   ex v = e.evalf();
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
   if (precisionDependent(e, v)) return false;
@@ -292,9 +324,15 @@ std::string toString(const ex& e) {
 
 namespace {
 
+// The grammar's functions that can be non-real at a real argument (the others are real there: sin, exp, atan2, ...).
+bool leavesTheReals(const GiNaC::function& f) {
+  static const std::set<std::string> names = {"asin", "acos", "acosh", "atanh", "log"};
+  return names.count(f.get_name()) > 0;
+}
+
 // A number that GiNaC keeps unevaluated and that is not real: asin(2), acos(3).
 bool evaluatesNonReal(const ex& e) {
-  if (hasHugePeriodicArgument(e)) return false;  // not evaluated: numberProblem refuses it
+  if (!hugeArgumentProblem(e).empty()) return false;  // not evaluated: numberProblem refuses it
   try {
     const ex v = e.evalf();
     return GiNaC::is_exactly_a<GiNaC::numeric>(v) && !GiNaC::ex_to<GiNaC::numeric>(v).is_real();
@@ -303,12 +341,21 @@ bool evaluatesNonReal(const ex& e) {
   }
 }
 
-// basis^exponent with a negative number basis and a non-integer exponent: (-3)^(1/2), (-pi)^(1/2).
+// basis^exponent with a negative number basis and a non-integer exponent: (-3)^(1/2), (-pi)^(1/2), (-2)^sqrt(3).
 bool isNegativeRootOf(const ex& basis, const ex& exponent, bool basisHasSymbols) {
   using namespace GiNaC;
-  if (basisHasSymbols || !is_exactly_a<numeric>(exponent) || ex_to<numeric>(exponent).is_integer()) return false;
+  if (basisHasSymbols) return false;
   try {
-    if (!is_exactly_a<numeric>(basis) && hasHugePeriodicArgument(basis)) return false;
+    if (is_exactly_a<numeric>(exponent)) {
+      if (ex_to<numeric>(exponent).is_integer()) return false;
+    } else {  // a constant exponent (pi, (3/2)^(1/2)): no integer unless its value is one
+      if (!freeSymbols(exponent).empty() || !hugeArgumentProblem(exponent).empty()) return false;
+      const ex x = exponent.evalf();
+      if (!is_exactly_a<numeric>(x) || !ex_to<numeric>(x).is_real()) return false;
+      const double d = ex_to<numeric>(x).to_double();
+      if (d == std::floor(d)) return false;
+    }
+    if (!is_exactly_a<numeric>(basis) && !hugeArgumentProblem(basis).empty()) return false;
     const ex v = is_exactly_a<numeric>(basis) ? basis : basis.evalf();
     return is_exactly_a<numeric>(v) && ex_to<numeric>(v).is_real() && ex_to<numeric>(v).is_negative();
   } catch (const std::exception&) {
@@ -343,7 +390,7 @@ bool scanNonReal(const ex& e, bool& symbols) {
     bool basisSymbols = false;
     scanNonReal(e.op(0), basisSymbols);  // already known real
     if (isNegativeRootOf(e.op(0), e.op(1), basisSymbols)) return true;
-  } else if (!inner && is_a<function>(e) && evaluatesNonReal(e)) {
+  } else if (!inner && is_a<function>(e) && leavesTheReals(ex_to<function>(e)) && evaluatesNonReal(e)) {
     return true;
   }
   symbols = symbols || inner;
@@ -351,6 +398,14 @@ bool scanNonReal(const ex& e, bool& symbols) {
 }
 
 }  // namespace
+
+bool isRootOfNegative(const ex& base, const ex& exponent) {
+  return isNegativeRootOf(base, exponent, !freeSymbols(base).empty());
+}
+
+bool canLeaveTheReals(const ex& e) {
+  return GiNaC::is_a<GiNaC::function>(e) && leavesTheReals(GiNaC::ex_to<GiNaC::function>(e));
+}
 
 bool hasNonRealNumber(const ex& e) {
   bool symbols = false;

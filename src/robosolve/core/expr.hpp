@@ -51,10 +51,18 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
 
 /// True when `value`, e evaluated at GiNaC's default precision, differs from e evaluated at 40 digits by more than
 /// 1e-12 relative: its digits are not known (sin(1e20), tan of a huge number, a cancellation too large).
-/// True when e holds sin, cos or tan of a number beyond 1e15, or tanh beyond 1e4 (no digit of the value is
-/// right in floating point); decided before evaluating e (inner functions first), since CLN would reduce such an
-/// argument with pi to as many digits as it has.
-bool hasHugePeriodicArgument(const ex& e);
+/// Where a number that is not real is born from real ones: base^exponent with a negative number base and an exponent
+/// that is no integer ((-40)^(1/2), (-pi)^(1/3)); a call of asin, acos, acosh, atanh or log (outside their real
+/// domain; GiNaC makes acosh(-40) = I*pi - acosh(40), mpmath 4.38 + pi*I). robosolve computes in the reals, as
+/// Python's math module does: a complex intermediate is refused even where abs or a square brings it back.
+bool isRootOfNegative(const ex& base, const ex& exponent);
+bool canLeaveTheReals(const ex& e);
+
+/// Why e cannot be evaluated in floating point, decided before evaluating it (inner parts first), or "": sin, cos
+/// or tan of a number beyond 1e15 or tanh beyond 1e4 (no digit of the value is right; CLN would reduce such an
+/// argument with pi to as many digits as it has), exp, sinh, cosh or a power whose log is beyond 1e15 (CLN's
+/// exponent wraps: exp(1e30) would be a wrong number).
+std::string hugeArgumentProblem(const ex& e);
 bool precisionDependent(const ex& e, const ex& value);
 
 /// True when e evaluates to a real finite number whose digits do not depend on the precision; then `out` holds it.

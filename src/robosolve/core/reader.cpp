@@ -51,6 +51,18 @@ bool hasNonRealValue(const ex& e) {
   }
 }
 
+// A number for a message: exact when rational (-3, 1/2), else 6 digits (-3.14159), not GiNaC's "-Pi".
+std::string shortNumber(const ex& e) {
+  if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) return toString(e);
+  try {
+    const ex v = e.evalf();
+    if (GiNaC::is_exactly_a<numeric>(v) && GiNaC::ex_to<numeric>(v).is_real())
+      return fmt::format("{:.6g}", GiNaC::ex_to<numeric>(v).to_double());
+  } catch (const std::exception&) {
+  }
+  return toString(e);
+}
+
 struct Function {
   const char* name;
   int arity;
@@ -400,6 +412,21 @@ class Reader {
                                      "has one once its powers are combined)",
                                      kMaxSymbolicExponent, text_, name, columnOf(text_, at)),
                          caretExcerpt(text_, at));
+    if (std::any_of(args.begin(), args.end(), [](const ex& a) { return !freeSymbols(a).empty(); })) {
+      try {
+        return f->apply(args);
+      } catch (const Error&) {
+        throw;
+      } catch (const std::exception&) {
+        // GiNaC's abs(3^(-0^c)) throws while it simplifies: held as written, evaluated once values are known
+        try {
+          return GiNaC::function(GiNaC::function::find_function(name, static_cast<unsigned>(args.size())),
+                                 GiNaC::exvector(args.begin(), args.end()))
+              .hold();
+        } catch (const std::exception&) {  // no GiNaC function of that name (sqrt is a power)
+        }
+      }
+    }
     return evaluated(at, [&] { return f->apply(args); }, name + " of this argument");
   }
 
@@ -430,6 +457,8 @@ ex substitute(const ex& e, const exmap& values) {
         if (base.is_zero() && exponent.is_zero()) throw std::domain_error("0^0 is not defined (SymPy reads it as 1)");
         if (zeroToNegativePower(base, exponent)) throw std::domain_error("division by zero (0 to a negative power)");
         if (std::string why = powerSizeProblem(base, exponent); !why.empty()) throw std::range_error(why);
+        if (isRootOfNegative(base, exponent))  // before GiNaC makes (-4)^(1/2) = 2*I
+          throw std::domain_error(fmt::format("({})^({}) is not a real number", shortNumber(base), shortNumber(exponent)));
         return GiNaC::pow(base, exponent);
       }
       if (is_ex_the_function(e, GiNaC::atan2)) {
@@ -437,6 +466,15 @@ ex substitute(const ex& e, const exmap& values) {
         if (y.is_zero() && x.is_zero()) throw std::domain_error(kAtan2AtOrigin);
         if (hasNonRealValue(y) || hasNonRealValue(x)) throw std::domain_error(kAtan2OfComplex);
         return GiNaC::atan2(y, x);
+      }
+      if (canLeaveTheReals(e) && e.nops() == 1) {
+        // GiNaC evaluates as it builds: sign(acosh(-40)) = sign(I*pi - acosh(40)) would be a number already
+        const ex arg = (*this)(e.op(0));
+        const ex call = GiNaC::function(GiNaC::ex_to<GiNaC::function>(e).get_serial(), arg);
+        if (hasNonRealValue(call))
+          throw std::domain_error(
+              fmt::format("{}({}) is not a real number", GiNaC::ex_to<GiNaC::function>(e).get_name(), shortNumber(arg)));
+        return call;
       }
       return e.map(*this);
     }

@@ -405,6 +405,8 @@ std::optional<InputError> failingField(const Node& n, const core::Values& values
           break;
         }
     }
+    if (at == std::string::npos && msg.find("division by zero") == std::string::npos)  // no place to point at
+      return InputError(n.path(), fmt::format("cannot evaluate expression '{}' with the values: {}", text, msg));
     if (at == std::string::npos) at = std::min(text.find('/'), text.size());
     return InputError(n.path(),
                       fmt::format("cannot evaluate expression '{}' with the values{}: {} at column {}", text,
