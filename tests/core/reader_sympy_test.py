@@ -233,6 +233,9 @@ def py_power(b, x):
     # isint, not int(): int() of an exponent of 10^(10^8) builds a Python integer of 10^8 digits
     if b > 0 or mpmath.isint(x):
         return mpmath.power(b, x)
+    # an exact integer that 30 digits round (a^-x^3 = -6561 at a = 1/3, x = -2): robosolve's exact one is right
+    if abs(x) < mpmath.mpf(10) ** 20 and abs(x - mpmath.nint(x)) <= mpmath.mpf(10) ** -24 * max(1, abs(x)):
+        return mpmath.power(b, mpmath.nint(x))
     raise ValueError("a negative number to a power that is not an integer is not real")  # math.pow's refusal
 
 

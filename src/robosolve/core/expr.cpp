@@ -137,7 +137,8 @@ std::string numberProblem(const ex& e) {
     return "it cannot be evaluated: " + evaluationFailure(err);
   }
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return "";
-  if (precisionDependent(e, v)) return kPrecisionDependent;
+  if (precisionDependent(e, v)) v = stableValue(e);
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) return kPrecisionDependent;
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) {
     const double re = GiNaC::real(n).to_double(), im = GiNaC::imag(n).to_double();
@@ -284,32 +285,52 @@ std::string hugeArgumentProblem(const ex& e) {
   return "";
 }
 
+namespace {
+
+// e evaluated at `digits` digits (GiNaC's Digits restored after), or no number.
+ex evalfAt(const ex& e, long digits) {
+  const long saved = GiNaC::Digits;
+  GiNaC::Digits = digits;
+  try {
+    ex v = e.evalf();
+    GiNaC::Digits = saved;
+    return v;
+  } catch (const std::exception&) {
+    GiNaC::Digits = saved;
+    return GiNaC::symbol();  // no number
+  }
+}
+
+bool sameNumber(const ex& a, const ex& b, double rtol) {
+  if (!GiNaC::is_exactly_a<GiNaC::numeric>(a) || !GiNaC::is_exactly_a<GiNaC::numeric>(b)) return false;
+  const auto& x = GiNaC::ex_to<GiNaC::numeric>(a);
+  const auto& y = GiNaC::ex_to<GiNaC::numeric>(b);
+  const double gap = GiNaC::abs(x - y).to_double(), size = GiNaC::abs(y).to_double();
+  return gap <= rtol * size || gap <= 1e-300;
+}
+
+}  // namespace
+
 bool precisionDependent(const ex& e, const ex& value) {
   if (!GiNaC::is_exactly_a<GiNaC::numeric>(value) || !hasFunction(e)) return false;
   if (!hugeArgumentProblem(e).empty()) return true;
   // sin(1e20) has no correct digit at 17 digits of precision: the value at 40 digits tells
-  const long digits = GiNaC::Digits;
-  ex precise;
-  try {
-    GiNaC::Digits = 40;
-    precise = e.evalf();
-    GiNaC::Digits = digits;
-  } catch (const std::exception&) {
-    GiNaC::Digits = digits;
-    return true;
-  }
-  if (!GiNaC::is_exactly_a<GiNaC::numeric>(precise)) return true;
-  const GiNaC::numeric& a = GiNaC::ex_to<GiNaC::numeric>(value);
-  const GiNaC::numeric& b = GiNaC::ex_to<GiNaC::numeric>(precise);
-  const double gap = GiNaC::abs(a - b).to_double(), size = GiNaC::abs(b).to_double();
-  return !(gap <= 1e-12 * size || gap <= 1e-300);
+  return !sameNumber(value, evalfAt(e, 40), 1e-12);
+}
+
+ex stableValue(const ex& e) {
+  const ex v = e.evalf();
+  if (!precisionDependent(e, v)) return v;
+  // a cancellation that 17 digits lose (1 - cos(10^-9)): the value at 40 digits, when 60 digits confirm it
+  const ex precise = evalfAt(e, 40);
+  if (!hugeArgumentProblem(e).empty() || !sameNumber(precise, evalfAt(e, 60), 1e-15)) return GiNaC::symbol();
+  return precise;
 }
 
 bool toDouble(const ex& e, double& out) {
   if (!hugeArgumentProblem(e).empty()) return false;  // before evalf: see numberProblem
-  ex v = e.evalf();
+  const ex v = stableValue(e);
   if (!GiNaC::is_a<GiNaC::numeric>(v)) return false;
-  if (precisionDependent(e, v)) return false;
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) return false;
   out = n.to_double();

@@ -64,6 +64,10 @@ bool canLeaveTheReals(const ex& e);
 /// exponent wraps: exp(1e30) would be a wrong number).
 std::string hugeArgumentProblem(const ex& e);
 bool precisionDependent(const ex& e, const ex& value);
+/// e's value with digits that do not depend on the precision: at GiNaC's default precision, or, where that loses
+/// digits to a cancellation, at 40 digits when 60 confirm them; a symbol (no number) when no precision gives them
+/// (sin(1e20)). The one numeric evaluation that toDouble and numberProblem share.
+ex stableValue(const ex& e);
 
 /// True when e evaluates to a real finite number whose digits do not depend on the precision; then `out` holds it.
 bool toDouble(const ex& e, double& out);

@@ -352,6 +352,15 @@ class Reader {
                          caretExcerpt(text_, exponentAt));
       }
     }
+    if (!freeSymbols(base).empty() || !freeSymbols(exponent).empty()) {
+      try {
+        return GiNaC::pow(base, exponent);
+      } catch (const Error&) {
+        throw;
+      } catch (const std::exception&) {  // GiNaC gives up simplifying (abs(...)^(0^a)): held, as a call is
+        return GiNaC::power(base, exponent).hold();
+      }
+    }
     return evaluated(at, [&] { return GiNaC::pow(base, exponent); }, "the power");
   }
 

@@ -181,9 +181,14 @@ ex Evaluator::substitute(const ex& e) const {
 }
 
 std::optional<double> Evaluator::value(const ex& e) const {
+  const ex v = e.subs(subs_, GiNaC::subs_options::no_pattern);
   double x;
-  if (!core::toDouble(e.subs(subs_, GiNaC::subs_options::no_pattern), x)) return std::nullopt;
-  return x;
+  if (core::toDouble(v, x)) return x;
+  // a number that is no finite double is never left out of the numeric results in silence (1e308^3)
+  if (core::freeSymbols(v).empty())
+    if (const std::string why = core::numberProblem(v); !why.empty())
+      throw UnsolvableError("a numeric result cannot be given: " + why);
+  return std::nullopt;
 }
 
 std::optional<double> Evaluator::scalar(const core::TrigPoly& p) const {

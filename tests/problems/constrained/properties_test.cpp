@@ -157,6 +157,7 @@ TEST_CASE("in the closed loop of random 2R and 3R robots on a guide, lambda = la
     try {
       out = io::toJson(solveConstrained(readConstrainedCase(root), {}).report);
     } catch (const UnsolvableError& e) {  // a random motion may cross a singularity of [A; D]: said, not integrated
+      INFO(e.what());
       CHECK(std::string(e.what()).find("singular") != std::string::npos);
       continue;
     }
