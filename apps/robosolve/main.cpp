@@ -1,8 +1,10 @@
 // robosolve: the command line. It only parses arguments, calls the library and prints.
 // One subcommand per registered problem kind, plus `solve` (any kind, batch).
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <map>
 
@@ -160,7 +162,13 @@ int runCommand(int argc, char** argv) {
     checkCmd->add_option("cases", files, "case files, directories (every *.json under them), - (standard input)")->required();
     checkCmd->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
     checkCmd->add_option("--rtol", checkOpt.rtol, "relative tolerance of numbers and of expressions at random points")
-        ->check(CLI::Range(0.0, 1.0))
+        ->check(CLI::Validator(
+            [](std::string& text) -> std::string {
+              char* end = nullptr;
+              const double x = std::strtod(text.c_str(), &end);
+              return *end == '\0' && x >= 0 && x <= 1 ? "" : "expected a number in [0, 1], got " + text;  // not nan
+            },
+            "NUMBER in [0, 1]"))
         ->capture_default_str();
     checkCmd->add_flag("--steps", common.steps, "solve with the derivation (to compare \"steps\")");
     addBatchFlags(checkCmd);
@@ -214,8 +222,17 @@ int main(int argc, char** argv) {
   const int status = runCommand(argc, argv);
   // The output flushed, the process ends without running the static destructors of GiNaC, CLN and the
   // rest (a tenth of a small case's instructions); instrumented builds need the normal exit.
+  errno = 0;
   std::cout.flush();
+  const bool written = std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good();
+  const int why = errno;
   std::fflush(nullptr);
+  // output lost (a full disk, a closed stdout) is never a success
+  if (!written) {
+    std::fprintf(stderr, "robosolve: cannot write the output to standard output%s%s\n", why ? ": " : "",
+                 why ? std::strerror(why) : "");
+    if (status == 0) return static_cast<int>(ExitCode::BadInput);
+  }
 #if defined(ROBOSOLVE_INSTRUMENTED)
   return status;
 #else

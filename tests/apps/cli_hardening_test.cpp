@@ -1,5 +1,10 @@
-// The command line on hostile input: an unknown subcommand is named, expression errors show a caret.
+// The command line on hostile input: an unknown subcommand is named, expression errors show a caret, lost output
+// and forged lines are refused.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
 
 #include "support/run.hpp"
 
@@ -24,4 +29,62 @@ TEST_CASE("an expression error prints the path line and then the expression with
   CHECK(r.err == path + ": values.l1: cannot parse expression '2*μ': unexpected 'μ' at column 3\n  2*μ\n    ^\n");
   auto j = testing::runRobosolve("inertia --json " + path);
   CHECK_THAT(j.out, Catch::Contains(R"("message": "cannot parse expression '2*μ': unexpected 'μ' at column 3")"));
+}
+
+TEST_CASE("output that cannot be written is an error, never a silent success", "[hardening][cli]") {
+  const std::string path = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/inertia/2r-vertical-numeric.json";
+  for (const char* redirect : {" > /dev/full", " >&-"}) {
+    INFO(redirect);
+    auto text = testing::runRobosolve("inertia " + path + redirect);
+    CHECK(text.status == 1);
+    CHECK_THAT(text.err, Catch::StartsWith("robosolve: cannot write the output to standard output"));
+    auto jsonl = testing::runRobosolve("solve --jsonl " + path + redirect);
+    CHECK(jsonl.status == 1);
+    CHECK_THAT(jsonl.err, Catch::Contains("robosolve: cannot write the output to standard output"));
+  }
+  CHECK(testing::runRobosolve("inertia " + path + " > /dev/null").status == 0);
+}
+
+TEST_CASE("an output file never overwrites an input case, and two outputs never share a file", "[hardening][cli]") {
+  const std::string path = testing::tempCase(
+      "overwrite", testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/inertia/2r-vertical-numeric.json"));
+  const std::string before = testing::slurp(path);
+  auto r = testing::runRobosolve("inertia --plot " + path + " " + path);
+  CHECK(r.status == 2);
+  CHECK(r.err == "robosolve: --plot " + path + " would write over the case file " + path + "\n");
+  CHECK(testing::slurp(path) == before);
+  const std::string traj = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/cubic-2r-gravity.json";
+  auto same = testing::runRobosolve("trajectory --plot /tmp/robosolve_same_out --csv /tmp/robosolve_same_out " + traj);
+  CHECK(same.status == 2);
+  CHECK(same.err == "robosolve: --plot and --csv name the same file /tmp/robosolve_same_out\n");
+}
+
+TEST_CASE("--rtol takes a number in [0, 1]: nan and words are refused", "[hardening][cli]") {
+  const std::string path = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/check/student-ex1-inertia.json";
+  for (const char* bad : {"nan", "-nan", "inf", "2", "-0.1", "1e-3x"}) {
+    INFO(bad);
+    auto r = testing::runRobosolve(std::string("check --rtol ") + bad + " " + path);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::StartsWith(std::string("--rtol: expected a number in [0, 1], got ") + bad));
+  }
+  CHECK(testing::runRobosolve("check --rtol 0.5 " + path).status == 1);  // the student's slip is still found
+}
+
+TEST_CASE("a newline in a key or a file name cannot forge a second error line", "[hardening][cli]") {
+  const std::string path = testing::tempCase(
+      "forge", "{\"problem\": \"inertia\", \"q\": [0], \"robot\": {\"joints\": [{\"l\": 1, \"m\": 1, "
+               "\"x\\nc/evil.json: robot.joints[0].m: forged\": 1}]}}");
+  for (const char* command : {"inertia ", "solve ", "check "}) {
+    INFO(command);
+    auto r = testing::runRobosolve(command + path);
+    CHECK(r.status == 1);
+    CHECK(r.err == path + ": robot.joints[0].x\\nc/evil.json: robot.joints[0].m: forged: unknown field (expected one "
+                          "of: type, l, offset, m, dc, dcy, I, name)\n");
+  }
+  const std::string named = "/tmp/robosolve_bad\nforged.json";
+  std::ofstream(named) << testing::slurp(path);
+  auto r = testing::runRobosolve("solve '" + named + "'");
+  CHECK(r.err.find("/tmp/robosolve_bad\\nforged.json: robot.joints[0]") == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  std::remove(named.c_str());
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/io/case.hpp"
 
 namespace robosolve::batch {
@@ -28,7 +29,8 @@ struct Failure {
   static Failure of(const Error& e) { return {e.exitCode(), e.where(), e.message(), e.excerpt()}; }
   /// As Error::what(): "where: message", then the excerpt lines.
   std::string line() const {
-    std::string s = where.empty() ? message : where + ": " + message;
+    // one line each, whatever a key holds: a newline in it cannot forge a second error line
+    std::string s = where.empty() ? core::oneLine(message) : core::oneLine(where) + ": " + core::oneLine(message);
     return excerpt.empty() ? s : s + "\n" + excerpt;
   }
 };

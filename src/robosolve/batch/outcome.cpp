@@ -15,7 +15,7 @@ namespace {
 std::string compact(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 Outcome failed(const CaseItem& item, const Failure& f, Format format) {
-  Outcome o{f.code, "", item.file + ": " + f.line() + "\n"};
+  Outcome o{f.code, "", core::oneLine(item.file) + ": " + f.line() + "\n"};
   if (format == Format::Json) o.out = compact(errorJson(item.source, f));
   if (format == Format::Jsonl) o.out = compact(errorJson(item.source, f)) + "\n";
   return o;

@@ -1,5 +1,6 @@
 #include "robosolve/batch/run.hpp"
 
+#include <filesystem>
 #include <map>
 
 #include <unistd.h>
@@ -22,6 +23,23 @@ std::vector<std::pair<std::string, std::string>> fileOptionsSet(const std::strin
 }
 
 void checkFileOptions(const Batch& b, const std::vector<std::pair<std::string, std::string>>& fileOptions) {
+  // never two outputs to one file, never an output over an input case
+  namespace fs = std::filesystem;
+  const auto canonical = [](const std::string& path) {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(path, ec);
+    return ec ? fs::path(path).lexically_normal() : p;
+  };
+  for (std::size_t i = 0; i < fileOptions.size(); ++i) {
+    const auto& [name, value] = fileOptions[i];
+    for (std::size_t j = 0; j < i; ++j)
+      if (canonical(fileOptions[j].second) == canonical(value))
+        throw CommandLineError(fileOptions[j].first + " and " + name + " name the same file " + value);
+    if (problems::namesFilePerCase(value)) continue;
+    for (const CaseItem& it : b.items)
+      if (it.file != "-" && canonical(it.file) == canonical(value))
+        throw CommandLineError(name + " " + value + " would write over the case file " + it.file);
+  }
   bool perCase = false;
   for (const auto& [name, value] : fileOptions) {
     perCase = perCase || problems::namesFilePerCase(value);

@@ -161,17 +161,19 @@ int checkFiles(const std::vector<std::string>& files, const problems::CommonOpti
   for (const batch::CaseItem& item : b.items) {
     if (!item.root) {
       const batch::Failure& f = *item.failure;
-      err << item.file << ": " << f.line() << "\n";
+      err << core::oneLine(item.file) << ": " << f.line() << "\n";
       if (json) all.push_back({{"source", item.source}, {"valid", false}, {"ok", false}, {"error", {{"path", f.where}, {"message", f.message}}}});
       status = 1;
       continue;
     }
     CaseCheck c = checkCase(*item.root, item.source, common, opt);
-    for (const auto& p : c.problems()) err << item.file << ": " << (p.path.empty() ? "" : p.path + ": ") << p.message << "\n";
+    for (const auto& p : c.problems())
+      err << core::oneLine(item.file) << ": " << (p.path.empty() ? "" : core::oneLine(p.path) + ": ") << core::oneLine(p.message)
+          << "\n";
     if (json)
       all.push_back(toJson(c));
     else
-      out << c.source << ": " << summary(c) << "\n";
+      out << core::oneLine(c.source) << ": " << summary(c) << "\n";
     if (!c.ok()) status = 1;
   }
   if (json) out << (b.singleObject && all.size() == 1 ? all[0] : all).dump(2) << "\n";
