@@ -59,7 +59,7 @@ TEST_CASE("an output file never overwrites an input case, and two outputs never 
   CHECK(same.err == "robosolve: --plot and --csv name the same file /tmp/robosolve_same_out\n");
 }
 
-TEST_CASE("--rtol takes a number in [0, 1]: nan and words are refused", "[hardening][cli]") {
+TEST_CASE("the check tolerance --rtol takes a number in [0, 1]: nan and words are refused", "[hardening][cli]") {
   const std::string path = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/check/student-ex1-inertia.json";
   for (const char* bad : {"nan", "-nan", "inf", "2", "-0.1", "1e-3x"}) {
     INFO(bad);
