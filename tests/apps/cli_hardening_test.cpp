@@ -88,3 +88,31 @@ TEST_CASE("a newline in a key or a file name cannot forge a second error line", 
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   std::remove(named.c_str());
 }
+
+TEST_CASE("JSON nested 100,000 deep is refused with the depth limit, not a crash", "[hardening][cli]") {
+  for (const auto& [open, close] : {std::pair<std::string, std::string>{"{\"a\": ", "}"}, {"[", "]"}}) {
+    std::string text;
+    for (int i = 0; i < 100000; ++i) text += open;
+    text += "1";
+    for (int i = 0; i < 100000; ++i) text += close;
+    const std::string path = testing::tempCase("deep", text);
+    auto r = testing::runRobosolve("solve " + path);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Catch::EndsWith(": nested too deeply (more than 256 levels of objects and arrays)\n"));
+  }
+  const std::string inValues = testing::tempCase(
+      "deep-values", "{\"problem\": \"inertia\", \"values\": {\"x\": " + std::string(300, '[') + std::string(300, ']') +
+                         "}, \"robot\": {\"joints\": [{\"l\": 1, \"m\": 1}]}}");
+  auto v = testing::runRobosolve("inertia " + inValues);
+  CHECK(v.status == 1);
+  CHECK_THAT(v.err, Catch::StartsWith(inValues + ": values.x[0][0]"));
+}
+
+TEST_CASE("an endless or huge input is refused at 64 MB, not read until memory runs out", "[hardening][cli]") {
+  auto zero = testing::runRobosolve("inertia /dev/zero");
+  CHECK(zero.status == 1);
+  CHECK(zero.err == "/dev/zero: larger than 64 MB: a case file is at most that\n");
+  auto piped = testing::runRobosolve("solve - < /dev/zero");
+  CHECK(piped.status == 1);
+  CHECK(piped.err == "<stdin>: larger than 64 MB: a case file is at most that\n");
+}

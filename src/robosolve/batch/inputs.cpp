@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <istream>
+#include <streambuf>
 
 namespace robosolve::batch {
 
@@ -29,10 +31,20 @@ std::vector<std::string> expandPaths(const std::vector<std::string>& args, bool 
 namespace {
 
 std::string readAll(std::FILE* in) {
-  std::string text;
-  char buf[65536];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, in)) > 0;) text.append(buf, n);
-  return text;
+  // the same limit as a file's (io::readCaseText), read through a stream over the C file
+  struct FileBuf : std::streambuf {
+    std::FILE* f;
+    char buf[65536];
+    explicit FileBuf(std::FILE* file) : f(file) {}
+    int_type underflow() override {
+      const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+      if (n == 0) return traits_type::eof();
+      setg(buf, buf, buf + n);
+      return traits_type::to_int_type(buf[0]);
+    }
+  } fb(in);
+  std::istream stream(&fb);
+  return io::readCaseText(stream);
 }
 
 std::string stemOf(const std::string& file) { return file == kStdinName ? "stdin" : fs::path(file).stem().string(); }

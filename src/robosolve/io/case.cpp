@@ -18,6 +18,11 @@
 
 namespace robosolve::io {
 
+namespace {
+constexpr std::size_t kMaxJsonDepth = 256;        // levels of objects and arrays in a case file
+constexpr std::size_t kMaxCaseBytes = 64u << 20;  // bytes of one case file or of standard input
+}  // namespace
+
 using nlohmann::json;
 
 std::string describe(const json& j) {
@@ -515,8 +520,14 @@ class DuplicateKeyGuard {
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     using E = json::parse_event_t;
     switch (event) {
-      case E::object_start: open_.push_back({false, {}, {}, 0}); break;
-      case E::array_start: open_.push_back({true, {}, {}, 0}); break;
+      case E::object_start:
+      case E::array_start:
+        // a case nests a few levels; 100,000 would overflow the stack of nlohmann's recursive destructor
+        if (open_.size() >= kMaxJsonDepth)
+          throw InputError(path(), fmt::format("nested too deeply (more than {} levels of objects and arrays)",
+                                               kMaxJsonDepth));
+        open_.push_back({event == E::array_start, {}, {}, 0});
+        break;
       case E::object_end:
       case E::array_end:
         open_.pop_back();
@@ -558,15 +569,24 @@ class DuplicateKeyGuard {
 
 }  // namespace
 
+std::string readCaseText(std::istream& in) {
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    if (text.size() + static_cast<std::size_t>(in.gcount()) > kMaxCaseBytes)  // /dev/zero, a runaway pipe
+      throw InputError("", fmt::format("larger than {} MB: a case file is at most that", kMaxCaseBytes >> 20));
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  }
+  return text;
+}
+
 CaseFile loadCaseFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError("", "is a directory, not a case file");
   if (!std::filesystem::exists(path, ec)) throw InputError("", "no such file");
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("", "cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseCaseFile(path, ss.str());
+  return parseCaseFile(path, readCaseText(in));
 }
 
 CaseFile parseCaseFile(const std::string& path, const std::string& text) {

@@ -134,6 +134,8 @@ struct CaseFile {
   nlohmann::json json;
 };
 CaseFile loadCaseFile(const std::string& path);
+/// The text of a case file or of standard input, refused (InputError) beyond 64 MB: /dev/zero is no case.
+std::string readCaseText(std::istream& in);
 /// The same from text already read (standard input): `path` is the name errors give.
 CaseFile parseCaseFile(const std::string& path, const std::string& text);
 std::vector<Node> casesOf(const CaseFile& file);
