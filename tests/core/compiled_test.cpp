@@ -135,13 +135,17 @@ TEST_CASE("the compiled evaluator takes every function of the expression grammar
   }
 }
 
-TEST_CASE("the compiled evaluator refuses a symbol without a variable and a function outside the grammar",
+TEST_CASE("the compiled evaluator refuses a symbol without a variable, a function outside the grammar and a number "
+          "no double holds",
           "[compiled]") {
   const core::symbol x = core::sym("x"), a = core::sym("a");
   CHECK_THROWS_WITH(core::CompiledExpr(x + a, {x}), "the symbol a has no value");
   CHECK_THROWS_AS(core::CompiledExpr(GiNaC::tgamma(x), {x}), std::domain_error);
   CHECK_THROWS_AS(core::CompiledExpr(GiNaC::zeta(x), {x}), std::domain_error);
-  CHECK_THROWS_AS(core::CompiledExpr(GiNaC::sqrt(ex(-2)) * x, {x}), std::domain_error);  // not a real number
+  // a number no double holds: its own refusal (std::range_error), not a missing value
+  CHECK_THROWS_AS(core::CompiledExpr(GiNaC::sqrt(ex(-2)) * x, {x}), std::range_error);  // not a real number
+  CHECK_THROWS_WITH(core::CompiledExpr(GiNaC::exp(ex(1000)) * x, {x}),
+                    "a number in it is no finite double: it is too large for floating point (about 1e434)");
 }
 
 TEST_CASE("a compiled constant is one instruction, and sign keeps NaN", "[compiled]") {

@@ -21,7 +21,10 @@ CompiledExpr::CompiledExpr(const ex& e, const std::vector<symbol>& vars) {
 void CompiledExpr::emit(const ex& e, const std::vector<symbol>& vars) {
   if (freeSymbols(e).empty()) {
     double v;
-    if (!toDouble(e, v)) throw std::domain_error("not a real number: " + toString(e));
+    if (!toDouble(e, v)) {  // 4.9e308: no double holds it (a refusal of its own, not a missing value)
+      const std::string why = numberProblem(e);
+      throw std::range_error("a number in it is no finite double: " + (why.empty() ? toString(e) : why));
+    }
     code_.push_back({Op::Const, 0, v});
     return;
   }

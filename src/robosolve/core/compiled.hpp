@@ -15,7 +15,8 @@ namespace robosolve::core {
 class CompiledExpr {
  public:
   CompiledExpr() = default;
-  /// `vars[k]` is read from x[k] at evaluation. Throws std::domain_error on a free symbol not in vars.
+  /// `vars[k]` is read from x[k] at evaluation. Throws std::domain_error on a free symbol not in vars,
+  /// std::range_error on a number that no double holds (4.9e308).
   CompiledExpr(const ex& e, const std::vector<symbol>& vars);
   double operator()(const double* x) const;
   bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::Const; }

@@ -479,3 +479,65 @@ TEST_CASE("a given model without joint types takes q2 outside cos/sin as prismat
   auto a = evaluator(readTrajectoryCase(io::Node(given, ""))), b = evaluator(readTrajectoryCase(io::Node(robot, "")));
   for (double t : {0.0, 0.3, 0.77, 1.0}) CHECK((a.at(0, t).tau() - b.at(0, t).tau()).norm() < 1e-12);
 }
+
+TEST_CASE("a motion that is not smooth on [0, T] is refused with the instant, never searched as a number",
+          "[trajectory][hardening]") {
+  // these gave max |tau| = 0 and "feasible by scaling" (NaN lost in the searches) or k = 5e23 (tan's pole)
+  const std::string robot = R"j("robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}], "gravity": [0, -9.81]})j";
+  auto kase = [&](const std::string& motion, const std::string& T = "1") {
+    return R"j({"problem": "trajectory", )j" + robot + R"j(, "trajectory": {"T": )j" + T + R"j(, "joints": [)j" + motion +
+           R"j(]}, "bounds": {"tau_max": [100]}})j";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {kase("\"1/(t - 1/2)\""), "the motion is not finite at t = 0.5"},
+      {kase("\"tan(pi*t)\""), "the motion is not finite at t = 0.5"},
+      {kase("\"sqrt(t)\""), "its velocity is not finite at t = 0"},
+      {kase("\"log(t)\""), "the motion is not finite at t = 0"},
+      {kase("\"sqrt(t - 1/2)\""), "the motion is not a real number (or overflows double precision) at t = 0"},
+      {kase("\"t^(5/2)\""), ""},  // smooth enough: q, qdot, qddot finite on [0, 1]
+      {kase("\"(t - 1/3)^(1/3)\""), "the motion is not a real number (or overflows double precision) at t = 0"},
+      {kase(R"j({"profile": "cubic", "q_i": 0, "q_f": 1})j", "1e300"),
+       "the motion is not a real number (or overflows double precision) at t = 5e+297"}};
+  for (const auto& [text, message] : cases) {
+    INFO(text);
+    const Loaded l = load(text);
+    if (message.empty()) {
+      CHECK_NOTHROW(solveTrajectory(l.c, {}));
+      continue;
+    }
+    try {
+      solveTrajectory(l.c, {});
+      FAIL("solved");
+    } catch (const InputError& e) {
+      CHECK(e.where() == "trajectory.joints[0]");
+      CHECK(e.message() == "the motion is not smooth on [0, T]: " + message);
+    }
+  }
+}
+
+TEST_CASE("abs and sign of t are refused in a motion (a kink, a jump: no qddot)", "[trajectory][hardening]") {
+  for (const char* motion : {"sign(t - 1/2)", "abs(t - 1/2)", "t + 2*abs(sin(t))"}) {
+    INFO(motion);
+    const std::string text = std::string(R"j({"problem": "trajectory", "robot": {"joints": [{"l": 1, "m": 1}]}, )j") +
+                             R"j("trajectory": {"T": 1, "joints": [")j" + motion + R"j("]}})j";
+    try {
+      load(text);
+      FAIL("read");
+    } catch (const InputError& e) {
+      CHECK(e.where() == "trajectory.joints[0]");
+      CHECK_THAT(e.message(), Catch::EndsWith(" of t in a motion: a motion is smooth on [0, T] (write its pieces as "
+                                              "separate cases, or use a profile)"));
+    }
+  }
+  CHECK_NOTHROW(load(R"j({"problem": "trajectory", "values": {"a": -2}, "robot": {"joints": [{"l": 1, "m": 1}]},
+                         "trajectory": {"T": 1, "joints": ["abs(a)*t"]}})j"));  // abs of a constant: smooth
+}
+
+TEST_CASE("a model beyond double precision is said, not left without numeric results", "[trajectory][hardening]") {
+  const Loaded l = load(R"j({"problem": "trajectory", "values": {"m": 1e308},
+      "robot": {"joints": [{"l": 1, "dc": 0.5, "m": "m", "I": 0.1}], "gravity": [0, -9.81]},
+      "trajectory": {"T": 1, "joints": [{"profile": "cubic", "q_i": 0, "q_f": 1}]}, "bounds": {"tau_max": [100]}})j");
+  CHECK_THROWS_WITH(solveTrajectory(l.c, {}),
+                    "the model cannot be evaluated in double precision: a number in it is no finite double: it is too "
+                    "large for floating point (about 1e308)");
+}

@@ -1,10 +1,13 @@
 #include "robosolve/problems/trajectory/evaluate.hpp"
 
+#include "robosolve/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <boost/math/tools/minima.hpp>
+#include <fmt/format.h>
 
 namespace robosolve::trajectory {
 
@@ -21,8 +24,10 @@ std::optional<std::vector<core::CompiledExpr>> compileAll(const std::vector<ex>&
   std::vector<core::CompiledExpr> out;
   try {
     for (const auto& e : es) out.emplace_back(values.subs(e), vars);
-  } catch (const std::domain_error&) {
+  } catch (const std::domain_error&) {  // a symbol without a value: no numeric results, said by the caller
     return std::nullopt;
+  } catch (const std::range_error& e) {
+    throw UnsolvableError(std::string("the model cannot be evaluated in double precision: ") + e.what());
   }
   return out;
 }
@@ -109,7 +114,33 @@ std::optional<MotionEvaluator> MotionEvaluator::make(const Motion& m, const Symb
     }
     ev.segs_.push_back(std::move(ns));
   }
+  ev.checkFinite();
   return ev;
+}
+
+// A pole or a branch point on [0, T] (1/(t - 1/2), sqrt(t) at 0, log(t), tan(pi t)) makes the motion, its velocity
+// or its acceleration infinite, not real, or - where double precision misses the pole by a rounding - beyond 1e15;
+// a model far beyond physics (a mass of 1e308) makes the torque overflow. Either is said with the instant, on the
+// grid the searches use, never searched over as if it were a number.
+void MotionEvaluator::checkFinite() const {
+  constexpr double kLimit = 1e15;
+  State s;
+  for (std::size_t seg = 0; seg < segs_.size(); ++seg)
+    for (double t : gridInstants(segs_[seg].a, segs_[seg].b, 200)) {
+      at(static_cast<int>(seg), t, s);
+      for (int i = 0; i < model_.n; ++i)
+        for (const auto& [x, what] : {std::pair{s.q[i], "the motion"}, {s.qdot[i], "its velocity"},
+                                      {s.qddot[i], "its acceleration"}})
+          if (!(std::fabs(x) <= kLimit))
+            throw InputError(fmt::format("trajectory.joints[{}]", i),
+                             fmt::format("the motion is not smooth on [0, T]: {} is {} at t = {:.6g}", what,
+                                         std::isnan(x) ? "not a real number (or overflows double precision)" : "not finite", t));
+      for (int i = 0; i < model_.n; ++i)
+        if (!std::isfinite(s.A[i]) || !std::isfinite(s.B[i]) || !std::isfinite(s.D[i]))
+          throw UnsolvableError(fmt::format("the torque of joint {} overflows double precision at t = {:.6g} (a "
+                                            "parameter far beyond physics?)",
+                                            i + 1, t));
+    }
 }
 
 void MotionEvaluator::at(int seg, double t, State& s) const {

@@ -65,6 +65,7 @@ class MotionEvaluator {
   int segmentOf(double t) const;
 
  private:
+  void checkFinite() const;
   NumericModel model_;
   std::vector<NumericSegment> segs_;
   Eigen::VectorXd Fv_, Fc_;

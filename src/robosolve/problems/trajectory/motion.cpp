@@ -73,6 +73,15 @@ void checkMotionExpression(const ex& e, const std::string& where) {
     for (const auto& j : joints) list += (list.empty() ? "" : ", ") + j;
     throw InputError(where, "joint variables [" + list + "] in a motion expression (use t)");
   }
+  // q(t), qdot and qddot must exist on [0, T]: abs and sign of t have kinks and jumps (GiNaC would even
+  // differentiate them through conjugate(t))
+  for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it)
+    if (GiNaC::is_a<GiNaC::function>(*it) && it->has(timeSymbol())) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(*it).get_name();
+      if (name == "abs" || name == "sign")
+        throw InputError(where, name + " of t in a motion: a motion is smooth on [0, T] (write its pieces as "
+                                       "separate cases, or use a profile)");
+    }
 }
 
 // "expected ... in (lo, hi], got x" when the numbers are known.
