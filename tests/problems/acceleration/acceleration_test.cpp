@@ -245,3 +245,18 @@ TEST_CASE("Acceleration-level errors name the path and say what is wrong", "[acc
   CHECK(errorOf(noQdot) == "qdot: missing field (the acceleration level needs qdot)");
   CHECK(err({{"name", "a"}, {"task", "e"}, {"method", "pg"}}) == "redundancy[0].method: expected \"pinv\" or \"sns\", got \"pg\"");
 }
+
+TEST_CASE("a negative mass is refused naming the field, never weighed into a minimum-torque solution",
+          "[acceleration][hardening]") {
+  const json j = json::parse(R"({"problem": "acceleration",
+      "robot": {"joints": [{"l": 1, "m": -2, "dc": 0.5, "I": 0.2}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1},
+                           {"l": 0.5, "m": 1, "dc": 0.25, "I": 0.05}], "gravity": [0, -9.81]},
+      "q": [0.3, 0.5, -0.4], "qdot": [0.2, -0.3, 0.1], "tasks": [{"name": "e", "link": 3, "a": [0.5, -0.2]}],
+      "redundancy": [{"name": "t", "task": "e", "minimize": "torque"}]})");
+  CHECK(errorOf(j) == "robot.joints[0].m: expected a nonnegative finite mass, got -2");
+  json inertia = j;
+  inertia["robot"]["joints"][0]["m"] = 2;
+  inertia["robot"]["joints"][1]["I"] = "-a";
+  inertia["values"] = {{"a", 0.5}};
+  CHECK(errorOf(inertia) == "robot.joints[1].I: expected a nonnegative finite inertia, got -0.5");
+}

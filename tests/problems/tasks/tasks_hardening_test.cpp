@@ -4,6 +4,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 
@@ -28,4 +29,11 @@ TEST_CASE("J = [1e160 1e160], v = 1 gives qdot = (0.5e-160, 0.5e-160) and no tas
     CHECK(sol["qdot"][1].get<double>() == Approx(0.5e-160).epsilon(1e-9));
     CHECK(std::abs(sol["errors"]["a"][0].get<double>()) < 1e-9);
   }
+}
+
+TEST_CASE("a negative mass is refused naming the field where tasks weigh by M", "[tasks][hardening]") {
+  const nlohmann::json j = nlohmann::json::parse(R"({"problem": "tasks",
+      "robot": {"joints": [{"l": 1, "m": -1}, {"l": 1, "m": 1}, {"l": 1, "m": 1}]}, "q": [0.2, 0.8, -0.5],
+      "tasks": [{"name": "e", "link": 3, "v": [0.4, -0.3]}], "solve": ["e"], "weights": "M"})");
+  CHECK(testing::solveError(j, "tasks") == "robot.joints[0].m: expected a nonnegative finite mass, got -1");
 }

@@ -58,7 +58,10 @@ AccelerationCase readAccelerationCase(const Node& root) {
   TasksCase& c = out.base;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot")) c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+  if (auto r = root.find("robot")) {
+    c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+    io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
+  }
   if (!c.common.q) throw InputError(root.childPath("q"), "missing field (the acceleration level is solved at a numeric state q, qdot)");
   if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (the acceleration level needs qdot)");
   c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());

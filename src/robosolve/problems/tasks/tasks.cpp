@@ -364,7 +364,10 @@ TasksCase readTasksCase(const Node& root) {
   TasksCase c;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot")) c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+  if (auto r = root.find("robot")) {
+    c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+    io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
+  }
 
   if (!c.common.q) return readConstantTasksCase(root, std::move(c));
   Node qn = root.at("q");
