@@ -1,6 +1,10 @@
 // core/expr: a bad expression says where: the JSON path, the column, a caret under the character.
 #include <catch2/catch.hpp>
 
+#include <functional>
+
+#include <fmt/format.h>
+
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 
@@ -149,4 +153,30 @@ TEST_CASE("columnOf counts UTF-8 characters; caretExcerpt windows long expressio
   REQUIRE(nl != std::string::npos);
   CHECK(ex.substr(0, nl).size() < 120);
   CHECK(ex.substr(0, nl).find('$') == ex.substr(nl + 1).find('^'));
+}
+
+TEST_CASE("values that grow with each other stop at the limits, at the value that passes them", "[hardening]") {
+  // a1 = a2*a2 + a2, ..., a20 = b ran past 15 s and 2 GB; a_i = a_{i+1}^2 gave GiNaC's "Not a 32-bit integer"
+  const auto resolve = [](const std::function<std::string(int)>& value, int n, const std::string& last) {
+    std::vector<std::pair<std::string, core::ex>> raw;
+    for (int i = 1; i < n; ++i) raw.emplace_back("a" + std::to_string(i), core::parseExpression(value(i + 1), "v"));
+    raw.emplace_back("a" + std::to_string(n), core::parseExpression(last, "v"));
+    try {
+      core::resolveValues(raw, "values");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const auto dag = [](int k) { return fmt::format("a{0}*a{0} + a{0}", k); };
+  const auto square = [](int k) { return fmt::format("a{}^2", k); };
+  CHECK_THAT(resolve(dag, 20, "b"), Catch::Matches("values\\.a1[0-9]: with the other values it would have about "
+                                                    ".* terms \\(more than 200000\\): give numbers in values, or "
+                                                    "fewer nested values"));
+  CHECK_THAT(resolve(square, 40, "b"),
+             Catch::Matches("values\\.a[0-9]+: with the other values it holds a power of a symbol beyond the exponent "
+                            "limit \\(64\\)"));
+  CHECK_THAT(resolve(square, 40, "3"), Catch::Contains("the power is too large to compute exactly"));
+  CHECK(resolve(dag, 5, "b") == "(no error)");  // a few levels: a polynomial of degree 16
+  CHECK(resolve(square, 6, "b") == "(no error)");  // b^32
 }

@@ -14,6 +14,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/pairs.hpp"
+#include "robosolve/core/reader.hpp"
 #include "robosolve/core/text.hpp"
 
 namespace robosolve::core {
@@ -192,6 +193,16 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
         throw InputError(where + "." + f.name, "cannot be evaluated with the other values: " + evaluationFailure(e));
       }
     }
+    // checked as each value is finished, so that a chain grows no further than one step past the limits:
+    // a1 = a2*a2 + a2, a2 = a3*a3 + a3, ... doubles at each step; a_i = a_{i+1}^2 squares the exponent
+    if (hasLargeSymbolicPower(value))
+      throw InputError(where + "." + f.name, "with the other values it holds a power of a symbol beyond the "
+                                             "exponent limit (64)");
+    if (const double t = estimatedTerms(value); t > kTermBudget)
+      throw InputError(where + "." + f.name,
+                       fmt::format("with the other values it would have about {} terms (more than {}): give numbers "
+                                   "in values, or fewer nested values",
+                                   termCount(t), termCount(kTermBudget)));
     done[f.name] = value;
   };
   for (const auto& [root, unused] : raw) {
