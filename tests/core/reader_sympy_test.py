@@ -14,8 +14,8 @@ inserted, deleted or doubled) so that many are not expressions at all. Decimals 
   - Python's value depends on its precision (30 and 50 digits differ: 8/sin(pi), an exact zero the reference
     rounds): no verdict (skipped);
   - SymPy refuses the text, or Python's value is not a finite real number (1/0, 0**-1, log(0), not real):
-    robosolve gives an error, unless robosolve's value is the one SymPy gets when it simplifies as it reads
-    (1**(1/0) = 1: GiNaC simplifies the same way);
+    robosolve gives an error, unless robosolve's value is the one both CASes get when they simplify as they read
+    (1**(1/0) = 1, x**0 = 1, 0*x = 0: SymPy's reading, or Python's evaluation with those rules);
   - robosolve's reader refuses what both read: only the forms the grammar treats otherwise on purpose (KNOWN);
   - robosolve's numeric evaluation refuses a value Python finds real (a float range exceeded, a value whose digits
     depend on the precision): an error, never a wrong number, tolerated in at most 2 in 100;
@@ -239,11 +239,13 @@ def py_power(b, x):
     raise ValueError("a negative number to a power that is not an integer is not real")  # math.pow's refusal
 
 
-def py_value(node, text, at):
+def py_value(node, text, at, lenient=False):
     """The value of the tree Python's own parser (ast) gives the text, evaluated node by node in mpmath: numbers
-    from their literal text (decimals exact to 30 digits), symbols at their values, the grammar's functions."""
+    from their literal text (decimals exact to 30 digits), symbols at their values, the grammar's functions.
+    lenient: with the rules both CASes apply as they read, whatever the other operand is (x^0 = 1, 1^x = 1,
+    0*x = 0): the value robosolve and SymPy give where the strict value meets an undefined part they drop."""
     if isinstance(node, ast.Expression):
-        return py_value(node.body, text, at)
+        return py_value(node.body, text, at, lenient)
     if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
         literal = ast.get_source_segment(text, node)
         return mpmath.mpf("0" + literal if literal.startswith(".") else literal)  # mpmath cannot read ".0"
@@ -254,10 +256,25 @@ def py_value(node, text, at):
             return at[node.id]
         raise NameError(node.id)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
-        v = py_value(node.operand, text, at)
+        v = py_value(node.operand, text, at, lenient)
         return -v if isinstance(node.op, ast.USub) else v
     if isinstance(node, ast.BinOp):
-        l, r = py_value(node.left, text, at), py_value(node.right, text, at)
+        if lenient and isinstance(node.op, (ast.Mult, ast.Pow)):
+            sides = []
+            for side in (node.left, node.right):
+                try:
+                    sides.append(py_value(side, text, at, True))
+                except (ZeroDivisionError, ValueError, OverflowError, TypeError, NameError):
+                    sides.append(None)
+            l, r = sides
+            if isinstance(node.op, ast.Mult) and (l == 0 or r == 0) and (l is None or r is None):
+                return mpmath.mpf(0)
+            if isinstance(node.op, ast.Pow) and (r == 0 or l == 1) and (l is None or r is None):
+                return mpmath.mpf(1)
+            if l is None or r is None:
+                raise ValueError("undefined")
+        else:
+            l, r = py_value(node.left, text, at, lenient), py_value(node.right, text, at, lenient)
         if isinstance(node.op, ast.Add):
             return l + r
         if isinstance(node.op, ast.Sub):
@@ -273,15 +290,24 @@ def py_value(node, text, at):
         raise ValueError(f"operator {type(node.op).__name__} (not in the grammar: refused by robosolve)")
     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in PY_FUNCTIONS \
             and not node.keywords:
-        return PY_FUNCTIONS[node.func.id](*[py_value(a, text, at) for a in node.args])
+        return PY_FUNCTIONS[node.func.id](*[py_value(a, text, at, lenient) for a in node.args])
     raise ValueError(f"{type(node).__name__} is no expression of the grammar")
 
 
-def tree_value(tree, python, values, digits):
+def tree_value(tree, python, values, digits, lenient=False):
     """The value of Python's tree at `digits` digits, real (py_value refuses what leaves the reals)."""
     with mpmath.workdps(digits):
-        v = mpmath.mpmathify(py_value(tree, python, {n: mpmath.mpf(q.p) / q.q for n, q in values.items()}))
+        v = mpmath.mpmathify(py_value(tree, python, {n: mpmath.mpf(q.p) / q.q for n, q in values.items()}, lenient))
         return +mpmath.re(v)
+
+
+def lenient_value(tree, python, values):
+    """The tree's value with the rules both CASes apply as they read (x^0 = 1, 1^x = 1, 0*x = 0), or None."""
+    try:
+        v = tree_value(tree, python, values, 30, lenient=True)
+        return float(v) if mpmath.isfinite(v) else None
+    except Exception:
+        return None
 
 
 SYMPY_GLOBALS = {}
@@ -327,9 +353,9 @@ def sympy_value(text, values, gate="full"):
         except Timeout:
             raise
         except (ZeroDivisionError, ValueError, OverflowError, TypeError) as err:  # 1/0, 0**-1, log(0), atan2(z)
-            return ("refused", f"{type(err).__name__}: {err}")
+            return ("refused", f"{type(err).__name__}: {err}", lenient_value(tree, python, values))
         except NameError as err:  # a name without a value (a mutated one, E, a function as a value): no number
-            return ("refused", f"no value for the name {err}")
+            return ("refused", f"no value for the name {err}", lenient_value(tree, python, values))
         except Exception as err:  # anything else mpmath cannot do
             return ("skip", f"Python/mpmath cannot evaluate it: {type(err).__name__}: {err}")
     except Timeout:
@@ -434,7 +460,9 @@ def main():
         elif s[0] == "refused" and verdict in ("error", "refused"):
             counts["both refuse"] += 1
         elif s[0] == "refused" and verdict == "ok":
-            if close(float(detail), simplified_value(text, values)):
+            lenient = s[2] if len(s) > 2 else None
+            if (lenient is not None and close(float(detail), lenient)) or close(float(detail),
+                                                                                simplified_value(text, values)):
                 counts["simplified away"] += 1  # an undefined part that both CASes drop as they read: 1^(1/0)
             else:
                 bad.append((text, answer, s))
