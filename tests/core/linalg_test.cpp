@@ -43,3 +43,16 @@ TEST_CASE("the weighted pseudoinverse is W^-1 J^T (J W^-1 J^T)^-1 and its projec
   CHECK(((W * P).transpose() - W * P).norm() < 1e-12);
   CHECK_THROWS_AS(core::inverseSquareRoot(-W), std::invalid_argument);
 }
+
+TEST_CASE("weights too ill-conditioned for double precision are refused as such, not called indefinite",
+          "[linalg][hardening]") {
+  // diag(1e300, 1e-300, 1) was "not positive definite" (the solver scales by 1e300 and loses 1e-300)
+  const Eigen::MatrixXd W = Eigen::Vector3d(1e300, 1e-300, 1).asDiagonal();
+  CHECK_THROWS_WITH(core::inverseSquareRoot(W),
+                    "weight matrix is too ill-conditioned for double precision (its eigenvalues span at least 1e600; "
+                    "at most 1e14): rescale the weights");
+  CHECK_THROWS_WITH(core::inverseSquareRoot(-W), "weight matrix is not positive definite");
+  const Eigen::MatrixXd fine = Eigen::Vector3d(1e6, 1e-6, 1).asDiagonal();  // a spread of 1e12: weighed
+  const Eigen::MatrixXd R = core::inverseSquareRoot(fine);
+  CHECK((R * R * fine - Eigen::MatrixXd::Identity(3, 3)).norm() < 1e-9);
+}

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -95,7 +96,15 @@ Eigen::MatrixXd inverseSquareRoot(const Eigen::MatrixXd& W) {
   if ((W - W.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
     throw std::invalid_argument("weight matrix is not symmetric");
   const Eigen::MatrixXd Ws = 0.5 * (W + W.transpose());
-  if (Ws.llt().info() != Eigen::Success) throw std::invalid_argument("weight matrix is not positive definite");
+  const Eigen::LLT<Eigen::MatrixXd> llt(Ws);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("weight matrix is not positive definite");
+  // (max L_ii / min L_ii)^2 bounds cond(W) from below: beyond 1e14 no rank in the weighted metric is reliable
+  const Eigen::VectorXd l = Eigen::MatrixXd(llt.matrixL()).diagonal();
+  const double digits = 2 * (std::log10(l.maxCoeff()) - std::log10(l.minCoeff()));  // of the spread, no overflow
+  if (!(digits <= 14))
+    throw std::invalid_argument(fmt::format("weight matrix is too ill-conditioned for double precision (its "
+                                            "eigenvalues span at least 1e{:.0f}; at most 1e14): rescale the weights",
+                                            std::floor(digits)));
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Ws);
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0.0))
     throw std::invalid_argument("weight matrix is not positive definite");

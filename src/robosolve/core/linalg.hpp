@@ -35,8 +35,10 @@ Eigen::MatrixXd dampedPseudoInverse(const Eigen::MatrixXd& A, double lambda);
 /// never amplifies singular values at rounding level. `rank` and `singularValues` are those of A.
 Pinv truncatedDampedPseudoInverse(const Eigen::MatrixXd& A, double lambda, double absTol);
 
-/// W^-1/2 = Q D^-1/2 Q^T for W = Q D Q^T symmetric positive definite (checked by LLT);
-/// throws std::invalid_argument when W is not square, not symmetric or not positive definite.
+/// W^-1/2 = Q D^-1/2 Q^T for W = Q D Q^T symmetric positive definite (checked by LLT). Throws
+/// std::invalid_argument when W is not square, not symmetric, not positive definite, or so ill-conditioned that no
+/// rank in its metric is reliable (eigenvalues spanning more than 1e14: [1e300, 1e-300] is positive definite, but
+/// the eigen-solver loses 1e-300 and the weighted SVD every column but the cheapest).
 Eigen::MatrixXd inverseSquareRoot(const Eigen::MatrixXd& W);
 
 /// Weighted pseudoinverse A_W^# = W^-1/2 (A W^-1/2)^#: x = A_W^# b minimizes ||A x - b|| and, among the

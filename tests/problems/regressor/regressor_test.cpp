@@ -13,6 +13,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/regressor/report.hpp"
+#include "support/solve_error.hpp"
 #include "robosolve/core/sign.hpp"
 #include "support/random_robot.hpp"
 #include "support/run.hpp"
@@ -371,5 +372,19 @@ TEST_CASE("every bundled regressor case prints as text and LaTeX with its deriva
         CHECK(out["checks"]["rank"] == out["symbolic"]["rank"]);
       }
     }
+  }
+}
+
+TEST_CASE("a motion with a pole at one of its times is refused naming the joint and the instant",
+          "[regressor][hardening]") {
+  // GiNaC's "power::eval(): division by zero" reached the user
+  for (const char* q : {"1/t", "sqrt(t)", "log(t + 1) + t^(3/2)"}) {
+    INFO(q);
+    const nlohmann::json j = {
+        {"problem", "regressor"},
+        {"robot", {{"joints", {{{"l", 1}, {"dc", "d"}, {"m", "m"}, {"I", 0.1}}}}, {"gravity", {0, -9.81}}}},
+        {"motion", {{"q", {q}}, {"times", {0, 1}}}}};
+    CHECK(testing::solveError(j, "regressor") ==
+          "motion.q[0]: the motion, its velocity or its acceleration cannot be evaluated at t = 0: division by zero");
   }
 }

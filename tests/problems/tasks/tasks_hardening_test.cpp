@@ -37,3 +37,15 @@ TEST_CASE("a negative mass is refused naming the field where tasks weigh by M", 
       "tasks": [{"name": "e", "link": 3, "v": [0.4, -0.3]}], "solve": ["e"], "weights": "M"})");
   CHECK(testing::solveError(j, "tasks") == "robot.joints[0].m: expected a nonnegative finite mass, got -1");
 }
+
+TEST_CASE("weights that are not positive definite or too ill-conditioned are refused naming the field",
+          "[tasks][hardening]") {
+  nlohmann::json j = nlohmann::json::parse(R"({"problem": "tasks", "robot": {"joints": [{"l": 1}, {"l": 1}, {"l": 1}]},
+      "q": [0.2, 0.8, -0.5], "tasks": [{"name": "e", "link": 3, "v": [0.4, -0.3]}], "solve": ["e"],
+      "weights": [1e300, 1e-300, 1]})");
+  CHECK(testing::solveError(j, "tasks") ==
+        "weights: weight matrix is too ill-conditioned for double precision (its eigenvalues span at least 1e600; at "
+        "most 1e14): rescale the weights");
+  j["weights"] = {1, -1, 1};
+  CHECK(testing::solveError(j, "tasks") == "weights[1]: expected a positive weight, got -1");
+}

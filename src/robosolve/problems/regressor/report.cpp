@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/reader.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
@@ -412,9 +413,15 @@ void addMotion(io::Report& rep, const RegressorCase& c, const Derived& d, const 
     GiNaC::exmap at{{t, core::exactNumber(c.motion->times[k])}};
     std::vector<ex> qk, qdk, qddk;
     for (int i = 0; i < n; ++i) {
-      qk.push_back(q[i].subs(at));
-      qdk.push_back(qd[i].subs(at));
-      qddk.push_back(qdd[i].subs(at));
+      try {  // 1/t or sqrt(t) at t = 0: the motion or its derivatives have a pole there
+        qk.push_back(core::substitute(q[i], at));
+        qdk.push_back(core::substitute(qd[i], at));
+        qddk.push_back(core::substitute(qdd[i], at));
+      } catch (const std::exception& err) {
+        throw InputError(fmt::format("motion.q[{}]", i),
+                         fmt::format("the motion, its velocity or its acceleration cannot be evaluated at t = {:.6g}: {}",
+                                     c.motion->times[k], core::evaluationFailure(err)));
+      }
       double a, b, e;
       if (!core::toDouble(qk[i], a) || !core::toDouble(qdk[i], b) || !core::toDouble(qddk[i], e))
         throw InputError(fmt::format("motion.q[{}]", i), "does not evaluate to a number at t = " + io::formatNumber(c.motion->times[k], 4) +

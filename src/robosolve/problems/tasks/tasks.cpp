@@ -861,7 +861,11 @@ problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
   if (c.options.weights) {
     s.inv = c.options.damping ? "dls_W" : "pinv_W";
     s.projInv = "pinv_W";
-    s.Wih = core::inverseSquareRoot(*c.options.weights);
+    try {
+      s.Wih = core::inverseSquareRoot(*c.options.weights);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("weights", e.what());
+    }
     s.tolW = weightedRankTolerance(s.tasks, c.options, s.Wih);
   }
   for (const auto& scheme : c.schemes) s.solutions.push_back(checkedFinite(solveScheme(s, scheme)));
