@@ -541,3 +541,15 @@ TEST_CASE("a model beyond double precision is said, not left without numeric res
                     "the model cannot be evaluated in double precision: a number in it is no finite double: it is too "
                     "large for floating point (about 1e308)");
 }
+
+TEST_CASE("more than 1000 instants in at are refused at once", "[trajectory][hardening]") {
+  nlohmann::json j = nlohmann::json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/cubic-2r-gravity.json"));
+  j["at"] = nlohmann::json::array();
+  for (int k = 0; k <= 100000; ++k) j["at"].push_back(k / 100000.0);
+  try {
+    readTrajectoryCase(io::Node(j, ""));
+    FAIL("read");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == "at: at most 1000 instants, got 100001 (--csv gives dense samples)");
+  }
+}

@@ -291,7 +291,7 @@ const io::Table& caseTable() {
       io::common("coordinates"), io::common("values"),
       io::Field{"friction", io::Object, "joint friction"}.of(frictionTable()),
       io::Field{"trajectory", io::Object, "the motion q(t)"}.of(motionTable()),
-      {"at", io::ScalarArray, "instants in [0, T] where q, qdot, qddot and tau are given"},
+      {"at", io::ScalarArray, "instants in [0, T] where q, qdot, qddot and tau are given (at most 1000)"},
       io::Field{"bounds", io::Object, "joint bounds (required with samples and minimum_time)"}.of(boundsTable()),
       io::Field{"samples", io::Object, "torque samples (instead of a trajectory)"}.of(samplesTable()),
       io::Field{"minimum_time", io::Object, "the minimum-time problem"}.of(minimumTimeTable()),
@@ -318,6 +318,8 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   if (auto at = root.find("at")) {
     if (!c.trajectory) throw InputError(at->path(), "needs a \"trajectory\"");
     at->requireArray();
+    if (at->size() > 1000)  // each instant is a symbolic evaluation: 100,000 took 20 s and 700 MB
+      throw InputError(at->path(), fmt::format("at most 1000 instants, got {} (--csv gives dense samples)", at->size()));
     auto T = io::number(c.trajectory->T, values);
     for (size_t k = 0; k < at->size(); ++k) {
       ex e = at->at(k).scalar();
