@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "support/run.hpp"
@@ -191,4 +194,33 @@ TEST_CASE("solve passes a kind's value options through (--csv for pdgain cases)"
   auto r = runRobosolve("solve --simulate --csv " + d + "/ " + kCases + "/pdgain/2r-vertical.json");
   REQUIRE(r.status == 0);
   CHECK_THAT(slurp(d + "/2r-vertical.csv"), Catch::StartsWith("t,"));
+}
+
+TEST_CASE("an unreadable subdirectory is one failing input; the readable cases beside it are solved",
+          "[batch][hardening][cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("robosolve_locked_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "ok");
+  fs::create_directories(dir / "locked");
+  const std::string kase = slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/inertia/2r-vertical-numeric.json");
+  std::ofstream(dir / "ok" / "a.json") << kase;
+  std::ofstream(dir / "locked" / "b.json") << kase;
+  fs::permissions(dir / "locked", fs::perms::none);
+  // root reads every directory: the command runs as the user nobody then (setpriv, util-linux)
+  const std::string as = ::geteuid() == 0 ? "--reuid=65534 --regid=65534 --clear-groups " : "";
+  const std::string cmd = ::geteuid() == 0 ? "setpriv " + as + std::string(ROBOSOLVE_BINARY) : ROBOSOLVE_BINARY;
+  const std::string err = (dir / "err.txt").string();
+  FILE* p = ::popen((cmd + " solve --jsonl " + dir.string() + " 2>" + err).c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int status = WEXITSTATUS(::pclose(p));
+  CHECK(status == 1);
+  CHECK_THAT(slurp(err), Catch::Contains((dir / "locked").string() +
+                                                  ": cannot read the directory (permission denied)"));
+  CHECK_THAT(out, Catch::Contains("\"source\":\"" + (dir / "ok" / "a.json").string() + "\""));
+  fs::permissions(dir / "locked", fs::perms::owner_all);
+  fs::remove_all(dir);
 }

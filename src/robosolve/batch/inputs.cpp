@@ -5,6 +5,8 @@
 #include <istream>
 #include <streambuf>
 
+#include <unistd.h>
+
 namespace robosolve::batch {
 
 namespace fs = std::filesystem;
@@ -19,8 +21,16 @@ std::vector<std::string> expandPaths(const std::vector<std::string>& args, bool 
     }
     std::vector<std::string> found;
     for (auto it = fs::recursive_directory_iterator(a, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
-      if (it->path().extension() == ".json" && it->is_regular_file(ec)) found.push_back(it->path().string());
+         it.increment(ec)) {
+      std::error_code kind;
+      // a subdirectory that cannot be read is one failing input of its own; the readable rest is still solved
+      if (it->is_directory(kind) && ::access(it->path().c_str(), R_OK | X_OK) != 0) {
+        it.disable_recursion_pending();
+        found.push_back(it->path().string());
+        continue;
+      }
+      if (it->path().extension() == ".json" && it->is_regular_file(kind)) found.push_back(it->path().string());
+    }
     if (found.empty()) found.push_back(a);  // fails to load: "is a directory" names it
     std::sort(found.begin(), found.end());
     out.insert(out.end(), found.begin(), found.end());

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
@@ -582,7 +583,9 @@ std::string readCaseText(std::istream& in) {
 
 CaseFile loadCaseFile(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError("", "is a directory, not a case file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("", ::access(path.c_str(), R_OK | X_OK) != 0 ? "cannot read the directory (permission denied)"
+                                                                  : "is a directory, not a case file");
   if (!std::filesystem::exists(path, ec)) throw InputError("", "no such file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("", "cannot open the file");
