@@ -175,3 +175,11 @@ TEST_CASE("the snippet names its package and --latex-document is a whole documen
   CHECK(doc.out.substr(doc.out.size() - 15) == "\\end{document}\n");
   CHECK(testing::runRobosolve("inertia --latex --latex-document " + ex1).status == 2);
 }
+
+TEST_CASE("letters outside ASCII in prose reach pdflatex as commands it knows", "[latex][hardening]") {
+  // "Robot μ" stopped pdflatex: Unicode character μ (U+03BC) not set up for use with LaTeX
+  CHECK(io::latexProse("Robot μ") == "Robot \\ensuremath{\\mu}");
+  CHECK(io::latexProse("Ω and ω, θ2") == "\\ensuremath{\\Omega} and \\ensuremath{\\omega}, \\ensuremath{\\theta}2");
+  CHECK(io::latexProse("arm é") == "arm é");  // Latin-1: utf8 inputenc has them
+  CHECK(io::latexProse("arm 中 ✓") == "arm [U+4E2D] [U+2713]");
+}

@@ -7,6 +7,8 @@
 #include <cctype>
 #include <set>
 
+#include <fmt/format.h>
+
 namespace robosolve::io {
 namespace {
 
@@ -636,10 +638,49 @@ struct Width {
 
 }  // namespace
 
+namespace {
+
+// Text outside ASCII for pdflatex without extra packages: Greek letters as math symbols (a case named "Robot μ"),
+// Latin-1 letters as utf8 inputenc reads them, anything else as its code point.
+std::string latexLetters(const std::string& s) {
+  static const char* const greek[] = {"alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta",
+                                      "iota", "kappa", "lambda", "mu", "nu", "xi", "o", "pi", "rho", "varsigma",
+                                      "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega"};
+  static const char* const greekUpper[] = {"A", "B", "\\Gamma", "\\Delta", "E", "Z", "H", "\\Theta", "I", "K",
+                                           "\\Lambda", "M", "N", "\\Xi", "O", "\\Pi", "P", "", "\\Sigma", "T",
+                                           "\\Upsilon", "\\Phi", "X", "\\Psi", "\\Omega"};
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const std::size_t len = core::utf8Length(s, i);
+    if (b < 0x80 || len < 2) {
+      out += s[i++];
+      continue;
+    }
+    unsigned cp = len == 2 ? (b & 0x1F) : len == 3 ? (b & 0x0F) : (b & 0x07);
+    for (std::size_t k = 1; k < len; ++k) cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    if (cp >= 0x3B1 && cp <= 0x3C9) {
+      const std::string name = greek[cp - 0x3B1];
+      out += name == "o" ? "o" : "\\ensuremath{\\" + name + "}";
+    } else if (cp >= 0x391 && cp <= 0x3A9 && *greekUpper[cp - 0x391]) {
+      const std::string name = greekUpper[cp - 0x391];
+      out += name[0] == '\\' ? "\\ensuremath{" + name + "}" : name;
+    } else if (cp >= 0xC0 && cp <= 0xFF && cp != 0xD7 && cp != 0xF7) {
+      out += s.substr(i, len);  // é, ü, ñ: utf8 inputenc has them
+    } else {
+      out += fmt::format("[U+{:04X}]", cp);
+    }
+    i += len;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string latexProse(const std::string& text) {
   // control characters as their one-line escapes (\n, \x01): nothing from a case ends a comment or a paragraph
   const std::string ascii = core::oneLine(text);
-  return render(ascii, [](const std::string& s) { return s; },
+  return render(ascii, [](const std::string& s) { return latexLetters(s); },
                 [](const std::string& m) {
                   // q = (1/10, ..., 1/10): a line may break after the commas of a formula in a paragraph
                   std::string out;
