@@ -35,10 +35,15 @@ cat > gen-12r-tasks.json <<EOF
  "tasks": [{"name": "e", "link": 12, "v": [0.1, 0.2]}], "solve": ["e"]}
 EOF
 
+# A name with letters outside ASCII (Greek, accented, CJK): each reaches pdflatex as something it knows.
+cat > gen-greek-name.json <<EOF
+{"problem": "inertia", "name": "Robot μ, Ω-arm (é, 中)", "robot": {"joints": [{"l": 1, "m": 1}]}, "q": [0.1]}
+EOF
+
 status=0
 inputs=()
 while IFS= read -r f; do inputs+=("$f"); done < <(find "$src/cases" -name '*.json' | sort)
-inputs+=("$work/gen-11r-inertia.json" "$work/gen-12r-tasks.json")
+inputs+=("$work/gen-11r-inertia.json" "$work/gen-12r-tasks.json" "$work/gen-greek-name.json")
 # One document of all cases per mode (pdflatex runs are slow); a failure is traced back to its case
 # by the "% robosolve KIND: NAME" comment above the reported line.
 caseAt() { head -n "$2" "$1" | grep '^% robosolve ' | tail -1; }
