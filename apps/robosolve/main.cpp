@@ -30,6 +30,7 @@ struct Output {
   bool json = false, latex = false, jsonl = false;
   bool latexDocument = false;  // one complete document of every case
   int jobs = 1;
+  double caseTimeout = 60;
   io::PrintOptions print;
 };
 
@@ -44,6 +45,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
   if (out.latexDocument) run.settings.format = batch::Format::LatexDocument;
   run.directories = kind.empty();
   run.jobs = out.jobs;
+  run.caseSeconds = out.caseTimeout;
   run.fileOptions = batch::fileOptionsSet(kind);
   return batch::run(files, run);
 }
@@ -124,6 +126,10 @@ int runCommand(int argc, char** argv) {
     sub->add_flag("--jsonl", out.jsonl, "JSON Lines: one compact object per case, printed as it is solved");
     sub->add_option("--jobs", out.jobs, "solve in N worker processes (output order kept)")
         ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    sub->add_option("--case-timeout", out.caseTimeout,
+                    "with several cases: stop a case after S seconds, the others go on (0: no limit)")
+        ->check(CLI::Range(0.0, 86400.0))
         ->capture_default_str();
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
         ->check(CLI::Range(0, 17))

@@ -77,7 +77,9 @@ int run(const std::vector<std::string>& paths, const RunOptions& options) {
   Printer printer(setup);
   auto solve = [&](size_t k) { return solveItem(b.items[k], options.settings); };
   const int jobs = static_cast<int>(std::min<size_t>(static_cast<size_t>(std::max(options.jobs, 1)), n));
-  if (jobs <= 1) {
+  // several cases: in workers, so that a case that stalls or aborts (GMP out of memory) takes no other with it
+  const bool inWorkers = jobs > 1 || (n > 1 && options.caseSeconds > 0);
+  if (!inWorkers) {
     for (size_t k = 0; k < n; ++k) printer.deliver(k, solve(k));
   } else {
     CaseWork work;
@@ -89,6 +91,7 @@ int run(const std::vector<std::string>& paths, const RunOptions& options) {
       return solveItem(failed, options.settings);
     };
     work.deliver = [&](size_t k, Outcome o) { printer.deliver(k, std::move(o)); };
+    work.caseSeconds = options.caseSeconds;
     solveInWorkers(n, jobs, work);
   }
   return printer.finish();

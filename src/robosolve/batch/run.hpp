@@ -1,6 +1,6 @@
 #pragma once
-// A whole solving command: load the paths, check the output file options, solve every case (in this
-// process, or in worker processes with jobs > 1), print in input order. The CLI's one library call.
+// A whole solving command: load the paths, check the output file options, solve every case (one case in this
+// process; several in worker processes, jobs of them), print in input order. The CLI's one library call.
 #include <string>
 #include <vector>
 
@@ -11,7 +11,10 @@ namespace robosolve::batch {
 struct RunOptions {
   Settings settings;
   bool directories = false;  // a directory names every *.json under it (`solve`)
-  int jobs = 1;              // worker processes (1: solve here)
+  int jobs = 1;              // worker processes (1: solve here when there is one case)
+  /// With several cases, each is solved in a worker process and stopped after this many seconds (0: no limit;
+  /// the cases after a slow or crashing one are still solved).
+  double caseSeconds = 0;
   /// The kinds' file options as given ("--plot" -> "out/"), to check before solving: a single file
   /// name is refused when the batch has several cases.
   std::vector<std::pair<std::string, std::string>> fileOptions;

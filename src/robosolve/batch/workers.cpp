@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -74,6 +76,8 @@ struct Worker {
   pid_t pid = -1;
   int tasks = -1, results = -1;  // the parent's ends
   std::deque<size_t> pending;    // handed out, not yet answered (answers come in order)
+  std::chrono::steady_clock::time_point started;  // when pending.front() began (the worker solves in order)
+  bool timedOut = false;                            // killed for taking longer than the case time limit
 };
 
 std::string deathMessage(int status) {
@@ -85,37 +89,41 @@ std::string deathMessage(int status) {
 
 namespace {
 
-std::vector<Worker> forkWorkers(int jobs, const std::function<Outcome(size_t)>& solve) {
+// Starts workers[i] (closing, in the child, every other worker's pipes).
+void forkWorker(std::vector<Worker>& workers, size_t i, const std::function<Outcome(size_t)>& solve) {
   std::fflush(nullptr);  // nothing buffered may be written twice
   std::cout.flush();
   std::cerr.flush();
-  std::vector<Worker> workers(static_cast<size_t>(jobs));
-  for (Worker& w : workers) {
-    int t[2], r[2];
-    if (::pipe(t) != 0 || ::pipe(r) != 0) throw std::runtime_error("cannot create a pipe for a worker");
-    w.pid = ::fork();
-    if (w.pid < 0) throw std::runtime_error("cannot fork a worker process");
-    if (w.pid == 0) {
-      ::signal(SIGPIPE, SIG_DFL);
-      for (const Worker& other : workers)
-        if (&other != &w && other.pid > 0) ::close(other.tasks), ::close(other.results);
-      ::close(t[1]);
-      ::close(r[0]);
-      workerLoop(t[0], r[1], solve);
-    }
-    ::close(t[0]);
-    ::close(r[1]);
-    w.tasks = t[1];
-    w.results = r[0];
+  Worker& w = workers[i];
+  int t[2], r[2];
+  if (::pipe(t) != 0 || ::pipe(r) != 0) throw std::runtime_error("cannot create a pipe for a worker");
+  w = Worker{};
+  w.pid = ::fork();
+  if (w.pid < 0) throw std::runtime_error("cannot fork a worker process");
+  if (w.pid == 0) {
+    ::signal(SIGPIPE, SIG_DFL);
+    for (const Worker& other : workers)
+      if (&other != &w && other.pid > 0) {
+        if (other.tasks >= 0) ::close(other.tasks);
+        if (other.results >= 0) ::close(other.results);
+      }
+    ::close(t[1]);
+    ::close(r[0]);
+    workerLoop(t[0], r[1], solve);
   }
-  return workers;
+  ::close(t[0]);
+  ::close(r[1]);
+  w.tasks = t[1];
+  w.results = r[0];
 }
 
 }  // namespace
 
 void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
+  using Clock = std::chrono::steady_clock;
   ::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe gives EPIPE, not the parent's death
-  std::vector<Worker> workers = forkWorkers(jobs, work.solve);
+  std::vector<Worker> workers(static_cast<size_t>(jobs));
+  for (size_t i = 0; i < workers.size(); ++i) forkWorker(workers, i, work.solve);
   size_t next = 0;
   std::deque<size_t> retry;  // cases a dead worker had in hand but had not started
   std::vector<bool> done(n, false);
@@ -125,6 +133,7 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
     if (fromRetry || next < n) {
       std::uint64_t k = fromRetry ? retry.front() : next;
       if (!writeAll(w.tasks, &k, sizeof k)) return;
+      if (w.pending.empty()) w.started = Clock::now();
       w.pending.push_back(k);
       fromRetry ? retry.pop_front() : static_cast<void>(++next);
     } else if (w.pending.empty()) {
@@ -134,44 +143,72 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
   };
   for (int round = 0; round < 2; ++round)
     for (Worker& w : workers) handOut(w);
-  for (size_t open = workers.size(); open > 0;) {
+  for (;;) {
     std::vector<pollfd> fds;
     for (const Worker& w : workers)
       if (w.results >= 0) fds.push_back({w.results, POLLIN, 0});
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
+    if (fds.empty()) break;
+    // the case time limit: wake for the first worker whose case would pass it, and kill that worker
+    int timeoutMs = -1;
+    if (work.caseSeconds > 0)
+      for (Worker& w : workers) {
+        if (w.results < 0 || w.pending.empty() || w.timedOut) continue;
+        const double left = work.caseSeconds - std::chrono::duration<double>(Clock::now() - w.started).count();
+        if (left <= 0) {
+          w.timedOut = true;
+          ::kill(w.pid, SIGKILL);
+          continue;
+        }
+        const int ms = static_cast<int>(std::ceil(left * 1000));
+        timeoutMs = timeoutMs < 0 ? ms : std::min(timeoutMs, ms);
+      }
+    const int ready = ::poll(fds.data(), fds.size(), timeoutMs);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error("poll failed");
     }
     for (const pollfd& p : fds) {
       if (!(p.revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      Worker& w = *std::find_if(workers.begin(), workers.end(), [&](const Worker& x) { return x.results == p.fd; });
+      const size_t i = static_cast<size_t>(
+          std::find_if(workers.begin(), workers.end(), [&](const Worker& x) { return x.results == p.fd; }) -
+          workers.begin());
+      Worker& w = workers[i];
       size_t k;
       Outcome o;
       if (receiveOutcome(w.results, k, o)) {
         if (!w.pending.empty() && w.pending.front() == k) w.pending.pop_front();
+        w.started = Clock::now();  // the next case it holds starts now
         done[k] = true;
         work.deliver(k, std::move(o));
         handOut(w);
         continue;
       }
-      // End of file: the worker is done, or died with cases in hand.
+      // End of file: the worker is done, or died (or was killed) with cases in hand.
       ::close(w.results);
       w.results = -1;
       if (w.tasks >= 0) ::close(w.tasks), w.tasks = -1;
       int status = 0;
       ::waitpid(w.pid, &status, 0);
-      --open;
-      if (!w.pending.empty()) {
-        done[w.pending.front()] = true;
-        work.deliver(w.pending.front(), work.fail(w.pending.front(), {ExitCode::Unsolvable, "",
-                                                   "the worker process solving this case " + deathMessage(status), ""}));
-        retry.insert(retry.end(), w.pending.begin() + 1, w.pending.end());
-        w.pending.clear();
-        for (Worker& other : workers) handOut(other);
+      if (w.pending.empty()) continue;
+      const size_t failed = w.pending.front();
+      done[failed] = true;
+      work.deliver(failed,
+                   work.fail(failed, {ExitCode::Unsolvable, "",
+                                      w.timedOut ? fmt::format("took longer than {:g} s (--case-timeout): stopped",
+                                                               work.caseSeconds)
+                                                 : "the worker process solving this case " + deathMessage(status),
+                                      ""}));
+      retry.insert(retry.end(), w.pending.begin() + 1, w.pending.end());
+      w.pending.clear();
+      // a case that kills its worker takes no other case with it: a new worker takes over
+      if (!retry.empty() || next < n) {
+        forkWorker(workers, i, work.solve);
+        for (int round = 0; round < 2; ++round) handOut(workers[i]);
       }
+      for (Worker& other : workers) handOut(other);
     }
   }
-  for (size_t k = 0; k < n; ++k)  // every worker died
+  for (size_t k = 0; k < n; ++k)  // no worker could be started
     if (!done[k]) work.deliver(k, work.fail(k, {ExitCode::Unsolvable, "", "no worker process left to solve this case", ""}));
 }
 

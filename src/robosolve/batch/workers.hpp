@@ -14,10 +14,12 @@ struct CaseWork {
   std::function<Outcome(size_t)> solve;                       // runs in a worker
   std::function<Outcome(size_t, const Failure&)> fail;        // a case its worker could not answer
   std::function<void(size_t, Outcome)> deliver;               // runs here, as outcomes arrive (any order)
+  double caseSeconds = 0;  // a case running longer is stopped (its worker killed and replaced); 0: no limit
 };
 
 /// Solves cases 0..n-1 in `jobs` worker processes. Cases are handed out in order, two in flight per
-/// worker; when a worker dies, the case it was solving fails and its other case goes to another worker.
+/// worker; when a worker dies (or is stopped at the case time limit), the case it was solving fails, its other
+/// case goes to another worker, and a new worker takes its place while cases are left.
 void solveInWorkers(size_t n, int jobs, const CaseWork& work);
 
 }  // namespace robosolve::batch
