@@ -18,7 +18,7 @@ inserted, deleted or doubled) so that many are not expressions at all. Decimals 
     (1**(1/0) = 1, x**0 = 1, 0*x = 0: SymPy's reading, or Python's evaluation with those rules);
   - robosolve's reader refuses what both read: only the forms the grammar treats otherwise on purpose (KNOWN);
   - robosolve's numeric evaluation refuses a value Python finds real (a float range exceeded, a value whose digits
-    depend on the precision): an error, never a wrong number, tolerated in at most 2 in 100;
+    depend on the precision): an error, never a wrong number, tolerated in at most 1 in 200;
   - robosolve's evaluation takes longer than 5 s: tolerated in at most 1 in 1,000.
 The last line is "N passed, M failed"; exit 0 when M = 0, 1 otherwise, 77 when SymPy is missing.
 """
@@ -471,8 +471,8 @@ def main():
         elif s[0] == "ok" and verdict == "refused" and any(k in detail for k in KNOWN):
             counts["known"] += 1  # the same deliberate refusals, met at the values (0^0 once a and b are 0)
         elif s[0] == "ok" and verdict == "refused":
-            # at the values: a complex intermediate whose imaginary part GiNaC's 17 digits leave behind (tanh
-            # rounded to 1, then acos), an intermediate past CLN's float range, a value past double precision
+            # at the values: an intermediate past CLN's float range (exp of 1e20), a value whose digits depend on
+            # the precision, tanh rounded to 1 at 17 digits and then acos or atanh of it
             counts["evaluation refusals"] += 1
             refusals.append((text, answer, s))
         elif s[0] == "ok" and verdict == "error" and any(k in detail for k in KNOWN):
@@ -487,11 +487,11 @@ def main():
     for text in timeouts[:5]:
         print(f"EVALUATION TIMEOUT: {text!r}")
     # a stall or a refusal of the numeric evaluation at the values is no disagreement of the reader, but there
-    # are few: more than 1 in 1,000 stalls or 2 in 100 refusals fail the test (the refusals, nearly all of a
-    # complex intermediate whose imaginary part GiNaC's 17 digits leave behind, run at about 1 in 100)
+    # are few: more than 1 in 1,000 stalls or 1 in 200 refusals fail the test (the refusals, values past CLN's
+    # float range or whose digits depend on the precision, run at about 4 in 10,000; stalls at none in 100,000)
     if len(timeouts) > max(3, len(texts) // 1000):
         bad.append(("", f"{len(timeouts)} evaluation timeouts", ""))
-    if len(refusals) > max(3, len(texts) // 50):
+    if len(refusals) > max(3, len(texts) // 200):
         bad.append(("", f"{len(refusals)} evaluation refusals", ""))
     print(f"{len(texts) - len(bad)} passed, {len(bad)} failed")
     return 0 if not bad else 1
