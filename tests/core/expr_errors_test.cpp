@@ -180,3 +180,16 @@ TEST_CASE("values that grow with each other stop at the limits, at the value tha
   CHECK(resolve(dag, 5, "b") == "(no error)");  // a few levels: a polynomial of degree 16
   CHECK(resolve(square, 6, "b") == "(no error)");  // b^32
 }
+
+TEST_CASE("an exact zero that GiNaC does not see is zero, not a precision-dependent refusal", "[hardening]") {
+  // cos(pi/7) + cos(3 pi/7) + cos(5 pi/7) = 1/2: 1e-17, 1e-40, 1e-60 as the digits grow (g1 = 0 at an
+  // inverse-kinematics q made a whole inertia case fail)
+  double x = 1;
+  CHECK(core::toDouble(core::parseExpression("cos(pi/7) + cos(3*pi/7) + cos(5*pi/7) - 1/2", "x"), x));
+  CHECK(x == 0);
+  CHECK(core::numberProblem(core::parseExpression("cos(pi/7) + cos(3*pi/7) + cos(5*pi/7) - 1/2", "x")).empty());
+  // a cancellation 17 digits lose, with a value: 40 digits give it
+  CHECK(core::toDouble(core::parseExpression("1 - cos(1/10^9)", "x"), x));
+  CHECK(x == Approx(5e-19).epsilon(1e-12));
+  CHECK_FALSE(core::toDouble(core::parseExpression("sin(10^20)", "x"), x));  // no digit known: refused
+}

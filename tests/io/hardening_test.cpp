@@ -122,3 +122,10 @@ TEST_CASE("negative masses are refused by every kind that reads masses: constrai
     CHECK(errorOf(j.dump()) == "robot.joints[0].m: expected a nonnegative finite mass, got -3");
   }
 }
+
+TEST_CASE("a result that is exactly zero at an inverse-kinematics q is solved (g1 = 0)", "[hardening]") {
+  const nlohmann::json j = nlohmann::json::parse(R"j({"problem": "inertia", "values": {"g0": 9.81},
+      "q": ["pi/2 - atan2(sin(acos(1/8)), 1 + cos(acos(1/8)))", "acos(1/8)"], "qdot": [0, 0], "dynamics": true,
+      "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 0}, {"l": 1, "dc": 1, "m": 2}], "gravity": [0, "-g0"]}})j");
+  CHECK(testing::solveError(j, "inertia") == "(no error)");
+}

@@ -333,9 +333,15 @@ ex stableValue(const ex& e) {
   const ex v = e.evalf();
   if (!precisionDependent(e, v)) return v;
   // a cancellation that 17 digits lose (1 - cos(10^-9)): the value at 40 digits, when 60 digits confirm it
-  const ex precise = evalfAt(e, 40);
-  if (!hugeArgumentProblem(e).empty() || !sameNumber(precise, evalfAt(e, 60), 1e-15)) return GiNaC::symbol();
-  return precise;
+  if (!hugeArgumentProblem(e).empty()) return GiNaC::symbol();
+  const ex precise = evalfAt(e, 40), finer = evalfAt(e, 60);
+  if (sameNumber(precise, finer, 1e-15)) return precise;
+  // an exact zero GiNaC does not see (g1 = 0 at an inverse-kinematics q): 1e-17, 1e-40, 1e-60 as the digits grow
+  const auto tiny = [](const ex& x, double below) {
+    return GiNaC::is_exactly_a<GiNaC::numeric>(x) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(x)).to_double() <= below;
+  };
+  if (tiny(v, 1e-12) && tiny(precise, 1e-30) && tiny(finer, 1e-50)) return ex(0);
+  return GiNaC::symbol();
 }
 
 bool toDouble(const ex& e, double& out) {
