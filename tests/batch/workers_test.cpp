@@ -51,3 +51,31 @@ TEST_CASE("a case that kills its worker fails alone: with one worker, the rest i
   CHECK(got.at(2).err == "the worker process solving this case killed by signal 6 (Aborted)");
   for (size_t k : {0, 1, 3, 4, 5}) CHECK(got.at(k).out == "case " + std::to_string(k));
 }
+
+TEST_CASE("a slow reader of the output makes no case time out: answers waiting in a pipe are read first", "[batch]") {
+  std::map<size_t, batch::Outcome> got;
+  batch::CaseWork work;
+  work.solve = solved;
+  work.fail = [](size_t, const batch::Failure& f) { return batch::Outcome{f.code, "", f.message}; };
+  // the parent blocked on its stdout for longer than the limit, as `| (sleep 3; cat)` does
+  work.deliver = [&](size_t k, batch::Outcome o) {
+    if (k == 0) std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    got[k] = std::move(o);
+  };
+  work.caseSeconds = 0.3;
+  batch::solveInWorkers(6, 1, work);
+  REQUIRE(got.size() == 6);
+  for (size_t k = 0; k < 6; ++k) CHECK(got.at(k).out == "case " + std::to_string(k));
+}
+
+TEST_CASE("the batch stops when nobody reads its output any more", "[batch]") {
+  size_t delivered = 0;
+  batch::CaseWork work;
+  work.solve = solved;
+  work.fail = [](size_t, const batch::Failure& f) { return batch::Outcome{f.code, "", f.message}; };
+  work.deliver = [&](size_t, batch::Outcome) { ++delivered; };
+  work.stop = [&] { return delivered >= 2; };  // as ferror(stdout) after `| head -2`
+  batch::solveInWorkers(200, 1, work);
+  CHECK(delivered >= 2);
+  CHECK(delivered < 200);
+}

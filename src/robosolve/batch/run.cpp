@@ -1,5 +1,6 @@
 #include "robosolve/batch/run.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -92,6 +93,7 @@ int run(const std::vector<std::string>& paths, const RunOptions& options) {
     };
     work.deliver = [&](size_t k, Outcome o) { printer.deliver(k, std::move(o)); };
     work.caseSeconds = options.caseSeconds;
+    work.stop = [] { return std::ferror(stdout) != 0; };  // a closed pipe (| head): no case is worth solving
     solveInWorkers(n, jobs, work);
   }
   return printer.finish();

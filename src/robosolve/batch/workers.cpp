@@ -95,11 +95,19 @@ void forkWorker(std::vector<Worker>& workers, size_t i, const std::function<Outc
   std::cout.flush();
   std::cerr.flush();
   Worker& w = workers[i];
-  int t[2], r[2];
-  if (::pipe(t) != 0 || ::pipe(r) != 0) throw std::runtime_error("cannot create a pipe for a worker");
   w = Worker{};
-  w.pid = ::fork();
-  if (w.pid < 0) throw std::runtime_error("cannot fork a worker process");
+  int t[2], r[2];
+  if (::pipe(t) != 0) throw std::runtime_error("cannot create a pipe for a worker");
+  if (::pipe(r) != 0) {
+    ::close(t[0]), ::close(t[1]);
+    throw std::runtime_error("cannot create a pipe for a worker");
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(t[0]), ::close(t[1]), ::close(r[0]), ::close(r[1]);
+    throw std::runtime_error("cannot fork a worker process");
+  }
+  w.pid = pid;
   if (w.pid == 0) {
     ::signal(SIGPIPE, SIG_DFL);
     for (const Worker& other : workers)
@@ -128,7 +136,7 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
   std::deque<size_t> retry;  // cases a dead worker had in hand but had not started
   std::vector<bool> done(n, false);
   auto handOut = [&](Worker& w) {
-    if (w.tasks < 0) return;
+    if (w.tasks < 0 || w.pending.size() >= 2) return;  // two in flight per worker
     const bool fromRetry = !retry.empty();
     if (fromRetry || next < n) {
       std::uint64_t k = fromRetry ? retry.front() : next;
@@ -148,13 +156,19 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
     for (const Worker& w : workers)
       if (w.results >= 0) fds.push_back({w.results, POLLIN, 0});
     if (fds.empty()) break;
-    // the case time limit: wake for the first worker whose case would pass it, and kill that worker
+    // the case time limit: wake for the first worker whose case would pass it; a worker whose answer waits in its
+    // pipe (the parent was slow, blocked on stdout) is read first, not killed
     int timeoutMs = -1;
     if (work.caseSeconds > 0)
       for (Worker& w : workers) {
         if (w.results < 0 || w.pending.empty() || w.timedOut) continue;
         const double left = work.caseSeconds - std::chrono::duration<double>(Clock::now() - w.started).count();
         if (left <= 0) {
+          pollfd answer{w.results, POLLIN, 0};
+          if (::poll(&answer, 1, 0) > 0) {
+            timeoutMs = 0;
+            continue;
+          }
           w.timedOut = true;
           ::kill(w.pid, SIGKILL);
           continue;
@@ -189,23 +203,35 @@ void solveInWorkers(size_t n, int jobs, const CaseWork& work) {
       if (w.tasks >= 0) ::close(w.tasks), w.tasks = -1;
       int status = 0;
       ::waitpid(w.pid, &status, 0);
-      if (w.pending.empty()) continue;
-      const size_t failed = w.pending.front();
-      done[failed] = true;
-      work.deliver(failed,
-                   work.fail(failed, {ExitCode::Unsolvable, "",
-                                      w.timedOut ? fmt::format("took longer than {:g} s (--case-timeout): stopped",
-                                                               work.caseSeconds)
-                                                 : "the worker process solving this case " + deathMessage(status),
-                                      ""}));
-      retry.insert(retry.end(), w.pending.begin() + 1, w.pending.end());
-      w.pending.clear();
+      if (!w.pending.empty()) {
+        const size_t failed = w.pending.front();
+        done[failed] = true;
+        work.deliver(failed,
+                     work.fail(failed, {ExitCode::Unsolvable, "",
+                                        w.timedOut ? fmt::format("took longer than {:g} s (--case-timeout): stopped",
+                                                                 work.caseSeconds)
+                                                   : "the worker process solving this case " + deathMessage(status),
+                                        ""}));
+        retry.insert(retry.end(), w.pending.begin() + 1, w.pending.end());
+        w.pending.clear();
+      }
       // a case that kills its worker takes no other case with it: a new worker takes over
       if (!retry.empty() || next < n) {
-        forkWorker(workers, i, work.solve);
-        for (int round = 0; round < 2; ++round) handOut(workers[i]);
+        try {
+          forkWorker(workers, i, work.solve);
+        } catch (const std::exception&) {  // no process or pipe left: the other workers go on, if any
+          workers[i] = Worker{};
+        }
       }
       for (Worker& other : workers) handOut(other);
+    }
+    if (work.stop && work.stop()) {  // nobody reads the output any more (| head): stop the batch
+      for (Worker& w : workers)
+        if (w.pid > 0 && w.results >= 0) {
+          ::kill(w.pid, SIGKILL);
+          ::waitpid(w.pid, nullptr, 0);
+        }
+      return;
     }
   }
   for (size_t k = 0; k < n; ++k)  // no worker could be started

@@ -15,6 +15,7 @@ struct CaseWork {
   std::function<Outcome(size_t, const Failure&)> fail;        // a case its worker could not answer
   std::function<void(size_t, Outcome)> deliver;               // runs here, as outcomes arrive (any order)
   double caseSeconds = 0;  // a case running longer is stopped (its worker killed and replaced); 0: no limit
+  std::function<bool()> stop;  // checked after each round of outcomes: true ends the batch (the output is gone)
 };
 
 /// Solves cases 0..n-1 in `jobs` worker processes. Cases are handed out in order, two in flight per
