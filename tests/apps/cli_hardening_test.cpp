@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+
+#include <unistd.h>
 
 #include "support/run.hpp"
 
@@ -57,6 +60,18 @@ TEST_CASE("an output file never overwrites an input case, and two outputs never 
   auto same = testing::runRobosolve("trajectory --plot /tmp/robosolve_same_out --csv /tmp/robosolve_same_out " + traj);
   CHECK(same.status == 2);
   CHECK(same.err == "robosolve: --plot and --csv name the same file /tmp/robosolve_same_out\n");
+  // per case: a pattern naming the input files is refused, a directory for both is not (case.svg, case.csv)
+  const std::string dir = "/tmp/robosolve_pattern_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/a.json") << testing::slurp(traj);
+  std::ofstream(dir + "/b.json") << testing::slurp(traj);
+  auto pattern = testing::runRobosolve("trajectory --csv '{}.json' a.json b.json", dir);
+  CHECK(pattern.status == 2);
+  CHECK(pattern.err == "robosolve: --csv {}.json would write over the case file " + dir + "/a.json\n");
+  CHECK(testing::slurp(dir + "/a.json") == testing::slurp(traj));
+  auto both = testing::runRobosolve("trajectory --plot out/ --csv out/ a.json b.json", dir);
+  CHECK(both.err.find("name the same file") == std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the check tolerance --rtol takes a number in [0, 1]: nan and words are refused", "[hardening][cli]") {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include <unistd.h>
 
@@ -23,23 +24,38 @@ std::vector<std::pair<std::string, std::string>> fileOptionsSet(const std::strin
   return out;
 }
 
+namespace {
+
+// The extension a file option adds to a directory (".svg" for --plot), from the kinds' flags.
+std::string extensionOf(const std::string& option) {
+  for (problems::Kind* k : problems::kinds())
+    for (const problems::Flag& f : k->flags())
+      if (f.name == option && !f.file.empty()) return f.file;
+  return "";
+}
+
+}  // namespace
+
 void checkFileOptions(const Batch& b, const std::vector<std::pair<std::string, std::string>>& fileOptions) {
-  // never two outputs to one file, never an output over an input case
+  // never two outputs to one file, never an output over an input case: each case's files, as it will name them
   namespace fs = std::filesystem;
   const auto canonical = [](const std::string& path) {
     std::error_code ec;
     const fs::path p = fs::weakly_canonical(path, ec);
     return ec ? fs::path(path).lexically_normal() : p;
   };
-  for (std::size_t i = 0; i < fileOptions.size(); ++i) {
-    const auto& [name, value] = fileOptions[i];
-    for (std::size_t j = 0; j < i; ++j)
-      if (canonical(fileOptions[j].second) == canonical(value))
-        throw CommandLineError(fileOptions[j].first + " and " + name + " name the same file " + value);
-    if (problems::namesFilePerCase(value)) continue;
-    for (const CaseItem& it : b.items)
-      if (it.file != "-" && canonical(it.file) == canonical(value))
-        throw CommandLineError(name + " " + value + " would write over the case file " + it.file);
+  std::set<fs::path> inputs;
+  for (const CaseItem& it : b.items)
+    if (it.file != kStdinName) inputs.insert(canonical(it.file));
+  for (const CaseItem& it : b.items) {
+    std::map<fs::path, std::string> written;  // this case's output files -> the option naming it
+    for (const auto& [name, value] : fileOptions) {
+      const fs::path path = canonical(problems::outputPath(value, it.name, extensionOf(name)));
+      if (inputs.count(path))
+        throw CommandLineError(name + " " + value + " would write over the case file " + path.string());
+      if (auto [at, fresh] = written.emplace(path, name); !fresh)
+        throw CommandLineError(at->second + " and " + name + " name the same file " + path.string());
+    }
   }
   bool perCase = false;
   for (const auto& [name, value] : fileOptions) {
