@@ -489,8 +489,11 @@ TEST_CASE("a motion that is not smooth on [0, T] is refused with the instant, ne
            R"j(]}, "bounds": {"tau_max": [100]}})j";
   };
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {kase("\"1/(t - 1/2)\""), "the motion is not finite at t = 0.5"},
-      {kase("\"tan(pi*t)\""), "the motion is not finite at t = 0.5"},
+      {kase("\"1/(t - 1/2)\""), "it has a pole near t = 0.5"},
+      {kase("\"tan(pi*t)\""), "it has a pole near t = 0.50025"},
+      {kase("\"tan(pi*t)\"", "1.2"), "it has a pole near t = 0.5001"},  // between two instants of the grid
+      {kase("\"1/(t - 1/3)^2\""), "it has a pole near t = 0.33325"},  // the base changes sign
+      {kase("\"t/sin(3*t - 1)\""), "it has a pole near t = 0.33325"},
       {kase("\"sqrt(t)\""), "its velocity is not finite at t = 0"},
       {kase("\"log(t)\""), "the motion is not finite at t = 0"},
       {kase("\"sqrt(t - 1/2)\""), "the motion is not a real number (or overflows double precision) at t = 0"},

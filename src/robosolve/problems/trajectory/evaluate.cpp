@@ -34,6 +34,44 @@ std::optional<std::vector<core::CompiledExpr>> compileAll(const std::vector<ex>&
 
 int sgn(double x) { return (x > 0) - (x < 0); }
 
+// The denominators of q(t): bases of negative powers, cos of tan (1/(t - 1/2), tan(pi t), 1/sin(t)).
+void collectDenominators(const ex& e, const core::symbol& t, std::vector<ex>& out) {
+  if (!e.has(t)) return;
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<GiNaC::numeric>(e.op(1)) &&
+      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative() && e.op(0).has(t))
+    out.push_back(e.op(0));
+  if (GiNaC::is_exactly_a<GiNaC::function>(e) && GiNaC::ex_to<GiNaC::function>(e).get_name() == "tan")
+    out.push_back(GiNaC::cos(e.op(0)));
+  for (std::size_t i = 0; i < e.nops(); ++i) collectDenominators(e.op(i), t, out);
+}
+
+// The first instant of [a, b] where a denominator of q vanishes or changes sign between two of 2000 instants:
+// a pole the grid of the searches may step over (tan(pi t) with T = 1.2).
+std::optional<double> poleOn(const ex& q, double a, double b, const core::Values& values) {
+  const core::symbol& t = timeSymbol();
+  std::vector<ex> denominators;
+  collectDenominators(q, t, denominators);
+  for (const ex& d : denominators) {
+    std::optional<core::CompiledExpr> f;
+    try {
+      f.emplace(values.subs(d), std::vector<core::symbol>{t});
+    } catch (const std::exception&) {
+      continue;  // no number: the numeric searches do not run either
+    }
+    constexpr int kSteps = 2000;
+    double prev = 0;
+    for (int k = 0; k <= kSteps; ++k) {
+      const double x = a + (b - a) * k / kSteps;
+      const double v = (*f)(&x);
+      if (v == 0) return x;
+      if (k > 0 && sgn(v) != sgn(prev) && std::isfinite(v) && std::isfinite(prev))
+        return a + (b - a) * (k - 0.5) / kSteps;
+      prev = v;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<NumericModel> NumericModel::compile(const SymbolicModel& m, const core::Values& values) {
@@ -88,6 +126,10 @@ std::optional<MotionEvaluator> MotionEvaluator::make(const Motion& m, const Symb
     NumericSegment ns;
     ns.a = s.a;
     ns.b = s.b;
+    for (std::size_t i = 0; i < s.q.size(); ++i)
+      if (const auto at = poleOn(s.q[i], s.a, s.b, values))
+        throw InputError(fmt::format("trajectory.joints[{}]", i),
+                         fmt::format("the motion is not smooth on [0, T]: it has a pole near t = {:.6g}", *at));
     std::vector<ex> q, qd, qdd;
     for (const ex& e : s.q) {
       q.push_back(e);
