@@ -172,7 +172,8 @@ int runCommand(int argc, char** argv) {
             [](std::string& text) -> std::string {
               char* end = nullptr;
               const double x = std::strtod(text.c_str(), &end);
-              return *end == '\0' && x >= 0 && x <= 1 ? "" : "expected a number in [0, 1], got " + text;  // not nan
+              const bool number = !text.empty() && end != text.c_str() && *end == '\0';
+              return number && x >= 0 && x <= 1 ? "" : "expected a number in [0, 1], got '" + text + "'";  // not nan
             },
             "NUMBER in [0, 1]"))
         ->capture_default_str();

@@ -76,11 +76,11 @@ TEST_CASE("an output file never overwrites an input case, and two outputs never 
 
 TEST_CASE("the check tolerance --rtol takes a number in [0, 1]: nan and words are refused", "[hardening][cli]") {
   const std::string path = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/check/student-ex1-inertia.json";
-  for (const char* bad : {"nan", "-nan", "inf", "2", "-0.1", "1e-3x"}) {
+  for (const char* bad : {"nan", "-nan", "inf", "2", "-0.1", "1e-3x", ""}) {
     INFO(bad);
-    auto r = testing::runRobosolve(std::string("check --rtol ") + bad + " " + path);
+    auto r = testing::runRobosolve(std::string("check --rtol '") + bad + "' " + path);
     CHECK(r.status == 2);
-    CHECK_THAT(r.err, Catch::StartsWith(std::string("--rtol: expected a number in [0, 1], got ") + bad));
+    CHECK_THAT(r.err, Catch::StartsWith(std::string("--rtol: expected a number in [0, 1], got '") + bad + "'"));
   }
   CHECK(testing::runRobosolve("check --rtol 0.5 " + path).status == 1);  // the student's slip is still found
 }

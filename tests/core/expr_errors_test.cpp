@@ -102,10 +102,14 @@ TEST_CASE("exp, sinh, cosh and powers beyond CLN's exponent range are refused, n
                            "atan(cosh(1e285))", "1/(1 + exp(10^20)^(1/2))"}) {
     INFO(text);
     const core::ex e = core::parseExpression(text, "x");
-    CHECK(core::numberProblem(e).rfind("an intermediate value overflows floating point (", 0) == 0);
+    CHECK(core::numberProblem(e).rfind("an intermediate value is beyond floating point (", 0) == 0);
     double x = 0;
     CHECK_FALSE(core::toDouble(e, x));
   }
+  CHECK(core::numberProblem(core::parseExpression("exp(1e30)", "x")) ==
+        "an intermediate value is beyond floating point (exp of a number of size 1e+30)");
+  CHECK(core::numberProblem(core::parseExpression("pi^(-1e30)", "x")) ==
+        "an intermediate value is beyond floating point (a power whose logarithm is about 1.1e+30)");
   // far beyond double precision, still within CLN's range: exact to the last digit
   double x = 0;
   CHECK(core::toDouble(core::parseExpression("exp(10^9)*exp(-10^9) + cosh(1e5)/cosh(1e5)", "x"), x));

@@ -278,7 +278,8 @@ std::string hugeArgumentProblem(const ex& e) {
       const double size = magnitudeOf(e.op(0));
       if (size >= 0 && !(size <= limit))
         return periodic ? kPrecisionDependent
-                        : fmt::format("an intermediate value overflows floating point ({} of about {:.2g})", name, size);
+                        : fmt::format("an intermediate value is beyond floating point ({} of a number of size {:.2g})",
+                                      name, size);
     }
   } else if (GiNaC::is_exactly_a<GiNaC::power>(e)) {
     // b^x = exp(x log b); an integer power up to 64 of a checked base stays within CLN's range
@@ -290,8 +291,8 @@ std::string hugeArgumentProblem(const ex& e) {
     if (exponent < 0 || base <= 0) return "";
     const double logSize = exponent * std::fabs(std::isfinite(base) ? std::log(base) : magnitudeOf(GiNaC::log(GiNaC::abs(e.op(0)))));
     if (!(logSize <= kMaxLogMagnitude))
-      return fmt::format("an intermediate value overflows floating point (a power of about 10^({:.2g}))",
-                         logSize / std::log(10.0));
+      return fmt::format("an intermediate value is beyond floating point (a power whose logarithm is about {:.2g})",
+                         logSize);
   }
   return "";
 }
@@ -436,6 +437,8 @@ bool scanNonReal(const ex& e, bool& symbols) {
 }
 
 }  // namespace
+
+bool isNonRealConstant(const ex& e) { return freeSymbols(e).empty() && evaluatesNonReal(e); }
 
 bool isRootOfNegative(const ex& base, const ex& exponent) {
   return isNegativeRootOf(base, exponent, !freeSymbols(base).empty());

@@ -56,6 +56,9 @@ Values resolveValues(const std::vector<std::pair<std::string, ex>>& raw, const s
 /// domain; GiNaC makes acosh(-40) = I*pi - acosh(40), mpmath 4.38 + pi*I). robosolve computes in the reals, as
 /// Python's math module does: a complex intermediate is refused even where abs or a square brings it back.
 bool isRootOfNegative(const ex& base, const ex& exponent);
+/// A number without symbols whose value is not real (asin(2), acosh(-40)); refused unevaluated when its
+/// argument is too large to evaluate (see hugeArgumentProblem).
+bool isNonRealConstant(const ex& e);
 bool canLeaveTheReals(const ex& e);
 
 /// Why e cannot be evaluated in floating point, decided before evaluating it (inner parts first), or "": sin, cos

@@ -40,17 +40,6 @@ bool zeroToNegativePower(const ex& base, const ex& exponent) {
   }
 }
 
-// A constant (no symbols) whose value is not a real number: atan2 takes real numbers only.
-bool hasNonRealValue(const ex& e) {
-  if (!freeSymbols(e).empty()) return false;
-  try {
-    const ex v = e.evalf();
-    return GiNaC::is_exactly_a<numeric>(v) && !GiNaC::ex_to<numeric>(v).is_real();
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 // A number for a message: exact when rational (-3, 1/2), else 6 digits (-3.14159), not GiNaC's "-Pi".
 std::string shortNumber(const ex& e) {
   if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) return toString(e);
@@ -473,14 +462,14 @@ ex substitute(const ex& e, const exmap& values) {
       if (is_ex_the_function(e, GiNaC::atan2)) {
         const ex y = (*this)(e.op(0)), x = (*this)(e.op(1));
         if (y.is_zero() && x.is_zero()) throw std::domain_error(kAtan2AtOrigin);
-        if (hasNonRealValue(y) || hasNonRealValue(x)) throw std::domain_error(kAtan2OfComplex);
+        if (isNonRealConstant(y) || isNonRealConstant(x)) throw std::domain_error(kAtan2OfComplex);
         return GiNaC::atan2(y, x);
       }
       if (canLeaveTheReals(e) && e.nops() == 1) {
         // GiNaC evaluates as it builds: sign(acosh(-40)) = sign(I*pi - acosh(40)) would be a number already
         const ex arg = (*this)(e.op(0));
         const ex call = GiNaC::function(GiNaC::ex_to<GiNaC::function>(e).get_serial(), arg);
-        if (hasNonRealValue(call))
+        if (isNonRealConstant(call))
           throw std::domain_error(
               fmt::format("{}({}) is not a real number", GiNaC::ex_to<GiNaC::function>(e).get_name(), shortNumber(arg)));
         return call;
