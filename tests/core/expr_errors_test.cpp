@@ -197,3 +197,12 @@ TEST_CASE("an exact zero that GiNaC does not see is zero, not a precision-depend
   CHECK(x == Approx(5e-19).epsilon(1e-12));
   CHECK_FALSE(core::toDouble(core::parseExpression("sin(10^20)", "x"), x));  // no digit known: refused
 }
+
+TEST_CASE("sign is the sign of the number, also below double precision and beside an integer", "[hardening]") {
+  // sign(-exp(-1000)) was 0 (the sign of the double -0); tanh(27) = 1 - 7e-24 is no integer exponent
+  double x = 0;
+  CHECK(core::toDouble(core::parseExpression("sign(-exp(-1000)) + 2*sign(3^(-700))", "x"), x));
+  CHECK(x == 1);
+  CHECK_THROWS_WITH(core::substitute(core::parseExpression("(-2)^tanh(27)", "x"), {}),
+                    "(-2)^(tanh(27)) is not a real number");
+}

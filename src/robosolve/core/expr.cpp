@@ -387,12 +387,15 @@ bool isNegativeRootOf(const ex& basis, const ex& exponent, bool basisHasSymbols)
   try {
     if (is_exactly_a<numeric>(exponent)) {
       if (ex_to<numeric>(exponent).is_integer()) return false;
-    } else {  // a constant exponent (pi, (3/2)^(1/2)): no integer unless its value is one
+    } else {  // a constant exponent (pi, (3/2)^(1/2)): no integer unless its value is one, at 40 digits
       if (!freeSymbols(exponent).empty() || !hugeArgumentProblem(exponent).empty()) return false;
-      const ex x = exponent.evalf();
+      const ex x = evalfAt(exponent, 40);  // tanh(27) is 1 at 17 digits, 1 - 7e-24 at 40
       if (!is_exactly_a<numeric>(x) || !ex_to<numeric>(x).is_real()) return false;
-      const double d = ex_to<numeric>(x).to_double();
-      if (d == std::floor(d)) return false;
+      const numeric& n = ex_to<numeric>(x);
+      const double d = n.to_double();
+      if (!(std::fabs(d) < 1e15)) return false;  // beyond, every double is an integer: taken as one
+      const numeric nearest(static_cast<long>(std::llround(d)));
+      if (GiNaC::abs(n - nearest).to_double() <= 1e-30 * std::max(1.0, std::fabs(d))) return false;
     }
     if (!is_exactly_a<numeric>(basis) && !hugeArgumentProblem(basis).empty()) return false;
     const ex v = is_exactly_a<numeric>(basis) ? basis : basis.evalf();

@@ -45,8 +45,12 @@ std::string shortNumber(const ex& e) {
   if (GiNaC::is_exactly_a<numeric>(e) && GiNaC::ex_to<numeric>(e).is_rational()) return toString(e);
   try {
     const ex v = e.evalf();
-    if (GiNaC::is_exactly_a<numeric>(v) && GiNaC::ex_to<numeric>(v).is_real())
-      return fmt::format("{:.6g}", GiNaC::ex_to<numeric>(v).to_double());
+    if (GiNaC::is_exactly_a<numeric>(v) && GiNaC::ex_to<numeric>(v).is_real()) {
+      const std::string shown = fmt::format("{:.6g}", GiNaC::ex_to<numeric>(v).to_double());
+      // tanh(27), 1 - 7e-24, is no integer: shown as written where 6 digits would say 1
+      if (shown.find_first_not_of("-0123456789") == std::string::npos) return toString(e);
+      return shown;
+    }
   } catch (const std::exception&) {
   }
   return toString(e);

@@ -7,8 +7,12 @@ namespace robosolve::core {
 namespace {
 
 GiNaC::ex signEval(const GiNaC::ex& x) {
-  double v;
-  if (freeSymbols(x).empty() && toDouble(x, v)) return (v > 0) - (v < 0);
+  // the sign of the number itself, not of its double: sign(-exp(-1000)) is -1, though the double is -0
+  if (freeSymbols(x).empty() && hugeArgumentProblem(x).empty()) {
+    const GiNaC::ex v = stableValue(x);
+    if (GiNaC::is_exactly_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+      return GiNaC::ex_to<GiNaC::numeric>(v).csgn();
+  }
   return sign(x).hold();
 }
 
