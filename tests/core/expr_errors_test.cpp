@@ -206,3 +206,17 @@ TEST_CASE("sign is the sign of the number, also below double precision and besid
   CHECK_THROWS_WITH(core::substitute(core::parseExpression("(-2)^tanh(27)", "x"), {}),
                     "(-2)^(tanh(27)) is not a real number");
 }
+
+TEST_CASE("a root whose index is a power of two beyond 2^30 has its right value (CLN's is wrong)", "[hardening]") {
+  // 2^(-1/2^37) was 0.99999998688 (it is 0.999999999995): found by the long differential run, in m1/-x^x^-37
+  const std::vector<std::pair<const char*, double>> cases = {{"2^(-1/137438953472)", 0.99999999999495669049},
+                                                             {"2^(-1/2147483648)", 0.99999999967722819166},
+                                                             {"(1/2)^(3/2^40)", 0.99999999999810875894},
+                                                             {"-21/5/(-(2^(2^(-37))))", 4.1999999999788181001}};
+  for (const auto& [text, value] : cases) {
+    INFO(text);
+    double x = 0;
+    CHECK(core::toDouble(core::parseExpression(text, "x"), x));
+    CHECK(x == Approx(value).epsilon(1e-15));
+  }
+}

@@ -133,7 +133,7 @@ std::string numberProblem(const ex& e) {
   if (std::string why = hugeArgumentProblem(e); !why.empty()) return why;
   ex v;
   try {
-    v = e.evalf();
+    v = floatValue(e);
   } catch (const std::exception& err) {
     return "it cannot be evaluated: " + evaluationFailure(err);
   }
@@ -299,12 +299,33 @@ std::string hugeArgumentProblem(const ex& e) {
 
 namespace {
 
+// CLN evaluates b^(p/q) wrongly when q is a power of two from 2^31 on: 2^(-1/2^37) gives 0.99999998688, not
+// 0.999999999995 (found by the long differential run); such roots are evaluated as exp((p/q) log b).
+struct HugeRootsAsExp : GiNaC::map_function {
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<GiNaC::numeric>(e.op(1))) {
+      const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e.op(1));
+      if (x.is_rational() && x.denom() > GiNaC::numeric(1L << 30)) return GiNaC::exp(x * GiNaC::log((*this)(e.op(0))));
+    }
+    return e.map(*this);
+  }
+};
+
+}  // namespace
+
+ex floatValue(const ex& e) {
+  HugeRootsAsExp rewrite;
+  return rewrite(e).evalf();
+}
+
+namespace {
+
 // e evaluated at `digits` digits (GiNaC's Digits restored after), or no number.
 ex evalfAt(const ex& e, long digits) {
   const long saved = GiNaC::Digits;
   GiNaC::Digits = digits;
   try {
-    ex v = e.evalf();
+    ex v = floatValue(e);
     GiNaC::Digits = saved;
     return v;
   } catch (const std::exception&) {
@@ -331,7 +352,7 @@ bool precisionDependent(const ex& e, const ex& value) {
 }
 
 ex stableValue(const ex& e) {
-  const ex v = e.evalf();
+  const ex v = floatValue(e);
   if (!precisionDependent(e, v)) return v;
   // a cancellation that 17 digits lose (1 - cos(10^-9)): the value at 40 digits, when 60 digits confirm it
   if (!hugeArgumentProblem(e).empty()) return GiNaC::symbol();

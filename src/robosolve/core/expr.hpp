@@ -67,6 +67,9 @@ bool canLeaveTheReals(const ex& e);
 /// exponent wraps: exp(1e30) would be a wrong number).
 std::string hugeArgumentProblem(const ex& e);
 bool precisionDependent(const ex& e, const ex& value);
+/// e.evalf(), with the powers CLN gets wrong (a rational exponent whose denominator is beyond 2^30) evaluated as
+/// exp(x log b): the one floating-point evaluation of numberProblem, toDouble and stableValue.
+ex floatValue(const ex& e);
 /// e's value with digits that do not depend on the precision: at GiNaC's default precision, or, where that loses
 /// digits to a cancellation, at 40 digits when 60 confirm them; a symbol (no number) when no precision gives them
 /// (sin(1e20)). The one numeric evaluation that toDouble and numberProblem share.
