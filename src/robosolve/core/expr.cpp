@@ -352,11 +352,14 @@ bool precisionDependent(const ex& e, const ex& value) {
 }
 
 ex stableValue(const ex& e) {
+  // precisionDependent, with its 40-digit value kept for what follows
   const ex v = floatValue(e);
-  if (!precisionDependent(e, v)) return v;
-  // a cancellation that 17 digits lose (1 - cos(10^-9)): the value at 40 digits, when 60 digits confirm it
+  if (!GiNaC::is_exactly_a<GiNaC::numeric>(v) || !hasFunction(e)) return v;
   if (!hugeArgumentProblem(e).empty()) return GiNaC::symbol();
-  const ex precise = evalfAt(e, 40), finer = evalfAt(e, 60);
+  const ex precise = evalfAt(e, 40);
+  if (sameNumber(v, precise, 1e-12)) return v;
+  // a cancellation that 17 digits lose (1 - cos(10^-9)): the value at 40 digits, when 60 digits confirm it
+  const ex finer = evalfAt(e, 60);
   if (sameNumber(precise, finer, 1e-15)) return precise;
   // an exact zero GiNaC does not see (g1 = 0 at an inverse-kinematics q): 1e-17, 1e-40, 1e-60 as the digits grow
   const auto tiny = [](const ex& x, double below) {
@@ -382,13 +385,13 @@ std::string toString(const ex& e) {
   return os.str();
 }
 
-namespace {
-
 // The grammar's functions that can be non-real at a real argument (the others are real there: sin, exp, atan2, ...).
-bool leavesTheReals(const GiNaC::function& f) {
+bool canLeaveTheReals(const ex& e) {
   static const std::set<std::string> names = {"asin", "acos", "acosh", "atanh", "log"};
-  return names.count(f.get_name()) > 0;
+  return GiNaC::is_a<GiNaC::function>(e) && names.count(GiNaC::ex_to<GiNaC::function>(e).get_name()) > 0;
 }
+
+namespace {
 
 // A number that GiNaC keeps unevaluated and that is not real: asin(2), acos(3).
 bool evaluatesNonReal(const ex& e) {
@@ -453,7 +456,7 @@ bool scanNonReal(const ex& e, bool& symbols) {
     bool basisSymbols = false;
     scanNonReal(e.op(0), basisSymbols);  // already known real
     if (isNegativeRootOf(e.op(0), e.op(1), basisSymbols)) return true;
-  } else if (!inner && is_a<function>(e) && leavesTheReals(ex_to<function>(e)) && evaluatesNonReal(e)) {
+  } else if (!inner && canLeaveTheReals(e) && evaluatesNonReal(e)) {
     return true;
   }
   symbols = symbols || inner;
@@ -468,9 +471,7 @@ bool isRootOfNegative(const ex& base, const ex& exponent) {
   return isNegativeRootOf(base, exponent, !freeSymbols(base).empty());
 }
 
-bool canLeaveTheReals(const ex& e) {
-  return GiNaC::is_a<GiNaC::function>(e) && leavesTheReals(GiNaC::ex_to<GiNaC::function>(e));
-}
+
 
 bool hasNonRealNumber(const ex& e) {
   bool symbols = false;
