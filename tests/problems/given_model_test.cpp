@@ -30,3 +30,31 @@ TEST_CASE("constrained takes a robot, a model or both, and says so when it has n
   CHECK(errorOf(R"({"problem": "constrained", "constraint": {"h": "q1 - q2"}})") ==
         "robot: missing field (give a \"robot\", a \"model\" or both)");
 }
+
+TEST_CASE("a given M that is not positive definite with the values is refused naming model.M in every kind", "[given_model][hardening]") {
+  const std::string constant = R"J("model": {"M": [[1, 2], [2, 1]]})J";
+  const std::string inQ = R"J("model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"], ["a3 + a2*cos(q2)", "a3"]]})J";
+  for (const std::string kind : {"inertia", "regressor", "trajectory", "constrained"}) {
+    INFO(kind);
+    const std::string extra = kind == "trajectory"    ? R"J(, "trajectory": {"T": 1, "joints": [0, 0]}, "at": [0])J"
+                              : kind == "constrained" ? R"J(, "constraint": {"h": "q1 - q2"})J"
+                                                      : "";
+    const std::string head = R"J({"problem": ")J" + kind + "\", ";
+    CHECK(errorOf(head + constant + extra + "}") ==
+          "model.M: an inertia matrix is positive definite, but with the values M has the eigenvalue -1");
+    // 2 x 2 with a1 a3 - (a3 + a2 c2)^2 < 0 at q = 0 (the case's q) and at every q for these values
+    const std::string q = kind == "trajectory" ? "" : R"J(, "q": [0, 0])J";  // trajectory: q(t) = 0 from the motion
+    if (kind != "trajectory")
+      CHECK(errorOf(head + inQ + R"J(, "values": {"a1": 1, "a2": 2, "a3": 1})J" + q + extra + "}") ==
+            "model.M: an inertia matrix is positive definite at every q, but with the values M at q = (0, 0) has the "
+            "eigenvalue -0.6056");
+    // without q: found at one of the sampled configurations
+    CHECK_THAT(errorOf(head + inQ + R"J(, "values": {"a1": 1, "a2": 2, "a3": 1})J" + extra + "}"),
+               Catch::StartsWith("model.M: an inertia matrix is positive definite at every q, but with the values M at q = ("));
+    // positive definite at every q (a1 a3 > (a3 + a2)^2): no error from the check
+    CHECK_THAT(errorOf(head + inQ + R"J(, "values": {"a1": 5, "a2": 0.5, "a3": 1})J" + q + extra + "}"),
+               !Catch::Contains("positive definite"));
+    // symbolic coefficients are not checked
+    CHECK_THAT(errorOf(head + inQ + extra + "}"), !Catch::Contains("positive definite"));
+  }
+}

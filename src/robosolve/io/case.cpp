@@ -58,6 +58,12 @@ void requireJointEntries(const Node& n, int joints) {
   if (!n.json().is_array() || static_cast<int>(n.size()) != joints) throw jointCountError(n, joints);
 }
 
+void requireInstantList(const Node& n) {
+  n.requireArray();
+  if (n.size() > kMaxInstants)
+    throw InputError(n.path(), fmt::format("at most {} instants, got {} (each is a symbolic evaluation)", kMaxInstants, n.size()));
+}
+
 std::vector<std::optional<Node>> jointEntries(const Node& n, int joints, JointEntriesAllow allow) {
   const std::size_t count = static_cast<std::size_t>(std::max(joints, 0));
   if (!n.json().is_array()) {
@@ -336,12 +342,14 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   return r;
 }
 
+void requireNonnegative(const ex& e, const core::Values& values, const std::string& where, const char* what) {
+  auto x = number(e, values);
+  if (x && (!(*x >= 0) || !std::isfinite(*x)))
+    throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmt::format("{:.6g}", *x)));
+}
+
 void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const Node& rn) {
-  const auto check = [&](const ex& e, const std::string& where, const char* what) {
-    auto x = number(e, values);
-    if (x && (!(*x >= 0) || !std::isfinite(*x)))
-      throw InputError(where, fmt::format("expected a nonnegative finite {}, got {}", what, fmt::format("{:.6g}", *x)));
-  };
+  const auto check = [&](const ex& e, const std::string& where, const char* what) { requireNonnegative(e, values, where, what); };
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
     const auto& j = robot.joints[i];
     const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);

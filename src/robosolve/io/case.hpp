@@ -62,6 +62,10 @@ InputError jointCountError(const std::string& path, int joints, std::size_t got,
 InputError jointCountError(const Node& n, int joints, bool oneForAll = false);
 /// Throws jointCountError unless n is an array of `joints` entries.
 void requireJointEntries(const Node& n, int joints);
+/// A list of instants where a kind evaluates its symbolic results (trajectory `at`, regressor `motion.times`): an
+/// array of at most kMaxInstants entries, each a symbolic evaluation (100,000 took 20 s and 700 MB).
+inline constexpr std::size_t kMaxInstants = 1000;
+void requireInstantList(const Node& n);
 /// What a per-joint field may be besides an array of one entry per joint.
 struct JointEntriesAllow {
   bool oneForAll = false;  // one scalar for every joint
@@ -102,6 +106,10 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
 /// `needMasses`: a missing m is an error naming the joint's path.
 model::Robot readRobot(const Node& robot, model::Coordinates coordinates, bool needMasses);
 model::Coordinates readCoordinates(const Node& root);
+
+/// A physical coefficient (a mass, an inertia, a friction coefficient) is nonnegative and finite where it has a
+/// numeric value with the case's values: InputError naming `where` ("expected a nonnegative finite mass, got -1").
+void requireNonnegative(const ex& e, const core::Values& values, const std::string& where, const char* what);
 
 /// Masses and inertias (joints and payload) are nonnegative and finite where they have a numeric value:
 /// a negative one makes M and U meaningless. InputError naming the field (`robot.joints[1].m`).

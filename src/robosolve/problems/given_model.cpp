@@ -2,9 +2,12 @@
 
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/problems/common.hpp"
 
 namespace robosolve::problems {
 
@@ -91,15 +94,59 @@ DynamicsFrom robotOrModel(const io::Node& root, bool bothAllowed) {
   return hasRobot && hasModel ? DynamicsFrom::Both : hasRobot ? DynamicsFrom::Robot : DynamicsFrom::Model;
 }
 
-RobotOrModel readRobotOrModel(const io::Node& root, const core::Values& values, bool needMasses) {
+RobotOrModel readRobotOrModel(const io::Node& root, const io::CaseCommon& common, bool needMasses) {
   RobotOrModel out;
   if (robotOrModel(root) == DynamicsFrom::Robot) {
     out.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
-    io::checkMassesAndInertias(*out.robot, values, root.at("robot"));
+    io::checkMassesAndInertias(*out.robot, common.values, root.at("robot"));
   } else {
     out.given = readGivenModel(root.at("model"));
+    checkInertiaPositiveDefinite(*out.given, common, root.at("model").childPath("M"));
   }
   return out;
+}
+
+void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const std::string& path) {
+  const int n = g.M.rows;
+  const std::vector<core::symbol> qs = core::qSymbols(n);
+  bool onPrismatic = false, onQ = false;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) {
+        const bool has = g.M(i, k).toEx(qs).has(qs[j]);
+        onQ = onQ || has;
+        onPrismatic = onPrismatic || (g.prismatic[j] && has);
+      }
+  const Evaluator atCase(common, n);
+  std::vector<std::vector<ex>> configurations;
+  if (atCase.hasQ()) configurations.push_back(atCase.qValues());
+  if (!onQ) configurations.assign(1, std::vector<ex>(n, ex(0)));
+  else if (atCase.hasQ() || !onPrismatic)
+    for (int s = 0; s < 32; ++s) {
+      std::vector<ex> q(n, ex(0));
+      for (int j = 0; j < n; ++j)  // angles spread over the circle, a different stride per joint
+        q[j] = g.prismatic[j] ? (atCase.hasQ() ? atCase.qValues()[j] : ex(0)) : ex(-3.1 + 6.2 * ((s * (2 * j + 3) + j) % 32) / 31.0);
+      configurations.push_back(q);
+    }
+  for (const auto& q : configurations) {
+    io::CaseCommon at = common;
+    at.q = q;
+    at.qdot.reset();
+    const std::optional<Eigen::MatrixXd> M = Evaluator(at, n).matrix(g.M);
+    if (!M) return;  // symbolic: nothing to check
+    const double scale = M->cwiseAbs().maxCoeff();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(*M, Eigen::EigenvaluesOnly);
+    const double smallest = eig.eigenvalues().minCoeff();
+    if (!(scale > 0) || !(smallest > 1e-12 * scale)) {
+      if (!onQ)
+        throw InputError(path, fmt::format("an inertia matrix is positive definite, but with the values M has the eigenvalue {:.4g}", smallest));
+      std::vector<double> qn;
+      for (const ex& e : q) qn.push_back(*Evaluator(at, n).value(e));
+      throw InputError(path, fmt::format("an inertia matrix is positive definite at every q, but with the values M at q = ({:.4g}) "
+                                         "has the eigenvalue {:.4g}",
+                                         fmt::join(qn, ", "), smallest));
+    }
+  }
 }
 
 }  // namespace robosolve::problems

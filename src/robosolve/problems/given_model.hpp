@@ -30,6 +30,12 @@ io::Field modelField();
 /// Reads "model": {"M", "g", "joints"} (M square and symmetric, g one entry per joint).
 GivenModel readGivenModel(const io::Node& node);
 
+/// A given M is an inertia matrix: positive definite at every q. With the case's values numeric, checked at the
+/// case's q and at 32 configurations of the revolute angles (prismatic positions at the case's q; without a
+/// numeric q only when M does not depend on them). InputError naming `path` (model.M) with the configuration and
+/// the smallest eigenvalue otherwise; a symbolic M (or one with symbolic values) is not checked.
+void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const std::string& path);
+
 /// Which of "robot" and "model" a case gives.
 enum class DynamicsFrom { Robot, Model, Both };
 /// The one rule for every kind: a "robot" or a "model" (both only where `bothAllowed`), "coordinates" only with a
@@ -43,6 +49,7 @@ struct RobotOrModel {
   int dof() const { return robot ? robot->dof() : given->M.rows; }
 };
 /// Reads "robot" (every mass needed where `needMasses`) or "model", by robotOrModel's rule (one of them).
-RobotOrModel readRobotOrModel(const io::Node& root, const core::Values& values, bool needMasses);
+/// A given model's M is checked by checkInertiaPositiveDefinite.
+RobotOrModel readRobotOrModel(const io::Node& root, const io::CaseCommon& common, bool needMasses);
 
 }  // namespace robosolve::problems

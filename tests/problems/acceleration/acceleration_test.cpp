@@ -260,3 +260,21 @@ TEST_CASE("a negative mass is refused naming the field, never weighed into a min
   inertia["values"] = {{"a", 0.5}};
   CHECK(errorOf(inertia) == "robot.joints[1].I: expected a nonnegative finite inertia, got -0.5");
 }
+
+TEST_CASE("weights M and the torque objectives need M(q) positive definite: a massless robot is refused naming the request",
+          "[acceleration][hardening]") {
+  json j = json::parse(R"({"problem": "acceleration",
+      "robot": {"joints": [{"l": 1, "m": 0, "I": 0}, {"l": 1, "m": 0, "I": 0}, {"l": 0.5, "m": 0, "I": 0}], "gravity": [0, -9.81]},
+      "q": [0.3, 0.5, -0.4], "qdot": [0.2, -0.3, 0.1], "tasks": [{"name": "e", "link": 3, "a": [0.5, -0.2]}]})");
+  const std::string why = "needs M(q) positive definite, but at q it has the eigenvalue 0 (a link without mass or inertia: give the "
+                          "robot's m and I)";
+  j["redundancy"] = json::array({{{"name", "k"}, {"task", "e"}, {"weights", "M"}}});
+  CHECK(errorOf(j) == "redundancy[0].weights: " + why);
+  for (const char* objective : {"torque", "torque_Minv", "torque_Minv2"}) {
+    INFO(objective);
+    j["redundancy"] = json::array({{{"name", "t"}, {"task", "e"}, {"minimize", objective}}});
+    CHECK(errorOf(j) == "redundancy[0].minimize: " + why);
+  }
+  j["robot"]["joints"][2]["m"] = 1;  // the last link alone has mass: M is singular still (a rank-one inertia)
+  CHECK_THAT(errorOf(j), Catch::StartsWith("redundancy[0].minimize: needs M(q) positive definite"));
+}

@@ -90,3 +90,60 @@ TEST_CASE("the command line reports a bad constrained case in one line with exit
   CHECK(r.status == 1);
   CHECK(r.err == path + ": completion.D: det [A; D] = 0 identically: D does not complete A\n");
 }
+
+namespace {
+
+std::string caseError(const std::string& json) {
+  nlohmann::json j = nlohmann::json::parse(json);
+  try {
+    io::Node root(j, "");
+    constrained::solveConstrained(constrained::readConstrainedCase(root), {});
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string kGuide = R"J("constraint": {"link": 2, "axis": "y", "value": 0.5},
+    "trajectory": {"type": "quintic-cycle", "axis": "x", "from": 0.4, "to": 1.1, "period": 2}, "q": [0.2, 1.2])J";
+
+}  // namespace
+
+TEST_CASE("a massless robot is never simulated under a constraint: M is singular on the allowed motions", "[constrained][hardening]") {
+  const std::string massless = R"J({"problem": "constrained", "robot": {"joints": [{"l": 1, "m": 0}, {"l": 1, "m": 0}],
+                                    "gravity": [0, -9.81]}, )J" + kGuide;
+  CHECK(caseError(massless + R"J(, "simulate": {"q0": [0.2, 1.8]}})J") ==
+        "simulate: M is not positive definite on the motions the constraint allows at t = 0 s (N^T M N has the eigenvalue "
+        "0): a massless robot cannot be simulated");
+  // one massless link still leaves inertia along the guide only if the other moves: link 1 without mass, link 2 with
+  const std::string oneMass = R"J({"problem": "constrained", "robot": {"joints": [{"l": 1, "m": 0}, {"l": 1, "m": 1, "I": 0.1}],
+                                   "gravity": [0, -9.81]}, )J" + kGuide + R"J(, "simulate": {"q0": [0.2, 1.8]}})J";
+  CHECK(caseError(oneMass) == "(no error)");
+  CHECK(caseError(massless + "}") == "(no error)");  // without a simulation: F^T M F = 0 is said in the results
+}
+
+TEST_CASE("a model without g takes g from a robot with gravity and masses, and needs no masses otherwise", "[constrained][hardening]") {
+  const std::string model = R"J("model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"], ["a3 + a2*cos(q2)", "a3"]]},
+                                "constraint": {"link": 2, "axis": "x", "value": 0})J";
+  CHECK(caseError(R"J({"problem": "constrained", "robot": {"joints": [{"l": 1}, {"l": 1}]}, )J" + model + "}") == "(no error)");
+  CHECK(caseError(R"J({"problem": "constrained", "robot": {"joints": [{"l": 1}, {"l": 1}], "gravity": [0, "-g0"]}, )J" + model + "}") ==
+        "robot.joints[0].m: missing mass (the problem needs every link's mass)");
+  CHECK(caseError(R"J({"problem": "constrained", "robot": {"joints": [{"l": 1, "m": 1}, {"l": 1, "m": 2}], "gravity": [0, "-g0"]}, )J" +
+                  model + "}") == "(no error)");
+}
+
+TEST_CASE("a squared constraint is said to have A = 0 on h = 0, not a start outside the workspace", "[constrained][hardening]") {
+  const std::string robot = R"J({"problem": "constrained", "robot": {"joints": [{"l": 1, "m": 1}, {"l": 1, "m": 1}]}, )J";
+  const std::string squared = R"J("constraint": {"h": "(cos(q1) + cos(q1 + q2) - 1)^2"})J";
+  CHECK_THAT(caseError(robot + squared + R"J(, "q": [0, 1.0471975511965976],
+      "trajectory": {"type": "quintic-cycle", "axis": "y", "from": 0.4, "to": 0.8, "period": 2}, "simulate": {"q0": [0.2, 1.8]}})J"),
+             Catch::StartsWith("constraint: A = dh/dq is 0 on h(q) = 0 (at q = (") &&
+                 Catch::EndsWith("the constraint has no regular point there, as a squared h = p^2 (A = 2 p dp/dq); write it as p = 0"));
+  CHECK(caseError(robot + squared + R"J(, "q": [0, "pi/2"]})J") ==
+        "constraint: the constraints are dependent: rank A = 0 < 1 at q (A = 0 there; a squared h = p^2 has A = 2 p dp/dq = 0 "
+        "wherever h = 0: write it as p = 0)");
+  // the same constraint written as p = 0 starts on the curve
+  CHECK(caseError(robot + R"J("constraint": {"h": "cos(q1) + cos(q1 + q2) - 1"}, "q": [0, 1.0471975511965976],
+      "trajectory": {"type": "quintic-cycle", "axis": "y", "from": 0.4, "to": 0.8, "period": 2}, "simulate": {"q0": [0.2, 1.8]}})J") ==
+        "(no error)");
+}

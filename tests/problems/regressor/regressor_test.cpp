@@ -388,3 +388,17 @@ TEST_CASE("a motion with a pole at one of its times is refused naming the joint 
           "motion.q[0]: the motion, its velocity or its acceleration cannot be evaluated at t = 0: division by zero");
   }
 }
+
+TEST_CASE("numeric friction coefficients are nonnegative, and a motion takes at most 1000 times, as trajectory's at",
+          "[regressor][hardening]") {
+  const std::string robot = R"J("robot": {"joints": [{"l": 1, "dc": "d1", "m": "m1", "I": "I1"}]})J";
+  CHECK(testing::solveError(json::parse(R"J({"problem": "regressor", "friction": {"viscous": ["fv"], "coulomb": [-2]}, )J" + robot + "}")) ==
+        "friction.coulomb[0]: expected a nonnegative finite friction coefficient (friction dissipates), got -2");
+  CHECK(testing::solveError(json::parse(R"J({"problem": "regressor", "friction": {"viscous": ["fv"]}, "values": {"fv": -1}, )J" + robot +
+                                        "}")) ==
+        "friction.viscous[0]: expected a nonnegative finite friction coefficient (friction dissipates), got -1");
+  CHECK(testing::solveError(json::parse(R"J({"problem": "regressor", "friction": {"viscous": ["fv"]}, )J" + robot + "}")) == "(no error)");
+  json many = json::parse(R"J({"problem": "regressor", "motion": {"q": ["t"]}, )J" + robot + "}");
+  many["motion"]["times"] = std::vector<double>(1001, 0.5);
+  CHECK(testing::solveError(many) == "motion.times: at most 1000 instants, got 1001 (each is a symbolic evaluation)");
+}

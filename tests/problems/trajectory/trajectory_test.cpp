@@ -18,6 +18,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/trajectory/scaling.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
+#include "support/solve_error.hpp"
 #include "support/run.hpp"
 
 using namespace robosolve;
@@ -498,9 +499,7 @@ TEST_CASE("a motion that is not smooth on [0, T] is refused with the instant, ne
       {kase("\"log(t)\""), "the motion is not finite at t = 0"},
       {kase("\"sqrt(t - 1/2)\""), "the motion is not a real number (or overflows double precision) at t = 0"},
       {kase("\"t^(5/2)\""), ""},  // smooth enough: q, qdot, qddot finite on [0, 1]
-      {kase("\"(t - 1/3)^(1/3)\""), "the motion is not a real number (or overflows double precision) at t = 0"},
-      {kase(R"j({"profile": "cubic", "q_i": 0, "q_f": 1})j", "1e300"),
-       "the motion is not a real number (or overflows double precision) at t = 5e+297"}};
+      {kase("\"(t - 1/3)^(1/3)\""), "the motion is not a real number (or overflows double precision) at t = 0"}};
   for (const auto& [text, message] : cases) {
     INFO(text);
     const Loaded l = load(text);
@@ -553,6 +552,41 @@ TEST_CASE("more than 1000 instants in at are refused at once", "[trajectory][har
     readTrajectoryCase(io::Node(j, ""));
     FAIL("read");
   } catch (const InputError& e) {
-    CHECK(std::string(e.what()) == "at: at most 1000 instants, got 100001 (--csv gives dense samples)");
+    CHECK(std::string(e.what()) == "at: at most 1000 instants, got 100001 (each is a symbolic evaluation)");
   }
+}
+
+TEST_CASE("friction coefficients are nonnegative: negative viscous or Coulomb friction is refused naming the entry",
+          "[trajectory][hardening]") {
+  const auto withFriction = [](const json& friction) {
+    json j = json::parse(R"({"problem": "trajectory", "values": {"Fv": -0.5},
+        "robot": {"joints": [{"l": 0.6, "dc": 0.3, "m": 3, "I": 0.09}], "gravity": [0, -9.81]},
+        "trajectory": {"T": 1.5, "joints": [{"profile": "quintic", "q_i": "-pi/2", "q_f": "pi/4"}]}})");
+    j["friction"] = friction;
+    return testing::solveError(j);
+  };
+  CHECK(withFriction({{"viscous", -0.5}}) ==
+        "friction.viscous: expected a nonnegative finite friction coefficient (friction dissipates), got -0.5");
+  CHECK(withFriction({{"viscous", "Fv"}}) ==
+        "friction.viscous: expected a nonnegative finite friction coefficient (friction dissipates), got -0.5");
+  CHECK(withFriction({{"coulomb", json::array({-1})}}) ==
+        "friction.coulomb[0]: expected a nonnegative finite friction coefficient (friction dissipates), got -1");
+  CHECK(withFriction({{"viscous", 0.5}, {"coulomb", 1.2}}) == "(no error)");
+}
+
+TEST_CASE("a duration outside [1e-6, 1e6] s is refused where it is given, never evaluated to zeros", "[trajectory][hardening]") {
+  const auto withT = [](const json& T, bool profileT) {
+    json j = json::parse(R"({"problem": "trajectory", "robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}]},
+                             "values": {"T0": 1e300}, "trajectory": {"joints": [{"profile": "cubic", "q_i": 0, "q_f": 1}]}})");
+    if (profileT) j["trajectory"]["joints"][0]["T"] = T;
+    else j["trajectory"]["T"] = T;
+    return testing::solveError(j);
+  };
+  CHECK(withT(1e300, false) == "trajectory.T: expected a duration in [1e-6, 1e6] s, got 1e+300");
+  CHECK(withT("T0", false) == "trajectory.T: expected a duration in [1e-6, 1e6] s, got 1e+300");
+  CHECK(withT(1e-300, false) == "trajectory.T: expected a duration in [1e-6, 1e6] s, got 1e-300");
+  CHECK(withT(1e-12, true) == "trajectory.joints[0].T: expected a duration in [1e-6, 1e6] s, got 1e-12");
+  CHECK(withT(-1, true) == "trajectory.joints[0].T: expected a positive duration, got -1");
+  CHECK(withT(1e6, false) == "(no error)");
+  CHECK(withT(1e-6, false) == "(no error)");
 }

@@ -142,8 +142,13 @@ Completion chooseCompletion(const ConstrainedCase& c, const TrigMatrix& A, const
   out.D = TrigMatrix(0, n, n);
   Eigen::MatrixXd stacked = at(A);
   int rank = core::numericalRank(stacked, 1e-9 * std::max(1.0, core::largestSingularValue(stacked)));
-  if (rank < k) throw UnsolvableError(fmt::format("the constraints are dependent: rank A = {} < {} {}", rank, k,
-                                                  at.atQ() ? "at q" : "at a generic configuration"), "constraint");
+  if (rank < k)
+    throw UnsolvableError(fmt::format("the constraints are dependent: rank A = {} < {} {}{}", rank, k,
+                                      at.atQ() ? "at q" : "at a generic configuration",
+                                      rank == 0 ? " (A = 0 there; a squared h = p^2 has A = 2 p dp/dq = 0 wherever h = 0: "
+                                                  "write it as p = 0)"
+                                                : ""),
+                          "constraint");
   for (const Row& r : knownRows(c)) {
     if (out.D.rows == n - k) break;
     Eigen::MatrixXd trial(stacked.rows() + 1, n);
@@ -523,10 +528,16 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
     throw InputError(spath + ".dt", "expected dt > 0 with at most 1e6 samples");
   const Eigen::VectorXd guess = startGuess(c, values);
   auto q0 = solveConfiguration(mo.system, mo.profile.from, guess);
-  if (!q0)
+  if (!q0) {
+    if (auto bad = degenerateConstraintPoint(mo.system, guess))
+      throw UnsolvableError(fmt::format("A = dh/dq is 0 on h(q) = 0 (at {}, say): the constraint has no regular point there, as "
+                                        "a squared h = p^2 (A = 2 p dp/dq); write it as p = 0",
+                                        qText(*bad)),
+                            "constraint");
     throw UnsolvableError(fmt::format("no configuration near the guess {} satisfies h(q) = 0 with {} = {} (the start "
                                       "of the trajectory is outside the workspace)",
                                       problems::formatVector(guess), t.name, mo.profile.from));
+  }
   mo.q0 = *q0;
   rep.add(sec, Item{"/motion/q0", "start q0 (h = 0, y = from)", Value::numberVector(mo.q0), true, "Newton from " + problems::formatVector(guess)});
   const int samples = std::max(201, static_cast<int>(std::min(2001.0, 200 * mo.spec.duration / mo.profile.segment)));
@@ -551,7 +562,7 @@ ConstrainedSimulation addSimulation(io::Report& rep, const Motion& mo) {
   try {
     sim = simulate(mo.system, mo.profile, mo.q0, mo.spec);
   } catch (const SimulationError& e) {
-    throw UnsolvableError(std::string("simulation: ") + e.what());
+    throw UnsolvableError(e.what(), "simulate");
   }
   auto num = [&](const std::string& key, const std::string& label, double v, const std::string& note = "") {
     rep.add(sec, Item{"/simulation/" + key, label, Value::number(v), true, note});

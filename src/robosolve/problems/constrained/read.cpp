@@ -177,12 +177,13 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
   const bool hasRobot = from != problems::DynamicsFrom::Model, hasModel = from != problems::DynamicsFrom::Robot;
   if (hasModel) {
     c.given = problems::readGivenModel(root.at("model"));
+    problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
     c.dof = c.given->M.rows;
     c.prismatic = c.given->prismatic;
   }
   if (hasRobot) {
-    // masses are needed only when the robot supplies dynamics
-    const bool needMasses = !c.given || !c.given->g;
+    // masses are needed when the robot supplies the dynamics, or g of a model without "g" (the robot's gravity)
+    const bool needMasses = !c.given || (!c.given->g && root.at("robot").has("gravity"));
     c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
     io::checkMassesAndInertias(*c.robot, c.common.values, root.at("robot"));
     if (c.given && c.robot->dof() != c.dof)

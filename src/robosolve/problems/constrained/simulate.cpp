@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
@@ -51,6 +53,34 @@ void dynamicTerms(const NumericSystem& s, model::NumericWorkspace* ws, const Vec
   s.g.evaluate(q, qdot, gm);
   c = cm.col(0);
   g = gm.col(0);
+}
+
+std::optional<VectorXd> degenerateConstraintPoint(const NumericSystem& s, const VectorXd& guess) {
+  const VectorXd zero = VectorXd::Zero(s.n);
+  const double scaleA = std::max(1e-300, s.A(guess, zero).cwiseAbs().maxCoeff());
+  VectorXd q = guess;
+  double mu = 1e-3;
+  for (int it = 0; it < 400; ++it) {
+    const VectorXd r = s.h(q, zero).col(0);
+    const MatrixXd A = s.A(q, zero);
+    if (!r.allFinite() || !A.allFinite()) return std::nullopt;
+    if (r.lpNorm<Eigen::Infinity>() < 1e-9) {
+      if (A.cwiseAbs().maxCoeff() < 1e-3 * scaleA) return q;
+      return std::nullopt;  // a regular point: Newton's failure has another cause
+    }
+    const MatrixXd H = A.transpose() * A + mu * MatrixXd::Identity(s.n, s.n);
+    const VectorXd step = H.ldlt().solve(A.transpose() * r);
+    const VectorXd next = q - step;
+    const VectorXd rn = s.h(next, zero).col(0);
+    if (rn.allFinite() && rn.squaredNorm() < r.squaredNorm()) {
+      q = next;
+      mu = std::max(1e-12, mu / 3);
+    } else {
+      mu *= 4;
+      if (mu > 1e12) return std::nullopt;
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<VectorXd> solveConfiguration(const NumericSystem& s, double yd, const VectorXd& guess) {
@@ -143,6 +173,7 @@ class ClosedLoop {
       throw SimulationError(fmt::format("[A; D] is singular at t = {:.6g} s (det = {:.3g})", t, o.det));
     EF_ = lu_.inverse();
     const auto E = EF_.leftCols(k), F = EF_.rightCols(n - k);
+    requirePositiveReducedInertia(F, t);
     drift_ = E * (Adot_ * qdot) + F * (Ddot_ * qdot);
     const QuinticProfile::Sample yd = p_.at(t, segment);
     MatrixXd JyF = Jy_ * F;
@@ -170,10 +201,26 @@ class ClosedLoop {
   long evaluations = 0;
 
  private:
+  // [M -A^T; A 0] is invertible iff N^T M N > 0 for a basis N of the null space of A (the inertia the constrained
+  // motion sees): a massless robot has none, and PartialPivLU would return numbers for a singular system.
+  void requirePositiveReducedInertia(const Eigen::Ref<const MatrixXd>& F, double t) {
+    qr_.compute(F);  // an orthonormal basis N of the motions A allows (the columns of F span them)
+    basis_ = qr_.householderQ() * MatrixXd::Identity(F.rows(), F.cols());
+    reduced_ = basis_.transpose() * M_ * basis_;
+    eig_.compute(reduced_, Eigen::EigenvaluesOnly);
+    const double scale = M_.cwiseAbs().maxCoeff();
+    if (!(scale > 0) || !(eig_.eigenvalues().minCoeff() > 1e-12 * scale))
+      throw SimulationError(fmt::format("M is not positive definite on the motions the constraint allows at t = {:.6g} s "
+                                        "(N^T M N has the eigenvalue {:.3g}): a massless robot cannot be simulated",
+                                        t, eig_.eigenvalues().minCoeff()));
+  }
+
   const NumericSystem& s_;
   const QuinticProfile& p_;
   const SimulationSpec& spec_;
-  MatrixXd M_, A_, D_, Adot_, Ddot_, Jy_, Jydot_, AD_, EF_, K_, h_;
+  MatrixXd M_, A_, D_, Adot_, Ddot_, Jy_, Jydot_, AD_, EF_, K_, h_, reduced_, basis_;
+  Eigen::HouseholderQR<MatrixXd> qr_;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig_;
   VectorXd c_, g_, drift_, qddD_, rhs_, sol_;
   Eigen::PartialPivLU<MatrixXd> lu_, kkt_;
   std::optional<model::NumericWorkspace> ws_;

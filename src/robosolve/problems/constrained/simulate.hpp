@@ -40,6 +40,10 @@ void dynamicTerms(const NumericSystem& s, model::NumericWorkspace* ws, const Eig
 /// not converge (no configuration reaches yd on the constraint) or [A; J_y] loses rank.
 std::optional<Eigen::VectorXd> solveConfiguration(const NumericSystem& s, double yd, const Eigen::VectorXd& guess);
 
+/// Where Newton fails: a q with h(q) = 0 (to 1e-9) at which A = dh/dq vanishes (a squared constraint, h = p^2,
+/// has A = 2 p dp/dq = 0 on all of h = 0), found by Levenberg-Marquardt on |h|^2 from the guess; none otherwise.
+std::optional<Eigen::VectorXd> degenerateConstraintPoint(const NumericSystem& s, const Eigen::VectorXd& guess);
+
 /// The motion y = y_d(t) on the constraint, followed by Newton continuation: min |det [A; D]| and where.
 struct MotionScan {
   double minAbsDet = 0, tMin = 0;  // 0 when det changes sign between two samples (tMin: the later one)

@@ -35,7 +35,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   root.allowOnly(caseTable());
   InertiaCase c;
   c.common = io::readCommon(root);
-  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common.values, /*needMasses=*/true);
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
   const int dof = source.dof();
   if (source.robot) c.robot = std::move(*source.robot);
   c.given = std::move(source.given);

@@ -50,11 +50,15 @@ const io::Table& motionTable() {
   return t;
 }
 
-Friction readFriction(const io::Node& node, int n) {
+Friction readFriction(const io::Node& node, int n, const core::Values& values) {
   node.allowOnly(frictionTable());
   Friction f;
   if (auto v = node.find("viscous")) f.viscous = perJoint(*v, n);
   if (auto v = node.find("coulomb")) f.coulomb = perJoint(*v, n);
+  for (const auto& [key, coefficients] : {std::pair{"viscous", &f.viscous}, {"coulomb", &f.coulomb}})
+    for (std::size_t i = 0; i < coefficients->size(); ++i)
+      io::requireNonnegative((*coefficients)[i], values, fmt::format("{}[{}]", node.childPath(key), i),
+                             "friction coefficient (friction dissipates)");
   return f;
 }
 
@@ -79,9 +83,8 @@ Motion readMotion(const io::Node& node, int n) {
   io::requireJointEntries(qn, n);
   for (int i = 0; i < n; ++i) m.q.push_back(io::parameter(qn.at(i)));
   io::Node tn = node.at("times");
-  tn.requireArray();
+  io::requireInstantList(tn);
   if (tn.size() == 0) throw InputError(tn.path(), "expected at least one time");
-  if (tn.size() > 1000) throw InputError(tn.path(), "at most 1000 times");
   for (size_t i = 0; i < tn.size(); ++i) {
     double t = tn.at(i).number();
     if (!std::isfinite(t) || std::fabs(t) > 1e6) throw InputError(tn.at(i).path(), "expected a finite time (|t| <= 1e6)");
@@ -109,11 +112,11 @@ RegressorCase readRegressorCase(const io::Node& root) {
   root.allowOnly(caseTable());
   RegressorCase c;
   c.common = io::readCommon(root);
-  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common.values, /*needMasses=*/true);
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
   if (source.robot) c.robot = std::move(*source.robot);
   c.given = std::move(source.given);
   const int n = c.dof();
-  if (auto f = root.find("friction")) c.friction = readFriction(*f, n);
+  if (auto f = root.find("friction")) c.friction = readFriction(*f, n, c.common.values);
   if (auto k = root.find("known")) c.known = readKnown(*k);
   if (auto r = root.find("reference")) c.reference = r->boolean();
   if (auto q = root.find("qddot")) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -55,8 +56,16 @@ Primary stackOf(const Scheme& s, const LevelContext& ctx) {
   return p;
 }
 
+// Both uses (the weight W = M and M^-1 of a torque objective) need M(q) positive definite.
 const Dynamics& needDynamics(const LevelContext& ctx, const std::string& where) {
   if (!ctx.dyn) throw InputError(where, "needs the robot's masses (every joint needs \"m\")");
+  const Eigen::MatrixXd& M = ctx.dyn->M;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M, Eigen::EigenvaluesOnly);
+  const double smallest = eig.eigenvalues().minCoeff(), scale = M.cwiseAbs().maxCoeff();
+  if (!(scale > 0) || !(smallest > 1e-12 * scale))
+    throw InputError(where, fmt::format("needs M(q) positive definite, but at q it has the eigenvalue {:.4g} (a link without "
+                                        "mass or inertia: give the robot's m and I)",
+                                        smallest));
   return *ctx.dyn;
 }
 

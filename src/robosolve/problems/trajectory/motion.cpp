@@ -13,6 +13,13 @@ namespace {
 
 std::string shortNumber(double x) { return fmt::format("{}", x); }
 
+// A robot motion's duration: outside [1e-6, 1e6] s its derivatives (T^-2) or t^2 leave double precision.
+void requireDuration(double T, const std::string& where) {
+  if (!(T > 0)) throw InputError(where, fmt::format("expected a positive duration, got {}", shortNumber(T)));
+  if (!(T >= 1e-6 && T <= 1e6))
+    throw InputError(where, fmt::format("expected a duration in [1e-6, 1e6] s, got {}", shortNumber(T)));
+}
+
 }  // namespace
 
 const core::symbol& timeSymbol() { return core::sym("t"); }
@@ -144,7 +151,7 @@ JointMotion readProfile(const io::Node& jn, const ex& trajT, bool trajTGiven, co
   if (auto tn = jn.find("T")) {
     T = tn->scalar();
     auto Tv = io::number(T, v);
-    if (Tv && *Tv <= 0) throw InputError(tn->path(), fmt::format("expected a positive duration, got {}", shortNumber(*Tv)));
+    if (Tv) requireDuration(*Tv, tn->path());
     if (trajTGiven) {
       auto Ttraj = io::number(trajT, v);
       if (Tv && Ttraj && *Tv > *Ttraj * (1 + 1e-12)) throw InputError(tn->path(), "longer than the trajectory T");
@@ -214,7 +221,7 @@ Motion readMotion(const io::Node& node, int n, const core::Values& values) {
     checkMotionExpression(m.T, Tn->path());
     if (m.T.has(timeSymbol())) throw InputError(Tn->path(), "the duration cannot depend on t");
     auto Tv = io::number(m.T, values);
-    if (Tv && *Tv <= 0) throw InputError(Tn->path(), fmt::format("expected a positive duration, got {}", shortNumber(*Tv)));
+    if (Tv) requireDuration(*Tv, Tn->path());
   }
   for (int i = 0; i < n; ++i) {
     io::Node j = jn.at(i);

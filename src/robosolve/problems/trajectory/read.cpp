@@ -173,13 +173,16 @@ const io::Table& minimumTimeTable() {
   return t;
 }
 
-Friction readFriction(const io::Node& node, int n) {
+Friction readFriction(const io::Node& node, int n, const core::Values& values) {
   node.allowOnly(frictionTable());
   Friction f{std::vector<ex>(n, 0), std::vector<ex>(n, 0)};
   auto fill = [&](const char* key, std::vector<ex>& dst) {
     if (auto v = node.find(key)) {
       auto e = perJoint(*v, n, false);
-      for (int i = 0; i < n; ++i) dst[i] = *e[i];
+      for (int i = 0; i < n; ++i) {
+        dst[i] = *e[i];
+        io::requireNonnegative(dst[i], values, entryPath(*v, i), "friction coefficient (friction dissipates)");
+      }
     }
   };
   fill("viscous", f.viscous);
@@ -306,10 +309,13 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   c.common = io::readCommon(root);
   if (auto s = root.find("source")) c.source = s->string();
   if (problems::robotOrModel(root) == problems::DynamicsFrom::Robot) c.robot = readRobotBlock(root, c.common.values);
-  else c.given = readModelBlock(root);
+  else {
+    c.given = readModelBlock(root);
+    problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
+  }
   const int n = c.dof();
   const core::Values& values = c.common.values;
-  if (auto f = root.find("friction")) c.friction = readFriction(*f, n);
+  if (auto f = root.find("friction")) c.friction = readFriction(*f, n, values);
   if (!root.has("trajectory") && !root.has("samples") && !root.has("minimum_time"))
     throw InputError(root.childPath("trajectory"), "missing (give \"trajectory\", \"samples\" or \"minimum_time\")");
   if (root.has("samples") && root.has("trajectory"))
@@ -317,9 +323,7 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   if (auto t = root.find("trajectory")) c.trajectory = readMotion(*t, n, values);
   if (auto at = root.find("at")) {
     if (!c.trajectory) throw InputError(at->path(), "needs a \"trajectory\"");
-    at->requireArray();
-    if (at->size() > 1000)  // each instant is a symbolic evaluation: 100,000 took 20 s and 700 MB
-      throw InputError(at->path(), fmt::format("at most 1000 instants, got {} (--csv gives dense samples)", at->size()));
+    io::requireInstantList(*at);
     auto T = io::number(c.trajectory->T, values);
     for (size_t k = 0; k < at->size(); ++k) {
       ex e = at->at(k).scalar();
