@@ -31,6 +31,7 @@ struct Output {
   bool latexDocument = false;  // one complete document of every case
   int jobs = 1;
   double caseTimeout = 60;
+  std::size_t maxInputMb = io::kMaxCaseBytes >> 20;
   io::PrintOptions print;
 };
 
@@ -46,6 +47,7 @@ int run(const std::vector<std::string>& files, const std::string& kind, const pr
   run.directories = kind.empty();
   run.jobs = out.jobs;
   run.caseSeconds = out.caseTimeout;
+  run.maxInputBytes = out.maxInputMb << 20;
   run.fileOptions = batch::fileOptionsSet(kind);
   return batch::run(files, run);
 }
@@ -118,6 +120,11 @@ int runCommand(int argc, char** argv) {
   problems::CommonOptions common;
   Output out;
   std::string notation = "exam";
+  const auto addMaxInput = [&](CLI::App* sub) {
+    sub->add_option("--max-input-mb", out.maxInputMb, "the largest case file or standard input read, in MB")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+  };
   auto addCommon = [&](CLI::App* sub) {
     sub->add_option("cases", files, "case files (JSON: one case or an array of cases; - reads standard input)")->required();
     sub->add_flag("--json", out.json, "JSON output: one object per case (an array for several)");
@@ -131,6 +138,7 @@ int runCommand(int argc, char** argv) {
                     "with several cases: stop a case after S seconds, the others go on (0: no limit)")
         ->check(CLI::Range(0.0, 86400.0))
         ->capture_default_str();
+    addMaxInput(sub);
     sub->add_option("--precision", out.print.precision, "decimals of printed numbers")
         ->check(CLI::Range(0, 17))
         ->capture_default_str();
@@ -178,6 +186,7 @@ int runCommand(int argc, char** argv) {
             "NUMBER in [0, 1]"))
         ->capture_default_str();
     checkCmd->add_flag("--steps", common.steps, "solve with the derivation (to compare \"steps\")");
+    addMaxInput(checkCmd);
     addBatchFlags(checkCmd);
   }
   checkCmd->footer("Exit status: 0 every case valid and every expected entry matches; 1 otherwise (one line\n"
@@ -218,7 +227,10 @@ int runCommand(int argc, char** argv) {
     return static_cast<int>(ExitCode::BadCommandLine);
   }
   out.print.fullNotation = notation == "full";
-  if (app.got_subcommand(checkCmd)) return check::checkFiles(files, common, checkOpt, out.json, std::cout, std::cerr);
+  if (app.got_subcommand(checkCmd)) {
+    checkOpt.maxInputBytes = out.maxInputMb << 20;
+    return check::checkFiles(files, common, checkOpt, out.json, std::cout, std::cerr);
+  }
   std::string kind = app.got_subcommand(solve) ? "" : app.get_subcommands().front()->get_name();
   return run(files, kind, common, out);
 }

@@ -126,8 +126,28 @@ TEST_CASE("JSON nested 100,000 deep is refused with the depth limit, not a crash
 TEST_CASE("an endless or huge input is refused at 64 MB, not read until memory runs out", "[hardening][cli]") {
   auto zero = testing::runRobosolve("inertia /dev/zero");
   CHECK(zero.status == 1);
-  CHECK(zero.err == "/dev/zero: larger than 64 MB: a case file is at most that\n");
+  CHECK(zero.err == "/dev/zero: larger than 64 MB: a case file is at most that (--max-input-mb raises it)\n");
   auto piped = testing::runRobosolve("solve - < /dev/zero");
   CHECK(piped.status == 1);
-  CHECK(piped.err == "<stdin>: larger than 64 MB: a case file is at most that\n");
+  CHECK(piped.err == "<stdin>: larger than 64 MB: a case file is at most that (--max-input-mb raises it)\n");
+}
+
+TEST_CASE("the option --max-input-mb sets the input limit for solve, the kinds and check, from 1 MB to 4096 MB", "[hardening][cli]") {
+  // a valid case of 1.5 MB: whitespace after the object
+  const std::string text = testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/inertia/2r-vertical-numeric.json");
+  const std::string path = testing::tempCase("padded", text + std::string(1536 * 1024, ' '));
+  for (const std::string command : {"solve", "inertia", "check"}) {
+    INFO(command);
+    auto small = testing::runRobosolve(command + " --max-input-mb 1 " + path);
+    CHECK(small.status == 1);
+    CHECK(small.err == path + ": larger than 1 MB: a case file is at most that (--max-input-mb raises it)\n");
+    CHECK(testing::runRobosolve(command + " --max-input-mb 2 " + path + " > /dev/null").status == 0);
+    CHECK(testing::runRobosolve(command + " " + path + " > /dev/null").status == 0);  // the default, 64 MB
+  }
+  auto piped = testing::runRobosolve("solve --max-input-mb 1 - < " + path);
+  CHECK(piped.err == "<stdin>: larger than 1 MB: a case file is at most that (--max-input-mb raises it)\n");
+  for (const char* bad : {"0", "4097", "-1", "x"}) {
+    INFO(bad);
+    CHECK(testing::runRobosolve(std::string("solve --max-input-mb ") + bad + " " + path).status == 2);
+  }
 }

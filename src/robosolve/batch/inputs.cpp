@@ -40,7 +40,7 @@ std::vector<std::string> expandPaths(const std::vector<std::string>& args, bool 
 
 namespace {
 
-std::string readAll(std::FILE* in) {
+std::string readAll(std::FILE* in, std::size_t maxBytes) {
   // the same limit as a file's (io::readCaseText), read through a stream over the C file
   struct FileBuf : std::streambuf {
     std::FILE* f;
@@ -54,25 +54,25 @@ std::string readAll(std::FILE* in) {
     }
   } fb(in);
   std::istream stream(&fb);
-  return io::readCaseText(stream);
+  return io::readCaseText(stream, maxBytes);
 }
 
 std::string stemOf(const std::string& file) { return file == kStdinName ? "stdin" : fs::path(file).stem().string(); }
 
 }  // namespace
 
-Batch loadBatch(const std::vector<std::string>& paths, std::FILE* standardInput) {
+Batch loadBatch(const std::vector<std::string>& paths, std::FILE* standardInput, std::size_t maxBytes) {
   Batch b;
   bool stdinRead = false;
   for (const std::string& path : paths) {
     const std::string file = path == "-" ? kStdinName : path;
     try {
       if (path == "-") {
-        std::string text = stdinRead ? "" : readAll(standardInput);
+        std::string text = stdinRead ? "" : readAll(standardInput, maxBytes);
         stdinRead = true;
         b.files.push_back(io::parseCaseFile(file, text));
       } else {
-        b.files.push_back(io::loadCaseFile(path));
+        b.files.push_back(io::loadCaseFile(path, maxBytes));
       }
       const io::CaseFile& f = b.files.back();
       for (const io::Node& root : io::casesOf(f)) {

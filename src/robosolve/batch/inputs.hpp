@@ -52,6 +52,7 @@ struct Batch {
 
 /// Reads every path (standard input at most once: a second "-" reads nothing). A file that cannot be
 /// read or parsed becomes one failed item in its place; the others are still read.
-Batch loadBatch(const std::vector<std::string>& paths, std::FILE* standardInput = stdin);
+/// Each file, and standard input, is read up to `maxBytes`.
+Batch loadBatch(const std::vector<std::string>& paths, std::FILE* standardInput = stdin, std::size_t maxBytes = io::kMaxCaseBytes);
 
 }  // namespace robosolve::batch

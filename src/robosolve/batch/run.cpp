@@ -76,7 +76,7 @@ void checkFileOptions(const Batch& b, const std::vector<std::pair<std::string, s
 }
 
 int run(const std::vector<std::string>& paths, const RunOptions& options) {
-  const Batch b = loadBatch(expandPaths(paths, options.directories));
+  const Batch b = loadBatch(expandPaths(paths, options.directories), stdin, options.maxInputBytes);
   try {
     checkFileOptions(b, options.fileOptions);
   } catch (const Error& e) {

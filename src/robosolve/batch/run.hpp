@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "robosolve/batch/outcome.hpp"
+#include "robosolve/io/case.hpp"
 
 namespace robosolve::batch {
 
@@ -15,6 +16,7 @@ struct RunOptions {
   /// With several cases, each is solved in a worker process and stopped after this many seconds (0: no limit;
   /// the cases after a slow or crashing one are still solved).
   double caseSeconds = 0;
+  std::size_t maxInputBytes = io::kMaxCaseBytes;  // of each case file and of standard input
   /// The kinds' file options as given ("--plot" -> "out/"), to check before solving: a single file
   /// name is refused when the batch has several cases.
   std::vector<std::pair<std::string, std::string>> fileOptions;

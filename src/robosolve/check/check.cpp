@@ -157,7 +157,7 @@ int checkFiles(const std::vector<std::string>& files, const problems::CommonOpti
   int status = 0;
   nlohmann::json all = nlohmann::json::array();
   // the same inputs as `solve`: files, directories (every *.json under them), - (standard input)
-  const batch::Batch b = batch::loadBatch(batch::expandPaths(files, true));
+  const batch::Batch b = batch::loadBatch(batch::expandPaths(files, true), stdin, opt.maxInputBytes);
   for (const batch::CaseItem& item : b.items) {
     if (!item.root) {
       const batch::Failure& f = *item.failure;

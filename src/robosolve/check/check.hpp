@@ -16,6 +16,7 @@ namespace robosolve::check {
 
 struct CheckOptions {
   double rtol = 1e-6;  // relative tolerance of numbers and of expressions evaluated at random points
+  std::size_t maxInputBytes = io::kMaxCaseBytes;  // of each case file and of standard input
 };
 
 /// A problem of a case, with its path in the file ("[1].expect.M[0][1]") and its message.

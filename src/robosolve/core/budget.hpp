@@ -21,6 +21,10 @@ constexpr double kTermBudget = 200000;
 /// chains with symbolic parameters are an error naming robot.joints.
 constexpr int kSymbolicJoints = 10;
 
+/// Any case has at most this many joints: numeric results cost n^2 memory and up to n^3 time (a 3,500-joint
+/// chain took 10 s and 1 GB; 1,000 take half a second and about 100 MB).
+constexpr int kMaxJoints = 1000;
+
 /// Number of terms of e.expand() (an upper estimate; 1 for atoms), saturating at 1e18. Function arguments
 /// count too (expand expands them): the result is the largest of e's own estimate and its arguments'.
 double estimatedTerms(const ex& e);

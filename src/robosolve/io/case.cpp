@@ -21,7 +21,6 @@ namespace robosolve::io {
 
 namespace {
 constexpr std::size_t kMaxJsonDepth = 256;        // levels of objects and arrays in a case file
-constexpr std::size_t kMaxCaseBytes = 64u << 20;  // bytes of one case file or of standard input
 }  // namespace
 
 using nlohmann::json;
@@ -56,6 +55,11 @@ InputError jointCountError(const Node& n, int joints, bool oneForAll) {
 
 void requireJointEntries(const Node& n, int joints) {
   if (!n.json().is_array() || static_cast<int>(n.size()) != joints) throw jointCountError(n, joints);
+}
+
+void requireJointCount(std::size_t n, const std::string& where) {
+  if (n > static_cast<std::size_t>(core::kMaxJoints))
+    throw InputError(where, fmt::format("at most {} joints, got {}", core::kMaxJoints, n));
 }
 
 void requireInstantList(const Node& n) {
@@ -303,6 +307,7 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   Node joints = node.at("joints");
   joints.requireArray();
   if (joints.size() == 0) throw InputError(joints.path(), "a robot needs at least one joint");
+  requireJointCount(joints.size(), joints.path());
   for (size_t i = 0; i < joints.size(); ++i) {
     Node jn = joints.at(i);
     jn.allowOnly(jointTable());
@@ -578,18 +583,19 @@ class DuplicateKeyGuard {
 
 }  // namespace
 
-std::string readCaseText(std::istream& in) {
+std::string readCaseText(std::istream& in, std::size_t maxBytes) {
   std::string text;
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    if (text.size() + static_cast<std::size_t>(in.gcount()) > kMaxCaseBytes)  // /dev/zero, a runaway pipe
-      throw InputError("", fmt::format("larger than {} MB: a case file is at most that", kMaxCaseBytes >> 20));
+    if (text.size() + static_cast<std::size_t>(in.gcount()) > maxBytes)  // /dev/zero, a runaway pipe
+      throw InputError("", fmt::format("larger than {} MB: a case file is at most that (--max-input-mb raises it)",
+                                       maxBytes >> 20));
     text.append(buf, static_cast<std::size_t>(in.gcount()));
   }
   return text;
 }
 
-CaseFile loadCaseFile(const std::string& path) {
+CaseFile loadCaseFile(const std::string& path, std::size_t maxBytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError("", ::access(path.c_str(), R_OK | X_OK) != 0 ? "cannot read the directory (permission denied)"
@@ -597,7 +603,7 @@ CaseFile loadCaseFile(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError("", "no such file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("", "cannot open the file");
-  return parseCaseFile(path, readCaseText(in));
+  return parseCaseFile(path, readCaseText(in, maxBytes));
 }
 
 CaseFile parseCaseFile(const std::string& path, const std::string& text) {

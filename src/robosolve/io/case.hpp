@@ -62,6 +62,9 @@ InputError jointCountError(const std::string& path, int joints, std::size_t got,
 InputError jointCountError(const Node& n, int joints, bool oneForAll = false);
 /// Throws jointCountError unless n is an array of `joints` entries.
 void requireJointEntries(const Node& n, int joints);
+/// A case's number of joints n (from `where`: robot.joints, q, a J's columns, model.M) is at most
+/// core::kMaxJoints: InputError "at most 1000 joints, got 3500" naming `where` otherwise.
+void requireJointCount(std::size_t n, const std::string& where);
 /// A list of instants where a kind evaluates its symbolic results (trajectory `at`, regressor `motion.times`): an
 /// array of at most kMaxInstants entries, each a symbolic evaluation (100,000 took 20 s and 700 MB).
 inline constexpr std::size_t kMaxInstants = 1000;
@@ -141,9 +144,11 @@ struct CaseFile {
   std::string path;
   nlohmann::json json;
 };
-CaseFile loadCaseFile(const std::string& path);
-/// The text of a case file or of standard input, refused (InputError) beyond 64 MB: /dev/zero is no case.
-std::string readCaseText(std::istream& in);
+/// The largest case file (or standard input) read by default: /dev/zero is no case (`--max-input-mb` raises it).
+inline constexpr std::size_t kMaxCaseBytes = 64u << 20;
+CaseFile loadCaseFile(const std::string& path, std::size_t maxBytes = kMaxCaseBytes);
+/// The text of a case file or of standard input, refused (InputError) beyond maxBytes.
+std::string readCaseText(std::istream& in, std::size_t maxBytes = kMaxCaseBytes);
 /// The same from text already read (standard input): `path` is the name errors give.
 CaseFile parseCaseFile(const std::string& path, const std::string& text);
 std::vector<Node> casesOf(const CaseFile& file);

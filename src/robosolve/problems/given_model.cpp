@@ -55,6 +55,7 @@ GivenModel readGivenModel(const io::Node& node) {
   io::Node Mn = node.at("M");
   auto rows = Mn.scalarMatrix();
   const int n = static_cast<int>(rows.size());
+  io::requireJointCount(rows.size(), Mn.path());
   if (static_cast<int>(rows[0].size()) != n)
     throw InputError(Mn.path(), fmt::format("expected a square matrix, got {} x {}", n, rows[0].size()));
   GivenModel g;

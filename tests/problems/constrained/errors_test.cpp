@@ -6,6 +6,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "support/run.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 
@@ -146,4 +147,16 @@ TEST_CASE("a squared constraint is said to have A = 0 on h = 0, not a start outs
   CHECK(caseError(robot + R"J("constraint": {"h": "cos(q1) + cos(q1 + q2) - 1"}, "q": [0, 1.0471975511965976],
       "trajectory": {"type": "quintic-cycle", "axis": "y", "from": 0.4, "to": 0.8, "period": 2}, "simulate": {"q0": [0.2, 1.8]}})J") ==
         "(no error)");
+}
+
+TEST_CASE("a constrained robot beyond the term budget is refused at once naming the joints, not told to give numbers",
+          "[constrained][hardening]") {
+  nlohmann::json j = {{"problem", "constrained"}, {"constraint", {{"link", 7}, {"axis", "y"}, {"value", 0.5}}}};
+  for (int i = 0; i < 7; ++i) {
+    j["robot"]["joints"].push_back({{"l", 1}, {"m", 1}, {"dc", 0.5}, {"I", 0.1}});
+    j["q"].push_back(0.1 * (i + 1));
+  }
+  CHECK(testing::solveError(j) ==
+        "robot.joints: the symbolic model would exceed 200000 terms (expression too large): A, D, E, F and the control law are "
+        "derived in q even when every value is a number; use fewer joints (7 given)");
 }

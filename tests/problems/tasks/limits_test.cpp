@@ -106,3 +106,19 @@ TEST_CASE("an acceleration case above 20 joints is refused at once, naming robot
     CHECK_THAT(e.message(), Catch::StartsWith("21 joints: the acceleration level is solved for at most 20 joints"));
   }
 }
+
+TEST_CASE("a chain of 1000 joints is solved numerically and 1001 are refused at once, from the robot, q or a J",
+          "[limits][tasks][hardening]") {
+  // 3,500 numeric joints with a null-space objective took 7 s and 1 GB, 10,000 ran past 60 s and 7 GB
+  json ok = longChain(1000, true);
+  CHECK_NOTHROW(problems::solveCase(io::Node(ok, ""), "tasks", {}));
+  json many = longChain(1001, true);
+  CHECK_THROWS_WITH(problems::solveCase(io::Node(many, ""), "tasks", {}), "robot.joints: at most 1000 joints, got 1001");
+  json explicitJ = {{"problem", "tasks"}, {"tasks", {{{"name", "e"}, {"J", {std::vector<int>(1001, 1)}}, {"v", {1}}}}}};
+  CHECK_THROWS_WITH(problems::solveCase(io::Node(explicitJ, ""), "tasks", {}), "tasks[0].J: at most 1000 joints, got 1001");
+  explicitJ["q"] = std::vector<int>(1001, 0);
+  CHECK_THROWS_WITH(problems::solveCase(io::Node(explicitJ, ""), "tasks", {}), "q: at most 1000 joints, got 1001");
+  json model = {{"problem", "inertia"}, {"model", {{"M", json::array()}}}};
+  for (int i = 0; i < 1001; ++i) model["model"]["M"].push_back(std::vector<int>(1, 1));
+  CHECK_THROWS_WITH(problems::solveCase(io::Node(model, ""), "inertia", {}), "model.M: at most 1000 joints, got 1001");
+}

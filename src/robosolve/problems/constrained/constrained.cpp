@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/io/format.hpp"
@@ -590,7 +591,26 @@ ConstrainedSimulation addSimulation(io::Report& rep, const Motion& mo) {
 
 }  // namespace
 
+namespace {
+problems::Solution solveWithinBudget(const ConstrainedCase& c, const ConstrainedOptions& opt);
+}
+
+// The kind is symbolic in q whatever the values: an exceeded term budget is the number of joints, not missing numbers.
 problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedOptions& opt) {
+  try {
+    return solveWithinBudget(c, opt);
+  } catch (const core::TermBudgetExceeded& e) {
+    if (c.dof < 5) throw;  // a small robot: a large expression in the case (named by the registry)
+    throw InputError(c.robot ? "robot.joints" : "model.M",
+                     fmt::format("the symbolic model would exceed {} terms (expression too large): A, D, E, F and the control "
+                                 "law are derived in q even when every value is a number; use fewer joints ({} given)",
+                                 core::termCount(e.limit), c.dof));
+  }
+}
+
+namespace {
+
+problems::Solution solveWithinBudget(const ConstrainedCase& c, const ConstrainedOptions& opt) {
   problems::Solution out;
   const int n = c.dof;
   io::Report rep = problems::newReport("constrained", c.common);
@@ -649,8 +669,6 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
   out.report = std::move(rep);
   return out;
 }
-
-namespace {
 
 std::vector<problems::Flag> constrainedFlags(ConstrainedOptions& o) {
   return {{"--steps", "show the derivation in the exam's order", &o.steps, ""},

@@ -374,6 +374,7 @@ TasksCase readTasksCase(const Node& root) {
   c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
   if (c.robot) problems::checkJointVectors(c.common, c.dof, root);
   if (c.dof == 0) throw InputError(qn.path(), "expected one entry per joint, got none");
+  io::requireJointCount(static_cast<std::size_t>(c.dof), qn.path());
   c.q.resize(c.dof);
   for (int i = 0; i < c.dof; ++i) {
     Node qi = qn.at(static_cast<std::size_t>(i));
@@ -405,6 +406,7 @@ TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
     if (J.json().is_array() && !J.json().empty() && J.json()[0].is_array()) c.dof = static_cast<int>(J.json()[0].size());
   }
   if (c.dof == 0) throw InputError(root.childPath("q"), why);
+  io::requireJointCount(static_cast<std::size_t>(c.dof), tn.at(0).childPath("J"));
   c.q = Eigen::VectorXd::Zero(c.dof);
   c.common.q = std::vector<ex>(static_cast<std::size_t>(c.dof), ex(0));
   c.qGiven = false;
