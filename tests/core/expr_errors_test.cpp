@@ -83,6 +83,21 @@ TEST_CASE("numberProblem names complex and overflowing numbers and accepts real 
   CHECK(core::numberProblem(core::parseExpression("asin(a)", "x")).empty());  // symbolic: not decided here
 }
 
+TEST_CASE("a nonzero number below double precision is refused as too small, never printed as 0", "[hardening]") {
+  // 2.5e-401 as a mass printed M = 0 in the numeric results; 1e-320 is subnormal (digits lost)
+  CHECK(core::numberProblem(core::parseExpression("1e-400", "x")) == "it is too small for floating point (about 1e-400)");
+  CHECK(core::numberProblem(core::parseExpression("-exp(-800)", "x")) == "it is too small for floating point (about 1e-348)");
+  CHECK(core::numberProblem(core::parseExpression("1e-320", "x")) == "it is too small for floating point (about 1e-320)");
+  double x = 1;
+  CHECK_FALSE(core::toDouble(core::parseExpression("1e-320", "x"), x));
+  CHECK_FALSE(core::toDouble(core::parseExpression("2^-1100", "x"), x));
+  CHECK(core::toDouble(core::parseExpression("1e-300", "x"), x));
+  CHECK(x == 1e-300);
+  CHECK(core::toDouble(core::parseExpression("sin(pi)", "x"), x));  // an exact zero is a number
+  CHECK(x == 0);
+  CHECK(core::numberProblem(core::parseExpression("2.2250738585072014e-308", "x")).empty());  // DBL_MIN itself
+}
+
 TEST_CASE("sin of a number of billions of digits is refused before it is evaluated", "[hardening]") {
   // CLN reduced sin(17.6^(13^8.8)) with pi to 10^10 digits: 6.4 GB (found by the expression fuzzer)
   for (const char* text : {"sin((8.8+8.8)**13**8.8)", "cos(sin(17.6**13**8.8))", "tan(pi^(10^9)) + 1"}) {

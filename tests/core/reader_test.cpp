@@ -8,6 +8,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
+#include "robosolve/core/reader.hpp"
 
 using namespace robosolve;
 using core::ex;
@@ -148,6 +149,34 @@ TEST_CASE("a substituted value that makes 0^0, atan2(0, 0) or a huge exact power
   const core::Values third = core::resolveValues({{"a", core::parseExpression("10^8", "x")}}, "values");
   CHECK_THROWS_WITH(third.subs(GiNaC::pow(GiNaC::sin(ex(1)) + GiNaC::numeric(1, 3), a)),
                     Catch::Contains("too large to compute exactly"));
+}
+
+TEST_CASE("a power of a power GiNaC combines into an exact power of 19 digits is refused, not computed", "[reader][hardening]") {
+  // ((8.8^9.3)^cos(5.2))^(8.8^19/cos(5.2)) = 8.8^(9.3 * 8.8^19): GiNaC multiplied the exponents and computed the
+  // exact power for minutes (found by the expression fuzzer; neither exponent is a number as written)
+  for (const char* text : {"((8.8**9.3)^cos(5.2))^(8.8**19/cos(5.2))", "q1**((8.8**9.3)^cos(5.2))^(8.8**19/cos(5.2))",
+                           "(cos(q1**abs(8.8))**((8.8**9.3)^cos(5.2))^(8.8**19/cos(5.2)))**(+15)"}) {
+    INFO(text);
+    CHECK_THROWS_WITH(core::parseExpression(text, "x"), Catch::Contains("the power is too large to compute exactly"));
+  }
+  // what GiNaC keeps as written is read: a constant to a large exponent that is no number
+  CHECK_NOTHROW(core::parseExpression("1.0001^(2500*pi)", "x"));
+  CHECK_NOTHROW(core::parseExpression("(2^(1/3))^(3*pi)", "x"));
+  CHECK_NOTHROW(core::parseExpression("sin((8.8+8.8)**13**8.8)", "x"));
+}
+
+TEST_CASE("abs of an expression GiNaC would split into real_part and imag_part is held as written", "[reader][hardening]") {
+  // symbols are real; GiNaC takes them as complex: abs(4.5^-(b + m1 + m1^-a)^32) became 4.5^(-real_part(...)) with
+  // imag_part(m1) (no CAS reads it back) and grew for seconds (found by the expression fuzzer)
+  const ex e = core::parseExpression("abs(4.5**-(b+m1+m1^-a)^(25+4.7+2.3))", "x");
+  CHECK_FALSE(core::hasComplexParts(e));
+  CHECK(GiNaC::is_a<GiNaC::function>(e));
+  const core::Values at = core::resolveValues({{"a", -1}, {"b", GiNaC::numeric(1, 50)}, {"m1", GiNaC::numeric(1, 2)}}, "values");
+  double x = 0;
+  REQUIRE(core::toDouble(at.subs(e), x));
+  // 4.5^-(b + m1 + m1^-a)^32 at those values, by double arithmetic
+  CHECK(x == Approx(std::pow(4.5, -std::pow(1.0 / 50 + 0.5 + 0.5, 32))).epsilon(1e-12));
+  CHECK(core::parseExpression("abs(a*b)", "x").is_equal(GiNaC::abs(core::sym("a") * core::sym("b"))));  // what GiNaC keeps
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cfloat>
 #include <cmath>
 #include <functional>
 #include <set>
@@ -145,9 +146,10 @@ std::string numberProblem(const ex& e) {
     const double re = GiNaC::real(n).to_double(), im = GiNaC::imag(n).to_double();
     return fmt::format("it is the complex number {:.6g}{:+.6g}*I, not a real number", re, im);
   }
-  if (!std::isfinite(n.to_double())) {
+  const double x = n.to_double();
+  if (!std::isfinite(x) || (!n.is_zero() && std::fabs(x) < DBL_MIN)) {
     const double digits = GiNaC::ex_to<GiNaC::numeric>(GiNaC::log(GiNaC::abs(n)).evalf()).to_double() / std::log(10.0);
-    return fmt::format("it is too large for floating point (about 1e{:.0f})", std::floor(digits));
+    return fmt::format("it is too {} for floating point (about 1e{:.0f})", std::isfinite(x) ? "small" : "large", std::floor(digits));
   }
   return "";
 }
@@ -376,7 +378,7 @@ bool toDouble(const ex& e, double& out) {
   const auto& n = GiNaC::ex_to<GiNaC::numeric>(v);
   if (!n.is_real()) return false;
   out = n.to_double();
-  return std::isfinite(out);
+  return std::isfinite(out) && (n.is_zero() || std::fabs(out) >= DBL_MIN);  // no overflow, no underflow (to 0 or subnormal)
 }
 
 std::string toString(const ex& e) {

@@ -75,11 +75,13 @@ ex floatValue(const ex& e);
 /// (sin(1e20)). The one numeric evaluation that toDouble and numberProblem share.
 ex stableValue(const ex& e);
 
-/// True when e evaluates to a real finite number whose digits do not depend on the precision; then `out` holds it.
+/// True when e evaluates to a real finite number whose digits do not depend on the precision and that a double
+/// holds (0, or at least DBL_MIN in size: 1e-400 would be 0, 1e-320 loses digits); then `out` holds it.
 bool toDouble(const ex& e, double& out);
 
 /// Why e, an expression without symbols, is no real finite number: "it is the complex number 1.5708-1.317*I",
-/// "it is too large for floating point (about 1.97e434)"; "" when it is one. With symbols, only a complex
+/// "it is too large for floating point (about 1e434)", "it is too small for floating point (about 1e-401)"; "" when
+/// it is one. With symbols, only a complex
 /// number or the root of a negative number in it is a problem.
 std::string numberProblem(const ex& e);
 

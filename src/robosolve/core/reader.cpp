@@ -334,10 +334,12 @@ class Reader {
     if (base.is_zero() && exponent.is_zero())
       failEvaluation(at, "0^0 is not defined (SymPy reads it as 1; write 1 or leave the power out)");
     if (zeroToNegativePower(base, exponent)) failEvaluation(at, "division by zero (0 to a negative power)");
+    if (freeSymbols(base).empty() && freeSymbols(exponent).empty()) {
+      if (std::string why = powerSizeProblem(base, exponent); !why.empty()) failEvaluation(at, why);
+    }
     if (GiNaC::is_exactly_a<numeric>(exponent)) {
       const numeric& x = GiNaC::ex_to<numeric>(exponent);
       if (freeSymbols(base).empty()) {
-        if (std::string why = powerSizeProblem(base, exponent); !why.empty()) failEvaluation(at, why);
       } else if (GiNaC::abs(x.numer()) > kMaxSymbolicExponent || x.denom() > kMaxSymbolicExponent) {
         throw InputError(where_,
                          fmt::format("exponents larger than {} are not supported: {} (column {})",
@@ -416,7 +418,11 @@ class Reader {
                          caretExcerpt(text_, at));
     if (std::any_of(args.begin(), args.end(), [](const ex& a) { return !freeSymbols(a).empty(); })) {
       try {
-        return f->apply(args);
+        // GiNaC takes symbols as complex: abs(4.5^(-x^32.0)) becomes 4.5^(-real_part(...)) with imag_part(x),
+        // which no CAS reads back (and which grows for seconds): held as written instead, as below
+        ex r = f->apply(args);
+        if (!hasComplexParts(r)) return r;
+        throw std::domain_error("complex parts");
       } catch (const Error&) {
         throw;
       } catch (const std::exception&) {
@@ -512,6 +518,16 @@ double exactDigits(const ex& e) {
 
 }  // namespace
 
+bool hasComplexParts(const ex& e) {
+  if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    if (name == "real_part" || name == "imag_part" || name == "conjugate") return true;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (hasComplexParts(e.op(i))) return true;
+  return false;
+}
+
 bool hasLargeSymbolicPower(const ex& e) {
   if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1))) {
     const numeric& x = GiNaC::ex_to<numeric>(e.op(1));
@@ -525,6 +541,14 @@ bool hasLargeSymbolicPower(const ex& e) {
 }
 
 std::string powerSizeProblem(const ex& base, const ex& exponent) {
+  // (a^b)^c = a^(b c) as GiNaC combines it: ((8.8^9.3)^cos(5.2))^(8.8^19/cos(5.2)) is 8.8 to an exact exponent of
+  // 19 digits, though neither exponent is a number
+  if (GiNaC::is_exactly_a<GiNaC::power>(base) && freeSymbols(base.op(0)).empty() &&
+      freeSymbols(base.op(1)).empty() && freeSymbols(exponent).empty()) {
+    const ex combined = base.op(1) * exponent;
+    if (GiNaC::is_exactly_a<numeric>(combined) && !GiNaC::is_exactly_a<numeric>(exponent))
+      return powerSizeProblem(base.op(0), combined);
+  }
   if (!GiNaC::is_exactly_a<numeric>(exponent)) return "";
   const double size = std::fabs(GiNaC::ex_to<numeric>(exponent).to_double()) * exactDigits(base);
   if (std::isfinite(size) && size <= kMaxDigits) return "";
