@@ -168,7 +168,7 @@ TEST_CASE("the snippet names its package and --latex-document is a whole documen
   CHECK(snippet.out.find("\\documentclass") == std::string::npos);
   auto doc = testing::runRobosolve("solve --latex-document " + ex1);
   CHECK(doc.status == 0);
-  CHECK(doc.out.rfind("\\documentclass{article}\n\\usepackage{amsmath}\n", 0) == 0);
+  CHECK(doc.out.rfind("\\documentclass{article}\n\\usepackage[T1,OT1]{fontenc}\n\\usepackage{amsmath}\n", 0) == 0);
   CHECK(doc.out.find("\\title{June 2023, Exercise 1: 4R planar robot in absolute coordinates}") != std::string::npos);
   CHECK(doc.out.find(snippet.out) != std::string::npos);
   CHECK(doc.out.size() > snippet.out.size());
@@ -182,4 +182,6 @@ TEST_CASE("letters outside ASCII in prose reach pdflatex as commands it knows", 
   CHECK(io::latexProse("Ω and ω, θ2") == "\\ensuremath{\\Omega} and \\ensuremath{\\omega}, \\ensuremath{\\theta}2");
   CHECK(io::latexProse("arm é") == "arm é");  // Latin-1: utf8 inputenc has them
   CHECK(io::latexProse("arm 中 ✓") == "arm [U+4E2D] [U+2713]");
+  // the Latin-1 letters OT1 has no glyph for are set in T1 (the document loads it beside OT1)
+  CHECK(io::latexProse("Þórunn") == "{\\fontencoding{T1}\\selectfont\\TH}órunn");
 }

@@ -37,7 +37,7 @@ EOF
 
 # A name with letters outside ASCII (Greek, accented, CJK): each reaches pdflatex as something it knows.
 cat > gen-greek-name.json <<EOF
-{"problem": "inertia", "name": "Robot μ, Ω-arm (é, 中)", "robot": {"joints": [{"l": 1, "m": 1}]}, "q": [0.1]}
+{"problem": "inertia", "name": "Robot μ, Ω-arm (é, 中, Þór ð)", "robot": {"joints": [{"l": 1, "m": 1}]}, "q": [0.1]}
 EOF
 
 status=0

@@ -203,6 +203,8 @@ bool isProseWord(const std::string& w) {
 }
 
 // --------------------------------------------------------------------------------- text mode
+std::string latexLetters(const std::string& s);  // below, with the letters it knows
+
 std::string escapeText(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -439,7 +441,7 @@ struct MathWriter {
           else if (tok.s == "~") out += "\\sim ";
           else if (tok.s == "\\") out += "\\backslash ";
           else if (tok.s == "%" || tok.s == "&" || tok.s == "$") out += "\\" + tok.s;
-          else out += "\\text{" + escapeText(tok.s) + "}";
+          else out += "\\text{" + latexLetters(escapeText(tok.s)) + "}";  // a letter outside ASCII, as in prose
           break;
       }
     }
@@ -665,6 +667,9 @@ std::string latexLetters(const std::string& s) {
     } else if (cp >= 0x391 && cp <= 0x3A9 && *greekUpper[cp - 0x391]) {
       const std::string name = greekUpper[cp - 0x391];
       out += name[0] == '\\' ? "\\ensuremath{" + name + "}" : name;
+    } else if (cp == 0xD0 || cp == 0xF0 || cp == 0xDE || cp == 0xFE) {
+      // Ð ð Þ þ exist in T1 fonts only (OT1, LaTeX's default, has no glyph: "\dh unavailable in encoding OT1")
+      out += std::string("{\\fontencoding{T1}\\selectfont\\") + (cp == 0xD0 ? "DH" : cp == 0xF0 ? "dh" : cp == 0xDE ? "TH" : "th") + "}";
     } else if (cp >= 0xC0 && cp <= 0xFF && cp != 0xD7 && cp != 0xF7) {
       out += s.substr(i, len);  // é, ü, ñ: utf8 inputenc has them
     } else {

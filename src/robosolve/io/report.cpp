@@ -533,7 +533,8 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
 }
 
 std::string latexDocumentBegin(const std::string& titleTex) {
-  return "\\documentclass{article}\n\\usepackage{amsmath}\n\\title{" + titleTex +
+  // T1 beside the default OT1: the letters only T1 has (ð, þ) are typeset in it (latexProse)
+  return "\\documentclass{article}\n\\usepackage[T1,OT1]{fontenc}\n\\usepackage{amsmath}\n\\title{" + titleTex +
          "}\n\\author{robosolve}\n\\date{}\n\\begin{document}\n\\maketitle\n\n";
 }
 
