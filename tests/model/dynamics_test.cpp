@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "robosolve/core/trig.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "support/random_robot.hpp"
@@ -200,7 +201,7 @@ TEST_CASE("Mdot - 2S is skew-symmetric identically", "[dynamics]") {
     TrigMatrix M = model::sumMatrices(model::linkInertiaMatrices(rc.robot));
     auto inCoef = model::coefficientVariables(rc.robot);
     auto cs = model::coriolisTerms(M, inCoef);
-    TrigMatrix Md = model::timeDerivative(M, inCoef);
+    TrigMatrix Md = core::timeDerivative(M, inCoef);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         TrigPoly Nij = Md(i, j) - cs.S(i, j).scaled(2), Nji = Md(j, i) - cs.S(j, i).scaled(2);

@@ -65,17 +65,6 @@ std::vector<bool> coefficientVariables(const Robot& robot) {
   return out;
 }
 
-TrigMatrix timeDerivative(const TrigMatrix& A, const std::vector<bool>& inCoefficients) {
-  const int n = A.rows;
-  TrigMatrix out(A.rows, A.cols, n);
-  for (size_t e = 0; e < A.data.size(); ++e) {
-    TrigPoly::Builder b(n);
-    for (int k = 0; k < n; ++k) b.addTimesRate(A.data[e].diff(k, core::q(k), inCoefficients[k]), k);
-    out.data[e] = b.build();
-  }
-  return out;
-}
-
 CoriolisTerms coriolisTerms(const TrigMatrix& M, const std::vector<bool>& inCoefficients) {
   const int n = M.rows;
   // H[k] = 1/2 dM/dq_k and N[k] = -H[k] (symmetric; upper half computed): the Christoffel symbols' 1/2
@@ -135,14 +124,6 @@ std::vector<TrigPoly> gradient(const TrigPoly& U, const std::vector<bool>& inCoe
   std::vector<TrigPoly> g;
   for (int j = 0; j < U.angles(); ++j) g.push_back(U.diff(j, core::q(j), inCoefficients[j]));
   return g;
-}
-
-TrigMatrix jacobianOf(const std::vector<TrigPoly>& g, const std::vector<bool>& inCoefficients) {
-  const int n = static_cast<int>(g.size());
-  TrigMatrix out(n, n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) out(i, j) = g[i].diff(j, core::q(j), inCoefficients[j]);
-  return out;
 }
 
 Eigen::MatrixXi absoluteFromDH(const Robot& robot) {

@@ -25,9 +25,6 @@ TrigPoly quadraticForm(const TrigMatrix& A);
 /// Which joint variables may appear in coefficients (prismatic positions); revolute angles never do.
 std::vector<bool> coefficientVariables(const Robot& robot);
 
-/// Mdot = sum_k dM/dq_k qdot_k.
-TrigMatrix timeDerivative(const TrigMatrix& A, const std::vector<bool>& inCoefficients);
-
 struct CoriolisTerms {
   TrigMatrix S;                // Christoffel factorization, c = S qdot
   std::vector<TrigPoly> c;     // c(q, qdot)
@@ -40,8 +37,6 @@ CoriolisTerms coriolisTerms(const TrigMatrix& M, const std::vector<bool>& inCoef
 TrigPoly potentialEnergy(const Robot& robot);
 /// (dU/dq)^T.
 std::vector<TrigPoly> gradient(const TrigPoly& U, const std::vector<bool>& inCoefficients);
-/// dg/dq (the Hessian of U when g is a gradient).
-TrigMatrix jacobianOf(const std::vector<TrigPoly>& g, const std::vector<bool>& inCoefficients);
 
 /// q = T theta: T has ones for revolute pairs j <= i and identity rows for prismatic joints.
 Eigen::MatrixXi absoluteFromDH(const Robot& robot);

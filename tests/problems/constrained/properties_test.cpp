@@ -17,7 +17,7 @@
 #include "robosolve/problems/constrained/compiled.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/constrained/reduced_model.hpp"
-#include "robosolve/problems/constrained/trig_algebra.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 #include "support/random_robot.hpp"
 
 using namespace robosolve;

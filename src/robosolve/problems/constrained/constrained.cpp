@@ -15,10 +15,14 @@
 #include "robosolve/problems/constrained/plot.hpp"
 #include "robosolve/problems/constrained/present.hpp"
 #include "robosolve/problems/constrained/reduced_model.hpp"
-#include "robosolve/problems/constrained/trig_algebra.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::constrained {
+
+using core::columnMatrix;
+using core::jacobian;
+using core::rowMatrix;
 
 using core::TrigMatrix;
 using core::TrigPoly;

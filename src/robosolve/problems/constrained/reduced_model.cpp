@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "robosolve/problems/constrained/trig_algebra.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 
 namespace robosolve::constrained {
 

@@ -11,6 +11,7 @@
 
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamics.hpp"
@@ -285,7 +286,7 @@ struct GravityModel {
 GravityModel gravityModel(const model::Robot& robot) {
   GravityModel m{model::coefficientVariables(robot), model::potentialEnergy(robot), {}, {}};
   m.g = model::gradient(m.U, m.inCoef);
-  m.H = model::jacobianOf(m.g, m.inCoef);
+  m.H = core::jacobian(m.g, m.inCoef);  // dg/dq, the Hessian of U
   return m;
 }
 

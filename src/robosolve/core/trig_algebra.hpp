@@ -6,10 +6,7 @@
 
 #include "robosolve/core/trig.hpp"
 
-namespace robosolve::constrained {
-
-using core::TrigMatrix;
-using core::TrigPoly;
+namespace robosolve::core {
 
 /// X Y (columns of X = rows of Y).
 TrigMatrix multiply(const TrigMatrix& X, const TrigMatrix& Y);
@@ -24,7 +21,7 @@ TrigMatrix rowMatrix(const std::vector<TrigPoly>& row);
 TrigMatrix columnMatrix(const std::vector<TrigPoly>& v);
 std::vector<TrigPoly> columnOf(const TrigMatrix& X, int j);
 /// Every entry times a constant factor.
-TrigMatrix scaled(const TrigMatrix& X, const core::ex& factor);
+TrigMatrix scaled(const TrigMatrix& X, const ex& factor);
 TrigMatrix operator+(const TrigMatrix& X, const TrigMatrix& Y);
 TrigMatrix operator-(const TrigMatrix& X, const TrigMatrix& Y);
 bool isZero(const TrigMatrix& X);
@@ -41,4 +38,4 @@ TrigMatrix timeDerivative(const TrigMatrix& X, const std::vector<bool>& inCoeffi
 /// X qdot as a column (rows of X).
 std::vector<TrigPoly> timesRates(const TrigMatrix& X);
 
-}  // namespace robosolve::constrained
+}  // namespace robosolve::core

@@ -1,9 +1,9 @@
-#include "robosolve/problems/constrained/trig_algebra.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 
 #include <map>
 #include <stdexcept>
 
-namespace robosolve::constrained {
+namespace robosolve::core {
 
 TrigMatrix multiply(const TrigMatrix& X, const TrigMatrix& Y) {
   if (X.cols != Y.rows) throw std::invalid_argument("multiply: inner sizes differ");
@@ -63,7 +63,7 @@ std::vector<TrigPoly> columnOf(const TrigMatrix& X, int j) {
   return out;
 }
 
-TrigMatrix scaled(const TrigMatrix& X, const core::ex& factor) {
+TrigMatrix scaled(const TrigMatrix& X, const ex& factor) {
   TrigMatrix out = X;
   for (auto& p : out.data) p = p.scaled(factor);
   return out;
@@ -147,7 +147,7 @@ TrigMatrix jacobian(const std::vector<TrigPoly>& h, const std::vector<bool>& inC
   const int n = static_cast<int>(inCoefficients.size());
   TrigMatrix out(static_cast<int>(h.size()), n, n);
   for (size_t i = 0; i < h.size(); ++i)
-    for (int j = 0; j < n; ++j) out(static_cast<int>(i), j) = h[i].diff(j, core::q(j), inCoefficients[j]);
+    for (int j = 0; j < n; ++j) out(static_cast<int>(i), j) = h[i].diff(j, q(j), inCoefficients[j]);
   return out;
 }
 
@@ -156,7 +156,7 @@ TrigMatrix timeDerivative(const TrigMatrix& X, const std::vector<bool>& inCoeffi
   TrigMatrix out(X.rows, X.cols, n);
   for (size_t e = 0; e < X.data.size(); ++e) {
     TrigPoly::Builder b(n);
-    for (int k = 0; k < n; ++k) b.addTimesRate(X.data[e].diff(k, core::q(k), inCoefficients[k]), k);
+    for (int k = 0; k < n; ++k) b.addTimesRate(X.data[e].diff(k, q(k), inCoefficients[k]), k);
     out.data[e] = b.build();
   }
   return out;
@@ -173,4 +173,4 @@ std::vector<TrigPoly> timesRates(const TrigMatrix& X) {
   return out;
 }
 
-}  // namespace robosolve::constrained
+}  // namespace robosolve::core
