@@ -15,8 +15,9 @@ namespace {
 const std::string kRobot = R"J("robot": {"joints": [{"l": 1, "dc": 0.5, "m": 1, "I": 0.1}, {"l": 1, "dc": 0.5, "m": 1, "I": 0.1}],
                                         "gravity": [0, -9.81]})J";
 
-std::string errorOf(const std::string& body) {
-  nlohmann::json j = nlohmann::json::parse("{\"problem\": \"constrained\", " + kRobot + ", " + body + "}");
+// The error a whole case gives, "(no error)" when it solves.
+std::string caseError(const std::string& json) {
+  nlohmann::json j = nlohmann::json::parse(json);
   try {
     io::Node root(j, "");
     constrained::solveConstrained(constrained::readConstrainedCase(root), {});
@@ -25,6 +26,9 @@ std::string errorOf(const std::string& body) {
   }
   return "(no error)";
 }
+
+// The error of a case on the standard 2R robot with these other fields.
+std::string errorOf(const std::string& body) { return caseError("{\"problem\": \"constrained\", " + kRobot + ", " + body + "}"); }
 
 }  // namespace
 
@@ -93,17 +97,6 @@ TEST_CASE("the command line reports a bad constrained case in one line with exit
 }
 
 namespace {
-
-std::string caseError(const std::string& json) {
-  nlohmann::json j = nlohmann::json::parse(json);
-  try {
-    io::Node root(j, "");
-    constrained::solveConstrained(constrained::readConstrainedCase(root), {});
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 const std::string kGuide = R"J("constraint": {"link": 2, "axis": "y", "value": 0.5},
     "trajectory": {"type": "quintic-cycle", "axis": "x", "from": 0.4, "to": 1.1, "period": 2}, "q": [0.2, 1.2])J";
