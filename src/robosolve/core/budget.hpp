@@ -21,6 +21,11 @@ constexpr double kTermBudget = 200000;
 /// chains with symbolic parameters are an error naming robot.joints.
 constexpr int kSymbolicJoints = 10;
 
+/// The kinds whose model stays symbolic in q whatever the values (trajectory, regressor, constrained) take at
+/// most this many joints: the term budget stops longer chains anyway, but 1,000 numeric joints reached 940 MB
+/// before it did.
+constexpr int kSymbolicModelJoints = 16;
+
 /// Any case has at most this many joints: numeric results cost n^2 memory and up to n^3 time (a 3,500-joint
 /// chain took 10 s and 1 GB; 1,000 take half a second and about 100 MB).
 constexpr int kMaxJoints = 1000;

@@ -20,4 +20,9 @@ std::string tooManySymbolicJointsMessage(int n, const std::vector<std::string>& 
                      core::kSymbolicJoints);
 }
 
+std::string symbolicModelJointsMessage(const std::string& kind, int n) {
+  return fmt::format("{} joints: {} is solved for chains of at most {} joints (its model is symbolic in q, whatever the values)",
+                     n, kind, core::kSymbolicModelJoints);
+}
+
 }  // namespace robosolve::model

@@ -15,4 +15,8 @@ std::string budgetMessage(const core::TermBudgetExceeded& e);
 /// (the missing names listed), for robot.joints.
 std::string tooManySymbolicJointsMessage(int n, const std::vector<std::string>& missing);
 
+/// More joints than core::kSymbolicModelJoints in a kind whose model is symbolic in q: "20 joints: trajectory is
+/// solved for chains of at most 16 joints (its model is symbolic in q, whatever the values)".
+std::string symbolicModelJointsMessage(const std::string& kind, int n);
+
 }  // namespace robosolve::model

@@ -15,6 +15,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/registry.hpp"
+#include "support/run.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -277,4 +278,12 @@ TEST_CASE("weights M and the torque objectives need M(q) positive definite: a ma
   }
   j["robot"]["joints"][2]["m"] = 1;  // the last link alone has mass: M is singular still (a rank-one inertia)
   CHECK_THAT(errorOf(j), Catch::StartsWith("redundancy[0].minimize: needs M(q) positive definite"));
+}
+
+TEST_CASE("a mass of 1e20 beside 1 is said to leave double precision, not to be missing", "[acceleration][hardening]") {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/redundancy/3r-acceleration.json"));
+  j["robot"]["joints"][0]["m"] = "1e20";
+  j["redundancy"] = json::array({{{"name", "k"}, {"task", "e"}, {"weights", "M"}}});
+  CHECK_THAT(errorOf(j), Catch::StartsWith("redundancy[0].weights: needs M(q) positive definite, but at q its eigenvalues span ") &&
+                             Catch::EndsWith("more than double precision resolves (at most 1e12 apart): rescale the masses"));
 }

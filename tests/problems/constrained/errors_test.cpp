@@ -131,8 +131,8 @@ TEST_CASE("a squared constraint is said to have A = 0 on h = 0, not a start outs
   const std::string squared = R"J("constraint": {"h": "(cos(q1) + cos(q1 + q2) - 1)^2"})J";
   CHECK_THAT(caseError(robot + squared + R"J(, "q": [0, 1.0471975511965976],
       "trajectory": {"type": "quintic-cycle", "axis": "y", "from": 0.4, "to": 0.8, "period": 2}, "simulate": {"q0": [0.2, 1.8]}})J"),
-             Catch::StartsWith("constraint: A = dh/dq is 0 on h(q) = 0 (at q = (") &&
-                 Catch::EndsWith("the constraint has no regular point there, as a squared h = p^2 (A = 2 p dp/dq); write it as p = 0"));
+             Catch::StartsWith("constraint: A = dh/dq is 0 where h(q) = 0 is reached from the guess (at q = (") &&
+                 Catch::Contains("as for a squared h = p^2 (A = 2 p dp/dq: write it as p = 0)"));
   CHECK(caseError(robot + squared + R"J(, "q": [0, "pi/2"]})J") ==
         "constraint: the constraints are dependent: rank A = 0 < 1 at q (A = 0 there; a squared h = p^2 has A = 2 p dp/dq = 0 "
         "wherever h = 0: write it as p = 0)");
@@ -152,4 +152,17 @@ TEST_CASE("a constrained robot beyond the term budget is refused at once naming 
   CHECK(testing::solveError(j) ==
         "robot.joints: the symbolic model would exceed 200000 terms (expression too large): A, D, E, F and the control law are "
         "derived in q even when every value is a number; use fewer joints (7 given)");
+}
+
+TEST_CASE("a period outside [1e-6, 1e6] s, also through the simulation's values, is refused naming trajectory.period",
+          "[constrained][hardening]") {
+  nlohmann::json j = nlohmann::json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/june-2023/ex4-constrained.json"));
+  for (const char* T : {"1e-300", "1e-12", "1e300"}) {
+    INFO(T);
+    j["simulate"]["values"]["T"] = T;  // it said "p_y = -nan" and "leaves the workspace"
+    CHECK_THAT(testing::solveError(j), Catch::StartsWith("trajectory.period: expected a duration in [1e-6, 1e6] s, got ") &&
+                                           Catch::EndsWith(" (with the simulation's values)"));
+  }
+  j["simulate"]["values"]["T"] = 1;
+  CHECK(testing::solveError(j) == "(no error)");
 }

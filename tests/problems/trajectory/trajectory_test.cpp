@@ -6,6 +6,8 @@
 // odeint integration of the forward dynamics under the bang torques.
 #include <catch2/catch.hpp>
 
+#include <functional>
+
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -589,4 +591,43 @@ TEST_CASE("a duration outside [1e-6, 1e6] s is refused where it is given, never 
   CHECK(withT(-1, true) == "trajectory.joints[0].T: expected a positive duration, got -1");
   CHECK(withT(1e6, false) == "(no error)");
   CHECK(withT(1e-6, false) == "(no error)");
+}
+
+TEST_CASE("bounds, sampled torques and minimum-time positions beyond double-precision scales are refused naming the entry",
+          "[trajectory][hardening]") {
+  const auto edited = [](const std::string& rel, const std::function<void(json&)>& edit) {
+    json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/" + rel));
+    edit(j);
+    return testing::solveError(j);
+  };
+  // a sampled torque of 1e308 was scaled into "feasible" with k = 0.94
+  CHECK(edited("samples-2r.json", [](json& j) { j["samples"]["points"][0]["tau"] = {"1e308", "1e308"}; }) ==
+        "samples.points[0].tau[0]: expected |x| <= 1e+12, got 1e+308");
+  // "floating point overflow" and "power::eval(): division by zero" without a path
+  CHECK(edited("minimum-time-pp-decoupled.json", [](json& j) { j["bounds"]["tau_max"][0] = "1e300"; }) ==
+        "bounds.tau_max[0]: expected a magnitude in [1e-09, 1e+12], got 1e+300");
+  CHECK(edited("minimum-time-pp-decoupled.json", [](json& j) { j["values"]["F1"] = "1e-300"; }) ==
+        "bounds.tau_max[0]: expected a magnitude in [1e-09, 1e+12], got 1e-300");
+  CHECK(edited("minimum-time-pp-decoupled.json", [](json& j) { j["bounds"]["qdot_max"] = {"1e-300", 1.2}; }) ==
+        "bounds.qdot_max[0]: expected a magnitude in [1e-09, 1e+12], got 1e-300");
+  // it blamed trajectory.joints[0], a field the case does not have
+  CHECK(edited("minimum-time-pp-decoupled.json", [](json& j) { j["minimum_time"]["q_f"][0] = "1e300"; }) ==
+        "minimum_time.q_f[0]: expected |x| <= 1e+06, got 1e+300");
+  CHECK(edited("minimum-time-pp-decoupled.json", [](json&) {}) == "(no error)");
+  CHECK(edited("samples-2r.json", [](json&) {}) == "(no error)");
+}
+
+TEST_CASE("trajectory and regressor take at most 16 joints: their model is symbolic in q whatever the values",
+          "[trajectory][hardening]") {
+  // 1,000 numeric joints reached 940 MB before the term budget stopped them
+  json j = {{"problem", "trajectory"}, {"trajectory", {{"T", 1}, {"joints", json::array()}}}};
+  for (int i = 0; i < 17; ++i) {
+    j["robot"]["joints"].push_back({{"l", 1}, {"m", 1}, {"dc", 0.5}, {"I", 0.1}});
+    j["trajectory"]["joints"].push_back({{"profile", "cubic"}, {"q_i", 0}, {"q_f", 1}});
+  }
+  CHECK(testing::solveError(j) ==
+        "robot.joints: 17 joints: trajectory is solved for chains of at most 16 joints (its model is symbolic in q, whatever the values)");
+  json r = {{"problem", "regressor"}, {"robot", j["robot"]}};
+  CHECK(testing::solveError(r) ==
+        "robot.joints: 17 joints: regressor is solved for chains of at most 16 joints (its model is symbolic in q, whatever the values)");
 }

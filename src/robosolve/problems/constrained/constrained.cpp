@@ -495,6 +495,11 @@ QuinticProfile numericProfile(const TrajectorySpec& t, const core::Values& value
   p.to = numberOf(t.to, values, t.path + ".to", "the trajectory");
   const double T = numberOf(t.time, values, t.path + (t.cycle ? ".period" : ".duration"), "the trajectory");
   if (!(T > 0)) throw InputError(t.path + (t.cycle ? ".period" : ".duration"), "must be positive");
+  if (!(T >= 1e-6 && T <= 1e6))  // as trajectory's durations: beyond, y_d'' = 60 (to - from)/T^2 ... leaves double precision
+    throw InputError(t.path + (t.cycle ? ".period" : ".duration"),
+                     fmt::format("expected a duration in [1e-6, 1e6] s, got {:g} (with the simulation's values)", T));
+  for (const auto& [x, key] : {std::pair{p.from, ".from"}, {p.to, ".to"}})
+    if (!(std::fabs(x) <= 1e6)) throw InputError(t.path + key, fmt::format("expected |x| <= 1e6, got {:g}", x));
   p.segment = t.cycle ? T / 2 : T;
   return p;
 }
@@ -535,8 +540,9 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
   auto q0 = solveConfiguration(mo.system, mo.profile.from, guess);
   if (!q0) {
     if (auto bad = degenerateConstraintPoint(mo.system, guess))
-      throw UnsolvableError(fmt::format("A = dh/dq is 0 on h(q) = 0 (at {}, say): the constraint has no regular point there, as "
-                                        "a squared h = p^2 (A = 2 p dp/dq); write it as p = 0",
+      throw UnsolvableError(fmt::format("A = dh/dq is 0 where h(q) = 0 is reached from the guess (at {}): no regular point of "
+                                        "the constraint there, as for a squared h = p^2 (A = 2 p dp/dq: write it as p = 0) or a "
+                                        "curve the robot meets only at a singular configuration (stretched out)",
                                         qText(*bad)),
                             "constraint");
     throw UnsolvableError(fmt::format("no configuration near the guess {} satisfies h(q) = 0 with {} = {} (the start "

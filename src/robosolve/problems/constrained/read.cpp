@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 
@@ -198,6 +199,8 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
     throw InputError("coordinates", "applies to a \"robot\", not to a \"model\"");
   }
   if (c.dof < 2) throw InputError(hasModel ? "model.M" : "robot.joints", "a constrained robot needs at least 2 joints");
+  if (c.dof > core::kSymbolicModelJoints)
+    throw InputError(hasRobot ? "robot.joints" : "model.M", model::symbolicModelJointsMessage("constrained", c.dof));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "robosolve/problems/regressor/regressor.hpp"
 
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/regressor/parametrization.hpp"
@@ -116,6 +118,8 @@ RegressorCase readRegressorCase(const io::Node& root) {
   if (source.robot) c.robot = std::move(*source.robot);
   c.given = std::move(source.given);
   const int n = c.dof();
+  if (n > core::kSymbolicModelJoints)
+    throw InputError(c.given ? "model.M" : "robot.joints", model::symbolicModelJointsMessage("regressor", n));
   if (auto f = root.find("friction")) c.friction = readFriction(*f, n, c.common.values);
   if (auto k = root.find("known")) c.known = readKnown(*k);
   if (auto r = root.find("reference")) c.reference = r->boolean();

@@ -62,10 +62,15 @@ const Dynamics& needDynamics(const LevelContext& ctx, const std::string& where) 
   const Eigen::MatrixXd& M = ctx.dyn->M;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M, Eigen::EigenvaluesOnly);
   const double smallest = eig.eigenvalues().minCoeff(), scale = M.cwiseAbs().maxCoeff();
-  if (!(scale > 0) || !(smallest > 1e-12 * scale))
+  if (!(scale > 0) || !(smallest > 1e-12 * scale)) {
+    if (smallest > 0 && std::isfinite(scale))  // positive definite, but not in double precision (m = 1e20 beside 1)
+      throw InputError(where, fmt::format("needs M(q) positive definite, but at q its eigenvalues span {:.4g} to {:.4g}, more than "
+                                          "double precision resolves (at most 1e12 apart): rescale the masses",
+                                          smallest, eig.eigenvalues().maxCoeff()));
     throw InputError(where, fmt::format("needs M(q) positive definite, but at q it has the eigenvalue {:.4g} (a link without "
                                         "mass or inertia: give the robot's m and I)",
                                         smallest));
+  }
   return *ctx.dyn;
 }
 

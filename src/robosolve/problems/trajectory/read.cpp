@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
 
@@ -127,6 +128,17 @@ std::string entryPath(const io::Node& node, int i) {
   return node.json().is_array() ? fmt::format("{}[{}]", node.path(), i) : node.path();
 }
 
+// A bound, a sampled torque or a joint position of a robot motion: beyond these magnitudes the scaling's squares
+// and quotients leave double precision (a sampled torque of 1e308 passed as feasible; qdot_max = 1e-300 divided
+// by zero inside GiNaC).
+void requireMagnitude(const ex& e, const core::Values& values, const std::string& where, double smallest, double largest) {
+  const auto x = io::number(e, values);
+  if (!x || *x == 0) return;
+  if (!(std::fabs(*x) >= smallest && std::fabs(*x) <= largest))
+    throw InputError(where, smallest > 0 ? fmt::format("expected a magnitude in [{:g}, {:g}], got {}", smallest, largest, shortNumber(*x))
+                                         : fmt::format("expected |x| <= {:g}, got {}", largest, shortNumber(*x)));
+}
+
 const io::Table& frictionTable() {
   static const io::Table t{"trajectory.friction", "joint friction tau_f = F_v qdot + F_c sign(qdot)", {
       {"viscous", io::Scalar | io::ScalarArray, "viscous coefficients: one per joint, or one for all"},
@@ -204,6 +216,13 @@ SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& value
   if (node.has("tau_min") && !node.has("tau_max"))
     throw InputError(node.childPath("tau_min"), "given without tau_max");
   const bool minGiven = node.has("tau_min");
+  for (const char* key : {"tau_max", "tau_min", "qdot_max", "qddot_max"}) {
+    if (!node.has(key)) continue;
+    const auto& v = std::string(key) == "tau_max" ? b.tauMax : std::string(key) == "tau_min" ? b.tauMin
+                    : std::string(key) == "qdot_max" ? b.qdotMax : b.qddotMax;
+    for (int i = 0; i < n; ++i)
+      if (v[i]) requireMagnitude(*v[i], values, entryPath(node.at(key), i), 1e-9, 1e12);
+  }
   for (int i = 0; i < n; ++i) {
     if (!b.tauMax[i]) continue;
     auto hi = io::number(*b.tauMax[i], values);
@@ -227,7 +246,7 @@ SymbolicBounds readBounds(const io::Node& node, int n, const core::Values& value
   return b;
 }
 
-SamplesSpec readSamples(const io::Node& node, int n) {
+SamplesSpec readSamples(const io::Node& node, int n, const core::Values& values) {
   node.allowOnly(samplesTable());
   SamplesSpec s;
   if (auto T = node.find("T")) {
@@ -244,6 +263,11 @@ SamplesSpec readSamples(const io::Node& node, int n) {
     io::requireJointEntries(p.at("q"), n);
     for (const auto& e : perJoint(p.at("q"), n, false)) pt.q.push_back(*e);
     pt.tau = perJoint(p.at("tau"), n, true);
+    for (int i = 0; i < n; ++i) {
+      requireMagnitude(pt.q[static_cast<std::size_t>(i)], values, entryPath(p.at("q"), i), 0, 1e6);
+      if (pt.tau[static_cast<std::size_t>(i)])
+        requireMagnitude(*pt.tau[static_cast<std::size_t>(i)], values, entryPath(p.at("tau"), i), 0, 1e12);
+    }
     if (auto t = p.find("t")) {
       pt.t = t->scalar();
       checkParameter(*pt.t, t->path());
@@ -260,6 +284,8 @@ MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values&
     io::Node v = node.at(key);
     io::requireJointEntries(v, n);
     for (auto& e : perJoint(v, n, false)) (std::string(key) == "q_i" ? m.qi : m.qf).push_back(*e);
+    for (int i = 0; i < n; ++i)
+      requireMagnitude((std::string(key) == "q_i" ? m.qi : m.qf)[static_cast<std::size_t>(i)], values, entryPath(v, i), 0, 1e6);
   }
   bool moves = false;
   for (int i = 0; i < n; ++i) {
@@ -314,6 +340,8 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
     problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
   }
   const int n = c.dof();
+  if (n > core::kSymbolicModelJoints)
+    throw InputError(c.given ? "model.M" : "robot.joints", model::symbolicModelJointsMessage("trajectory", n));
   const core::Values& values = c.common.values;
   if (auto f = root.find("friction")) c.friction = readFriction(*f, n, values);
   if (!root.has("trajectory") && !root.has("samples") && !root.has("minimum_time"))
@@ -342,7 +370,7 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
     io::Node bn = root.at("bounds");
     for (const char* key : {"qdot_max", "qddot_max"})
       if (bn.has(key)) throw InputError(bn.childPath(key), "not used with samples (only torque bounds)");
-    c.samples = readSamples(*s, n);
+    c.samples = readSamples(*s, n, values);
   }
   if (auto m = root.find("minimum_time")) {
     if (c.friction) throw InputError(root.childPath("friction"), "not supported by minimum_time");
