@@ -151,3 +151,17 @@ TEST_CASE("the option --max-input-mb sets the input limit for solve, the kinds a
     CHECK(testing::runRobosolve(std::string("solve --max-input-mb ") + bad + " " + path).status == 2);
   }
 }
+
+TEST_CASE("no bundled case prints nan: a value that is not there reads none, in text and LaTeX", "[hardening][cli]") {
+  // minimum time printed "v_bound = nan" without a velocity bound, samples "(66.2093, nan)" for a torque not measured
+  const std::string cases = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases";
+  for (const char* format : {"", "--latex "}) {
+    INFO(format);
+    auto r = testing::runRobosolve(std::string("solve ") + format + cases);
+    CHECK(r.status == 0);
+    CHECK(r.out.find("nan") == std::string::npos);
+    CHECK(r.out.find("none") != std::string::npos);
+  }
+  auto t = testing::runRobosolve("solve " + cases + "/trajectory/minimum-time-pp-decoupled.json");
+  CHECK_THAT(t.out, Catch::Contains("joint 1: v_bound = none"));
+}

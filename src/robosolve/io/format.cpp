@@ -382,7 +382,7 @@ int roundTripDecimals(double x, int maxDecimals, bool scientific) {
 }  // namespace
 
 std::string formatNumber(double x, int decimals) {
-  if (std::isnan(x)) return "nan";
+  if (std::isnan(x)) return "none";  // the reports' "no value" (JSON null): no bound, a torque not measured
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   decimals = std::max(0, decimals);
   if (std::fabs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0.0;

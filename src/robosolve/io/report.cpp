@@ -337,7 +337,7 @@ constexpr double kTextWidth = 345.0;
 constexpr double kDisplayWidth = kTextWidth - 40.0;  // air for the estimate's errors
 
 std::string latexNumberCell(const std::string& c) {
-  if (c == "nan" || c == "inf" || c == "-inf") return "\\text{" + c + "}";
+  if (c == "none" || c == "inf" || c == "-inf") return "\\text{" + c + "}";
   size_t e = c.find('e');  // 1.2346e+09 -> 1.2346 \cdot 10^{+09}
   return e == std::string::npos ? c : c.substr(0, e) + " \\cdot 10^{" + c.substr(e + 1) + "}";
 }
