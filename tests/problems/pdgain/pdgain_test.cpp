@@ -434,7 +434,8 @@ TEST_CASE("numbers too large for floating point stop the numeric alpha with an e
     return std::string();
   };
   CHECK(err(R"({"problem": "pdgain", "robot": {"gravity": [0, -1e308], "joints": [{"m": 10, "l": 1, "dc": 0.5}]}})") ==
-        "robot: the coefficients of dg/dq are not finite real numbers with the case's values (too large for floating point, "
+        "robot: the coefficients of dg/dq are not finite real numbers with the case's values (too large or too small for "
+        "floating point, "
         "or not real)");
   CHECK_THAT(err(R"({"problem": "pdgain", "limits": {"q2": [0, 1e308]}, "robot": {"gravity": [0, -9.81],
                      "joints": [{"m": 1, "l": 0, "dc": 0.3}, {"type": "P", "m": 1}]}})"),

@@ -631,3 +631,11 @@ TEST_CASE("trajectory and regressor take at most 16 joints: their model is symbo
   CHECK(testing::solveError(r) ==
         "robot.joints: 17 joints: regressor is solved for chains of at most 16 joints (its model is symbolic in q, whatever the values)");
 }
+
+TEST_CASE("a finite motion value beyond 1e15 is said with its size, not called infinite", "[trajectory][hardening]") {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/symbolic-1r.json"));
+  // q = a + b (1 - cos(pi t / T)) with b = 1e300: finite, but no robot's (qddot(0) = b pi^2 = 9.87e300)
+  j["values"] = {{"a", 0}, {"b", "1e300"}, {"T", 1}, {"m", 1}, {"d", 0.5}, {"Ic", 0.1}, {"l", 1}, {"g0", 9.81}};
+  CHECK(testing::solveError(j) == "trajectory.joints[0]: the motion is not smooth on [0, T]: its acceleration is 9.87e+300, "
+                                  "beyond 1e15 (a pole double precision missed, or a value far beyond a robot's) at t = 0");
+}

@@ -604,7 +604,7 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
     if (missing.empty())  // every symbol has a value, yet a coefficient is not a finite number
       throw InputError(childPath(c.path, "robot"),
                        "the coefficients of dg/dq are not finite real numbers with the case's values (too large "
-                       "for floating point, or not real)");
+                       "or too small for floating point, or not real)");
     std::sort(missing.begin(), missing.end());
     missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
     rep.section(kSecA).notes.push_back("numeric alpha: needs a value for " + core::join(missing, ", "));

@@ -176,7 +176,10 @@ void MotionEvaluator::checkFinite() const {
           if (!(std::fabs(x) <= kLimit))
             throw InputError(fmt::format("trajectory.joints[{}]", i),
                              fmt::format("the motion is not smooth on [0, T]: {} is {} at t = {:.6g}", what,
-                                         std::isnan(x) ? "not a real number (or overflows double precision)" : "not finite", t));
+                                         std::isnan(x)      ? "not a real number (or overflows double precision)"
+                                         : std::isfinite(x) ? fmt::format("{:.3g}, beyond 1e15 (a pole double precision missed, or a value far beyond a robot's)", x)
+                                                            : std::string("not finite"),
+                                         t));
       for (int i = 0; i < model_.n; ++i)
         if (!std::isfinite(s.A[i]) || !std::isfinite(s.B[i]) || !std::isfinite(s.D[i]))
           throw UnsolvableError(fmt::format("the torque of joint {} overflows double precision at t = {:.6g} (a "
