@@ -72,10 +72,11 @@ TEST_CASE("trajectory and lambda_d errors name the field", "[constrained]") {
 TEST_CASE("a motion that leaves the workspace is reported with its time and configuration, not integrated", "[constrained]") {
   const std::string e = errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
     "trajectory": {"type": "quintic", "axis": "y", "from": 1, "to": 2.5, "duration": 1}, "simulate": {})J");
-  CHECK(e.find("the motion leaves the workspace at t = ") == 0);
+  CHECK(e.find("trajectory: the motion leaves the workspace at t = ") == 0);  // the field to change
   CHECK(e.find("last configuration q = (") != std::string::npos);
   const std::string start = errorOf(R"J("constraint": {"link": 2, "axis": "x"}, "q": [0.5, 2.1],
     "trajectory": {"type": "quintic", "axis": "y", "from": 2.5, "to": 1, "duration": 1}, "simulate": {})J");
+  CHECK(start.find("trajectory.from: no configuration near the guess") == 0);
   CHECK(start.find("the start of the trajectory is outside the workspace") != std::string::npos);
 }
 

@@ -547,7 +547,8 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
                             "constraint");
     throw UnsolvableError(fmt::format("no configuration near the guess {} satisfies h(q) = 0 with {} = {} (the start "
                                       "of the trajectory is outside the workspace)",
-                                      problems::formatVector(guess), t.name, mo.profile.from));
+                                      problems::formatVector(guess), t.name, mo.profile.from),
+                          c.trajectory->path + ".from");
   }
   mo.q0 = *q0;
   rep.add(sec, Item{"/motion/q0", "start q0 (h = 0, y = from)", Value::numberVector(mo.q0), true, "Newton from " + problems::formatVector(guess)});
@@ -556,14 +557,16 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
   if (scan.leaves)
     throw UnsolvableError(fmt::format("the motion leaves the workspace at t = {:.6g} s: no q satisfies h(q) = 0 and {} = {:.6g} "
                                       "near the last configuration {}",
-                                      scan.tFail, t.name, mo.profile.at(scan.tFail).y, qText(scan.qFail)));
+                                      scan.tFail, t.name, mo.profile.at(scan.tFail).y, qText(scan.qFail)),
+                          c.trajectory->path);
   rep.add(sec, Item{"/min_abs_det", "min |det [A; D]| over the motion", Value::number(scan.minAbsDet), true,
                     fmt::format("at t = {:.6g} s, {} ({} samples of t in [0, {:g}])", scan.tMin, qText(scan.qMin), scan.samples,
                                 mo.spec.duration)});
   rep.add(sec, Item{"/motion/min_abs_det_q", "configuration of min |det|", Value::numberVector(scan.qMin), true, ""});
   if (scan.minAbsDet < 1e-6)
     throw UnsolvableError(fmt::format("the completion is singular along the motion: |det [A; D]| = {:.3g} at t = {:.6g} s, {}",
-                                      scan.minAbsDet, scan.tMin, qText(scan.qMin)));
+                                      scan.minAbsDet, scan.tMin, qText(scan.qMin)),
+                          c.D ? "completion.D" : "constraint");
   return mo;
 }
 
