@@ -95,10 +95,8 @@ inline Tree make(Choices& c, int depth) {
       const Tree x = make(c, depth - 1);
       // the reader refuses a function of a power GiNaC combined beyond the limit (abs of x^-841 takes seconds)
       if (core::hasLargeSymbolicPower(x.value)) throw HugePower{std::string(fs[f]) + "(" + x.text + ")"};
-      ex v = f == 0 ? GiNaC::sin(x.value) : f == 1 ? GiNaC::cos(x.value) : f == 2 ? GiNaC::exp(x.value)
-           : f == 3 ? GiNaC::sqrt(x.value) : f == 4 ? GiNaC::atan(x.value) : GiNaC::abs(x.value);
-      // the reader holds what GiNaC writes with real_part/imag_part (symbols are real in robosolve)
-      if (f == 5 && !core::freeSymbols(x.value).empty() && core::hasComplexParts(v)) v = GiNaC::abs(x.value).hold();
+      const ex v = f == 0 ? GiNaC::sin(x.value) : f == 1 ? GiNaC::cos(x.value) : f == 2 ? GiNaC::exp(x.value)
+                 : f == 3 ? GiNaC::sqrt(x.value) : f == 4 ? GiNaC::atan(x.value) : GiNaC::abs(x.value);
       return {std::string(fs[f]) + "(" + x.text + ")", v, 5};
     }
   }

@@ -165,20 +165,6 @@ TEST_CASE("a power of a power GiNaC combines into an exact power of 19 digits is
   CHECK_NOTHROW(core::parseExpression("sin((8.8+8.8)**13**8.8)", "x"));
 }
 
-TEST_CASE("abs of an expression GiNaC would split into real_part and imag_part is held as written", "[reader][hardening]") {
-  // symbols are real; GiNaC takes them as complex: abs(4.5^-(b + m1 + m1^-a)^32) became 4.5^(-real_part(...)) with
-  // imag_part(m1) (no CAS reads it back) and grew for seconds (found by the expression fuzzer)
-  const ex e = core::parseExpression("abs(4.5**-(b+m1+m1^-a)^(25+4.7+2.3))", "x");
-  CHECK_FALSE(core::hasComplexParts(e));
-  CHECK(GiNaC::is_a<GiNaC::function>(e));
-  const core::Values at = core::resolveValues({{"a", -1}, {"b", GiNaC::numeric(1, 50)}, {"m1", GiNaC::numeric(1, 2)}}, "values");
-  double x = 0;
-  REQUIRE(core::toDouble(at.subs(e), x));
-  // 4.5^-(b + m1 + m1^-a)^32 at those values, by double arithmetic
-  CHECK(x == Approx(std::pow(4.5, -std::pow(1.0 / 50 + 0.5 + 0.5, 32))).epsilon(1e-12));
-  CHECK(core::parseExpression("abs(a*b)", "x").is_equal(GiNaC::abs(core::sym("a") * core::sym("b"))));  // what GiNaC keeps
-}
-
 namespace {
 
 // A random expression tree: its text with the fewest parentheses the grammar allows, and its value built

@@ -418,11 +418,7 @@ class Reader {
                          caretExcerpt(text_, at));
     if (std::any_of(args.begin(), args.end(), [](const ex& a) { return !freeSymbols(a).empty(); })) {
       try {
-        // GiNaC takes symbols as complex: abs(4.5^(-x^32.0)) becomes 4.5^(-real_part(...)) with imag_part(x),
-        // which no CAS reads back (and which grows for seconds): held as written instead, as below
-        ex r = f->apply(args);
-        if (!hasComplexParts(r)) return r;
-        throw std::domain_error("complex parts");
+        return f->apply(args);
       } catch (const Error&) {
         throw;
       } catch (const std::exception&) {
@@ -517,16 +513,6 @@ double exactDigits(const ex& e) {
 }
 
 }  // namespace
-
-bool hasComplexParts(const ex& e) {
-  if (GiNaC::is_a<GiNaC::function>(e)) {
-    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    if (name == "real_part" || name == "imag_part" || name == "conjugate") return true;
-  }
-  for (std::size_t i = 0; i < e.nops(); ++i)
-    if (hasComplexParts(e.op(i))) return true;
-  return false;
-}
 
 bool hasLargeSymbolicPower(const ex& e) {
   if (GiNaC::is_exactly_a<GiNaC::power>(e) && GiNaC::is_exactly_a<numeric>(e.op(1))) {

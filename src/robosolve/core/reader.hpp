@@ -31,9 +31,6 @@ std::string powerSizeProblem(const GiNaC::ex& base, const GiNaC::ex& exponent);
 
 /// Whether e holds a power of a symbolic base whose exponent is beyond the grammar's limit (numerator or denominator
 /// over 64), as GiNaC may build one by combining powers ((x^-29)^29 = x^-841).
-/// Whether e holds real_part, imag_part or conjugate: what GiNaC writes for a function of symbols it takes as
-/// complex (abs(4.5^(-x^32))); the reader holds such a call as written instead.
-bool hasComplexParts(const GiNaC::ex& e);
 bool hasLargeSymbolicPower(const GiNaC::ex& e);
 
 /// e with the symbols of `values` replaced (GiNaC's subs), refusing what GiNaC would compute differently from
