@@ -112,6 +112,16 @@ Eigen::MatrixXd inverseSquareRoot(const Eigen::MatrixXd& W) {
   return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
 }
 
+Definiteness definiteness(const Eigen::MatrixXd& A) {
+  Definiteness d;
+  d.scale = A.cwiseAbs().maxCoeff();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A, Eigen::EigenvaluesOnly);
+  d.smallest = eig.eigenvalues().minCoeff();
+  d.largest = eig.eigenvalues().maxCoeff();
+  d.positive = d.scale > 0 && d.smallest > 1e-12 * d.scale;
+  return d;
+}
+
 Pinv weightedPseudoInverse(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, double absTol) {
   if (W.rows() != A.cols())
     throw std::invalid_argument("weight matrix is " + std::to_string(W.rows()) + "x" + std::to_string(W.cols()) +

@@ -41,6 +41,15 @@ Pinv truncatedDampedPseudoInverse(const Eigen::MatrixXd& A, double lambda, doubl
 /// the eigen-solver loses 1e-300 and the weighted SVD every column but the cheapest).
 Eigen::MatrixXd inverseSquareRoot(const Eigen::MatrixXd& W);
 
+/// The eigenvalue range of a symmetric A, and whether A is positive definite in double precision: its smallest
+/// eigenvalue above 1e-12 times the size of its largest entry (an inertia matrix with a massless link, or with
+/// a mass of 1e20 beside 1, is not).
+struct Definiteness {
+  double smallest = 0, largest = 0, scale = 0;  // scale: max |A_ij|
+  bool positive = false;
+};
+Definiteness definiteness(const Eigen::MatrixXd& A);
+
 /// Weighted pseudoinverse A_W^# = W^-1/2 (A W^-1/2)^#: x = A_W^# b minimizes ||A x - b|| and, among the
 /// minimizers, x^T W x (W symmetric positive definite, else std::invalid_argument). `rank` and
 /// `singularValues` are those of A W^-1/2, the truncation at absTol is applied to them.

@@ -62,6 +62,10 @@ void requireJointCount(std::size_t n, const std::string& where) {
     throw InputError(where, fmt::format("at most {} joints, got {}", core::kMaxJoints, n));
 }
 
+void requireDurationRange(double T, const std::string& where, const std::string& note) {
+  if (!(T >= 1e-6 && T <= 1e6)) throw InputError(where, fmt::format("expected a duration in [1e-6, 1e6] s, got {}{}", T, note));
+}
+
 void requireInstantList(const Node& n) {
   n.requireArray();
   if (n.size() > kMaxInstants)

@@ -65,6 +65,9 @@ void requireJointEntries(const Node& n, int joints);
 /// A case's number of joints n (from `where`: robot.joints, q, a J's columns, model.M) is at most
 /// core::kMaxJoints: InputError "at most 1000 joints, got 3500" naming `where` otherwise.
 void requireJointCount(std::size_t n, const std::string& where);
+/// A robot motion's duration (trajectory's T, constrained's period) lies in [1e-6, 1e6] s: beyond, its derivatives
+/// (T^-2) or t^2 leave double precision. InputError naming `where` otherwise, `note` appended to the message.
+void requireDurationRange(double T, const std::string& where, const std::string& note = "");
 /// A list of instants where a kind evaluates its symbolic results (trajectory `at`, regressor `motion.times`): an
 /// array of at most kMaxInstants entries, each a symbolic evaluation (100,000 took 20 s and 700 MB).
 inline constexpr std::size_t kMaxInstants = 1000;

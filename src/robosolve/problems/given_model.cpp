@@ -2,11 +2,11 @@
 
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/linalg.hpp"
 #include "robosolve/problems/common.hpp"
 
 namespace robosolve::problems {
@@ -135,10 +135,9 @@ void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& com
     at.qdot.reset();
     const std::optional<Eigen::MatrixXd> M = Evaluator(at, n).matrix(g.M);
     if (!M) return;  // symbolic: nothing to check
-    const double scale = M->cwiseAbs().maxCoeff();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(*M, Eigen::EigenvaluesOnly);
-    const double smallest = eig.eigenvalues().minCoeff();
-    if (!(scale > 0) || !(smallest > 1e-12 * scale)) {
+    const core::Definiteness d = core::definiteness(*M);
+    const double smallest = d.smallest;
+    if (!d.positive) {
       if (!onQ)
         throw InputError(path, fmt::format("an inertia matrix is positive definite, but with the values M has the eigenvalue {:.4g}", smallest));
       std::vector<double> qn;

@@ -495,9 +495,7 @@ QuinticProfile numericProfile(const TrajectorySpec& t, const core::Values& value
   p.to = numberOf(t.to, values, t.path + ".to", "the trajectory");
   const double T = numberOf(t.time, values, t.path + (t.cycle ? ".period" : ".duration"), "the trajectory");
   if (!(T > 0)) throw InputError(t.path + (t.cycle ? ".period" : ".duration"), "must be positive");
-  if (!(T >= 1e-6 && T <= 1e6))  // as trajectory's durations: beyond, y_d'' = 60 (to - from)/T^2 ... leaves double precision
-    throw InputError(t.path + (t.cycle ? ".period" : ".duration"),
-                     fmt::format("expected a duration in [1e-6, 1e6] s, got {:g} (with the simulation's values)", T));
+  io::requireDurationRange(T, t.path + (t.cycle ? ".period" : ".duration"), " (with the simulation's values)");
   for (const auto& [x, key] : {std::pair{p.from, ".from"}, {p.to, ".to"}})
     if (!(std::fabs(x) <= 1e6)) throw InputError(t.path + key, fmt::format("expected |x| <= 1e6, got {:g}", x));
   p.segment = t.cycle ? T / 2 : T;

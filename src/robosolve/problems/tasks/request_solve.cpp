@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -59,17 +58,15 @@ Primary stackOf(const Scheme& s, const LevelContext& ctx) {
 // Both uses (the weight W = M and M^-1 of a torque objective) need M(q) positive definite.
 const Dynamics& needDynamics(const LevelContext& ctx, const std::string& where) {
   if (!ctx.dyn) throw InputError(where, "needs the robot's masses (every joint needs \"m\")");
-  const Eigen::MatrixXd& M = ctx.dyn->M;
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M, Eigen::EigenvaluesOnly);
-  const double smallest = eig.eigenvalues().minCoeff(), scale = M.cwiseAbs().maxCoeff();
-  if (!(scale > 0) || !(smallest > 1e-12 * scale)) {
-    if (smallest > 0 && std::isfinite(scale))  // positive definite, but not in double precision (m = 1e20 beside 1)
+  const core::Definiteness d = core::definiteness(ctx.dyn->M);
+  if (!d.positive) {
+    if (d.smallest > 0 && std::isfinite(d.scale))  // positive definite, but not in double precision (m = 1e20 beside 1)
       throw InputError(where, fmt::format("needs M(q) positive definite, but at q its eigenvalues span {:.4g} to {:.4g}, more than "
                                           "double precision resolves (at most 1e12 apart): rescale the masses",
-                                          smallest, eig.eigenvalues().maxCoeff()));
+                                          d.smallest, d.largest));
     throw InputError(where, fmt::format("needs M(q) positive definite, but at q it has the eigenvalue {:.4g} (a link without "
                                         "mass or inertia: give the robot's m and I)",
-                                        smallest));
+                                        d.smallest));
   }
   return *ctx.dyn;
 }

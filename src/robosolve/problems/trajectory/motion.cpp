@@ -13,11 +13,9 @@ namespace {
 
 std::string shortNumber(double x) { return fmt::format("{}", x); }
 
-// A robot motion's duration: outside [1e-6, 1e6] s its derivatives (T^-2) or t^2 leave double precision.
 void requireDuration(double T, const std::string& where) {
   if (!(T > 0)) throw InputError(where, fmt::format("expected a positive duration, got {}", shortNumber(T)));
-  if (!(T >= 1e-6 && T <= 1e6))
-    throw InputError(where, fmt::format("expected a duration in [1e-6, 1e6] s, got {}", shortNumber(T)));
+  io::requireDurationRange(T, where);
 }
 
 }  // namespace
