@@ -9,6 +9,7 @@
 #include "robosolve/problems/acceleration/acceleration.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
+#include "robosolve/problems/kinematics/kinematics.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
@@ -25,6 +26,7 @@ const std::vector<Kind*>& kinds() {
       &constrained::kind(),
       &regressor::kind(),
       &trajectory::kind(),
+      &kinematics::kind(),
   };
   return all;
 }
