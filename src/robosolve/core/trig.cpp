@@ -349,6 +349,17 @@ ex TrigPoly::atAngles(const std::vector<ex>& values) const {
 }
 
 
+ex reduceConstantPhases(const ex& e) {
+  static const ex anySine = GiNaC::sin(GiNaC::wild(0));
+  if (!e.has(anySine)) return e;
+  static const GiNaC::ex rule = GiNaC::pow(GiNaC::sin(GiNaC::wild(0)), 2) == 1 - GiNaC::pow(GiNaC::cos(GiNaC::wild(0)), 2);
+  return e.subs(rule, GiNaC::subs_options::algebraic).expand();
+}
+
+TrigPoly TrigPoly::withConstantPhasesReduced() const {
+  return mapCoefficients([](const ex& c) { return reduceConstantPhases(c); });
+}
+
 TrigPoly TrigPoly::fromEx(const ex& e, const std::vector<symbol>& vars) {
   int n = static_cast<int>(vars.size());
   auto hasVar = [&](const ex& x) {

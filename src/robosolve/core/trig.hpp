@@ -83,6 +83,11 @@ class TrigPoly {
     return out;
   }
 
+  /// The same polynomial with cos^2 + sin^2 = 1 of constant angles used in every coefficient: sin(x)^2 ->
+  /// 1 - cos(x)^2 for every constant x (a symbolic twist beta, a numeric 7/10), so that each coefficient is at
+  /// most linear in each such sine and equal constants are equal expressions.
+  TrigPoly withConstantPhasesReduced() const;
+
   /// The plain expression sum c dq^r cos(a.vars) ... in the given angle symbols.
   ex toEx(const std::vector<symbol>& vars) const;
   /// Value of the angle part at numeric angles, coefficients kept symbolic: sum c * cos(a.values).
@@ -119,6 +124,9 @@ class TrigPoly {
 
 /// cos(a.vars) or sin(a.vars) of a key (1 for a constant), without its rates.
 ex waveOf(const TrigKey& k, const std::vector<symbol>& vars);
+
+/// e with sin(x)^2 -> 1 - cos(x)^2 for every x, expanded (e itself when it has no sine).
+ex reduceConstantPhases(const ex& e);
 
 /// dq^r as an expression.
 ex rateMonomial(const RateExponents& r);

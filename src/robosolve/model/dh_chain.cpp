@@ -5,6 +5,14 @@ namespace {
 
 TrigPoly constant(int n, const ex& c) { return TrigPoly::constant(n, c); }
 
+// cos^2 + sin^2 = 1 of the constant angles (twists, offsets) after every product: zero stays structural
+void tidy(TrigMatrix& X) {
+  for (auto& e : X.data) e = e.withConstantPhasesReduced();
+}
+void tidy(TrigVector3& v) {
+  for (auto& e : v) e = e.withConstantPhasesReduced();
+}
+
 TrigVector3 zero3(int n) { return {TrigPoly(n), TrigPoly(n), TrigPoly(n)}; }
 
 TrigVector3 cross(const TrigVector3& a, const TrigVector3& b) {
@@ -108,6 +116,7 @@ DHKinematics dhKinematics(const DHRobot& robot) {
   for (int i = 0; i < n; ++i) {
     kin.A.push_back(dhTransform(robot, i));
     kin.T0.push_back(core::multiply(kin.T0.back(), kin.A.back()));
+    tidy(kin.T0.back());
   }
   return kin;
 }
@@ -144,6 +153,7 @@ PointJacobian pointJacobian(const DHKinematics& kin, int k, const Vector3& at) {
       v = cross(z, TrigVector3{p[0] - pj[0], p[1] - pj[1], p[2] - pj[2]});
       for (int r = 0; r < 3; ++r) J.Jw(r, j) = z[r];
     }
+    tidy(v);
     for (int r = 0; r < 3; ++r) J.Jv(r, j) = v[r];
   }
   return J;
@@ -165,7 +175,10 @@ std::vector<MovingFrame> movingFrames(const DHRobot& robot, const DHKinematics& 
     const ex di = P ? ex(core::q(i) + row.d) : row.d;
     const TrigVector3 r{constant(n, row.a), constant(n, di * sal), constant(n, di * cal)};
     v = add(transposeTimes(R, vIn), cross(w, r));
+    tidy(w);
+    tidy(v);
     TrigVector3 vc = add(v, cross(w, row.com));
+    tidy(vc);
     out.push_back({w, v, vc});
   }
   return out;
@@ -178,7 +191,7 @@ std::vector<TrigPoly> linkKineticEnergies(const DHRobot& robot, const std::vecto
     TrigPoly::Builder b(n);
     b.add(dot(frames[i].vc, frames[i].vc), robot.rows[i].m.value() / 2);
     b.add(quadratic(frames[i].omega, robot.rows[i].inertia), GiNaC::numeric(1, 2));
-    T.push_back(b.build());
+    T.push_back(b.build().withConstantPhasesReduced());
   }
   return T;
 }
@@ -191,7 +204,10 @@ std::vector<TrigMatrix> linkInertiaMatrices(const DHRobot& robot, const DHKinema
     const PointJacobian J = pointJacobian(kin, i + 1, row.com);
     // the angular part in frame i: Jw^T 0R_i Ic 0R_i^T Jw = (0R_i^T Jw)^T Ic (0R_i^T Jw)
     TrigMatrix Wi(3, n, n);
-    if (!isZero(row.inertia)) Wi = core::multiply(core::transpose(rotationOf(kin.T0[i + 1])), J.Jw);
+    if (!isZero(row.inertia)) {
+      Wi = core::multiply(core::transpose(rotationOf(kin.T0[i + 1])), J.Jw);
+      tidy(Wi);
+    }
     TrigMatrix Mi(n, n, n);
     for (int a = 0; a < n; ++a)
       for (int b = a; b < n; ++b) {
@@ -202,7 +218,7 @@ std::vector<TrigMatrix> linkInertiaMatrices(const DHRobot& robot, const DHKinema
             for (int c = 0; c < 3; ++c)
               if (!row.inertia[r][c].is_zero() && !Wi(r, a).isZero() && !Wi(c, b).isZero())
                 acc.add(Wi(r, a) * Wi(c, b), row.inertia[r][c]);
-        Mi(a, b) = acc.build();
+        Mi(a, b) = acc.build().withConstantPhasesReduced();
         if (a != b) Mi(b, a) = Mi(a, b);
       }
     out.push_back(std::move(Mi));
@@ -219,7 +235,7 @@ TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin) {
     for (int r = 0; r < 3; ++r)
       if (!g[r].is_zero()) U.add(p[r], -robot.rows[i].m.value() * g[r]);
   }
-  return U.build();
+  return U.build().withConstantPhasesReduced();
 }
 
 }  // namespace robosolve::model

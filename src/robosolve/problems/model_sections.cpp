@@ -40,21 +40,26 @@ void addTotalKineticEnergy(io::Report& rep, const Presenter& pr, const Evaluator
       rep.add(sec, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
 }
 
-DynamicTerms robotDynamics(const model::Robot& robot, const core::TrigMatrix& M) {
+DynamicTerms lagrangianDynamics(const core::TrigMatrix& M, const std::vector<bool>& inCoefficients,
+                                std::optional<core::TrigPoly> U) {
   DynamicTerms d;
-  const auto inCoef = model::coefficientVariables(robot);
-  model::CoriolisTerms cs = model::coriolisTerms(M, inCoef);
+  model::CoriolisTerms cs = model::coriolisTerms(M, inCoefficients);
   d.c = std::move(cs.c);
   d.S = std::move(cs.S);
-  if (robot.gravity) {
-    d.U = model::potentialEnergy(robot);
-    d.g = model::gradient(*d.U, inCoef);
+  if (U) {
+    d.g = model::gradient(*U, inCoefficients);
+    d.U = std::move(U);
     d.gNote = "g = (dU/dq)^T";
   } else {
-    d.g.assign(robot.dof(), core::TrigPoly(robot.dof()));
+    d.g.assign(M.rows, core::TrigPoly(M.rows));
     d.gNote = "no \"gravity\" in the robot: it moves in a horizontal plane, g(q) = 0";
   }
   return d;
+}
+
+DynamicTerms robotDynamics(const model::Robot& robot, const core::TrigMatrix& M) {
+  return lagrangianDynamics(M, model::coefficientVariables(robot),
+                            robot.gravity ? std::optional(model::potentialEnergy(robot)) : std::nullopt);
 }
 
 DynamicTerms givenDynamics(const core::TrigMatrix& M, const std::vector<bool>& prismatic,

@@ -34,6 +34,9 @@ struct DynamicTerms {
 
 /// c and S from the Christoffel symbols of M; U and g from the robot (g = 0 without "gravity").
 /// `inCoefficients[j]`: q_j may appear in coefficients (prismatic positions).
+/// The Lagrangian terms of any M(q) and U(q): c, S (Christoffel), g = (dU/dq)^T (g = 0 without U).
+DynamicTerms lagrangianDynamics(const core::TrigMatrix& M, const std::vector<bool>& inCoefficients,
+                                std::optional<core::TrigPoly> U);
 DynamicTerms robotDynamics(const model::Robot& robot, const core::TrigMatrix& M);
 DynamicTerms givenDynamics(const core::TrigMatrix& M, const std::vector<bool>& prismatic,
                            const std::optional<std::vector<core::TrigPoly>>& g);

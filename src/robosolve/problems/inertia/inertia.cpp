@@ -6,11 +6,13 @@
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/inertia/numeric.hpp"
+#include "robosolve/problems/inertia/spatial.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 
@@ -25,7 +27,8 @@ using io::Value;
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("inertia", "inertia matrix M(q), kinetic energy, DH coordinates, c, S, g", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
-      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::common("qdot"), {"qddot", io::ScalarArray, "joint accelerations: tau = M qddot + c + g at (q, qdot, qddot)"},
+      io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       {"dynamics", io::Bool, "also the dynamic model c, S, U, g (as --dynamics)"},
   });
   return t;
@@ -35,11 +38,27 @@ InertiaCase readInertiaCase(const io::Node& root) {
   root.allowOnly(caseTable());
   InertiaCase c;
   c.common = io::readCommon(root);
-  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
-  const int dof = source.dof();
-  if (source.robot) c.robot = std::move(*source.robot);
-  c.given = std::move(source.given);
+  int dof = 0;
+  if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
+    if (auto co = root.find("coordinates"); co && co->string() != "dh")
+      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+    c.dh = io::readDHRobot(*rn, /*needMasses=*/true, c.common.values);
+    dof = c.dh->dof();
+    if (dof > core::kSymbolicModelJoints)
+      throw InputError(rn->childPath("dh"), model::symbolicModelJointsMessage("inertia with a DH robot", dof));
+  } else {
+    problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
+    dof = source.dof();
+    if (source.robot) c.robot = std::move(*source.robot);
+    c.given = std::move(source.given);
+  }
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
+  if (auto qdd = root.find("qddot")) {
+    io::requireJointEntries(*qdd, dof);
+    c.qddot = qdd->scalars();
+    if (!c.common.q) throw InputError(root.childPath("q"), "missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
+    if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
+  }
   problems::checkJointVectors(c.common, dof, root);
   return c;
 }
@@ -59,12 +78,17 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
-  if (opt.dynamics || c.dynamics) problems::addDynamicModel(rep, pr, ev, problems::givenDynamics(gm.M, gm.prismatic, gm.g));
+  if (opt.dynamics || c.dynamics || c.qddot) {
+    const problems::DynamicTerms d = problems::givenDynamics(gm.M, gm.prismatic, gm.g);
+    problems::addDynamicModel(rep, pr, ev, d);
+    if (c.qddot) addTorque(rep, c, gm.M, d, ev);
+  }
   return rep;
 }
 
 problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
   if (c.given) throw InputError("model", "--plot: a given model has no robot to draw");
+  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
   auto nr = io::numericRobot(c.robot, c.common.values);
   if (!nr)
     throw InputError("robot", io::missingValuesMessage("--plot: every length, offset and mass needs a value to draw the robot",
@@ -105,14 +129,15 @@ void addDerivation(io::Report& rep, const model::Robot& robot, const problems::P
   }
 }
 
-// T_i per link (symbolic, and numbers only when every link has them).
-void addLinkEnergies(io::Report& rep, const model::Robot& robot, const problems::Evaluator& ev,
-                     const std::vector<TrigMatrix>& Mi, const std::vector<Value>& Tshown) {
-  const int n = robot.dof();
+}  // namespace
+
+void addLinkEnergies(io::Report& rep, const problems::Evaluator& ev, const std::vector<TrigMatrix>& Mi,
+                     const std::vector<Value>& Tshown, const std::string& lastNote) {
+  const int n = static_cast<int>(Mi.size());
   const std::string sec = "Kinetic energy";
   for (int k = 0; k < n; ++k)
     rep.add(sec, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{}", k + 1), Tshown[k], false,
-                      k == n - 1 && robot.payload ? "(payload included)" : ""});
+                      k == n - 1 ? lastNote : ""});
   if (!ev.hasQ() || !ev.hasQdot()) return;
   std::vector<double> Tk;
   for (int k = 0; k < n; ++k)
@@ -122,6 +147,8 @@ void addLinkEnergies(io::Report& rep, const model::Robot& robot, const problems:
     rep.add(sec, Item{fmt::format("/kinetic_energy/links/{}", k), fmt::format("T{} at (q, qdot)", k + 1),
                       Value::number(Tk[k]), true, ""});
 }
+
+namespace {
 
 // Absolute coordinates: q = T theta, theta = T^-1 q, M_dh(theta) = T^T M(T theta) T.
 void addDhCoordinates(io::Report& rep, const InertiaCase& c, const problems::Presenter& pr,
@@ -161,10 +188,14 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
   for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
   if (opt.steps) addDerivation(rep, robot, pr, Tshown);
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, M);
-  addLinkEnergies(rep, robot, ev, Mi, Tshown);
+  addLinkEnergies(rep, ev, Mi, Tshown, robot.payload ? "(payload included)" : "");
   problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
   if (robot.coordinates == model::Coordinates::Absolute) addDhCoordinates(rep, c, pr, ev, M);
-  if (opt.dynamics || c.dynamics) problems::addDynamicModel(rep, pr, ev, problems::robotDynamics(robot, M));
+  if (opt.dynamics || c.dynamics || c.qddot) {
+    const problems::DynamicTerms d = problems::robotDynamics(robot, M);
+    problems::addDynamicModel(rep, pr, ev, d);
+    if (c.qddot) addTorque(rep, c, M, d, ev);
+  }
   return rep;
 }
 
@@ -176,7 +207,7 @@ io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
     auto nr = io::numericRobot(c.robot, c.common.values);
     if (!nr)
       throw InputError("robot.joints", model::tooManySymbolicJointsMessage(n, io::missingRobotValues(c.robot, c.common.values)));
-    io::Report rep = solveNumericOnly(c, *nr, opt.dynamics || c.dynamics);
+    io::Report rep = solveNumericOnly(c, *nr, opt.dynamics || c.dynamics || c.qddot.has_value());
     if (opt.steps) rep.notes.push_back("--steps: the derivation is symbolic, given up to " +
                                        std::to_string(core::kSymbolicJoints) + " joints");
     return rep;
@@ -196,7 +227,7 @@ problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt)
   problems::Solution out;
   if (!opt.plot.empty())
     out.files.push_back(drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot));
-  out.report = c.given ? solveGivenModel(c, opt) : solveWithinLimits(c, opt);
+  out.report = c.dh ? solveDHRobot(c, opt) : c.given ? solveGivenModel(c, opt) : solveWithinLimits(c, opt);
   return out;
 }
 

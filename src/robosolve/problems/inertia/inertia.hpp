@@ -1,5 +1,5 @@
 #pragma once
-// `inertia`: M(q) of a planar chain, kinetic energy per link, the DH <-> absolute change of
+// `inertia`: M(q) of a planar chain or a DH robot (inertia/spatial.hpp), kinetic energy per link, the DH <-> absolute change of
 // coordinates, and (with dynamics) c(q, qdot), S(q, qdot) and g(q).
 #include <optional>
 #include <string>
@@ -7,6 +7,7 @@
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/kind.hpp"
@@ -18,7 +19,9 @@ using GivenModel = problems::GivenModel;
 
 struct InertiaCase {
   io::CaseCommon common;
-  model::Robot robot;               // empty when the case gives a model
+  model::Robot robot;               // empty when the case gives a model or a DH table
+  std::optional<model::DHRobot> dh;  // "robot": {"dh": [...]}
+  std::optional<std::vector<core::ex>> qddot;  // tau = M qddot + c + g at (q, qdot, qddot)
   std::optional<GivenModel> given;  // "model" instead of "robot"
   bool dynamics = false;
 };

@@ -59,6 +59,14 @@ io::Report solveNumericOnly(const InertiaCase& c, const model::NumericRobot& nr,
     rep.add("Dynamic model", Item{"/g", "g at q", Value::numberVector(g), true,
                                   c.robot.gravity ? "g = (dU/dq)^T" : "no gravity: g = 0"});
     if (!hasQdot) rep.section("Dynamic model").notes.push_back("c needs qdot (not given)");
+    if (c.qddot) {  // the reader asks for qdot with qddot
+      const Eigen::VectorXd qdot = jointNumbers(c, c.common.qdot, "qdot", "tau is evaluated at qdot");
+      const Eigen::VectorXd qdd = jointNumbers(c, c.qddot, "qddot", "tau is evaluated at qddot");
+      Eigen::VectorXd cv;
+      model::coriolisVector(nr, q, qdot, ws, cv);
+      rep.add("Joint torques at the state", Item{"/tau", "tau at (q, qdot, qddot)", Value::numberVector(M * qdd + cv + g),
+                                                 true, "tau = M qddot + c + g"});
+    }
   }
   return rep;
 }

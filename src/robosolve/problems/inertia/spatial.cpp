@@ -1,0 +1,104 @@
+#include "robosolve/problems/inertia/spatial.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "robosolve/model/dh_chain.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
+
+namespace robosolve::inertia {
+
+using core::ex;
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+std::vector<TrigPoly> asVector(const model::TrigVector3& v) { return {v[0], v[1], v[2]}; }
+
+// w_i, v_i, vc_i in frame i, symbolic and at (q, qdot).
+void addMovingFrames(io::Report& rep, const std::vector<model::MovingFrame>& frames, const problems::Presenter& pr,
+                     const problems::Evaluator& ev) {
+  const std::string sec = "Moving frames (vectors of link i in frame i)";
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const std::string base = fmt::format("/moving_frames/{}", i), idx = std::to_string(i + 1);
+    const std::tuple<const char*, const char*, const model::TrigVector3*> parts[] = {
+        {"omega", "omega", &frames[i].omega}, {"v", "v", &frames[i].v}, {"v_c", "vc", &frames[i].vc}};
+    for (const auto& [key, label, v] : parts)
+      rep.add(sec, Item{base + "/" + key, fmt::format("{}_{}", label, idx), pr.vector(asVector(*v)), false,
+                        std::string(key) == "v" ? "velocity of the origin of frame " + idx : ""});
+    if (ev.hasQ() && ev.hasQdot())
+      for (const auto& [key, label, v] : parts)
+        if (auto num = ev.vector(asVector(*v)))
+          rep.add(sec, Item{base + "/" + key, fmt::format("{}_{} at (q, qdot)", label, idx), Value::numberVector(*num), true, ""});
+  }
+}
+
+}  // namespace
+
+// tau = M qddot + c + g at the case's state (entries may keep free symbols, e.g. t along a trajectory).
+void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const problems::DynamicTerms& d,
+               const problems::Evaluator& ev) {
+  const int n = M.rows;
+  const auto qs = core::qSymbols(n);
+  GiNaC::exmap ddq;
+  for (int j = 0; j < n; ++j) ddq[core::ddq(j)] = (*c.qddot)[j];
+  std::vector<ex> tau;
+  std::vector<std::optional<double>> num;
+  for (int i = 0; i < n; ++i) {
+    TrigPoly::Builder b(n);
+    for (int j = 0; j < n; ++j) b.add(M(i, j), core::ddq(j));
+    b.add(d.c[i]);
+    b.add(d.g[i]);
+    const ex e = b.build().toEx(qs).subs(ddq);
+    tau.push_back(ev.substitute(e).expand());
+    num.push_back(ev.value(e));
+  }
+  const std::string sec = "Joint torques at the state";
+  const bool numeric = std::all_of(num.begin(), num.end(), [](const auto& x) { return x.has_value(); });
+  rep.add(sec, Item{"/tau", "tau = M qddot + c + g", Value::exprVector(tau), false,
+                    "at q, qdot, qddot of the case" + std::string(numeric ? "" : ", parameters as symbols")});
+  if (!numeric) return;
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = *num[i];
+  rep.add(sec, Item{"/tau", "tau at (q, qdot, qddot)", Value::numberVector(v), true, ""});
+}
+
+io::Report solveDHRobot(const InertiaCase& c, const InertiaOptions& opt) {
+  const model::DHRobot& robot = *c.dh;
+  const int n = robot.dof();
+  const auto prismatic = robot.prismatic();
+  io::Report rep = problems::newReport("inertia", c.common);
+  GiNaC::lst groupBy;
+  for (int j = 0; j < n; ++j)
+    if (prismatic[j]) groupBy.append(core::q(j));
+  problems::Presenter pr(n, groupBy);
+  problems::Evaluator ev(c.common, n);
+  rep.notes.push_back(fmt::format("{} joint{} ({}), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)", n,
+                                  n == 1 ? "" : "s", problems::jointTypes(prismatic)));
+  const model::DHKinematics kin = model::dhKinematics(robot);
+  const std::vector<model::MovingFrame> frames = model::movingFrames(robot, kin);
+  addMovingFrames(rep, frames, pr, ev);
+  const std::vector<TrigMatrix> Mi = model::linkInertiaMatrices(robot, kin);
+  const TrigMatrix M = model::sumMatrices(Mi);
+  const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, M);
+  std::vector<Value> Tshown;
+  for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
+  addLinkEnergies(rep, ev, Mi, Tshown, "");
+  problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
+  if (opt.dynamics || c.dynamics || c.qddot) {
+    problems::DynamicTerms d = problems::lagrangianDynamics(
+        M, prismatic, robot.gravity ? std::optional(model::potentialEnergy(robot, kin)) : std::nullopt);
+    if (!robot.gravity) d.gNote = "no \"gravity\" in the robot: U = 0, g(q) = 0";
+    problems::addDynamicModel(rep, pr, ev, d);
+    if (c.qddot) addTorque(rep, c, M, d, ev);
+  }
+  return rep;
+}
+
+}  // namespace robosolve::inertia
