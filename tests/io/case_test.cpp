@@ -44,8 +44,8 @@ TEST_CASE("an unparsable expression names its field", "[case]") {
 }
 
 TEST_CASE("an unknown problem kind lists the known ones", "[case]") {
-  CHECK_THAT(errorOf(R"({"problem": "kinematics"})"),
-             Catch::StartsWith("problem: unknown problem kind \"kinematics\" (expected one of: inertia"));
+  CHECK_THAT(errorOf(R"({"problem": "motion"})"),
+             Catch::StartsWith("problem: unknown problem kind \"motion\" (expected one of: inertia"));
 }
 
 TEST_CASE("a missing mass is an error where the problem needs it", "[case]") {

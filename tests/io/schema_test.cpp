@@ -54,7 +54,7 @@ TEST_CASE("the schema is valid JSON of draft 2020-12 and accepts a case or an ar
     CHECK(one.at("$schema") == s.at("$schema"));
     CHECK(one.at("oneOf")[0] == json{{"$ref", "#/$defs/case." + k->name()}});
   }
-  CHECK_THROWS_AS(problems::caseSchema("kinematics"), std::invalid_argument);
+  CHECK_THROWS_AS(problems::caseSchema("motion"), std::invalid_argument);
 }
 
 TEST_CASE("the schema lists every kind of the registry, each with its field table", "[schema]") {

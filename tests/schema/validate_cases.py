@@ -28,7 +28,7 @@ EXPECTED = {
     "unknown-joint-field.json": ": robot.joints[0].mass: unknown field",
     "mass-true.json": ": robot.joints[1].m: expected a number or expression, got true",
     "joint-type-x.json": ": robot.joints[0].type: expected \"R\" or \"P\"",
-    "unknown-problem.json": ": problem: unknown problem kind \"kinematics\"",
+    "unknown-problem.json": ": problem: unknown problem kind \"motion\"",
     "missing-problem.json": ": problem: missing field",
     "problem-not-string.json": ": problem: expected a string",
     "tasks-not-array.json": ": tasks: expected an array",

@@ -305,6 +305,13 @@ model::Coordinates readCoordinates(const Node& root) {
 }
 
 model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool needMasses) {
+  node.requireObject();
+  if (node.has("dh")) {
+    if (node.has("joints"))
+      throw InputError(node.path(), "give either \"joints\" (planar chain) or \"dh\" (DH table), not both");
+    throw InputError(node.childPath("dh"), "a DH table is read by the kinds kinematics and inertia (docs/spatial.md); "
+                                           "this kind takes a planar chain in \"joints\"");
+  }
   node.allowOnly(robotTable());
   model::Robot r;
   r.coordinates = coordinates;

@@ -46,8 +46,12 @@ void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const
                const problems::Evaluator& ev) {
   const int n = M.rows;
   const auto qs = core::qSymbols(n);
-  GiNaC::exmap ddq;
-  for (int j = 0; j < n; ++j) ddq[core::ddq(j)] = (*c.qddot)[j];
+  GiNaC::exmap ddq, state;  // the state only: parameters stay symbols in the symbolic tau
+  for (int j = 0; j < n; ++j) {
+    ddq[core::ddq(j)] = (*c.qddot)[j];
+    state[core::q(j)] = (*c.common.q)[j];
+    state[core::dq(j)] = (*c.common.qdot)[j];
+  }
   std::vector<ex> tau;
   std::vector<std::optional<double>> num;
   for (int i = 0; i < n; ++i) {
@@ -56,7 +60,7 @@ void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const
     b.add(d.c[i]);
     b.add(d.g[i]);
     const ex e = b.build().toEx(qs).subs(ddq);
-    tau.push_back(ev.substitute(e).expand());
+    tau.push_back(e.subs(state, GiNaC::subs_options::no_pattern).expand());
     num.push_back(ev.value(e));
   }
   const std::string sec = "Joint torques at the state";

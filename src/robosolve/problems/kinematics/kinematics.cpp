@@ -46,6 +46,7 @@ KinematicsCase readKinematicsCase(const io::Node& root) {
   root.allowOnly(caseTable());
   KinematicsCase c;
   c.common = io::readCommon(root);
+  if (!root.has("robot")) throw InputError(root.childPath("robot"), "missing field (the kinematics kind needs a DH robot)");
   io::Node rn = root.at("robot");
   if (!io::isDHRobot(rn)) throw InputError(rn.childPath("dh"), "missing field (the kinematics kind needs a DH robot)");
   c.robot = io::readDHRobot(rn, /*needMasses=*/false, c.common.values);
