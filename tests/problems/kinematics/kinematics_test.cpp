@@ -144,5 +144,5 @@ TEST_CASE("the DH reader gives the spec's errors with their paths", "[kinematics
   CHECK(testing::solveError(json::parse(R"({"problem": "inertia", "values": {"q1": 1}, "robot": {"dh": [{"m": 1}]}})"))
             .rfind("values.q1: q1 is a joint variable", 0) == 0);
   CHECK(testing::solveError(json::parse(R"({"problem": "tasks", "q": [0], "tasks": [], "robot": {"dh": [{"m": 1}]}})"))
-            .rfind("robot.dh: a DH table is read by the kinds kinematics and inertia", 0) == 0);
+            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia and regressor", 0) == 0);
 }

@@ -11,6 +11,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/model/size.hpp"
@@ -101,7 +102,9 @@ const io::Table& caseTable() {
   static const io::Table t = io::rootTable("regressor", "tau = Y(q, qdot, qdd) a with a minimal set of dynamic coefficients", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
       io::common("qdot"), {"qddot", io::ScalarArray, "joint accelerations, one per joint"}, io::common("coordinates"),
-      io::common("robot"), problems::modelField(),
+      io::anyRobotField(), problems::modelField(),
+      io::Field{"terms", io::String, "the part of the model parametrized: all (M qdd + c + g + friction, the default), "
+                                     "inertia (M qdd) or gravity (g)"}.oneOfStrings({"all", "inertia", "gravity"}),
       io::Field{"friction", io::Object, "joint friction"}.of(frictionTable()),
       {"known", io::StringArray, "symbols that are known (not dynamic coefficients)"},
       {"reference", io::Bool, "the Slotine-Li form Y(q, qdot, qdot_r, qddot_r)"},
@@ -114,12 +117,39 @@ RegressorCase readRegressorCase(const io::Node& root) {
   root.allowOnly(caseTable());
   RegressorCase c;
   c.common = io::readCommon(root);
-  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
-  if (source.robot) c.robot = std::move(*source.robot);
-  c.given = std::move(source.given);
+  if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
+    if (auto co = root.find("coordinates"); co && co->string() != "dh")
+      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+    c.dh = io::readDHRobot(*rn, /*needMasses=*/true, c.common.values);
+  } else {
+    problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
+    if (source.robot) c.robot = std::move(*source.robot);
+    c.given = std::move(source.given);
+  }
   const int n = c.dof();
   if (n > core::kSymbolicModelJoints)
-    throw InputError(c.given ? "model.M" : "robot.joints", model::symbolicModelJointsMessage("regressor", n));
+    throw InputError(c.given ? "model.M" : c.dh ? "robot.dh" : "robot.joints", model::symbolicModelJointsMessage("regressor", n));
+  if (auto t = root.find("terms")) {
+    const std::string s = t->string();
+    if (s == "all")
+      c.terms = Terms::All;
+    else if (s == "inertia")
+      c.terms = Terms::Inertia;
+    else if (s == "gravity")
+      c.terms = Terms::Gravity;
+    else
+      throw InputError(t->path(), "expected \"all\", \"inertia\" or \"gravity\", got \"" + s + "\"");
+  }
+  if (c.terms != Terms::All) {
+    const char* name = c.terms == Terms::Inertia ? "inertia" : "gravity";
+    if (root.has("reference") && root.at("reference").boolean())
+      throw InputError(root.childPath("reference"), "the Slotine-Li regressor needs terms \"all\"");
+    if (root.has("friction"))
+      throw InputError(root.childPath("friction"), fmt::format("friction is part of terms \"all\" only (got terms \"{}\")", name));
+    const bool hasGravity = c.given ? c.given->g.has_value() : c.dh ? c.dh->gravity.has_value() : c.robot.gravity.has_value();
+    if (c.terms == Terms::Gravity && !hasGravity)
+      throw InputError(c.given ? "model.g" : "robot.gravity", "missing field (terms \"gravity\" parametrizes g(q))");
+  }
   if (auto f = root.find("friction")) c.friction = readFriction(*f, n, c.common.values);
   if (auto k = root.find("known")) c.known = readKnown(*k);
   if (auto r = root.find("reference")) c.reference = r->boolean();
@@ -152,17 +182,10 @@ std::set<ex, GiNaC::ex_is_less> tauSymbols(const std::vector<TrigPoly>& tau) {
   return out;
 }
 
-// The default known symbols: lengths, offsets and gravity of the robot (none for a given model).
+// The default known symbols: the kinematic parameters (lengths, offsets, DH table, gravity; none for a given model).
 std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
   std::vector<ex> es;
-  for (const auto& j : c.robot.joints) {
-    es.push_back(j.l);
-    es.push_back(j.offset);
-  }
-  if (c.robot.gravity) {
-    es.push_back((*c.robot.gravity)[0]);
-    es.push_back((*c.robot.gravity)[1]);
-  }
+  for (const auto& link : linkParameters(c)) es.insert(es.end(), link.kinematic.begin(), link.kinematic.end());
   std::vector<core::symbol> out;
   for (const auto& s : symbolsOf(es)) out.push_back(GiNaC::ex_to<core::symbol>(s));
   // by name: GiNaC's own order of symbols depends on addresses, so it changes from build to build
@@ -170,7 +193,7 @@ std::vector<core::symbol> defaultKnown(const RegressorCase& c) {
   return out;
 }
 
-// The unknowns of tau, ordered link by link (m, dc, dcy, I, then l, offset), then payload, friction, gravity.
+// The unknowns of tau, ordered link by link (dynamic, inertias, then kinematic), then payload, friction, gravity.
 std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC::ex_is_less>& inTau,
                                 const std::set<ex, GiNaC::ex_is_less>& known) {
   std::vector<Unknown> out;
@@ -185,27 +208,19 @@ std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC
     }
   };
   const int n = c.dof();
-  for (int k = 0; k < static_cast<int>(c.robot.joints.size()); ++k) {
-    const auto& j = c.robot.joints[k];
-    add(j.m.value_or(0), k, false);
-    add(j.dc, k, false);
-    add(j.dcy, k, false);
-    add(j.I, k, true);
-    add(j.l, k, false);
-    add(j.offset, k, false);
-  }
-  if (c.robot.payload) {
-    add(c.robot.payload->I, n, true);
-    add(c.robot.payload->m, n, false);
+  const auto links = linkParameters(c);
+  for (size_t k = 0; k + 1 < links.size(); ++k) {  // the last entry is gravity
+    const int group = static_cast<int>(k) < n ? static_cast<int>(k) : n;  // the payload: group n
+    for (const auto& e : links[k].dynamic) add(e, group, false);
+    for (const auto& e : links[k].inertia) add(e, group, true);
+    for (const auto& e : links[k].kinematic) add(e, group, false);
   }
   for (int i = 0; i < n; ++i) {
     if (!c.friction.viscous.empty()) add(c.friction.viscous[i], n + 1, false);
     if (!c.friction.coulomb.empty()) add(c.friction.coulomb[i], n + 1, false);
   }
-  if (c.robot.gravity) {
-    add((*c.robot.gravity)[0], n + 2, false);
-    add((*c.robot.gravity)[1], n + 2, false);
-  }
+  if (!links.empty())
+    for (const auto& e : links.back().kinematic) add(e, n + 2, false);
   std::vector<ex> rest(inTau.begin(), inTau.end());  // a given model's coefficients, by name
   std::sort(rest.begin(), rest.end(), [](const ex& a, const ex& b) {
     return core::naturalLess(GiNaC::ex_to<core::symbol>(a).get_name(), GiNaC::ex_to<core::symbol>(b).get_name());
@@ -216,9 +231,40 @@ std::vector<Unknown> unknownsOf(const RegressorCase& c, const std::set<ex, GiNaC
 
 }  // namespace
 
+std::vector<LinkParameters> linkParameters(const RegressorCase& c) {
+  std::vector<LinkParameters> out;
+  if (c.given) return out;
+  if (c.dh) {
+    for (const auto& r : c.dh->rows) {
+      LinkParameters l;
+      l.dynamic = {r.m.value_or(0), r.com[0], r.com[1], r.com[2]};
+      for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) l.inertia.push_back(r.inertia[i][j]);
+      l.kinematic = {r.a, r.alpha, r.d, r.theta};
+      out.push_back(l);
+    }
+    LinkParameters g;
+    if (c.dh->gravity) g.kinematic.assign(c.dh->gravity->begin(), c.dh->gravity->end());
+    out.push_back(g);
+    return out;
+  }
+  for (const auto& j : c.robot.joints) out.push_back({{j.m.value_or(0), j.dc, j.dcy}, {j.I}, {j.l, j.offset}});
+  if (c.robot.payload) out.push_back({{c.robot.payload->m}, {c.robot.payload->I}, {}});
+  LinkParameters g;
+  if (c.robot.gravity) g.kinematic = {(*c.robot.gravity)[0], (*c.robot.gravity)[1]};
+  out.push_back(g);
+  return out;
+}
+
 Derived deriveRegressor(const RegressorCase& c) {
   Derived d;
-  if (c.given) {
+  if (c.dh) {
+    const model::DHKinematics kin = model::dhKinematics(*c.dh);
+    d.M = model::sumMatrices(model::linkInertiaMatrices(*c.dh, kin));
+    d.prismatic = c.dh->prismatic();
+    d.terms = problems::lagrangianDynamics(
+        d.M, d.prismatic, c.dh->gravity ? std::optional(model::potentialEnergy(*c.dh, kin)) : std::nullopt);
+  } else if (c.given) {
     d.M = c.given->M;
     d.prismatic = c.given->prismatic;
     d.terms = problems::givenDynamics(d.M, d.prismatic, c.given->g);
@@ -227,7 +273,7 @@ Derived deriveRegressor(const RegressorCase& c) {
     d.prismatic = model::coefficientVariables(c.robot);
     d.terms = problems::robotDynamics(c.robot, d.M);
   }
-  d.tau = jointTorques(d.M, d.terms, c.friction, c.reference);
+  d.tau = jointTorques(d.M, d.terms, c.friction, c.reference, c.terms);
   std::vector<core::symbol> known = c.known ? *c.known : defaultKnown(c);
   std::set<ex, GiNaC::ex_is_less> knownSet(known.begin(), known.end());
   const auto inTau = tauSymbols(d.tau);

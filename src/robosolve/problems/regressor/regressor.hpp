@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robosolve/io/case.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/kind.hpp"
@@ -27,21 +28,37 @@ struct Motion {
   std::vector<double> times;
 };
 
+/// "terms": which part of the model is parametrized.
+enum class Terms { All, Inertia, Gravity };  // M qdd + c + g (+ friction) | M qdd | g
+
+/// The symbols of one link's description: dynamic ones (m, CoM; inertias flagged, preferred as a group's
+/// base) and kinematic ones (lengths, offsets, DH parameters: known by default). The one walk over a robot's
+/// parameters for the places that list them.
+struct LinkParameters {
+  std::vector<ex> dynamic, inertia, kinematic;
+};
+
 struct RegressorCase {
   io::CaseCommon common;
-  model::Robot robot;                          // empty when the case gives a model
+  model::Robot robot;                          // empty when the case gives a model or a DH table
+  std::optional<model::DHRobot> dh;            // "robot": {"dh": [...]}
   std::optional<problems::GivenModel> given;   // "model" instead of "robot"
   Friction friction;
   std::optional<std::vector<core::symbol>> known;  // "known" (default: lengths, offsets, gravity)
   std::optional<std::vector<ex>> qddot;
   bool reference = false;                      // Slotine-Li: M qdd_r + S qdot_r + g
   std::optional<Motion> motion;
-  int dof() const { return given ? given->M.rows : robot.dof(); }
+  Terms terms = Terms::All;
+  int dof() const { return given ? given->M.rows : dh ? dh->dof() : robot.dof(); }
 };
 
 struct RegressorOptions {
   bool steps = false;  // tau, the candidate monomials, the grouping, then Y and a
 };
+
+/// Link by link (planar joints, DH rows; the payload as one more link), then the gravity symbols as the
+/// kinematic part of a last entry. Empty for a given model.
+std::vector<LinkParameters> linkParameters(const RegressorCase& c);
 
 /// The fields of a case (the reader checks them; the JSON Schema is generated from them).
 const io::Table& caseTable();

@@ -39,7 +39,7 @@ struct Shown {
 Shown presenterFor(const RegressorCase& c, const Derived& d) {
   GiNaC::lst groupBy;
   for (const auto& s : d.known) groupBy.append(s);
-  if (c.given) {
+  if (c.given || c.dh) {
     GiNaC::lst prismatic;
     for (int j = 0; j < c.dof(); ++j)
       if (d.prismatic[j]) prismatic.append(core::q(j));
@@ -63,6 +63,8 @@ Value shownY(const Shown& sh, const Parametrization& p, int n) {
 }
 
 std::string tauLabel(const RegressorCase& c) {
+  if (c.terms == Terms::Inertia) return "tau = M(q) qdd (terms \"inertia\")";
+  if (c.terms == Terms::Gravity) return "tau = g(q) (terms \"gravity\")";
   std::string s = c.reference ? "tau = M(q) qdd_r + S(q, qdot) qdot_r + g(q)" : "tau = M(q) qdd + c(q, qdot) + g(q)";
   if (!c.friction.viscous.empty()) s += c.reference ? " + F_v qdot_r" : " + F_v qdot";
   if (!c.friction.coulomb.empty()) s += " + F_c sign(qdot)";
@@ -73,15 +75,9 @@ std::string tauLabel(const RegressorCase& c) {
 std::vector<core::symbol> eliminated(const RegressorCase& c, const Derived& d) {
   ExSet known(d.known.begin(), d.known.end()), used(d.p.parameters.begin(), d.p.parameters.end());
   std::vector<ex> es;
-  for (const auto& j : c.robot.joints) {
-    es.push_back(j.m.value_or(0));
-    es.push_back(j.dc);
-    es.push_back(j.dcy);
-    es.push_back(j.I);
-  }
-  if (c.robot.payload) {
-    es.push_back(c.robot.payload->m);
-    es.push_back(c.robot.payload->I);
+  for (const auto& link : linkParameters(c)) {
+    es.insert(es.end(), link.dynamic.begin(), link.dynamic.end());
+    es.insert(es.end(), link.inertia.begin(), link.inertia.end());
   }
   for (const auto& v : c.friction.viscous) es.push_back(v);
   for (const auto& v : c.friction.coulomb) es.push_back(v);
@@ -104,6 +100,9 @@ void addNotes(io::Report& rep, const RegressorCase& c, const Derived& d) {
   if (c.given)
     rep.notes.push_back(fmt::format("{} joints ({}), model given as expressions: every symbol not in \"known\" is a dynamic coefficient",
                                     c.dof(), problems::jointTypes(d.prismatic)));
+  else if (c.dh)
+    rep.notes.push_back(fmt::format("{} joints ({}), DH table: the DH parameters and gravity are known, the masses, CoMs and "
+                                    "inertias dynamic coefficients", c.dof(), problems::jointTypes(d.prismatic)));
   else
     problems::addRobotNotes(rep, c.robot);
   rep.notes.push_back("unknown parameters (only in a): " + names(d.p.parameters));
@@ -316,7 +315,7 @@ AtState atState(const RegressorCase& c, const Derived& d, const GiNaC::exmap& m)
 // tau of the numeric (CAS-free) model at the state: M qdd + c + g + friction.
 std::optional<Eigen::VectorXd> numericModelTau(const RegressorCase& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                                const Eigen::VectorXd& qdd) {
-  if (c.given) return std::nullopt;
+  if (c.given || c.dh) return std::nullopt;  // a numeric model exists for planar chains
   auto nr = io::numericRobot(c.robot, c.common.values);
   if (!nr) return std::nullopt;
   model::NumericWorkspace ws(*nr);
@@ -325,6 +324,8 @@ std::optional<Eigen::VectorXd> numericModelTau(const RegressorCase& c, const Eig
   model::inertiaMatrix(*nr, q, ws, M);
   model::coriolisVector(*nr, q, qd, ws, cv);
   model::gravityVector(*nr, q, ws, g);
+  if (c.terms == Terms::Inertia) return Eigen::VectorXd(M * qdd);
+  if (c.terms == Terms::Gravity) return g;
   Eigen::VectorXd tau = M * qdd + cv + g;
   for (int i = 0; i < q.size(); ++i) {
     if (!c.friction.viscous.empty()) {

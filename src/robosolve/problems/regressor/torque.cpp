@@ -7,11 +7,19 @@ namespace robosolve::regressor {
 using core::TrigPoly;
 
 std::vector<TrigPoly> jointTorques(const core::TrigMatrix& M, const problems::DynamicTerms& d,
-                                   const Friction& friction, bool reference) {
+                                   const Friction& friction, bool reference, Terms terms) {
   const int n = M.rows;
   std::vector<TrigPoly> tau;
   for (int i = 0; i < n; ++i) {
     TrigPoly::Builder b(n);
+    if (terms == Terms::Inertia || terms == Terms::Gravity) {
+      if (terms == Terms::Inertia)
+        for (int j = 0; j < n; ++j) b.add(M(i, j), core::ddq(j));
+      else if (!d.g.empty())
+        b.add(d.g[i]);
+      tau.push_back(b.build());
+      continue;
+    }
     for (int j = 0; j < n; ++j) {
       b.add(M(i, j), reference ? core::ddqr(j) : core::ddq(j));
       if (reference) b.add(d.S(i, j), core::dqr(j));
