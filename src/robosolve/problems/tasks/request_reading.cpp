@@ -1,4 +1,5 @@
 // Reading the "redundancy" array of a `tasks` or `acceleration` case (docs/redundancy.md, sections 2.1, 2.2, 3.1).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -40,6 +41,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool hasMasses(const TasksCase& c) {
+  if (c.dh) return std::all_of(c.dh->rows.begin(), c.dh->rows.end(), [](const auto& r) { return r.m.has_value(); });
   if (!c.robot) return false;
   for (const auto& j : c.robot->joints)
     if (!j.m) return false;
@@ -182,6 +184,7 @@ std::vector<std::optional<core::ex>> readOptionalScalars(const Node& n, int dof)
 }
 
 int readLink(const Node& ln, const TasksCase& c) {
+  if (c.dh) throw InputError(ln.path(), "an obstacle objective needs a planar robot (a DH robot: use an \"expression\" objective)");
   if (!c.robot) throw InputError(ln.path(), "an obstacle objective needs the case's \"robot\"");
   if (!ln.json().is_number_integer() || ln.integer() < 1 || ln.integer() > c.dof)
     throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", c.dof, ln.json().dump()));
@@ -243,7 +246,7 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
   } else if (type == "potential") {
     o.allowOnly(objectiveTables().potential);
     spec.type = ObjectiveType::Potential;
-    if (!c.robot || !c.robot->gravity)
+    if (c.dh ? !c.dh->gravity : (!c.robot || !c.robot->gravity))
       throw InputError(o.path(), "the potential objective needs the robot's \"gravity\"");
     if (!hasMasses(c)) throw InputError(o.path(), "the potential objective needs the robot's masses (every joint needs \"m\")");
   } else if (type == "expression") {

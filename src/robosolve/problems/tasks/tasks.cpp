@@ -22,6 +22,8 @@
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
+#include "robosolve/io/dh_table.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/problems/tasks/reading.hpp"
 #include "robosolve/problems/tasks/redundancy_report.hpp"
 
@@ -111,11 +113,12 @@ const io::Table& taskTable(Level level) {
     return std::vector<io::Field>{
         io::Field{"name", io::String, "the task's name in schemes (letters, digits, '_')"}.required(),
         io::Field{v, io::Scalar | io::ScalarArray, what}.required(),
-        {"link", io::Integer, "a point task: the point of link k (1..n) at distance \"at\" from joint k"},
-        {"at", io::Scalar, "distance of the point along the link (default: the link's tip)"},
+        {"link", io::Integer, "a point task: the point of link k (1..n) at distance \"at\" from joint k (DH: at \"at\" in frame k)"},
+        {"at", io::Scalar | io::ScalarArray, "distance of the point along the link (default: the link's tip); DH robot: [x, y, z] in frame k (default its origin)"},
         {"J", io::ScalarMatrix, "an explicit task Jacobian (entries may depend on q1..qn)"},
         {"angle", io::Integer, "an angle task: the direction phi_k of link k (1..n)"},
-        io::Field{"axis", io::String, "only the x or y coordinate of a link point"}.oneOfStrings({"x", "y"}),
+        {"angular", io::Integer, "DH robot: the angular velocity of link k (1..n) in the base frame"},
+        io::Field{"axis", io::String, "only the x or y (DH: or z) coordinate of a link point or angular velocity"}.oneOfStrings({"x", "y", "z"}),
     };
   };
   static const io::Table velocity{"tasks.task", "a velocity-level task: one of link, angle or J, and its velocity v",
@@ -128,6 +131,68 @@ const io::Table& taskTable(Level level) {
   }();
   return level == Level::Acceleration ? acceleration : velocity;
 }
+
+namespace {
+
+// A task of a DH robot (docs/spatial.md, section 6): "link": k with "at": [x, y, z] in frame k (Jv, 3 x n),
+// "angular": k (Jw, 3 x n), "axis" one row of either, or an explicit "J".
+TaskSpec readSpatialTask(const Node& t, const TasksCase& c, Level level, TaskSpec task, const std::vector<std::string>& given) {
+  const bool acc = level == Level::Acceleration;
+  const char* vKey = acc ? "a" : "v";
+  if (t.has("angle"))
+    throw InputError(t.childPath("angle"), "a DH robot has no planar link angle (use \"angular\": k for the angular velocity of link k)");
+  if (given.empty()) throw InputError(t.path(), "a task needs one of \"link\", \"angular\" or \"J\"");
+  if (given.size() > 1)
+    throw InputError(t.childPath(given[1]), fmt::format("give only one of \"link\", \"angular\" and \"J\" (this task already has \"{}\")",
+                                                        given[0]));
+  if (t.has("at") && given[0] == "angular") throw InputError(t.childPath("at"), "an angular-velocity task has no point");
+  if (t.has("at") && given[0] != "link") throw InputError(t.childPath("at"), "\"at\" is a point of a \"link\"");
+  if (t.has("axis") && given[0] == "J") throw InputError(t.childPath("axis"), "\"axis\" selects one row of a \"link\" or \"angular\" task");
+  if (t.has("Jdot") && given[0] != "J") throw InputError(t.childPath("Jdot"), "\"Jdot\" is given with an explicit \"J\"");
+  if (given[0] == "J") {
+    task.kind = TaskKind::Explicit;
+    Node jn = t.at("J");
+    task.J = jn.scalarMatrix();
+    const int cols = static_cast<int>(task.J.front().size());
+    if (cols != c.dof) throw io::jointCountError(jn.path(), c.dof, static_cast<std::size_t>(cols), false, "columns");
+    Node vNode = t.at(vKey);
+    task.v = numberVector(vNode, c.common.values);
+    if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
+      throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
+    if (auto jd = t.find("Jdot")) task.Jdot = jd->scalarMatrix();
+    return task;
+  }
+  if (auto ax = t.find("axis")) {
+    const std::string a = ax->string();
+    if (a != "x" && a != "y" && a != "z") throw InputError(ax->path(), "expected \"x\", \"y\" or \"z\", got " + ax->json().dump());
+    task.axis = a[0] - 'x';
+  }
+  Node ln = t.at(given[0]);
+  if (!ln.json().is_number_integer() || ln.integer() < 1 || ln.integer() > c.dof)
+    throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", c.dof, ln.json().dump()));
+  task.link = static_cast<int>(ln.integer() - 1);
+  task.kind = given[0] == "link" ? TaskKind::LinkPoint : TaskKind::Angular;
+  if (auto at = t.find("at")) {
+    std::vector<ex> v = at->scalars();
+    if (v.size() != 3) throw InputError(at->path(), fmt::format("expected 3 entries [x, y, z] in frame {}, got {}", task.link + 1, v.size()));
+    model::Vector3 p;
+    for (int k = 0; k < 3; ++k) {
+      io::Node e = at->at(static_cast<std::size_t>(k));
+      numberWithValues(e, c.common.values);
+      p[k] = io::parameter(e);
+    }
+    task.atPoint = p;
+  }
+  Node vNode = t.at(vKey);
+  task.v = numberVector(vNode, c.common.values);
+  const int rows = task.axis ? 1 : 3;
+  if (task.v.size() != rows)
+    throw InputError(vNode.path(), task.axis ? fmt::format("expected 1 entry (one per row of J), got {}", task.v.size())
+                                             : fmt::format("expected 3 entries (one per row of J), got {}", task.v.size()));
+  return task;
+}
+
+}  // namespace
 
 TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
   t.requireObject();
@@ -142,11 +207,16 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
     throw InputError(nameNode.path(), "expected a name made of letters, digits and '_' (not starting with a digit), got " +
                                           nameNode.json().dump());  // JSON-escaped: one line whatever the name holds
 
-  const char* kinds[] = {"link", "angle", "J"};
+  const char* kinds[] = {"link", "angle", "J", "angular"};
   std::vector<std::string> given;
   for (const char* k : kinds)
     if (t.has(k)) given.push_back(k);
+  if (c.dh) return readSpatialTask(t, c, level, task, given);
+  if (t.has("angular"))
+    throw InputError(t.childPath("angular"), "an angular-velocity task is for a DH robot (a planar chain has \"angle\")");
   if (given.empty()) throw InputError(t.path(), "a task needs one of \"link\", \"angle\" or \"J\"");
+  if (auto at = t.find("at"); at && at->json().is_array())
+    throw InputError(at->path(), "expected the distance along the link (a point [x, y, z] is for a DH robot)");
   if (given.size() > 1)
     throw InputError(t.childPath(given[1]), fmt::format("give only one of \"link\", \"angle\" and \"J\" (this task already has \"{}\")",
                                                         given[0]));
@@ -226,9 +296,15 @@ std::vector<TaskSpec> readTaskList(const Node& tn, const TasksCase& c, Level lev
 }
 
 std::string describeTask(const TaskSpec& t) {
-  const std::string coord = t.axis ? (*t.axis == 0 ? "x coordinate of the " : "y coordinate of the ") : "";
+  const std::string coord = t.axis ? std::string(1, static_cast<char>('x' + *t.axis)) + " coordinate of the " : "";
   switch (t.kind) {
+    case TaskKind::Angular:
+      return fmt::format("{}angular velocity of link {}", t.axis ? std::string(1, static_cast<char>('x' + *t.axis)) + " component of the " : "",
+                         t.link + 1);
     case TaskKind::LinkPoint:
+      if (t.atPoint)
+        return fmt::format("{}point ({}, {}, {}) of frame {}", coord, io::formatText((*t.atPoint)[0]), io::formatText((*t.atPoint)[1]),
+                           io::formatText((*t.atPoint)[2]), t.link + 1);
       if (!t.at) return fmt::format("{}tip of link {}", coord, t.link + 1);
       return fmt::format("{}point of link {} at {} from joint {}", coord, t.link + 1, io::formatText(*t.at), t.link + 1);
     case TaskKind::LinkAngle:
@@ -348,7 +424,7 @@ const io::Table& caseTable() {
   static const io::Table t = io::rootTable("tasks", "task priority, pseudoinverse, stacked tasks; redundancy resolution", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
       // qdot is not used at the velocity level, but a redundancy case may state it
-      io::common("qdot").needing("redundancy"), io::common("coordinates"), io::common("robot"),
+      io::common("qdot").needing("redundancy"), io::common("coordinates"), io::anyRobotField(),
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(taskTable(Level::Velocity)).required(),
       {"solve", io::String | io::StringArray, "the schemes to solve: \"e+p\" (stacked), \"e>p\" (priority), or a list"},
       {"damping", io::Scalar, "damped least squares factor lambda >= 0"},
@@ -364,15 +440,22 @@ TasksCase readTasksCase(const Node& root) {
   TasksCase c;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot")) {
+  if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
+    if (auto co = root.find("coordinates"); co && co->string() != "dh")
+      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+    c.dh = io::readDHRobot(*r, /*needMasses=*/false, c.common.values);
+    if (c.dh->dof() > core::kSymbolicModelJoints)
+      throw InputError(r->childPath("dh"), model::symbolicModelJointsMessage("tasks with a DH robot", c.dh->dof()));
+  } else if (r) {
     c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
     io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
   }
 
+  if (!c.common.q && c.dh) throw InputError(root.childPath("q"), "missing field (the tasks are solved at a numeric configuration q)");
   if (!c.common.q) return readConstantTasksCase(root, std::move(c));
   Node qn = root.at("q");
-  c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
-  if (c.robot) problems::checkJointVectors(c.common, c.dof, root);
+  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : static_cast<int>(c.common.q->size());
+  if (c.robot || c.dh) problems::checkJointVectors(c.common, c.dof, root);
   if (c.dof == 0) throw InputError(qn.path(), "expected one entry per joint, got none");
   io::requireJointCount(static_cast<std::size_t>(c.dof), qn.path());
   c.q.resize(c.dof);
@@ -474,6 +557,21 @@ SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task) {
     for (const auto& row : task.J) out.entries.insert(out.entries.end(), row.begin(), row.end());
     return out;
   }
+  if (c.dh) {
+    const model::DHKinematics kin = model::dhKinematics(*c.dh);
+    const model::PointJacobian P = model::pointJacobian(kin, task.link + 1, task.atPoint.value_or(model::Vector3{0, 0, 0}));
+    core::TrigMatrix J = task.kind == TaskKind::Angular ? P.Jw : P.Jv;
+    if (task.axis) {
+      core::TrigMatrix row(1, n, n);
+      for (int j = 0; j < n; ++j) row(0, j) = J(*task.axis, j);
+      J = std::move(row);
+    }
+    out.rows = J.rows;
+    const auto qs = core::qSymbols(n);
+    for (const auto& p : J.data) out.entries.push_back(p.toEx(qs));
+    out.trig = std::move(J);
+    return out;
+  }
   if (!c.robot) throw InputError(task.path, "a link task needs the case's \"robot\"");
   const model::Robot& robot = *c.robot;
   const auto angles = model::linkAngles(robot);
@@ -510,6 +608,7 @@ std::vector<Task> numericTasks(const TasksCase& c) {
 
 // ------------------------------------------------------------------------------------------- solving
 std::string jointsNote(const TasksCase& c) {
+  if (c.dh) return fmt::format("{} joints ({}), DH table: Jacobians in the base frame", c.dof, problems::jointTypes(c.dh->prismatic()));
   if (!c.robot) return fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof);
   return fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
                      c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles" : "DH joint variables");
@@ -743,6 +842,7 @@ Eigen::VectorXd drawRequest(const Solved& s, const TasksOptions& opt, const mode
 
 problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
   const TasksCase& c = s.c;
+  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
   if (!nr)

@@ -12,6 +12,7 @@
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/tasks/priority.hpp"
@@ -23,6 +24,7 @@ enum class TaskKind {
   LinkPoint,  // the point at distance `at` along link `link` (default: its tip): J = d p / d q (2 x n)
   LinkAngle,  // the direction angle phi_link of link `link`: J = d phi / d q (1 x n)
   Explicit,   // J given entry by entry, expressions in q1..qn and the case's symbols
+  Angular,    // DH robot: the angular velocity of frame `link` in the base frame, J = Jw (3 x n)
 };
 
 struct TaskSpec {
@@ -33,13 +35,15 @@ struct TaskSpec {
   std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
   Eigen::VectorXd v;                // desired task velocity (acceleration level: the desired acceleration "a")
   std::string path;                 // "tasks[2]": for messages about this task
-  std::optional<int> axis;          // LinkPoint with "axis": 0 = x, 1 = y (a 1-row task)
+  std::optional<int> axis;          // LinkPoint (or Angular) with "axis": 0 = x, 1 = y, 2 = z (a 1-row task)
   std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
+  std::optional<model::Vector3> atPoint;  // LinkPoint of a DH robot: coordinates in frame `link` + 1 (absent: its origin)
 };
 
 struct TasksCase {
   io::CaseCommon common;
   std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
+  std::optional<model::DHRobot> dh;   // a DH robot instead (link and angular tasks; docs/spatial.md)
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
   bool qGiven = true;                 // false: no "q", every task an explicit constant J
