@@ -234,10 +234,10 @@ TEST_CASE("Symbolic link-point and link-angle Jacobians agree with numeric_dynam
       for (int k = 0; k < n; ++k) {
         INFO((absolute ? "absolute" : "DH") << " chain of " << n << " joints, link " << k + 1);
         const double l = rc.numeric.joints[k].l, at = std::round(frac(rng) * l * 1000) / 1000;
-        tasks::TaskSpec tip{"p", tasks::TaskKind::LinkPoint, k, std::nullopt, {}, Eigen::Vector2d::Zero(), "tasks[0]", std::nullopt, {}};
+        tasks::TaskSpec tip{"p", tasks::TaskKind::LinkPoint, k, std::nullopt, {}, Eigen::Vector2d::Zero(), "tasks[0]", std::nullopt, {}, std::nullopt};
         tasks::TaskSpec mid = tip;
         mid.at = core::exactNumber(at);
-        tasks::TaskSpec ang{"a", tasks::TaskKind::LinkAngle, k, std::nullopt, {}, Eigen::VectorXd::Zero(1), "tasks[1]", std::nullopt, {}};
+        tasks::TaskSpec ang{"a", tasks::TaskKind::LinkAngle, k, std::nullopt, {}, Eigen::VectorXd::Zero(1), "tasks[1]", std::nullopt, {}, std::nullopt};
         const Eigen::MatrixXd Jtip = tasks::numericJacobian(c, tip, tasks::symbolicJacobian(c, tip));
         const Eigen::MatrixXd Jmid = tasks::numericJacobian(c, mid, tasks::symbolicJacobian(c, mid));
         const Eigen::MatrixXd Jang = tasks::numericJacobian(c, ang, tasks::symbolicJacobian(c, ang));
