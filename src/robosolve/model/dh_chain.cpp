@@ -226,16 +226,24 @@ std::vector<TrigMatrix> linkInertiaMatrices(const DHRobot& robot, const DHKinema
   return out;
 }
 
-TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin) {
+std::vector<TrigPoly> linkPotentialEnergies(const DHRobot& robot, const DHKinematics& kin) {
   const int n = robot.dof();
   const Vector3& g = robot.gravity.value();
-  TrigPoly::Builder U(n);
+  std::vector<TrigPoly> out;
   for (int i = 0; i < n; ++i) {
+    TrigPoly::Builder U(n);
     const TrigVector3 p = framePoint(kin, i + 1, robot.rows[i].com);
     for (int r = 0; r < 3; ++r)
       if (!g[r].is_zero()) U.add(p[r], -robot.rows[i].m.value() * g[r]);
+    out.push_back(U.build().withConstantPhasesReduced());
   }
-  return U.build().withConstantPhasesReduced();
+  return out;
+}
+
+TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin) {
+  TrigPoly::Builder U(robot.dof());
+  for (const auto& Ui : linkPotentialEnergies(robot, kin)) U.add(Ui);
+  return U.build();
 }
 
 }  // namespace robosolve::model

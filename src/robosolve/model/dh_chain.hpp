@@ -80,7 +80,8 @@ std::vector<TrigPoly> linkKineticEnergies(const DHRobot& robot, const std::vecto
 /// M_i = m_i Jv_ci^T Jv_ci + Jw_i^T (0R_i Ic_i 0R_i^T) Jw_i per link (Jacobians of the point (i, com_i)).
 std::vector<TrigMatrix> linkInertiaMatrices(const DHRobot& robot, const DHKinematics& kin);
 
-/// U = -sum_i m_i gravity^T p_ci (no added constant). Needs gravity and every mass.
+/// U_i = -m_i gravity^T p_ci per link, and U = sum_i U_i (no added constant). Need gravity and every mass.
+std::vector<TrigPoly> linkPotentialEnergies(const DHRobot& robot, const DHKinematics& kin);
 TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin);
 
 }  // namespace robosolve::model

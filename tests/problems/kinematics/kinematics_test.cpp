@@ -143,6 +143,6 @@ TEST_CASE("the DH reader gives the spec's errors with their paths", "[kinematics
         "qdot: missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
   CHECK(testing::solveError(json::parse(R"({"problem": "inertia", "values": {"q1": 1}, "robot": {"dh": [{"m": 1}]}})"))
             .rfind("values.q1: q1 is a joint variable", 0) == 0);
-  CHECK(testing::solveError(json::parse(R"({"problem": "pdgain", "robot": {"dh": [{"m": 1}], "gravity": [0, 0, -9.81]}})"))
-            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor and tasks", 0) == 0);
+  CHECK(testing::solveError(json::parse(R"({"problem": "trajectory", "robot": {"dh": [{"m": 1}]}})"))
+            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor, tasks and pdgain", 0) == 0);
 }

@@ -11,6 +11,7 @@
 
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
@@ -165,15 +166,15 @@ std::optional<double> readDuration(const io::Node& root) {
 }
 
 /// The 0-based prismatic joint named by a "limits" key q<j>.
-int limitJoint(const io::Node& ln, const std::string& key, const model::Robot& robot) {
+int limitJoint(const io::Node& ln, const std::string& key, const std::vector<bool>& prismatic) {
   static const std::regex name("^q([1-9][0-9]*)$");
-  const int n = robot.dof();
+  const int n = static_cast<int>(prismatic.size());
   std::smatch m;
   if (!std::regex_match(key, m, name)) throw InputError(ln.path(), "expected a joint variable name q1..q" + std::to_string(n));
   const std::string digits = m[1];
   const long j = digits.size() > 9 ? std::numeric_limits<long>::max() : std::stol(digits) - 1;  // no stoi overflow
   if (j >= n) throw InputError(ln.path(), fmt::format("the robot has {} joints", n));
-  if (robot.joints[j].type != model::JointType::Prismatic)
+  if (!prismatic[static_cast<size_t>(j)])
     throw InputError(ln.path(), fmt::format("joint {} is revolute: limits apply to prismatic joints (the angles "
                                             "range over the whole circle)",
                                             j + 1));
@@ -196,7 +197,7 @@ std::array<ex, 2> limitRange(const io::Node& ln, const core::Values& values) {
 }
 
 /// "limits": {"q2": [lo, hi]} for prismatic joints.
-std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const model::Robot& robot, const core::Values& values) {
+std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const std::vector<bool>& prismatic, const core::Values& values) {
   std::map<int, std::array<ex, 2>> limits;
   auto lim = root.find("limits");
   if (!lim) return limits;
@@ -206,7 +207,7 @@ std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const model::R
     const std::string where = core::isIdentifier(it.key()) ? lim->childPath(it.key())
                                                                : lim->path() + "[" + nlohmann::json(it.key()).dump() + "]";
     io::Node ln(it.value(), where);
-    const int j = limitJoint(ln, it.key(), robot);
+    const int j = limitJoint(ln, it.key(), prismatic);
     limits[j] = limitRange(ln, values);
   }
   return limits;
@@ -217,7 +218,7 @@ std::map<int, std::array<ex, 2>> readLimits(const io::Node& root, const model::R
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("pdgain", "PD control with gravity compensation: alpha, K_P, simulation", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("coordinates"),
-      io::common("robot").required(), io::common("q"), io::common("qdot"),
+      io::anyRobotField().required(), io::common("q"), io::common("qdot"),
       {"qd", io::ScalarArray, "the desired configuration (entries may be the names qd1..qdn, numbers in values)"},
       io::Field{"limits", io::Map, "ranges of prismatic joints: {\"q2\": [lo, hi]}"}.entries(io::ScalarArray).withLength(2),
       {"kp", io::Scalar | io::ScalarArray, "the proportional gains (diagonal K_P; one scalar for every joint)"},
@@ -235,13 +236,21 @@ PdgainCase readPdgainCase(const io::Node& root) {
   c.path = root.path();
   c.common = io::readCommon(root, desiredValueNames(root));
   io::Node rn = root.at("robot");
-  c.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
-  if (!c.robot.gravity)
-    throw InputError(rn.childPath("gravity"),
-                     "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
-  const int n = c.robot.dof();
   const core::Values& values = c.common.values;
-  io::checkMassesAndInertias(c.robot, values, rn);
+  if (io::isDHRobot(rn)) {
+    if (auto co = root.find("coordinates"); co && co->string() != "dh")
+      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+    c.dh = io::readDHRobot(rn, /*needMasses=*/true, values);
+    if (!c.dh->gravity)
+      throw InputError(rn.childPath("gravity"), "missing field (pdgain needs gravity, e.g. [0, 0, \"-g0\"])");
+  } else {
+    c.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
+    if (!c.robot.gravity)
+      throw InputError(rn.childPath("gravity"),
+                       "missing field: pdgain needs the acceleration of gravity in the base frame, e.g. [0, \"-g0\"]");
+    io::checkMassesAndInertias(c.robot, values, rn);
+  }
+  const int n = c.dof();
   problems::checkJointVectors(c.common, n, root);
   c.qd = jointVector(root, "qd", n, false);
   c.kp = jointVector(root, "kp", n, true);
@@ -257,8 +266,15 @@ PdgainCase readPdgainCase(const io::Node& root) {
   checkFiniteEntries(c.q0, root, "q0", values);
   checkFiniteEntries(c.qdot0, root, "qdot0", values);
   c.duration = readDuration(root);
-  c.limits = readLimits(root, c.robot, values);
+  c.limits = readLimits(root, c.prismatic(), values);
   return c;
+}
+
+std::vector<bool> PdgainCase::prismatic() const {
+  if (dh) return dh->prismatic();
+  std::vector<bool> p;
+  for (const auto& j : robot.joints) p.push_back(j.type == model::JointType::Prismatic);
+  return p;
 }
 
 // ---------------------------------------------------------------------------------------- solving
@@ -283,8 +299,9 @@ struct GravityModel {
   TrigMatrix H;  // dg/dq
 };
 
-GravityModel gravityModel(const model::Robot& robot) {
-  GravityModel m{model::coefficientVariables(robot), model::potentialEnergy(robot), {}, {}};
+GravityModel gravityModel(const PdgainCase& c) {
+  GravityModel m = c.dh ? GravityModel{c.dh->prismatic(), model::potentialEnergy(*c.dh, model::dhKinematics(*c.dh)), {}, {}}
+                        : GravityModel{model::coefficientVariables(c.robot), model::potentialEnergy(c.robot), {}, {}};
   m.g = model::gradient(m.U, m.inCoef);
   m.H = core::jacobian(m.g, m.inCoef);  // dg/dq, the Hessian of U
   return m;
@@ -295,11 +312,18 @@ struct NumericAlpha {
   std::optional<double> value, upper;
 };
 
-void addIntroNotes(io::Report& rep, const model::Robot& robot) {
-  const int n = robot.dof();
-  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot),
-                                  robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
-                                                                                     : "q (DH joint variables)"));
+void addIntroNotes(io::Report& rep, const PdgainCase& c) {
+  const model::Robot& robot = c.robot;
+  const int n = c.dof();
+  if (c.dh) {
+    rep.notes.push_back(fmt::format("{} joints ({}), DH table: alpha is computed numerically (the certified branch and bound "
+                                    "over the angles and the prismatic limits; no closed form for a spatial chain)",
+                                    n, problems::jointTypes(c.prismatic())));
+  } else {
+    rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot),
+                                    robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
+                                                                                       : "q (DH joint variables)"));
+  }
   rep.notes.push_back("control law tau = K_P (qd - q) - K_D qdot + g(qd), K_P and K_D diagonal and positive; qd is "
                       "globally asymptotically stable when K_P,min > alpha >= ||dg/dq|| for all q");
   if (robot.payload) rep.notes.push_back("the payload at the tip of link " + std::to_string(n) + " is part of U");
@@ -312,7 +336,7 @@ bool namedDesired(const PdgainCase& c, int i) { return c.qd && (*c.qd)[static_ca
 
 bool allNamedDesired(const PdgainCase& c) {
   if (!c.qd) return false;
-  for (int i = 0; i < c.robot.dof(); ++i)
+  for (int i = 0; i < c.dof(); ++i)
     if (!namedDesired(c, i)) return false;
   return true;
 }
@@ -320,7 +344,7 @@ bool allNamedDesired(const PdgainCase& c) {
 /// g(qd) as the report writes it: in the symbols qd1..qdn when qd is absent or given by those names, else
 /// at the case's qd (with its values; entries given by name stay the symbols qd_i).
 std::vector<ex> feedforwardSymbolic(const PdgainCase& c, const GravityModel& m, const GiNaC::lst& groupBy) {
-  const int n = c.robot.dof();
+  const int n = c.dof();
   const bool inSymbols = !c.qd || allNamedDesired(c);
   std::vector<ex> qdv;
   std::vector<core::symbol> qdSyms;
@@ -343,7 +367,7 @@ std::vector<ex> feedforwardSymbolic(const PdgainCase& c, const GravityModel& m, 
 /// g(qd) in numbers (nullopt when qd is absent or an entry or a parameter has no value).
 std::optional<Eigen::VectorXd> feedforwardNumeric(const PdgainCase& c, const GravityModel& m) {
   if (!c.qd) return std::nullopt;
-  const int n = c.robot.dof();
+  const int n = c.dof();
   const auto qs = core::qSymbols(n);
   GiNaC::exmap at = c.common.values.map;
   for (int i = 0; i < n; ++i) at[qs[i]] = c.common.values.subs((*c.qd)[i]);
@@ -359,7 +383,8 @@ std::optional<Eigen::VectorXd> feedforwardNumeric(const PdgainCase& c, const Gra
 /// U = -sum_i m_i g^T p_ci, g = (dU/dq)^T, the feedforward g(qd), and g at the case's q.
 void addGravitySection(io::Report& rep, const PdgainCase& c, const GravityModel& m, const problems::Presenter& pr,
                        const problems::Evaluator& ev) {
-  rep.add(kSecG, Item{"/U", "U(q)", pr.scalar(m.U), false, "U = -sum_i m_i g^T p_ci (payload included)"});
+  rep.add(kSecG, Item{"/U", "U(q)", pr.scalar(m.U), false,
+                      c.robot.payload ? "U = -sum_i m_i g^T p_ci (payload included)" : "U = -sum_i m_i g^T p_ci"});
   rep.add(kSecG, Item{"/g", "g(q)", pr.vector(m.g), false, "g = (dU/dq)^T"});
   const std::string note = !c.qd                ? "the feedforward, in the desired values qd1..qdn"
                            : allNamedDesired(c) ? "the feedforward, in the case's desired values qd1..qdn"
@@ -386,7 +411,9 @@ void addHessianSection(io::Report& rep, const GravityModel& m, const problems::P
 const char* const kSecD = "Derivation";
 
 /// U_i = -m_i g^T p_ci per link (the payload with the last link), each a trigonometric polynomial in q.
-std::vector<TrigPoly> linkPotentials(const model::Robot& robot) {
+std::vector<TrigPoly> linkPotentials(const PdgainCase& c) {
+  if (c.dh) return model::linkPotentialEnergies(*c.dh, model::dhKinematics(*c.dh));
+  const model::Robot& robot = c.robot;
   const int n = robot.dof();
   const auto angles = model::linkAngles(robot);
   const auto& g0 = *robot.gravity;
@@ -411,7 +438,7 @@ void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, 
                    const problems::Presenter& pr) {
   const model::Robot& robot = c.robot;
   const int n = robot.dof();
-  const auto Ui = linkPotentials(robot);
+  const auto Ui = linkPotentials(c);
   for (int k = 0; k < n; ++k)
     rep.add(kSecD, Item{fmt::format("/steps/U_links/{}", k), fmt::format("U{}", k + 1), pr.scalar(Ui[static_cast<size_t>(k)]),
                         false, k == n - 1 && robot.payload ? "U_i = -m_i g^T p_ci (payload included)" : "U_i = -m_i g^T p_ci"});
@@ -456,6 +483,11 @@ std::string absentVariablesNote(const GravityModel& m, int n) {
 
 /// The symbolic alpha (structure.hpp): exact, a closed-form bound, or unbounded; C and a maximiser.
 void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityModel& m, int n) {
+  if (sa.numericOnly && sa.kind != AlphaKind::Unbounded) {
+    rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text("numeric"), false, ""});
+    rep.section(kSecA).notes.push_back("alpha: " + sa.method);
+    return;
+  }
   rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
   if (sa.kind == AlphaKind::Unbounded)
     rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
@@ -481,7 +513,7 @@ void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityMod
 /// The search ranges: [lo, hi] of each prismatic joint in dg/dq; the symbols lacking a value go to `missing`.
 bool prismaticRanges(const PdgainCase& c, const SymbolicAlpha& sa,
                      std::vector<std::optional<std::array<double, 2>>>& ranges, std::vector<std::string>& missing) {
-  ranges.assign(static_cast<size_t>(c.robot.dof()), std::nullopt);
+  ranges.assign(static_cast<size_t>(c.dof()), std::nullopt);
   bool ok = true;
   for (int p : sa.prismaticInH) {
     const auto& lim = c.limits.at(p);
@@ -577,6 +609,7 @@ NumericAlpha addSearchResult(io::Report& rep, const TrigAlphaResult& r, const Sy
 
 /// The symbolic alpha with the case's numbers against the numeric one: equal when exact, above when a bound.
 void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values& values, const NumericAlpha& num) {
+  if (sa.numericOnly) return;
   auto sv = io::number(sa.value, values);
   if (!sv || !num.value) return;
   const double alphaNum = *num.value;
@@ -594,7 +627,7 @@ void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values&
 /// branch and bound, or lambda_max(C) where the search would be too large; a note when a value is missing.
 NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
                              const AlphaOptions& opt) {
-  const int n = c.robot.dof();
+  const int n = c.dof();
   const core::Values& values = c.common.values;
   std::vector<std::string> missing;
   auto Hn = numericMatrix(m.H, values, m.inCoef, missing);
@@ -640,7 +673,8 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
   bool anySupport = false;
   for (bool s : sa.support) anySupport = anySupport || s;
   const ex alphaSym = unbounded ? ex(unboundedSymbol()) : sa.value;
-  const bool pure = !unbounded && isPureNumber(sa.value);  // numbers only: the exact form is in --steps
+  // numbers only: the exact form is in --steps; a DH robot's alpha has no symbolic form at all
+  const bool pure = !unbounded && (sa.numericOnly || isPureNumber(sa.value));
   std::vector<ex> condSym;
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
   if (unbounded) {
@@ -664,7 +698,7 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
   }
   if (!pure) rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
   std::optional<double> alphaNum = num.value;
-  if (!alphaNum && pure && !unbounded) alphaNum = io::number(sa.value, core::Values{});
+  if (!alphaNum && pure && !unbounded && !sa.numericOnly) alphaNum = io::number(sa.value, core::Values{});
   if (alphaNum) {
     Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
     for (int i = 0; i < n; ++i) condNum[i] = sa.support[i] ? *alphaNum : 0.0;
@@ -705,14 +739,14 @@ void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, c
   const core::Values& values = c.common.values;
   std::string verdict = "holds";
   std::vector<std::string> details;
-  for (int i = 0; i < c.robot.dof(); ++i) {
+  for (int i = 0; i < c.dof(); ++i) {
     auto k = io::number((*c.kp)[i], values);
     std::optional<double> bound;
     if (!sa.support[i])
       bound = 0.0;
     else if (num.upper)
       bound = *num.upper;  // the certified bound (alpha to within the search tolerance)
-    else if (!unbounded)
+    else if (!unbounded && !sa.numericOnly)
       bound = io::number(sa.value, values);
     if (sa.support[i] && unbounded) {
       verdict = "fails";
@@ -733,14 +767,15 @@ void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, c
   auto kpv = io::numbers(*c.kp, values);
   if (kpv) rep.add(kSecK, Item{"/kp", "K_P (diagonal)", Value::numberVector(*kpv), true, ""});
   rep.add(kSecK, Item{"/checks/kp", "check K_P > alpha I", Value::text(verdict), false,
-                      kpSentence(verdict, details, kpv, num.upper ? num.upper : (unbounded ? std::nullopt : io::number(sa.value, values)),
+                      kpSentence(verdict, details, kpv,
+                                 num.upper ? num.upper : (unbounded || sa.numericOnly ? std::nullopt : io::number(sa.value, values)),
                                  sa)});
 }
 
 /// K_D > 0 (positive definite diagonal): "undecided" where an entry is symbolic.
 void addKdCheck(io::Report& rep, const PdgainCase& c) {
   std::string verdict = "holds";
-  for (int i = 0; i < c.robot.dof(); ++i) {
+  for (int i = 0; i < c.dof(); ++i) {
     auto k = io::number((*c.kd)[i], c.common.values);
     if (!k) {
       if (verdict == "holds") verdict = "undecided";
@@ -756,6 +791,9 @@ void addKdCheck(io::Report& rep, const PdgainCase& c) {
 
 /// The simulation needs kp, kd, qd and q0: a missing one is an error naming it.
 void requireSimulationFields(const PdgainCase& c) {
+  if (c.dh)
+    throw InputError(childPath(c.path, "robot.dh"), "--simulate: the closed-loop simulation is for planar chains (a DH robot "
+                                                    "has no CAS-free model yet)");
   const auto need = [&](bool ok, const char* key, const std::string& what) {
     if (!ok) throw InputError(childPath(c.path, key), "missing field: --simulate needs " + what);
   };
@@ -851,26 +889,60 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
 constexpr int kPdgainJoints = 16;
 
 problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
-  if (c.robot.dof() > kPdgainJoints)
+  if (c.dof() > kPdgainJoints)
     throw InputError(childPath(c.path, "robot.joints"),
                      fmt::format("{} joints: pdgain is solved for chains of at most {} joints (dg/dq has about n^3 "
                                  "terms); use at most {} joints",
-                                 c.robot.dof(), kPdgainJoints, kPdgainJoints));
+                                 c.dof(), kPdgainJoints, kPdgainJoints));
   return solveWithinBudget(c, opt);  // within the registry's term budget
 }
 
 namespace {
 
+GiNaC::lst prismaticGroup(const PdgainCase& c) {
+  GiNaC::lst g;
+  const auto p = c.prismatic();
+  for (int j = 0; j < c.dof(); ++j)
+    if (p[j]) g.append(core::q(j));
+  return g;
+}
+
+/// A DH robot's alpha is numeric only (docs/spatial.md, section 7): the support of dg/dq and its prismatic
+/// positions, unbounded when one of them has no limits; no closed form, no structured C.
+SymbolicAlpha numericOnlyAlpha(const GravityModel& m, const std::map<int, std::array<ex, 2>>& limits, int n) {
+  SymbolicAlpha sa;
+  sa.numericOnly = true;
+  sa.kind = AlphaKind::Bound;
+  sa.method = "numeric only for a DH robot: the certified branch and bound";
+  sa.support.assign(n, false);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) sa.support[i] = sa.support[i] || !m.H(i, j).isZero();
+  for (int p = 0; p < n; ++p) {
+    if (!m.inCoef[p]) continue;
+    bool in = false;
+    for (const auto& e : m.H.data)
+      for (const auto& [k, cf] : e.terms()) in = in || cf.has(core::q(p));
+    if (!in) continue;
+    sa.prismaticInH.push_back(p);
+    if (!limits.count(p)) {
+      sa.kind = AlphaKind::Unbounded;
+      sa.method = fmt::format("q{} enters dg/dq and has no limits: ||dg/dq|| is unbounded", p + 1);
+    }
+  }
+  return sa;
+}
+
 problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& opt) {
   problems::Solution out;
-  const int n = c.robot.dof();
+  const int n = c.dof();
   io::Report rep = problems::newReport("pdgain", c.common);
-  const problems::Presenter pr(c.robot);
+  const problems::Presenter pr = c.dh ? problems::Presenter(n, prismaticGroup(c)) : problems::Presenter(c.robot);
   const problems::Evaluator ev(c.common, n);
-  const GravityModel m = gravityModel(c.robot);
+  const GravityModel m = gravityModel(c);
 
-  addIntroNotes(rep, c.robot);
-  const SymbolicAlpha sa = symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
+  addIntroNotes(rep, c);
+  const SymbolicAlpha sa = c.dh ? numericOnlyAlpha(m, c.limits, n)
+                                : symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
   if (opt.steps) addDerivation(rep, c, m, sa, pr);
   addGravitySection(rep, c, m, pr, ev);
   addHessianSection(rep, m, pr, ev);

@@ -12,6 +12,7 @@
 
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/kind.hpp"
 #include "robosolve/problems/pdgain/alpha.hpp"
@@ -22,7 +23,8 @@ using core::ex;
 
 struct PdgainCase {
   io::CaseCommon common;
-  model::Robot robot;
+  model::Robot robot;                       // empty with a DH table
+  std::optional<model::DHRobot> dh;         // "robot": {"dh": [...]}: alpha numeric only (docs/spatial.md)
   std::optional<std::vector<ex>> qd;        // desired configuration (absent: symbols qd1..qdn)
   std::map<int, std::array<ex, 2>> limits;  // prismatic joint (0-based) -> [lo, hi]
   std::optional<std::vector<ex>> kp, kd;    // diagonals of K_P, K_D
@@ -30,6 +32,8 @@ struct PdgainCase {
   std::optional<std::vector<ex>> q0, qdot0; // simulation start
   std::optional<double> duration;           // simulated time [s]
   std::string path;                         // JSON path of the case root ("" or "[2]")
+  int dof() const { return dh ? dh->dof() : robot.dof(); }
+  std::vector<bool> prismatic() const;
 };
 
 struct PdgainOptions {

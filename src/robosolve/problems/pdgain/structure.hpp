@@ -38,6 +38,7 @@ struct SymbolicAlpha {
   std::optional<std::vector<ex>> at;    // a maximising q (exact case, when it can be written)
   std::optional<std::vector<ex>> C;     // alpha = lambda_max(C) (row-major n x n) in the structured case
   bool assumesNonnegative = false;      // a sign was decided assuming nonnegative parameters
+  bool numericOnly = false;             // no symbolic alpha (a DH robot): value, C and at are unset
 };
 
 /// `limits`: joint (0-based) -> [lo, hi] for prismatic joints. `groupBy`: symbols to collect results on.

@@ -1,0 +1,101 @@
+// pdgain with a DH robot (docs/spatial.md, section 7): alpha numeric only, certified by the branch and bound.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "robosolve/io/report.hpp"
+#include "robosolve/problems/pdgain/pdgain.hpp"
+#include "support/random_dh_robot.hpp"
+#include "support/solve_error.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+json solve(const json& j) {
+  io::Node root(j, "");
+  return io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), {}).report);
+}
+
+std::string str(const core::ex& e) {
+  std::string s = core::toString(e);
+  for (size_t p; (p = s.find("Pi")) != std::string::npos;) s.replace(p, 2, "pi");
+  return s;
+}
+
+// A random revolute DH robot as a pdgain case (every parameter a number).
+json caseOf(const testing::RandomDH& r) {
+  json rows = json::array();
+  for (size_t i = 0; i < r.robot.rows.size(); ++i) {
+    const auto& x = r.robot.rows[i];
+    rows.push_back({{"a", str(x.a)}, {"alpha", str(x.alpha)}, {"d", str(x.d)},
+                    {"theta", "q" + std::to_string(i + 1) + " + " + str(x.theta)}, {"m", str(*x.m)},
+                    {"com", {str(x.com[0]), str(x.com[1]), str(x.com[2])}}});
+  }
+  const auto& g = *r.robot.gravity;
+  return {{"problem", "pdgain"}, {"robot", {{"dh", rows}, {"gravity", {str(g[0]), str(g[1]), str(g[2])}}}}};
+}
+
+// ||dg/dq|| at q, dg/dq by central differences of Newton-Euler's gravity torque (an independent route).
+double hessianNorm(const testing::RandomDH& r, const Eigen::VectorXd& q) {
+  const int n = static_cast<int>(q.size());
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd H(n, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[j] += 1e-5, qm[j] -= 1e-5;
+    H.col(j) = (testing::newtonEuler(r.numeric, r.gravity, qp, z, z) - testing::newtonEuler(r.numeric, r.gravity, qm, z, z)) / 2e-5;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(H);
+  return svd.singularValues()[0];
+}
+
+}  // namespace
+
+TEST_CASE("the DH alpha is certified: no point of a fine grid exceeds its upper bound, and it is attained", "[pdgain][dh]") {
+  std::mt19937 rng(51);
+  for (int trial = 0; trial < 4; ++trial) {
+    auto r = testing::randomDH(rng, 3, 0.0);
+    json out = solve(caseOf(r));
+    const double alpha = out["numeric"]["alpha"].get<double>(), upper = out["numeric"]["alpha_upper"].get<double>();
+    double grid = 0;
+    const int N = 28;
+    Eigen::VectorXd q(3);
+    for (int a = 0; a < N; ++a)
+      for (int b = 0; b < N; ++b)
+        for (int c = 0; c < N; ++c) {
+          q << -M_PI + 2 * M_PI * a / N, -M_PI + 2 * M_PI * b / N, -M_PI + 2 * M_PI * c / N;
+          grid = std::max(grid, hessianNorm(r, q));
+        }
+    INFO("trial " << trial << ": alpha " << alpha << ", upper " << upper << ", grid " << grid);
+    CHECK(grid <= upper * (1 + 1e-6) + 1e-6);
+    CHECK(alpha >= grid * (1 - 1e-6) - 1e-6);
+    CHECK(alpha <= grid * 1.05 + 1e-6);  // the grid is fine enough to come within 5% of the maximum
+    // and ||dg/dq|| at the reported maximiser is alpha
+    Eigen::VectorXd at(3);
+    for (int i = 0; i < 3; ++i) at[i] = out["numeric"]["alpha_at"][i].get<double>();
+    CHECK(hessianNorm(r, at) == Approx(alpha).epsilon(1e-6));
+    CHECK(out["symbolic"]["alpha_kind"] == "numeric");
+    CHECK(!out["symbolic"].contains("alpha"));
+  }
+}
+
+TEST_CASE("pdgain with a DH robot needs gravity and limits for prismatic positions in dg/dq", "[pdgain][dh][errors]") {
+  json j = json::parse(R"({"problem": "pdgain", "robot": {"dh": [{"theta": "q1", "m": 1}]}})");
+  CHECK(testing::solveError(j).rfind("robot.gravity: missing field (pdgain needs gravity", 0) == 0);
+  json rp = json::parse(R"({"problem": "pdgain", "values": {"g0": 9.81},
+    "robot": {"dh": [{"alpha": "-pi/2", "theta": "q1", "m": 1}, {"type": "P", "d": "q2", "m": 2}], "gravity": ["-g0", 0, 0]}})");
+  json out = solve(rp);
+  CHECK(out["symbolic"]["alpha_kind"] == "unbounded");
+  rp["limits"] = {{"q2", {0.2, 1.0}}};
+  out = solve(rp);
+  CHECK(out["numeric"]["alpha"].get<double>() > 0);
+  CHECK(out["numeric"]["alpha"].get<double>() <= out["numeric"]["alpha_upper"].get<double>() * (1 + 1e-9));
+  rp["limits"] = {{"q1", {0.2, 1.0}}};
+  CHECK(testing::solveError(rp).rfind("limits.q1: joint 1 is revolute", 0) == 0);
+}
