@@ -384,7 +384,7 @@ std::optional<Eigen::VectorXd> feedforwardNumeric(const PdgainCase& c, const Gra
 void addGravitySection(io::Report& rep, const PdgainCase& c, const GravityModel& m, const problems::Presenter& pr,
                        const problems::Evaluator& ev) {
   rep.add(kSecG, Item{"/U", "U(q)", pr.scalar(m.U), false,
-                      c.robot.payload ? "U = -sum_i m_i g^T p_ci (payload included)" : "U = -sum_i m_i g^T p_ci"});
+                      c.dh ? "U = -sum_i m_i g^T p_ci" : "U = -sum_i m_i g^T p_ci (payload included)"});
   rep.add(kSecG, Item{"/g", "g(q)", pr.vector(m.g), false, "g = (dU/dq)^T"});
   const std::string note = !c.qd                ? "the feedforward, in the desired values qd1..qdn"
                            : allNamedDesired(c) ? "the feedforward, in the case's desired values qd1..qdn"
