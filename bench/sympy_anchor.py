@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """SymPy anchor: the same symbolic dynamics as `robosolve inertia --dynamics --json`, timed side by side.
 
-For each bench case (a planar chain of R joints, symbols for l, dc, m, I) SymPy derives
-  M(q)   = sum_i m_i Jv_i^T Jv_i + I_i Jw_i^T Jw_i          (Jv_i the Jacobian of the CoM of link i)
+For each bench case (a planar chain of R joints, symbols for l, dc, m, I; or a DH table of R joints with
+symbolic parameters, CoMs and inertia tensors) SymPy derives
+  M(q)   = sum_i m_i Jv_i^T Jv_i + I_i Jw_i^T Jw_i          (Jv_i the Jacobian of the CoM of link i;
+           for a DH table Jw_i^T (0R_i Ic_i 0R_i^T) Jw_i)
   c_i    = sum_jk 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) dq_j dq_k   (Christoffel symbols)
   g(q)   = dU/dq,  U = -sum_i m_i g^T p_ci
 each entry brought to a canonical trigonometric form by its fastest route (expand, TR8 product-to-sum,
@@ -14,13 +16,15 @@ expand, collect), which is what robosolve prints. The ratios printed are, measur
 Each time is the fastest of its runs (--sympy-runs for SymPy, --runs for the commands), taken in turns: on a
 shared machine the other load only ever adds time, so the minimum is the steadiest estimate of the cost.
 
-Usage: bench/sympy_anchor.py [--robosolve build/robosolve] [--runs 20] [--sympy-runs 3] [CASE.json ...]
+Usage: bench/sympy_anchor.py [--robosolve build/robosolve] [--runs 20] [--sympy-runs 3] [--sympy-timeout 600] [CASE.json ...]
+A SymPy derivation that passes --sympy-timeout seconds is stopped and reported as "> timeout".
 Needs Debian's python3-sympy (only for this benchmark).
 """
 import argparse
 import json
 import os
 import resource
+import signal
 import subprocess
 import sys
 import time
@@ -38,7 +42,66 @@ def canonical(e):
     return sp.expand(TR8(sp.expand(e)))
 
 
+def sympy_dh_dynamics(case):
+    """The standard DH chain (revolute rows): 0T_i by products, Jv of the CoMs by differentiation, Jw = z_{i-1}."""
+    rows = case["robot"]["dh"]
+    n = len(rows)
+    q = sp.symbols(f"q1:{n + 1}")
+    dq = sp.symbols(f"dq1:{n + 1}")
+    par = lambda r, k, d=0: sp.sympify(str(r.get(k, d)).replace("^", "**"))
+    T = sp.eye(4)
+    M = sp.zeros(n, n)
+    zs, U = [], 0
+    grav = case["robot"].get("gravity")
+    gv = sp.Matrix([par({"x": x}, "x") for x in grav]) if grav else None
+    for i, r in enumerate(rows):
+        zs.append(T[:3, 2])
+        th, d, a, al = q[i] + par(r, "theta"), par(r, "d"), par(r, "a"), par(r, "alpha")
+        A = sp.Matrix([[sp.cos(th), -sp.sin(th) * sp.cos(al), sp.sin(th) * sp.sin(al), a * sp.cos(th)],
+                       [sp.sin(th), sp.cos(th) * sp.cos(al), -sp.cos(th) * sp.sin(al), a * sp.sin(th)],
+                       [0, sp.sin(al), sp.cos(al), d], [0, 0, 0, 1]])
+        T = T * A
+        com = sp.Matrix([par({"x": x}, "x") for x in r.get("com", [0, 0, 0])] + [1])
+        pc = (T * com)[:3, 0]
+        Jv = pc.jacobian(q)
+        Jw = sp.zeros(3, n)
+        for j in range(i + 1):
+            Jw[:, j] = zs[j]
+        I = r.get("inertia", 0)
+        if isinstance(I, list) and I and isinstance(I[0], list):
+            Ic = sp.Matrix([[par({"x": x}, "x") for x in row] for row in I])
+        elif isinstance(I, list):
+            Ic = sp.diag(*[par({"x": x}, "x") for x in I])
+        else:
+            Ic = par({"x": I}, "x") * sp.eye(3)
+        R = T[:3, :3]
+        M += par(r, "m") * Jv.T * Jv + Jw.T * (R * Ic * R.T) * Jw
+        if gv is not None:
+            U -= par(r, "m") * (gv.T * pc)[0]
+    M = M.applyfunc(canonical)
+    c = []
+    for i in range(n):
+        ci = 0
+        for j in range(n):
+            for k in range(n):
+                ci += sp.Rational(1, 2) * (sp.diff(M[i, j], q[k]) + sp.diff(M[i, k], q[j])
+                                           - sp.diff(M[j, k], q[i])) * dq[j] * dq[k]
+        c.append(canonical(ci))
+    g = [canonical(sp.diff(U, qi)) for qi in q] if gv is not None else [0] * n
+    return M, c, g
+
+
+class SympyTimeout(Exception):
+    pass
+
+
+def _alarm(signum, frame):
+    raise SympyTimeout()
+
+
 def sympy_dynamics(case):
+    if "dh" in case["robot"]:
+        return sympy_dh_dynamics(case)
     joints = case["robot"]["joints"]
     n = len(joints)
     absolute = case.get("coordinates", "dh") == "absolute"
@@ -104,6 +167,7 @@ def main():
     ap.add_argument("--robosolve", default=os.path.join(HERE, "..", "build", "robosolve"))
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--sympy-runs", type=int, default=3)
+    ap.add_argument("--sympy-timeout", type=int, default=600)
     ap.add_argument("--ginac-floor", default=os.path.join(HERE, "..", "build", "bench", "robosolve_ginac_floor"))
     ap.add_argument("cases", nargs="*")
     a = ap.parse_args()
@@ -114,16 +178,29 @@ def main():
     for path in cases:
         case = json.load(open(path))
         t_sympy = float("inf")
+        timed_out = False
+        signal.signal(signal.SIGALRM, _alarm)
         for _ in range(a.sympy_runs):
             clear_cache()  # each run derives from scratch: SymPy remembers earlier results
             t = time.process_time()
-            sympy_dynamics(case)
+            signal.alarm(a.sympy_timeout)
+            try:
+                sympy_dynamics(case)
+            except SympyTimeout:
+                timed_out = True
+                break
+            finally:
+                signal.alarm(0)
             t_sympy = min(t_sympy, time.process_time() - t)
         floor, t_ginac, t_rs = spawn_seconds([["/bin/true"], ginac, [a.robosolve, "inertia", "--dynamics", "--json", path]],
                                              a.runs)
         ginac_ratio = f"{t_ginac / floor:12.1f}" if ginac[0] != "/bin/true" else f"{'-':>12}"
-        print(f"{os.path.basename(path):<28} {t_sympy * 1e3:8.0f}ms {t_rs * 1e3:8.1f}ms {floor * 1e3:8.1f}ms"
-              f" {t_sympy / t_rs:16.0f} {t_rs / floor:16.1f} {ginac_ratio}")
+        if timed_out:
+            sym, ratio = f"> {a.sympy_timeout}s".rjust(10), f"> {a.sympy_timeout / t_rs:.0f}".rjust(16)
+        else:
+            sym, ratio = f"{t_sympy * 1e3:8.0f}ms", f"{t_sympy / t_rs:16.0f}"
+        print(f"{os.path.basename(path):<28} {sym} {t_rs * 1e3:8.1f}ms {floor * 1e3:8.1f}ms"
+              f" {ratio} {t_rs / floor:16.1f} {ginac_ratio}")
     sys.stdout.flush()
 
 

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "robosolve/model/dh_chain.hpp"
+#include "robosolve/model/dh_numeric.hpp"
 
 namespace robosolve::testing {
 
@@ -101,48 +102,19 @@ inline std::vector<Eigen::Matrix4d> forwardKinematics(const std::vector<NumericD
   return T;
 }
 
-/// Recursive Newton-Euler in the base frame: tau = M(q) qdd + c(q, qd) + g(q) (gravity as a base acceleration).
+/// tau = M(q) qdd + c(q, qd) + g(q) by the library's recursive Newton-Euler (model/dh_numeric), a route
+/// independent of the symbolic Lagrangian model the tests check against it.
 inline Eigen::VectorXd newtonEuler(const std::vector<NumericDHRow>& rows, const Eigen::Vector3d& gravity,
                                    const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
-  const int n = static_cast<int>(rows.size());
-  const auto T = forwardKinematics(rows, q);
-  std::vector<Eigen::Vector3d> w(n + 1, Eigen::Vector3d::Zero()), wd(n + 1, Eigen::Vector3d::Zero()),
-      a(n + 1, Eigen::Vector3d::Zero()), ac(n + 1), pc(n + 1);
-  std::vector<Eigen::Matrix3d> I0(n + 1);
-  a[0] = -gravity;
-  for (int i = 1; i <= n; ++i) {
-    const NumericDHRow& r = rows[i - 1];
-    const Eigen::Vector3d z = T[i - 1].block<3, 1>(0, 2), pprev = T[i - 1].block<3, 1>(0, 3), p = T[i].block<3, 1>(0, 3);
-    const Eigen::Vector3d rr = p - pprev;
-    const double v = qd[i - 1], acc = qdd[i - 1];
-    if (r.prismatic) {
-      w[i] = w[i - 1];
-      wd[i] = wd[i - 1];
-      a[i] = a[i - 1] + wd[i].cross(rr) + w[i].cross(w[i].cross(rr)) + 2 * v * w[i].cross(z) + acc * z;
-    } else {
-      w[i] = w[i - 1] + v * z;
-      wd[i] = wd[i - 1] + acc * z + v * w[i - 1].cross(z);
-      a[i] = a[i - 1] + wd[i].cross(rr) + w[i].cross(w[i].cross(rr));
-    }
-    const Eigen::Matrix3d R = T[i].block<3, 3>(0, 0);
-    pc[i] = R * r.com + p;
-    const Eigen::Vector3d rc = pc[i] - p;
-    ac[i] = a[i] + wd[i].cross(rc) + w[i].cross(w[i].cross(rc));
-    I0[i] = R * r.inertia * R.transpose();
+  model::NumericDHRobot robot;
+  for (const auto& x : rows) {
+    model::NumericDHRow n;
+    n.type = x.prismatic ? model::JointType::Prismatic : model::JointType::Revolute;
+    n.a = x.a, n.alpha = x.alpha, n.d = x.d, n.theta = x.theta, n.m = x.m, n.com = x.com, n.inertia = x.inertia;
+    robot.rows.push_back(n);
   }
-  Eigen::VectorXd tau(n);
-  Eigen::Vector3d f = Eigen::Vector3d::Zero(), mu = Eigen::Vector3d::Zero();  // from link i+1 on link i, at p_i
-  for (int i = n; i >= 1; --i) {
-    const NumericDHRow& r = rows[i - 1];
-    const Eigen::Vector3d pprev = T[i - 1].block<3, 1>(0, 3), p = T[i].block<3, 1>(0, 3), z = T[i - 1].block<3, 1>(0, 2);
-    const Eigen::Vector3d fi = f + r.m * ac[i];
-    const Eigen::Vector3d mui = mu + (p - pprev).cross(f) + (pc[i] - pprev).cross(r.m * ac[i]) + I0[i] * wd[i] +
-                                w[i].cross(I0[i] * w[i]);
-    tau[i - 1] = r.prismatic ? z.dot(fi) : z.dot(mui);
-    f = fi;
-    mu = mui;
-  }
-  return tau;
+  robot.gravity = gravity;
+  return model::inverseDynamics(robot, q, qd, qdd);
 }
 
 }  // namespace robosolve::testing

@@ -460,7 +460,9 @@ std::optional<InputError> findFailingField(const Node& root) {
 }
 
 std::string largestExpressionField(const Node& root) {
-  std::string where = root.has("robot") ? root.childPath("robot.joints") : "";
+  std::string where;
+  if (auto r = root.find("robot"); r && r->json().is_object())
+    where = r->has("dh") ? r->childPath("dh") : r->childPath("joints");
   double largest = 9;
   const std::function<void(const Node&)> walk = [&](const Node& n) {
     const nlohmann::json& j = n.json();

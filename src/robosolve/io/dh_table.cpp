@@ -1,6 +1,7 @@
 #include "robosolve/io/dh_table.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -194,6 +195,30 @@ model::DHRobot readDHRobot(const Node& node, bool needMasses, const core::Values
   }
   if (auto g = node.find("gravity")) r.gravity = readVector3(*g, r, -1);
   return r;
+}
+
+std::optional<model::NumericDHRobot> numericDHRobot(const model::DHRobot& robot, const core::Values& values) {
+  model::NumericDHRobot out;
+  bool ok = true;
+  auto num = [&](const ex& e) {
+    auto x = number(e, values);
+    ok = ok && x && std::isfinite(*x);
+    return x.value_or(0.0);
+  };
+  for (const auto& r : robot.rows) {
+    model::NumericDHRow n;
+    n.type = r.type;
+    n.a = num(r.a), n.alpha = num(r.alpha), n.d = num(r.d), n.theta = num(r.theta), n.m = num(r.m.value_or(0));
+    for (int i = 0; i < 3; ++i) {
+      n.com[i] = num(r.com[i]);
+      for (int j = 0; j < 3; ++j) n.inertia(i, j) = num(r.inertia[i][j]);
+    }
+    out.rows.push_back(n);
+  }
+  if (robot.gravity)
+    for (int i = 0; i < 3; ++i) out.gravity[i] = num((*robot.gravity)[i]);
+  if (!ok) return std::nullopt;
+  return out;
 }
 
 std::vector<std::string> missingDHValues(const model::DHRobot& robot, const core::Values& values) {

@@ -4,6 +4,7 @@
 // the table is refused naming the field.
 #include "robosolve/io/case.hpp"
 #include "robosolve/model/dh_chain.hpp"
+#include "robosolve/model/dh_numeric.hpp"
 
 namespace robosolve::io {
 
@@ -18,6 +19,9 @@ bool isDHRobot(const Node& robot);
 /// Reads the DH form. `needMasses`: a row without m is an error naming robot.dh[i].m.
 /// Masses and the inertia's diagonal are checked nonnegative where `values` make them numbers.
 model::DHRobot readDHRobot(const Node& robot, bool needMasses, const core::Values& values);
+
+/// The robot with every parameter a number (for the CAS-free model/dh_numeric); nullopt when a symbol has no value.
+std::optional<model::NumericDHRobot> numericDHRobot(const model::DHRobot& robot, const core::Values& values);
 
 /// The symbols of a DH robot's parameters that have no value (sorted, unique).
 std::vector<std::string> missingDHValues(const model::DHRobot& robot, const core::Values& values);
