@@ -5,6 +5,7 @@
 #include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/numeric_model.hpp"
 #include "support/random_dh_robot.hpp"
 
 using namespace robosolve;
@@ -67,4 +68,18 @@ TEST_CASE("the CAS-free DH model refuses vectors of the wrong size", "[dh][numer
   const auto nr = numericOf(testing::randomDH(rng, 2));
   CHECK_THROWS_AS(model::gravityVector(nr, Eigen::VectorXd::Zero(3)), std::invalid_argument);
   CHECK_THROWS_AS(model::coriolisVector(nr, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1)), std::invalid_argument);
+}
+
+TEST_CASE("the DH numeric model's forward dynamics inverts Newton-Euler", "[dh][numeric]") {
+  std::mt19937 rng(63);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 1 + trial % 5;
+    const auto nr = numericOf(testing::randomDH(rng, n, 0.4));
+    model::DHNumericModel m(nr);
+    Eigen::VectorXd q(n), qd(n), qdd(n), back;
+    for (int i = 0; i < n; ++i) q[i] = u(rng), qd[i] = u(rng), qdd[i] = u(rng);
+    m.forwardDynamics(q, qd, model::inverseDynamics(nr, q, qd, qdd), back);
+    CHECK((back - qdd).norm() < 1e-9 * (1 + qdd.norm()));
+  }
 }

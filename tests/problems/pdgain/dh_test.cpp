@@ -99,3 +99,17 @@ TEST_CASE("pdgain with a DH robot needs gravity and limits for prismatic positio
   rp["limits"] = {{"q1", {0.2, 1.0}}};
   CHECK(testing::solveError(rp).rfind("limits.q1: joint 1 is revolute", 0) == 0);
 }
+
+TEST_CASE("PD + gravity compensation of a DH robot, simulated on its CAS-free model, converges to qd", "[pdgain][dh]") {
+  json j = json::parse(R"({"problem": "pdgain",
+    "robot": {"dh": [{"alpha": "pi/2", "d": 0.5, "theta": "q1", "m": 5},
+                     {"a": 0.6, "theta": "q2", "m": 4, "com": [-0.3, 0, 0], "inertia": [0.01, 0.1, 0.1]},
+                     {"a": 0.4, "theta": "q3", "m": 2, "com": [-0.2, 0, 0], "inertia": {"rod": "x", "length": 0.4}}],
+              "gravity": [0, 0, -9.81]},
+    "qd": ["pi/4", "pi/3", "-pi/6"], "q0": [0, 0, 0], "kp": 60, "kd": 10, "duration": 6})");
+  io::Node root(j, "");
+  pdgain::PdgainOptions opt;
+  opt.simulate = true;
+  json out = io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), opt).report);
+  CHECK(out["numeric"]["simulation"]["final_error"].get<double>() < 1e-6);
+}

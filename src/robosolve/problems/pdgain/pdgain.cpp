@@ -791,9 +791,6 @@ void addKdCheck(io::Report& rep, const PdgainCase& c) {
 
 /// The simulation needs kp, kd, qd and q0: a missing one is an error naming it.
 void requireSimulationFields(const PdgainCase& c) {
-  if (c.dh)
-    throw InputError(childPath(c.path, "robot.dh"), "--simulate: the closed-loop simulation is for planar chains (a DH robot "
-                                                    "has no CAS-free model yet)");
   const auto need = [&](bool ok, const char* key, const std::string& what) {
     if (!ok) throw InputError(childPath(c.path, key), "missing field: --simulate needs " + what);
   };
@@ -825,7 +822,7 @@ void requirePositiveGains(const PdgainCase& c, const Eigen::VectorXd& k, const c
 
 /// The closed loop M qddot + c + g = K_P (qd - q) - K_D qdot + g(qd) on the numeric dynamics (simulate.hpp);
 /// the solver's errors become input errors naming the field, or unsolvable for a singular M.
-Simulation runSimulation(const model::NumericRobot& nr, const SimulationSpec& spec, const std::string& casePath) {
+Simulation runSimulation(model::NumericModel& nr, const SimulationSpec& spec, const std::string& casePath) {
   try {
     return simulatePdGravity(nr, spec);
   } catch (const SimulationBudgetError& e) {
@@ -844,10 +841,16 @@ void addSimulationSection(io::Report& rep, std::vector<problems::OutputFile>& fi
   const model::Robot& robot = c.robot;
   const core::Values& values = c.common.values;
   requireSimulationFields(c);
-  auto nr = io::numericRobot(robot, values);
+  std::unique_ptr<model::NumericModel> nr;  // the CAS-free model of either robot form
+  if (c.dh) {
+    if (auto r = io::numericDHRobot(*c.dh, values)) nr = std::make_unique<model::DHNumericModel>(*r);
+  } else if (auto r = io::numericRobot(robot, values)) {
+    nr = std::make_unique<model::PlanarNumericModel>(*r);
+  }
   if (!nr)
     throw InputError(childPath(c.path, "values"), "--simulate needs a value for every parameter (missing: " +
-                                                      core::join(io::missingRobotValues(robot, values), ", ") + ")");
+                                                      core::join(c.dh ? io::missingDHValues(*c.dh, values)
+                                                                      : io::missingRobotValues(robot, values), ", ") + ")");
   SimulationSpec spec;
   spec.qd = simulationVector(c, c.qd, "qd");
   spec.kp = simulationVector(c, c.kp, "kp");
@@ -871,7 +874,7 @@ void addSimulationSection(io::Report& rep, std::vector<problems::OutputFile>& fi
   if (!opt.csv.empty()) files.push_back({opt.csv, trajectoryCsv(sim), fmt::format("q(t) ({} samples)", sim.t.size())});
   if (!opt.plot.empty()) {
     std::vector<std::string> units;
-    for (const auto& j : robot.joints) units.push_back(j.type == model::JointType::Revolute ? "rad" : "m");
+    for (bool p : c.prismatic()) units.push_back(p ? "m" : "rad");
     files.push_back({opt.plot,
                      trajectoryPlotSvg(sim, spec.qd, units, c.common.name.empty() ? "PD + gravity compensation" : c.common.name),
                      "plot of q(t) against qd"});
@@ -890,7 +893,7 @@ constexpr int kPdgainJoints = 16;
 
 problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
   if (c.dof() > kPdgainJoints)
-    throw InputError(childPath(c.path, "robot.joints"),
+    throw InputError(childPath(c.path, c.dh ? "robot.dh" : "robot.joints"),
                      fmt::format("{} joints: pdgain is solved for chains of at most {} joints (dg/dq has about n^3 "
                                  "terms); use at most {} joints",
                                  c.dof(), kPdgainJoints, kPdgainJoints));

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/io/svg.hpp"
-#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/model/numeric_model.hpp"
 
 namespace robosolve::pdgain {
 
@@ -22,10 +22,9 @@ namespace {
 /// Rejects, before integrating, a simulation that cannot fit the evaluation budget: an explicit method needs
 /// steps h <= ~3.3 / r, r = max(sqrt(lambda_max(M^-1 K_P)), lambda_max(M^-1 K_D)) the fastest rate of the
 /// linearised loop at q0, and dopri5 spends 6 evaluations a step; so at least 6 r T / 3.3 evaluations.
-void checkLength(const model::NumericRobot& robot, const SimulationSpec& spec, const Eigen::VectorXd& q0,
-                 model::NumericWorkspace& ws) {
+void checkLength(model::NumericModel& robot, const SimulationSpec& spec, const Eigen::VectorXd& q0) {
   Eigen::MatrixXd M;
-  model::inertiaMatrix(robot, q0, ws, M);
+  robot.inertiaMatrix(q0, M);
   Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (llt.info() != Eigen::Success) return;  // forwardDynamics reports a singular M
   const auto rate = [&](const Eigen::VectorXd& k) {  // lambda_max(L^-1 K L^-T), K diagonal
@@ -45,6 +44,11 @@ void checkLength(const model::NumericRobot& robot, const SimulationSpec& spec, c
 }  // namespace
 
 Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec) {
+  model::PlanarNumericModel m(robot);
+  return simulatePdGravity(m, spec);
+}
+
+Simulation simulatePdGravity(model::NumericModel& robot, const SimulationSpec& spec) {
   const int n = robot.dof();
   auto check = [&](const Eigen::VectorXd& v, const char* name) {
     if (v.size() != n)
@@ -62,13 +66,12 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
   if (spec.samples < 2) throw std::invalid_argument("simulatePdGravity: at least 2 samples");
   if (spec.maxEvaluations < 1) throw std::invalid_argument("simulatePdGravity: the evaluation budget must be positive");
 
-  model::NumericWorkspace ws(robot);
   Simulation sim;
   sim.gqd.resize(n);
-  model::gravityVector(robot, spec.qd, ws, sim.gqd);
+  robot.gravityVector(spec.qd, sim.gqd);
   Eigen::VectorXd q(n), qdot(n), tau(n), qddot(n);
   if (!sim.gqd.allFinite()) throw std::domain_error("the feedforward g(qd) is not finite (overflow)");
-  checkLength(robot, spec, spec.q0, ws);
+  checkLength(robot, spec, spec.q0);
   auto system = [&](const State& x, State& dxdt, double t) {
     if (sim.rhsEvaluations >= spec.maxEvaluations)
       throw SimulationBudgetError(fmt::format("the closed loop needs more than {} forward-dynamics evaluations to reach "
@@ -79,7 +82,7 @@ Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationS
       qdot[i] = x[n + i];
     }
     tau = spec.kp.cwiseProduct(spec.qd - q) - spec.kd.cwiseProduct(qdot) + sim.gqd;
-    model::forwardDynamics(robot, q, qdot, tau, ws, qddot);
+    robot.forwardDynamics(q, qdot, tau, qddot);
     ++sim.rhsEvaluations;
     for (int i = 0; i < n; ++i) {
       dxdt[i] = qdot[i];

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "robosolve/model/numeric_model.hpp"
 #include "robosolve/model/robot.hpp"
 
 namespace robosolve::pdgain {
@@ -42,6 +43,8 @@ struct Simulation {
 /// entries, a non-positive duration / fewer than 2 samples; std::domain_error when M(q) is not positive
 /// definite or a sampled state is not finite (overflow: huge gains, qd, q0 or duration); SimulationBudgetError beyond
 /// spec.maxEvaluations forward-dynamics evaluations (so that no case can run for hours).
+Simulation simulatePdGravity(model::NumericModel& robot, const SimulationSpec& spec);
+/// The same on a planar chain.
 Simulation simulatePdGravity(const model::NumericRobot& robot, const SimulationSpec& spec);
 
 /// "t,q1,...,qn,dq1,...,dqn" and one line per sample (17 significant digits).
