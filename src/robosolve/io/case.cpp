@@ -266,6 +266,18 @@ ex parameter(const Node& n) {
   return e;
 }
 
+std::vector<ex> stateEntries(const Node& n, const core::symbol& (*own)(int)) {
+  std::vector<ex> v = n.scalars();
+  for (size_t i = 0; i < v.size(); ++i)
+    for (const auto& s : core::freeSymbols(v[i]))
+      if (core::isJointVariable(s.get_name()) && !(v[i].is_equal(own(static_cast<int>(i)))))
+        throw InputError(fmt::format("{}[{}]", n.path(), i),
+                         fmt::format("{} is a joint variable here: entry {} is a number, an expression of the parameters "
+                                     "and t, or {} itself (kept symbolic)",
+                                     s.get_name(), i, own(static_cast<int>(i)).get_name()));
+  return v;
+}
+
 CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames) {
   CaseCommon c;
   c.problem = root.at("problem").string();
@@ -288,8 +300,8 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
         throw InputError(v->childPath(GiNaC::ex_to<core::symbol>(name).get_name()),
                          "'" + core::toString(value) + "' with the other values: " + why);
   }
-  if (auto q = root.find("q")) c.q = q->scalars();
-  if (auto qd = root.find("qdot")) c.qdot = qd->scalars();
+  if (auto q = root.find("q")) c.q = stateEntries(*q, core::q);
+  if (auto qd = root.find("qdot")) c.qdot = stateEntries(*qd, core::dq);
   if (c.q && c.qdot && c.q->size() != c.qdot->size())
     throw InputError(root.childPath("qdot"), fmt::format("expected {} entries like q, got {}", c.q->size(), c.qdot->size()));
   return c;

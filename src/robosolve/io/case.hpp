@@ -103,6 +103,10 @@ const Table& robotTable();
 const Table& jointTable();
 const Table& payloadTable();
 
+/// The entries of a state vector (q, qdot, qddot): scalars without joint variables, except that entry i may be
+/// own(i) itself, the variable kept symbolic (q: ["pi/3", "q2"]). InputError naming the entry otherwise.
+std::vector<ex> stateEntries(const Node& n, const core::symbol& (*own)(int));
+
 /// Reads "problem", "name", "values", "q", "qdot" (other fields are the problem's). A joint-variable name
 /// is no key of "values", except those in `desiredNames` (pdgain: the names qd1..qdn that its "qd" gives
 /// as entries, their numbers in "values").

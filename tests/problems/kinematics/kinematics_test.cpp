@@ -108,6 +108,13 @@ TEST_CASE("kinematics refuses bad DH tables, points and calibration names naming
         "calibration[0]: expected a, alpha, d or theta followed by a row number 1..3, got \"beta2\"");
   CHECK(err(R"({"calibration": ["a4"]})") ==
         "calibration[0]: expected a, alpha, d or theta followed by a row number 1..3, got \"a4\"");
+  CHECK(err(R"({"calibration": ["a2", "a2"]})") == "calibration[1]: the parameter \"a2\" is listed twice");
+  CHECK(err(R"({"q": ["q2", 0, 0]})") ==
+        "q[0]: q2 is a joint variable here: entry 0 is a number, an expression of the parameters and t, or q1 itself (kept symbolic)");
+  json rows = json::array();
+  for (int i = 0; i < 17; ++i) rows.push_back({{"a", 1}, {"theta", "q" + std::to_string(i + 1)}});
+  json big = {{"problem", "kinematics"}, {"robot", {{"dh", rows}}}};
+  CHECK(testing::solveError(big).rfind("robot.dh: 17 joints: kinematics is solved for chains of at most 16 joints", 0) == 0);
   json j = calibrationCase();
   j.erase("robot");
   CHECK(testing::solveError(j) == "robot: missing field (the kinematics kind needs a DH robot)");

@@ -113,3 +113,16 @@ TEST_CASE("PD + gravity compensation of a DH robot, simulated on its CAS-free mo
   json out = io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), opt).report);
   CHECK(out["numeric"]["simulation"]["final_error"].get<double>() < 1e-6);
 }
+
+TEST_CASE("a search stopped at its budget gives kp_min as its certified upper bound, never the value attained", "[pdgain][dh]") {
+  json j = json::parse(R"({"problem": "pdgain",
+    "robot": {"dh": [{"alpha": "pi/2", "d": 0.5, "theta": "q1", "m": 5}, {"a": 0.6, "theta": "q2", "m": 4, "com": [-0.3, 0.1, 0]},
+                     {"alpha": 0.7, "a": 0.4, "theta": "q3", "m": 2, "com": [-0.2, 0, 0.1]}], "gravity": [0, 0, -9.81]}})");
+  io::Node root(j, "");
+  pdgain::PdgainOptions opt;
+  opt.alpha.maxEvaluations = 40;
+  json out = io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), opt).report);
+  const double alpha = out["numeric"]["alpha"].get<double>(), upper = out["numeric"]["alpha_upper"].get<double>();
+  REQUIRE(upper > alpha * (1 + 1e-6));
+  CHECK(out["numeric"]["kp_min"].get<double>() == upper);
+}

@@ -55,7 +55,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
   if (auto qdd = root.find("qddot")) {
     io::requireJointEntries(*qdd, dof);
-    c.qddot = qdd->scalars();
+    c.qddot = io::stateEntries(*qdd, core::ddq);
     if (!c.common.q) throw InputError(root.childPath("q"), "missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
     if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
   }

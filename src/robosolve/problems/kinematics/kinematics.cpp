@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
+#include "robosolve/model/size.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/names.hpp"
 #include "robosolve/io/dh_table.hpp"
@@ -51,6 +53,8 @@ KinematicsCase readKinematicsCase(const io::Node& root) {
   if (!io::isDHRobot(rn)) throw InputError(rn.childPath("dh"), "missing field (the kinematics kind needs a DH robot)");
   c.robot = io::readDHRobot(rn, /*needMasses=*/false, c.common.values);
   const int n = c.robot.dof();
+  if (n > core::kSymbolicModelJoints)
+    throw InputError(rn.childPath("dh"), model::symbolicModelJointsMessage("kinematics", n));
   problems::checkJointVectors(c.common, n, root);
   if (auto pts = root.find("points")) {
     pts->requireArray();
@@ -101,6 +105,9 @@ KinematicsCase readKinematicsCase(const io::Node& root) {
       if (!known || row < 1 || row > n)
         throw InputError(pn.path(), fmt::format("expected a, alpha, d or theta followed by a row number 1..{}, got \"{}\"", n, s));
       par.row = row - 1;
+      for (const auto& other : c.calibration)
+        if (other.which == par.which && other.row == par.row)
+          throw InputError(pn.path(), "the parameter \"" + s + "\" is listed twice");
       c.calibration.push_back(par);
     }
   }

@@ -698,6 +698,14 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
   }
   if (!pure) rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
   std::optional<double> alphaNum = num.value;
+  // a search stopped at its budget has found alpha only to within its certified upper bound: the sufficient
+  // condition must use the bound
+  if (num.value && num.upper && *num.upper > *num.value * (1 + 1e-6) + 1e-12) {
+    alphaNum = num.upper;
+    rep.section(kSecK).notes.push_back(fmt::format("kp_min is the certified upper bound {} of alpha (the search stopped at "
+                                                   "its evaluation budget with alpha >= {} attained)",
+                                                   fmtNumber(*num.upper), fmtNumber(*num.value)));
+  }
   if (!alphaNum && pure && !unbounded && !sa.numericOnly) alphaNum = io::number(sa.value, core::Values{});
   if (alphaNum) {
     Eigen::VectorXd condNum = Eigen::VectorXd::Zero(n);
