@@ -42,6 +42,21 @@ Eigen::MatrixXd at(const TrigMatrix& A, const State& s) {
   return out;
 }
 
+// Zero up to rounding: numeric twists without an exact cosine (7/10) are floating point in the DH model, so
+// two routes agree to rounding there and exactly elsewhere.
+bool negligible(const TrigPoly& p) {
+  const int n = p.angles();
+  GiNaC::exmap m;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < n; ++i) m[core::q(i)] = u(rng), m[core::dq(i)] = u(rng);
+    double x = 0;
+    if (!core::toDouble(p.toEx(core::qSymbols(n)).subs(m), x) || std::fabs(x) > 1e-10) return false;
+  }
+  return true;
+}
+
 Eigen::Vector3d pointAt(const testing::RandomDH& r, const Eigen::VectorXd& q, int k, const Eigen::Vector3d& p) {
   return (testing::forwardKinematics(r.numeric, q)[k] * p.homogeneous()).head<3>();
 }
@@ -100,7 +115,7 @@ TEST_CASE("M from link Jacobians equals the kinetic energy of the moving-frame v
     auto kin = model::dhKinematics(r.robot);
     auto Mi = model::linkInertiaMatrices(r.robot, kin);
     auto Ti = model::linkKineticEnergies(r.robot, model::movingFrames(r.robot, kin));
-    for (int i = 0; i < n; ++i) CHECK((model::quadraticForm(Mi[i]) - Ti[i]).isZero());
+    for (int i = 0; i < n; ++i) CHECK(negligible(model::quadraticForm(Mi[i]) - Ti[i]));
   }
 }
 
@@ -140,7 +155,7 @@ TEST_CASE("Mdot - 2S of a DH robot is skew-symmetric", "[dh]") {
     const auto prismatic = r.robot.prismatic();
     const auto cs = model::coriolisTerms(M, prismatic);
     const TrigMatrix N = core::timeDerivative(M, prismatic) - core::scaled(cs.S, 2);
-    CHECK(core::isZero(N + core::transpose(N)));
+    for (const auto& e : (N + core::transpose(N)).data) CHECK(negligible(e));
   }
 }
 

@@ -1,9 +1,34 @@
 #include "robosolve/model/dh_chain.hpp"
 
+#include <tuple>
+
 namespace robosolve::model {
 namespace {
 
 TrigPoly constant(int n, const ex& c) { return TrigPoly::constant(n, c); }
+
+// (cos x, sin x) of a constant angle: exact where GiNaC has an exact value (pi/3, pi/2, symbols), else a
+// floating-point number (cos(1327/1000) kept exact makes every product a new constant: a numeric 3R with such
+// twists passed the term budget)
+std::pair<ex, ex> phase(const ex& angle, bool exact) {
+  auto [c, s] = core::constantPhase(angle);
+  if (exact) return {c, s};
+  const auto approximate = [](const ex& e) {
+    return core::freeSymbols(e).empty() && !GiNaC::is_a<GiNaC::numeric>(e) && e.has(GiNaC::cos(GiNaC::wild())) ? e.evalf()
+           : core::freeSymbols(e).empty() && !GiNaC::is_a<GiNaC::numeric>(e) && e.has(GiNaC::sin(GiNaC::wild())) ? e.evalf()
+                                                                                                                  : e;
+  };
+  return {approximate(c), approximate(s)};
+}
+
+// cos(q_i + offset), sin(q_i + offset) = cos o cos q_i - sin o sin q_i, cos o sin q_i + sin o cos q_i
+std::pair<TrigPoly, TrigPoly> jointWaves(int n, int i, const ex& offset, bool exact) {
+  core::AngleCoeffs axis(n, 0);
+  axis[i] = 1;
+  auto [co, so] = phase(offset, exact);
+  const TrigPoly c = TrigPoly::wave(axis, core::Wave::Cos, 1), s = TrigPoly::wave(axis, core::Wave::Sin, 1);
+  return {c.scaled(co) - s.scaled(so), s.scaled(co) + c.scaled(so)};
+}
 
 // cos^2 + sin^2 = 1 of the constant angles (twists, offsets) after every product: zero stays structural
 void tidy(TrigMatrix& X) {
@@ -76,20 +101,17 @@ std::vector<bool> DHRobot::prismatic() const {
 TrigMatrix dhTransform(const DHRobot& robot, int i) {
   const int n = robot.dof();
   const DHRow& row = robot.rows[i];
-  core::AngleCoeffs axis(n, 0);
   TrigPoly cth(n), sth(n), d(n);
   if (row.type == JointType::Revolute) {
-    axis[i] = 1;
-    cth = TrigPoly::shiftedWave(axis, row.theta, core::Wave::Cos, 1);
-    sth = TrigPoly::shiftedWave(axis, row.theta, core::Wave::Sin, 1);
+    std::tie(cth, sth) = jointWaves(n, i, row.theta, robot.exactConstants);
     d = constant(n, row.d);
   } else {
-    auto [c, s] = core::constantPhase(row.theta);
+    auto [c, s] = phase(row.theta, robot.exactConstants);
     cth = constant(n, c);
     sth = constant(n, s);
     d = constant(n, core::q(i) + row.d);
   }
-  auto [cal, sal] = core::constantPhase(row.alpha);
+  auto [cal, sal] = phase(row.alpha, robot.exactConstants);
   TrigMatrix A(4, 4, n);
   A(0, 0) = cth;
   A(0, 1) = sth.scaled(-cal);
@@ -171,7 +193,7 @@ std::vector<MovingFrame> movingFrames(const DHRobot& robot, const DHKinematics& 
     (P ? vIn : wIn)[2] += TrigPoly::rate(n, i);
     w = transposeTimes(R, wIn);
     // r_i = (a_i, d_i sin alpha_i, d_i cos alpha_i), d_i = q_i + d_i0 for a prismatic joint
-    auto [cal, sal] = core::constantPhase(row.alpha);
+    auto [cal, sal] = phase(row.alpha, robot.exactConstants);
     const ex di = P ? ex(core::q(i) + row.d) : row.d;
     const TrigVector3 r{constant(n, row.a), constant(n, di * sal), constant(n, di * cal)};
     v = add(transposeTimes(R, vIn), cross(w, r));

@@ -37,6 +37,10 @@ struct DHRow {
 struct DHRobot {
   std::vector<DHRow> rows;
   std::optional<Vector3> gravity;  // in the base frame
+  /// cos and sin of numeric constant angles without an exact value (a twist of 1.327 rad): floating point
+  /// (false, the default: products of such constants would each be a new symbol-like term) or exact
+  /// cos(1327/1000) (true: for the regressor, whose reduction is exact linear algebra).
+  bool exactConstants = false;
   int dof() const { return static_cast<int>(rows.size()); }
   std::vector<bool> prismatic() const;
 };
