@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "robosolve/core/names.hpp"
@@ -142,6 +143,25 @@ model::Vector3 readVector3(const Node& n, const model::DHRobot& robot, int row) 
           tableParameter(n.at(size_t{2}), robot, row)};
 }
 
+// A barycentric inertia tensor with numbers is positive semidefinite (1e-9 relative slack for rounding). The
+// triangle inequality I1 + I2 >= I3 of a real body is not required: exams give only the moments that enter the
+// model ("inertia": [0, 0, "I1"] for a link turning about its z axis).
+void requirePhysicalInertia(const model::Matrix3& I, const core::Values& values, const std::string& where) {
+  Eigen::Matrix3d A;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      auto x = number(I[r][c], values);
+      if (!x || !std::isfinite(*x)) return;  // symbolic: not checked
+      A(r, c) = *x;
+    }
+  const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(A, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-9 * std::max(1.0, p.cwiseAbs().maxCoeff());
+  if (p[0] < -tol)
+    throw InputError(where, fmt::format("not the inertia of a body: its principal moments ({:.6g}, {:.6g}, {:.6g}) must be "
+                                        "nonnegative (the matrix positive semidefinite)",
+                                        p[0], p[1], p[2]));
+}
+
 }  // namespace
 
 model::DHRobot readDHRobot(const Node& node, bool needMasses, const core::Values& values) {
@@ -186,8 +206,11 @@ model::DHRobot readDHRobot(const Node& node, bool needMasses, const core::Values
     if (needMasses && !row.m) throw InputError(rn.childPath("m"), "missing field (the link mass is needed by this problem)");
     if (auto v = rn.find("com")) row.com = readVector3(*v, r, k);
     if (auto v = rn.find("inertia")) {
+      if (v->json().is_object() && v->has("length"))
+        requireNonnegative(tableParameter(v->at("length"), r, k), values, v->childPath("length"), "rod length");
       row.inertia = readInertia(*v, r, k);
       for (int d = 0; d < 3; ++d) requireNonnegative(row.inertia[d][d], values, v->path(), "moment of inertia");
+      requirePhysicalInertia(row.inertia, values, v->path());
     }
     for (const auto& [e, key] : {std::pair{row.a, "a"}, {row.alpha, "alpha"}, {row.d, "d"}, {row.theta, "theta"}})
       if (std::string why = core::numberProblem(values.subs(e)); !why.empty())

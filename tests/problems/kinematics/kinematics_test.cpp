@@ -153,3 +153,13 @@ TEST_CASE("the DH reader gives the spec's errors with their paths", "[kinematics
   CHECK(testing::solveError(json::parse(R"({"problem": "trajectory", "robot": {"dh": [{"m": 1}]}})"))
             .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor, tasks and pdgain", 0) == 0);
 }
+
+TEST_CASE("a numeric inertia tensor must be positive semidefinite and a rod's length nonnegative", "[kinematics][errors][dh]") {
+  auto err = [](const char* inertia) {
+    return testing::solveError(json::parse(std::string(R"({"problem": "inertia", "robot": {"dh": [{"m": 1, "inertia": )") +
+                                           inertia + "}]}}"));
+  };
+  CHECK(err("[[1, 2, 3], [2, 1, 0], [3, 0, 1]]").rfind("robot.dh[0].inertia: not the inertia of a body: its principal moments (-2.60555", 0) == 0);
+  CHECK(err(R"({"rod": "x", "length": -1})") == "robot.dh[0].inertia.length: expected a nonnegative finite rod length, got -1");
+  CHECK(err("[0, 0, 2]") == "(no error)");  // only the moment that enters the model
+}
