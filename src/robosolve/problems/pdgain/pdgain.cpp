@@ -623,6 +623,16 @@ void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values&
                                                    fmtNumber(*sv), fmtNumber(alphaNum)));
 }
 
+/// The search's evaluation budget scaled to the cost of one evaluation of dg/dq (its terms times its entries), so
+/// that a spatial chain's many-termed dg/dq stays within seconds: a budget stop still gives a certified upper bound
+/// (and kp_min uses it). Planar chains keep the given budget (their dg/dq has few terms).
+AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt) {
+  constexpr double kTermEvaluations = 4e8;
+  const double cost = std::max<double>(1.0, static_cast<double>(H.terms.size()) * H.rows * H.cols);
+  opt.maxEvaluations = std::min<long>(opt.maxEvaluations, std::max<long>(10000, static_cast<long>(kTermEvaluations / cost)));
+  return opt;
+}
+
 /// max_q ||dg/dq|| with the case's numbers (over the limits of the prismatic joints in dg/dq): the certified
 /// branch and bound, or lambda_max(C) where the search would be too large; a note when a value is missing.
 NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
@@ -653,7 +663,7 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
   TrigAlphaResult r;
   std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
   try {
-    r = maximizeTrigNorm(*Hn, ranges, opt);
+    r = maximizeTrigNorm(*Hn, ranges, searchOptions(*Hn, opt));
   } catch (const TooManyCoordinatesError& e) {
     tooLarge = e.what();
   } catch (const std::invalid_argument& e) {  // curvature bounds that overflow: numbers too large
