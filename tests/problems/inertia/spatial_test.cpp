@@ -126,3 +126,36 @@ TEST_CASE("a symbolic twist beta leaves no cos(beta)^2 + sin(beta)^2 in M", "[in
   CHECK(core::parseExpression(out["symbolic"]["M"][1][1].get<std::string>(), "t").is_equal(
       core::parseExpression("m2*L2^2", "t")));
 }
+
+TEST_CASE("a fully valued 6R whose symbolic model passes the term budget is still solved, to Newton-Euler's numbers",
+          "[inertia][dh]") {
+  std::mt19937 rng(32);
+  auto r = testing::randomDH(rng, 6, 0.0);
+  json j = caseOf(r);
+  // the same robot with every parameter a symbol and its number in values
+  int k = 0;
+  for (auto& row : j["robot"]["dh"])
+    for (const char* key : {"m"}) {
+      const std::string name = "p" + std::to_string(k++);
+      j["values"][name] = row[key];
+      row[key] = name;
+    }
+  for (auto& row : j["robot"]["dh"])
+    for (auto& x : row["com"]) {
+      const std::string name = "p" + std::to_string(k++);
+      j["values"][name] = x;
+      x = name;
+    }
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  Eigen::VectorXd q(6), qd(6), qdd(6);
+  for (int i = 0; i < 6; ++i) q[i] = u(rng), qd[i] = u(rng), qdd[i] = u(rng);
+  for (int i = 0; i < 6; ++i) j["q"].push_back(num(q[i])), j["qdot"].push_back(num(qd[i])), j["qddot"].push_back(num(qdd[i]));
+  json out = solve(j);
+  const Eigen::VectorXd rnea = testing::newtonEuler(r.numeric, r.gravity, q, qd, qdd);
+  for (int i = 0; i < 6; ++i) CHECK(out["numeric"]["tau"][i].get<double>() == Approx(rnea[i]).margin(1e-8));
+  bool noted = false;
+  for (const auto& n : out["notes"])  // numbers in the formulas, or numeric results only (general twists)
+    noted = noted || n.get<std::string>().find("the formulas carry the case's numbers") == 0 ||
+            n.get<std::string>().find("numeric results at the case's state") != std::string::npos;
+  CHECK(noted);
+}

@@ -4,7 +4,12 @@
 
 #include <fmt/format.h>
 
+#include "robosolve/core/error.hpp"
+
+#include "robosolve/core/budget.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/dh_chain.hpp"
+#include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/model_sections.hpp"
@@ -73,8 +78,87 @@ void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const
   rep.add(sec, Item{"/tau", "tau at (q, qdot, qddot)", Value::numberVector(v), true, ""});
 }
 
+namespace {
+
+io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const InertiaOptions& opt);
+
+// Even with numbers in the formulas M(q) has too many harmonics (a 6R with general twists): M, T, c, g and tau at
+// the case's state by the CAS-free Newton-Euler model (model/dh_numeric), under the same numeric keys.
+io::Report solveNumericOnlyDH(const InertiaCase& c, const model::NumericDHRobot& nr) {
+  const int n = nr.dof();
+  io::Report rep = problems::newReport("inertia", c.common);
+  rep.notes.push_back(fmt::format("{} joints, DH table: the model symbolic in q would exceed {} terms even with the case's "
+                                  "numbers; numeric results at the case's state (Newton-Euler, no CAS)",
+                                  n, core::termCount(core::kTermBudget)));
+  auto vec = [&](const std::optional<std::vector<ex>>& v, const char* key, const char* why) {
+    if (!v) throw InputError(key, fmt::format("missing field: {} (numeric results only for this robot)", why));
+    auto x = io::numbers(*v, c.common.values);
+    if (!x) throw InputError(key, fmt::format("expected numbers: {} (numeric results only for this robot)", why));
+    return *x;
+  };
+  const Eigen::VectorXd q = vec(c.common.q, "q", "M is evaluated at q");
+  const Eigen::MatrixXd M = model::inertiaMatrix(nr, q);
+  rep.add("Inertia matrix", Item{"/M", "M(q) at q", Value::numberMatrix(M, true), true, ""});
+  const Eigen::VectorXd g = model::gravityVector(nr, q);
+  rep.add("Dynamic model", Item{"/g", "g at q", Value::numberVector(g), true, ""});
+  if (c.common.qdot) {
+    const Eigen::VectorXd qd = vec(c.common.qdot, "qdot", "T and c are evaluated at qdot");
+    rep.add("Kinetic energy", Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(0.5 * qd.dot(M * qd)), true,
+                                   "T = 1/2 qdot^T M(q) qdot"});
+    const Eigen::VectorXd cv = model::coriolisVector(nr, q, qd);
+    rep.add("Dynamic model", Item{"/c", "c at (q, qdot)", Value::numberVector(cv), true, ""});
+    if (c.qddot) {
+      const Eigen::VectorXd qdd = vec(c.qddot, "qddot", "tau is evaluated at qddot");
+      rep.add("Joint torques at the state", Item{"/tau", "tau at (q, qdot, qddot)", Value::numberVector(M * qdd + cv + g),
+                                                 true, "tau = M qddot + c + g"});
+    }
+  }
+  return rep;
+}
+
+// Every parameter replaced by its value (the formulas then carry numbers and stay symbolic in q only).
+model::DHRobot withValues(const model::DHRobot& robot, const core::Values& values) {
+  model::DHRobot out = robot;
+  for (auto& r : out.rows) {
+    for (ex* e : {&r.a, &r.alpha, &r.d, &r.theta}) *e = values.subs(*e);
+    if (r.m) r.m = values.subs(*r.m);
+    for (auto& x : r.com) x = values.subs(x);
+    for (auto& line : r.inertia)
+      for (auto& x : line) x = values.subs(x);
+  }
+  if (out.gravity)
+    for (auto& x : *out.gravity) x = values.subs(x);
+  return out;
+}
+
+}  // namespace
+
 io::Report solveDHRobot(const InertiaCase& c, const InertiaOptions& opt) {
   const model::DHRobot& robot = *c.dh;
+  if (io::missingDHValues(robot, c.common.values).empty() && !c.common.values.map.empty()) {
+    // every parameter has a number: the symbolic model first; past the term budget, the same with the numbers in
+    try {
+      core::TermBudget inner;
+      return solveDHTable(c, robot, opt);
+    } catch (const core::TermBudgetExceeded&) {
+    }
+    try {
+      core::TermBudget inner;
+      io::Report rep = solveDHTable(c, withValues(robot, c.common.values), opt);
+      rep.notes.push_back("the formulas carry the case's numbers: with the parameters as symbols the model would exceed " +
+                          core::termCount(core::kTermBudget) + " terms");
+      return rep;
+    } catch (const core::TermBudgetExceeded&) {
+      if (auto nr = io::numericDHRobot(robot, c.common.values)) return solveNumericOnlyDH(c, *nr);
+      throw;
+    }
+  }
+  return solveDHTable(c, robot, opt);
+}
+
+namespace {
+
+io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const InertiaOptions& opt) {
   const int n = robot.dof();
   const auto prismatic = robot.prismatic();
   io::Report rep = problems::newReport("inertia", c.common);
@@ -104,5 +188,7 @@ io::Report solveDHRobot(const InertiaCase& c, const InertiaOptions& opt) {
   }
   return rep;
 }
+
+}  // namespace
 
 }  // namespace robosolve::inertia
