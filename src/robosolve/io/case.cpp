@@ -316,6 +316,13 @@ model::Coordinates readCoordinates(const Node& root) {
   throw InputError(n->path(), "expected \"dh\" or \"absolute\", got \"" + s + "\"");
 }
 
+model::JointType readJointType(const Node& type) {
+  const std::string s = type.string();
+  if (s == "R" || s == "r") return model::JointType::Revolute;
+  if (s == "P" || s == "p") return model::JointType::Prismatic;
+  throw InputError(type.path(), "expected \"R\" or \"P\", got \"" + s + "\"");
+}
+
 model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool needMasses) {
   node.requireObject();
   if (node.has("dh")) {
@@ -335,15 +342,7 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
     Node jn = joints.at(i);
     jn.allowOnly(jointTable());
     model::Joint j;
-    if (auto t = jn.find("type")) {
-      std::string s = t->string();
-      if (s == "R" || s == "r")
-        j.type = model::JointType::Revolute;
-      else if (s == "P" || s == "p")
-        j.type = model::JointType::Prismatic;
-      else
-        throw InputError(t->path(), "expected \"R\" or \"P\", got \"" + s + "\"");
-    }
+    if (auto t = jn.find("type")) j.type = readJointType(*t);
     if (auto v = jn.find("l")) j.l = parameter(*v);
     if (auto v = jn.find("offset")) j.offset = parameter(*v);
     if (auto v = jn.find("dc")) j.dc = parameter(*v);

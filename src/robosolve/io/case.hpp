@@ -112,6 +112,9 @@ std::vector<ex> stateEntries(const Node& n, const core::symbol& (*own)(int));
 /// as entries, their numbers in "values").
 CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames = {});
 
+/// "type": "R" or "P" (lowercase accepted); InputError naming the node otherwise.
+model::JointType readJointType(const Node& type);
+
 /// Reads the "robot" block; `coordinates` comes from the case's "coordinates" field.
 /// `needMasses`: a missing m is an error naming the joint's path.
 model::Robot readRobot(const Node& robot, model::Coordinates coordinates, bool needMasses);

@@ -178,15 +178,7 @@ model::DHRobot readDHRobot(const Node& node, bool needMasses, const core::Values
     Node rn = rows.at(i);
     rn.allowOnly(dhRowTable());
     model::DHRow row;
-    if (auto t = rn.find("type")) {
-      std::string s = t->string();
-      if (s == "R" || s == "r")
-        row.type = JointType::Revolute;
-      else if (s == "P" || s == "p")
-        row.type = JointType::Prismatic;
-      else
-        throw InputError(t->path(), "expected \"R\" or \"P\", got \"" + s + "\"");
-    }
+    if (auto t = rn.find("type")) row.type = readJointType(*t);
     if (auto v = rn.find("name")) row.name = v->string();
     r.rows.push_back(row);
   }

@@ -60,6 +60,13 @@ Value integerMatrix(const Eigen::MatrixXi& m) {
 }
 
 // ---------------------------------------------------------------------------------------- Presenter
+Presenter Presenter::forJoints(const std::vector<bool>& prismatic) {
+  GiNaC::lst groupBy;
+  for (std::size_t j = 0; j < prismatic.size(); ++j)
+    if (prismatic[j]) groupBy.append(core::q(static_cast<int>(j)));
+  return Presenter(static_cast<int>(prismatic.size()), groupBy);
+}
+
 Presenter::Presenter(const model::Robot& robot) : n_(robot.dof()), form_(GiNaC::lst{}) {
   GiNaC::lst groupBy;
   // Collect on lengths first (l_i, then dc_i, dcy_i): (m2 + m3 + m4) l1^2, (m3 + m4) l2.

@@ -34,6 +34,8 @@ class Presenter {
  public:
   explicit Presenter(const model::Robot& robot);
   Presenter(int dof, GiNaC::lst groupBy);
+  /// A DH robot or a given model: collected on the prismatic joint positions.
+  static Presenter forJoints(const std::vector<bool>& prismatic);
   ex expr(const core::TrigPoly& p, bool dh = false) const;
   io::Value scalar(const core::TrigPoly& p, bool dh = false) const;
   io::Value vector(const std::vector<core::TrigPoly>& v, bool dh = false) const;

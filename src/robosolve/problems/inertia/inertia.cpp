@@ -70,10 +70,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   const GivenModel& gm = *c.given;
   const int n = gm.M.rows;
   io::Report rep = problems::newReport("inertia", c.common);
-  GiNaC::lst groupBy;
-  for (int j = 0; j < n; ++j)
-    if (gm.prismatic[j]) groupBy.append(core::q(j));
-  problems::Presenter pr(n, groupBy);
+  const problems::Presenter pr = problems::Presenter::forJoints(gm.prismatic);
   problems::Evaluator ev(c.common, n);
   rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);

@@ -162,10 +162,7 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
   const int n = robot.dof();
   const auto prismatic = robot.prismatic();
   io::Report rep = problems::newReport("inertia", c.common);
-  GiNaC::lst groupBy;
-  for (int j = 0; j < n; ++j)
-    if (prismatic[j]) groupBy.append(core::q(j));
-  problems::Presenter pr(n, groupBy);
+  const problems::Presenter pr = problems::Presenter::forJoints(prismatic);
   problems::Evaluator ev(c.common, n);
   rep.notes.push_back(fmt::format("{} joint{} ({}), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)", n,
                                   n == 1 ? "" : "s", problems::jointTypes(prismatic)));

@@ -182,10 +182,7 @@ problems::Solution solveKinematics(const KinematicsCase& c, const KinematicsOpti
   const int n = robot.dof();
   const auto prismatic = robot.prismatic();
   io::Report rep = problems::newReport("kinematics", c.common);
-  GiNaC::lst groupBy;
-  for (int j = 0; j < n; ++j)
-    if (prismatic[j]) groupBy.append(core::q(j));
-  problems::Presenter pr(n, groupBy);
+  const problems::Presenter pr = problems::Presenter::forJoints(prismatic);
   problems::Evaluator ev(c.common, n);
   rep.notes.push_back(fmt::format("{} joint{} ({}), standard DH convention: i-1Ai = Rot(z, theta_i) Trans(z, d_i) "
                                   "Trans(x, a_i) Rot(x, alpha_i)",

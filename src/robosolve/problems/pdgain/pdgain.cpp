@@ -920,14 +920,6 @@ problems::Solution solvePdgain(const PdgainCase& c, const PdgainOptions& opt) {
 
 namespace {
 
-GiNaC::lst prismaticGroup(const PdgainCase& c) {
-  GiNaC::lst g;
-  const auto p = c.prismatic();
-  for (int j = 0; j < c.dof(); ++j)
-    if (p[j]) g.append(core::q(j));
-  return g;
-}
-
 /// A DH robot's alpha is numeric only (docs/spatial.md, section 7): the support of dg/dq and its prismatic
 /// positions, unbounded when one of them has no limits; no closed form, no structured C.
 SymbolicAlpha numericOnlyAlpha(const GravityModel& m, const std::map<int, std::array<ex, 2>>& limits, int n) {
@@ -957,7 +949,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
   problems::Solution out;
   const int n = c.dof();
   io::Report rep = problems::newReport("pdgain", c.common);
-  const problems::Presenter pr = c.dh ? problems::Presenter(n, prismaticGroup(c)) : problems::Presenter(c.robot);
+  const problems::Presenter pr = c.dh ? problems::Presenter::forJoints(c.prismatic()) : problems::Presenter(c.robot);
   const problems::Evaluator ev(c.common, n);
   const GravityModel m = gravityModel(c);
 

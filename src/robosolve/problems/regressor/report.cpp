@@ -39,12 +39,7 @@ struct Shown {
 Shown presenterFor(const RegressorCase& c, const Derived& d) {
   GiNaC::lst groupBy;
   for (const auto& s : d.known) groupBy.append(s);
-  if (c.given || c.dh) {
-    GiNaC::lst prismatic;
-    for (int j = 0; j < c.dof(); ++j)
-      if (d.prismatic[j]) prismatic.append(core::q(j));
-    return Shown{problems::Presenter(c.dof(), prismatic), core::ExamForm(groupBy)};
-  }
+  if (c.given || c.dh) return Shown{problems::Presenter::forJoints(d.prismatic), core::ExamForm(groupBy)};
   problems::Presenter pr(c.robot);
   for (const auto& s : pr.groupBy()) groupBy.append(s);
   return Shown{pr, core::ExamForm(groupBy)};
