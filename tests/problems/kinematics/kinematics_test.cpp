@@ -151,7 +151,7 @@ TEST_CASE("the DH reader gives the spec's errors with their paths", "[kinematics
   CHECK(testing::solveError(json::parse(R"({"problem": "inertia", "values": {"q1": 1}, "robot": {"dh": [{"m": 1}]}})"))
             .rfind("values.q1: q1 is a joint variable", 0) == 0);
   CHECK(testing::solveError(json::parse(R"({"problem": "trajectory", "robot": {"dh": [{"m": 1}]}})"))
-            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor, tasks and pdgain", 0) == 0);
+            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor, tasks, acceleration and pdgain", 0) == 0);
 }
 
 TEST_CASE("a numeric inertia tensor must be positive semidefinite and a rod's length nonnegative", "[kinematics][errors][dh]") {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robosolve/io/report.hpp"
+#include "robosolve/problems/acceleration/acceleration.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/random_dh_robot.hpp"
 #include "support/solve_error.hpp"
@@ -88,4 +89,27 @@ TEST_CASE("tasks with a DH robot refuse planar task forms and wrong sizes naming
                                 "tasks": [{"name": "w", "angular": 2, "v": 0}]})");
   CHECK(testing::solveError(planar) ==
         "tasks[0].angular: an angular-velocity task is for a DH robot (a planar chain has \"angle\")");
+}
+
+TEST_CASE("the drift term of a DH task equals finite differences of J along qdot, and minimum torque meets the task",
+          "[acceleration][dh]") {
+  json j = json::parse(R"({"problem": "acceleration",
+    "robot": {"dh": [{"alpha": "pi/2", "d": 0.4, "theta": "q1", "m": 5, "inertia": [0, 0, 0.05]},
+                     {"a": 0.5, "theta": "q2", "m": 3, "com": [-0.25, 0, 0]}, {"a": 0.4, "theta": "q3", "m": 2, "com": [-0.2, 0, 0]}],
+              "gravity": [0, 0, -9.81]},
+    "q": [0.2, 0.7, -0.9], "qdot": [0.3, -0.2, 0.5],
+    "tasks": [{"name": "e", "link": 3, "a": [0.1, 0, 0.5]}],
+    "redundancy": [{"name": "mt", "task": "e", "minimize": "torque"}]})");
+  io::Node root(j, "");
+  json out = io::toJson(acceleration::solveAcceleration(acceleration::readAccelerationCase(root), {}).report);
+  const auto rows = anthropomorphicRows();
+  Eigen::VectorXd q(3), qd(3);
+  q << 0.2, 0.7, -0.9;
+  qd << 0.3, -0.2, 0.5;
+  // h = Jdot qdot = d^2 p / dt^2 at qddot = 0 along q(t) = q + t qdot
+  auto tip = [&](double t) { return testing::forwardKinematics(rows, q + t * qd)[3].block<3, 1>(0, 3).eval(); };
+  const double dt = 1e-4;
+  const Eigen::Vector3d h = (tip(dt) - 2 * tip(0) + tip(-dt)) / (dt * dt);
+  for (int r = 0; r < 3; ++r) CHECK(out["numeric"]["jdot_qdot"]["e"][r].get<double>() == Approx(h[r]).margin(1e-5));
+  CHECK(out["numeric"]["redundancy"]["mt"]["errors"]["e"][0].get<double>() == Approx(0).margin(1e-9));
 }

@@ -8,6 +8,7 @@
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
@@ -44,7 +45,7 @@ Eigen::VectorXd numericJointVector(const Node& n, const std::vector<ex>& entries
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("acceleration", "acceleration-level redundancy: weighted pseudoinverse, null-space damping, minimum torque, SNS", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"),
-      io::common("q").required(), io::common("qdot").required(), io::common("coordinates"), io::common("robot"),
+      io::common("q").required(), io::common("qdot").required(), io::common("coordinates"), io::anyRobotField(),
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(tasks::taskTable(tasks::Level::Acceleration)).required(),
       {"tolerance", io::Scalar, "the rank tolerance on singular values"},
       io::Field{"redundancy", io::ArrayOf, "the requests (docs/redundancy.md)"}.of(tasks::requestTable(tasks::Level::Acceleration)).required(),
@@ -58,19 +59,23 @@ AccelerationCase readAccelerationCase(const Node& root) {
   TasksCase& c = out.base;
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot")) {
+  if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
+    if (auto co = root.find("coordinates"); co && co->string() != "dh")
+      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+    c.dh = io::readDHRobot(*r, /*needMasses=*/false, c.common.values);
+  } else if (r) {
     c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
     io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
   }
   if (!c.common.q) throw InputError(root.childPath("q"), "missing field (the acceleration level is solved at a numeric state q, qdot)");
   if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (the acceleration level needs qdot)");
-  c.dof = c.robot ? c.robot->dof() : static_cast<int>(c.common.q->size());
+  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : static_cast<int>(c.common.q->size());
   if (c.dof == 0) throw InputError(root.childPath("q"), "expected one entry per joint, got none");
   // The task Jacobians and their drift terms are derived symbolically before the state is put in: 20 joints
   // take about 2 s, 60 joints minutes.
   constexpr int kAccelerationJoints = 20;
   if (c.dof > kAccelerationJoints)
-    throw InputError(root.childPath(c.robot ? "robot.joints" : "q"),
+    throw InputError(root.childPath(c.robot ? "robot.joints" : c.dh ? "robot.dh" : "q"),
                      fmt::format("{} joints: the acceleration level is solved for at most {} joints (its task "
                                  "Jacobians and drift terms J_dot qdot are derived symbolically)",
                                  c.dof, kAccelerationJoints));
@@ -124,7 +129,9 @@ void addModel(io::Report& rep, const Solved& s) {
   for (const auto& t : c.tasks)
     rep.add(secT, Item{"/tasks/" + t.name + "/a", "a_" + t.name, Value::numberVector(t.v), true, tasks::describeTask(t)});
   const std::string secJ = "Task Jacobians and drift terms h = Jdot qdot";
-  problems::Presenter pr = c.robot ? problems::Presenter(*c.robot) : problems::Presenter(c.dof, GiNaC::lst{});
+  problems::Presenter pr = c.robot ? problems::Presenter(*c.robot)
+                           : c.dh ? problems::Presenter::forJoints(c.dh->prismatic())
+                                  : problems::Presenter(c.dof, GiNaC::lst{});
   const auto qs = core::qSymbols(c.dof);
   auto tidy = [&](const ex& e) {
     try {
@@ -159,12 +166,13 @@ void addModel(io::Report& rep, const Solved& s) {
     const std::string secD = "Dynamic model at (q, qdot)";
     rep.add(secD, Item{"/M", "M(q)", Value::numberMatrix(s.ctx.dyn->M, true), true, ""});
     rep.add(secD, Item{"/c", "c(q, qdot)", Value::numberVector(s.ctx.dyn->c), true, "Christoffel"});
-    rep.add(secD, Item{"/g", "g(q)", Value::numberVector(s.ctx.dyn->g), true, c.robot->gravity ? "(dU/dq)^T" : "no gravity: g = 0"});
+    rep.add(secD, Item{"/g", "g(q)", Value::numberVector(s.ctx.dyn->g), true, (c.dh ? c.dh->gravity.has_value() : c.robot->gravity.has_value()) ? "(dU/dq)^T" : "no gravity: g = 0"});
   }
 }
 
 problems::OutputFile drawPlot(const Solved& s, const std::string& path) {
   const TasksCase& c = s.ac.base;
+  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
   if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
   if (!nr) throw InputError("robot", "--plot: every length and offset needs a value to draw the robot");

@@ -9,9 +9,9 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/text.hpp"
-#include "robosolve/model/dynamics.hpp"
+#include "robosolve/io/dh_table.hpp"
+#include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
-#include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/tasks/reading.hpp"
 #include "robosolve/problems/tasks/redundancy_report.hpp"
 
@@ -19,28 +19,17 @@ namespace robosolve::tasks {
 
 namespace {
 
-// A DH robot's M, c, g at (q, qdot): the symbolic model evaluated (no CAS-free DH path yet).
+// A DH robot's M, c, g at (q, qdot) by its CAS-free Newton-Euler model.
 std::optional<Dynamics> dhDynamics(const TasksCase& c, const Eigen::VectorXd& qdot) {
   for (const auto& r : c.dh->rows)
     if (!r.m) return std::nullopt;
-  const model::DHKinematics kin = model::dhKinematics(*c.dh);
-  const core::TrigMatrix M = model::sumMatrices(model::linkInertiaMatrices(*c.dh, kin));
-  const auto prismatic = c.dh->prismatic();
-  const problems::DynamicTerms d = problems::lagrangianDynamics(
-      M, prismatic, c.dh->gravity ? std::optional(model::potentialEnergy(*c.dh, kin)) : std::nullopt);
-  io::CaseCommon at = c.common;
-  at.q = std::vector<core::ex>();
-  at.qdot = std::vector<core::ex>();
-  for (int i = 0; i < c.dof; ++i) {
-    at.q->push_back(core::exactNumber(c.q[i]));
-    at.qdot->push_back(core::exactNumber(qdot.size() == c.q.size() ? qdot[i] : 0.0));
-  }
-  const problems::Evaluator ev(at, c.dof);
-  auto Mn = ev.matrix(M);
-  auto cn = ev.vector(d.c);
-  auto gn = ev.vector(d.g);
-  if (!Mn || !cn || !gn) throw InputError("robot", "the dynamic model needs a value for every parameter of the robot (give it in \"values\")");
-  return Dynamics{*Mn, *cn, *gn};
+  auto nr = io::numericDHRobot(*c.dh, c.common.values);
+  if (!nr) throw InputError("robot", "the dynamic model needs a value for every parameter of the robot (give it in \"values\")");
+  Dynamics d;
+  d.M = model::inertiaMatrix(*nr, c.q);
+  d.c = model::coriolisVector(*nr, c.q, qdot.size() == c.q.size() ? qdot : Eigen::VectorXd::Zero(c.dof));
+  d.g = model::gravityVector(*nr, c.q);
+  return d;
 }
 
 }  // namespace
