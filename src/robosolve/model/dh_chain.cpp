@@ -14,9 +14,9 @@ std::pair<ex, ex> phase(const ex& angle, bool exact) {
   auto [c, s] = core::constantPhase(angle);
   if (exact) return {c, s};
   const auto approximate = [](const ex& e) {
-    return core::freeSymbols(e).empty() && !GiNaC::is_a<GiNaC::numeric>(e) && e.has(GiNaC::cos(GiNaC::wild())) ? e.evalf()
-           : core::freeSymbols(e).empty() && !GiNaC::is_a<GiNaC::numeric>(e) && e.has(GiNaC::sin(GiNaC::wild())) ? e.evalf()
-                                                                                                                  : e;
+    const bool inexact = core::freeSymbols(e).empty() && !GiNaC::is_a<GiNaC::numeric>(e) &&
+                         (e.has(GiNaC::cos(GiNaC::wild())) || e.has(GiNaC::sin(GiNaC::wild())));
+    return inexact ? e.evalf() : e;
   };
   return {approximate(c), approximate(s)};
 }

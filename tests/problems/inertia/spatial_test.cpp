@@ -159,3 +159,17 @@ TEST_CASE("a fully valued 6R whose symbolic model passes the term budget is stil
             n.get<std::string>().find("numeric results at the case's state") != std::string::npos;
   CHECK(noted);
 }
+
+TEST_CASE("a DH table given entirely in numbers (no values) takes the same cheaper routes past the term budget",
+          "[inertia][dh]") {
+  std::mt19937 rng(33);
+  auto r = testing::randomDH(rng, 6, 0.0);
+  json j = caseOf(r);
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, 0.1, 0.6);
+  for (int i = 0; i < 6; ++i) j["q"].push_back(num(q[i]));
+  json out = solve(j);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  REQUIRE(out["numeric"].contains("M"));
+  const Eigen::VectorXd g = testing::newtonEuler(r.numeric, r.gravity, q, zero, zero);
+  for (int i = 0; i < 6; ++i) CHECK(out["numeric"]["g"][i].get<double>() == Approx(g[i]).margin(1e-8));
+}

@@ -126,3 +126,16 @@ TEST_CASE("a search stopped at its budget gives kp_min as its certified upper bo
   REQUIRE(upper > alpha * (1 + 1e-6));
   CHECK(out["numeric"]["kp_min"].get<double>() == upper);
 }
+
+TEST_CASE("pdgain --steps with a DH robot lists every link's U_i and no exact alpha", "[pdgain][dh]") {
+  json j = json::parse(R"({"problem": "pdgain",
+    "robot": {"dh": [{"alpha": "pi/2", "d": 0.5, "theta": "q1", "m": 5}, {"a": 0.6, "theta": "q2", "m": 4, "com": [-0.3, 0, 0]},
+                     {"a": 0.4, "theta": "q3", "m": 2, "com": [-0.2, 0, 0]}], "gravity": [0, 0, -9.81]}})");
+  io::Node root(j, "");
+  pdgain::PdgainOptions opt;
+  opt.steps = true;
+  json out = io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), opt).report);
+  CHECK(out["steps"]["U_links"].size() == 3);
+  CHECK(!out["steps"]["alpha"].contains("exact"));
+  CHECK(out["steps"]["conditions"].size() == 5);  // K_P,min > alpha, one per joint, K_D > 0
+}

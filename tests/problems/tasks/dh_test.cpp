@@ -113,3 +113,10 @@ TEST_CASE("the drift term of a DH task equals finite differences of J along qdot
   for (int r = 0; r < 3; ++r) CHECK(out["numeric"]["jdot_qdot"]["e"][r].get<double>() == Approx(h[r]).margin(1e-5));
   CHECK(out["numeric"]["redundancy"]["mt"]["errors"]["e"][0].get<double>() == Approx(0).margin(1e-9));
 }
+
+TEST_CASE("an explicit Jdot of the wrong shape is refused with a DH robot too", "[acceleration][dh][errors]") {
+  json j = json::parse(R"J({"problem": "acceleration", "robot": {"dh": [{"theta": "q1", "a": 1, "m": 1}, {"theta": "q2", "a": 1, "m": 1}]},
+    "q": [0.1, 0.2], "qdot": [0.3, 0.4], "tasks": [{"name": "e", "J": [["cos(q1)", "0"]], "Jdot": [["1"]], "a": [1]}],
+    "redundancy": [{"name": "pinv", "task": "e", "minimize": "qddot"}]})J");
+  CHECK(testing::solveError(j) == "tasks[0].Jdot: expected a 1 x 2 matrix (the shape of J), got 1 x 1");
+}

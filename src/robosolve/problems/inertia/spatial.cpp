@@ -135,7 +135,7 @@ model::DHRobot withValues(const model::DHRobot& robot, const core::Values& value
 
 io::Report solveDHRobot(const InertiaCase& c, const InertiaOptions& opt) {
   const model::DHRobot& robot = *c.dh;
-  if (io::missingDHValues(robot, c.common.values).empty() && !c.common.values.map.empty()) {
+  if (io::missingDHValues(robot, c.common.values).empty()) {
     // every parameter has a number: the symbolic model first; past the term budget, the same with the numbers in
     try {
       core::TermBudget inner;

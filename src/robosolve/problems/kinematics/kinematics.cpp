@@ -77,7 +77,7 @@ KinematicsCase readKinematicsCase(const io::Node& root) {
         for (int r = 0; r < 3; ++r) {
           for (const auto& s : core::freeSymbols(v[r]))
             if (core::isJointVariable(s.get_name()))
-              throw InputError(at->path(), s.get_name() + " is a joint variable, not a parameter");
+              throw InputError(fmt::format("{}[{}]", at->path(), r), s.get_name() + " is a joint variable, not a parameter");
           p.at[r] = v[r];
         }
       }

@@ -437,7 +437,7 @@ std::vector<TrigPoly> linkPotentials(const PdgainCase& c) {
 void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
                    const problems::Presenter& pr) {
   const model::Robot& robot = c.robot;
-  const int n = robot.dof();
+  const int n = c.dof();
   const auto Ui = linkPotentials(c);
   for (int k = 0; k < n; ++k)
     rep.add(kSecD, Item{fmt::format("/steps/U_links/{}", k), fmt::format("U{}", k + 1), pr.scalar(Ui[static_cast<size_t>(k)]),
@@ -451,10 +451,10 @@ void addDerivation(io::Report& rep, const PdgainCase& c, const GravityModel& m, 
                       Value::text("||dg/dq|| = sqrt(lambda_max((dg/dq)^T dg/dq)) <= alpha for all q"),
                       false, ""});
   rep.add(kSecD, Item{"/steps/alpha/argument", "argument", Value::text(sa.method.empty() ? alphaKindName(sa.kind) : sa.method), false, ""});
-  if (sa.C) rep.add(kSecD, Item{"/steps/alpha/C", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
+  if (sa.C && !sa.numericOnly) rep.add(kSecD, Item{"/steps/alpha/C", "C (alpha = lambda_max(C))", Value::exprMatrix(n, n, *sa.C, true), false, ""});
   if (sa.kind == AlphaKind::Unbounded)
     rep.add(kSecD, Item{"/steps/alpha/exact", "alpha", Value::text("unbounded"), false, ""});
-  else
+  else if (!sa.numericOnly)  // a DH robot's alpha has no exact form (docs/spatial.md)
     rep.add(kSecD, Item{"/steps/alpha/exact", sa.kind == AlphaKind::Exact ? "alpha (exact form)" : "alpha (upper bound, exact form)",
                         Value::expr(sa.value), false, ""});
   std::vector<std::string> conditions{"K_P,min > alpha (K_P,min the smallest diagonal element of K_P): sufficient for the "
@@ -625,7 +625,7 @@ void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values&
 
 /// The search's evaluation budget scaled to the cost of one evaluation of dg/dq (its terms times its entries), so
 /// that a spatial chain's many-termed dg/dq stays within seconds: a budget stop still gives a certified upper bound
-/// (and kp_min uses it). Planar chains keep the given budget (their dg/dq has few terms).
+/// (and kp_min uses it). Applied to DH robots only (planar chains keep the given budget).
 AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt) {
   constexpr double kTermEvaluations = 4e8;
   const double cost = std::max<double>(1.0, static_cast<double>(H.terms.size()) * H.rows * H.cols);
@@ -663,7 +663,7 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
   TrigAlphaResult r;
   std::optional<std::string> tooLarge;  // more search coordinates than the branch and bound handles
   try {
-    r = maximizeTrigNorm(*Hn, ranges, searchOptions(*Hn, opt));
+    r = maximizeTrigNorm(*Hn, ranges, c.dh ? searchOptions(*Hn, opt) : opt);
   } catch (const TooManyCoordinatesError& e) {
     tooLarge = e.what();
   } catch (const std::invalid_argument& e) {  // curvature bounds that overflow: numbers too large

@@ -23,7 +23,6 @@
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/io/dh_table.hpp"
-#include "robosolve/model/size.hpp"
 #include "robosolve/problems/tasks/reading.hpp"
 #include "robosolve/problems/tasks/redundancy_report.hpp"
 
@@ -134,6 +133,23 @@ const io::Table& taskTable(Level level) {
 
 namespace {
 
+// "J" (n columns, one row per entry of v) and its optional "Jdot" of the same shape: an explicit task.
+void readExplicitJacobian(const Node& t, const TasksCase& c, const Node& vNode, TaskSpec& task) {
+  task.kind = TaskKind::Explicit;
+  Node jn = t.at("J");
+  task.J = jn.scalarMatrix();
+  const int cols = static_cast<int>(task.J.front().size());
+  if (cols != c.dof) throw io::jointCountError(jn.path(), c.dof, static_cast<std::size_t>(cols), false, "columns");
+  if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
+    throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
+  if (auto jd = t.find("Jdot")) {
+    task.Jdot = jd->scalarMatrix();
+    if (task.Jdot.size() != task.J.size() || task.Jdot.front().size() != task.J.front().size())
+      throw InputError(jd->path(), fmt::format("expected a {} x {} matrix (the shape of J), got {} x {}", task.J.size(),
+                                               task.J.front().size(), task.Jdot.size(), task.Jdot.front().size()));
+  }
+}
+
 // A task of a DH robot (docs/spatial.md, section 6): "link": k with "at": [x, y, z] in frame k (Jv, 3 x n),
 // "angular": k (Jw, 3 x n), "axis" one row of either, or an explicit "J".
 TaskSpec readSpatialTask(const Node& t, const TasksCase& c, Level level, TaskSpec task, const std::vector<std::string>& given) {
@@ -150,16 +166,9 @@ TaskSpec readSpatialTask(const Node& t, const TasksCase& c, Level level, TaskSpe
   if (t.has("axis") && given[0] == "J") throw InputError(t.childPath("axis"), "\"axis\" selects one row of a \"link\" or \"angular\" task");
   if (t.has("Jdot") && given[0] != "J") throw InputError(t.childPath("Jdot"), "\"Jdot\" is given with an explicit \"J\"");
   if (given[0] == "J") {
-    task.kind = TaskKind::Explicit;
-    Node jn = t.at("J");
-    task.J = jn.scalarMatrix();
-    const int cols = static_cast<int>(task.J.front().size());
-    if (cols != c.dof) throw io::jointCountError(jn.path(), c.dof, static_cast<std::size_t>(cols), false, "columns");
     Node vNode = t.at(vKey);
     task.v = numberVector(vNode, c.common.values);
-    if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
-      throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
-    if (auto jd = t.find("Jdot")) task.Jdot = jd->scalarMatrix();
+    readExplicitJacobian(t, c, vNode, task);
     return task;
   }
   if (auto ax = t.find("axis")) {
@@ -233,20 +242,7 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
   Node vNode = t.at(vKey);
   task.v = numberVector(vNode, c.common.values);
   if (given[0] == "J") {
-    task.kind = TaskKind::Explicit;
-    Node jn = t.at("J");
-    task.J = jn.scalarMatrix();
-    const int cols = static_cast<int>(task.J.front().size());
-    if (cols != c.dof)
-      throw io::jointCountError(jn.path(), c.dof, static_cast<std::size_t>(cols), false, "columns");
-    if (task.v.size() != static_cast<Eigen::Index>(task.J.size()))
-      throw InputError(vNode.path(), fmt::format("expected {} entries (one per row of J), got {}", task.J.size(), task.v.size()));
-    if (auto jd = t.find("Jdot")) {
-      task.Jdot = jd->scalarMatrix();
-      if (task.Jdot.size() != task.J.size() || task.Jdot.front().size() != task.J.front().size())
-        throw InputError(jd->path(), fmt::format("expected a {} x {} matrix (the shape of J), got {} x {}", task.J.size(),
-                                                 task.J.front().size(), task.Jdot.size(), task.Jdot.front().size()));
-    }
+    readExplicitJacobian(t, c, vNode, task);
     return task;
   }
 
