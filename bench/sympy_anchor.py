@@ -27,6 +27,7 @@ import resource
 import signal
 import subprocess
 import sys
+import re
 import time
 
 import sympy as sp
@@ -37,26 +38,53 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_CASES = ["4r-absolute-symbolic.json", "8r-dh-symbolic.json"]
 
 
+FUNCTIONS = {"sin", "cos", "tan", "sqrt", "exp", "log", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "abs"}
+
+
+def expr(text):
+    """A case expression: every other name a plain symbol (beta, gamma, E are no SymPy functions here)."""
+    text = str(text).replace("^", "**")
+    names = {n: sp.Symbol(n) for n in re.findall(r"[A-Za-z_]\w*", text) if n not in FUNCTIONS and n != "pi"}
+    names["pi"], names["abs"] = sp.pi, sp.Abs
+    return sp.parse_expr(text, local_dict=names)
+
+
 def canonical(e):
     """The canonical trigonometric form: products of sines and cosines as sums of single ones."""
     return sp.expand(TR8(sp.expand(e)))
 
 
+def christoffel_c(M, q, dq):
+    """c_i = sum_jk 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) dq_j dq_k."""
+    n = len(q)
+    c = []
+    for i in range(n):
+        ci = 0
+        for j in range(n):
+            for k in range(n):
+                ci += sp.Rational(1, 2) * (sp.diff(M[i, j], q[k]) + sp.diff(M[i, k], q[j])
+                                           - sp.diff(M[j, k], q[i])) * dq[j] * dq[k]
+        c.append(canonical(ci))
+    return c
+
+
 def sympy_dh_dynamics(case):
-    """The standard DH chain (revolute rows): 0T_i by products, Jv of the CoMs by differentiation, Jw = z_{i-1}."""
+    """The standard DH chain: 0T_i by products (theta_i or d_i holds q_i, as the case writes it), Jv of the CoMs by
+    differentiation, Jw's column j = z_{j-1} for a revolute joint j (0 for a prismatic one)."""
     rows = case["robot"]["dh"]
     n = len(rows)
     q = sp.symbols(f"q1:{n + 1}")
     dq = sp.symbols(f"dq1:{n + 1}")
-    par = lambda r, k, d=0: sp.sympify(str(r.get(k, d)).replace("^", "**"))
+    par = lambda r, k, d=0: expr(r.get(k, d))
     T = sp.eye(4)
     M = sp.zeros(n, n)
     zs, U = [], 0
+    revolute = [r.get("type", "R").upper() == "R" for r in rows]
     grav = case["robot"].get("gravity")
     gv = sp.Matrix([par({"x": x}, "x") for x in grav]) if grav else None
     for i, r in enumerate(rows):
         zs.append(T[:3, 2])
-        th, d, a, al = q[i] + par(r, "theta"), par(r, "d"), par(r, "a"), par(r, "alpha")
+        th, d, a, al = par(r, "theta"), par(r, "d"), par(r, "a"), par(r, "alpha")
         A = sp.Matrix([[sp.cos(th), -sp.sin(th) * sp.cos(al), sp.sin(th) * sp.sin(al), a * sp.cos(th)],
                        [sp.sin(th), sp.cos(th) * sp.cos(al), -sp.cos(th) * sp.sin(al), a * sp.sin(th)],
                        [0, sp.sin(al), sp.cos(al), d], [0, 0, 0, 1]])
@@ -66,9 +94,13 @@ def sympy_dh_dynamics(case):
         Jv = pc.jacobian(q)
         Jw = sp.zeros(3, n)
         for j in range(i + 1):
-            Jw[:, j] = zs[j]
+            if revolute[j]:
+                Jw[:, j] = zs[j]
         I = r.get("inertia", 0)
-        if isinstance(I, list) and I and isinstance(I[0], list):
+        if isinstance(I, dict):  # a thin rod: m L^2/12 on the two transverse axes
+            axis = "xyz".index(I["rod"])
+            Ic = sp.diag(*[0 if k == axis else par(r, "m") * par(I, "length") ** 2 / 12 for k in range(3)])
+        elif isinstance(I, list) and I and isinstance(I[0], list):
             Ic = sp.Matrix([[par({"x": x}, "x") for x in row] for row in I])
         elif isinstance(I, list):
             Ic = sp.diag(*[par({"x": x}, "x") for x in I])
@@ -79,14 +111,7 @@ def sympy_dh_dynamics(case):
         if gv is not None:
             U -= par(r, "m") * (gv.T * pc)[0]
     M = M.applyfunc(canonical)
-    c = []
-    for i in range(n):
-        ci = 0
-        for j in range(n):
-            for k in range(n):
-                ci += sp.Rational(1, 2) * (sp.diff(M[i, j], q[k]) + sp.diff(M[i, k], q[j])
-                                           - sp.diff(M[j, k], q[i])) * dq[j] * dq[k]
-        c.append(canonical(ci))
+    c = christoffel_c(M, q, dq)
     g = [canonical(sp.diff(U, qi)) for qi in q] if gv is not None else [0] * n
     return M, c, g
 
@@ -107,7 +132,7 @@ def sympy_dynamics(case):
     absolute = case.get("coordinates", "dh") == "absolute"
     q = sp.symbols(f"q1:{n + 1}")
     dq = sp.symbols(f"dq1:{n + 1}")
-    par = lambda j, k: sp.sympify(str(j.get(k, 0)))
+    par = lambda j, k: expr(j.get(k, 0))
     phi, p, Ms = [], sp.Matrix([0, 0]), sp.zeros(n, n)
     angle = 0
     for i, j in enumerate(joints):
@@ -120,18 +145,11 @@ def sympy_dynamics(case):
         Ms += par(j, "m") * Jv.T * Jv + par(j, "I") * Jw.T * Jw
         p = p + par(j, "l") * u
     M = Ms.applyfunc(canonical)
-    c = []
-    for i in range(n):
-        ci = 0
-        for j in range(n):
-            for k in range(n):
-                ci += sp.Rational(1, 2) * (sp.diff(M[i, j], q[k]) + sp.diff(M[i, k], q[j])
-                                           - sp.diff(M[j, k], q[i])) * dq[j] * dq[k]
-        c.append(canonical(ci))
+    c = christoffel_c(M, q, dq)
     grav = case["robot"].get("gravity")
     g = [0] * n
     if grav:
-        gv = sp.Matrix([sp.sympify(str(x)) for x in grav])
+        gv = sp.Matrix([expr(x) for x in grav])
         U, p, angle = 0, sp.Matrix([0, 0]), 0
         for i, j in enumerate(joints):
             angle = q[i] if absolute else angle + q[i]

@@ -32,6 +32,12 @@ add_test(NAME reader_names_round_trip_through_sympy
                  $<TARGET_FILE:robosolve_read_expressions>)
 set_tests_properties(reader_names_round_trip_through_sympy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# The DH model's M, c, g against SymPy's own derivation (bench/sympy_anchor.py), bundled and random robots.
+add_test(NAME dh_model_agrees_with_sympy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/problems/inertia/dh_sympy_test.py
+                 $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR}/cases --count 6 --seed 1)
+set_tests_properties(dh_model_agrees_with_sympy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
+
 # The JSON Schema (`robosolve schema`) against every bundled case and the bad-input fixtures (docs/schema.md).
 # Skipped (exit 77) where Debian's python3-jsonschema is missing.
 add_test(NAME schema_validates_cases

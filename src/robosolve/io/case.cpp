@@ -177,7 +177,7 @@ const Table& robotTable() {
 
 const Table& jointTable() {
   static const Table t{"joint", "a joint and the link that follows it", {
-      Field{"type", String, "R (revolute, the default) or P (prismatic)"}.oneOfStrings({"R", "P", "r", "p"}),
+      jointTypeField(),
       {"l", Scalar, "link length (default 0)"},
       {"offset", Scalar, "constant angle added to the link direction (default 0)"},
       {"m", Scalar, "link mass (an error where the problem needs it and it is missing)"},
@@ -314,6 +314,10 @@ model::Coordinates readCoordinates(const Node& root) {
   if (s == "dh") return model::Coordinates::DH;
   if (s == "absolute") return model::Coordinates::Absolute;
   throw InputError(n->path(), "expected \"dh\" or \"absolute\", got \"" + s + "\"");
+}
+
+Field jointTypeField() {
+  return Field{"type", String, "R (revolute, the default) or P (prismatic)"}.oneOfStrings({"R", "P", "r", "p"});
 }
 
 model::JointType readJointType(const Node& type) {

@@ -114,6 +114,8 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
 
 /// "type": "R" or "P" (lowercase accepted); InputError naming the node otherwise.
 model::JointType readJointType(const Node& type);
+/// The schema's "type" field that readJointType reads (one description for both robot forms).
+Field jointTypeField();
 
 /// Reads the "robot" block; `coordinates` comes from the case's "coordinates" field.
 /// `needMasses`: a missing m is an error naming the joint's path.

@@ -23,7 +23,7 @@ const Table& rodTable() {
 
 const Table& dhRowTable() {
   static const Table t{"dh_row", "row i of a DH table: joint i and link i (frame i at the link's distal end)", {
-      Field{"type", String, "R (revolute, the default) or P (prismatic)"}.oneOfStrings({"R", "P", "r", "p"}),
+      jointTypeField(),
       {"name", String, "a label"},
       {"a", Scalar, "a_i, the distance between z_{i-1} and z_i along x_i (default 0)"},
       {"alpha", Scalar, "alpha_i, the twist from z_{i-1} to z_i about x_i (default 0)"},
@@ -163,6 +163,12 @@ void requirePhysicalInertia(const model::Matrix3& I, const core::Values& values,
 }
 
 }  // namespace
+
+model::DHRobot readCaseDHRobot(const Node& root, const Node& robot, bool needMasses, const core::Values& values) {
+  if (auto co = root.find("coordinates"); co && co->string() != "dh")
+    throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
+  return readDHRobot(robot, needMasses, values);
+}
 
 model::DHRobot readDHRobot(const Node& node, bool needMasses, const core::Values& values) {
   if (node.has("payload"))

@@ -20,6 +20,9 @@ bool isDHRobot(const Node& robot);
 /// Masses and the inertia's diagonal are checked nonnegative where `values` make them numbers.
 model::DHRobot readDHRobot(const Node& robot, bool needMasses, const core::Values& values);
 
+/// The case's DH robot `robot` (a child of `root`), where a `coordinates` field, if any, must say "dh".
+model::DHRobot readCaseDHRobot(const Node& root, const Node& robot, bool needMasses, const core::Values& values);
+
 /// The robot with every parameter a number (for the CAS-free model/dh_numeric); nullopt when a symbol has no value.
 std::optional<model::NumericDHRobot> numericDHRobot(const model::DHRobot& robot, const core::Values& values);
 

@@ -10,6 +10,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "support/random_dh_robot.hpp"
+#include "support/dh_case.hpp"
 
 using namespace robosolve;
 using nlohmann::json;
@@ -25,33 +26,7 @@ json solve(const json& j, bool dynamics = false) {
 
 std::string num(double x) { return fmt::format("{:.17g}", x); }
 
-// GiNaC prints the constant as Pi; the case grammar spells it pi
-std::string str(const core::ex& e) {
-  std::string s = core::toString(e);
-  for (size_t p; (p = s.find("Pi")) != std::string::npos;) s.replace(p, 2, "pi");
-  return s;
-}
-
-// The random robot written as a case file (numbers as decimal strings: the reader keeps them exact).
-json caseOf(const testing::RandomDH& r) {
-  json rows = json::array();
-  for (size_t i = 0; i < r.robot.rows.size(); ++i) {
-    const auto& x = r.robot.rows[i];
-    json I = json::array();
-    for (const auto& line : x.inertia) I.push_back({str(line[0]), str(line[1]), str(line[2])});
-    const std::string var = "q" + std::to_string(i + 1);
-    const bool P = x.type == model::JointType::Prismatic;
-    rows.push_back({{"type", P ? "P" : "R"}, {"a", str(x.a)}, {"alpha", str(x.alpha)},
-                    {"d", P ? var + " + " + str(x.d) : str(x.d)},
-                    {"theta", P ? str(x.theta) : var + " + " + str(x.theta)},
-                    {"m", str(*x.m)},
-                    {"com", {str(x.com[0]), str(x.com[1]), str(x.com[2])}},
-                    {"inertia", I}});
-  }
-  const auto& g = *r.robot.gravity;
-  return {{"problem", "inertia"},
-          {"robot", {{"dh", rows}, {"gravity", {str(g[0]), str(g[1]), str(g[2])}}}}};
-}
+json caseOf(const testing::RandomDH& r) { return testing::dhCase(r, "inertia"); }
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "support/random_dh_robot.hpp"
+#include "support/dh_case.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -22,24 +23,8 @@ json solve(const json& j) {
   return io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), {}).report);
 }
 
-std::string str(const core::ex& e) {
-  std::string s = core::toString(e);
-  for (size_t p; (p = s.find("Pi")) != std::string::npos;) s.replace(p, 2, "pi");
-  return s;
-}
-
-// A random revolute DH robot as a pdgain case (every parameter a number).
-json caseOf(const testing::RandomDH& r) {
-  json rows = json::array();
-  for (size_t i = 0; i < r.robot.rows.size(); ++i) {
-    const auto& x = r.robot.rows[i];
-    rows.push_back({{"a", str(x.a)}, {"alpha", str(x.alpha)}, {"d", str(x.d)},
-                    {"theta", "q" + std::to_string(i + 1) + " + " + str(x.theta)}, {"m", str(*x.m)},
-                    {"com", {str(x.com[0]), str(x.com[1]), str(x.com[2])}}});
-  }
-  const auto& g = *r.robot.gravity;
-  return {{"problem", "pdgain"}, {"robot", {{"dh", rows}, {"gravity", {str(g[0]), str(g[1]), str(g[2])}}}}};
-}
+// A random DH robot as a pdgain case (every parameter a number).
+json caseOf(const testing::RandomDH& r) { return testing::dhCase(r, "pdgain"); }
 
 // ||dg/dq|| at q, dg/dq by central differences of Newton-Euler's gravity torque (an independent route).
 double hessianNorm(const testing::RandomDH& r, const Eigen::VectorXd& q) {

@@ -12,6 +12,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "support/random_dh_robot.hpp"
+#include "support/dh_case.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -19,11 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string str(const core::ex& e) {
-  std::string s = core::toString(e);
-  for (size_t p; (p = s.find("Pi")) != std::string::npos;) s.replace(p, 2, "pi");
-  return s;
-}
+using testing::caseText;
 
 // Standard parameters of link i: m, h = m c (frame i), J = inertia about the origin of frame i (6 entries).
 struct Standard {
@@ -103,16 +100,16 @@ json symbolicDynamicsCase(const testing::RandomDH& r) {
   json rows = json::array();
   for (size_t i = 0; i < r.robot.rows.size(); ++i) {
     const auto& x = r.robot.rows[i];
-    const std::string k = std::to_string(i + 1), var = "q" + k;
-    const bool P = x.type == model::JointType::Prismatic;
+    const std::string k = std::to_string(i + 1);
     auto I = [&](const char* ab) { return "I" + k + ab; };
-    rows.push_back({{"type", P ? "P" : "R"}, {"a", str(x.a)}, {"alpha", str(x.alpha)},
-                    {"d", P ? var + " + " + str(x.d) : str(x.d)}, {"theta", P ? str(x.theta) : var + " + " + str(x.theta)},
-                    {"m", "m" + k}, {"com", {"cx" + k, "cy" + k, "cz" + k}},
-                    {"inertia", {{I("xx"), I("xy"), I("xz")}, {I("xy"), I("yy"), I("yz")}, {I("xz"), I("yz"), I("zz")}}}});
+    json row = testing::dhGeometryRow(x, i);
+    row["m"] = "m" + k;
+    row["com"] = {"cx" + k, "cy" + k, "cz" + k};
+    row["inertia"] = {{I("xx"), I("xy"), I("xz")}, {I("xy"), I("yy"), I("yz")}, {I("xz"), I("yz"), I("zz")}};
+    rows.push_back(row);
   }
   const auto& g = *r.robot.gravity;
-  return {{"problem", "regressor"}, {"robot", {{"dh", rows}, {"gravity", {str(g[0]), str(g[1]), str(g[2])}}}}};
+  return {{"problem", "regressor"}, {"robot", {{"dh", rows}, {"gravity", {caseText(g[0]), caseText(g[1]), caseText(g[2])}}}}};
 }
 
 json solve(const json& j) {

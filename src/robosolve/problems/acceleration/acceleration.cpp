@@ -60,9 +60,7 @@ AccelerationCase readAccelerationCase(const Node& root) {
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
   if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
-    if (auto co = root.find("coordinates"); co && co->string() != "dh")
-      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
-    c.dh = io::readDHRobot(*r, /*needMasses=*/false, c.common.values);
+    c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
   } else if (r) {
     c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
     io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass

@@ -40,9 +40,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   c.common = io::readCommon(root);
   int dof = 0;
   if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
-    if (auto co = root.find("coordinates"); co && co->string() != "dh")
-      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
-    c.dh = io::readDHRobot(*rn, /*needMasses=*/true, c.common.values);
+    c.dh = io::readCaseDHRobot(root, *rn, /*needMasses=*/true, c.common.values);
     dof = c.dh->dof();
     if (dof > core::kSymbolicModelJoints)
       throw InputError(rn->childPath("dh"), model::symbolicModelJointsMessage("inertia with a DH robot", dof));

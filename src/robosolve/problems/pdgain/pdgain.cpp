@@ -238,9 +238,7 @@ PdgainCase readPdgainCase(const io::Node& root) {
   io::Node rn = root.at("robot");
   const core::Values& values = c.common.values;
   if (io::isDHRobot(rn)) {
-    if (auto co = root.find("coordinates"); co && co->string() != "dh")
-      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
-    c.dh = io::readDHRobot(rn, /*needMasses=*/true, values);
+    c.dh = io::readCaseDHRobot(root, rn, /*needMasses=*/true, values);
     if (!c.dh->gravity)
       throw InputError(rn.childPath("gravity"), "missing field (pdgain needs gravity, e.g. [0, 0, \"-g0\"])");
   } else {

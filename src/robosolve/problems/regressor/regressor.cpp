@@ -118,9 +118,7 @@ RegressorCase readRegressorCase(const io::Node& root) {
   RegressorCase c;
   c.common = io::readCommon(root);
   if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
-    if (auto co = root.find("coordinates"); co && co->string() != "dh")
-      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
-    c.dh = io::readDHRobot(*rn, /*needMasses=*/true, c.common.values);
+    c.dh = io::readCaseDHRobot(root, *rn, /*needMasses=*/true, c.common.values);
     c.dh->exactConstants = true;  // the base-parameter reduction is exact
   } else {
     problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);

@@ -437,9 +437,7 @@ TasksCase readTasksCase(const Node& root) {
   c.common = io::readCommon(root);
   const model::Coordinates coords = io::readCoordinates(root);
   if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
-    if (auto co = root.find("coordinates"); co && co->string() != "dh")
-      throw InputError(co->path(), "a DH robot has DH coordinates only (\"absolute\" is for planar chains)");
-    c.dh = io::readDHRobot(*r, /*needMasses=*/false, c.common.values);
+    c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
     if (c.dh->dof() > core::kSymbolicModelJoints)
       throw InputError(r->childPath("dh"), model::symbolicModelJointsMessage("tasks with a DH robot", c.dh->dof()));
   } else if (r) {
