@@ -40,45 +40,7 @@ void addTotalKineticEnergy(io::Report& rep, const Presenter& pr, const Evaluator
       rep.add(sec, Item{"/kinetic_energy/total", "T at (q, qdot)", Value::number(*v), true, ""});
 }
 
-DynamicTerms lagrangianDynamics(const core::TrigMatrix& M, const std::vector<bool>& inCoefficients,
-                                std::optional<core::TrigPoly> U) {
-  DynamicTerms d;
-  model::CoriolisTerms cs = model::coriolisTerms(M, inCoefficients);
-  d.c = std::move(cs.c);
-  d.S = std::move(cs.S);
-  if (U) {
-    d.g = model::gradient(*U, inCoefficients);
-    d.U = std::move(U);
-    d.gNote = "g = (dU/dq)^T";
-  } else {
-    d.g.assign(M.rows, core::TrigPoly(M.rows));
-    d.gNote = "no \"gravity\" in the robot: it moves in a horizontal plane, g(q) = 0";
-  }
-  return d;
-}
-
-DynamicTerms robotDynamics(const model::Robot& robot, const core::TrigMatrix& M) {
-  return lagrangianDynamics(M, model::coefficientVariables(robot),
-                            robot.gravity ? std::optional(model::potentialEnergy(robot)) : std::nullopt);
-}
-
-DynamicTerms givenDynamics(const core::TrigMatrix& M, const std::vector<bool>& prismatic,
-                           const std::optional<std::vector<core::TrigPoly>>& g) {
-  DynamicTerms d;
-  model::CoriolisTerms cs = model::coriolisTerms(M, prismatic);
-  d.c = std::move(cs.c);
-  d.S = std::move(cs.S);
-  if (g) {
-    d.g = *g;
-    d.gNote = "as given";
-  } else {
-    d.g.assign(M.rows, core::TrigPoly(M.rows));
-    d.gNote = "no \"g\" in the model: g(q) = 0";
-  }
-  return d;
-}
-
-void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, const DynamicTerms& d) {
+void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, const model::DynamicTerms& d) {
   const std::string sec = "Dynamic model";
   rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(d.c), false, "from the Christoffel symbols of M(q)"});
   rep.add(sec, Item{"/S", "S(q, qdot)", pr.matrix(d.S, false), false, "c = S qdot, Mdot - 2S skew-symmetric"});

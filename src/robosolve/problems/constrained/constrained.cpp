@@ -43,13 +43,14 @@ model::PlanarVector pointOf(const model::Robot& robot, int link, const std::opti
 }
 
 // The dynamics: M, c (Christoffel), g from the model, or derived from the robot.
-problems::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
+model::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   if (!c.given) {
-    M = model::sumMatrices(model::linkInertiaMatrices(*c.robot));
-    return problems::robotDynamics(*c.robot, M);
+    model::DynamicModel m = model::DynamicModel::fromRobot(*c.robot);
+    M = std::move(m.M);
+    return std::move(m.terms);
   }
   M = c.given->M;
-  problems::DynamicTerms d = problems::givenDynamics(M, c.prismatic, c.given->g);
+  model::DynamicTerms d = model::DynamicModel::fromGiven(M, c.prismatic, c.given->g).terms;
   if (!c.given->g && c.robot && c.robot->gravity) {
     d.U = model::potentialEnergy(*c.robot);
     d.g = model::gradient(*d.U, c.prismatic);
@@ -360,7 +361,7 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
 }
 
 // --steps: the derivation in the exam's order (each step's intermediate result).
-void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const problems::DynamicTerms& dyn) {
+void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const model::DynamicTerms& dyn) {
   const std::string sec = "Derivation";
   for (int k = 0; k < m.n; ++k) {
     TrigMatrix dM(m.n, m.n, m.n);
@@ -634,7 +635,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   if (c.robot) problems::addRobotNotes(rep, *c.robot);
   if (c.given) rep.notes.push_back("the dynamic model is given as expressions" + std::string(c.robot ? "; the robot gives the geometry" : ""));
   TrigMatrix M;
-  problems::DynamicTerms dyn = dynamicsOf(c, M);
+  model::DynamicTerms dyn = dynamicsOf(c, M);
   problems::addInertiaMatrix(rep, pr, ev, M);
   problems::addDynamicModel(rep, pr, ev, dyn);
   const std::vector<TrigPoly> h = constraintFunctions(c);

@@ -74,7 +74,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
   if (opt.dynamics || c.dynamics || c.qddot) {
-    const problems::DynamicTerms d = problems::givenDynamics(gm.M, gm.prismatic, gm.g);
+    const model::DynamicTerms d = model::DynamicModel::fromGiven(gm.M, gm.prismatic, gm.g).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, gm.M, d, ev);
   }
@@ -187,7 +187,7 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
   problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
   if (robot.coordinates == model::Coordinates::Absolute) addDhCoordinates(rep, c, pr, ev, M);
   if (opt.dynamics || c.dynamics || c.qddot) {
-    const problems::DynamicTerms d = problems::robotDynamics(robot, M);
+    const model::DynamicTerms d = model::DynamicModel::fromRobot(robot, Mi).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
   }

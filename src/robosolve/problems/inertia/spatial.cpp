@@ -47,7 +47,7 @@ void addMovingFrames(io::Report& rep, const std::vector<model::MovingFrame>& fra
 }  // namespace
 
 // tau = M qddot + c + g at the case's state (entries may keep free symbols, e.g. t along a trajectory).
-void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const problems::DynamicTerms& d,
+void addTorque(io::Report& rep, const InertiaCase& c, const TrigMatrix& M, const model::DynamicTerms& d,
                const problems::Evaluator& ev) {
   const int n = M.rows;
   const auto qs = core::qSymbols(n);
@@ -177,9 +177,7 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
   addLinkEnergies(rep, ev, Mi, Tshown, "");
   problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
   if (opt.dynamics || c.dynamics || c.qddot) {
-    problems::DynamicTerms d = problems::lagrangianDynamics(
-        M, prismatic, robot.gravity ? std::optional(model::potentialEnergy(robot, kin)) : std::nullopt);
-    if (!robot.gravity) d.gNote = "no \"gravity\" in the robot: U = 0, g(q) = 0";
+    const model::DynamicTerms d = model::DynamicModel::fromDH(robot, kin, Mi).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
   }

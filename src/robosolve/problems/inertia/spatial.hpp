@@ -16,7 +16,7 @@ void addLinkEnergies(io::Report& rep, const problems::Evaluator& ev, const std::
                      const std::vector<io::Value>& Tshown, const std::string& lastNote);
 
 /// tau = M qddot + c + g at the case's q, qdot, qddot (entries may keep free symbols, e.g. t along a motion).
-void addTorque(io::Report& rep, const InertiaCase& c, const core::TrigMatrix& M, const problems::DynamicTerms& d,
+void addTorque(io::Report& rep, const InertiaCase& c, const core::TrigMatrix& M, const model::DynamicTerms& d,
                const problems::Evaluator& ev);
 
 io::Report solveDHRobot(const InertiaCase& c, const InertiaOptions& opt);

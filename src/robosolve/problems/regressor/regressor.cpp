@@ -257,21 +257,12 @@ std::vector<LinkParameters> linkParameters(const RegressorCase& c) {
 
 Derived deriveRegressor(const RegressorCase& c) {
   Derived d;
-  if (c.dh) {
-    const model::DHKinematics kin = model::dhKinematics(*c.dh);
-    d.M = model::sumMatrices(model::linkInertiaMatrices(*c.dh, kin));
-    d.prismatic = c.dh->prismatic();
-    d.terms = problems::lagrangianDynamics(
-        d.M, d.prismatic, c.dh->gravity ? std::optional(model::potentialEnergy(*c.dh, kin)) : std::nullopt);
-  } else if (c.given) {
-    d.M = c.given->M;
-    d.prismatic = c.given->prismatic;
-    d.terms = problems::givenDynamics(d.M, d.prismatic, c.given->g);
-  } else {
-    d.M = model::sumMatrices(model::linkInertiaMatrices(c.robot));
-    d.prismatic = model::coefficientVariables(c.robot);
-    d.terms = problems::robotDynamics(c.robot, d.M);
-  }
+  model::DynamicModel m = c.dh      ? model::DynamicModel::fromDH(*c.dh, model::dhKinematics(*c.dh))
+                         : c.given ? model::DynamicModel::fromGiven(c.given->M, c.given->prismatic, c.given->g)
+                                   : model::DynamicModel::fromRobot(c.robot);
+  d.M = std::move(m.M);
+  d.prismatic = std::move(m.prismatic);
+  d.terms = std::move(m.terms);
   d.tau = jointTorques(d.M, d.terms, c.friction, c.reference, c.terms);
   std::vector<core::symbol> known = c.known ? *c.known : defaultKnown(c);
   std::set<ex, GiNaC::ex_is_less> knownSet(known.begin(), known.end());

@@ -14,7 +14,7 @@ namespace robosolve::regressor {
 struct Derived {
   core::TrigMatrix M;
   std::vector<bool> prismatic;
-  problems::DynamicTerms terms;
+  model::DynamicTerms terms;
   std::vector<TrigPoly> tau;
   std::vector<core::symbol> known;  // the known symbols that appear in tau
   std::vector<Unknown> unknowns;

@@ -6,7 +6,7 @@ namespace robosolve::regressor {
 
 using core::TrigPoly;
 
-std::vector<TrigPoly> jointTorques(const core::TrigMatrix& M, const problems::DynamicTerms& d,
+std::vector<TrigPoly> jointTorques(const core::TrigMatrix& M, const model::DynamicTerms& d,
                                    const Friction& friction, bool reference, Terms terms) {
   const int n = M.rows;
   std::vector<TrigPoly> tau;

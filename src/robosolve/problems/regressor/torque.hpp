@@ -13,7 +13,7 @@
 
 namespace robosolve::regressor {
 
-std::vector<core::TrigPoly> jointTorques(const core::TrigMatrix& M, const problems::DynamicTerms& d,
+std::vector<core::TrigPoly> jointTorques(const core::TrigMatrix& M, const model::DynamicTerms& d,
                                          const Friction& friction, bool reference, Terms terms = Terms::All);
 
 }  // namespace robosolve::regressor

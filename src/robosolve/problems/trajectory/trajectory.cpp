@@ -27,21 +27,17 @@ const core::symbol& tSym() { return timeSymbol(); }
 
 struct ModelTerms {
   core::TrigMatrix M;
-  problems::DynamicTerms d;
+  model::DynamicTerms d;
   GiNaC::lst groupBy;
 };
 
 ModelTerms modelTerms(const TrajectoryCase& c) {
-  ModelTerms t;
-  if (c.given) {
-    t.M = c.given->M;
-    t.d = problems::givenDynamics(t.M, c.given->prismatic, c.given->g);
+  model::DynamicModel m = c.given ? model::DynamicModel::fromGiven(c.given->M, c.given->prismatic, c.given->g)
+                                  : model::DynamicModel::fromRobot(c.robot);
+  ModelTerms t{std::move(m.M), std::move(m.terms), {}};
+  if (c.given)
     for (int j = 0; j < t.M.rows; ++j)
       if (c.given->prismatic[j]) t.groupBy.append(core::q(j));
-  } else {
-    t.M = model::sumMatrices(model::linkInertiaMatrices(c.robot));
-    t.d = problems::robotDynamics(c.robot, t.M);
-  }
   return t;
 }
 
