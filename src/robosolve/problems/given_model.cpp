@@ -7,6 +7,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/problems/common.hpp"
 
 namespace robosolve::problems {
@@ -97,7 +98,9 @@ DynamicsFrom robotOrModel(const io::Node& root, bool bothAllowed) {
 
 RobotOrModel readRobotOrModel(const io::Node& root, const io::CaseCommon& common, bool needMasses) {
   RobotOrModel out;
-  if (robotOrModel(root) == DynamicsFrom::Robot) {
+  if (robotOrModel(root) == DynamicsFrom::Robot && io::isDHRobot(root.at("robot"))) {
+    out.dh = io::readCaseDHRobot(root, root.at("robot"), needMasses, common.values);
+  } else if (robotOrModel(root) == DynamicsFrom::Robot) {
     out.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
     io::checkMassesAndInertias(*out.robot, common.values, root.at("robot"));
   } else {

@@ -7,6 +7,7 @@
 
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/model/dh_chain.hpp"
 
 namespace robosolve::problems {
 
@@ -44,12 +45,13 @@ DynamicsFrom robotOrModel(const io::Node& root, bool bothAllowed = false);
 
 /// A kind's dynamics as the case gives them: the robot (masses checked nonnegative) or the given model.
 struct RobotOrModel {
-  std::optional<model::Robot> robot;
-  std::optional<GivenModel> given;
-  int dof() const { return robot ? robot->dof() : given->M.rows; }
+  std::optional<model::Robot> robot;   // a planar chain
+  std::optional<model::DHRobot> dh;    // or a DH table
+  std::optional<GivenModel> given;     // or the model as expressions
+  int dof() const { return robot ? robot->dof() : dh ? dh->dof() : given->M.rows; }
 };
-/// Reads "robot" (every mass needed where `needMasses`) or "model", by robotOrModel's rule (one of them).
-/// A given model's M is checked by checkInertiaPositiveDefinite.
+/// Reads "robot" (a planar chain or a DH table; every mass needed where `needMasses`) or "model", by
+/// robotOrModel's rule (one of them). A given model's M is checked by checkInertiaPositiveDefinite.
 RobotOrModel readRobotOrModel(const io::Node& root, const io::CaseCommon& common, bool needMasses);
 
 }  // namespace robosolve::problems

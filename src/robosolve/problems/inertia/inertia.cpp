@@ -38,18 +38,13 @@ InertiaCase readInertiaCase(const io::Node& root) {
   root.allowOnly(caseTable());
   InertiaCase c;
   c.common = io::readCommon(root);
-  int dof = 0;
-  if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
-    c.dh = io::readCaseDHRobot(root, *rn, /*needMasses=*/true, c.common.values);
-    dof = c.dh->dof();
-    if (dof > core::kSymbolicModelJoints)
-      throw InputError(rn->childPath("dh"), model::symbolicModelJointsMessage("inertia with a DH robot", dof));
-  } else {
-    problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
-    dof = source.dof();
-    if (source.robot) c.robot = std::move(*source.robot);
-    c.given = std::move(source.given);
-  }
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
+  const int dof = source.dof();
+  if (source.dh && dof > core::kSymbolicModelJoints)
+    throw InputError(root.at("robot").childPath("dh"), model::symbolicModelJointsMessage("inertia with a DH robot", dof));
+  if (source.robot) c.robot = std::move(*source.robot);
+  c.dh = std::move(source.dh);
+  c.given = std::move(source.given);
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
   if (auto qdd = root.find("qddot")) {
     io::requireJointEntries(*qdd, dof);

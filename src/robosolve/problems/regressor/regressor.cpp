@@ -117,14 +117,11 @@ RegressorCase readRegressorCase(const io::Node& root) {
   root.allowOnly(caseTable());
   RegressorCase c;
   c.common = io::readCommon(root);
-  if (auto rn = root.find("robot"); rn && !root.has("model") && io::isDHRobot(*rn)) {
-    c.dh = io::readCaseDHRobot(root, *rn, /*needMasses=*/true, c.common.values);
-    c.dh->exactConstants = true;  // the base-parameter reduction is exact
-  } else {
-    problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
-    if (source.robot) c.robot = std::move(*source.robot);
-    c.given = std::move(source.given);
-  }
+  problems::RobotOrModel source = problems::readRobotOrModel(root, c.common, /*needMasses=*/true);
+  if (source.robot) c.robot = std::move(*source.robot);
+  c.dh = std::move(source.dh);
+  if (c.dh) c.dh->exactConstants = true;  // the base-parameter reduction is exact
+  c.given = std::move(source.given);
   const int n = c.dof();
   if (n > core::kSymbolicModelJoints)
     throw InputError(c.given ? "model.M" : c.dh ? "robot.dh" : "robot.joints", model::symbolicModelJointsMessage("regressor", n));
