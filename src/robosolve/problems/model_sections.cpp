@@ -18,6 +18,12 @@ void addRobotNotes(io::Report& rep, const model::Robot& robot) {
     rep.notes.push_back(fmt::format("the payload is rigidly attached at the tip of link {0}: its kinetic energy is part of T_{0}", n));
 }
 
+std::string dhJointsNote(const std::vector<bool>& prismatic) {
+  const size_t n = prismatic.size();
+  return fmt::format("{} joint{} ({}), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)", n, n == 1 ? "" : "s",
+                     jointTypes(prismatic));
+}
+
 Value addInertiaMatrix(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M) {
   const std::string sec = "Inertia matrix";
   Value shown = pr.matrix(M, true);

@@ -16,6 +16,9 @@ namespace robosolve::problems {
 /// "2 joints (RR), coordinates q (DH joint variables)" and the payload remark.
 void addRobotNotes(io::Report& rep, const model::Robot& robot);
 
+/// "3 joints (RRP), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)".
+std::string dhJointsNote(const std::vector<bool>& prismatic);
+
 /// M(q), and at q: numbers when everything has a value, else M with what is known substituted.
 /// Returns the presented M (for T).
 io::Value addInertiaMatrix(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M);

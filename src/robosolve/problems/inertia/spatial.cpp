@@ -164,8 +164,7 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
   io::Report rep = problems::newReport("inertia", c.common);
   const problems::Presenter pr = problems::Presenter::forJoints(prismatic);
   problems::Evaluator ev(c.common, n);
-  rep.notes.push_back(fmt::format("{} joint{} ({}), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)", n,
-                                  n == 1 ? "" : "s", problems::jointTypes(prismatic)));
+  rep.notes.push_back(problems::dhJointsNote(prismatic));
   const model::DHKinematics kin = model::dhKinematics(robot);
   const std::vector<model::MovingFrame> frames = model::movingFrames(robot, kin);
   addMovingFrames(rep, frames, pr, ev);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
@@ -58,6 +59,26 @@ model::Robot readRobotBlock(const io::Node& root, const core::Values& values) {
     checkParameter(robot.payload->I, rn.childPath("payload") + ".I");
   }
   io::checkMassesAndInertias(robot, values, rn);
+  return robot;
+}
+
+// A DH table: no parameter in t or a joint variable either (the reader keeps q_i in its own field).
+model::DHRobot readDHRobotBlock(const io::Node& root, const core::Values& values) {
+  io::Node rn = root.at("robot");
+  model::DHRobot robot = io::readCaseDHRobot(root, rn, /*needMasses=*/true, values);
+  for (std::size_t i = 0; i < robot.rows.size(); ++i) {
+    const auto& r = robot.rows[i];
+    const std::string rp = fmt::format("{}.dh[{}]", rn.path(), i);
+    for (const auto& [key, e] : {std::pair<const char*, ex>{"a", r.a}, {"alpha", r.alpha}, {"d", r.d},
+                                 {"theta", r.theta}, {"m", r.m.value_or(0)}})
+      checkParameter(e, rp + "." + key);
+    for (int k = 0; k < 3; ++k) {
+      checkParameter(r.com[k], fmt::format("{}.com[{}]", rp, k));
+      for (int l = 0; l < 3; ++l) checkParameter(r.inertia[k][l], rp + ".inertia");
+    }
+  }
+  if (robot.gravity)
+    for (int k = 0; k < 3; ++k) checkParameter((*robot.gravity)[k], fmt::format("{}[{}]", rn.childPath("gravity"), k));
   return robot;
 }
 
@@ -316,7 +337,7 @@ MinimumTimeSpec readMinimumTime(const io::Node& node, int n, const core::Values&
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("trajectory", "torque along a motion, uniform time scaling under bounds, minimum time", {
       io::common("problem"), io::common("name"), io::common("description"),
-      {"source", io::String, "where the problem comes from"}, io::common("robot"), problems::modelField(),
+      {"source", io::String, "where the problem comes from"}, io::anyRobotField(), problems::modelField(),
       io::common("coordinates"), io::common("values"),
       io::Field{"friction", io::Object, "joint friction"}.of(frictionTable()),
       io::Field{"trajectory", io::Object, "the motion q(t)"}.of(motionTable()),
@@ -334,14 +355,16 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
   TrajectoryCase c;
   c.common = io::readCommon(root);
   if (auto s = root.find("source")) c.source = s->string();
-  if (problems::robotOrModel(root) == problems::DynamicsFrom::Robot) c.robot = readRobotBlock(root, c.common.values);
-  else {
+  if (problems::robotOrModel(root) == problems::DynamicsFrom::Robot) {
+    if (io::isDHRobot(root.at("robot"))) c.dh = readDHRobotBlock(root, c.common.values);
+    else c.robot = readRobotBlock(root, c.common.values);
+  } else {
     c.given = readModelBlock(root);
     problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
   }
   const int n = c.dof();
   if (n > core::kSymbolicModelJoints)
-    throw InputError(c.given ? "model.M" : "robot.joints", model::symbolicModelJointsMessage("trajectory", n));
+    throw InputError(c.given ? "model.M" : c.dh ? "robot.dh" : "robot.joints", model::symbolicModelJointsMessage("trajectory", n));
   const core::Values& values = c.common.values;
   if (auto f = root.find("friction")) c.friction = readFriction(*f, n, values);
   if (!root.has("trajectory") && !root.has("samples") && !root.has("minimum_time"))

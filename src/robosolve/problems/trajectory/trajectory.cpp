@@ -33,13 +33,26 @@ struct ModelTerms {
 
 ModelTerms modelTerms(const TrajectoryCase& c) {
   model::DynamicModel m = c.given ? model::DynamicModel::fromGiven(c.given->M, c.given->prismatic, c.given->g)
+                          : c.dh  ? model::DynamicModel::fromDH(*c.dh, model::dhKinematics(*c.dh))
                                   : model::DynamicModel::fromRobot(c.robot);
   ModelTerms t{std::move(m.M), std::move(m.terms), {}};
-  if (c.given)
+  if (c.given || c.dh)
     for (int j = 0; j < t.M.rows; ++j)
-      if (c.given->prismatic[j]) t.groupBy.append(core::q(j));
+      if (m.prismatic[j]) t.groupBy.append(core::q(j));
   return t;
 }
+
+}  // namespace
+
+std::vector<bool> TrajectoryCase::prismatic() const {
+  if (given) return given->prismatic;
+  if (dh) return dh->prismatic();
+  std::vector<bool> out;
+  for (const auto& j : robot.joints) out.push_back(j.type == model::JointType::Prismatic);
+  return out;
+}
+
+namespace {
 
 SymbolicModel toSymbolic(const ModelTerms& t) {
   const int n = t.M.rows;
@@ -115,8 +128,9 @@ struct Solver {
 };
 
 void Solver::addModel() {
-  problems::Presenter pr = c.given ? problems::Presenter(c.dof(), terms.groupBy) : problems::Presenter(c.robot);
+  problems::Presenter pr = c.given || c.dh ? problems::Presenter(c.dof(), terms.groupBy) : problems::Presenter(c.robot);
   if (c.given) rep.notes.push_back(fmt::format("{} joints ({}), model given as expressions", c.dof(), problems::jointTypes(c.given->prismatic)));
+  else if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.dh->prismatic()));
   else problems::addRobotNotes(rep, c.robot);
   const std::string sec = "Dynamic model";
   rep.add(sec, Item{"/M", "M(q)", pr.matrix(terms.M, true), false, ""});
@@ -407,9 +421,7 @@ void Solver::addTrajectory(problems::Solution& out) {
   if (ev && bounds) k = addScaling(*ev);
   if (!opt.plot.empty()) {
     if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
-    std::vector<bool> prismatic = c.given ? c.given->prismatic : std::vector<bool>();
-    for (const auto& j : c.robot.joints) prismatic.push_back(j.type == model::JointType::Prismatic);
-    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, prismatic), "plot"});
+    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic()), "plot"});
   }
   if (!opt.csv.empty()) {
     if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");

@@ -28,7 +28,8 @@ struct SamplesSpec {
 struct TrajectoryCase {
   io::CaseCommon common;
   std::string source;
-  model::Robot robot;                        // empty with a given model
+  model::Robot robot;                        // a planar chain; empty with a DH table or a given model
+  std::optional<model::DHRobot> dh;          // a DH table
   std::optional<problems::GivenModel> given;  // "model" instead of "robot"
   std::optional<Friction> friction;
   std::optional<Motion> trajectory;
@@ -36,7 +37,8 @@ struct TrajectoryCase {
   std::optional<SymbolicBounds> bounds;
   std::optional<SamplesSpec> samples;
   std::optional<MinimumTimeSpec> minimumTime;
-  int dof() const { return given ? given->M.rows : robot.dof(); }
+  int dof() const { return given ? given->M.rows : dh ? dh->dof() : robot.dof(); }
+  std::vector<bool> prismatic() const;
 };
 
 struct TrajectoryOptions {
