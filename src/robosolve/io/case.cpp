@@ -332,8 +332,7 @@ model::Robot readRobot(const Node& node, model::Coordinates coordinates, bool ne
   if (node.has("dh")) {
     if (node.has("joints"))
       throw InputError(node.path(), "give either \"joints\" (planar chain) or \"dh\" (DH table), not both");
-    throw InputError(node.childPath("dh"), "a DH table is read by the kinds kinematics, inertia, regressor, tasks, acceleration, pdgain and trajectory (docs/spatial.md); "
-                                           "this kind takes a planar chain in \"joints\"");
+    throw InputError(node.childPath("dh"), "a DH table where a planar chain (\"joints\") is expected");
   }
   node.allowOnly(robotTable());
   model::Robot r;

@@ -150,8 +150,9 @@ TEST_CASE("the DH reader gives the spec's errors with their paths", "[kinematics
         "qdot: missing field (tau = M qddot + c + g is evaluated at q, qdot, qddot)");
   CHECK(testing::solveError(json::parse(R"({"problem": "inertia", "values": {"q1": 1}, "robot": {"dh": [{"m": 1}]}})"))
             .rfind("values.q1: q1 is a joint variable", 0) == 0);
-  CHECK(testing::solveError(json::parse(R"({"problem": "constrained", "robot": {"dh": [{"m": 1}, {"m": 1}]}})"))
-            .rfind("robot.dh: a DH table is read by the kinds kinematics, inertia, regressor, tasks, acceleration, pdgain and trajectory", 0) == 0);
+  const json dh = json::parse(R"({"dh": [{"m": 1}]})");
+  CHECK_THROWS_WITH(io::readRobot(io::Node(dh, "robot"), model::Coordinates::DH, false),
+                    "robot.dh: a DH table where a planar chain (\"joints\") is expected");
 }
 
 TEST_CASE("a numeric inertia tensor must be positive semidefinite and a rod's length nonnegative", "[kinematics][errors][dh]") {

@@ -8,6 +8,7 @@
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
@@ -31,27 +32,56 @@ using io::Value;
 
 namespace {
 
-const char* axisName(int axis) { return axis == 0 ? "x" : "y"; }
+const char* axisName(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
 
-std::string pointName(int link, const std::optional<ex>& at) {
-  if (!at) return fmt::format("the tip of link {}", link + 1);
-  return fmt::format("the point at {} along link {}", io::formatText(*at), link + 1);
+std::string pointName(int link, const LinkPointSpec& at) {
+  if (at.inFrame) {
+    const auto& p = *at.inFrame;
+    return fmt::format("the point ({}, {}, {}) of frame {}", io::formatText(p[0]), io::formatText(p[1]),
+                       io::formatText(p[2]), link + 1);
+  }
+  if (!at.along) return fmt::format("the tip of link {}", link + 1);
+  return fmt::format("the point at {} along link {}", io::formatText(*at.along), link + 1);
 }
 
-model::PlanarVector pointOf(const model::Robot& robot, int link, const std::optional<ex>& at) {
-  return at ? model::linkPoint(robot, link, *at) : model::linkTip(robot, link);
+model::PlanarVector planarPoint(const model::Robot& robot, int link, const LinkPointSpec& at) {
+  return at.along ? model::linkPoint(robot, link, *at.along) : model::linkTip(robot, link);
 }
+
+// The point's coordinates in the base frame: (x, y) on a planar chain, (x, y, z) on a DH table.
+std::vector<TrigPoly> pointCoordinates(const ConstrainedCase& c, int link, const LinkPointSpec& at) {
+  if (c.dh) {
+    const auto p = model::framePoint(model::dhKinematics(*c.dh), link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0}));
+    return {p[0], p[1], p[2]};
+  }
+  const auto xy = model::components(planarPoint(*c.robot, link, at), model::linkAngles(*c.robot));
+  return {xy[0], xy[1]};
+}
+
+// Its Jacobian (2 x n or 3 x n): the planar chain's in phasor form, the DH table's geometric Jv.
+TrigMatrix pointJacobian(const ConstrainedCase& c, int link, const LinkPointSpec& at) {
+  if (c.dh)
+    return model::pointJacobian(model::dhKinematics(*c.dh), link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0})).Jv;
+  return model::pointJacobian(planarPoint(*c.robot, link, at), model::linkAngles(*c.robot));
+}
+
+bool hasGeometry(const ConstrainedCase& c) { return c.robot || c.dh; }
 
 // The dynamics: M, c (Christoffel), g from the model, or derived from the robot.
 model::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   if (!c.given) {
-    model::DynamicModel m = model::DynamicModel::fromRobot(*c.robot);
+    model::DynamicModel m = c.dh ? model::DynamicModel::fromDH(*c.dh, model::dhKinematics(*c.dh))
+                                 : model::DynamicModel::fromRobot(*c.robot);
     M = std::move(m.M);
     return std::move(m.terms);
   }
   M = c.given->M;
   model::DynamicTerms d = model::DynamicModel::fromGiven(M, c.prismatic, c.given->g).terms;
-  if (!c.given->g && c.robot && c.robot->gravity) {
+  if (!c.given->g && c.dh && c.dh->gravity) {
+    d.U = model::potentialEnergy(*c.dh, model::dhKinematics(*c.dh));
+    d.g = model::gradient(*d.U, c.prismatic);
+    d.gNote = "g = (dU/dq)^T of the robot";
+  } else if (!c.given->g && c.robot && c.robot->gravity) {
     d.U = model::potentialEnergy(*c.robot);
     d.g = model::gradient(*d.U, c.prismatic);
     d.gNote = "g = (dU/dq)^T of the robot";
@@ -66,8 +96,7 @@ std::vector<TrigPoly> constraintFunctions(const ConstrainedCase& c) {
       h.push_back(*s.h);
       continue;
     }
-    const auto xy = model::components(pointOf(*c.robot, s.link, s.at), model::linkAngles(*c.robot));
-    h.push_back(xy[s.axis] - TrigPoly::constant(c.dof, s.value));
+    h.push_back(pointCoordinates(c, s.link, s.at)[s.axis] - TrigPoly::constant(c.dof, s.value));
   }
   return h;
 }
@@ -114,18 +143,20 @@ struct Row {
 std::vector<Row> knownRows(const ConstrainedCase& c) {
   std::vector<Row> rows;
   const int n = c.dof;
-  if (c.robot) {
-    const auto angles = model::linkAngles(*c.robot);
-    auto addPoint = [&](int link, const std::optional<ex>& at, int axis) {
-      TrigMatrix J = model::pointJacobian(pointOf(*c.robot, link, at), angles);
+  if (hasGeometry(c)) {
+    const int dim = c.dh ? 3 : 2;
+    auto addPoint = [&](int link, const LinkPointSpec& at, int axis) {
+      const TrigMatrix J = pointJacobian(c, link, at);
       std::vector<TrigPoly> r;
       for (int j = 0; j < n; ++j) r.push_back(J(axis, j));
       rows.push_back({r, fmt::format("the velocity of {} along {}", pointName(link, at), axisName(axis))});
     };
-    for (const auto& s : c.constraints)
-      if (!s.h) addPoint(s.link, s.at, 1 - s.axis);
+    for (const auto& s : c.constraints)  // the directions the constraint leaves free
+      if (!s.h)
+        for (int axis = 0; axis < dim; ++axis)
+          if (axis != s.axis) addPoint(s.link, s.at, axis);
     for (int l = n - 1; l >= 0; --l)
-      for (int axis = 0; axis < 2; ++axis) addPoint(l, std::nullopt, axis);
+      for (int axis = 0; axis < dim; ++axis) addPoint(l, {}, axis);
   }
   for (int j = 0; j < n; ++j) {
     std::vector<TrigPoly> r(n, TrigPoly(n));
@@ -214,7 +245,7 @@ Tracked trackedCoordinate(const ConstrainedCase& c) {
     return out;
   }
   int link = n - 1;
-  std::optional<ex> at;
+  LinkPointSpec at;
   if (t.link) {
     link = *t.link;
   } else {
@@ -225,7 +256,7 @@ Tracked trackedCoordinate(const ConstrainedCase& c) {
         break;
       }
   }
-  out.y = model::components(pointOf(*c.robot, link, at), model::linkAngles(*c.robot))[t.axis];
+  out.y = pointCoordinates(c, link, at)[t.axis];
   out.Jy = jacobian({*out.y}, c.prismatic);
   out.Jydot = timeDerivative(out.Jy, c.prismatic);
   out.name = fmt::format("p_{}", axisName(t.axis));
@@ -262,7 +293,7 @@ void addConstraint(io::Report& rep, const Context& x, const ConstrainedModel& m)
   const std::string sec = "Constraint";
   std::vector<std::string> origin;
   for (const auto& s : x.c.constraints)
-    origin.push_back(s.h ? "given" : fmt::format("{} on the line {} = {}", pointName(s.link, s.at),
+    origin.push_back(s.h ? "given" : fmt::format("{} on the {} {} = {}", pointName(s.link, s.at), x.c.dh ? "plane" : "line",
                                                  axisName(s.axis), io::formatText(s.value)));
   rep.add(sec, Item{"/h", "h(q)", x.pr.vector(m.h), false, core::join(origin, "; ")});
   rep.add(sec, Item{"/A", "A(q) = dh/dq", presentedMatrix(x, m.A), false, ""});
@@ -474,7 +505,11 @@ NumericSystem numericSystem(const ConstrainedCase& c, const ConstrainedModel& m,
     s.c = need(compile(cm, values));
     s.g = need(compile(gm, values));
   } else {
-    s.robot = io::numericRobot(*c.robot, values);
+    if (c.dh) {
+      if (auto r = io::numericDHRobot(*c.dh, values)) s.robot = std::make_shared<model::DHNumericModel>(std::move(*r));
+    } else if (auto r = io::numericRobot(*c.robot, values)) {
+      s.robot = std::make_shared<model::PlanarNumericModel>(std::move(*r));
+    }
     if (!s.robot) throw InputError(where, "the simulation needs a value for every robot parameter");
   }
   auto l = io::numbers(c.lambdaD, values);
@@ -613,7 +648,7 @@ problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedO
     return solveWithinBudget(c, opt);
   } catch (const core::TermBudgetExceeded& e) {
     if (c.dof < 5) throw;  // a small robot: a large expression in the case (named by the registry)
-    throw InputError(c.robot ? "robot.joints" : "model.M",
+    throw InputError(c.robot ? "robot.joints" : c.dh ? "robot.dh" : "model.M",
                      fmt::format("the symbolic model would exceed {} terms (expression too large): A, D, E, F and the control "
                                  "law are derived in q even when every value is a number; use fewer joints ({} given)",
                                  core::termCount(e.limit), c.dof));
@@ -633,7 +668,9 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   problems::Presenter pr = c.robot && !c.given ? problems::Presenter(*c.robot) : problems::Presenter(n, groupBy);
   problems::Evaluator ev(c.common, n);
   if (c.robot) problems::addRobotNotes(rep, *c.robot);
-  if (c.given) rep.notes.push_back("the dynamic model is given as expressions" + std::string(c.robot ? "; the robot gives the geometry" : ""));
+  if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.prismatic));
+  if (c.given)
+    rep.notes.push_back("the dynamic model is given as expressions" + std::string(hasGeometry(c) ? "; the robot gives the geometry" : ""));
   TrigMatrix M;
   model::DynamicTerms dyn = dynamicsOf(c, M);
   problems::addInertiaMatrix(rep, pr, ev, M);

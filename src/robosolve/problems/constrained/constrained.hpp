@@ -13,6 +13,7 @@
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/kind.hpp"
 
@@ -21,19 +22,26 @@ namespace robosolve::constrained {
 using core::ex;
 
 /// One constraint: an expression h(q) = 0, or a point on a line ("link", "axis", "value", "at").
+/// A point of a link: on a planar chain at a distance along the link, on a DH table at coordinates in the
+/// link's frame; the default is the link's tip (the origin of frame k of a DH table).
+struct LinkPointSpec {
+  std::optional<ex> along;                   // planar
+  std::optional<model::Vector3> inFrame;     // DH
+};
+
 struct ConstraintSpec {
   std::string path;
   std::optional<core::TrigPoly> h;  // given as an expression
   int link = -1;                     // geometric: 0-based link ...
-  int axis = 0;                      // ... 0 = x, 1 = y
+  int axis = 0;                      // ... 0 = x, 1 = y, 2 = z (DH)
   ex value = 0;
-  std::optional<ex> at;              // distance along the link (default its length)
+  LinkPointSpec at;
 };
 
 struct TrajectorySpec {
   std::string path;
   bool cycle = true;            // "quintic-cycle" (period) or "quintic" (duration)
-  int axis = 1;                 // 0 = x, 1 = y of a point ...
+  int axis = 1;                 // 0 = x, 1 = y, 2 = z (DH) of a point ...
   int joint = -1;               // ... or q_<joint+1>
   std::optional<int> link;      // the tracked point: the tip of this link (0-based)
   ex from = 0, to = 0, time = 1;  // time: the period or the duration
@@ -50,7 +58,8 @@ struct ConstrainedCase {
   io::CaseCommon common;
   int dof = 0;
   std::vector<bool> prismatic;
-  std::optional<model::Robot> robot;         // geometry (and dynamics when there is no model)
+  std::optional<model::Robot> robot;         // geometry (and dynamics when there is no model): a planar chain ...
+  std::optional<model::DHRobot> dh;          // ... or a DH table
   std::optional<problems::GivenModel> given;  // dynamics as expressions
   std::vector<ConstraintSpec> constraints;
   std::optional<core::TrigMatrix> D;          // "completion": {"D"}

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
@@ -22,9 +23,10 @@ const ConstraintTables& constraintTables() {
       }},
       {"constrained.geometric", "a coordinate of a link point held at a value", {
           io::Field{"link", io::Integer, "the link (1..n)"}.required(),
-          io::Field{"axis", io::String, "the coordinate held"}.oneOfStrings({"x", "y"}).required(),
+          io::Field{"axis", io::String, "the coordinate held (z: DH robots)"}.oneOfStrings({"x", "y", "z"}).required(),
           {"value", io::Scalar, "its value (default 0)"},
-          {"at", io::Scalar, "distance of the point along the link (default: the tip)"},
+          {"at", io::Scalar | io::ScalarArray,
+           "planar: distance of the point along the link; DH: [x, y, z] in the link's frame (default: the tip)"},
       }},
   };
   return t;
@@ -60,11 +62,26 @@ const io::Table& simulateTable() {
   return t;
 }
 
-int axisOf(const io::Node& n) {
+int axisOf(const io::Node& n, bool spatial) {
   const std::string a = n.string();
   if (a == "x") return 0;
   if (a == "y") return 1;
-  throw InputError(n.path(), "expected \"x\" or \"y\", got \"" + a + "\"");
+  if (a == "z" && spatial) return 2;
+  throw InputError(n.path(), spatial ? "expected \"x\", \"y\" or \"z\", got \"" + a + "\""
+                                     : "expected \"x\" or \"y\", got \"" + a + "\"");
+}
+
+// "at": a distance along a planar link, or [x, y, z] in the frame of a DH link.
+LinkPointSpec readLinkPoint(const io::Node& n, const ConstrainedCase& c) {
+  LinkPointSpec p;
+  if (!c.dh) {
+    p.along = io::parameter(n);
+    return p;
+  }
+  if (!n.json().is_array()) throw InputError(n.path(), "expected [x, y, z]: the point in the link's frame (a DH robot)");
+  if (n.size() != 3) throw InputError(n.path(), fmt::format("expected 3 entries [x, y, z], got {}", n.size()));
+  p.inFrame = model::Vector3{io::parameter(n.at(0)), io::parameter(n.at(1)), io::parameter(n.at(2))};
+  return p;
 }
 
 int linkOf(const io::Node& n, int dof) {
@@ -82,20 +99,20 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
     io::Node h = n.at("h");
     if (h.json().is_array()) {
       if (h.size() == 0) throw InputError(h.path(), "expected at least one constraint");
-      for (size_t i = 0; i < h.size(); ++i) out.push_back({h.at(i).path(), problems::readTrig(h.at(i), vars), -1, 0, 0, std::nullopt});
+      for (size_t i = 0; i < h.size(); ++i) out.push_back({h.at(i).path(), problems::readTrig(h.at(i), vars), -1, 0, 0, {}});
     } else {
-      out.push_back({h.path(), problems::readTrig(h, vars), -1, 0, 0, std::nullopt});
+      out.push_back({h.path(), problems::readTrig(h, vars), -1, 0, 0, {}});
     }
     return;
   }
   n.allowOnly(constraintTables().geometric);
-  if (!c.robot) throw InputError(n.path(), "a geometric constraint needs the case's \"robot\" (or give \"h\")");
+  if (!c.robot && !c.dh) throw InputError(n.path(), "a geometric constraint needs the case's \"robot\" (or give \"h\")");
   ConstraintSpec s;
   s.path = n.path();
   s.link = linkOf(n.at("link"), c.dof);
-  s.axis = axisOf(n.at("axis"));
+  s.axis = axisOf(n.at("axis"), c.dh.has_value());
   s.value = n.has("value") ? io::parameter(n.at("value")) : ex(0);
-  if (auto a = n.find("at")) s.at = io::parameter(*a);
+  if (auto a = n.find("at")) s.at = readLinkPoint(*a, c);
   out.push_back(s);
 }
 
@@ -138,11 +155,12 @@ TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
     long j = std::stol(a.substr(1, 9));
     if (j < 1 || j > c.dof) throw InputError(ax.path(), fmt::format("expected q1..q{}, got \"{}\"", c.dof, a));
     t.joint = static_cast<int>(j - 1);
-  } else if (a == "x" || a == "y") {
-    t.axis = a == "x" ? 0 : 1;
-    if (!c.robot) throw InputError(ax.path(), "tracking x or y needs the case's \"robot\" (or use \"q<i>\")");
+  } else if (a == "x" || a == "y" || (a == "z" && c.dh)) {
+    t.axis = a == "x" ? 0 : a == "y" ? 1 : 2;
+    if (!c.robot && !c.dh) throw InputError(ax.path(), "tracking x or y needs the case's \"robot\" (or use \"q<i>\")");
   } else {
-    throw InputError(ax.path(), fmt::format("expected \"x\", \"y\" or a joint \"q1\"..\"q{}\", got \"{}\"", c.dof, a));
+    throw InputError(ax.path(), fmt::format("expected \"x\", \"y\"{} or a joint \"q1\"..\"q{}\", got \"{}\"",
+                                            c.dh ? ", \"z\"" : "", c.dof, a));
   }
   if (auto l = n.find("link")) {
     if (t.joint >= 0) throw InputError(l->path(), "a joint coordinate has no link");
@@ -185,22 +203,31 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
   if (hasRobot) {
     // masses are needed when the robot supplies the dynamics, or g of a model without "g" (the robot's gravity)
     const bool needMasses = !c.given || (!c.given->g && root.at("robot").has("gravity"));
-    c.robot = io::readRobot(root.at("robot"), io::readCoordinates(root), needMasses);
-    io::checkMassesAndInertias(*c.robot, c.common.values, root.at("robot"));
-    if (c.given && c.robot->dof() != c.dof)
-      throw InputError("robot.joints", fmt::format("the model has {} joints, the robot {}", c.dof, c.robot->dof()));
+    const io::Node rn = root.at("robot");
+    const bool dh = io::isDHRobot(rn);
     std::vector<bool> pr;
-    for (const auto& j : c.robot->joints) pr.push_back(j.type == model::JointType::Prismatic);
+    if (dh) {
+      c.dh = io::readCaseDHRobot(root, rn, needMasses, c.common.values);
+      pr = c.dh->prismatic();
+    } else {
+      c.robot = io::readRobot(rn, io::readCoordinates(root), needMasses);
+      io::checkMassesAndInertias(*c.robot, c.common.values, rn);
+      for (const auto& j : c.robot->joints) pr.push_back(j.type == model::JointType::Prismatic);
+    }
+    const int n = static_cast<int>(pr.size());
+    if (c.given && n != c.dof)
+      throw InputError(dh ? "robot.dh" : "robot.joints", fmt::format("the model has {} joints, the robot {}", c.dof, n));
     if (c.given && pr != c.prismatic)
       throw InputError("model.joints", "the joint types differ from the robot's (" + problems::jointTypes(pr) + ")");
-    c.dof = c.robot->dof();
+    c.dof = n;
     c.prismatic = pr;
   } else if (root.has("coordinates")) {
     throw InputError("coordinates", "applies to a \"robot\", not to a \"model\"");
   }
-  if (c.dof < 2) throw InputError(hasModel ? "model.M" : "robot.joints", "a constrained robot needs at least 2 joints");
+  const std::string robotPath = c.dh ? "robot.dh" : "robot.joints";
+  if (c.dof < 2) throw InputError(hasModel ? "model.M" : robotPath, "a constrained robot needs at least 2 joints");
   if (c.dof > core::kSymbolicModelJoints)
-    throw InputError(hasRobot ? "robot.joints" : "model.M", model::symbolicModelJointsMessage("constrained", c.dof));
+    throw InputError(hasRobot ? robotPath : "model.M", model::symbolicModelJointsMessage("constrained", c.dof));
 }
 
 }  // namespace
@@ -208,7 +235,7 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("constrained", "holonomic constraints: A, D, E, F, the control law, a quintic cycle, a simulation", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
-      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::common("qdot"), io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       io::Field{"constraint", io::Object | io::ArrayOf, "the constraints: one object or a list"}
           .oneOf({&constraintTables().algebraic, &constraintTables().geometric}).required(),
       io::Field{"completion", io::Object, "the completion D (default: chosen)"}.of(completionTable()),

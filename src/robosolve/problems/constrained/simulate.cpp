@@ -39,12 +39,11 @@ void trackedJacobians(const NumericSystem& s, const VectorXd& q, const VectorXd&
 
 }  // namespace
 
-void dynamicTerms(const NumericSystem& s, model::NumericWorkspace* ws, const VectorXd& q, const VectorXd& qdot, MatrixXd& M,
-                  VectorXd& c, VectorXd& g) {
+void dynamicTerms(const NumericSystem& s, const VectorXd& q, const VectorXd& qdot, MatrixXd& M, VectorXd& c, VectorXd& g) {
   if (s.robot) {
-    model::inertiaMatrix(*s.robot, q, *ws, M);
-    model::coriolisVector(*s.robot, q, qdot, *ws, c);
-    model::gravityVector(*s.robot, q, *ws, g);
+    s.robot->inertiaMatrix(q, M);
+    s.robot->coriolisVector(q, qdot, c);
+    s.robot->gravityVector(q, g);
     return;
   }
   MatrixXd cm, gm;
@@ -147,9 +146,7 @@ namespace {
 // The law and the plant at one state (workspace reused between evaluations).
 class ClosedLoop {
  public:
-  ClosedLoop(const NumericSystem& s, const QuinticProfile& p, const SimulationSpec& spec) : s_(s), p_(p), spec_(spec) {
-    if (s.robot) ws_.emplace(*s.robot);
-  }
+  ClosedLoop(const NumericSystem& s, const QuinticProfile& p, const SimulationSpec& spec) : s_(s), p_(p), spec_(spec) {}
 
   struct Out {
     VectorXd qdd, tau, lambda, vdotD;
@@ -158,7 +155,7 @@ class ClosedLoop {
 
   void evaluate(double t, int segment, const VectorXd& q, const VectorXd& qdot, Out& o) {
     const int n = s_.n, k = s_.k;
-    dynamicTerms(s_, ws_ ? &*ws_ : nullptr, q, qdot, M_, c_, g_);
+    dynamicTerms(s_, q, qdot, M_, c_, g_);
     s_.A.evaluate(q, qdot, A_);
     s_.D.evaluate(q, qdot, D_);
     s_.Adot.evaluate(q, qdot, Adot_);
@@ -223,7 +220,6 @@ class ClosedLoop {
   Eigen::SelfAdjointEigenSolver<MatrixXd> eig_;
   VectorXd c_, g_, drift_, qddD_, rhs_, sol_;
   Eigen::PartialPivLU<MatrixXd> lu_, kkt_;
-  std::optional<model::NumericWorkspace> ws_;
 };
 
 // One sample of the closed loop and the running maxima of the checks.

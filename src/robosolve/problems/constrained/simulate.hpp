@@ -7,6 +7,7 @@
 //              tau = M (F vdot_d - (E Adot + F Ddot) qdot) + c + g - A^T lambda_d,  [E F] = [A; D]^-1 numerically
 // With the law, M (qdd - qdd_d) = A^T (lambda - lambda_d) and A (qdd - qdd_d) = -(Baumgarte terms), so
 // lambda = lambda_d and y'' = y_d'' up to the (tiny) drift correction.
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -14,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/model/numeric_model.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/constrained/compiled.hpp"
 #include "robosolve/problems/constrained/profile.hpp"
@@ -27,14 +28,14 @@ struct NumericSystem {
   CompiledMatrix y, Jy, Jydot;          // the tracked coordinate: 1 x 1, 1 x n, 1 x n ...
   int trackedJoint = -1;                // ... or y = q_j (then y, Jy, Jydot are not used)
   double trackedY(const Eigen::VectorXd& q) const;
-  std::optional<model::NumericRobot> robot;  // the dynamics from the robot (Eigen path) ...
-  CompiledMatrix M, c, g;                    // ... or from a given model (compiled)
+  std::shared_ptr<model::NumericModel> robot;  // the dynamics from the robot (CAS-free, planar or DH) ...
+  CompiledMatrix M, c, g;                      // ... or from a given model (compiled)
   Eigen::VectorXd lambdaD;                   // k
 };
 
-/// M, c, g at (q, qdot); `ws` is the robot's workspace (unused for a given model).
-void dynamicTerms(const NumericSystem& s, model::NumericWorkspace* ws, const Eigen::VectorXd& q,
-                  const Eigen::VectorXd& qdot, Eigen::MatrixXd& M, Eigen::VectorXd& c, Eigen::VectorXd& g);
+/// M, c, g at (q, qdot).
+void dynamicTerms(const NumericSystem& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, Eigen::MatrixXd& M,
+                  Eigen::VectorXd& c, Eigen::VectorXd& g);
 
 /// Newton on [h(q); y(q)] = [0; yd] from `guess` (minimum-norm steps when n > k + 1); nullopt when it does
 /// not converge (no configuration reaches yd on the constraint) or [A; J_y] loses rank.
