@@ -85,6 +85,11 @@ std::vector<Task> numericTasks(const TasksCase& c);
 
 /// J of a link point (2 x n, or its row "axis") or link angle (1 x n) task at the case's q by the numeric
 /// path (model/numeric_dynamics), no CAS: used above core::kSymbolicJoints joints.
+/// The Jacobian's numbers at `at` (q and the values); InputError naming the task where an entry is no number.
+Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& J, const GiNaC::exmap& at);
+/// The numeric robot when the chain is longer than core::kSymbolicJoints (nullopt: symbolic Jacobians);
+/// a longer chain with a parameter without a number is an error naming robot.joints.
+std::optional<model::NumericRobot> numericOnlyRobot(const TasksCase& c);
 Eigen::MatrixXd numericLinkJacobian(const TasksCase& c, const model::NumericRobot& nr, const TaskSpec& t);
 
 problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt);
