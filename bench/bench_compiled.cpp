@@ -8,7 +8,7 @@
 #include "robosolve/core/names.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
-#include "robosolve/problems/constrained/compiled.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ BENCHMARK(BM_CompiledExpr_M)->Arg(2)->Arg(4)->Arg(6);
 
 void BM_CompiledTrigPoly_M(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const auto M = constrained::compile(inertia(n), core::Values{});
+  const auto M = core::compile(inertia(n), core::Values{});
   const Eigen::VectorXd x = configuration(n), rates = Eigen::VectorXd::Zero(n);
   Eigen::MatrixXd out(n, n);
   for (auto _ : state) {

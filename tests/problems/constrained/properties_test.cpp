@@ -14,7 +14,7 @@
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
-#include "robosolve/problems/constrained/compiled.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/constrained/reduced_model.hpp"
 #include "robosolve/core/trig_algebra.hpp"

@@ -17,10 +17,14 @@
 
 #include "robosolve/model/numeric_model.hpp"
 #include "robosolve/model/robot.hpp"
-#include "robosolve/problems/constrained/compiled.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 #include "robosolve/problems/constrained/profile.hpp"
 
 namespace robosolve::constrained {
+
+using core::CompiledMatrix;
+using core::compile;
+using core::compileColumn;
 
 struct NumericSystem {
   int n = 0, k = 0;

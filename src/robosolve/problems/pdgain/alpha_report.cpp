@@ -222,7 +222,7 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
   const int n = c.dof();
   const core::Values& values = c.common.values;
   std::vector<std::string> missing;
-  auto Hn = numericMatrix(m.H, values, m.inCoef, missing);
+  auto Hn = numericMatrix(m.H, values, missing);
   std::vector<std::optional<std::array<double, 2>>> ranges;
   const bool rangesOk = prismaticRanges(c, sa, ranges, missing);
   if (!Hn || !rangesOk) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/budget.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/core/trig_algebra.hpp"
@@ -39,43 +40,29 @@ const core::symbol& unboundedSymbol() {
 std::string fmtNumber(double x) { return fmt::format("{:.6g}", x); }
 
 std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::Values& values,
-                                               const std::vector<bool>& inCoef, std::vector<std::string>& missing) {
+                                               std::vector<std::string>& missing) {
   const int n = H.rows;
+  // the entries compiled (core/compiled_trig), their terms grouped by harmonic and prismatic powers
   std::map<std::tuple<core::AngleCoeffs, bool, std::vector<int>>, Eigen::MatrixXd> acc;
   bool ok = true;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < H.cols; ++j)
-      for (const auto& [key, c] : H(i, j).terms()) {
-        ex v = values.subs(c).expand();
-        GiNaC::exvector terms;
-        if (GiNaC::is_a<GiNaC::add>(v))
-          for (size_t k = 0; k < v.nops(); ++k) terms.push_back(v.op(k));
-        else
-          terms.push_back(v);
-        for (const ex& t : terms) {
-          ex rest = t;
-          std::vector<int> powers(n, 0);
-          for (int p = 0; p < n; ++p) {
-            if (!inCoef[p]) continue;
-            int d = rest.degree(core::q(p));
-            if (d > 0) {
-              rest = rest.coeff(core::q(p), d);
-              powers[p] = d;
-            }
-          }
-          double x;
-          if (!core::toDouble(rest, x)) {
-            ok = false;
-            for (const auto& s : core::freeSymbols(rest))
-              if (std::find(missing.begin(), missing.end(), s.get_name()) == missing.end()) missing.push_back(s.get_name());
-            continue;
-          }
-          auto k = std::make_tuple(key.angle, key.wave == core::Wave::Sin, powers);
-          auto it = acc.find(k);
-          if (it == acc.end()) it = acc.emplace(k, Eigen::MatrixXd::Zero(n, H.cols)).first;
-          it->second(i, j) += x;
-        }
+    for (int j = 0; j < H.cols; ++j) {
+      const auto entry = core::compile(H(i, j), values, &missing);
+      if (!entry) {
+        ok = false;
+        continue;
       }
+      for (const core::CompiledTerm& t : entry->terms) {
+        core::AngleCoeffs angle(n, 0);
+        for (const auto& [v, a] : t.angle) angle[v] = static_cast<int>(std::lround(a));
+        std::vector<int> powers(n, 0);
+        for (const auto& [v, e] : t.qPowers) powers[v] = e;  // prismatic positions (canonical form)
+        auto k = std::make_tuple(angle, t.wave == 2, powers);
+        auto it = acc.find(k);
+        if (it == acc.end()) it = acc.emplace(k, Eigen::MatrixXd::Zero(n, H.cols)).first;
+        it->second(i, j) += t.c;
+      }
+    }
   std::sort(missing.begin(), missing.end());
   if (!ok) return std::nullopt;
   NumericTrigMatrix out;

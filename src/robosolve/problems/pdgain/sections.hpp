@@ -34,7 +34,7 @@ bool isPureNumber(const ex& e);
 /// dg/dq with the case's values as a numeric trigonometric matrix; nullopt (and the symbols without a
 /// value in `missing`) when a coefficient is not a number once the prismatic positions are factored out.
 std::optional<NumericTrigMatrix> numericMatrix(const core::TrigMatrix& H, const core::Values& values,
-                                               const std::vector<bool>& inCoef, std::vector<std::string>& missing);
+                                               std::vector<std::string>& missing);
 
 /// U(q), g = (dU/dq)^T and dg/dq = d^2U/dq^2 (prismatic positions may sit in the coefficients).
 struct GravityModel {

@@ -1,13 +1,15 @@
-#include "robosolve/problems/constrained/compiled.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-namespace robosolve::constrained {
+namespace robosolve::core {
 
 namespace {
 
 // One term of an expanded coefficient: a number times powers of joint variables q_j.
-bool addMonomial(const core::ex& term, const CompiledTerm& base, int n, std::vector<CompiledTerm>& out) {
+bool addMonomial(const core::ex& term, const CompiledTerm& base, int n, std::vector<CompiledTerm>& out,
+                 std::vector<std::string>* missing) {
   CompiledTerm t = base;
   core::ex rest = 1;
   auto factor = [&](const core::ex& f) {
@@ -29,7 +31,12 @@ bool addMonomial(const core::ex& term, const CompiledTerm& base, int n, std::vec
     return false;
   }
   double x;
-  if (!core::toDouble(rest, x)) return false;
+  if (!core::toDouble(rest, x)) {
+    if (missing)
+      for (const auto& s : core::freeSymbols(rest))
+        if (std::find(missing->begin(), missing->end(), s.get_name()) == missing->end()) missing->push_back(s.get_name());
+    return false;
+  }
   t.c = base.c * x;
   out.push_back(std::move(t));
   return true;
@@ -37,9 +44,10 @@ bool addMonomial(const core::ex& term, const CompiledTerm& base, int n, std::vec
 
 }  // namespace
 
-std::optional<CompiledPoly> compile(const core::TrigPoly& p, const core::Values& values) {
+std::optional<CompiledPoly> compile(const core::TrigPoly& p, const core::Values& values, std::vector<std::string>* missing) {
   const int n = p.angles();
   CompiledPoly out;
+  bool failed = false;  // with `missing`: go on, to name every symbol without a value
   for (const auto& [k, c] : p.terms()) {
     CompiledTerm base;
     base.c = 1;
@@ -49,13 +57,16 @@ std::optional<CompiledPoly> compile(const core::TrigPoly& p, const core::Values&
     for (int j = 0; j < static_cast<int>(k.rates.size()); ++j)
       if (k.rates[j]) base.rates.emplace_back(j, k.rates[j]);
     core::ex coeff = values.subs(c).expand();
+    bool ok = true;
     if (GiNaC::is_a<GiNaC::add>(coeff)) {
-      for (size_t i = 0; i < coeff.nops(); ++i)
-        if (!addMonomial(coeff.op(i), base, n, out.terms)) return std::nullopt;
-    } else if (!addMonomial(coeff, base, n, out.terms)) {
-      return std::nullopt;
+      for (size_t i = 0; i < coeff.nops(); ++i) ok = addMonomial(coeff.op(i), base, n, out.terms, missing) && ok;
+    } else {
+      ok = addMonomial(coeff, base, n, out.terms, missing);
     }
+    if (!ok && !missing) return std::nullopt;
+    failed = failed || !ok;
   }
+  if (failed) return std::nullopt;
   return out;
 }
 
@@ -107,4 +118,4 @@ Eigen::MatrixXd CompiledMatrix::operator()(const Eigen::VectorXd& q, const Eigen
   return out;
 }
 
-}  // namespace robosolve::constrained
+}  // namespace robosolve::core

@@ -1,8 +1,9 @@
 #pragma once
-// Canonical trigonometric polynomials compiled to plain numbers once, for the simulation loop (no CAS
-// call per evaluation):  p(q, qdot) = sum_k c_k prod_j q_j^e_kj prod_j qdot_j^r_kj {1 | cos | sin}(a_k . q),
+// Canonical trigonometric polynomials compiled to plain numbers once, for simulation loops and searches (no
+// CAS call per evaluation; the evaluator of TrigPoly as core/compiled is of any expression):  p(q, qdot) = sum_k c_k prod_j q_j^e_kj prod_j qdot_j^r_kj {1 | cos | sin}(a_k . q),
 // the powers of q_j for prismatic positions that live in the coefficients.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -10,7 +11,7 @@
 #include "robosolve/core/expr.hpp"
 #include "robosolve/core/trig.hpp"
 
-namespace robosolve::constrained {
+namespace robosolve::core {
 
 struct CompiledTerm {
   double c = 0;
@@ -34,9 +35,10 @@ struct CompiledMatrix {
 };
 
 /// The polynomial with the values substituted; nullopt when a coefficient keeps a symbol other than the
-/// joint variables q1..qn (a parameter without a value).
-std::optional<CompiledPoly> compile(const core::TrigPoly& p, const core::Values& values);
+/// joint variables q1..qn (a parameter without a value: its names are added to `missing` when given).
+std::optional<CompiledPoly> compile(const core::TrigPoly& p, const core::Values& values,
+                                    std::vector<std::string>* missing = nullptr);
 std::optional<CompiledMatrix> compile(const core::TrigMatrix& m, const core::Values& values);
 std::optional<CompiledMatrix> compileColumn(const std::vector<core::TrigPoly>& v, const core::Values& values);
 
-}  // namespace robosolve::constrained
+}  // namespace robosolve::core
