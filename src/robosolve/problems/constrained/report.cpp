@@ -1,0 +1,217 @@
+// The constrained kind's report sections: the constraint, the completion and [E F], the reduced inertia, the
+// control law, the derivation (--steps) and the desired profile.
+#include "robosolve/problems/constrained/parts.hpp"
+
+#include <cmath>
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "robosolve/core/budget.hpp"
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/linalg.hpp"
+#include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/kinematics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/constrained/plot.hpp"
+#include "robosolve/problems/constrained/present.hpp"
+#include "robosolve/problems/constrained/reduced_model.hpp"
+#include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/problems/model_sections.hpp"
+
+namespace robosolve::constrained {
+
+using core::columnMatrix;
+using core::jacobian;
+using core::rowMatrix;
+
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+Value presentedMatrix(const Context& x, const TrigMatrix& m) { return x.pr.matrix(m, false); }
+
+// Entries of adj / det as expressions (E, F): each entry a fraction with the determinant as denominator.
+Value overDet(const Context& x, const TrigMatrix& adj) {
+  std::vector<ex> cells;
+  for (const auto& p : adj.data) cells.push_back(ratio(x.pr.expr(p), x.detShown));
+  return Value::exprMatrix(adj.rows, adj.cols, cells);
+}
+
+void addNumericMatrix(io::Report& rep, const std::string& sec, const Context& x, const std::string& ptr,
+                      const std::string& label, const TrigMatrix& m, bool needsQdot, double divideBy = 1) {
+  if (!x.ev.hasQ() || (needsQdot && !x.ev.hasQdot())) return;
+  if (auto v = x.ev.matrix(m)) rep.add(sec, Item{ptr, label, Value::numberMatrix(*v / divideBy), true, ""});
+}
+
+// Does vdot_d = (J_y F)^# (y_d'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot) reduce to y_d''?
+bool commandIsProfileAcceleration(const ConstrainedModel& m, const Tracked& t) {
+  if (m.n - m.k != 1) return false;
+  const TrigPoly JyAdjF = multiply(t.Jy, m.adjF)(0, 0);
+  const TrigPoly JyDrift = multiply(t.Jy, columnMatrix(m.drift))(0, 0);
+  const TrigPoly JydotQdot = timesRates(t.Jydot)[0];
+  return (JyAdjF - m.det).isZero() && (JyDrift - m.det * JydotQdot).isZero();
+}
+
+}  // namespace
+
+void addConstraint(io::Report& rep, const Context& x, const ConstrainedModel& m) {
+  const std::string sec = "Constraint";
+  std::vector<std::string> origin;
+  for (const auto& s : x.c.constraints)
+    origin.push_back(s.h ? "given" : fmt::format("{} on the {} {} = {}", pointName(s.link, s.at), x.c.dh ? "plane" : "line",
+                                                 axisName(s.axis), io::formatText(s.value)));
+  rep.add(sec, Item{"/h", "h(q)", x.pr.vector(m.h), false, core::join(origin, "; ")});
+  rep.add(sec, Item{"/A", "A(q) = dh/dq", presentedMatrix(x, m.A), false, ""});
+  if (x.ev.hasQ())
+    if (auto v = x.ev.vector(m.h)) rep.add(sec, Item{"/h", "h at q", Value::numberVector(*v), true, ""});
+  addNumericMatrix(rep, sec, x, "/A", "A at q", m.A, false);
+}
+
+void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m, const Completion& comp) {
+  const std::string sec = "Completion and inverse";
+  rep.add(sec, Item{"/D", "D(q)", presentedMatrix(x, m.D), false, comp.note});
+  rep.add(sec, Item{"/det_AD", "det [A; D]", x.pr.scalar(m.det), false, ""});
+  rep.add(sec, Item{"/adj_AD", "adj [A; D] = det [A; D] [E F]", presentedMatrix(x, m.adj), false,
+                    "[A; D]^-1 = [E F] = 1/det [A; D] adj [A; D]"});
+  rep.add(sec, Item{"/E", "E(q)", overDet(x, m.adjE), false, ""});
+  rep.add(sec, Item{"/F", "F(q)", overDet(x, m.adjF), false, ""});
+  rep.add(sec, Item{"/A_dot", "A_dot(q, qdot)", presentedMatrix(x, m.Adot), false, ""});
+  rep.add(sec, Item{"/D_dot", "D_dot(q, qdot)", presentedMatrix(x, m.Ddot), false, ""});
+  rep.add(sec, Item{"/v", "v = D(q) qdot", x.pr.vector(m.v), false, ""});
+  std::vector<std::string> meaning;
+  for (size_t i = 0; i < comp.meaning.size(); ++i)
+    meaning.push_back(comp.meaning[i].empty() ? fmt::format("v{} = row {} of D times qdot (no simpler meaning found)", i + 1, i + 1)
+                                              : comp.meaning[i]);
+  rep.add(sec, Item{"/v_meaning", "meaning of v", meaning.size() == 1 ? Value::text(meaning[0]) : Value::textList(meaning), false, ""});
+  if (!x.ev.hasQ()) return;
+  auto det = x.ev.scalar(m.det);
+  addNumericMatrix(rep, sec, x, "/D", "D at q", m.D, false);
+  if (!det) return;
+  rep.add(sec, Item{"/det_AD", "det [A; D] at q", Value::number(*det), true,
+                    std::fabs(*det) < 1e-9 ? "singular at q: D does not complete A here" : ""});
+  if (std::fabs(*det) < 1e-9) return;
+  addNumericMatrix(rep, sec, x, "/E", "E at q", m.adjE, false, *det);
+  addNumericMatrix(rep, sec, x, "/F", "F at q", m.adjF, false, *det);
+  addNumericMatrix(rep, sec, x, "/A_dot", "A_dot at (q, qdot)", m.Adot, true);
+  addNumericMatrix(rep, sec, x, "/D_dot", "D_dot at (q, qdot)", m.Ddot, true);
+  if (x.ev.hasQdot())
+    if (auto v = x.ev.vector(m.v)) rep.add(sec, Item{"/v", "v at (q, qdot)", Value::numberVector(*v), true, ""});
+}
+
+// F^T M F = adjF^T M adjF / det^2, each entry in the shorter of product and canonical form.
+void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel& m) {
+  const std::string sec = "Reduced inertia";
+  const int r = m.n - m.k;
+  std::vector<ex> cells;
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j) {
+      GiNaC::exvector prod;
+      for (int a = 0; a < m.n; ++a)
+        for (int b = 0; b < m.n; ++b)
+          if (!m.M(a, b).isZero())
+            prod.push_back(m.adjF(a, i).toEx(x.qs) * m.M(a, b).toEx(x.qs) * m.adjF(b, j).toEx(x.qs));
+      ex num = shorterForm(m.reducedNumerator(i, j), GiNaC::add(prod), x.form, x.qs);
+      cells.push_back(ratio(num, GiNaC::pow(x.detShown, 2)));
+    }
+  Value shown = r == 1 ? Value::expr(cells[0]) : Value::exprMatrix(r, r, cells, true);
+  rep.add(sec, Item{"/reduced_inertia", "F^T M F", shown, false, "= adj_F^T M adj_F / det[A; D]^2"});
+  if (!x.ev.hasQ()) return;
+  auto det = x.ev.scalar(m.det);
+  auto num = x.ev.matrix(m.reducedNumerator);
+  if (!det || !num || std::fabs(*det) < 1e-9) return;
+  Eigen::MatrixXd R = *num / (*det * *det);
+  Eigen::LLT<Eigen::MatrixXd> llt(R);
+  rep.add(sec, Item{"/reduced_inertia", "F^T M F at q", r == 1 ? Value::number(R(0, 0)) : Value::numberMatrix(R, true),
+                    true, llt.info() == Eigen::Success ? "positive definite" : "NOT positive definite: check M"});
+}
+
+void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m) {
+  const std::string sec = "Control law";
+  const int r = m.n - m.k;
+  std::vector<ex> vdot;
+  for (const auto& s : pseudoAccelerationSymbols(r)) vdot.push_back(s);
+  const auto scaledQdd = scaledDesiredAcceleration(m, vdot);
+  const ControlLaw law = controlLaw(m, vdot, x.c.lambdaD);
+  std::vector<ex> qdd, tau;
+  for (int i = 0; i < m.n; ++i) {
+    qdd.push_back(ratio(x.pr.expr(scaledQdd[i]), x.detShown));
+    // M_i. (det qdd_d) / det + (c + g - A^T lambda_d)_i, the products left unexpanded (as the law reads)
+    GiNaC::exvector prod;
+    for (int j = 0; j < m.n; ++j)
+      if (!m.M(i, j).isZero() && !scaledQdd[j].isZero()) prod.push_back(x.pr.expr(m.M(i, j)) * x.pr.expr(scaledQdd[j]));
+    tau.push_back(ratio(GiNaC::add(prod), x.detShown) + x.pr.expr(law.rest[i]));
+  }
+  rep.add(sec, Item{"/lambda_d", "lambda_d", Value::exprVector(x.c.lambdaD), false, "the desired constraint force"});
+  rep.add(sec, Item{"/qddot_d", "qdd_d = F vdot_d - (E A_dot + F D_dot) qdot", Value::exprVector(qdd), false, ""});
+  rep.add(sec, Item{"/tau", "tau", Value::exprVector(tau), false,
+                    "tau = M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g - A^T lambda_d: vdot = vdot_d, lambda = lambda_d"});
+  if (!x.ev.hasQ() || !x.ev.hasQdot()) return;
+  auto det = x.ev.scalar(m.det);
+  auto in = x.ev.vector(law.inertial);
+  auto rest = x.ev.vector(law.rest);
+  if (det && in && rest && std::fabs(*det) > 1e-9)
+    rep.add(sec, Item{"/tau", "tau at (q, qdot)", Value::numberVector(*in / *det + *rest), true,
+                      "with values.vdot_d and lambda_d"});
+  if (auto l = io::numbers(x.c.lambdaD, x.c.common.values))
+    rep.add(sec, Item{"/lambda_d", "lambda_d", Value::numberVector(*l), true, ""});
+}
+
+// --steps: the derivation in the exam's order (each step's intermediate result).
+void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const model::DynamicTerms& dyn) {
+  const std::string sec = "Derivation";
+  for (int k = 0; k < m.n; ++k) {
+    TrigMatrix dM(m.n, m.n, m.n);
+    for (size_t e = 0; e < dM.data.size(); ++e) dM.data[e] = m.M.data[e].diff(k, core::q(k), m.inCoefficients[k]);
+    rep.add(sec, Item{fmt::format("/steps/dM_dq/{}", k), fmt::format("dM/dq{}", k + 1), x.pr.matrix(dM, true), false,
+                      k == 0 ? "c_i = sum_jk Gamma_ijk dq_j dq_k, Gamma_ijk = 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)" : ""});
+  }
+  if (dyn.U) rep.add(sec, Item{"/steps/U", "U(q)", x.pr.scalar(*dyn.U), false, "g(q) = (dU/dq)^T"});
+  rep.add(sec, Item{"/steps/AD", "[A; D]", x.pr.matrix(stackRows(m.A, m.D), false), false,
+                    "A = dh/dq (row i: the gradient of h_i), completed by D"});
+  rep.add(sec, Item{"/steps/det_AD", "det [A; D]", x.pr.scalar(m.det), false,
+                    "cofactor expansion; [A; D] adj [A; D] = det [A; D] I, so [A; D]^-1 = adj / det"});
+  rep.add(sec, Item{"/steps/drift", "det [A; D] (E A_dot + F D_dot) qdot", x.pr.vector(m.drift), false,
+                    "A_dot = sum_k dA/dq_k dq_k, D_dot likewise"});
+  rep.add(sec, Item{"/steps/reduced_inertia_canonical", "det^2 F^T M F (canonical form)",
+                    m.n - m.k == 1 ? x.pr.scalar(m.reducedNumerator(0, 0)) : x.pr.matrix(m.reducedNumerator, true), false,
+                    "adj_F^T M adj_F, products turned into sums"});
+  rep.add(sec, Item{"/steps/control", "the law",
+                    Value::textList({"on the constraint A qdot = 0, so A qdd + A_dot qdot = 0; with v = D qdot, D qdd + D_dot qdot = vdot",
+                                     "[A; D] qdd = (-A_dot qdot, vdot - D_dot qdot), so qdd = F vdot - (E A_dot + F D_dot) qdot",
+                                     "tau = M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g - A^T lambda_d in M qdd + c + g = tau + A^T lambda",
+                                     "gives M (qdd - qdd_d) = A^T (lambda - lambda_d) with A (qdd - qdd_d) = 0 (A E = I, A F = 0)",
+                                     "so (A M^-1 A^T)(lambda - lambda_d) = 0: lambda = lambda_d, and then qdd = qdd_d, vdot = vdot_d"}),
+                    false, ""});
+  if (x.c.trajectory)
+    rep.add(sec, Item{"/steps/profile", "the profile",
+                      Value::textList({"y(0) = from, y(Ts) = to, y' = y'' = 0 at both ends of each segment of length Ts",
+                                       "gives the quintic 10 sigma^3 - 15 sigma^4 + 6 sigma^5, sigma = t/Ts, whose second derivative "
+                                       "60 (sigma - 3 sigma^2 + 2 sigma^3)/Ts^2 vanishes at the switches: qdd is continuous"}),
+                      false, ""});
+}
+
+void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, const Tracked& t) {
+  const std::string sec = "Trajectory";
+  const TrajectorySpec& tr = *x.c.trajectory;
+  const bool exact = commandIsProfileAcceleration(m, t);
+  const std::string yname = t.name + ",d";
+  ProfileFormulas f = profileFormulas(tr.cycle, tr.from, tr.to, tr.time, yname, exact ? "vdot_d" : yname + "''");
+  rep.add(sec, Item{"/tracked", "tracked coordinate", Value::text(t.description), false, ""});
+  rep.add(sec, Item{"/vdot_d_profile/position", yname + "(t)", Value::textList(f.position), false,
+                    tr.cycle ? "quintic rest to rest, out and back in one period" : "quintic rest to rest"});
+  rep.add(sec, Item{"/vdot_d_profile/acceleration", exact ? "vdot_d(t) = " + yname + "''(t)" : yname + "''(t)",
+                    Value::textList(f.acceleration), false, ""});
+  rep.add(sec, Item{"/vdot_d_profile/command", "vdot_d",
+                    Value::text(exact ? yname + "''(t)"
+                                      : fmt::format("(J_y F)^# ({}'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot)", yname)),
+                    false, exact ? "J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically"
+                                 : "J_y = d" + t.name + "/dq: the command that makes the coordinate follow the profile"});
+}
+
+}  // namespace robosolve::constrained
