@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/task_space/priority.hpp"
 
 namespace {
 

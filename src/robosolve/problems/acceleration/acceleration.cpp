@@ -12,8 +12,8 @@
 #include "robosolve/io/format.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
-#include "robosolve/problems/tasks/redundancy_report.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
+#include "robosolve/problems/task_space/redundancy_report.hpp"
 
 namespace robosolve::acceleration {
 

@@ -3,7 +3,7 @@
 // at a state (q, qdot): weighted pseudoinverse with a preferred acceleration (null-space damping -Kv qdot,
 // gradients), the torque objectives min |tau|^2, tau^T M^-1 tau, tau^T M^-2 tau (tau = M qddot + c + g) and
 // SNS under acceleration, velocity and position bounds. The task grammar is that of `tasks` ("a" instead of
-// "v", optional "Jdot" with an explicit J); the requests are those of problems/tasks/requests.hpp.
+// "v", optional "Jdot" with an explicit J); the requests are those of problems/task_space/requests.hpp.
 #include <string>
 #include <vector>
 
@@ -11,7 +11,7 @@
 
 #include "robosolve/io/case.hpp"
 #include "robosolve/problems/kind.hpp"
-#include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::acceleration {
 

@@ -1,57 +1,12 @@
 #pragma once
-// `tasks`: joint-velocity redundancy resolution for several tasks J_i(q) qdot = v_i at a configuration q.
-// A case names its tasks (a point on a link, the angle of a link, or an explicit Jacobian), the desired
-// velocities and the schemes to compare (pseudoinverse of one task, stacking, task priority: see
-// priority.hpp for the scheme grammar and the recursive formula).
-#include <optional>
+// The `tasks` kind: joint-velocity redundancy resolution for several tasks J_i(q) qdot = v_i at a configuration
+// q (the case, its reading and the Jacobians: task_space/task_case.hpp; the schemes: task_space/priority.hpp).
 #include <string>
-#include <vector>
 
-#include <Eigen/Core>
-
-#include "robosolve/core/trig.hpp"
-#include "robosolve/io/case.hpp"
-#include "robosolve/io/report.hpp"
-#include "robosolve/model/dh_chain.hpp"
-#include "robosolve/model/robot.hpp"
 #include "robosolve/problems/kind.hpp"
-#include "robosolve/problems/tasks/priority.hpp"
-#include "robosolve/problems/tasks/requests.hpp"
+#include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::tasks {
-
-enum class TaskKind {
-  LinkPoint,  // the point at distance `at` along link `link` (default: its tip): J = d p / d q (2 x n)
-  LinkAngle,  // the direction angle phi_link of link `link`: J = d phi / d q (1 x n)
-  Explicit,   // J given entry by entry, expressions in q1..qn and the case's symbols
-  Angular,    // DH robot: the angular velocity of frame `link` in the base frame, J = Jw (3 x n)
-};
-
-struct TaskSpec {
-  std::string name;
-  TaskKind kind = TaskKind::Explicit;
-  int link = 0;                     // 0-based (the case file counts from 1)
-  std::optional<core::ex> at;       // LinkPoint: distance from the link's joint (absent: l_link)
-  std::vector<std::vector<core::ex>> J;  // Explicit: rows of expressions
-  Eigen::VectorXd v;                // desired task velocity (acceleration level: the desired acceleration "a")
-  std::string path;                 // "tasks[2]": for messages about this task
-  std::optional<int> axis;          // LinkPoint (or Angular) with "axis": 0 = x, 1 = y, 2 = z (a 1-row task)
-  std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
-  std::optional<model::Vector3> atPoint;  // LinkPoint of a DH robot: coordinates in frame `link` + 1 (absent: its origin)
-};
-
-struct TasksCase {
-  io::CaseCommon common;
-  std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
-  std::optional<model::DHRobot> dh;   // a DH robot instead (link and angular tasks; docs/spatial.md)
-  int dof = 0;                        // joints: the robot's, or the length of q without a robot
-  Eigen::VectorXd q;                  // the configuration (numeric)
-  bool qGiven = true;                 // false: no "q", every task an explicit constant J
-  std::vector<TaskSpec> tasks;
-  std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names, none with "redundancy")
-  Options options;                    // damping, weights, tolerance
-  std::vector<Request> requests;      // "redundancy" (requests.hpp)
-};
 
 struct TasksOptions {
   bool steps = false;      // J_i^#, P_i, J_k P_{k-1} and its inverse, level by level
@@ -59,38 +14,6 @@ struct TasksOptions {
   std::string plotScheme;  // with plot: also the velocities J_i qdot this scheme gives
   std::string plotRequest; // with plot: the redundancy request drawn (default: the first, unless plotScheme)
 };
-
-/// Reads and checks a case: every field's type, sizes (J vs v vs q), link numbers, task names, schemes,
-/// weights; q must be numeric. Errors are InputError naming the JSON path.
-/// The fields of a case (the reader checks them; the JSON Schema is generated from them).
-const io::Table& caseTable();
-TasksCase readTasksCase(const io::Node& root);
-/// The tasks, "solve" and the options of a case whose robot, q and dof are read.
-void readTasksAndSchemes(const io::Node& root, TasksCase& c);
-
-/// The symbolic Jacobian of a task, row-major expressions in q1..qn (and the robot's parameters),
-/// in canonical form (link points and angles: from model::pointJacobian / model::linkAngles).
-struct SymbolicJacobian {
-  int rows = 0, cols = 0;
-  std::vector<core::ex> entries;          // row-major
-  std::optional<core::TrigMatrix> trig;   // link points and angles: the canonical trigonometric form
-};
-SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task);
-
-/// The Jacobian at the case's q (and values); InputError naming the task when a symbol has no value.
-Eigen::MatrixXd numericJacobian(const TasksCase& c, const TaskSpec& task, const SymbolicJacobian& J);
-
-/// The numeric tasks at q, in the case's order (the input of taskPrioritySolve).
-std::vector<Task> numericTasks(const TasksCase& c);
-
-/// J of a link point (2 x n, or its row "axis") or link angle (1 x n) task at the case's q by the numeric
-/// path (model/numeric_dynamics), no CAS: used above core::kSymbolicJoints joints.
-/// The Jacobian's numbers at `at` (q and the values); InputError naming the task where an entry is no number.
-Eigen::MatrixXd numericJacobianAt(const TaskSpec& task, const SymbolicJacobian& J, const GiNaC::exmap& at);
-/// The numeric robot when the chain is longer than core::kSymbolicJoints (nullopt: symbolic Jacobians);
-/// a longer chain with a parameter without a number is an error naming robot.joints.
-std::optional<model::NumericRobot> numericOnlyRobot(const TasksCase& c);
-Eigen::MatrixXd numericLinkJacobian(const TasksCase& c, const model::NumericRobot& nr, const TaskSpec& t);
 
 problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt);
 

@@ -1,4 +1,4 @@
-#include "robosolve/problems/tasks/redundancy.hpp"
+#include "robosolve/problems/task_space/redundancy.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include <Eigen/QR>
 
 #include "robosolve/core/linalg.hpp"
-#include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/task_space/priority.hpp"
 
 using namespace robosolve;
 using tasks::Options;

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "robosolve/core/expr.hpp"
-#include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::tasks {
 

@@ -1,5 +1,5 @@
 // The task Jacobians of a case: symbolic from the robot (planar or DH) or given, and their numbers at q.
-#include "robosolve/problems/tasks/reading.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
 
 
 #include <algorithm>
@@ -25,8 +25,8 @@
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/io/dh_table.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
-#include "robosolve/problems/tasks/redundancy_report.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
+#include "robosolve/problems/task_space/redundancy_report.hpp"
 
 namespace robosolve::tasks {
 

@@ -9,9 +9,9 @@
 #include <Eigen/Core>
 
 #include "robosolve/io/report.hpp"
-#include "robosolve/problems/tasks/objectives.hpp"
-#include "robosolve/problems/tasks/redundancy.hpp"
-#include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/task_space/objectives.hpp"
+#include "robosolve/problems/task_space/redundancy.hpp"
+#include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::tasks {
 

@@ -10,7 +10,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
 
 namespace robosolve::tasks {
 

@@ -8,7 +8,7 @@
 
 #include "robosolve/core/expr.hpp"
 #include "robosolve/io/case.hpp"
-#include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::tasks {
 

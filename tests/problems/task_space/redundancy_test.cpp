@@ -1,4 +1,4 @@
-// Null-space methods (problems/tasks/redundancy.hpp) against independent computations: the KKT system of the
+// Null-space methods (problems/task_space/redundancy.hpp) against independent computations: the KKT system of the
 // constrained least-distance problem, brute-force scans of the scale factor, determinants of every column
 // subset; and the velocity-level requests of `tasks` end to end (objective gradients against finite
 // differences, the section-6 error messages).
@@ -16,8 +16,8 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/registry.hpp"
-#include "robosolve/problems/tasks/objectives.hpp"
-#include "robosolve/problems/tasks/redundancy.hpp"
+#include "robosolve/problems/task_space/objectives.hpp"
+#include "robosolve/problems/task_space/redundancy.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "support/run.hpp"
 #include "support/solve_error.hpp"

@@ -4,7 +4,7 @@
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/problems/common.hpp"
-#include "robosolve/problems/tasks/redundancy_report.hpp"
+#include "robosolve/problems/task_space/redundancy_report.hpp"
 
 namespace robosolve::tasks {
 

@@ -1,5 +1,5 @@
 // Reading a `tasks` case: the task grammar (also the acceleration kind's), weights, schemes (docs/tasks.md).
-#include "robosolve/problems/tasks/reading.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
 
 
 #include <algorithm>
@@ -25,8 +25,8 @@
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/io/dh_table.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
-#include "robosolve/problems/tasks/redundancy_report.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
+#include "robosolve/problems/task_space/redundancy_report.hpp"
 
 namespace robosolve::tasks {
 

@@ -1,4 +1,4 @@
-#include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/task_space/priority.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -12,8 +12,8 @@
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
-#include "robosolve/problems/tasks/redundancy_report.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
+#include "robosolve/problems/task_space/redundancy_report.hpp"
 
 namespace robosolve::tasks {
 

@@ -1,4 +1,4 @@
-#include "robosolve/problems/tasks/objectives.hpp"
+#include "robosolve/problems/task_space/objectives.hpp"
 
 #include <cmath>
 
@@ -9,7 +9,7 @@
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
-#include "robosolve/problems/tasks/reading.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
 
 namespace robosolve::tasks {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "robosolve/core/expr.hpp"
-#include "robosolve/problems/tasks/priority.hpp"
+#include "robosolve/problems/task_space/priority.hpp"
 
 namespace robosolve::tasks {
 
