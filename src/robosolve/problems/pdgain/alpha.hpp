@@ -71,6 +71,10 @@ AlphaResult maximizeSpectralNorm(const MatrixFunction& H, const std::vector<Sear
 /// ||H||_2 for a symmetric (eigenvalues) or general (singular values) matrix; 0 for an empty one.
 double spectralNorm(const Eigen::MatrixXd& H, bool symmetric);
 
+constexpr double kPi = 3.14159265358979323846;
+/// x wrapped into (-pi, pi].
+double wrapAngle(double x);
+
 // ------------------------------------------------------------------------------------------------
 // Trigonometric matrices with numeric coefficients, as dg/dq of a planar chain once every parameter has a
 // value:  H(q) = sum_t C_t prod_k q_k^e_tk {cos|sin}(a_t . q). The a_t are integer combinations of the
