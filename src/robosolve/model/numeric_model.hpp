@@ -23,7 +23,9 @@ class NumericModel {
   virtual void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
                                Eigen::VectorXd& qddot);
 
- private:
+ protected:
+  /// qddot = M^-1 rhs by LLT of the M_ just computed (std::domain_error when not positive definite).
+  void solveWithInertia(Eigen::VectorXd& rhs);
   Eigen::MatrixXd M_;
   Eigen::VectorXd c_, g_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
@@ -55,6 +57,9 @@ class DHNumericModel final : public NumericModel {
   void inertiaMatrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) override { model::inertiaMatrix(robot_, q, ws_, M); }
   void coriolisVector(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, Eigen::VectorXd& c) override;
   void gravityVector(const Eigen::VectorXd& q, Eigen::VectorXd& g) override;
+  /// One placement of the frames for M and one recursion for c + g (qdd = 0, base acceleration -gravity).
+  void forwardDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& tau,
+                       Eigen::VectorXd& qddot) override;
 
  private:
   NumericDHRobot robot_;

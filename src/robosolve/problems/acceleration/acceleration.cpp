@@ -61,6 +61,7 @@ AccelerationCase readAccelerationCase(const Node& root) {
   const model::Coordinates coords = io::readCoordinates(root);
   if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
     c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
+    c.dhKin = model::dhKinematics(*c.dh);
   } else if (r) {
     c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
     io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass

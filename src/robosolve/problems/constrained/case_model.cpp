@@ -41,7 +41,7 @@ model::PlanarVector planarPoint(const model::Robot& robot, int link, const LinkP
 // The point's coordinates in the base frame: (x, y) on a planar chain, (x, y, z) on a DH table.
 std::vector<TrigPoly> pointCoordinates(const ConstrainedCase& c, int link, const LinkPointSpec& at) {
   if (c.dh) {
-    const auto p = model::framePoint(model::dhKinematics(*c.dh), link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0}));
+    const auto p = model::framePoint(*c.dhKin, link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0}));
     return {p[0], p[1], p[2]};
   }
   const auto xy = model::components(planarPoint(*c.robot, link, at), model::linkAngles(*c.robot));
@@ -51,7 +51,7 @@ std::vector<TrigPoly> pointCoordinates(const ConstrainedCase& c, int link, const
 // Its Jacobian (2 x n or 3 x n): the planar chain's in phasor form, the DH table's geometric Jv.
 TrigMatrix pointJacobian(const ConstrainedCase& c, int link, const LinkPointSpec& at) {
   if (c.dh)
-    return model::pointJacobian(model::dhKinematics(*c.dh), link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0})).Jv;
+    return model::pointJacobian(*c.dhKin, link + 1, at.inFrame.value_or(model::Vector3{0, 0, 0})).Jv;
   return model::pointJacobian(planarPoint(*c.robot, link, at), model::linkAngles(*c.robot));
 }
 
@@ -106,7 +106,7 @@ bool hasGeometry(const ConstrainedCase& c) { return c.robot || c.dh; }
 // The dynamics: M, c (Christoffel), g from the model, or derived from the robot.
 model::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   if (!c.given) {
-    model::DynamicModel m = c.dh ? model::DynamicModel::fromDH(*c.dh, model::dhKinematics(*c.dh))
+    model::DynamicModel m = c.dh ? model::DynamicModel::fromDH(*c.dh, *c.dhKin)
                                  : model::DynamicModel::fromRobot(*c.robot);
     M = std::move(m.M);
     return std::move(m.terms);
@@ -114,7 +114,7 @@ model::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   M = c.given->M;
   model::DynamicTerms d = model::DynamicModel::fromGiven(M, c.prismatic, c.given->g).terms;
   if (!c.given->g && c.dh && c.dh->gravity) {
-    d.U = model::potentialEnergy(*c.dh, model::dhKinematics(*c.dh));
+    d.U = model::potentialEnergy(*c.dh, *c.dhKin);
     d.g = model::gradient(*d.U, c.prismatic);
     d.gNote = "g = (dU/dq)^T of the robot";
   } else if (!c.given->g && c.robot && c.robot->gravity) {

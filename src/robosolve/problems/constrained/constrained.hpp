@@ -60,6 +60,7 @@ struct ConstrainedCase {
   std::vector<bool> prismatic;
   std::optional<model::Robot> robot;         // geometry (and dynamics when there is no model): a planar chain ...
   std::optional<model::DHRobot> dh;          // ... or a DH table
+  std::optional<model::DHKinematics> dhKin;  // its A_i and 0T_i, computed once when it is read
   std::optional<problems::GivenModel> given;  // dynamics as expressions
   std::vector<ConstraintSpec> constraints;
   std::optional<core::TrigMatrix> D;          // "completion": {"D"}

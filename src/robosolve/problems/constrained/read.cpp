@@ -208,6 +208,7 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
     std::vector<bool> pr;
     if (dh) {
       c.dh = io::readCaseDHRobot(root, rn, needMasses, c.common.values);
+      c.dhKin = model::dhKinematics(*c.dh);
       pr = c.dh->prismatic();
     } else {
       c.robot = io::readRobot(rn, io::readCoordinates(root), needMasses);

@@ -82,8 +82,7 @@ SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task) {
     return out;
   }
   if (c.dh) {
-    const model::DHKinematics kin = model::dhKinematics(*c.dh);
-    const model::PointJacobian P = model::pointJacobian(kin, task.link + 1, task.atPoint.value_or(model::Vector3{0, 0, 0}));
+    const model::PointJacobian P = model::pointJacobian(*c.dhKin, task.link + 1, task.atPoint.value_or(model::Vector3{0, 0, 0}));
     core::TrigMatrix J = task.kind == TaskKind::Angular ? P.Jw : P.Jv;
     if (task.axis) {
       core::TrigMatrix row(1, n, n);

@@ -104,7 +104,7 @@ ObjectiveValue obstacle(const ObjectiveSpec& s, const TasksCase& c) {
 ObjectiveValue potential(const TasksCase& c) {
   if (c.dh) {  // U = -sum m_i gravity^T p_ci of the DH table
     const problems::Presenter pr(c.dof, GiNaC::lst{});
-    const core::TrigPoly U = model::potentialEnergy(*c.dh, model::dhKinematics(*c.dh));
+    const core::TrigPoly U = model::potentialEnergy(*c.dh, *c.dhKin);
     ObjectiveValue v;
     v.H = pr.expr(U);
     for (const auto& gi : model::gradient(U, c.dh->prismatic())) v.grad.push_back(pr.expr(gi));

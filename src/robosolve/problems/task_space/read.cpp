@@ -331,6 +331,7 @@ TasksCase readTasksCase(const Node& root) {
   const model::Coordinates coords = io::readCoordinates(root);
   if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
     c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
+    c.dhKin = model::dhKinematics(*c.dh);
     if (c.dh->dof() > core::kSymbolicModelJoints)
       throw InputError(r->childPath("dh"), model::symbolicModelJointsMessage("tasks with a DH robot", c.dh->dof()));
   } else if (r) {

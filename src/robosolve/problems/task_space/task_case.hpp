@@ -44,6 +44,7 @@ struct TasksCase {
   io::CaseCommon common;
   std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
   std::optional<model::DHRobot> dh;   // a DH robot instead (link and angular tasks; docs/spatial.md)
+  std::optional<model::DHKinematics> dhKin;  // its A_i and 0T_i, computed once when it is read
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
   bool qGiven = true;                 // false: no "q", every task an explicit constant J
