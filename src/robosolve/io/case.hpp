@@ -1,5 +1,5 @@
 #pragma once
-// Case files: JSON reading with JSON-path errors, scalars and values, q, the robot block.
+// Case files: JSON reading with JSON-path errors, scalars and values, q (the robot blocks: io/robot, io/dh_table).
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,11 +98,6 @@ const Table& commonTable();
 Field common(const std::string& name);
 /// A kind's root table: `fields`, and the fields every case may have ("expect") appended.
 Table rootTable(std::string kind, std::string description, std::vector<Field> fields);
-/// The "robot" block, its joints and its payload.
-const Table& robotTable();
-const Table& jointTable();
-const Table& payloadTable();
-
 /// The entries of a state vector (q, qdot, qddot): scalars without joint variables, except that entry i may be
 /// own(i) itself, the variable kept symbolic (q: ["pi/3", "q2"]). InputError naming the entry otherwise.
 std::vector<ex> stateEntries(const Node& n, const core::symbol& (*own)(int));
@@ -112,29 +107,10 @@ std::vector<ex> stateEntries(const Node& n, const core::symbol& (*own)(int));
 /// as entries, their numbers in "values").
 CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredNames = {});
 
-/// "type": "R" or "P" (lowercase accepted); InputError naming the node otherwise.
-model::JointType readJointType(const Node& type);
-/// The schema's "type" field that readJointType reads (one description for both robot forms).
-Field jointTypeField();
-
-/// Reads the "robot" block; `coordinates` comes from the case's "coordinates" field.
-/// `needMasses`: a missing m is an error naming the joint's path.
-model::Robot readRobot(const Node& robot, model::Coordinates coordinates, bool needMasses);
-model::Coordinates readCoordinates(const Node& root);
-
 /// A physical coefficient (a mass, an inertia, a friction coefficient) is nonnegative and finite where it has a
 /// numeric value with the case's values: InputError naming `where` ("expected a nonnegative finite mass, got -1").
 void requireNonnegative(const ex& e, const core::Values& values, const std::string& where, const char* what);
 
-/// Masses and inertias (joints and payload) are nonnegative and finite where they have a numeric value:
-/// a negative one makes M and U meaningless. InputError naming the field (`robot.joints[1].m`).
-void checkMassesAndInertias(const model::Robot& robot, const core::Values& values, const Node& robotNode);
-
-/// The robot with every parameter evaluated; nullopt when some symbol has no value.
-std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const core::Values& values);
-/// The symbols of the robot's parameters (lengths, offsets, masses, CoMs, inertias, gravity, payload) that
-/// have no value, sorted and unique: what numericRobot misses.
-std::vector<std::string> missingRobotValues(const model::Robot& robot, const core::Values& values);
 /// "every length, offset and mass needs a value to draw the robot (missing: l1, m2)": `what` + the list.
 std::string missingValuesMessage(const std::string& what, const std::vector<std::string>& missing);
 

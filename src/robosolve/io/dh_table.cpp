@@ -8,6 +8,7 @@
 
 #include "robosolve/core/names.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/robot.hpp"
 
 namespace robosolve::io {
 

@@ -8,6 +8,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/common.hpp"
 
 namespace robosolve::problems {

@@ -10,6 +10,7 @@
 #include "robosolve/problems/registry.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/inertia/numeric.hpp"
 

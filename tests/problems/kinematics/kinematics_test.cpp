@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robosolve/io/report.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/kinematics/kinematics.hpp"
 #include "support/random_dh_robot.hpp"
 #include "support/solve_error.hpp"

@@ -12,6 +12,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
 

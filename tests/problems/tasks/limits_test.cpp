@@ -6,6 +6,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/registry.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/trajectory/scaling.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"

@@ -10,6 +10,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/format.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/problems/task_space/reading.hpp"

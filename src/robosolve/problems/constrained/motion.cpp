@@ -19,6 +19,7 @@
 #include "robosolve/problems/constrained/present.hpp"
 #include "robosolve/problems/constrained/reduced_model.hpp"
 #include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::constrained {

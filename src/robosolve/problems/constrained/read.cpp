@@ -4,6 +4,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"

@@ -7,6 +7,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"

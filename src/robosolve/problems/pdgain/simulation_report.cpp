@@ -16,6 +16,7 @@
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/model/size.hpp"

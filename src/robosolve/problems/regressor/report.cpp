@@ -13,6 +13,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/core/sign.hpp"
+#include "robosolve/io/robot.hpp"
 
 namespace robosolve::regressor {
 

@@ -25,6 +25,7 @@
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/problems/task_space/reading.hpp"
 #include "robosolve/problems/task_space/redundancy_report.hpp"
 

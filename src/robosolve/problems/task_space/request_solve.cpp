@@ -10,6 +10,7 @@
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/task_space/reading.hpp"

@@ -7,6 +7,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/robot.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
