@@ -1,11 +1,12 @@
 #pragma once
-// The error a case gets from problems::solveCase, as the CLI prints it ("(no error)" when it solves).
+// A case solved as the CLI solves it (problems::solveCase: the registry's guarded call), or the error it gets.
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
 #include "robosolve/problems/registry.hpp"
 
 namespace robosolve::testing {
@@ -21,6 +22,12 @@ std::string solveError(const nlohmann::json& j, const std::string& kind = "") {
     return e.what();
   }
   return "(no error)";
+}
+
+/// The case's report as JSON (default options), solved through the registry as the CLI solves it.
+inline nlohmann::json solvedReport(const nlohmann::json& j, const std::string& kind = "") {
+  io::Node root(j, "");
+  return io::toJson(problems::solveCase(root, kind, {}).report);
 }
 
 }  // namespace robosolve::testing

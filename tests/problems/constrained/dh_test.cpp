@@ -21,10 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-json solve(const json& j) {
-  io::Node root(j, "");
-  return io::toJson(constrained::solveConstrained(constrained::readConstrainedCase(root), {}).report);
-}
+json solve(const json& j) { return testing::solvedReport(j); }
 
 std::string num(double x) { return fmt::format("{:.17g}", x); }
 

@@ -15,10 +15,7 @@ using nlohmann::json;
 
 namespace {
 
-json solve(const json& j) {
-  io::Node root(j, "");
-  return io::toJson(kinematics::solveKinematics(kinematics::readKinematicsCase(root), {}).report);
-}
+json solve(const json& j) { return testing::solvedReport(j); }
 
 json calibrationCase() {
   return json::parse(R"({"problem": "kinematics",

@@ -18,10 +18,7 @@ using nlohmann::json;
 
 namespace {
 
-json solve(const json& j) {
-  io::Node root(j, "");
-  return io::toJson(pdgain::solvePdgain(pdgain::readPdgainCase(root), {}).report);
-}
+json solve(const json& j) { return testing::solvedReport(j); }
 
 // A random DH robot as a pdgain case (every parameter a number).
 json caseOf(const testing::RandomDH& r) { return testing::dhCase(r, "pdgain"); }

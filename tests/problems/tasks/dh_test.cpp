@@ -16,10 +16,7 @@ using nlohmann::json;
 
 namespace {
 
-json solve(const json& j) {
-  io::Node root(j, "");
-  return io::toJson(tasks::solveTasks(tasks::readTasksCase(root), {}).report);
-}
+json solve(const json& j) { return testing::solvedReport(j); }
 
 json anthropomorphic() {
   return json::parse(R"({"problem": "tasks",

@@ -19,10 +19,7 @@ using nlohmann::json;
 
 namespace {
 
-json solve(const json& j) {
-  io::Node root(j, "");
-  return io::toJson(trajectory::solveTrajectory(trajectory::readTrajectoryCase(root), {}).report);
-}
+json solve(const json& j) { return testing::solvedReport(j); }
 
 }  // namespace
 
