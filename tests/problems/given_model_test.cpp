@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/solve_error.hpp"
+#include <fmt/format.h>
 
 using namespace robosolve;
 
@@ -56,5 +57,19 @@ TEST_CASE("a given M that is not positive definite with the values is refused na
                !Catch::Contains("positive definite"));
     // symbolic coefficients are not checked
     CHECK_THAT(errorOf(head + inQ + extra + "}"), !Catch::Contains("positive definite"));
+  }
+}
+
+TEST_CASE("a q shorter than a given model is an error naming q in every kind, never a crash", "[given_model][hardening]") {
+  const std::string M = R"J("model": {"M": [[1, 0], [0, 1]]})J";
+  const std::string dh = R"J("robot": {"dh": [{"a": 1, "theta": "q1", "m": 1}, {"a": 1, "theta": "q2", "m": 1}]})J";
+  const std::string h = R"J("constraint": {"h": "cos(q1)"})J";
+  for (const std::string q : {"[0.3]", "[]"}) {
+    const std::string expected = fmt::format("q: expected 2 entries (one per joint), got {}", q == "[]" ? 0 : 1);
+    for (const std::string& body : {"\"inertia\", " + M, "\"regressor\", " + M, "\"constrained\", " + M + ", " + h,
+                                    "\"constrained\", " + M + ", " + dh + ", " + h}) {
+      INFO(body);
+      CHECK(errorOf("{\"problem\": " + body + ", \"q\": " + q + "}") == expected);
+    }
   }
 }

@@ -244,16 +244,9 @@ std::optional<model::NumericDHRobot> numericDHRobot(const model::DHRobot& robot,
 }
 
 std::vector<std::string> missingDHValues(const model::DHRobot& robot, const core::Values& values) {
-  std::vector<ex> params;
-  for (const auto& row : robot.rows) {
-    params.insert(params.end(), {row.a, row.alpha, row.d, row.theta, row.m.value_or(0)});
-    params.insert(params.end(), row.com.begin(), row.com.end());
-    for (const auto& line : row.inertia) params.insert(params.end(), line.begin(), line.end());
-  }
-  if (robot.gravity) params.insert(params.end(), robot.gravity->begin(), robot.gravity->end());
   std::vector<std::string> names;
-  for (const ex& e : params)
-    for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+  for (const auto& p : model::robotParameters(robot))
+    for (const auto& s : core::freeSymbols(values.subs(p.value))) names.push_back(s.get_name());
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;

@@ -156,13 +156,9 @@ std::optional<model::NumericRobot> numericRobot(const model::Robot& robot, const
 }
 
 std::vector<std::string> missingRobotValues(const model::Robot& robot, const core::Values& values) {
-  std::vector<ex> params;
-  for (const auto& j : robot.joints) params.insert(params.end(), {j.l, j.offset, j.dc, j.dcy, j.I, j.m.value_or(0)});
-  if (robot.gravity) params.insert(params.end(), {(*robot.gravity)[0], (*robot.gravity)[1]});
-  if (robot.payload) params.insert(params.end(), {robot.payload->m, robot.payload->I});
   std::vector<std::string> names;
-  for (const ex& e : params)
-    for (const auto& s : core::freeSymbols(values.subs(e))) names.push_back(s.get_name());
+  for (const auto& p : model::robotParameters(robot))
+    for (const auto& s : core::freeSymbols(values.subs(p.value))) names.push_back(s.get_name());
   std::sort(names.begin(), names.end());
   names.erase(std::unique(names.begin(), names.end()), names.end());
   return names;

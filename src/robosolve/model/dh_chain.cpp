@@ -268,4 +268,21 @@ TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin) {
   return U.build();
 }
 
+std::vector<RobotParameter> robotParameters(const DHRobot& robot) {
+  std::vector<RobotParameter> out;
+  for (std::size_t i = 0; i < robot.rows.size(); ++i) {
+    const DHRow& r = robot.rows[i];
+    const std::string p = "dh[" + std::to_string(i) + "].";
+    for (const auto& [key, e] : {std::pair<const char*, ex>{"a", r.a}, {"alpha", r.alpha}, {"d", r.d}, {"theta", r.theta},
+                                 {"m", r.m.value_or(0)}})
+      out.push_back({p + key, e});
+    for (int k = 0; k < 3; ++k) out.push_back({p + "com[" + std::to_string(k) + "]", r.com[k]});
+    for (const auto& line : r.inertia)
+      for (const ex& e : line) out.push_back({p + "inertia", e});
+  }
+  if (robot.gravity)
+    for (int k = 0; k < 3; ++k) out.push_back({"gravity[" + std::to_string(k) + "]", (*robot.gravity)[k]});
+  return out;
+}
+
 }  // namespace robosolve::model

@@ -88,4 +88,8 @@ std::vector<TrigMatrix> linkInertiaMatrices(const DHRobot& robot, const DHKinema
 std::vector<TrigPoly> linkPotentialEnergies(const DHRobot& robot, const DHKinematics& kin);
 TrigPoly potentialEnergy(const DHRobot& robot, const DHKinematics& kin);
 
+/// Every parameter of the table (a, alpha, d, theta, m, com[k], the inertia entries, gravity[k]) with its path
+/// below "robot": the one walk for the places that list or check them.
+std::vector<RobotParameter> robotParameters(const DHRobot& robot);
+
 }  // namespace robosolve::model

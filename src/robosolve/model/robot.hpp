@@ -57,4 +57,13 @@ struct NumericRobot {
   int dof() const { return static_cast<int>(joints.size()); }
 };
 
+/// A parameter of a robot description and where it sits below "robot" ("joints[1].dc", "gravity[0]",
+/// "payload.m"; "dh[0].com[2]", "dh[1].inertia" for a DH table).
+struct RobotParameter {
+  std::string path;
+  ex value;
+};
+/// Every parameter of the planar chain (absent masses as 0): the one walk for the places that list or check them.
+std::vector<RobotParameter> robotParameters(const Robot& robot);
+
 }  // namespace robosolve::model

@@ -1,5 +1,7 @@
 #include "robosolve/problems/common.hpp"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "robosolve/core/error.hpp"
@@ -129,6 +131,9 @@ Value Presenter::matrixAt(const core::TrigMatrix& m, const Evaluator& at, bool s
 
 // ---------------------------------------------------------------------------------------- Evaluator
 Evaluator::Evaluator(const io::CaseCommon& c, int dof) : n_(dof) {
+  // the readers check q and qdot against the joints first (checkJointVectors): a mismatch here is a defect
+  if ((c.q && static_cast<int>(c.q->size()) != dof) || (c.qdot && static_cast<int>(c.qdot->size()) != dof))
+    throw std::logic_error("Evaluator: q or qdot does not have one entry per joint");
   subs_ = c.values.map;
   if (c.q) {
     hasQ_ = true;

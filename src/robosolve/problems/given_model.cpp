@@ -106,13 +106,15 @@ RobotOrModel readRobotOrModel(const io::Node& root, const io::CaseCommon& common
     io::checkMassesAndInertias(*out.robot, common.values, root.at("robot"));
   } else {
     out.given = readGivenModel(root.at("model"));
-    checkInertiaPositiveDefinite(*out.given, common, root.at("model").childPath("M"));
+    checkInertiaPositiveDefinite(*out.given, common, root);
   }
   return out;
 }
 
-void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const std::string& path) {
+void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const io::Node& root) {
   const int n = g.M.rows;
+  const std::string path = root.at("model").childPath("M");
+  checkJointVectors(common, n, root);  // q of the model's size before M is evaluated at it
   const std::vector<core::symbol> qs = core::qSymbols(n);
   bool onPrismatic = false, onQ = false;
   for (int i = 0; i < n; ++i)

@@ -34,8 +34,9 @@ GivenModel readGivenModel(const io::Node& node);
 /// A given M is an inertia matrix: positive definite at every q. With the case's values numeric, checked at the
 /// case's q and at 32 configurations of the revolute angles (prismatic positions at the case's q; without a
 /// numeric q only when M does not depend on them). InputError naming `path` (model.M) with the configuration and
-/// the smallest eigenvalue otherwise; a symbolic M (or one with symbolic values) is not checked.
-void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const std::string& path);
+/// the smallest eigenvalue otherwise; a symbolic M (or one with symbolic values) is not checked. q and qdot must
+/// have one entry per row of M first (checkJointVectors, naming them).
+void checkInertiaPositiveDefinite(const GivenModel& g, const io::CaseCommon& common, const io::Node& root);
 
 /// Which of "robot" and "model" a case gives.
 enum class DynamicsFrom { Robot, Model, Both };

@@ -197,7 +197,7 @@ void readDynamicsSource(const io::Node& root, ConstrainedCase& c) {
   const bool hasRobot = from != problems::DynamicsFrom::Model, hasModel = from != problems::DynamicsFrom::Robot;
   if (hasModel) {
     c.given = problems::readGivenModel(root.at("model"));
-    problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
+    problems::checkInertiaPositiveDefinite(*c.given, c.common, root);
     c.dof = c.given->M.rows;
     c.prismatic = c.given->prismatic;
   }

@@ -44,21 +44,7 @@ model::Robot readRobotBlock(const io::Node& root, const core::Values& values) {
         throw InputError(jn->at(i).childPath("m"), "missing mass (the inverse dynamics needs every link's mass)");
   model::Robot robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/true);
   // t is the time of the motion: a robot parameter in t would be differentiated as if it moved
-  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
-    const auto& j = robot.joints[i];
-    const std::string jp = fmt::format("{}.joints[{}]", rn.path(), i);
-    for (const auto& [key, e] : {std::pair<const char*, ex>{"l", j.l}, {"offset", j.offset}, {"dc", j.dc},
-                                 {"dcy", j.dcy}, {"I", j.I}, {"m", j.m.value_or(0)}})
-      checkParameter(e, jp + "." + key);
-  }
-  if (robot.gravity) {
-    checkParameter((*robot.gravity)[0], rn.childPath("gravity") + "[0]");
-    checkParameter((*robot.gravity)[1], rn.childPath("gravity") + "[1]");
-  }
-  if (robot.payload) {
-    checkParameter(robot.payload->m, rn.childPath("payload") + ".m");
-    checkParameter(robot.payload->I, rn.childPath("payload") + ".I");
-  }
+  for (const auto& p : model::robotParameters(robot)) checkParameter(p.value, rn.path() + "." + p.path);
   io::checkMassesAndInertias(robot, values, rn);
   return robot;
 }
@@ -67,19 +53,7 @@ model::Robot readRobotBlock(const io::Node& root, const core::Values& values) {
 model::DHRobot readDHRobotBlock(const io::Node& root, const core::Values& values) {
   io::Node rn = root.at("robot");
   model::DHRobot robot = io::readCaseDHRobot(root, rn, /*needMasses=*/true, values);
-  for (std::size_t i = 0; i < robot.rows.size(); ++i) {
-    const auto& r = robot.rows[i];
-    const std::string rp = fmt::format("{}.dh[{}]", rn.path(), i);
-    for (const auto& [key, e] : {std::pair<const char*, ex>{"a", r.a}, {"alpha", r.alpha}, {"d", r.d},
-                                 {"theta", r.theta}, {"m", r.m.value_or(0)}})
-      checkParameter(e, rp + "." + key);
-    for (int k = 0; k < 3; ++k) {
-      checkParameter(r.com[k], fmt::format("{}.com[{}]", rp, k));
-      for (int l = 0; l < 3; ++l) checkParameter(r.inertia[k][l], rp + ".inertia");
-    }
-  }
-  if (robot.gravity)
-    for (int k = 0; k < 3; ++k) checkParameter((*robot.gravity)[k], fmt::format("{}[{}]", rn.childPath("gravity"), k));
+  for (const auto& p : model::robotParameters(robot)) checkParameter(p.value, rn.path() + "." + p.path);
   return robot;
 }
 
@@ -361,7 +335,7 @@ TrajectoryCase readTrajectoryCase(const io::Node& root) {
     else c.robot = readRobotBlock(root, c.common.values);
   } else {
     c.given = readModelBlock(root);
-    problems::checkInertiaPositiveDefinite(*c.given, c.common, root.at("model").childPath("M"));
+    problems::checkInertiaPositiveDefinite(*c.given, c.common, root);
   }
   const int n = c.dof();
   if (n > core::kSymbolicModelJoints)
