@@ -14,6 +14,7 @@
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "support/dh_case.hpp"
 #include "support/random_dh_robot.hpp"
+#include "support/run.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -114,4 +115,13 @@ TEST_CASE("a DH point's at is [x, y, z] and z is a DH robot's axis only", "[cons
   json p = json::parse(R"({"problem": "constrained", "robot": {"joints": [{"l": 1, "m": 1}, {"l": 1, "m": 1}]},
     "constraint": {"link": 2, "axis": "z"}})");
   CHECK(testing::solveError(p) == "constraint.axis: expected \"x\" or \"y\", got \"z\"");
+}
+
+TEST_CASE("a desired force beyond 1e9 N is refused for the simulation naming lambda_d, not integrated into NaN",
+          "[constrained][dh][hardening]") {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/spatial/constrained-elbow-3r-plane.json"));
+  j["lambda_d"] = 1e300;
+  CHECK(testing::solveError(j) == "lambda_d: expected |lambda_d| <= 1e9 N for the simulation, got 1e+300");
+  j["lambda_d"] = 50;
+  CHECK(testing::solveError(j) == "(no error)");
 }

@@ -85,6 +85,10 @@ NumericSystem numericSystem(const ConstrainedCase& c, const ConstrainedModel& m,
   }
   auto l = io::numbers(c.lambdaD, values);
   if (!l) throw InputError("lambda_d", "the simulation needs numbers for lambda_d");
+  for (int i = 0; i < l->size(); ++i)  // a force beyond 1e9 N swamps the dynamics in double precision
+    if (!(std::fabs((*l)[i]) <= 1e9))
+      throw InputError(l->size() == 1 ? std::string("lambda_d") : fmt::format("lambda_d[{}]", i),
+                       fmt::format("expected |lambda_d| <= 1e9 N for the simulation, got {:.3g}", (*l)[i]));
   s.lambdaD = *l;
   return s;
 }

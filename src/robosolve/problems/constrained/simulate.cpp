@@ -166,6 +166,9 @@ class ClosedLoop {
     AD_.bottomRows(n - k) = D_;
     lu_.compute(AD_);
     o.det = lu_.determinant();
+    if (!q.allFinite() || !qdot.allFinite())
+      throw SimulationError(fmt::format("the state left double precision at t = {:.6g} s (a value overflowed: the case's "
+                                        "numbers are too large)", t));
     if (!(std::fabs(o.det) > 1e-9))
       throw SimulationError(fmt::format("[A; D] is singular at t = {:.6g} s (det = {:.3g})", t, o.det));
     EF_ = lu_.inverse();
