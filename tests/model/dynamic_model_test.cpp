@@ -57,3 +57,27 @@ TEST_CASE("a given M with a robot's g gives the robot's c and S", "[dynamic_mode
   CHECK(given.terms.gNote == "as given");
   CHECK_FALSE(given.terms.U);
 }
+
+TEST_CASE("the gravity terms without M are the dynamic model's U and g, planar and DH", "[dynamic_model]") {
+  model::Robot r = model::genericRevoluteChain(3, model::Coordinates::DH, "I");
+  r.gravity = {0, -sym("g0")};
+  const auto full = model::DynamicModel::fromRobot(r);
+  const auto grav = model::GravityTerms::fromRobot(r);
+  CHECK((grav.U - *full.terms.U).isZero());
+  for (int i = 0; i < 3; ++i) CHECK((grav.g[i] - full.terms.g[i]).isZero());
+  model::DHRobot dh;
+  for (int i = 0; i < 2; ++i) {
+    model::DHRow row;
+    row.a = sym("a" + std::to_string(i + 1));
+    row.alpha = i == 0 ? GiNaC::ex(GiNaC::Pi / 2) : GiNaC::ex(0);
+    row.m = sym("m" + std::to_string(i + 1));
+    row.com = {sym("x" + std::to_string(i + 1)), 0, 0};
+    dh.rows.push_back(row);
+  }
+  dh.gravity = {0, 0, -sym("g0")};
+  const auto kin = model::dhKinematics(dh);
+  const auto fullDH = model::DynamicModel::fromDH(dh, kin);
+  const auto gravDH = model::GravityTerms::fromDH(dh, kin);
+  for (int i = 0; i < 2; ++i) CHECK((gravDH.g[i] - fullDH.terms.g[i]).isZero());
+  CHECK_FALSE(gravDH.g[1].isZero());
+}

@@ -21,6 +21,18 @@ DynamicTerms lagrangianTerms(const core::TrigMatrix& M, const std::vector<bool>&
   return d;
 }
 
+GravityTerms GravityTerms::fromRobot(const Robot& robot) {
+  GravityTerms t{coefficientVariables(robot), potentialEnergy(robot), {}};
+  t.g = gradient(t.U, t.prismatic);
+  return t;
+}
+
+GravityTerms GravityTerms::fromDH(const DHRobot& robot, const DHKinematics& kin) {
+  GravityTerms t{robot.prismatic(), potentialEnergy(robot, kin), {}};
+  t.g = gradient(t.U, t.prismatic);
+  return t;
+}
+
 DynamicModel DynamicModel::fromRobot(const Robot& robot) { return fromRobot(robot, linkInertiaMatrices(robot)); }
 
 DynamicModel DynamicModel::fromRobot(const Robot& robot, const std::vector<core::TrigMatrix>& links) {

@@ -27,6 +27,16 @@ struct DynamicTerms {
 DynamicTerms lagrangianTerms(const core::TrigMatrix& M, const std::vector<bool>& inCoefficients,
                              std::optional<core::TrigPoly> U);
 
+/// U(q) and g = (dU/dq)^T of a robot without M: what gravity-only problems need (pdgain, potential objectives).
+/// Needs gravity and every mass.
+struct GravityTerms {
+  std::vector<bool> prismatic;  // a prismatic q_j lives in the coefficients
+  core::TrigPoly U;
+  std::vector<core::TrigPoly> g;
+  static GravityTerms fromRobot(const Robot& robot);
+  static GravityTerms fromDH(const DHRobot& robot, const DHKinematics& kin);
+};
+
 struct DynamicModel {
   core::TrigMatrix M;
   std::vector<bool> prismatic;  // joint types; a prismatic q_j lives in the coefficients

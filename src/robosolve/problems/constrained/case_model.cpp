@@ -113,13 +113,10 @@ model::DynamicTerms dynamicsOf(const ConstrainedCase& c, TrigMatrix& M) {
   }
   M = c.given->M;
   model::DynamicTerms d = model::DynamicModel::fromGiven(M, c.prismatic, c.given->g).terms;
-  if (!c.given->g && c.dh && c.dh->gravity) {
-    d.U = model::potentialEnergy(*c.dh, *c.dhKin);
-    d.g = model::gradient(*d.U, c.prismatic);
-    d.gNote = "g = (dU/dq)^T of the robot";
-  } else if (!c.given->g && c.robot && c.robot->gravity) {
-    d.U = model::potentialEnergy(*c.robot);
-    d.g = model::gradient(*d.U, c.prismatic);
+  if (!c.given->g && ((c.dh && c.dh->gravity) || (c.robot && c.robot->gravity))) {
+    model::GravityTerms t = c.dh ? model::GravityTerms::fromDH(*c.dh, *c.dhKin) : model::GravityTerms::fromRobot(*c.robot);
+    d.U = std::move(t.U);
+    d.g = std::move(t.g);
     d.gNote = "g = (dU/dq)^T of the robot";
   }
   return d;

@@ -16,6 +16,7 @@
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/present.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/model/dynamic_model.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/model/size.hpp"
@@ -78,9 +79,9 @@ std::optional<NumericTrigMatrix> numericMatrix(const TrigMatrix& H, const core::
 bool isPureNumber(const ex& e) { return core::freeSymbols(e).empty(); }
 
 GravityModel gravityModel(const PdgainCase& c) {
-  GravityModel m = c.dh ? GravityModel{c.dh->prismatic(), model::potentialEnergy(*c.dh, model::dhKinematics(*c.dh)), {}, {}}
-                        : GravityModel{model::coefficientVariables(c.robot), model::potentialEnergy(c.robot), {}, {}};
-  m.g = model::gradient(m.U, m.inCoef);
+  model::GravityTerms t = c.dh ? model::GravityTerms::fromDH(*c.dh, model::dhKinematics(*c.dh))
+                               : model::GravityTerms::fromRobot(c.robot);
+  GravityModel m{std::move(t.prismatic), std::move(t.U), std::move(t.g), {}};
   m.H = core::jacobian(m.g, m.inCoef);  // dg/dq, the Hessian of U
   return m;
 }

@@ -6,6 +6,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/present.hpp"
+#include "robosolve/model/dynamic_model.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
@@ -102,20 +103,12 @@ ObjectiveValue obstacle(const ObjectiveSpec& s, const TasksCase& c) {
 }
 
 ObjectiveValue potential(const TasksCase& c) {
-  if (c.dh) {  // U = -sum m_i gravity^T p_ci of the DH table
-    const problems::Presenter pr(c.dof, GiNaC::lst{});
-    const core::TrigPoly U = model::potentialEnergy(*c.dh, *c.dhKin);
-    ObjectiveValue v;
-    v.H = pr.expr(U);
-    for (const auto& gi : model::gradient(U, c.dh->prismatic())) v.grad.push_back(pr.expr(gi));
-    return v;
-  }
-  const model::Robot& robot = *c.robot;
-  const problems::Presenter pr(robot);
-  const core::TrigPoly U = model::potentialEnergy(robot);
+  // U = -sum m_i gravity^T p_ci, its gradient g(q)
+  const model::GravityTerms t = c.dh ? model::GravityTerms::fromDH(*c.dh, *c.dhKin) : model::GravityTerms::fromRobot(*c.robot);
+  const problems::Presenter pr = c.dh ? problems::Presenter(c.dof, GiNaC::lst{}) : problems::Presenter(*c.robot);
   ObjectiveValue v;
-  v.H = pr.expr(U);
-  for (const auto& gi : model::gradient(U, model::coefficientVariables(robot))) v.grad.push_back(pr.expr(gi));
+  v.H = pr.expr(t.U);
+  for (const auto& gi : t.g) v.grad.push_back(pr.expr(gi));
   return v;
 }
 
