@@ -32,11 +32,21 @@ core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& v
     if (core::isJointVariable(name) && !ownQ)
       throw InputError(node.path(), name + " is not one of the model's joint variables q1..q" + std::to_string(vars.size()));
   }
+  core::TrigPoly p(static_cast<int>(vars.size()));
   try {
-    return core::TrigPoly::fromEx(e, vars);
+    p = core::TrigPoly::fromEx(e, vars);
   } catch (const std::domain_error& e) {
     throw InputError(node.path(), e.what());
   }
+  // a prismatic position (no angle variable) lives in the coefficients, polynomially: sin(q2) is no polynomial
+  for (int j = 0; j < static_cast<int>(vars.size()); ++j) {
+    if (vars[j].is_equal(core::q(j))) continue;
+    for (const auto& [key, c] : p.terms())
+      if (c.has(core::q(j)) && !c.is_polynomial(core::q(j)))
+        throw InputError(node.path(), fmt::format("q{0} is the position of prismatic joint {0}: it may enter only "
+                                                  "polynomially (not inside sin, cos or a denominator)", j + 1));
+  }
+  return p;
 }
 
 const io::Table& modelTable() {

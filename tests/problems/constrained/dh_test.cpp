@@ -49,7 +49,7 @@ TEST_CASE("A of a DH link point held on a plane equals finite differences of the
       CHECK(std::string(e.what()).find("does not depend on q") != std::string::npos);
       continue;
     }
-    const auto point = [&](const Eigen::VectorXd& x) {
+    const auto point = [&](const Eigen::VectorXd& x) -> Eigen::Vector3d {  // evaluated: the frames are a temporary
       return (testing::forwardKinematics(r.numeric, x)[n] * at.homogeneous()).head<3>();
     };
     for (int k = 0; k < n; ++k) {
@@ -124,4 +124,25 @@ TEST_CASE("a desired force beyond 1e9 N is refused for the simulation naming lam
   CHECK(testing::solveError(j) == "lambda_d: expected |lambda_d| <= 1e9 N for the simulation, got 1e+300");
   j["lambda_d"] = 50;
   CHECK(testing::solveError(j) == "(no error)");
+}
+
+TEST_CASE("the simulation's own values may not make a mass negative", "[constrained][dh][hardening]") {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/spatial/constrained-elbow-3r-plane.json"));
+  j["simulate"]["values"] = {{"m2", -1}};
+  CHECK(testing::solveError(j) == "simulate.values: with these values robot.dh[1].m = -1: expected a nonnegative finite mass");
+  j["simulate"]["values"] = {{"m2", 5}};
+  CHECK(testing::solveError(j) == "(no error)");
+}
+
+TEST_CASE("a prismatic position inside sin or cos of a constraint or a given M is refused naming the field",
+          "[constrained][hardening]") {
+  json j = json::parse(R"J({"problem": "constrained",
+    "robot": {"dh": [{"theta": "q1", "a": 1, "m": 1}, {"type": "P", "d": "q2", "m": 1}]},
+    "constraint": {"h": "sin(q2)"}, "q": [0.5, 1.0]})J");
+  const std::string msg = "q2 is the position of prismatic joint 2: it may enter only polynomially (not inside sin, cos or a denominator)";
+  CHECK(testing::solveError(j) == "constraint.h: " + msg);
+  j["constraint"]["h"] = "q2^2 - 1";  // polynomial: fine
+  CHECK(testing::solveError(j) == "(no error)");
+  json m = json::parse(R"J({"problem": "inertia", "model": {"M": [["1 + cos(q2)", 0], [0, 1]], "joints": "RP"}})J");
+  CHECK(testing::solveError(m) == "model.M[0][0]: " + msg);
 }

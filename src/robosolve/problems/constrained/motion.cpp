@@ -136,7 +136,19 @@ core::Values simulationValues(const ConstrainedCase& c) {
     for (const auto& [n, e] : c.simulate->values) overridden = overridden || n == name;
     if (!overridden) raw.emplace_back(name, v);
   }
-  return core::resolveValues(raw, c.simulate->path + ".values");
+  core::Values values = core::resolveValues(raw, c.simulate->path + ".values");
+  // the simulation's own values must keep the robot physical, as the case's values must
+  for (const auto& p : c.dh ? model::robotParameters(*c.dh) : c.robot ? model::robotParameters(*c.robot)
+                                                                      : std::vector<model::RobotParameter>{}) {
+    const bool mass = p.path.size() > 2 && p.path.compare(p.path.size() - 2, 2, ".m") == 0;
+    const bool inertia = p.path.size() > 2 && p.path.compare(p.path.size() - 2, 2, ".I") == 0;
+    double x;
+    if ((mass || inertia) && core::toDouble(values.subs(p.value), x) && !(x >= 0 && std::isfinite(x)))
+      throw InputError(c.simulate->path + ".values",
+                       fmt::format("with these values robot.{} = {:.6g}: expected a nonnegative finite {}", p.path, x,
+                                   mass ? "mass" : "inertia"));
+  }
+  return values;
 }
 
 // The numbers of the motion, its start on the constraint and its scan (min |det [A; D]|, workspace).
