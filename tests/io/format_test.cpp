@@ -2,11 +2,13 @@
 
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "robosolve/core/expr.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/io/report.hpp"
+#include "support/random_expression.hpp"
 
 using namespace robosolve;
 using core::ex;
@@ -147,4 +149,28 @@ TEST_CASE("a tiny float factor in an expression is not printed as zero", "[forma
   CHECK(io::formatText(GiNaC::numeric(1e-17) * core::sym("m2")) == "1e-17*m2");
   CHECK(io::formatFloat(0.0, 4) == "0");
   CHECK(io::formatFloat(-2.5, 4) == "-2.5");
+}
+
+TEST_CASE("text and LaTeX print an expression alike whatever order its symbols were made in", "[format]") {
+  // exam-notation names (c1, s12) too: their order in a sum has its own key
+  const auto first = testing::symbolsMadeIn({"a", "c1", "s12", "m2", "dq1"}, 0),
+             second = testing::symbolsMadeIn({"dq1", "m2", "s12", "c1", "a"}, 5);
+  int differentStorage = 0;
+  for (unsigned seed = 0; seed < 2000; ++seed) {
+    std::mt19937 r1(seed), r2(seed);
+    ex e1, e2;
+    try {
+      e1 = testing::randomExpression(r1, first, 3), e2 = testing::randomExpression(r2, second, 3);
+    } catch (const std::exception&) {  // 1/0
+      continue;
+    }
+    std::ostringstream g1, g2;
+    g1 << e1;
+    g2 << e2;
+    if (g1.str() != g2.str()) ++differentStorage;
+    INFO("seed " << seed << ": GiNaC prints " << g1.str() << " and " << g2.str());
+    CHECK(io::formatText(e1) == io::formatText(e2));
+    CHECK(io::formatLatex(e1) == io::formatLatex(e2));
+  }
+  CHECK(differentStorage > 100);
 }

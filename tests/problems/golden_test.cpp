@@ -1,5 +1,5 @@
 // Every bundled case has a golden result (tests/golden/<case>.json, written by scripts/update-golden.sh):
-// numbers must agree to 1e-9, symbolic strings must be the same expression (their difference is zero).
+// numbers must agree to 1e-9, strings (the symbolic ones included) byte for byte.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -22,8 +22,8 @@ core::ex fromSympy(std::string s) {
   return core::parseExpression(s, "");
 }
 
+// For the message only: whether two strings are one expression printed in two ways.
 bool sameExpression(const std::string& a, const std::string& b) {
-  if (a == b) return true;
   try {
     core::ex d = (fromSympy(a) - fromSympy(b)).expand();
     std::vector<core::symbol> vars;
@@ -57,8 +57,13 @@ void compare(const json& got, const json& want, const std::string& where, std::v
     return;
   }
   if (want.is_string()) {
-    if (!sameExpression(got.get<std::string>(), want.get<std::string>()))
-      diffs.push_back(where + ": \"" + got.get<std::string>() + "\" != \"" + want.get<std::string>() + "\"");
+    // byte for byte (the printed term order is GiNaC-independent); the message says whether only the
+    // printing changed
+    const std::string& a = got.get_ref<const std::string&>();
+    const std::string& b = want.get_ref<const std::string&>();
+    if (a != b)
+      diffs.push_back(where + ": \"" + a + "\" != \"" + b + "\"" +
+                      (sameExpression(a, b) ? " (the same expression, printed otherwise)" : ""));
   } else if (want.is_array()) {
     if (want.size() != got.size()) {
       diffs.push_back(where + ": length differs");

@@ -82,18 +82,22 @@ int degree(const ex& t) {
 }
 
 // Trig factors of a term, for ordering the terms of a sum (constants before c1 before c12 ...).
+// The factors' keys are sorted: GiNaC stores a product's factors in a build-dependent order.
 std::string trigKey(const ex& t) {
-  std::string key;
+  std::vector<std::string> parts;
   auto visit = [&](const ex& f) {
     ex b = is_a<GiNaC::power>(f) ? f.op(0) : f;
     if (is_a<GiNaC::symbol>(b) && isTrigSymbol(GiNaC::ex_to<GiNaC::symbol>(b).get_name()))
-      key += GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(1) + GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(0, 1);
-    if (is_a<GiNaC::function>(b)) key += "~" + sortName(b);
+      parts.push_back(GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(1) + GiNaC::ex_to<GiNaC::symbol>(b).get_name().substr(0, 1));
+    if (is_a<GiNaC::function>(b)) parts.push_back("~" + sortName(b));
   };
   if (is_a<GiNaC::mul>(t))
     for (size_t i = 0; i < t.nops(); ++i) visit(t.op(i));
   else
     visit(t);
+  std::sort(parts.begin(), parts.end());
+  std::string key;
+  for (const auto& p : parts) key += p;
   return key;
 }
 
@@ -200,12 +204,15 @@ std::string powerText(const ex& e, const Style& st) {
   return base + "^" + (simpleExpo ? expo : "(" + expo + ")");
 }
 
+// A product, or a single power with a negative exponent (1/(a + b) whether GiNaC stores -(-a - b)^(-1) or
+// (a + b)^(-1)).
 std::string productText(const ex& e, const Style& st) {
   GiNaC::numeric coeff = 1;
   std::vector<ex> num, den;
   int roots = 0;
-  for (size_t i = 0; i < e.nops(); ++i) {
-    ex f = e.op(i);
+  const bool single = !is_a<GiNaC::mul>(e);
+  for (size_t i = 0, n = single ? 1 : e.nops(); i < n; ++i) {
+    ex f = single ? e : e.op(i);
     if (core::isNumberRoot(f) && (++roots > 1 || !core::isTidyRoot(f))) {
       // sqrt(3)*sqrt(6) = 3*sqrt(2): GiNaC keeps the roots apart
       st.rootsCombined = true;
@@ -242,7 +249,8 @@ std::string productText(const ex& e, const Style& st) {
   auto join = [&](const std::vector<ex>& fs) {
     std::string s;
     for (const auto& f : fs) {
-      std::string t = is_a<GiNaC::add>(f) ? "(" + print(f, st) + ")" : print(f, st, true);
+      const bool bare = st.latex && fs.size() == 1;  // \frac{1}{a + b}
+      std::string t = is_a<GiNaC::add>(f) && !bare ? "(" + print(f, st) + ")" : print(f, st, true);
       s += (s.empty() ? "" : (st.latex ? " " : "*")) + t;
     }
     return s;
@@ -303,7 +311,8 @@ std::string sumText(const ex& e, const Style& st) {
       while (i < t.size() && (t[i] == '-' || t[i] == '/' || t[i] == '*' || t[i] == '.' || std::isdigit(static_cast<unsigned char>(t[i])))) ++i;
       return t.substr(i);
     };
-    return core::naturalLess(bare(a.text), bare(b.text));
+    const std::string ba = bare(a.text), bb = bare(b.text);
+    return ba != bb ? core::naturalLess(ba, bb) : a.text < b.text;
   });
   std::string out;
   for (const auto& t : terms) {
@@ -345,6 +354,9 @@ std::string print(const ex& e, const Style& st, bool) {
   }
   if (is_a<GiNaC::add>(e)) return sumText(e, st);
   if (is_a<GiNaC::mul>(e)) return productText(e, st);
+  if (is_a<GiNaC::power>(e) && is_a<GiNaC::numeric>(e.op(1)) && GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_negative() &&
+      !core::isNumberRoot(e))
+    return productText(e, st);
   if (is_a<GiNaC::power>(e)) return powerText(e, st);
   if (is_a<GiNaC::function>(e)) return functionText(e, st);
   std::ostringstream os;

@@ -1,17 +1,21 @@
 // An expression in SymPy's syntax: GiNaC's Python notation (x**2, 1/2*x, cos(q2-q1)), with SymPy's
 // spellings sqrt(3) for 3**(1/2) and pi for Pi. It walks sums and products over GiNaC's stored pairs
-// and follows GiNaC's own rules of signs and parentheses (an operand is wrapped when its precedence is at
-// most the level it is printed at: add 40, mul 50, power 60, numeric 30, function arguments at 10), so the
-// text is GiNaC's print_python text; what it does not know (floats, complex numbers, other classes) it
-// leaves to GiNaC's printer.
+// and follows GiNaC's rules of parentheses (an operand is wrapped when its precedence is at most the level
+// it is printed at: add 40, mul 50, power 60, numeric 30, function arguments at 10), but not GiNaC's order:
+// terms are sorted by their text after the sign and the number in front, factors by their text (sums
+// last), and a sum inside a product or an integer power opens with a plus sign - so the text is a function
+// of the expression alone, not of the symbols' serial numbers or the build. What it does not know (floats,
+// complex numbers, other classes) it leaves to GiNaC's printer.
 #include <cctype>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "robosolve/core/names.hpp"
 #include "robosolve/core/pairs.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/io/report.hpp"
 
 namespace robosolve::io {
@@ -103,27 +107,68 @@ void printMagnitude(const numeric& c, unsigned level, std::string& out) {
     print(c.csgn() == -1 ? ex(-c) : ex(c), level, out);
 }
 
-void printAdd(const GiNaC::add& s, unsigned level, std::string& out) {
-  if (kAdd <= level) out += '(';
-  bool first = true;
+// A term or factor with its sign apart: "-" + text, or text.
+struct Signed {
+  bool negative = false;
+  std::string text;
+};
+
+Signed signedText(const ex& e, unsigned level);
+
+// The terms of a sum in a canonical order: by the text after the sign and the number in front (then by that
+// number), so that equal sums print alike whatever order GiNaC stores them in (it orders by hash values
+// that depend on the order symbols were made in and on the build).
+std::vector<Signed> sumTerms(const GiNaC::add& s) {
+  struct Keyed {
+    Signed term;
+    std::string body, magnitude;
+  };
+  std::vector<Keyed> terms;
   if (const ex& c = core::overallCoeffOf(s); !c.is_zero()) {
-    print(c, 0, out);
-    first = false;
+    std::string text;
+    const numeric& n = GiNaC::ex_to<numeric>(c);
+    const bool negative = n.is_real() && n.is_negative();
+    if (n.is_real())
+      printMagnitude(n, 0, text);
+    else
+      print(c, kAdd, text);  // (1+2*I), its own signs inside
+    terms.push_back({{negative, text}, "", text});
   }
   for (const auto& p : core::pairsOf(s)) {
     const numeric& c = GiNaC::ex_to<numeric>(p.coeff);
-    const bool negative = c.csgn() == -1;
-    if (negative)
-      out += '-';
-    else if (!first)
-      out += '+';
-    first = false;
-    if (!isUnit(c)) {
-      printMagnitude(c, kAdd, out);
-      out += '*';
-    }
-    print(p.rest, kAdd, out);
+    Signed rest = signedText(p.rest, kAdd);
+    std::string magnitude;
+    if (!isUnit(c)) printMagnitude(c, kAdd, magnitude);
+    Signed term{(c.csgn() == -1) != rest.negative, magnitude.empty() ? rest.text : magnitude + "*" + rest.text};
+    terms.push_back({term, std::move(rest.text), std::move(magnitude)});
   }
+  std::sort(terms.begin(), terms.end(), [](const Keyed& a, const Keyed& b) {
+    if (a.body != b.body) return core::naturalLess(a.body, b.body);
+    if (a.magnitude != b.magnitude) return core::naturalLess(a.magnitude, b.magnitude);
+    return a.term.negative < b.term.negative;
+  });
+  std::vector<Signed> out;
+  out.reserve(terms.size());
+  for (auto& t : terms) out.push_back(std::move(t.term));
+  return out;
+}
+
+// t1+t2-t3, every sign flipped when asked (a sum factor is printed with a positive first term).
+std::string joinedSum(const std::vector<Signed>& terms, bool flip) {
+  std::string out;
+  for (const auto& t : terms) {
+    if (t.negative != flip)
+      out += '-';
+    else if (!out.empty())
+      out += '+';
+    out += t.text;
+  }
+  return out;
+}
+
+void printAdd(const GiNaC::add& s, unsigned level, std::string& out) {
+  if (kAdd <= level) out += '(';
+  out += joinedSum(sumTerms(s), false);
   if (kAdd <= level) out += ')';
 }
 
@@ -143,23 +188,73 @@ void printPower(const ex& basis, const ex& exponent, unsigned level, std::string
   if (kPower <= level) out += ')';
 }
 
+// (a+b)**k for an integer k, its base written with a positive first term: (-a+b)**2 = (a-b)**2 and
+// (-a+b)**3 = -(a-b)**3 (GiNaC keeps either sign, by its term order).
+bool isSumToInteger(const ex& basis, const ex& exponent) {
+  return GiNaC::is_exactly_a<GiNaC::add>(basis) && GiNaC::is_exactly_a<numeric>(exponent) &&
+         GiNaC::ex_to<numeric>(exponent).is_integer();
+}
+
+Signed sumToInteger(const GiNaC::add& basis, const numeric& exponent) {
+  const std::vector<Signed> terms = sumTerms(basis);
+  const bool flip = !terms.empty() && terms.front().negative;
+  Signed s{flip && exponent.is_odd(), "(" + joinedSum(terms, flip) + ")"};
+  if (!exponent.is_equal(one())) {
+    s.text += "**";
+    print(exponent, kPower, s.text);
+  }
+  return s;
+}
+
+// A product: the number in front, then the factors in the order of their texts; the sign apart.
+Signed productText(const GiNaC::mul& s) {
+  const numeric& c = GiNaC::ex_to<numeric>(core::overallCoeffOf(s));
+  Signed out{c.csgn() == -1, ""};
+  std::vector<std::string> factors;
+  for (const auto& p : core::pairsOf(s)) {
+    std::string f;
+    const numeric& k = GiNaC::ex_to<numeric>(p.coeff);
+    if (isSumToInteger(p.rest, k)) {
+      Signed b = sumToInteger(GiNaC::ex_to<GiNaC::add>(p.rest), k);
+      out.negative = out.negative != b.negative;
+      f = std::move(b.text);
+    } else if (k.is_equal(one())) {
+      print(p.rest, kMul, f);
+    } else {
+      printPower(p.rest, p.coeff, kMul, f);
+    }
+    factors.push_back(std::move(f));
+  }
+  // names and functions first, then the parenthesized sums
+  std::sort(factors.begin(), factors.end(), [](const std::string& a, const std::string& b) {
+    const bool sa = a.front() == '(', sb = b.front() == '(';
+    return sa != sb ? sb : core::naturalLess(a, b);
+  });
+  if (!isUnit(c)) {
+    printMagnitude(c, kMul, out.text);
+    out.text += '*';
+  }
+  for (size_t i = 0; i < factors.size(); ++i) {
+    if (i) out.text += '*';
+    out.text += factors[i];
+  }
+  return out;
+}
+
+Signed signedText(const ex& e, unsigned level) {
+  if (GiNaC::is_exactly_a<GiNaC::mul>(e)) return productText(GiNaC::ex_to<GiNaC::mul>(e));
+  if (GiNaC::is_exactly_a<GiNaC::power>(e) && isSumToInteger(e.op(0), e.op(1)))
+    return sumToInteger(GiNaC::ex_to<GiNaC::add>(e.op(0)), GiNaC::ex_to<numeric>(e.op(1)));
+  Signed s;
+  print(e, level, s.text);
+  return s;
+}
+
 void printMul(const GiNaC::mul& s, unsigned level, std::string& out) {
   if (kMul <= level) out += '(';
-  const numeric& c = GiNaC::ex_to<numeric>(core::overallCoeffOf(s));
-  if (c.csgn() == -1) out += '-';
-  if (!isUnit(c)) {
-    printMagnitude(c, kMul, out);
-    out += '*';
-  }
-  bool first = true;
-  for (const auto& p : core::pairsOf(s)) {
-    if (!first) out += '*';
-    first = false;
-    if (GiNaC::ex_to<numeric>(p.coeff).is_equal(one()))
-      print(p.rest, kMul, out);
-    else
-      printPower(p.rest, p.coeff, kMul, out);
-  }
+  const Signed p = productText(s);
+  if (p.negative) out += '-';
+  out += p.text;
   if (kMul <= level) out += ')';
 }
 
@@ -180,6 +275,13 @@ void print(const ex& e, unsigned level, std::string& out) {
     printMul(ex_to<mul>(e), level, out);
   } else if (is_exactly_a<add>(e)) {
     printAdd(ex_to<add>(e), level, out);
+  } else if (is_exactly_a<power>(e) && isSumToInteger(e.op(0), e.op(1))) {
+    const Signed p = sumToInteger(ex_to<add>(e.op(0)), ex_to<numeric>(e.op(1)));
+    const bool wrap = p.negative && kMul <= level;  // -(a-b)**3 is a product
+    if (wrap) out += '(';
+    if (p.negative) out += '-';
+    out += p.text;
+    if (wrap) out += ')';
   } else if (is_exactly_a<power>(e)) {
     printPower(e.op(0), e.op(1), level, out);
   } else if (is_exactly_a<function>(e) && printedAsCall(ex_to<function>(e).get_name())) {
