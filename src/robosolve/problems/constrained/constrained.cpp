@@ -1,34 +1,18 @@
 #include "robosolve/problems/constrained/parts.hpp"
 
-#include <cmath>
-
-#include <Eigen/LU>
 #include <fmt/format.h>
 
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
-#include "robosolve/core/linalg.hpp"
-#include "robosolve/io/dh_table.hpp"
-#include "robosolve/io/format.hpp"
-#include "robosolve/model/dynamics.hpp"
-#include "robosolve/model/kinematics.hpp"
-#include "robosolve/problems/common.hpp"
 #include "robosolve/problems/constrained/plot.hpp"
-#include "robosolve/problems/constrained/present.hpp"
-#include "robosolve/problems/constrained/reduced_model.hpp"
-#include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::constrained {
-using core::columnMatrix;
 using core::jacobian;
-using core::rowMatrix;
 
 using core::TrigMatrix;
 using core::TrigPoly;
-using io::Item;
-using io::Value;
 
 namespace {
 problems::Solution solveWithinBudget(const ConstrainedCase& c, const ConstrainedOptions& opt);

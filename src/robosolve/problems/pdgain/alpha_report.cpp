@@ -2,32 +2,18 @@
 // gain conditions and the checks of a given K_P and K_D.
 #include "robosolve/problems/pdgain/sections.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <regex>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "robosolve/core/budget.hpp"
-#include "robosolve/core/error.hpp"
-#include "robosolve/io/dh_table.hpp"
-#include "robosolve/core/trig_algebra.hpp"
-#include "robosolve/core/present.hpp"
-#include "robosolve/core/text.hpp"
-#include "robosolve/model/dynamics.hpp"
-#include "robosolve/model/kinematics.hpp"
-#include "robosolve/model/size.hpp"
-#include "robosolve/problems/common.hpp"
-#include "robosolve/problems/pdgain/simulate.hpp"
-#include "robosolve/problems/pdgain/structure.hpp"
 
 namespace robosolve::pdgain {
 
-using core::TrigMatrix;
-using core::TrigPoly;
 using io::Item;
 using io::Value;
 

@@ -1,31 +1,12 @@
 // pdgain's gravity sections: the notes, U and g (with the feedforward g(qd)), dg/dq, and the derivation (--steps).
 #include "robosolve/problems/pdgain/sections.hpp"
 
-#include <cmath>
-#include <fstream>
-#include <limits>
-#include <regex>
-#include <stdexcept>
-
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
-#include "robosolve/core/budget.hpp"
-#include "robosolve/core/error.hpp"
-#include "robosolve/io/dh_table.hpp"
-#include "robosolve/core/trig_algebra.hpp"
-#include "robosolve/core/present.hpp"
-#include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamics.hpp"
-#include "robosolve/model/kinematics.hpp"
-#include "robosolve/model/size.hpp"
-#include "robosolve/problems/common.hpp"
-#include "robosolve/problems/pdgain/simulate.hpp"
-#include "robosolve/problems/pdgain/structure.hpp"
 
 namespace robosolve::pdgain {
 
-using core::TrigMatrix;
 using core::TrigPoly;
 using io::Item;
 using io::Value;

@@ -1,33 +1,17 @@
 // pdgain's closed-loop simulation section (--simulate, --plot, --csv).
 #include "robosolve/problems/pdgain/sections.hpp"
 
-#include <cmath>
-#include <fstream>
-#include <limits>
-#include <regex>
+#include <algorithm>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
-#include "robosolve/core/budget.hpp"
-#include "robosolve/core/error.hpp"
 #include "robosolve/io/dh_table.hpp"
-#include "robosolve/core/trig_algebra.hpp"
-#include "robosolve/core/present.hpp"
-#include "robosolve/core/text.hpp"
 #include "robosolve/io/robot.hpp"
-#include "robosolve/model/dynamics.hpp"
-#include "robosolve/model/kinematics.hpp"
-#include "robosolve/model/size.hpp"
-#include "robosolve/problems/common.hpp"
 #include "robosolve/problems/pdgain/simulate.hpp"
-#include "robosolve/problems/pdgain/structure.hpp"
 
 namespace robosolve::pdgain {
 
-using core::TrigMatrix;
-using core::TrigPoly;
 using io::Item;
 using io::Value;
 
