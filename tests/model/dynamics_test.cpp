@@ -9,12 +9,14 @@
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
+#include "support/evaluate_trig.hpp"
 #include "support/random_robot.hpp"
 
 using namespace robosolve;
 using core::ex;
 using core::TrigMatrix;
 using core::TrigPoly;
+using testing::evaluate;
 
 namespace {
 
@@ -28,25 +30,6 @@ bool identical(const ex& a, const ex& b, int n) {
   auto th = core::thSymbols(n);
   vars.insert(vars.end(), th.begin(), th.end());
   return TrigPoly::fromEx((a - b).expand(), vars).isZero();
-}
-
-double evaluate(const TrigPoly& p, const core::Values& values, const Eigen::VectorXd& q, const Eigen::VectorXd* qdot) {
-  int n = static_cast<int>(q.size());
-  GiNaC::exmap m = values.map;
-  for (int i = 0; i < n; ++i) m[core::q(i)] = q[i];
-  if (qdot)
-    for (int i = 0; i < n; ++i) m[core::dq(i)] = (*qdot)[i];
-  double v;
-  REQUIRE(core::toDouble(p.toEx(core::qSymbols(n)).subs(m), v));
-  return v;
-}
-
-Eigen::MatrixXd evaluate(const TrigMatrix& A, const core::Values& values, const Eigen::VectorXd& q,
-                         const Eigen::VectorXd* qdot = nullptr) {
-  Eigen::MatrixXd out(A.rows, A.cols);
-  for (int i = 0; i < A.rows; ++i)
-    for (int j = 0; j < A.cols; ++j) out(i, j) = evaluate(A(i, j), values, q, qdot);
-  return out;
 }
 
 }  // namespace
