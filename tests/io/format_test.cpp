@@ -174,3 +174,13 @@ TEST_CASE("text and LaTeX print an expression alike whatever order its symbols w
   }
   CHECK(differentStorage > 100);
 }
+
+TEST_CASE("a number beside a single sum in a LaTeX fraction keeps the sum's parentheses", "[format][latex]") {
+  auto P = [](const char* s) { return core::parseExpression(s, "test"); };
+  CHECK(io::formatLatex(P("1/(a + b)")) == "\\frac{1}{a + b}");
+  CHECK(io::formatLatex(P("(a + b)/c")) == "\\frac{a + b}{c}");
+  const std::string twoHundred = io::formatLatex(P("(a + b)/(200*(c + d))"));
+  CHECK(twoHundred.find("{200 (c + d)}") != std::string::npos);
+  const std::string three = io::formatLatex(P("3*(a + b)/c"));
+  CHECK(three.find("3 (a + b)") != std::string::npos);
+}

@@ -246,10 +246,12 @@ std::string productText(const ex& e, const Style& st) {
   };
   std::sort(num.begin(), num.end(), order);
   std::sort(den.begin(), den.end(), order);
-  auto join = [&](const std::vector<ex>& fs) {
+  // `alone`: the factors are all of a \frac's numerator or denominator (no number joins them), so that a
+  // single sum needs no parentheses there: \frac{1}{a + b}, but \frac{1}{2 (a + b)}
+  auto join = [&](const std::vector<ex>& fs, bool alone = false) {
     std::string s;
     for (const auto& f : fs) {
-      const bool bare = st.latex && fs.size() == 1;  // \frac{1}{a + b}
+      const bool bare = st.latex && alone && fs.size() == 1;
       std::string t = is_a<GiNaC::add>(f) && !bare ? "(" + print(f, st) + ")" : print(f, st, true);
       s += (s.empty() ? "" : (st.latex ? " " : "*")) + t;
     }
@@ -262,9 +264,9 @@ std::string productText(const ex& e, const Style& st) {
     // a float in front (0.7648*m2*l1, 1.0000e+308*m1/l2): no fraction of it
     std::string c = hugeExact(a) ? hugeText(a, st) : floatText(a, st);
     if (top.empty() && den.empty()) return sign + c;
-    std::string body = top.empty() ? "1" : top;
+    std::string body = top.empty() ? "1" : den.empty() || !st.latex ? top : join(num, true);  // c \frac{a + b}{d}
     if (!den.empty()) {
-      std::string d = join(den);
+      std::string d = join(den, true);
       body = st.latex ? "\\frac{" + body + "}{" + d + "}" : body + "/" + (den.size() > 1 ? "(" + d + ")" : d);
     }
     return sign + c + (st.latex ? " " : "*") + body;
@@ -272,7 +274,7 @@ std::string productText(const ex& e, const Style& st) {
   if (!den.empty()) {
     GiNaC::numeric p = a.numer(), q = a.denom();
     std::string n = top.empty() ? str(p) : (p.is_equal(1) ? top : str(p) + (st.latex ? " " : "*") + top);
-    std::string d = join(den);
+    std::string d = join(den, q.is_equal(1));
     if (!q.is_equal(1)) d = str(q) + (st.latex ? " " : "*") + d;
     if (st.latex && num.size() == 1 && is_a<GiNaC::add>(num[0]) && p.is_equal(1)) n = print(num[0], st);  // \frac{a + b}{c}
     if (st.latex) return sign + "\\frac{" + n + "}{" + d + "}";
@@ -335,6 +337,7 @@ std::string functionText(const ex& e, const Style& st) {
     if (name == "cos" || name == "sin" || name == "tan" || name == "exp" || name == "log")
       return "\\" + name + "\\left(" + args + "\\right)";
     if (name == "abs") return "\\left|" + args + "\\right|";
+    if (name == "Max" || name == "Min") return "\\" + std::string(name == "Max" ? "max" : "min") + "\\left(" + args + "\\right)";
     return "\\operatorname{" + name + "}\\left(" + args + "\\right)";
   }
   return name + "(" + args + ")";

@@ -88,6 +88,24 @@ Value Value::textList(const std::vector<std::string>& items) {
   return v;
 }
 
+Value Value::relationList(const std::vector<Relation>& items) {
+  Value v;
+  v.kind = Kind::Relation;
+  v.shape = Shape::List;
+  v.rows = static_cast<int>(items.size());
+  for (const auto& r : items) {
+    v.exprs.push_back(r.lhs);
+    v.exprs.push_back(r.rhs);
+    v.texts.push_back(r.rel);
+  }
+  return v;
+}
+Value Value::relation(const Relation& r) {
+  Value v = relationList({r});
+  v.shape = Shape::Scalar;
+  return v;
+}
+
 Section& Report::section(const std::string& title) {
   for (auto& s : sections)
     if (s.title == title) return s;
@@ -207,6 +225,13 @@ std::string latexOf(const ex& e, Notation& nt, int decimals) { return formatLate
 constexpr const char* kRoundedExactNote = "exact numbers of more than 15 digits are printed rounded (the JSON output has them exact)";
 
 
+std::string latexRelation(const std::string& rel) {
+  if (rel == "!=") return "\\neq";
+  if (rel == "<=") return "\\le";
+  if (rel == ">=") return "\\ge";
+  return rel;
+}
+
 std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Notation& nt, bool latex) {
   std::vector<std::string> cells;
   if (v.kind == Value::Kind::Expr) {
@@ -217,6 +242,12 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
       for (auto& c : cells) c = core::oneLine(c);
   } else if (v.kind == Value::Kind::Boolean) {
     cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
+  } else if (v.kind == Value::Kind::Relation) {
+    for (size_t k = 0; k < v.texts.size(); ++k) {
+      const ex &lhs = v.exprs[2 * k], &rhs = v.exprs[2 * k + 1];
+      cells.push_back(latex ? latexOf(lhs, nt, opt.precision) + " " + latexRelation(v.texts[k]) + " " + latexOf(rhs, nt, opt.precision)
+                            : textOf(lhs, nt, opt.precision) + " " + v.texts[k] + " " + textOf(rhs, nt, opt.precision));
+    }
   } else {
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
@@ -265,7 +296,7 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   std::vector<std::string> cells = cellTexts(v, opt, nt, false);
   switch (v.shape) {
     case Value::Shape::Scalar:  // a sentence reads "check: J qdot = v holds", a value "T = 1.2961"
-      return item.label + (v.kind == Value::Kind::Text ? ": " : " = ") + cells[0] + "\n";
+      return item.label + (v.kind == Value::Kind::Text || v.kind == Value::Kind::Relation ? ": " : " = ") + cells[0] + "\n";
     case Value::Shape::List: {
       if (cells.empty()) return item.label + ": none\n";
       std::string out = item.label + ":\n";
@@ -290,6 +321,9 @@ void addSymbolsOf(const nlohmann::json& j, std::set<std::string>& names) {
   if (j.is_string()) addSymbolNames(j.get_ref<const std::string&>(), names);
   if (j.is_array())
     for (const auto& x : j) addSymbolsOf(x, names);
+  if (j.is_object())  // a relation: its two sides
+    for (const char* side : {"lhs", "rhs"})
+      if (j.contains(side)) addSymbolsOf(j.at(side), names);
 }
 
 nlohmann::json jsonValue(const Value& v) {
@@ -299,13 +333,15 @@ nlohmann::json jsonValue(const Value& v) {
       case Value::Kind::Expr:
         return sympyString(v.exprs[i * v.cols + j]);
       case Value::Kind::Number:
-        return v.numbers(i, j);
+        return v.numbers(i, j) == 0 ? 0.0 : v.numbers(i, j);  // never -0.0
       case Value::Kind::Integer:
         return static_cast<long>(v.numbers(i, j));
       case Value::Kind::Text:
         return v.texts[i * v.cols + j];
       case Value::Kind::Boolean:
         return v.numbers(i, j) != 0;
+      case Value::Kind::Relation:
+        return json{{"lhs", sympyString(v.exprs[2 * i])}, {"rel", v.texts[i]}, {"rhs", sympyString(v.exprs[2 * i + 1])}};
     }
     return nullptr;
   };
@@ -379,6 +415,19 @@ std::string alignRows(const std::vector<std::pair<std::string, std::string>>& ro
   return out + "\n\\end{align*}\n";
 }
 
+// lhs rel rhs as rows of an align*: with a short lhs as alignRows does; a wide one broken over lines of its
+// own, then "rel rhs" below it, broken likewise.
+std::string relationRows(const std::string& lhs, const std::string& rel, const std::string& rhs) {
+  if (latexWidth(lhs) + 14 <= 0.45 * kDisplayWidth && rel == "=") return alignRows({{lhs, rhs}});
+  const std::string brk = " \\displaybreak[1]\\\\\n";
+  std::string out = "\\begin{align*}\n";
+  for (const auto& line : latexLines(lhs, kDisplayWidth - 20)) out += "&" + line + brk;
+  const std::vector<std::string> lines = latexLines(rhs, kDisplayWidth - 40);
+  for (size_t k = 0; k < lines.size(); ++k)
+    out += (k ? "  &\\qquad " : "&\\quad " + latexRelation(rel) + " ") + lines[k] + (k + 1 < lines.size() ? brk : "");
+  return out + "\n\\end{align*}\n";
+}
+
 // A matrix in parentheses; array instead of pmatrix beyond amsmath's 10 columns (MaxMatrixCols).
 std::string latexMatrix(int rows, int cols, const std::vector<std::string>& cells, bool symmetric) {
   std::string body = cols > 10 ? "\\left(\\begin{array}{@{}*{" + std::to_string(cols) + "}{c}@{}}\n" : "\\begin{pmatrix}\n";
@@ -406,6 +455,14 @@ double latexMatrixWidth(int rows, int cols, const std::vector<std::string>& cell
 // One item as display mathematics (or prose for text values).
 std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
   const Value& v = item.value;
+  if (v.kind == Value::Kind::Relation) {  // "label:" and one display a relation ("=" ones broken as any formula)
+    std::string out = latexProse(item.label) + (v.texts.empty() ? ": none\n\n" : ":\n");
+    for (size_t k = 0; k < v.texts.size(); ++k) {
+      const std::string lhs = latexOf(v.exprs[2 * k], nt, opt.precision), rhs = latexOf(v.exprs[2 * k + 1], nt, opt.precision);
+      out += relationRows(lhs, v.texts[k], rhs);
+    }
+    return out;
+  }
   if (v.kind == Value::Kind::Text || v.kind == Value::Kind::Boolean) {
     std::vector<std::string> cells = cellTexts(v, opt, nt, true);
     std::string label = latexProse(item.label);
@@ -497,7 +554,7 @@ nlohmann::json toJson(const Report& r) {
         }
       }
       json& value = (*part)[json::json_pointer(pointer)] = jsonValue(item.value);
-      if (item.value.kind == Value::Kind::Expr) addSymbolsOf(value, symbols);
+      if (item.value.kind == Value::Kind::Expr || item.value.kind == Value::Kind::Relation) addSymbolsOf(value, symbols);
       if (!item.note.empty()) notes.push_back(item.label + ": " + item.note);
     }
     notes.insert(notes.end(), s.notes.begin(), s.notes.end());

@@ -14,9 +14,18 @@ namespace robosolve::io {
 
 using core::ex;
 
-/// A scalar, vector or matrix of expressions or numbers, or text.
+/// lhs rel rhs: an equation or a condition ("sin(q2) = 0", "l1*cos(q2) + l2 = 0"); rel is "=", "!=", "<", "<=",
+/// ">" or ">=".
+struct Relation {
+  ex lhs;
+  std::string rel = "=";
+  ex rhs;
+};
+
+/// A scalar, vector or matrix of expressions or numbers, or text, or relations (one or a list).
 struct Value {
-  enum class Kind { Expr, Number, Integer, Text, Boolean };  // Boolean: JSON true/false
+  // Boolean: JSON true/false; Relation: JSON {"lhs", "rel", "rhs"} (exprs holds lhs, rhs pairs, texts the rels)
+  enum class Kind { Expr, Number, Integer, Text, Boolean, Relation };
   enum class Shape { Scalar, Vector, Matrix, List };
   Kind kind = Kind::Expr;
   Shape shape = Shape::Scalar;
@@ -36,6 +45,8 @@ struct Value {
   static Value text(const std::string& s);
   static Value boolean(bool b);
   static Value textList(const std::vector<std::string>& items);
+  static Value relation(const Relation& r);
+  static Value relationList(const std::vector<Relation>& items);
 };
 
 /// One named result. `pointer` is its JSON pointer inside "symbolic" or "numeric" ("/M",

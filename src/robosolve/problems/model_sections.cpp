@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/factorizations.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 
 namespace robosolve::problems {
 
@@ -58,6 +60,28 @@ void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, 
   }
   if (ev.hasQ())
     if (auto v = ev.vector(d.g)) rep.add(sec, Item{"/g", "g at q", Value::numberVector(*v), true, ""});
+}
+
+void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M,
+                       const std::vector<bool>& inCoefficients) {
+  const std::string sec = "Factorizations of c = S qdot";
+  const auto all = model::coriolisFactorizations(M, inCoefficients);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const auto& f = all[i];
+    const std::string base = fmt::format("/factorizations/{}", i), S = fmt::format("S_{}", i + 1);
+    std::string same;
+    for (size_t j = 0; j < i && same.empty(); ++j)
+      if (core::isZero(f.S - all[j].S)) same = fmt::format(" (here equal to S_{})", j + 1);
+    rep.add(sec, Item{base + "/S", S, pr.matrix(f.S, false), false, f.formula + same});
+    rep.add(sec, Item{base + "/N", "Mdot - 2 " + S, pr.matrix(f.N, false), false,
+                      f.skew ? "skew-symmetric" : "not skew-symmetric"});
+    rep.add(sec, Item{base + "/skew", "skew-symmetric", Value::boolean(f.skew), false, "", /*jsonOnly=*/true});
+  }
+  if (ev.hasQ() && ev.hasQdot())
+    for (size_t i = 0; i < all.size(); ++i)
+      if (auto v = ev.matrix(all[i].S))
+        rep.add(sec, Item{fmt::format("/factorizations/{}/S", i), fmt::format("S_{} at (q, qdot)", i + 1),
+                          Value::numberMatrix(*v), true, ""});
 }
 
 }  // namespace robosolve::problems

@@ -1,6 +1,6 @@
 #pragma once
 // Report sections that several kinds print the same way: the joints note, M(q) (symbolic, at q),
-// the kinetic energy T = 1/2 qdot^T M qdot, and the dynamic model c, S, (U,) g.
+// the kinetic energy T = 1/2 qdot^T M qdot, the dynamic model c, S, (U,) g, and other factorizations of c.
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,5 +29,10 @@ void addTotalKineticEnergy(io::Report& rep, const Presenter& pr, const Evaluator
 
 /// Section "Dynamic model": c, S, U, g symbolic and, where they evaluate, at (q, qdot).
 void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, const model::DynamicTerms& d);
+
+/// Section "Factorizations of c": the factorizations of model/factorizations.hpp, each S with Mdot - 2S and
+/// whether it is skew-symmetric, and S at (q, qdot) where it evaluates.
+void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M,
+                       const std::vector<bool>& inCoefficients);
 
 }  // namespace robosolve::problems

@@ -46,6 +46,7 @@ TEST_CASE("A of a DH link point held on a plane equals finite differences of the
     try {
       out = solve(j);
     } catch (const InputError& e) {  // a random twist can leave the coordinate independent of q
+      INFO(e.what());
       CHECK(std::string(e.what()).find("does not depend on q") != std::string::npos);
       continue;
     }

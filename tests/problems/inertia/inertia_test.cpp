@@ -15,6 +15,12 @@ using nlohmann::json;
 
 namespace {
 
+inertia::InertiaOptions withSteps() {
+  inertia::InertiaOptions o;
+  o.steps = true;
+  return o;
+}
+
 json solve(const std::string& text, inertia::InertiaOptions opt = {}) {
   json j = json::parse(text);
   io::Node root(j, "");
@@ -62,7 +68,7 @@ TEST_CASE("M at a numeric q stays symbolic in parameters without values", "[iner
 }
 
 TEST_CASE("the derivation lists p_c, v_c, omega and T for every link", "[inertia]") {
-  json out = solve(kTwoR, {false, true, ""});
+  json out = solve(kTwoR, withSteps());
   auto& links = out["steps"]["links"];
   REQUIRE(links.size() == 2);
   for (const auto& l : links) {
@@ -174,7 +180,7 @@ TEST_CASE("M at q uses the case's values and evaluates constants without exact v
 TEST_CASE("the derivation comes before the assembled inertia matrix", "[inertia]") {
   json j = json::parse(kTwoR);
   io::Node root(j, "");
-  io::Report rep = inertia::solveInertia(inertia::readInertiaCase(root), {false, true, ""}).report;
+  io::Report rep = inertia::solveInertia(inertia::readInertiaCase(root), withSteps()).report;
   REQUIRE(rep.sections.size() > 1);
   CHECK(rep.sections[0].title.find("Derivation") == 0);
 }

@@ -496,3 +496,31 @@ TEST_CASE("with limits a prismatic position in dg/dq is still said to have no gl
   CHECK_THAT(item(r, "/alpha").note, Catch::StartsWith("dg/dq depends on the prismatic position q2: no global bound exists"));
   CHECK_THAT(item(r, "/alpha").note, Catch::Contains("bound valid within the limits"));
 }
+
+TEST_CASE("symbolic limits bound |q_p| by max(|lo|, |hi|): d for [-d, d], Max(a, b) for [a, b], never |lo| + |hi|", "[pdgain][prismatic]") {
+  const std::string robot = R"(, "robot": {"gravity": [0, "-g0"], "joints": [{"type": "R", "dc": "dc1", "m": "m1"},
+      {"type": "P", "dc": "-e2", "m": "m2"}]}})";
+  auto alphaOf = [&](const std::string& limits) {
+    return io::toJson(solveText(R"({"problem": "pdgain", "limits": {"q2": )" + limits + "}" + robot))["symbolic"]["alpha"].get<std::string>();
+  };
+  // dg/dq = [[-(m1 dc1 + m2 (q2 - e2)) g0 s1, m2 g0 c1], [m2 g0 c1, 0]]: the bound has |q2| <= L where
+  // L = max(|lo|, |hi|), so with the numbers below it equals the bound written with L itself.
+  auto at = [](const std::string& alpha, double L) {
+    core::Values v = core::resolveValues({{"g0", ex(981) / 100}, {"dc1", ex(3) / 10}, {"m1", 8}, {"m2", 4}, {"e2", ex(1) / 4},
+                                          {"d", ex(L)}, {"a", ex(-1) / 5}, {"b", ex(L)}},
+                                         "values");
+    double x = 0;
+    REQUIRE(core::toDouble(v.subs(core::parseExpression(alpha, "alpha")), x));
+    return x;
+  };
+  const std::string symmetric = alphaOf(R"(["-d", "d"])"), general = alphaOf(R"(["a", "b"])");
+  CHECK(symmetric.find("Max") == std::string::npos);
+  CHECK(general.find("Max(a, b)") != std::string::npos);
+  const std::string direct = alphaOf("[-1.2, 1.2]");
+  double expected = 0;
+  REQUIRE(core::toDouble(core::Values().subs(core::parseExpression(direct, "alpha")).subs(
+                             GiNaC::lst{core::sym("g0") == ex(981) / 100, core::sym("dc1") == ex(3) / 10, core::sym("m1") == 8,
+                                        core::sym("m2") == 4, core::sym("e2") == ex(1) / 4}),
+                         expected));
+  CHECK(at(symmetric, 1.2) == Approx(expected).epsilon(1e-12));
+}

@@ -219,7 +219,15 @@ TEST_CASE("with gravity the closed form is not the scaling, and gravity alone ca
   CHECK(bad["numeric"]["scaling"]["k"] == "unbounded");
   CHECK(bad["numeric"]["scaling"]["feasible_by_scaling"] == false);
   REQUIRE(bad["numeric"]["scaling"]["critical"].size() == 1);
-  CHECK(bad["numeric"]["scaling"]["critical"][0]["joint"] == 1);
+  const auto& cr = bad["numeric"]["scaling"]["critical"][0];
+  CHECK(cr["joint"] == 1);
+  // static_torque is the vector D(t) = g(q(t)): here g1 = g0 (11 c1 + 2.4 c12), g2 = 2.4 g0 c12 by hand
+  const double t = cr["t"].get<double>(), s = 3 * t * t - 2 * t * t * t;
+  const double q1 = M_PI / 2 * s, q2 = M_PI / 2 * (1 - s);
+  REQUIRE(cr["static_torque"].size() == 2);
+  CHECK(cr["static_torque"][0].get<double>() == Approx(9.81 * (11 * std::cos(q1) + 2.4 * std::cos(q1 + q2))).epsilon(1e-9));
+  CHECK(cr["static_torque"][1].get<double>() == Approx(9.81 * 2.4 * std::cos(q1 + q2)).epsilon(1e-9));
+  CHECK(cr["static_torque"][0].get<double>() > 50);  // the violated bound
 }
 
 TEST_CASE("the Coulomb term at rest instants takes the sign of the coming and of the ending motion", "[trajectory]") {
@@ -344,6 +352,17 @@ TEST_CASE("the vertical prismatic joint has asymmetric accelerations (tau_max - 
   CHECK(j["a_bounds"][0].get<double>() == Approx((-300 - g) / 15));
   CHECK(j["limited_by"]["acc"] == "tau1_max");
   CHECK(j["limited_by"]["dec"] == "tau1_min");
+}
+
+TEST_CASE("the symbolic minimum-time joints name their joint as the numeric ones do", "[trajectory]") {
+  Loaded l = loadFile("minimum-time-pp-decoupled.json");
+  json out = solveJson(l.c);
+  const auto& num = out["numeric"]["minimum_time"]["joints"];
+  const auto& sym = out["symbolic"]["minimum_time"]["joints"];
+  REQUIRE(num.size() == 2);
+  REQUIRE(sym.size() == num.size());
+  for (size_t k = 0; k < num.size(); ++k) CHECK(sym[k]["joint"] == num[k]["joint"]);
+  CHECK(sym[1]["joint"] == 2);
 }
 
 TEST_CASE("a two-joint scaling to 1e-9 takes a few milliseconds in-process", "[trajectory]") {

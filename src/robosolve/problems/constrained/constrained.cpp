@@ -75,6 +75,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   addConstraint(rep, x, m);
   addCompletion(rep, x, m, comp);
   addReducedInertia(rep, x, m);
+  addConstraintForce(rep, x, m);
   addControlLaw(rep, x, m);
   if (c.trajectory) {
     Tracked t = trackedCoordinate(c);

@@ -66,6 +66,7 @@ struct ConstrainedCase {
   std::optional<core::TrigMatrix> D;          // "completion": {"D"}
   std::optional<TrajectorySpec> trajectory;
   std::vector<ex> lambdaD;                    // one per constraint (default 0)
+  std::optional<std::vector<ex>> u;           // the joint input for lambda and vdot at (q, qdot)
   std::optional<SimulateSpec> simulate;
 };
 

@@ -95,6 +95,8 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
 // F^T M F = adjF^T M adjF / det^2, each entry in the shorter of product and canonical form.
 void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel& m);
 void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m);
+// lambda(q, qdot, u) and the reduced dynamics with u (multiplier.hpp); numbers at (q, qdot) with the case's u.
+void addConstraintForce(io::Report& rep, const Context& x, const ConstrainedModel& m);
 // --steps: the derivation in the exam's order (each step's intermediate result).
 void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const model::DynamicTerms& dyn);
 void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, const Tracked& t);

@@ -122,7 +122,7 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
   const bool anyP = std::find(c.prismatic.begin(), c.prismatic.end(), true) != c.prismatic.end();
   const bool anyR = std::find(c.prismatic.begin(), c.prismatic.end(), false) != c.prismatic.end();
   body += placed(timePlot(sim.t, {sim.y, sim.yd}, {coordinate + " [" + yUnit + "]", coordinate + ",d [" + yUnit + "]"},
-                          coordinate + ",d(t) (the exam's Fig. 5, left)", coordinate + " [" + yUnit + "]"),
+                          coordinate + "(t) and " + coordinate + ",d(t)", coordinate + " [" + yUnit + "]"),
                  robot ? 520 : 0, top);
   std::vector<std::vector<double>> vd;
   std::vector<std::string> vn;
@@ -130,7 +130,7 @@ std::string motionPlotSvg(const ConstrainedCase& c, const std::optional<model::N
     vd.push_back(component(sim.vdotD, i));
     vn.push_back(n - k == 1 ? "vdot_d" : fmt::format("vdot_d{}", i + 1));
   }
-  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t) (Fig. 5, right)", anyP && !anyR ? "vdot_d [m/s^2]" : "vdot_d [m/s^2, rad/s^2]"),
+  body += placed(timePlot(sim.t, vd, vn, "vdot_d(t)", anyP && !anyR ? "vdot_d [m/s^2]" : "vdot_d [m/s^2, rad/s^2]"),
                  520, top + rowV);
   std::vector<std::vector<double>> ls, ts;
   std::vector<std::string> ln, tn;

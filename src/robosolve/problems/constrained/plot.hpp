@@ -1,6 +1,6 @@
 #pragma once
 // The SVG of a simulated constrained motion: the robot at the start with the constraint line and the
-// traced path, and the time plots y_d(t), vdot_d(t) (the seed's Fig. 5) plus lambda(t) and tau(t).
+// traced path, and the time plots y_d(t), vdot_d(t) plus lambda(t) and tau(t).
 #include <string>
 
 #include "robosolve/problems/constrained/constrained.hpp"

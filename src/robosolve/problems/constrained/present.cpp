@@ -1,6 +1,8 @@
 #include "robosolve/problems/constrained/present.hpp"
 
+#include <algorithm>
 #include <map>
+#include <string>
 
 namespace robosolve::constrained {
 
@@ -50,5 +52,39 @@ ex shorterForm(const core::TrigPoly& p, const ex& product, const core::ExamForm&
 }
 
 ex ratio(const ex& num, const ex& den) { return den.is_equal(1) ? num : num / den; }
+
+ex cancelledRatio(const ex& num, const ex& den, const core::ExamForm& form) {
+  if (den.is_equal(1)) return productForm(num, form);
+  // sines and cosines become symbols for the gcd, and back afterwards
+  struct Atoms : GiNaC::map_function {
+    GiNaC::exmap to, from;
+    ex operator()(const ex& e) override {
+      if (!GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) && !GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) return e.map(*this);
+      auto it = to.find(e);
+      if (it != to.end()) return it->second;
+      GiNaC::symbol s("trig_atom_" + std::to_string(to.size()));
+      to[e] = s;
+      from[s] = e;
+      return s;
+    }
+  } atoms;
+  const auto& fromAtom = atoms.from;
+  const ex n = atoms(num.expand()).expand(), d = atoms(den.expand()).expand();
+  // the common monomial (each symbol to its lowest power in both) and the integer content: deterministic and
+  // cheap, unlike a full polynomial gcd (which took minutes on a spatial arm's multiplier)
+  ex common = 1;
+  try {
+    common = GiNaC::gcd(n.integer_content(), d.integer_content());
+    for (const auto& x : core::freeSymbols(n + d)) {
+      const int k = std::min(n.ldegree(x), d.ldegree(x));
+      if (k > 0) common *= GiNaC::pow(x, k);
+    }
+  } catch (const std::exception&) {
+    common = 1;  // not polynomials (a root or an abs in a coefficient): left as it is
+  }
+  const ex nq = (n / common).expand(), dq = (d / common).expand();
+  ex numShown = productForm(nq.subs(fromAtom), form), denShown = productForm(dq.subs(fromAtom), form);
+  return ratio(numShown, denShown);
+}
 
 }  // namespace robosolve::constrained

@@ -23,4 +23,8 @@ core::ex shorterForm(const core::TrigPoly& p, const core::ex& product, const cor
 /// num / den, as the plain num when den is 1.
 core::ex ratio(const core::ex& num, const core::ex& den);
 
+/// num / den with their common monomial factor and integer content cancelled (sines and cosines count as
+/// atoms: a factor s2 of every term goes too), both sides in product form.
+core::ex cancelledRatio(const core::ex& num, const core::ex& den, const core::ExamForm& form);
+
 }  // namespace robosolve::constrained

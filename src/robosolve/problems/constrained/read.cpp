@@ -243,6 +243,7 @@ const io::Table& caseTable() {
       io::Field{"completion", io::Object, "the completion D (default: chosen)"}.of(completionTable()),
       io::Field{"trajectory", io::Object, "the desired motion"}.of(trajectoryTable()),
       {"lambda_d", io::Scalar | io::ScalarArray, "the desired constraint forces, one per constraint"},
+      {"u", io::ScalarArray, "a joint input (one entry per joint): lambda and vdot at (q, qdot, u)"},
       io::Field{"simulate", io::Object, "the simulation (with a trajectory)"}.of(simulateTable()),
   });
   return t;
@@ -276,6 +277,11 @@ ConstrainedCase readConstrainedCase(const io::Node& root) {
       if (k != 1) throw InputError(l->path(), fmt::format("expected a list of {} entries (one per constraint)", k));
       c.lambdaD[0] = io::parameter(*l);
     }
+  }
+  if (auto u = root.find("u")) {
+    io::requireJointEntries(*u, c.dof);
+    c.u.emplace();
+    for (size_t i = 0; i < u->size(); ++i) c.u->push_back(io::parameter(u->at(i)));
   }
   if (auto s = root.find("simulate")) {
     if (!c.trajectory) throw InputError(s->path(), "a simulation follows the \"trajectory\": give one");

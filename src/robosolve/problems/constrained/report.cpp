@@ -1,20 +1,23 @@
 // The constrained kind's report sections: the constraint, the completion and [E F], the reduced inertia, the
-// control law, the derivation (--steps) and the desired profile.
+// constraint force lambda(q, qdot, u) with the reduced dynamics, the control law, the derivation (--steps) and
+// the desired profile.
 #include "robosolve/problems/constrained/parts.hpp"
 
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
+#include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/io/format.hpp"
+#include "robosolve/problems/constrained/multiplier.hpp"
 #include "robosolve/problems/constrained/present.hpp"
 
 namespace robosolve::constrained {
 
 using core::columnMatrix;
-using core::jacobian;
-using core::rowMatrix;
 
 using core::TrigMatrix;
 using core::TrigPoly;
@@ -94,8 +97,10 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
 }
 
 // F^T M F = adjF^T M adjF / det^2, each entry in the shorter of product and canonical form.
-void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel& m) {
-  const std::string sec = "Reduced inertia";
+namespace {
+
+// F^T M F's entries as printed: adj_F^T M adj_F in the shorter of product and canonical form, over det^2.
+std::vector<ex> reducedInertiaShown(const Context& x, const ConstrainedModel& m) {
   const int r = m.n - m.k;
   std::vector<ex> cells;
   for (int i = 0; i < r; ++i)
@@ -108,6 +113,15 @@ void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel
       ex num = shorterForm(m.reducedNumerator(i, j), GiNaC::add(prod), x.form, x.qs);
       cells.push_back(ratio(num, GiNaC::pow(x.detShown, 2)));
     }
+  return cells;
+}
+
+}  // namespace
+
+void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel& m) {
+  const std::string sec = "Reduced inertia";
+  const int r = m.n - m.k;
+  const std::vector<ex> cells = reducedInertiaShown(x, m);
   Value shown = r == 1 ? Value::expr(cells[0]) : Value::exprMatrix(r, r, cells, true);
   rep.add(sec, Item{"/reduced_inertia", "F^T M F", shown, false, "= adj_F^T M adj_F / det[A; D]^2"});
   if (!x.ev.hasQ()) return;
@@ -149,6 +163,135 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
                       "with values.vdot_d and lambda_d"});
   if (auto l = io::numbers(x.c.lambdaD, x.c.common.values))
     rep.add(sec, Item{"/lambda_d", "lambda_d", Value::numberVector(*l), true, ""});
+}
+
+namespace {
+
+// More terms than this in lambda (or in the reduced dynamics) is a page, not a formula: the numbers at the
+// state are given instead (a 4R arm under two constraints has thousands).
+constexpr size_t kReadableTerms = 400;
+
+// ... and building one stops at this many terms (the case's own budget is not spent on it).
+constexpr double kFormulaBudget = 20000;
+
+size_t termsOf(const std::vector<TrigPoly>& ps) {
+  size_t t = 0;
+  for (const auto& p : ps) t += p.terms().size();
+  return t;
+}
+
+// lambda and vdot at (q, qdot) with the case's u, in numbers (M, c, g, A, A_dot qdot, [E F] evaluated, then
+// Eigen): the same formulas as multiplier.hpp, whatever the size of the symbolic ones.
+void addConstraintForceAtState(io::Report& rep, const std::string& sec, const Context& x, const ConstrainedModel& m) {
+  if (!x.c.u || !x.ev.hasQ() || !x.ev.hasQdot()) return;
+  const auto u = io::numbers(*x.c.u, x.c.common.values);
+  const auto M = x.ev.matrix(m.M), A = x.ev.matrix(m.A), adjF = x.ev.matrix(m.adjF);
+  const auto c = x.ev.vector(m.c), g = x.ev.vector(m.g), Adq = x.ev.vector(timesRates(m.Adot)), drift = x.ev.vector(m.drift);
+  const auto det = x.ev.scalar(m.det);
+  std::vector<TrigPoly> rates;
+  for (int j = 0; j < m.n; ++j) rates.push_back(TrigPoly::rate(m.n, j));
+  const auto qdot = x.ev.vector(rates);
+  if (!u || !M || !A || !adjF || !c || !g || !Adq || !drift || !det || !qdot) return;
+  const Eigen::VectorXd force = *u - *c - *g;
+  Eigen::FullPivLU<Eigen::MatrixXd> luM(*M);
+  if (luM.isInvertible()) {
+    const Eigen::MatrixXd MinvAt = luM.solve(A->transpose());
+    Eigen::FullPivLU<Eigen::MatrixXd> luW(*A * MinvAt);
+    if (luW.isInvertible())
+      rep.add(sec, Item{"/lambda", "lambda at (q, qdot, u)", Value::numberVector(-luW.solve(*A * luM.solve(force) + *Adq)), true, ""});
+  }
+  const Eigen::VectorXd Aq = *A * *qdot;
+  if (Aq.norm() > 1e-9 * (1 + qdot->norm())) {
+    rep.section(sec).notes.push_back(fmt::format("vdot at (q, qdot, u) is not given: the reduced dynamics hold on the "
+                                                 "constraint, and the case's qdot has |A qdot| = {:.4g}", Aq.norm()));
+    return;
+  }
+  if (std::fabs(*det) < 1e-12) return;
+  const Eigen::MatrixXd F = *adjF / *det;
+  Eigen::FullPivLU<Eigen::MatrixXd> luR(F.transpose() * *M * F);
+  if (!luR.isInvertible()) return;
+  const Eigen::VectorXd vdot = luR.solve(F.transpose() * (force + *M * *drift / *det));
+  rep.add(sec, Item{"/vdot", "vdot at (q, qdot, u)", m.n - m.k == 1 ? Value::number(vdot(0)) : Value::numberVector(vdot), true,
+                    "the pseudo-acceleration the input u gives"});
+}
+
+}  // namespace
+
+void addConstraintForce(io::Report& rep, const Context& x, const ConstrainedModel& m) {
+  const std::string sec = "Constraint force and reduced dynamics";
+  const int r = m.n - m.k;
+  std::vector<ex> u;
+  for (const auto& s : inputSymbols(m.n)) u.push_back(s);
+  const auto tooLong = [&](const std::string& what, const std::string& terms) {
+    rep.section(sec).notes.push_back(fmt::format("{} has {} terms: not printed (more than {}); give u with q and qdot "
+                                                 "for its value", what, terms, kReadableTerms));
+  };
+  const std::string lambdaRule = "lambda(q, qdot, u) = -(A M^-1 A^T)^-1 (A M^-1 (u - c - g) + A_dot qdot)";
+  try {
+    core::TermBudget scope(kFormulaBudget);  // a formula nobody reads is not built past this
+    const Multiplier mu = constraintMultiplier(m, u);
+    const size_t terms = termsOf(mu.numerator) + mu.denominator.terms().size();
+    if (mu.denominator.isZero())
+      rep.section(sec).notes.push_back(lambdaRule + ": A M^-1 A^T is singular for every q (M is), so the dynamics do not "
+                                                    "determine lambda");
+    else if (terms > kReadableTerms)
+      tooLong(lambdaRule, std::to_string(terms));
+    else {
+      std::vector<ex> lambda;
+      if (m.k == 1) {  // -(A adj(M) (u - c - g) + det(M) A_dot qdot) / (A adj(M) A^T), products kept
+        const TrigMatrix adjM = core::adjugate(m.M);
+        const auto Adq = timesRates(m.Adot);
+        ex num = core::determinant(m.M).toEx(x.qs) * Adq[0].toEx(x.qs), den = 0;
+        for (int a = 0; a < m.n; ++a)
+          for (int b = 0; b < m.n; ++b) {
+            const ex AadjM = m.A(0, b).toEx(x.qs) * adjM(b, a).toEx(x.qs);
+            num += AadjM * (u[a] - m.c[a].toEx(x.qs) - m.g[a].toEx(x.qs));
+            den += AadjM * m.A(0, a).toEx(x.qs);
+          }
+        lambda.push_back(cancelledRatio(-num, den, x.form));
+      } else {
+        const ex den = x.pr.expr(mu.denominator);
+        for (const auto& p : mu.numerator) lambda.push_back(ratio(x.pr.expr(p), den));
+      }
+      rep.add(sec, Item{"/lambda", "lambda(q, qdot, u)", Value::exprVector(lambda), false,
+                        "lambda = -(A M^-1 A^T)^-1 (A M^-1 (u - c - g) + A_dot qdot) for M qdd + c + g = u + A^T lambda"});
+    }
+  } catch (const core::TermBudgetExceeded&) {
+    tooLong(lambdaRule, "more than " + core::termCount(kFormulaBudget));
+  }
+  const std::string reducedRule = "the reduced dynamics F^T M F vdot = F^T (u - c - g - M F_dot v)";
+  try {
+    core::TermBudget scope(kFormulaBudget);
+    const std::vector<TrigPoly> rhs = reducedDynamicsRhs(m, u);
+    const size_t terms = termsOf(rhs) + termsOf(m.reducedNumerator.data);
+    if (terms > kReadableTerms) {
+      tooLong(reducedRule, std::to_string(terms));
+    } else {
+      std::vector<core::symbol> vdot;
+      for (int i = 0; i < r; ++i) vdot.push_back(core::sym(r == 1 ? std::string("vdot") : fmt::format("vdot{}", i + 1)));
+      const ex det2 = GiNaC::pow(x.detShown, 2);
+      const std::vector<ex> inertia = reducedInertiaShown(x, m);
+      std::vector<io::Relation> rows;
+      for (int i = 0; i < r; ++i) {
+        ex lhs = 0;
+        for (int j = 0; j < r; ++j) lhs += inertia[i * r + j] * vdot[j];
+        // sum_a adj_F(a, i) (det (u - c - g)_a + (M drift)_a), products kept
+        ex product = 0;
+        for (int a = 0; a < m.n; ++a) {
+          ex inner = m.det.toEx(x.qs) * (u[a] - m.c[a].toEx(x.qs) - m.g[a].toEx(x.qs));
+          for (int b = 0; b < m.n; ++b) inner += m.M(a, b).toEx(x.qs) * m.drift[b].toEx(x.qs);
+          product += m.adjF(a, i).toEx(x.qs) * inner;
+        }
+        rows.push_back({lhs, "=", ratio(shorterForm(rhs[i], product, x.form, x.qs), det2)});
+      }
+      rep.add(sec, Item{"/reduced_dynamics", "reduced dynamics F^T M F vdot = F^T (u - c - g - M F_dot v)",
+                        Value::relationList(rows), false,
+                        "on the constraint (qdot = F v, F_dot v = -(E A_dot + F D_dot) qdot), v = D qdot; u = (u1, ..., un) the joint input"});
+    }
+  } catch (const core::TermBudgetExceeded&) {
+    tooLong(reducedRule, "more than " + core::termCount(kFormulaBudget));
+  }
+  addConstraintForceAtState(rep, sec, x, m);
 }
 
 // --steps: the derivation in the exam's order (each step's intermediate result).

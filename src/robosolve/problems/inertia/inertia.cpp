@@ -31,6 +31,7 @@ const io::Table& caseTable() {
       io::common("qdot"), {"qddot", io::ScalarArray, "joint accelerations: tau = M qddot + c + g at (q, qdot, qddot)"},
       io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       {"dynamics", io::Bool, "also the dynamic model c, S, U, g (as --dynamics)"},
+      {"factorizations", io::Bool, "also the other factorizations of c = S qdot, each with Mdot - 2S (as --factorizations)"},
   });
   return t;
 }
@@ -47,6 +48,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   c.dh = std::move(source.dh);
   c.given = std::move(source.given);
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
+  if (auto f = root.find("factorizations")) c.factorizations = f->boolean();
   if (auto qdd = root.find("qddot")) {
     io::requireJointEntries(*qdd, dof);
     c.qddot = io::stateEntries(*qdd, core::ddq);
@@ -56,6 +58,12 @@ InertiaCase readInertiaCase(const io::Node& root) {
   problems::checkJointVectors(c.common, dof, root);
   return c;
 }
+
+bool wantsDynamics(const InertiaCase& c, const InertiaOptions& opt) {
+  return opt.dynamics || c.dynamics || c.qddot || wantsFactorizations(c, opt);
+}
+
+bool wantsFactorizations(const InertiaCase& c, const InertiaOptions& opt) { return opt.factorizations || c.factorizations; }
 
 namespace {
 
@@ -69,10 +77,11 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
-  if (opt.dynamics || c.dynamics || c.qddot) {
+  if (wantsDynamics(c, opt)) {
     const model::DynamicTerms d = model::DynamicModel::fromGiven(gm.M, gm.prismatic, gm.g).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, gm.M, d, ev);
+    if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, gm.M, gm.prismatic);
   }
   return rep;
 }
@@ -182,10 +191,11 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
   addLinkEnergies(rep, ev, Mi, Tshown, robot.payload ? "(payload included)" : "");
   problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
   if (robot.coordinates == model::Coordinates::Absolute) addDhCoordinates(rep, c, pr, ev, M);
-  if (opt.dynamics || c.dynamics || c.qddot) {
+  if (wantsDynamics(c, opt)) {
     const model::DynamicTerms d = model::DynamicModel::fromRobot(robot, Mi).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
+    if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, M, model::coefficientVariables(robot));
   }
   return rep;
 }
@@ -198,9 +208,11 @@ io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
     auto nr = io::numericRobot(c.robot, c.common.values);
     if (!nr)
       throw InputError("robot.joints", model::tooManySymbolicJointsMessage(n, io::missingRobotValues(c.robot, c.common.values)));
-    io::Report rep = solveNumericOnly(c, *nr, opt.dynamics || c.dynamics || c.qddot.has_value());
+    io::Report rep = solveNumericOnly(c, *nr, wantsDynamics(c, opt));
     if (opt.steps) rep.notes.push_back("--steps: the derivation is symbolic, given up to " +
                                        std::to_string(core::kSymbolicJoints) + " joints");
+    if (wantsFactorizations(c, opt))
+      rep.notes.push_back("factorizations of c: symbolic, given up to " + std::to_string(core::kSymbolicJoints) + " joints");
     return rep;
   }
   return solveRobot(c, opt);  // within the registry's term budget
@@ -209,6 +221,7 @@ io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
 std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
   return {{"--steps", "show the derivation, link by link", &o.steps, ""},
           {"--dynamics", "also c(q, qdot), S(q, qdot) and g(q)", &o.dynamics, ""},
+          {"--factorizations", "also other factorizations of c = S qdot, each with Mdot - 2S", &o.factorizations, ""},
           {"--plot", "draw the robot at q into this SVG file", &o.plot, "", ".svg"}};
 }
 

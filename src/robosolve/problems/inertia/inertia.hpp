@@ -1,6 +1,6 @@
 #pragma once
 // `inertia`: M(q) of a planar chain or a DH robot (inertia/spatial.hpp), kinetic energy per link, the DH <-> absolute change of
-// coordinates, and (with dynamics) c(q, qdot), S(q, qdot) and g(q).
+// coordinates, and (with dynamics) c(q, qdot), S(q, qdot) and g(q), and other factorizations of c.
 #include <optional>
 #include <string>
 
@@ -24,13 +24,19 @@ struct InertiaCase {
   std::optional<std::vector<core::ex>> qddot;  // tau = M qddot + c + g at (q, qdot, qddot)
   std::optional<GivenModel> given;  // "model" instead of "robot"
   bool dynamics = false;
+  bool factorizations = false;  // "factorizations": true
 };
 
 struct InertiaOptions {
   bool dynamics = false;  // also c, S, g (or the case's "dynamics": true)
   bool steps = false;     // the derivation: p_ci, v_ci, omega_i, T_i per link
   std::string plot;       // an SVG file: the robot drawn at q
+  bool factorizations = false;  // also the other factorizations of c = S qdot (implies dynamics)
 };
+
+/// With c, S, g: --dynamics, --factorizations, or the case's "dynamics", "factorizations" or "qddot".
+bool wantsDynamics(const InertiaCase& c, const InertiaOptions& opt);
+bool wantsFactorizations(const InertiaCase& c, const InertiaOptions& opt);
 
 /// The fields of a case (the reader checks them; the JSON Schema is generated from them).
 const io::Table& caseTable();

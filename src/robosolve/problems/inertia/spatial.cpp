@@ -175,10 +175,11 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
   for (int k = 0; k < n; ++k) Tshown.push_back(pr.quadratic(Mi[k]));
   addLinkEnergies(rep, ev, Mi, Tshown, "");
   problems::addTotalKineticEnergy(rep, pr, ev, M, Mshown);
-  if (opt.dynamics || c.dynamics || c.qddot) {
+  if (wantsDynamics(c, opt)) {
     const model::DynamicTerms d = model::DynamicModel::fromDH(robot, kin, Mi).terms;
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
+    if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, M, prismatic);
   }
   return rep;
 }

@@ -67,15 +67,19 @@ void setGeneralBound(SymbolicAlpha& out, const TrigMatrix& H, const std::map<int
   out.method = why + "; bound sqrt(sum_ij (sum_k |c_ijk|)^2) over the terms c_ijk cos|sin(...) of each entry of dg/dq";
 }
 
-/// L = max(|lo|, |hi|) >= |q_p| on [lo, hi]: decided by the numbers, else |lo| + |hi| (or the nonzero end).
+/// L = max(|lo|, |hi|) >= |q_p| on [lo, hi]: decided by the numbers (the case's values included) where they
+/// decide it, one end when the other is 0 or both have the same magnitude (-d, d), else Max(|lo|, |hi|).
 ex limitMagnitude(const std::array<ex, 2>& range, const core::Values* values) {
   const ex &lo = range[0], &hi = range[1];
   double a, b;
-  if (core::toDouble(lo, a) && core::toDouble(hi, b))
+  auto number = [&](const ex& e, double& x) { return core::toDouble(values ? values->subs(e) : e, x); };
+  if (number(lo, a) && number(hi, b))
     return std::fabs(a) >= std::fabs(b) ? absNonneg(lo, nullptr, values) : absNonneg(hi, nullptr, values);
   if (lo.is_zero()) return absNonneg(hi, nullptr, values);
   if (hi.is_zero()) return absNonneg(lo, nullptr, values);
-  return absNonneg(lo, nullptr, values) + absNonneg(hi, nullptr, values);
+  const ex A = absNonneg(lo, nullptr, values), B = absNonneg(hi, nullptr, values);
+  if ((A - B).expand().is_zero()) return A;
+  return Max(A, B);
 }
 
 /// A prismatic position in dg/dq: ||dg/dq|| grows with it, so alpha is unbounded without its limits and

@@ -118,7 +118,7 @@ CriticalInstant worstStatic(const MotionEvaluator& ev, const std::vector<std::ve
       worst.joint = i;
       State st = ev.at(worst.seg, worst.t);
       worst.bound = st.D[i] - hi >= lo - st.D[i] ? BoundKind::TauMax : BoundKind::TauMin;
-      worst.staticTorque = st.D[i];
+      worst.staticTorque = st.D;
     }
   }
   return worst;
@@ -165,7 +165,7 @@ ScalingResult uniformScaling(const MotionEvaluator& ev, const Bounds& bd) {
   r.feasible = r.k <= 1 + 1e-9;
   for (const auto& f : found)
     for (const auto& e : f.ext)
-      if (tied(e.value, sStar, 1e-9)) r.critical.push_back({e.t, e.seg, f.joint, f.bound, 0});
+      if (tied(e.value, sStar, 1e-9)) r.critical.push_back({e.t, e.seg, f.joint, f.bound, {}});
   const double T = ev.T();
   std::sort(r.critical.begin(), r.critical.end(), [&](const CriticalInstant& a, const CriticalInstant& b) {
     if (std::fabs(a.t - b.t) > 1e-9 * T) return a.t < b.t;

@@ -42,7 +42,7 @@ struct CriticalInstant {
   double t = 0;
   int seg = 0, joint = 0;
   BoundKind bound = BoundKind::TauMax;
-  double staticTorque = 0;  // when infeasible
+  Eigen::VectorXd staticTorque;  // D(t), one entry per joint, when infeasible
 };
 
 struct ScalingResult {

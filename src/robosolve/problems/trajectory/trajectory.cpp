@@ -268,7 +268,7 @@ std::optional<double> Solver::addScaling(const MotionEvaluator& ev) {
     rep.add(sec, Item{p + "/joint", lab + ": joint", Value::integer(cr.joint + 1), true, ""});
     rep.add(sec, Item{p + "/bound", lab + ": bound", Value::text(boundName(cr.bound)), true, ""});
     if (!r.feasibleByScaling) {
-      rep.add(sec, Item{p + "/static_torque", lab + ": static torque D", Value::number(cr.staticTorque), true, ""});
+      rep.add(sec, Item{p + "/static_torque", lab + ": static torque D(t)", Value::numberVector(cr.staticTorque), true, ""});
       continue;
     }
     State st = ev.at(cr.seg, cr.t);
@@ -395,6 +395,7 @@ void Solver::addMinimumTime() {
     auto sym = [&](const char* key, const std::string& label, const ex& e) {
       rep.add(sec, Item{p + "/" + key, lab + ": " + label, Value::expr(e), false, ""});
     };
+    rep.add(sec, Item{p + "/joint", lab + ": joint", Value::integer(o.joint + 1), false, "", true});
     sym("T", "T", o.Ts);
     sym("t_switch", "t_switch", o.tSwitchS);
     sym("t_dec_start", "t_dec_start", o.tDecStartS);
