@@ -11,25 +11,6 @@
 
 namespace robosolve::pdgain {
 
-// Max(a, b): the larger of two values that no sign decides (SymPy's Max in JSON, \max in LaTeX).
-namespace {
-void maxPrint(const ex& a, const ex& b, const GiNaC::print_context& c) {
-  c.s << "Max(";
-  a.print(c);
-  c.s << ", ";
-  b.print(c);
-  c.s << ")";
-}
-void maxPrintLatex(const ex& a, const ex& b, const GiNaC::print_context& c) {
-  c.s << "\\max(";
-  a.print(c);
-  c.s << ", ";
-  b.print(c);
-  c.s << ")";
-}
-}  // namespace
-REGISTER_FUNCTION(Max, print_func<GiNaC::print_context>(maxPrint).print_func<GiNaC::print_latex>(maxPrintLatex))
-
 using core::TrigKey;
 using core::TrigMatrix;
 using core::TrigPoly;

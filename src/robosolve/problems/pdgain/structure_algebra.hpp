@@ -6,14 +6,14 @@
 #include <ginac/ginac.h>
 
 #include "robosolve/core/expr.hpp"
+#include "robosolve/core/max.hpp"
 #include "robosolve/core/trig.hpp"
 
 namespace robosolve::pdgain {
 
 using core::ex;
 
-// Max(a, b): the larger of two values that no sign decides (SymPy's Max in JSON, \max in LaTeX).
-DECLARE_FUNCTION_2P(Max)
+using core::Max;
 
 /// e has a free symbol.
 bool hasSymbols(const ex& e);

@@ -1,0 +1,10 @@
+#pragma once
+// Max(a, b): the larger of two values that no sign decides (alpha over blocks, a prismatic limit's magnitude),
+// as a GiNaC function printed Max(a, b) (SymPy's name) and \max in LaTeX.
+#include <ginac/ginac.h>
+
+namespace robosolve::core {
+
+DECLARE_FUNCTION_2P(Max)
+
+}  // namespace robosolve::core
