@@ -1,6 +1,7 @@
 // core/expr: a bad expression says where: the JSON path, the column, a caret under the character.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <functional>
 
 #include <fmt/format.h>
@@ -52,7 +53,7 @@ TEST_CASE("syntax errors are placed where they are: extra token, missing parenth
   CHECK(errorOf("a + 0.5 $ b").message() == "cannot parse expression 'a + 0.5 $ b': unexpected '$' at column 9");
   CHECK(errorOf("1 + foo(a)").message() ==
         "cannot parse expression '1 + foo(a)': unknown function 'foo' (the functions are sqrt, sin, cos, tan, asin, "
-        "acos, atan, atan2, sinh, cosh, tanh, asinh, acosh, atanh, exp, log, abs, sign) at column 5");
+        "acos, atan, atan2, sinh, cosh, tanh, asinh, acosh, atanh, exp, log, abs, sign, Max) at column 5");
   CHECK(errorOf("1 + foo(a)").excerpt() == "  1 + foo(a)\n      ^");
 }
 
@@ -234,4 +235,15 @@ TEST_CASE("a root whose index is a power of two beyond 2^30 has its right value 
     CHECK(core::toDouble(core::parseExpression(text, "x"), x));
     CHECK(x == Approx(value).epsilon(1e-15));
   }
+}
+
+TEST_CASE("Max(a, b) reads as the larger of two numbers and stays Max on symbols", "[reader]") {
+  double x = 0;
+  REQUIRE(core::toDouble(core::parseExpression("Max(2, -3) + Max(-1/2, -1)", "t"), x));
+  CHECK(x == Approx(1.5));
+  const core::ex m = core::parseExpression("Max(a, b)", "t");
+  CHECK(core::freeSymbols(m).size() == 2);
+  REQUIRE(core::toDouble(m.subs(GiNaC::lst{core::sym("a") == 1, core::sym("b") == GiNaC::sqrt(core::ex(2))}), x));
+  CHECK(x == Approx(std::sqrt(2.0)));
+  CHECK(core::parseExpression("Max(a, a)", "t").is_equal(core::sym("a")));
 }

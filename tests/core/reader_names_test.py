@@ -29,7 +29,7 @@ EXAM = ["I", "S", "N", "O", "Q", "beta", "gamma", "zeta", "max", "min", "len", "
 # (its functions; pi, which is the constant; e and E, Euler's number for plain sympify) and the classes
 # parse_expr's transformations call. The test fails if any of them is accepted as a symbol.
 FUNCTIONS = ["sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh",
-             "atanh", "exp", "log", "abs", "sign"]
+             "atanh", "exp", "log", "abs", "sign", "Max"]
 REFUSED_ANYWAY = {"Rational", "Symbol", "Function", "Pi", "E", "e"} | set(FUNCTIONS)
 
 

@@ -13,7 +13,7 @@ CompiledExpr::CompiledExpr(const ex& e, const std::vector<symbol>& vars) {
   for (const Instr& in : code_) {
     if (in.op == Op::Const || in.op == Op::Var) ++top;
     else if (in.op == Op::Add || in.op == Op::Mul) top -= in.arg - 1;
-    else if (in.op == Op::Pow || in.op == Op::Atan2) --top;
+    else if (in.op == Op::Pow || in.op == Op::Atan2 || in.op == Op::Max) --top;
     depth_ = std::max(depth_, top);
   }
 }
@@ -57,6 +57,12 @@ void CompiledExpr::emit(const ex& e, const std::vector<symbol>& vars) {
     emit(e.op(0), vars);
     emit(e.op(1), vars);
     code_.push_back({Op::Atan2, 0, 0});
+    return;
+  }
+  if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 2 && GiNaC::ex_to<GiNaC::function>(e).get_name() == "Max") {
+    emit(e.op(0), vars);
+    emit(e.op(1), vars);
+    code_.push_back({Op::Max, 0, 0});
     return;
   }
   if (GiNaC::is_a<GiNaC::function>(e) && e.nops() == 1) {
@@ -128,6 +134,11 @@ double CompiledExpr::operator()(const double* x) const {
       case Op::Atan2: {
         double x = st[--top];
         st[top - 1] = std::atan2(st[top - 1], x);
+        break;
+      }
+      case Op::Max: {  // NaN propagates, as everywhere else
+        double b = st[--top], a = st[top - 1];
+        st[top - 1] = std::isnan(a) || std::isnan(b) ? std::nan("") : std::max(a, b);
         break;
       }
       case Op::Sin: st[top - 1] = std::sin(st[top - 1]); break;

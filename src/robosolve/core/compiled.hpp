@@ -23,7 +23,7 @@ class CompiledExpr {
 
  private:
   enum class Op : unsigned char {
-    Const, Var, Add, Mul, Pow, PowInt, Atan2,
+    Const, Var, Add, Mul, Pow, PowInt, Atan2, Max,
     Sin, Cos, Tan, Exp, Log, Asin, Acos, Atan, Sinh, Cosh, Tanh, Asinh, Acosh, Atanh, Abs, Sign
   };
   struct Instr {

@@ -12,6 +12,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 #include "robosolve/core/names.hpp"
+#include "robosolve/core/max.hpp"
 #include "robosolve/core/sign.hpp"
 #include "robosolve/core/text.hpp"
 
@@ -82,6 +83,7 @@ const Function kFunctions[] = {
     {"log", 1, [](const std::vector<ex>& a) -> ex { return GiNaC::log(a[0]); }},
     {"abs", 1, [](const std::vector<ex>& a) -> ex { return GiNaC::abs(a[0]); }},
     {"sign", 1, [](const std::vector<ex>& a) -> ex { return sign(a[0]); }},
+    {"Max", 2, [](const std::vector<ex>& a) -> ex { return Max(a[0], a[1]); }},
 };
 
 const Function* findFunction(const std::string& name) {

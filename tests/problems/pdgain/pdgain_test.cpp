@@ -523,4 +523,6 @@ TEST_CASE("symbolic limits bound |q_p| by max(|lo|, |hi|): d for [-d, d], Max(a,
                                         core::sym("m2") == 4, core::sym("e2") == ex(1) / 4}),
                          expected));
   CHECK(at(symmetric, 1.2) == Approx(expected).epsilon(1e-12));
+  // [a, b] with a = -0.2, b = 1.2: Max(a, b) = b, the same bound as [-1.2, 1.2]; read back by the one reader
+  CHECK(at(general, 1.2) == Approx(expected).epsilon(1e-12));
 }
