@@ -79,7 +79,7 @@ TEST_CASE("the factorizations are the formulas' matrices, built from finite diff
     for (const auto& f : all) {
       const Eigen::MatrixXd N = evaluate(f.N, rc.values, q, &qd);
       CHECK(N.isApprox(Mdot - 2 * evaluate(f.S, rc.values, q, &qd), 1e-6));
-      if (f.skew) CHECK((N + N.transpose()).norm() < 1e-6 * (1 + N.norm()));
+      CHECK(f.skew == ((N + N.transpose()).norm() < 1e-6 * (1 + N.norm())));  // the flag, both ways
     }
   }
 }

@@ -170,8 +170,11 @@ std::string symbolText(const GiNaC::symbol& s, const Style& st) {
   if (!st.latex) return s.get_name();
   std::ostringstream os;
   os << GiNaC::latex << ex(s) << GiNaC::dflt;
-  // a name without a TeX name of its own, such as vdot_d1: \dot{v}_{d1}
-  if (os.str() == s.get_name() && s.get_name().find('_') != std::string::npos) return latexMath(s.get_name());
+  // a name without a TeX name of its own, such as vdot_d1: \dot{v}_{d1}; a rate such as vdot, vdot2: \dot{v}_{2}
+  const std::string& name = s.get_name();
+  const size_t digits = name.find_last_not_of("0123456789") + 1;
+  const bool rate = digits >= 4 && name.compare(digits - 3, 3, "dot") == 0 && digits - 3 <= 2;
+  if ((os.str() == name && name.find('_') != std::string::npos) || rate) return latexMath(name);
   return os.str();
 }
 

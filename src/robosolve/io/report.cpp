@@ -300,7 +300,8 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
     case Value::Shape::List: {
       if (cells.empty()) return item.label + ": none\n";
       std::string out = item.label + ":\n";
-      for (const auto& c : cells) out += "  - " + c + "\n";
+      for (size_t k = 0; k < cells.size(); ++k)  // a relation is numbered: "- lhs" would read as a minus sign
+        out += (v.kind == Value::Kind::Relation ? fmt::format("  [{}] ", k + 1) : std::string("  - ")) + cells[k] + "\n";
       return out;
     }
     case Value::Shape::Vector:

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
@@ -163,4 +164,43 @@ TEST_CASE("u must have one entry per joint", "[constrained][multiplier][errors]"
   json j = json::parse(std::string(R"({"problem": "constrained", "u": [1, 2, 3], )") + kSeedModel + "}");
   io::Node root(j, "");
   CHECK_THROWS_WITH(constrained::readConstrainedCase(root), Catch::Contains("u"));
+}
+
+TEST_CASE("a polar RP arm on a line (prismatic position in M, g and h): lambda and the reduced dynamics agree with the KKT solution", "[constrained][multiplier]") {
+  const std::string text = R"x({"problem": "constrained",
+      "model": {"M": [["I1 + m2*q2^2", 0], [0, "m2"]], "g": ["m2*g0*q2*cos(q1)", "m2*g0*sin(q1)"], "joints": "RP"},
+      "constraint": {"h": "q2*cos(q1) - 1/2"}})x";
+  GiNaC::exmap v;
+  v[core::sym("I1")] = 0.4, v[core::sym("m2")] = 2.5, v[core::sym("g0")] = 9.81;
+  checkAgainstKkt(text, v, 2, 1, 100);
+}
+
+TEST_CASE("a parameter named as the input or the pseudo-acceleration is refused, naming the field", "[constrained][multiplier][errors]") {
+  auto errorOf = [](const std::string& text) {
+    json j = json::parse(text);
+    io::Node root(j, "");
+    try {
+      constrained::solveConstrained(constrained::readConstrainedCase(root), {});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string clash = R"x({"problem": "constrained", "model": {"M": [["a1", 0], [0, "a3"]], "g": ["u1*cos(q1)", 0]},
+      "constraint": {"h": "cos(q1) + cos(q1 + q2)"}})x";
+  CHECK_THAT(errorOf(clash), Catch::StartsWith("model: the parameter name u1 is robosolve's own here"));
+  const std::string vdot = R"x({"problem": "constrained", "model": {"M": [["a1", 0], [0, "a3"]]},
+      "constraint": {"h": "cos(q1) + vdot*cos(q1 + q2)"}})x";
+  CHECK_THAT(errorOf(vdot), Catch::StartsWith("constraint: the parameter name vdot is robosolve's own here"));
+}
+
+TEST_CASE("a u without numbers gives lambda symbolically only, with a note saying why the numbers are missing", "[constrained][multiplier]") {
+  const std::string values = R"("values": {"a1": 3.1, "a2": 0.9, "a3": 0.5, "a4": 12, "a5": 6.5},)";
+  const json j = solveText(std::string(R"({"problem": "constrained", "q": ["pi/3", "2*pi/3"], "qdot": [0, 0], "u": ["b", 1], )") +
+                           values + kSeedModel + "}");
+  CHECK(j["symbolic"].contains("lambda"));
+  CHECK_FALSE(j["numeric"].contains("lambda"));
+  bool said = false;
+  for (const auto& n : j["notes"]) said = said || n.get<std::string>().find("u needs a number for every entry") != std::string::npos;
+  CHECK(said);
 }

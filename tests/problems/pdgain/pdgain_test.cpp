@@ -497,32 +497,30 @@ TEST_CASE("with limits a prismatic position in dg/dq is still said to have no gl
   CHECK_THAT(item(r, "/alpha").note, Catch::Contains("bound valid within the limits"));
 }
 
-TEST_CASE("symbolic limits bound |q_p| by max(|lo|, |hi|): d for [-d, d], Max(a, b) for [a, b], never |lo| + |hi|", "[pdgain][prismatic]") {
+TEST_CASE("symbolic limits bound |q_p| by max(|lo|, |hi|) with no sign assumed for an end: d for [-d, d], Max(abs(a), abs(b)) for [a, b]", "[pdgain][prismatic]") {
   const std::string robot = R"(, "robot": {"gravity": [0, "-g0"], "joints": [{"type": "R", "dc": "dc1", "m": "m1"},
       {"type": "P", "dc": "-e2", "m": "m2"}]}})";
   auto alphaOf = [&](const std::string& limits) {
     return io::toJson(solveText(R"({"problem": "pdgain", "limits": {"q2": )" + limits + "}" + robot))["symbolic"]["alpha"].get<std::string>();
   };
-  // dg/dq = [[-(m1 dc1 + m2 (q2 - e2)) g0 s1, m2 g0 c1], [m2 g0 c1, 0]]: the bound has |q2| <= L where
-  // L = max(|lo|, |hi|), so with the numbers below it equals the bound written with L itself.
-  auto at = [](const std::string& alpha, double L) {
-    core::Values v = core::resolveValues({{"g0", ex(981) / 100}, {"dc1", ex(3) / 10}, {"m1", 8}, {"m2", 4}, {"e2", ex(1) / 4},
-                                          {"d", ex(L)}, {"a", ex(-1) / 5}, {"b", ex(L)}},
-                                         "values");
+  const GiNaC::lst params{core::sym("g0") == ex(981) / 100, core::sym("dc1") == ex(3) / 10, core::sym("m1") == 8,
+                          core::sym("m2") == 4, core::sym("e2") == ex(1) / 4};
+  // the bound written with symbols, at numbers, equals the bound computed from numeric limits
+  auto at = [&](const std::string& alpha, const GiNaC::lst& ends) {
     double x = 0;
-    REQUIRE(core::toDouble(v.subs(core::parseExpression(alpha, "alpha")), x));
+    REQUIRE(core::toDouble(core::parseExpression(alpha, "alpha").subs(params).subs(ends), x));
     return x;
   };
+  auto numeric = [&](const std::string& limits) { return at(alphaOf(limits), GiNaC::lst{}); };
   const std::string symmetric = alphaOf(R"(["-d", "d"])"), general = alphaOf(R"(["a", "b"])");
   CHECK(symmetric.find("Max") == std::string::npos);
-  CHECK(general.find("Max(a, b)") != std::string::npos);
-  const std::string direct = alphaOf("[-1.2, 1.2]");
-  double expected = 0;
-  REQUIRE(core::toDouble(core::Values().subs(core::parseExpression(direct, "alpha")).subs(
-                             GiNaC::lst{core::sym("g0") == ex(981) / 100, core::sym("dc1") == ex(3) / 10, core::sym("m1") == 8,
-                                        core::sym("m2") == 4, core::sym("e2") == ex(1) / 4}),
-                         expected));
-  CHECK(at(symmetric, 1.2) == Approx(expected).epsilon(1e-12));
-  // [a, b] with a = -0.2, b = 1.2: Max(a, b) = b, the same bound as [-1.2, 1.2]; read back by the one reader
-  CHECK(at(general, 1.2) == Approx(expected).epsilon(1e-12));
+  CHECK(symmetric.find("abs") == std::string::npos);
+  CHECK(general.find("Max(abs(a), abs(b))") != std::string::npos);
+  CHECK(at(symmetric, {core::sym("d") == ex(6) / 5}) == Approx(numeric("[-1.2, 1.2]")).epsilon(1e-12));
+  // a negative lower end larger in magnitude than the upper one: the bound follows it (|q2| reaches 1.5)
+  CHECK(at(general, {core::sym("a") == ex(-3) / 2, core::sym("b") == ex(6) / 5}) == Approx(numeric("[-1.5, 1.2]")).epsilon(1e-12));
+  CHECK(at(general, {core::sym("a") == ex(-1) / 5, core::sym("b") == ex(6) / 5}) == Approx(numeric("[-0.2, 1.2]")).epsilon(1e-12));
+  CHECK(numeric("[-1.5, 1.2]") > numeric("[-0.2, 1.2]"));
+  // one end zero: the other, with no abs (lo <= hi decides its sign)
+  CHECK(alphaOf(R"([0, "L"])").find("abs") == std::string::npos);
 }

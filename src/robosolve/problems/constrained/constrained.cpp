@@ -1,5 +1,7 @@
 #include "robosolve/problems/constrained/parts.hpp"
 
+#include <set>
+
 #include <fmt/format.h>
 
 #include "robosolve/core/budget.hpp"
@@ -16,6 +18,34 @@ using core::TrigPoly;
 
 namespace {
 problems::Solution solveWithinBudget(const ConstrainedCase& c, const ConstrainedOptions& opt);
+
+// u1..un (the input), vdot, vdot1, ... (the pseudo-acceleration) and vdot_d, vdot_d1, ... are the kind's own
+// symbols in lambda, the reduced dynamics and the law: a parameter of the same name would be mixed up with them.
+void refuseReservedNames(const ConstrainedCase& c, const TrigMatrix& M, const model::DynamicTerms& dyn,
+                         const std::vector<TrigPoly>& h) {
+  const int n = c.dof;
+  std::set<std::string> reserved = {"vdot", "vdot_d"};
+  for (int i = 1; i <= n; ++i)
+    for (const char* stem : {"u", "vdot", "vdot_d"}) reserved.insert(stem + std::to_string(i));
+  const auto qs = core::qSymbols(n);
+  const auto check = [&](const ex& e, const std::string& where) {
+    for (const auto& s : core::freeSymbols(e))
+      if (reserved.count(s.get_name()))
+        throw InputError(where, fmt::format("the parameter name {} is robosolve's own here (u1..u{} the joint input, vdot and "
+                                            "vdot_d the pseudo-accelerations): rename it",
+                                            s.get_name(), n));
+  };
+  const std::string model = c.given ? "model" : "robot";
+  for (const auto& p : M.data) check(p.toEx(qs), model);
+  for (const auto& p : dyn.c) check(p.toEx(qs), model);
+  for (const auto& p : dyn.g) check(p.toEx(qs), model);
+  for (const auto& p : h) check(p.toEx(qs), "constraint");
+  for (const auto& l : c.lambdaD) check(l, "lambda_d");
+  if (c.u)
+    for (const auto& e : *c.u) check(e, "u");
+  for (const auto& [k, v] : c.common.values.map)  // values.vdot_d gives the law's pseudo-acceleration: allowed
+    if (GiNaC::is_a<GiNaC::symbol>(k) && GiNaC::ex_to<GiNaC::symbol>(k).get_name().rfind('u', 0) == 0) check(k, "values");
+}
 }
 
 // The kind is symbolic in q whatever the values: an exceeded term budget is the number of joints, not missing numbers.
@@ -52,6 +82,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   problems::addInertiaMatrix(rep, pr, ev, M);
   problems::addDynamicModel(rep, pr, ev, dyn);
   const std::vector<TrigPoly> h = constraintFunctions(c);
+  refuseReservedNames(c, M, dyn, h);
   const TrigMatrix A = jacobian(h, c.prismatic);
   for (int i = 0; i < A.rows; ++i) {
     bool zero = true;

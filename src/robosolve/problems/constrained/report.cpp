@@ -183,33 +183,40 @@ size_t termsOf(const std::vector<TrigPoly>& ps) {
 // lambda and vdot at (q, qdot) with the case's u, in numbers (M, c, g, A, A_dot qdot, [E F] evaluated, then
 // Eigen): the same formulas as multiplier.hpp, whatever the size of the symbolic ones.
 void addConstraintForceAtState(io::Report& rep, const std::string& sec, const Context& x, const ConstrainedModel& m) {
-  if (!x.c.u || !x.ev.hasQ() || !x.ev.hasQdot()) return;
+  if (!x.c.u) return;
+  auto& notes = rep.section(sec).notes;
+  const auto withheld = [&](const std::string& why) { notes.push_back("lambda and vdot at (q, qdot, u) are not given: " + why); };
+  if (!x.ev.hasQ() || !x.ev.hasQdot()) return withheld("they need numeric q and qdot");
   const auto u = io::numbers(*x.c.u, x.c.common.values);
+  if (!u) return withheld("u needs a number for every entry (give the values)");
   const auto M = x.ev.matrix(m.M), A = x.ev.matrix(m.A), adjF = x.ev.matrix(m.adjF);
   const auto c = x.ev.vector(m.c), g = x.ev.vector(m.g), Adq = x.ev.vector(timesRates(m.Adot)), drift = x.ev.vector(m.drift);
   const auto det = x.ev.scalar(m.det);
   std::vector<TrigPoly> rates;
   for (int j = 0; j < m.n; ++j) rates.push_back(TrigPoly::rate(m.n, j));
   const auto qdot = x.ev.vector(rates);
-  if (!u || !M || !A || !adjF || !c || !g || !Adq || !drift || !det || !qdot) return;
+  if (!M || !A || !adjF || !c || !g || !Adq || !drift || !det || !qdot)
+    return withheld("M, c, g and A need a value for every parameter");
   const Eigen::VectorXd force = *u - *c - *g;
   Eigen::FullPivLU<Eigen::MatrixXd> luM(*M);
-  if (luM.isInvertible()) {
-    const Eigen::MatrixXd MinvAt = luM.solve(A->transpose());
-    Eigen::FullPivLU<Eigen::MatrixXd> luW(*A * MinvAt);
-    if (luW.isInvertible())
-      rep.add(sec, Item{"/lambda", "lambda at (q, qdot, u)", Value::numberVector(-luW.solve(*A * luM.solve(force) + *Adq)), true, ""});
-  }
+  Eigen::FullPivLU<Eigen::MatrixXd> luW;
+  if (luM.isInvertible()) luW.compute(*A * luM.solve(A->transpose()));
+  if (!luM.isInvertible())
+    notes.push_back("lambda at (q, qdot, u) is not given: M is singular at q");
+  else if (!luW.isInvertible())
+    notes.push_back("lambda at (q, qdot, u) is not given: A M^-1 A^T is singular at q (the constraints' rows are dependent there)");
+  else
+    rep.add(sec, Item{"/lambda", "lambda at (q, qdot, u)", Value::numberVector(-luW.solve(*A * luM.solve(force) + *Adq)), true, ""});
   const Eigen::VectorXd Aq = *A * *qdot;
   if (Aq.norm() > 1e-9 * (1 + qdot->norm())) {
-    rep.section(sec).notes.push_back(fmt::format("vdot at (q, qdot, u) is not given: the reduced dynamics hold on the "
-                                                 "constraint, and the case's qdot has |A qdot| = {:.4g}", Aq.norm()));
+    notes.push_back(fmt::format("vdot at (q, qdot, u) is not given: the reduced dynamics hold on the constraint, and "
+                                "the case's qdot has |A qdot| = {:.4g}", Aq.norm()));
     return;
   }
-  if (std::fabs(*det) < 1e-12) return;
+  if (std::fabs(*det) < 1e-12) return notes.push_back("vdot at (q, qdot, u) is not given: det [A; D] = 0 at q");
   const Eigen::MatrixXd F = *adjF / *det;
   Eigen::FullPivLU<Eigen::MatrixXd> luR(F.transpose() * *M * F);
-  if (!luR.isInvertible()) return;
+  if (!luR.isInvertible()) return notes.push_back("vdot at (q, qdot, u) is not given: F^T M F is singular at q");
   const Eigen::VectorXd vdot = luR.solve(F.transpose() * (force + *M * *drift / *det));
   rep.add(sec, Item{"/vdot", "vdot at (q, qdot, u)", m.n - m.k == 1 ? Value::number(vdot(0)) : Value::numberVector(vdot), true,
                     "the pseudo-acceleration the input u gives"});
@@ -232,8 +239,8 @@ void addConstraintForce(io::Report& rep, const Context& x, const ConstrainedMode
     const Multiplier mu = constraintMultiplier(m, u);
     const size_t terms = termsOf(mu.numerator) + mu.denominator.terms().size();
     if (mu.denominator.isZero())
-      rep.section(sec).notes.push_back(lambdaRule + ": A M^-1 A^T is singular for every q (M is), so the dynamics do not "
-                                                    "determine lambda");
+      rep.section(sec).notes.push_back(lambdaRule + ": A M^-1 A^T is singular for every q (M is singular, or "
+                                                    "the constraints' rows are dependent), so the dynamics do not determine lambda");
     else if (terms > kReadableTerms)
       tooLong(lambdaRule, std::to_string(terms));
     else {
@@ -286,7 +293,7 @@ void addConstraintForce(io::Report& rep, const Context& x, const ConstrainedMode
       }
       rep.add(sec, Item{"/reduced_dynamics", "reduced dynamics F^T M F vdot = F^T (u - c - g - M F_dot v)",
                         Value::relationList(rows), false,
-                        "on the constraint (qdot = F v, F_dot v = -(E A_dot + F D_dot) qdot), v = D qdot; u = (u1, ..., un) the joint input"});
+                        "on the constraint (qdot = F v, F_dot v = -(E A_dot + F D_dot) qdot), v = D qdot; u = (u1, ..., u_n) the joint input"});
     }
   } catch (const core::TermBudgetExceeded&) {
     tooLong(reducedRule, "more than " + core::termCount(kFormulaBudget));

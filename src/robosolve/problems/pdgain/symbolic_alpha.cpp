@@ -67,17 +67,20 @@ void setGeneralBound(SymbolicAlpha& out, const TrigMatrix& H, const std::map<int
   out.method = why + "; bound sqrt(sum_ij (sum_k |c_ijk|)^2) over the terms c_ijk cos|sin(...) of each entry of dg/dq";
 }
 
-/// L = max(|lo|, |hi|) >= |q_p| on [lo, hi]: decided by the numbers (the case's values included) where they
-/// decide it, one end when the other is 0 or both have the same magnitude (-d, d), else Max(|lo|, |hi|).
+/// L = max(|lo|, |hi|) >= |q_p| on [lo, hi], without assuming a sign for a symbolic end (a lower limit is often
+/// negative): the numbers decide where they can (the case's values included); lo = 0 gives hi and hi = 0 gives
+/// -lo, and [-d, d] gives d (lo <= hi makes those ends nonnegative); otherwise Max(|lo|, |hi|), each |end| as
+/// the end itself or its negative where its value decides the sign, else abs(end).
 ex limitMagnitude(const std::array<ex, 2>& range, const core::Values* values) {
   const ex &lo = range[0], &hi = range[1];
   double a, b;
   auto number = [&](const ex& e, double& x) { return core::toDouble(values ? values->subs(e) : e, x); };
-  if (number(lo, a) && number(hi, b))
-    return std::fabs(a) >= std::fabs(b) ? absNonneg(lo, nullptr, values) : absNonneg(hi, nullptr, values);
-  if (lo.is_zero()) return absNonneg(hi, nullptr, values);
-  if (hi.is_zero()) return absNonneg(lo, nullptr, values);
-  const ex A = absNonneg(lo, nullptr, values), B = absNonneg(hi, nullptr, values);
+  const bool loKnown = number(lo, a), hiKnown = number(hi, b);
+  if (loKnown && hiKnown) return std::fabs(a) >= std::fabs(b) ? (a < 0 ? ex(-lo) : lo) : (b < 0 ? ex(-hi) : hi);
+  if (lo.is_zero()) return hi;
+  if (hi.is_zero()) return (-lo).expand();
+  if ((lo + hi).expand().is_zero()) return hi;
+  const ex A = loKnown ? (a < 0 ? ex(-lo) : lo) : GiNaC::abs(lo), B = hiKnown ? (b < 0 ? ex(-hi) : hi) : GiNaC::abs(hi);
   if ((A - B).expand().is_zero()) return A;
   return Max(A, B);
 }
