@@ -247,3 +247,21 @@ TEST_CASE("Max(a, b) reads as the larger of two numbers and stays Max on symbols
   CHECK(x == Approx(std::sqrt(2.0)));
   CHECK(core::parseExpression("Max(a, a)", "t").is_equal(core::sym("a")));
 }
+
+TEST_CASE("an angle written in degrees gets the radians hint with the value to write", "[reader][errors]") {
+  auto message = [](const char* text) {
+    try {
+      core::parseExpression(text, "q[0]");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  CHECK_THAT(message("45deg"), Catch::Contains("angles are in radians (45deg: write pi/4)"));
+  CHECK_THAT(message("30 deg"), Catch::Contains("angles are in radians (30deg: write pi/6)"));
+  CHECK_THAT(message("120degrees"), Catch::Contains("write 2*pi/3"));
+  CHECK_THAT(message("12.5deg"), Catch::Contains("write 5*pi/72"));
+  CHECK_THAT(message("45\xC2\xB0"), Catch::Contains("write pi/4"));
+  CHECK(message("45*deg") == "(no error)");  // a symbol named deg is a symbol
+  CHECK_THAT(message("45degx"), Catch::Contains("expected an operator"));
+}

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -220,6 +221,7 @@ class Reader {
       } catch (const std::range_error& e) {
         throw InputError(where_, e.what(), caretExcerpt(text_, pos_));
       }
+      if (degreesFollow(end)) fail(pos_, radiansHint(text_.substr(pos_, end - pos_), tok_.value));
       tok_.kind = Token::Number;
       tok_.end = pos_ = end;
       return;
@@ -248,6 +250,34 @@ class Reader {
       default: tok_.kind = Token::Bad; len = std::max<std::size_t>(utf8Length(text_, pos_), 1);
     }
     tok_.end = pos_ = pos_ + len;
+  }
+
+  // 45deg, 45 deg, 45°: an angle in degrees, where every angle is in radians
+  bool degreesFollow(std::size_t i) const {
+    while (i < text_.size() && text_[i] == ' ') ++i;
+    if (text_.compare(i, 2, "\xC2\xB0") == 0) return true;  // the degree sign in UTF-8
+    if (text_.compare(i, 3, "deg") != 0) return false;
+    std::size_t j = i + 3;
+    while (j < text_.size() && isIdentifierChar(text_[j])) ++j;
+    const std::string word = text_.substr(i, j - i);
+    return word == "deg" || word == "degree" || word == "degrees";
+  }
+
+  static std::string radiansHint(const std::string& number, const ex& value) {
+    const GiNaC::numeric r = GiNaC::ex_to<GiNaC::numeric>(value) / 180;
+    const auto str = [](const GiNaC::numeric& x) {
+      std::ostringstream os;
+      os << x;
+      return os.str();
+    };
+    std::string pi = "pi";
+    if (r.is_zero()) {
+      pi = "0";
+    } else if (r.is_rational()) {
+      const GiNaC::numeric p = r.numer(), q = r.denom();
+      pi = (p.is_equal(1) ? "" : str(p) + "*") + pi + (q.is_equal(1) ? "" : "/" + str(q));
+    }
+    return fmt::format("angles are in radians ({}deg: write {})", number, pi);
   }
 
   bool startsOperand() const {
