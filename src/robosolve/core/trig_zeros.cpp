@@ -160,6 +160,8 @@ TrigFactorization factorTrig(const TrigPoly& p, const std::vector<symbol>& vars)
     return whole;
   }
   whole.factors.push_back({p, 1});
+  // GiNaC's multivariate factorization grows fast with the number of terms: a longer polynomial stays whole
+  if (GiNaC::is_a<GiNaC::add>(poly) && poly.nops() > kMaxFactoredTerms) return whole;
   std::optional<TrigFactorization> best;
   for (bool cosineSquares : {true, false}) {
     auto f = factorIn(p, normalForm(poly, cs, cosineSquares), cs, vars);

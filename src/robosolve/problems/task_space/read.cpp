@@ -308,6 +308,8 @@ std::string describeTask(const TaskSpec& t) {
 // ------------------------------------------------------------------------------------------- reading
 namespace {
 TasksCase readConstantTasksCase(const Node& root, TasksCase c);
+std::vector<ex> qSymbolsAsEx(int n);
+void checkSymbolicQ(const Node& root);
 }  // namespace
 
 const io::Table& caseTable() {
@@ -348,29 +350,50 @@ TasksCase readTasksCase(const Node& root) {
   if (c.dof == 0) throw InputError(qn.path(), "expected one entry per joint, got none");
   io::requireJointCount(static_cast<std::size_t>(c.dof), qn.path());
   c.q.resize(c.dof);
+  c.qFree.assign(static_cast<std::size_t>(c.dof), false);
   for (int i = 0; i < c.dof; ++i) {
     Node qi = qn.at(static_cast<std::size_t>(i));
     ex e = c.common.values.subs((*c.common.q)[static_cast<std::size_t>(i)]);
     double x = 0;
+    if (!c.dh && e.is_equal(core::q(i))) {  // "q2": the joint stays symbolic
+      c.qFree[static_cast<std::size_t>(i)] = true;
+      c.symbolicQ = true;
+      c.q[i] = 0;
+      continue;
+    }
     if (!core::toDouble(e, x)) {
       std::string missing = symbolList(e);
-      throw InputError(qi.path(), "expected a number (the tasks are solved at a numeric configuration), got " +
-                                      io::describe(qi.json()) +
+      throw InputError(qi.path(), "expected a number, or the joint's own symbol " + core::q(i).get_name() +
+                                      " to keep it symbolic" + (c.dh ? " (planar robots and explicit Jacobians)" : "") +
+                                      ", got " + io::describe(qi.json()) +
                                       (missing.empty() ? "" : " (no value for " + missing + " in \"values\")"));
     }
     c.q[i] = x;
   }
 
   readTasksAndSchemes(root, c);
+  if (c.symbolicQ) checkSymbolicQ(root);
   return c;
 }
 
 namespace {
 
-// Without q: every task must be an explicit, constant J (then q plays no role); the joints are J's columns.
+// Without q: every joint stays symbolic (a planar robot, or explicit Jacobians in q), or every task is an
+// explicit, constant J (then q plays no role; the joints are J's columns).
 TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
   const std::string why = "missing field (the tasks are solved at a numeric configuration q)";
-  if (c.robot) throw InputError(root.childPath("q"), why);
+  if (c.robot) {
+    c.dof = c.robot->dof();
+    problems::checkJointVectors(c.common, c.dof, root);
+    c.q = Eigen::VectorXd::Zero(c.dof);
+    c.common.q = std::vector<ex>(qSymbolsAsEx(c.dof));
+    c.qGiven = false;
+    c.qFree.assign(static_cast<std::size_t>(c.dof), true);
+    c.symbolicQ = true;
+    readTasksAndSchemes(root, c);
+    checkSymbolicQ(root);
+    return c;
+  }
   Node tn = root.at("tasks");
   tn.requireArray();
   if (tn.size() > 0 && tn.at(0).has("J")) {
@@ -388,9 +411,26 @@ TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
     for (const auto& row : t.J)
       for (const auto& e : row)
         for (const auto& v : qs)
-          if (e.has(v))
-            throw InputError(root.childPath("q"), fmt::format("missing field (task '{}' depends on {})", t.name, v.get_name()));
+          if (e.has(v)) {  // Jacobians in q: symbolic results
+            c.common.q = std::vector<ex>(qSymbolsAsEx(c.dof));
+            c.qFree.assign(static_cast<std::size_t>(c.dof), true);
+            c.symbolicQ = true;
+            checkSymbolicQ(root);
+            return c;
+          }
   return c;
+}
+
+std::vector<ex> qSymbolsAsEx(int n) {
+  std::vector<ex> out;
+  for (int i = 0; i < n; ++i) out.push_back(core::q(i));
+  return out;
+}
+
+// With q symbolic the results are formulas: the numeric requests need numbers.
+void checkSymbolicQ(const Node& root) {
+  if (root.has("redundancy"))
+    throw InputError(root.childPath("redundancy"), "needs a numeric configuration q (the null-space terms are numbers at q)");
 }
 
 }  // namespace

@@ -47,7 +47,9 @@ struct TasksCase {
   std::optional<model::DHKinematics> dhKin;  // its A_i and 0T_i, computed once when it is read
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
-  bool qGiven = true;                 // false: no "q", every task an explicit constant J
+  bool qGiven = true;                 // false: no "q" (every task an explicit constant J, or q symbolic)
+  std::vector<bool> qFree;            // joints whose q stays a symbol: "q" left out, or the entry "q2" (tasks only)
+  bool symbolicQ = false;             // some q_i free: symbolic results (J(q), singularities, J^#(q)), no schemes
   std::vector<TaskSpec> tasks;
   std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names, none with "redundancy")
   Options options;                    // damping, weights, tolerance

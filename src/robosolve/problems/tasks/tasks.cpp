@@ -22,6 +22,7 @@
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/robot_picture.hpp"
+#include "robosolve/problems/tasks/symbolic.hpp"
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/problems/task_space/reading.hpp"
@@ -404,6 +405,7 @@ std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
 
 problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
   if (!opt.plotScheme.empty() && opt.plot.empty()) throw CommandLineError("--plot-scheme needs --plot FILE.svg");
+  if (c.symbolicQ) return solveSymbolicTasks(c, opt);
   Solved s{c, {}, {}, {}, 0, 0, {}, "pinv", "pinv", {}, {}};
   const GiNaC::exmap at = atQ(c);
   // Above core::kSymbolicJoints joints the link tasks' Jacobians are numeric only (the Eigen path).

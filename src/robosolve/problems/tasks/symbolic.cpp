@@ -1,0 +1,375 @@
+#include "robosolve/problems/tasks/symbolic.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/budget.hpp"
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/linalg.hpp"
+#include "robosolve/core/text.hpp"
+#include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/core/trig_zeros.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/task_space/reading.hpp"
+#include "robosolve/problems/zero_sets.hpp"
+
+namespace robosolve::tasks {
+
+using core::ex;
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+/// Formulas built for the symbolic answers of one case stop at this many terms (then a note says why).
+constexpr double kSymbolicBudget = 100000;
+/// Maximal minors examined for the rank of a wide Jacobian (C(n, m)).
+constexpr std::size_t kMaxMinors = 35;
+
+std::string sub(const std::string& stem, const std::string& name) {
+  return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
+}
+
+/// J of a task as trigonometric polynomials in q, the fixed joints substituted exactly.
+TrigMatrix taskJacobian(const TasksCase& c, const TaskSpec& t) {
+  const auto qs = core::qSymbols(c.dof);
+  SymbolicJacobian J = symbolicJacobian(c, t);
+  TrigMatrix out;
+  if (J.trig) {
+    out = *J.trig;
+  } else {
+    out = TrigMatrix(J.rows, J.cols, c.dof);
+    for (int i = 0; i < J.rows; ++i)
+      for (int j = 0; j < J.cols; ++j) try {
+          out(i, j) = TrigPoly::fromEx(J.entries[static_cast<std::size_t>(i * J.cols + j)], qs);
+        } catch (const std::domain_error& e) {
+          throw InputError(fmt::format("{}.J[{}][{}]", t.path, i, j),
+                           std::string("with q symbolic an entry must be a polynomial in sines and cosines of q (give "
+                                       "a numeric q otherwise): ") +
+                               e.what());
+        }
+  }
+  for (int i = 0; i < c.dof; ++i) {
+    if (c.qFree[static_cast<std::size_t>(i)]) continue;
+    const ex v = c.common.values.subs((*c.common.q)[static_cast<std::size_t>(i)]);
+    for (auto& p : out.data) p = core::substituteJoint(p, i, v, qs);
+  }
+  return out;
+}
+
+/// Every choice of m columns out of n, in lexicographic order.
+std::vector<std::vector<int>> columnChoices(int n, int m) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> pick(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) pick[static_cast<std::size_t>(i)] = i;
+  while (true) {
+    out.push_back(pick);
+    int i = m - 1;
+    while (i >= 0 && pick[static_cast<std::size_t>(i)] == n - m + i) --i;
+    if (i < 0) return out;
+    ++pick[static_cast<std::size_t>(i)];
+    for (int k = i + 1; k < m; ++k) pick[static_cast<std::size_t>(k)] = pick[static_cast<std::size_t>(k - 1)] + 1;
+  }
+}
+
+TrigMatrix selectColumns(const TrigMatrix& J, const std::vector<int>& cols) {
+  TrigMatrix out(J.rows, static_cast<int>(cols.size()), J.data.empty() ? 0 : J.data[0].angles());
+  for (int i = 0; i < J.rows; ++i)
+    for (std::size_t k = 0; k < cols.size(); ++k) out(i, static_cast<int>(k)) = J(i, cols[k]);
+  return out;
+}
+
+/// Where a Jacobian loses rank: det J (square) or the common zeros of its maximal minors (wide), with
+/// det(J J^T) = sum of the squared minors (Cauchy-Binet) for the reader.
+struct RankLoss {
+  std::string always;                // nonempty: rank-deficient for every q, and why
+  std::string skipped;               // nonempty: not analysed, and why
+  std::string detLabel;              // "det J_e", "det(J_e J_e^T)"
+  ex detShown;                       // det J factored, or det(J J^T) as the sum of the squared factored minors
+  std::vector<TrigPoly> minors;      // the nonzero maximal minors (square: det J)
+  std::vector<std::vector<int>> minorColumns;
+  core::CommonZeros zeros;
+};
+
+/// det(J W^-1 J^T) = sum over column sets S of (prod_{j in S} 1/w_j) det(J_S)^2 (Cauchy-Binet, W diagonal), each
+/// minor factored: l1^2*l2^2*s2^2 + ... reads where the expanded determinant does not.
+ex cauchyBinet(const RankLoss& r, const std::vector<ex>& inverseWeights, const problems::Presenter& pr, int n) {
+  const auto qs = core::qSymbols(n);
+  ex sum = 0;
+  for (std::size_t k = 0; k < r.minors.size(); ++k) {
+    ex w = 1;
+    for (int j : r.minorColumns[k]) w *= inverseWeights[static_cast<std::size_t>(j)];
+    sum += w * GiNaC::pow(problems::factoredForm(core::factorTrig(r.minors[k], qs), pr), 2);
+  }
+  return sum;
+}
+
+RankLoss rankLoss(const TrigMatrix& J, const std::string& label, int n, const problems::Presenter& pr) {
+  RankLoss out;
+  const auto qs = core::qSymbols(n);
+  const int m = J.rows;
+  if (m > n) {
+    out.always = fmt::format("{} rows > {} joints: rank {} <= {} < {} everywhere", m, n, label, n, m);
+    return out;
+  }
+  const auto choices = columnChoices(n, m);
+  if (choices.size() > kMaxMinors) {
+    out.skipped = fmt::format("{} has {} maximal minors (more than {}): give a numeric q", label, choices.size(), kMaxMinors);
+    return out;
+  }
+  try {
+    core::TermBudget scope(kSymbolicBudget);
+    if (m == n) {
+      out.detLabel = "det " + label;
+      const TrigPoly d = core::determinant(J);
+      if (!d.isZero()) {
+        out.minors.push_back(d);
+        out.minorColumns.push_back(choices[0]);
+      }
+      out.detShown = problems::factoredForm(core::factorTrig(d, qs), pr);
+    } else {
+      out.detLabel = fmt::format("det({0} {0}^T)", label);
+      for (const auto& cols : choices) {
+        TrigPoly d = core::determinant(selectColumns(J, cols));
+        if (d.isZero()) continue;
+        out.minors.push_back(std::move(d));
+        out.minorColumns.push_back(cols);
+      }
+      out.detShown = cauchyBinet(out, std::vector<ex>(static_cast<std::size_t>(n), ex(1)), pr, n);
+    }
+    if (out.minors.empty()) {
+      out.always = fmt::format("every maximal minor of {} is zero: it has less than full rank {} for every q", label, m);
+      return out;
+    }
+    out.zeros = core::commonZeros(out.minors, qs);
+  } catch (const core::TermBudgetExceeded&) {
+    out.skipped = fmt::format("the minors of {} exceed {} terms: give a numeric q", label, core::termCount(kSymbolicBudget));
+  } catch (const std::length_error& e) {
+    out.skipped = fmt::format("{}: {}", label, e.what());
+  }
+  return out;
+}
+
+void addRankLoss(io::Report& rep, const std::string& sec, const std::string& base, const std::string& label,
+                 const RankLoss& r, const problems::Presenter& pr, const core::Values& values) {
+  if (!r.always.empty()) {
+    rep.add(sec, Item{base + "/always", label + " loses rank", Value::text("for every q"), false, r.always});
+    return;
+  }
+  if (!r.skipped.empty()) {
+    rep.section(sec).notes.push_back(r.skipped);
+    return;
+  }
+  rep.add(sec, Item{base + "/det", r.detLabel, Value::expr(r.detShown), false,
+                    r.minors.size() > 1 && r.detLabel.rfind("det(", 0) == 0 ? "the sum of the squared maximal minors (Cauchy-Binet)" : ""});
+  problems::addZeroSet(rep, sec, base, label + " loses rank", r.zeros, pr, &values);
+}
+
+/// True when the fixed joints of a branch make every maximal minor of a task zero (the task itself is singular).
+bool singularOn(const RankLoss& task, const core::ZeroBranch& b, int n) {
+  if (!task.always.empty()) return true;
+  if (!task.skipped.empty()) return false;
+  const auto qs = core::qSymbols(n);
+  for (TrigPoly m : task.minors) {
+    for (const auto& [j, v] : b.fixed) m = core::substituteJoint(m, j, v, qs);
+    if (!m.isZero()) return false;
+  }
+  return true;
+}
+
+/// W^-1 as exact constants (W: the case's numbers, each read as its shortest decimal).
+TrigMatrix inverseWeights(const TasksCase& c) {
+  const int n = c.dof;
+  TrigMatrix W(n, n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      W(i, j) = TrigPoly::constant(n, c.options.weights ? core::exactNumber((*c.options.weights)(i, j)) : ex(i == j ? 1 : 0));
+  if (!c.options.weights) return W;
+  const TrigPoly d = core::determinant(W);
+  return core::scaled(core::adjugate(W), 1 / d.toEx(core::qSymbols(n)));
+}
+
+/// J^# = W^-1 J^T (J W^-1 J^T)^-1 (square and unweighted: J^-1 = adj J / det J), and qdot = J^# v. Two rows:
+/// G = J W^-1 J^T is shown, and each entry is written as sum_k (W^-1 J^T)_ik adj(G)_kj over det G, unexpanded.
+void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& c, const TaskSpec& t, const TrigMatrix& J,
+                      const RankLoss& loss, const problems::Presenter& pr) {
+  const int m = J.rows, n = c.dof;
+  const auto qs = core::qSymbols(n);
+  const std::string label = sub("J", t.name);
+  if (m > 2 || n > 3 || m > n) {
+    rep.section(sec).notes.push_back(fmt::format("{} ({} x {}): its pseudoinverse is given as a formula for 1 or 2 rows and "
+                                                 "at most 3 joints; give a numeric q for its numbers",
+                                                 label, m, n));
+    return;
+  }
+  if (!loss.always.empty() || !loss.skipped.empty()) {
+    rep.section(sec).notes.push_back(fmt::format("{}: no pseudoinverse formula ({})", label,
+                                                 loss.always.empty() ? loss.skipped : "it never has full rank"));
+    return;
+  }
+  const bool weighted = c.options.weights.has_value(), square = m == n && !weighted;
+  try {
+    core::TermBudget scope(kSymbolicBudget);
+    const TrigMatrix Wi = inverseWeights(c);
+    const std::string name = label + (square ? "^-1" : weighted ? "^#_W" : "^#");
+    const std::string G = weighted ? fmt::format("{0} W^-1 {0}^T", label) : fmt::format("{0} {0}^T", label);
+    std::vector<ex> cells, qdot;
+    ex den;
+    if (square) {
+      den = loss.detShown;
+      const TrigMatrix adj = core::adjugate(J);
+      for (const auto& p : adj.data) cells.push_back(pr.expr(p) / den);
+      for (int i = 0; i < n; ++i) {
+        TrigPoly sum(n);
+        for (int k = 0; k < n; ++k) sum += adj(i, k).scaled(core::exactNumber(t.v[k]));
+        qdot.push_back(pr.expr(sum) / den);
+      }
+    } else {
+      const TrigMatrix WiJt = core::multiply(Wi, core::transpose(J));
+      const TrigMatrix Gm = core::multiply(J, WiJt);  // m x m: its determinant when W is not diagonal
+      std::vector<ex> wInv;
+      bool diagonal = true;
+      for (int i = 0; i < n; ++i) {
+        wInv.push_back(Wi(i, i).toEx(qs));
+        for (int j = 0; j < n; ++j) diagonal = diagonal && (i == j || Wi(i, j).isZero());
+      }
+      den = diagonal ? cauchyBinet(loss, wInv, pr, n) : problems::factoredForm(core::factorTrig(core::determinant(Gm), qs), pr);
+      // G_ij = sum_k J_ik (W^-1 J^T)_kj unexpanded: sums of squares of J's entries read, their expansion does not
+      std::vector<ex> g(static_cast<std::size_t>(m * m));
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          for (int k = 0; k < n; ++k)
+            g[static_cast<std::size_t>(i * m + j)] += pr.expr(J(i, k)) * pr.expr(WiJt(k, j));
+      auto adjG = [&](int i, int j) -> ex {  // adj of a 1 x 1 or 2 x 2 G
+        if (m == 1) return 1;
+        return i == j ? g[static_cast<std::size_t>(3 - 3 * i)] : ex(-g[static_cast<std::size_t>(i * 2 + j)]);
+      };
+      if (m == 2) rep.add(sec, Item{"/gram/" + t.name, G, Value::exprMatrix(2, 2, g, true), false, ""});
+      for (int i = 0; i < n; ++i) {
+        ex q = 0;
+        for (int j = 0; j < m; ++j) {
+          ex e = 0;
+          for (int k = 0; k < m; ++k) e += pr.expr(WiJt(i, k)) * adjG(k, j);
+          cells.push_back(e / den);
+          q += e * core::exactNumber(t.v[j]);
+        }
+        qdot.push_back(q / den);
+      }
+    }
+    const std::string formula = square     ? fmt::format("adj {0} / det {0}", label)
+                                : weighted ? fmt::format("W^-1 {}^T ({})^-1", label, G)
+                                           : fmt::format("{}^T ({})^-1", label, G);
+    rep.add(sec, Item{"/pseudoinverses/" + t.name, name + "(q)", Value::exprMatrix(n, m, cells), false,
+                      formula + ", where " + label + " has full rank"});
+    rep.add(sec, Item{"/qdot/" + t.name, fmt::format("qdot = {} {}", name, sub("v", t.name)), Value::exprVector(qdot), false,
+                      "task " + t.name + " alone, minimum " + (weighted ? "weighted norm" : "norm")});
+  } catch (const core::TermBudgetExceeded&) {
+    rep.section(sec).notes.push_back(
+        fmt::format("{}: its pseudoinverse exceeds {} terms: give a numeric q", label, core::termCount(kSymbolicBudget)));
+  }
+}
+
+/// The rank of J at a random configuration (and random numbers for parameters without a value): its generic rank.
+int genericRank(const TasksCase& c, const TrigMatrix& J) {
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0), length(0.5, 1.5);
+  GiNaC::exmap at = c.common.values.map;
+  for (int i = 0; i < c.dof; ++i) at[core::q(i)] = angle(rng);
+  const auto qs = core::qSymbols(c.dof);
+  Eigen::MatrixXd A(J.rows, J.cols);
+  for (int i = 0; i < J.rows; ++i)
+    for (int j = 0; j < J.cols; ++j) {
+      ex e = J(i, j).toEx(qs).subs(at);
+      for (const auto& s : core::freeSymbols(e)) at[s] = length(rng);
+      e = e.subs(at).evalf();
+      A(i, j) = GiNaC::is_a<GiNaC::numeric>(e) ? GiNaC::ex_to<GiNaC::numeric>(e).to_double() : 0;
+    }
+  return core::numericalRank(A, core::defaultRankTolerance(core::largestSingularValue(A)));
+}
+
+}  // namespace
+
+problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& opt) {
+  if (!opt.plot.empty()) throw InputError("q", "--plot: the robot is drawn at a numeric q (give q)");
+  const int n = c.dof;
+  io::Report rep = problems::newReport("tasks", c.common);
+  rep.notes.push_back(jointsNote(c));
+  std::vector<std::string> free;
+  for (int i = 0; i < n; ++i)
+    if (c.qFree[static_cast<std::size_t>(i)]) free.push_back(core::q(i).get_name());
+  rep.notes.push_back(fmt::format("q symbolic ({}): the results are formulas in q; the schemes' numbers need a numeric q",
+                                  core::join(free, ", ")));
+  if (c.options.damping) rep.notes.push_back("damping acts on the numeric schemes only: the pseudoinverses here are exact");
+  problems::Presenter pr = c.robot ? problems::Presenter(*c.robot) : problems::Presenter(n, GiNaC::lst{});
+
+  const std::string secT = "Tasks";
+  for (const auto& t : c.tasks)
+    rep.add(secT, Item{"/tasks/" + t.name + "/v", sub("v", t.name), Value::numberVector(t.v), true, describeTask(t)});
+
+  const std::string secJ = "Task Jacobians";
+  std::vector<TrigMatrix> Js;
+  for (const auto& t : c.tasks) {
+    Js.push_back(taskJacobian(c, t));
+    const std::string label = sub("J", t.name);
+    rep.add(secJ, Item{"/jacobians/" + t.name, label + "(q)", pr.matrix(Js.back(), false), false, ""});
+    rep.add(secJ, Item{"/ranks/" + t.name, "rank " + label + " (generic)", Value::integer(genericRank(c, Js.back())), true,
+                       "at a random q: the rank away from the singularities"});
+  }
+
+  const std::string secS = "Singularities";
+  std::vector<RankLoss> losses;
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) {
+    const std::string label = sub("J", c.tasks[i].name);
+    losses.push_back(rankLoss(Js[i], label, n, pr));
+    addRankLoss(rep, secS, "/singularities/" + c.tasks[i].name, label, losses.back(), pr, c.common.values);
+  }
+  if (c.tasks.size() > 1) {
+    TrigMatrix stacked = Js[0];
+    std::vector<std::string> parts{sub("J", c.tasks[0].name)};
+    for (std::size_t i = 1; i < Js.size(); ++i) {
+      stacked = core::stackRows(stacked, Js[i]);
+      parts.push_back(sub("J", c.tasks[i].name));
+    }
+    const std::string label = "J = (" + core::join(parts, "; ") + ")";
+    const RankLoss all = rankLoss(stacked, "J", n, pr);
+    rep.add(secS, Item{"/singularities/stacked/jacobian", label, Value::text(fmt::format("{} x {}", stacked.rows, n)), false,
+                       "the tasks stacked"});
+    addRankLoss(rep, secS, "/singularities/stacked", "J", all, pr, c.common.values);
+    // algorithmic: the stack loses rank where no task does (there J_2 P_1 loses rank with J_1, J_2 of full rank)
+    if (all.always.empty() && all.skipped.empty()) {
+      std::vector<io::Relation> none;
+      std::size_t k = 0;
+      for (const auto& b : all.zeros.branches) {
+        if (!b.unsolved.empty()) continue;
+        bool kinematic = false;
+        for (const auto& l : losses) kinematic = kinematic || singularOn(l, b, n);
+        if (kinematic) continue;
+        std::vector<io::Relation> s;
+        auto fixed = b.fixed;
+        std::sort(fixed.begin(), fixed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (const auto& [j, v] : fixed) s.push_back(io::Relation{core::q(j), "=", v});
+        for (const auto& d : b.domain) s.push_back(io::Relation{d.lhs, d.rel, d.rhs});
+        rep.add(secS, Item{fmt::format("/singularities/algorithmic/{}", k), fmt::format("algorithmic singularity {}", k + 1),
+                           Value::relationList(s), false, "every task has full rank, the stack has not"});
+        ++k;
+      }
+      if (k == 0)
+        rep.add(secS, Item{"/singularities/algorithmic", "algorithmic singularities", Value::relationList(none), false,
+                           "none solved in closed form: every configuration where the stack loses rank is a task's own"});
+    } else if (!all.always.empty()) {
+      rep.section(secS).notes.push_back("the stack has more rows than joints: task priority always leaves a conflict "
+                                        "(J_k P_{k-1} cannot have full rank at every level)");
+    }
+  }
+
+  const std::string secP = "Pseudoinverses";
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) addPseudoinverse(rep, secP, c, c.tasks[i], Js[i], losses[i], pr);
+  return problems::Solution{std::move(rep), {}};
+}
+
+}  // namespace robosolve::tasks
