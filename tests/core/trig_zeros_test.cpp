@@ -119,9 +119,10 @@ TEST_CASE("closed-form zeros are zeros, and a fine scan finds no other sign chan
     }
     // every sign change on a fine grid of (-pi, pi] lies next to a value found
     const int N = 20000;
+    auto at = [&](double x) { return a + b * std::cos(x) + d * std::sin(x); };  // f in doubles, not through f's terms
     for (int k = 0; k < N; ++k) {
       const double x0 = -pi + 2 * pi * k / N, x1 = -pi + 2 * pi * (k + 1) / N;
-      if (valueAt(f, {0, x0, 0}) * valueAt(f, {0, x1, 0}) >= 0) continue;
+      if (at(x0) * at(x1) >= 0) continue;
       bool near = false;
       for (const ex& v : z->values) {
         const double x = GiNaC::ex_to<GiNaC::numeric>(v.evalf()).to_double();

@@ -387,11 +387,19 @@ std::vector<std::string> latexCells(const Value& v, const PrintOptions& opt, Not
 }
 
 // The name of a matrix for its entries: "M_dh(theta) = ..." -> M_{dh}; "" when the label has none.
+// The whole name counts: "J_e^#(q)" -> J_e^#, "J_e J_e^T" -> J_e J_e^T, "F^T M F" (not just J_e or F).
 std::string entryStem(const std::string& label) {
-  size_t end = 0;
-  while (end < label.size() && (std::isalnum(static_cast<unsigned char>(label[end])) || label[end] == '_')) ++end;
-  if (end == 0 || !std::isalpha(static_cast<unsigned char>(label[0]))) return "";
-  std::string stem = latexMath(label.substr(0, end));
+  static const std::regex name(R"(^([A-Za-z][A-Za-z0-9_^#{}]*(?: [A-Za-z][A-Za-z0-9_^#{}]*){0,3})(?:\(| =|$| \())");
+  std::smatch m;
+  std::string stem;
+  if (std::regex_search(label, m, name)) {
+    stem = latexMath(m[1].str());
+  } else {
+    size_t end = 0;
+    while (end < label.size() && (std::isalnum(static_cast<unsigned char>(label[end])) || label[end] == '_')) ++end;
+    if (end == 0 || !std::isalpha(static_cast<unsigned char>(label[0]))) return "";
+    stem = latexMath(label.substr(0, end));
+  }
   return stem.rfind("\\text", 0) == 0 ? "" : stem;  // "segment 1 [0, 1]: tau(t)" has no name
 }
 
@@ -420,6 +428,8 @@ std::string alignRows(const std::vector<std::pair<std::string, std::string>>& ro
 // own, then "rel rhs" below it, broken likewise.
 std::string relationRows(const std::string& lhs, const std::string& rel, const std::string& rhs) {
   if (latexWidth(lhs) + 14 <= 0.45 * kDisplayWidth && rel == "=") return alignRows({{lhs, rhs}});
+  if (latexWidth(lhs) + latexWidth(rhs) + 30 <= kDisplayWidth)
+    return "\\begin{align*}\n" + lhs + " &" + latexRelation(rel) + " " + rhs + "\n\\end{align*}\n";
   const std::string brk = " \\displaybreak[1]\\\\\n";
   std::string out = "\\begin{align*}\n";
   for (const auto& line : latexLines(lhs, kDisplayWidth - 20)) out += "&" + line + brk;
@@ -458,6 +468,14 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
   const Value& v = item.value;
   if (v.kind == Value::Kind::Relation) {  // "label:" and one display a relation ("=" ones broken as any formula)
     std::string out = latexProse(item.label) + (v.texts.empty() ? ": none\n\n" : ":\n");
+    std::vector<std::string> shortOnes;  // short relations share one display: q_2 = 0, \quad q_3 = \pi
+    double width = 0;
+    for (size_t k = 0; k < v.texts.size(); ++k) {
+      const std::string lhs = latexOf(v.exprs[2 * k], nt, opt.precision), rhs = latexOf(v.exprs[2 * k + 1], nt, opt.precision);
+      shortOnes.push_back(lhs + " " + latexRelation(v.texts[k]) + " " + rhs);
+      width += latexWidth(shortOnes.back()) + 20;
+    }
+    if (!v.texts.empty() && width <= kDisplayWidth) return out + "\\[\\textstyle " + core::join(shortOnes, ",\\quad ") + "\\]\n";
     for (size_t k = 0; k < v.texts.size(); ++k) {
       const std::string lhs = latexOf(v.exprs[2 * k], nt, opt.precision), rhs = latexOf(v.exprs[2 * k + 1], nt, opt.precision);
       out += relationRows(lhs, v.texts[k], rhs);

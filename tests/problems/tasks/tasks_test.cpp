@@ -349,11 +349,12 @@ TEST_CASE("A link number out of range is an error at tasks[i].link", "[tasks][er
         "tasks[0].link: a \"link\" task needs the case's \"robot\"");
 }
 
-TEST_CASE("A missing or non-numeric q is an error naming q", "[tasks][errors]") {
+TEST_CASE("A q entry that is neither a number nor the joint's own symbol is an error naming it", "[tasks][errors]") {
   CHECK(errorOf(fourR(kExamTasks, "", R"([0, "a", 0, 0])")) ==
-        "q[1]: expected a number (the tasks are solved at a numeric configuration), got \"a\" (no value for a in \"values\")");
-  CHECK(errorOf(R"x({"problem": "tasks", "tasks": [{"name": "a", "J": [["cos(q1)", 0]], "v": [1]}]})x") ==
-        "q: missing field (task 'a' depends on q1)");
+        "q[1]: expected a number, or the joint's own symbol q2 to keep it symbolic, got \"a\" (no value for a in \"values\")");
+  CHECK(errorOf(fourR(kExamTasks, "", R"([0, "q1", 0, 0])")) ==
+        "q[1]: q1 is a joint variable here: entry 1 is a number, an expression of the parameters and t, or q2 itself (kept "
+        "symbolic)");
   CHECK(errorOf(fourR(kExamTasks, R"("values": {"a": "pi/4"})", R"([0, "a", 0, 0])")) == "(no error)");
 }
 

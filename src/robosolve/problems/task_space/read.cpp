@@ -371,8 +371,8 @@ TasksCase readTasksCase(const Node& root) {
     c.q[i] = x;
   }
 
-  readTasksAndSchemes(root, c);
   if (c.symbolicQ) checkSymbolicQ(root);
+  readTasksAndSchemes(root, c);
   return c;
 }
 
@@ -390,8 +390,8 @@ TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
     c.qGiven = false;
     c.qFree.assign(static_cast<std::size_t>(c.dof), true);
     c.symbolicQ = true;
-    readTasksAndSchemes(root, c);
     checkSymbolicQ(root);
+    readTasksAndSchemes(root, c);
     return c;
   }
   Node tn = root.at("tasks");

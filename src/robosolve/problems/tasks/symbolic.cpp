@@ -166,7 +166,7 @@ void addRankLoss(io::Report& rep, const std::string& sec, const std::string& bas
     return;
   }
   rep.add(sec, Item{base + "/det", r.detLabel, Value::expr(r.detShown), false,
-                    r.minors.size() > 1 && r.detLabel.rfind("det(", 0) == 0 ? "the sum of the squared maximal minors (Cauchy-Binet)" : ""});
+                    r.minors.size() > 1 && r.detLabel.rfind("det(", 0) == 0 ? "Cauchy-Binet: the squares of the maximal minors, added" : ""});
   problems::addZeroSet(rep, sec, base, label + " loses rank", r.zeros, pr, &values);
 }
 

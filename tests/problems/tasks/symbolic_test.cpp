@@ -1,0 +1,181 @@
+// tasks with q symbolic (docs/tasks.md, "q symbolic"): on random planar R/P chains the printed formulas are
+// checked against the numeric route at random q (model/numeric_dynamics' point Jacobian, the SVD pseudoinverse):
+// det J or det(J J^T), J^# and qdot = J^# v; and every singular configuration found makes the numeric J lose rank.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <fmt/format.h>
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "robosolve/core/expr.hpp"
+#include "robosolve/core/linalg.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "support/solve_error.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+struct Chain {
+  json robot;
+  json values = json::object();
+  model::NumericRobot numeric;
+};
+
+Chain randomChain(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> len(0.3, 1.5), off(-1.0, 1.0);
+  std::bernoulli_distribution prismatic(0.3), offset(0.4);
+  Chain c;
+  c.robot = {{"joints", json::array()}};
+  for (int i = 0; i < n; ++i) {
+    model::NumericJoint j;
+    j.type = prismatic(rng) ? model::JointType::Prismatic : model::JointType::Revolute;
+    j.l = std::round(len(rng) * 1000) / 1000;
+    j.offset = offset(rng) ? std::round(off(rng) * 1000) / 1000 : 0;
+    const std::string l = fmt::format("l{}", i + 1);
+    c.robot["joints"].push_back({{"type", j.type == model::JointType::Prismatic ? "P" : "R"}, {"l", l}, {"offset", j.offset}});
+    c.values[l] = j.l;
+    c.numeric.joints.push_back(j);
+  }
+  return c;
+}
+
+double eval(const std::string& text, const GiNaC::exmap& at) {
+  const core::ex v = core::parseExpression(text, "test").subs(at).evalf();
+  REQUIRE(GiNaC::is_a<GiNaC::numeric>(v));
+  return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+}
+
+GiNaC::exmap pointOf(const Chain& c, const Eigen::VectorXd& q) {
+  GiNaC::exmap at;
+  for (const auto& [k, v] : c.values.items()) at[core::sym(k)] = v.get<double>();
+  for (int i = 0; i < q.size(); ++i) at[core::q(i)] = q[i];
+  return at;
+}
+
+/// The task's numeric Jacobian: the tip of the last link, or one row of it.
+Eigen::MatrixXd numericJ(const Chain& c, const Eigen::VectorXd& q, int row) {
+  const int n = static_cast<int>(c.numeric.joints.size());
+  const Eigen::MatrixXd J = model::pointJacobian(c.numeric, q, n - 1, c.numeric.joints.back().l);
+  if (row < 0) return J;
+  return J.row(row);
+}
+
+}  // namespace
+
+TEST_CASE("symbolic det, pseudoinverse and qdot agree with the numeric route at random q", "[tasks][symbolic]") {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  int compared = 0, singularChecked = 0, alwaysChecked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + trial % 2;
+    const Chain c = randomChain(rng, n);
+    const int row = trial % 3 == 0 ? 0 : -1;  // a 1-row task now and then
+    json task = {{"name", "e"}, {"link", n}, {"v", row < 0 ? json{0.3, -0.2} : json{0.3}}};
+    if (row >= 0) task["axis"] = "x";
+    const json cs = {{"problem", "tasks"}, {"robot", c.robot}, {"values", c.values}, {"tasks", {task}}};
+    const json out = testing::solvedReport(cs);
+    const json& sym = out["symbolic"];
+    INFO(cs.dump());
+    const int m = row < 0 ? 2 : 1;
+    for (int k = 0; k < 10; ++k) {
+      Eigen::VectorXd q(n);
+      for (int i = 0; i < n; ++i) q[i] = angle(rng);
+      const GiNaC::exmap at = pointOf(c, q);
+      const Eigen::MatrixXd J = numericJ(c, q, row);
+      const Eigen::MatrixXd G = J * J.transpose();
+      const double det = m == n ? J.determinant() : G.determinant();
+      if (sym["singularities"]["e"].contains("always")) {  // parallel prismatic joints: never full rank
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+        CHECK(svd.singularValues()[m - 1] < 1e-9);
+        ++alwaysChecked;
+        continue;
+      }
+      CHECK(eval(sym["singularities"]["e"]["det"], at) == Approx(det).margin(1e-9));
+      const auto pinv = core::pseudoInverse(J, 1e-9);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+      if (svd.singularValues().minCoeff() < 1e-3 || !sym.contains("pseudoinverses")) continue;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < m; ++j)
+          CHECK(eval(sym["pseudoinverses"]["e"][i][j], at) == Approx(pinv.pinv(i, j)).margin(1e-8));
+      Eigen::VectorXd v(m);
+      v[0] = 0.3;
+      if (m == 2) v[1] = -0.2;
+      const Eigen::VectorXd qdot = pinv.pinv * v;
+      for (int i = 0; i < n; ++i) CHECK(eval(sym["qdot"]["e"][i], at) == Approx(qdot[i]).margin(1e-8));
+      ++compared;
+    }
+    // every solution fixing joints to numbers makes J lose rank, whatever the other joints
+    if (!sym["singularities"]["e"].contains("solutions")) continue;
+    for (const auto& sol : sym["singularities"]["e"]["solutions"]) {
+      Eigen::VectorXd q(n);
+      for (int i = 0; i < n; ++i) q[i] = angle(rng);
+      bool closed = true;
+      for (const auto& r : sol) {
+        const core::ex lhs = core::parseExpression(r["lhs"].get<std::string>(), "test");
+        int joint = -1;
+        for (int i = 0; i < n; ++i)
+          if (lhs.is_equal(core::q(i))) joint = i;
+        if (joint < 0 || r["rel"] != "=") {
+          closed = false;
+          break;
+        }
+        q[joint] = eval(r["rhs"], pointOf(c, q));
+      }
+      if (!closed) continue;
+      const Eigen::MatrixXd J = numericJ(c, q, row);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+      INFO(sol.dump());
+      CHECK(svd.singularValues()[m - 1] < 1e-9 * std::max(1.0, svd.singularValues()[0]));
+      ++singularChecked;
+    }
+  }
+  CHECK(compared > 200);
+  CHECK(singularChecked > 30);
+  CHECK(alwaysChecked > 0);
+}
+
+TEST_CASE("the 2R arm is singular at q2 = 0 and q2 = pi, with det J = l1 l2 sin(q2)", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "robot": {"joints": [{"type": "R", "l": "l1"}, {"type": "R", "l": "l2"}]},
+    "tasks": [{"name": "e", "link": 2, "v": [1, 0]}]})J"));
+  const json& s = out["symbolic"]["singularities"]["e"];
+  CHECK(s["det"] == "l1*l2*sin(q2)");
+  CHECK(s["conditions"] == json::parse(R"J([[{"lhs": "sin(q2)", "rel": "=", "rhs": "0"}]])J"));
+  CHECK(s["solutions"] == json::parse(R"J([[{"lhs": "q2", "rel": "=", "rhs": "0"}], [{"lhs": "q2", "rel": "=", "rhs": "pi"}]])J"));
+  CHECK(s["assumed_nonzero"][0]["lhs"] == "l1*l2");
+}
+
+TEST_CASE("a q entry q_i keeps that joint symbolic and the others fixed", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "robot": {"joints": [{"type": "R", "l": 1}, {"type": "R", "l": 1}, {"type": "R", "l": 1}]},
+    "q": ["pi/2", "q2", "q3"], "tasks": [{"name": "e", "link": 3, "v": [1, 0]}]})J"));
+  const json& J = out["symbolic"]["jacobians"]["e"];
+  for (const auto& row : J)
+    for (const auto& e : row) CHECK(e.get<std::string>().find("q1") == std::string::npos);
+  CHECK(out["symbolic"]["singularities"]["e"]["solutions"].size() == 4);
+}
+
+TEST_CASE("explicit Jacobians in q without q are analysed symbolically", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "tasks": [{"name": "a", "J": [["-sin(q1)", "-sin(q1 + q2)"], ["cos(q1)", "cos(q1 + q2)"]], "v": [0, 1]}]})J"));
+  CHECK(out["symbolic"]["singularities"]["a"]["det"] == "sin(q2)");
+}
+
+TEST_CASE("with q symbolic, what needs numbers is refused or noted, naming the field", "[tasks][symbolic]") {
+  const json base = json::parse(R"J({"problem": "tasks",
+    "robot": {"joints": [{"type": "R", "l": 1}, {"type": "R", "l": 1}]},
+    "tasks": [{"name": "e", "link": 2, "v": [1, 0]}]})J");
+  json r = base;
+  r["redundancy"] = json::parse(R"J([{"name": "a", "task": "e", "method": "pg", "null": {"objective": "range"}}])J");
+  CHECK_THAT(testing::solveError(r), Catch::Contains("redundancy") && Catch::Contains("numeric configuration q"));
+  json q = base;
+  q["q"] = {"x", 0};
+  CHECK_THAT(testing::solveError(q), Catch::Contains("q[0]") && Catch::Contains("own symbol q1"));
+  json dh = json::parse(R"J({"problem": "tasks", "robot": {"dh": [{"a": 1, "theta": "q1"}, {"a": 1, "theta": "q2"}]},
+    "q": [0, "q2"], "tasks": [{"name": "e", "link": 2, "v": [1, 0, 0]}]})J");
+  CHECK_THAT(testing::solveError(dh), Catch::Contains("q[1]") && Catch::Contains("expected a number"));
+}
