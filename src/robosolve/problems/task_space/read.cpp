@@ -314,7 +314,13 @@ void checkSymbolicQ(const Node& root);
 
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("tasks", "task priority, pseudoinverse, stacked tasks; redundancy resolution", {
-      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"),
+      [] {
+        io::Field q = io::common("q");
+        q.description = "the joint configuration, one scalar per joint; an entry \"q2\" (or no q) keeps that joint "
+                        "symbolic: J(q), singularities and J^#(q) as formulas (planar robots and explicit J)";
+        return q;
+      }(),
       // qdot is not used at the velocity level, but a redundancy case may state it
       io::common("qdot").needing("redundancy"), io::common("coordinates"), io::anyRobotField(),
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(taskTable(Level::Velocity)).required(),
