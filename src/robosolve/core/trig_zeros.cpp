@@ -212,29 +212,12 @@ void addUnique(std::vector<ex>& values, const ex& v) {
 
 }  // namespace
 
-std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<symbol>& vars) {
-  const std::vector<int> joints = jointsOf(f, vars);
-  if (joints.size() != 1) return std::nullopt;
-  const int j = joints[0];
+namespace {
+
+/// Zeros in (-pi, pi] of a + b cos x + d sin x with one of a, b, d zero (x one angle); nullopt otherwise.
+std::optional<FactorZeros> singleAngleZeros(const TrigPoly& f, int j, const CosSin& cs) {
   FactorZeros out;
   out.joint = j;
-  bool angle = false;
-  for (const auto& [k, coeff] : f.terms()) angle = angle || (static_cast<std::size_t>(j) < k.angle.size() && k.angle[j] != 0);
-  const CosSin cs(vars.size());
-  if (!angle) {  // a prismatic position: a + b q_j, or b q_j^k
-    const ex e = f.toEx(vars).expand();
-    const symbol& x = vars[static_cast<std::size_t>(j)];
-    const int deg = e.degree(x);
-    if (deg == 1) {
-      out.values.push_back((-e.coeff(x, 0) / e.coeff(x, 1)).normal());
-      return out;
-    }
-    if (deg > 1 && (e - e.coeff(x, deg) * GiNaC::pow(x, deg)).expand().is_zero()) {
-      out.values.push_back(0);
-      return out;
-    }
-    return std::nullopt;
-  }
   const ex P = normalForm(toCosSin(f, cs), cs, true);
   const symbol &c = cs.c[static_cast<std::size_t>(j)], &s = cs.s[static_cast<std::size_t>(j)];
   if (P.degree(c) > 1 || P.degree(s) > 1) return std::nullopt;
@@ -251,7 +234,7 @@ std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<
     }
     return true;
   };
-  if (b.is_zero() && !d.is_zero()) {  // a + d sin q = 0
+  if (b.is_zero() && !d.is_zero()) {  // a + d sin x = 0
     if (a.is_zero()) {
       out.values = {0, pi};
       return out;
@@ -265,7 +248,7 @@ std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<
     addUnique(out.values, pi - GiNaC::asin(x));
     return out;
   }
-  if (d.is_zero() && !b.is_zero()) {  // a + b cos q = 0
+  if (d.is_zero() && !b.is_zero()) {  // a + b cos x = 0
     if (a.is_zero()) {
       out.values = {-pi / 2, pi / 2};
       return out;
@@ -279,7 +262,7 @@ std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<
     addUnique(out.values, -GiNaC::acos(x));
     return out;
   }
-  if (a.is_zero() && !b.is_zero() && !d.is_zero()) {  // b cos q + d sin q = 0: tan q = -b/d
+  if (a.is_zero() && !b.is_zero() && !d.is_zero()) {  // b cos x + d sin x = 0: tan x = -b/d
     addUnique(out.values, GiNaC::atan2(-b, d));
     addUnique(out.values, GiNaC::atan2(b, -d));
     return out;
@@ -287,9 +270,74 @@ std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<
   return std::nullopt;
 }
 
+/// The one angle combination a.q of every non-constant term of f (its keys' angles all equal), if any.
+std::optional<AngleCoeffs> singleCombination(const TrigPoly& f) {
+  std::optional<AngleCoeffs> a;
+  for (const auto& [k, coeff] : f.terms()) {
+    if (k.isConstant()) continue;
+    if (a && *a != k.angle) return std::nullopt;
+    a = k.angle;
+  }
+  return a;
+}
+
+}  // namespace
+
+std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<symbol>& vars) {
+  const std::vector<int> joints = jointsOf(f, vars);
+  if (joints.empty()) return std::nullopt;
+  const CosSin cs(vars.size());
+  bool inCoefficients = false;
+  for (const auto& [k, coeff] : f.terms())
+    for (int j : joints) inCoefficients = inCoefficients || coeff.has(vars[static_cast<std::size_t>(j)]);
+  if (inCoefficients) {  // a prismatic position: a + b q_j, or b q_j^k, in one joint
+    if (joints.size() != 1) return std::nullopt;
+    const int j = joints[0];
+    FactorZeros out;
+    out.joint = j;
+    const ex e = f.toEx(vars).expand();
+    const symbol& x = vars[static_cast<std::size_t>(j)];
+    const int deg = e.degree(x);
+    if (deg == 1) {
+      out.values.push_back((-e.coeff(x, 0) / e.coeff(x, 1)).normal());
+      return out;
+    }
+    if (deg > 1 && (e - e.coeff(x, deg) * GiNaC::pow(x, deg)).expand().is_zero()) {
+      out.values.push_back(0);
+      return out;
+    }
+    return std::nullopt;
+  }
+  if (joints.size() == 1) return singleAngleZeros(f, joints[0], cs);
+  // one combination phi = a.q (cos(q1 + q2) = 0): solved for phi, then for the last joint with a_j = +-1,
+  // q_j = (phi - sum_{k != j} a_k q_k) / a_j in the other joints
+  const auto a = singleCombination(f);
+  if (!a) return std::nullopt;
+  int j = -1;
+  for (std::size_t k = 0; k < a->size(); ++k)
+    if (std::abs((*a)[k]) == 1) j = static_cast<int>(k);
+  if (j < 0) return std::nullopt;
+  AngleCoeffs unit(a->size(), 0);
+  unit[0] = 1;
+  TrigPoly g(f.angles());  // f with phi written as the first angle
+  for (const auto& [k, coeff] : f.terms()) g += k.isConstant() ? TrigPoly::constant(f.angles(), coeff) : TrigPoly::wave(unit, k.wave, coeff);
+  auto z = singleAngleZeros(g, 0, cs);
+  if (!z || z->never) return z;
+  ex rest = 0;
+  for (std::size_t k = 0; k < a->size(); ++k)
+    if (static_cast<int>(k) != j) rest += (*a)[k] * vars[k];
+  const int aj = (*a)[static_cast<std::size_t>(j)];
+  for (ex& v : z->values) v = ((v - rest) / aj).expand();
+  z->joint = j;
+  return z;
+}
+
 TrigPoly substituteJoint(const TrigPoly& p, int j, const ex& value, const std::vector<symbol>& vars) {
   TrigPoly out(p.angles());
   const std::size_t ju = static_cast<std::size_t>(j);
+  // value = b.q + constant (b integer, b_j = 0): cos(a.q) at q_j = value is cos((a + a_j b).q + a_j constant)
+  const auto lin = linearAngle(value, vars);
+  if (!lin) throw std::domain_error("a joint set to " + toString(value) + ", not an integer combination of the others");
   for (const auto& [k, coeff] : p.terms()) {
     const ex c = coeff.subs(vars[ju] == value).expand();
     if (c.is_zero()) continue;
@@ -300,8 +348,10 @@ TrigPoly substituteJoint(const TrigPoly& p, int j, const ex& value, const std::v
       continue;
     }
     AngleCoeffs rest = k.angle;
+    const int aj = rest[ju];
     rest[ju] = 0;
-    out += TrigPoly::shiftedWave(rest, k.angle[ju] * value, k.wave, c);
+    for (std::size_t i = 0; i < rest.size(); ++i) rest[i] += aj * lin->a[i];
+    out += TrigPoly::shiftedWave(rest, aj * lin->rest, k.wave, c);
   }
   return out.withConstantPhasesReduced();
 }
@@ -382,6 +432,8 @@ struct Search {
       for (const ex& v : z->values) {
         ZeroBranch nb = br;
         nb.conditions.push_back(f.poly);
+        // joints fixed earlier as functions of this one (q2 = pi/2 - q1, then q1 = pi/2) take its value
+        for (auto& [k, w] : nb.fixed) w = wrapped(w.subs(vars[static_cast<std::size_t>(z->joint)] == v).expand());
         nb.fixed.emplace_back(z->joint, v);
         for (const auto& d : z->domain) nb.domain.push_back(d);
         std::vector<TrigPoly> next, nu;

@@ -4,7 +4,10 @@
 
 #include "robosolve/model/dynamics.hpp"
 #include "robosolve/model/factorizations.hpp"
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/core/trig_zeros.hpp"
+#include "robosolve/problems/zero_sets.hpp"
 
 namespace robosolve::problems {
 
@@ -82,6 +85,71 @@ void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev
       if (auto v = ev.matrix(all[i].S))
         rep.add(sec, Item{fmt::format("/factorizations/{}/S", i), fmt::format("S_{} at (q, qdot)", i + 1),
                           Value::numberMatrix(*v), true, ""});
+}
+
+void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& values, const std::vector<core::TrigPoly>& g,
+                   const std::map<int, std::array<core::ex, 2>>& limits) {
+  const std::string sec = "Equilibria";
+  const int n = static_cast<int>(g.size());
+  std::vector<core::TrigPoly> system;
+  for (const auto& gi : g)
+    if (!gi.isZero()) system.push_back(gi);
+  if (system.empty()) {
+    rep.add(sec, Item{"/equilibria/always", "g(q) = 0", Value::text("for every q"), false,
+                      "no gravity torque: every configuration is an equilibrium"});
+    return;
+  }
+  core::CommonZeros z;
+  try {
+    core::TermBudget scope(100000);
+    z = core::commonZeros(system, core::qSymbols(n));
+  } catch (const core::TermBudgetExceeded&) {
+    rep.section(sec).notes.push_back("the equilibria's conditions exceed 100000 terms: not solved");
+    return;
+  } catch (const std::length_error& e) {
+    rep.section(sec).notes.push_back(std::string("equilibria not solved: ") + e.what());
+    return;
+  }
+  addZeroSet(rep, sec, "/equilibria", "g(q) = 0", z, pr, &values);
+  // the isolated ones in numbers: every joint fixed, nothing left unsolved, the values make each a real number
+  std::vector<Eigen::VectorXd> points;
+  int partial = 0, outside = 0;
+  for (const auto& b : z.branches) {
+    if (static_cast<int>(b.fixed.size()) != n || !b.unsolved.empty()) {
+      ++partial;
+      continue;
+    }
+    Eigen::VectorXd q(n);
+    bool numeric = true;
+    for (const auto& [j, v] : b.fixed) {
+      const ex x = values.subs(v).evalf();
+      numeric = numeric && GiNaC::is_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_real();
+      if (numeric) q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
+    }
+    if (!numeric) continue;
+    bool inside = true;
+    for (const auto& [j, range] : limits) {
+      double lo = 0, hi = 0;
+      if (core::toDouble(values.subs(range[0]), lo) && core::toDouble(values.subs(range[1]), hi))
+        inside = inside && q[j] >= lo - 1e-12 && q[j] <= hi + 1e-12;
+    }
+    if (!inside) {
+      ++outside;
+      continue;
+    }
+    bool seen = false;
+    for (const auto& p : points) seen = seen || (p - q).norm() < 1e-12;
+    if (!seen) points.push_back(q);
+  }
+  for (std::size_t k = 0; k < points.size(); ++k)
+    rep.add(sec, Item{fmt::format("/equilibria/{}", k), fmt::format("equilibrium {}", k + 1), Value::numberVector(points[k]),
+                      true, ""});
+  if (outside > 0)
+    rep.section(sec).notes.push_back(fmt::format("{} equilibria with a prismatic joint outside its limits are left out", outside));
+  if (partial > 0)
+    rep.section(sec).notes.push_back(fmt::format("{} of the solutions leave a joint free or a condition unsolved: a curve "
+                                                 "of equilibria (or no closed form), given by its conditions only",
+                                                 partial));
 }
 
 }  // namespace robosolve::problems

@@ -1,4 +1,6 @@
 #pragma once
+#include <array>
+#include <map>
 // Report sections that several kinds print the same way: the joints note, M(q) (symbolic, at q),
 // the kinetic energy T = 1/2 qdot^T M qdot, the dynamic model c, S, (U,) g, and other factorizations of c.
 #include <optional>
@@ -34,5 +36,12 @@ void addDynamicModel(io::Report& rep, const Presenter& pr, const Evaluator& ev, 
 /// whether it is skew-symmetric, and S at (q, qdot) where it evaluates.
 void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M,
                        const std::vector<bool>& inCoefficients);
+
+/// Section "Equilibria": where g(q) = 0 (the robot at rest stays at rest without torque), as a zero set
+/// (problems/zero_sets: conditions, solutions q_j = value, parameter factors assumed nonzero) and, where the
+/// case's values make a solution fix every joint to a number, numeric.equilibria[k] (q in (-pi, pi]); with
+/// `limits` (prismatic joint -> [lo, hi]) the numeric ones outside them are left out, and said.
+void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& values, const std::vector<core::TrigPoly>& g,
+                   const std::map<int, std::array<core::ex, 2>>& limits = {});
 
 }  // namespace robosolve::problems

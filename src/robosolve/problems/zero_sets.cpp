@@ -67,7 +67,7 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
   std::vector<Relation> assumed;
   std::vector<std::string> zeroWithValues;
   for (const auto& a : z.assumedNonzero) {
-    assumed.push_back(Relation{a, "!=", 0});
+    assumed.push_back(Relation{isZero(a).lhs, "!=", 0});
     if (values) {
       const ex v = values->subs(a).evalf();
       if (GiNaC::is_a<GiNaC::numeric>(v) && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(v)) < 1e-12)

@@ -69,7 +69,7 @@ Eigen::MatrixXd numericJ(const Chain& c, const Eigen::VectorXd& q, int row) {
 TEST_CASE("symbolic det, pseudoinverse and qdot agree with the numeric route at random q", "[tasks][symbolic]") {
   std::mt19937 rng(2026);
   std::uniform_real_distribution<double> angle(-3.0, 3.0);
-  int compared = 0, singularChecked = 0, alwaysChecked = 0;
+  int compared = 0, singularChecked = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 2 + trial % 2;
     const Chain c = randomChain(rng, n);
@@ -91,7 +91,6 @@ TEST_CASE("symbolic det, pseudoinverse and qdot agree with the numeric route at 
       if (sym["singularities"]["e"].contains("always")) {  // parallel prismatic joints: never full rank
         Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
         CHECK(svd.singularValues()[m - 1] < 1e-9);
-        ++alwaysChecked;
         continue;
       }
       CHECK(eval(sym["singularities"]["e"]["det"], at) == Approx(det).margin(1e-9));
@@ -135,7 +134,6 @@ TEST_CASE("symbolic det, pseudoinverse and qdot agree with the numeric route at 
   }
   CHECK(compared > 200);
   CHECK(singularChecked > 30);
-  CHECK(alwaysChecked > 0);
 }
 
 TEST_CASE("the 2R arm is singular at q2 = 0 and q2 = pi, with det J = l1 l2 sin(q2)", "[tasks][symbolic]") {
@@ -178,4 +176,23 @@ TEST_CASE("with q symbolic, what needs numbers is refused or noted, naming the f
   json dh = json::parse(R"J({"problem": "tasks", "robot": {"dh": [{"a": 1, "theta": "q1"}, {"a": 1, "theta": "q2"}]},
     "q": [0, "q2"], "tasks": [{"name": "e", "link": 2, "v": [1, 0, 0]}]})J");
   CHECK_THAT(testing::solveError(dh), Catch::Contains("q[1]") && Catch::Contains("expected a number"));
+}
+
+TEST_CASE("two parallel prismatic joints lose rank for every q, and no pseudoinverse formula is given", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "robot": {"joints": [{"type": "P", "l": 0, "offset": 0.5}, {"type": "P", "l": 0}]},
+    "tasks": [{"name": "e", "link": 2, "v": [1, 0]}]})J"));
+  CHECK(out["symbolic"]["singularities"]["e"]["always"] == "for every q");
+  CHECK_FALSE(out["symbolic"].contains("pseudoinverses"));
+}
+
+TEST_CASE("a condition in one angle combination is solved for its last joint", "[tasks][symbolic]") {
+  // det J = sin(q1 + q2): q2 = -q1 or q2 = pi - q1
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "tasks": [{"name": "a", "J": [["1", "cos(q1 + q2)"], ["0", "sin(q1 + q2)"]], "v": [0, 1]}]})J"));
+  const json& sol = out["symbolic"]["singularities"]["a"]["solutions"];
+  REQUIRE(sol.size() == 2);
+  CHECK(sol[0][0]["lhs"] == "q2");
+  CHECK(sol[0][0]["rhs"] == "-q1");
+  CHECK(sol[1][0]["rhs"] == "pi-q1");
 }

@@ -32,6 +32,7 @@ const io::Table& caseTable() {
       io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       {"dynamics", io::Bool, "also the dynamic model c, S, U, g (as --dynamics)"},
       {"factorizations", io::Bool, "also the other factorizations of c = S qdot, each with Mdot - 2S (as --factorizations)"},
+      {"equilibria", io::Bool, "also the equilibria: every q where g(q) = 0, solved for the joints (as --equilibria)"},
   });
   return t;
 }
@@ -49,6 +50,7 @@ InertiaCase readInertiaCase(const io::Node& root) {
   c.given = std::move(source.given);
   if (auto d = root.find("dynamics")) c.dynamics = d->boolean();
   if (auto f = root.find("factorizations")) c.factorizations = f->boolean();
+  if (auto e = root.find("equilibria")) c.equilibria = e->boolean();
   if (auto qdd = root.find("qddot")) {
     io::requireJointEntries(*qdd, dof);
     c.qddot = io::stateEntries(*qdd, core::ddq);
@@ -60,10 +62,11 @@ InertiaCase readInertiaCase(const io::Node& root) {
 }
 
 bool wantsDynamics(const InertiaCase& c, const InertiaOptions& opt) {
-  return opt.dynamics || c.dynamics || c.qddot || wantsFactorizations(c, opt);
+  return opt.dynamics || c.dynamics || c.qddot || wantsFactorizations(c, opt) || wantsEquilibria(c, opt);
 }
 
 bool wantsFactorizations(const InertiaCase& c, const InertiaOptions& opt) { return opt.factorizations || c.factorizations; }
+bool wantsEquilibria(const InertiaCase& c, const InertiaOptions& opt) { return opt.equilibria || c.equilibria; }
 
 namespace {
 
@@ -82,6 +85,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, gm.M, d, ev);
     if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, gm.M, gm.prismatic);
+    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g);
   }
   return rep;
 }
@@ -196,6 +200,7 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
     if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, M, model::coefficientVariables(robot));
+    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g);
   }
   return rep;
 }
@@ -213,6 +218,8 @@ io::Report solveWithinLimits(const InertiaCase& c, const InertiaOptions& opt) {
                                        std::to_string(core::kSymbolicJoints) + " joints");
     if (wantsFactorizations(c, opt))
       rep.notes.push_back("factorizations of c: symbolic, given up to " + std::to_string(core::kSymbolicJoints) + " joints");
+    if (wantsEquilibria(c, opt))
+      rep.notes.push_back("equilibria: symbolic, given up to " + std::to_string(core::kSymbolicJoints) + " joints");
     return rep;
   }
   return solveRobot(c, opt);  // within the registry's term budget
@@ -222,6 +229,7 @@ std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
   return {{"--steps", "show the derivation, link by link", &o.steps, ""},
           {"--dynamics", "also c(q, qdot), S(q, qdot) and g(q)", &o.dynamics, ""},
           {"--factorizations", "also other factorizations of c = S qdot, each with Mdot - 2S", &o.factorizations, ""},
+          {"--equilibria", "also the equilibria: every q where g(q) = 0", &o.equilibria, ""},
           {"--plot", "draw the robot at q into this SVG file", &o.plot, "", ".svg"}};
 }
 

@@ -25,6 +25,7 @@ struct InertiaCase {
   std::optional<GivenModel> given;  // "model" instead of "robot"
   bool dynamics = false;
   bool factorizations = false;  // "factorizations": true
+  bool equilibria = false;      // "equilibria": true
 };
 
 struct InertiaOptions {
@@ -32,11 +33,13 @@ struct InertiaOptions {
   bool steps = false;     // the derivation: p_ci, v_ci, omega_i, T_i per link
   std::string plot;       // an SVG file: the robot drawn at q
   bool factorizations = false;  // also the other factorizations of c = S qdot (implies dynamics)
+  bool equilibria = false;      // also where g(q) = 0 (implies dynamics)
 };
 
-/// With c, S, g: --dynamics, --factorizations, or the case's "dynamics", "factorizations" or "qddot".
+/// With c, S, g: --dynamics, --factorizations, --equilibria, or the case's "dynamics", "factorizations", "equilibria" or "qddot".
 bool wantsDynamics(const InertiaCase& c, const InertiaOptions& opt);
 bool wantsFactorizations(const InertiaCase& c, const InertiaOptions& opt);
+bool wantsEquilibria(const InertiaCase& c, const InertiaOptions& opt);
 
 /// The fields of a case (the reader checks them; the JSON Schema is generated from them).
 const io::Table& caseTable();

@@ -18,6 +18,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/model/dynamic_model.hpp"
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/problems/model_sections.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/common.hpp"
@@ -143,6 +144,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
                                 : symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
   if (opt.steps) addDerivation(rep, c, m, sa, pr);
   addGravitySection(rep, c, m, pr, ev);
+  if (c.equilibria || opt.equilibria) problems::addEquilibria(rep, pr, c.common.values, m.g, c.limits);
   addHessianSection(rep, m, pr, ev);
   addSymbolicAlpha(rep, sa, m, n);
   const NumericAlpha num = sa.kind == AlphaKind::Unbounded ? NumericAlpha{} : addNumericAlpha(rep, c, m, sa, opt.alpha);
@@ -156,6 +158,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
 
 std::vector<problems::Flag> pdgainFlags(PdgainOptions& o) {
   return {{"--steps", "show the derivation: U_i, U, g, g(qd), dg/dq, the argument for alpha, the gain conditions", &o.steps, ""},
+          {"--equilibria", "also the equilibria: every q where g(q) = 0", &o.equilibria, ""},
           {"--simulate", "simulate the closed loop from the case's q0 (needs kp, kd)", &o.simulate, ""},
           {"--plot", "with --simulate: plot q(t) against qd into this SVG file", &o.plot, "", ".svg"},
           {"--csv", "with --simulate: write t, q(t) into this CSV file", &o.csv, "", ".csv"}};

@@ -31,6 +31,7 @@ struct PdgainCase {
   bool kpScalar = false, kdScalar = false;  // given as one number for every joint
   std::optional<std::vector<ex>> q0, qdot0; // simulation start
   std::optional<double> duration;           // simulated time [s]
+  bool equilibria = false;                  // "equilibria": true
   std::string path;                         // JSON path of the case root ("" or "[2]")
   int dof() const { return dh ? dh->dof() : robot.dof(); }
   std::vector<bool> prismatic() const;
@@ -39,6 +40,7 @@ struct PdgainCase {
 struct PdgainOptions {
   bool steps = false;     // the derivation in the exam's order (U_i, U, g, g(qd), dg/dq, alpha, conditions)
   bool simulate = false;  // closed loop from q0 (also implied by plot or csv)
+  bool equilibria = false;  // also where g(q) = 0
   std::string plot;       // SVG of q(t) against qd
   std::string csv;        // t, q(t), qdot(t)
   AlphaOptions alpha;     // the numeric maximisation

@@ -161,6 +161,7 @@ const io::Table& caseTable() {
       {"q0", io::ScalarArray, "the simulation's initial configuration"},
       {"qdot0", io::ScalarArray, "the simulation's initial velocity"},
       {"duration", io::Scalar, "the simulated time in seconds (> 0)"},
+      {"equilibria", io::Bool, "also the equilibria: every q where g(q) = 0, within the limits (as --equilibria)"},
   });
   return t;
 }
@@ -192,6 +193,7 @@ PdgainCase readPdgainCase(const io::Node& root) {
   c.kdScalar = c.kd && !root.at("kd").json().is_array();
   c.q0 = jointVector(root, "q0", n, false);
   c.qdot0 = jointVector(root, "qdot0", n, false);
+  if (auto e = root.find("equilibria")) c.equilibria = e->boolean();
   checkDesiredEntries(c.qd, root);
   checkFiniteEntries(c.qd, root, "qd", values);
   checkFiniteEntries(c.kp, root, "kp", values);

@@ -1,0 +1,90 @@
+// Equilibria (inertia --equilibria): on random planar R/P chains every equilibrium given in numbers has
+// g(q) = 0 by the numeric route (model/numeric_dynamics), and Newton's method from many random starts finds
+// no equilibrium that the closed forms missed.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "robosolve/io/report.hpp"
+#include "robosolve/model/dynamic_model.hpp"
+#include "robosolve/model/dynamics.hpp"
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/model_sections.hpp"
+#include "support/random_robot.hpp"
+
+using namespace robosolve;
+
+namespace {
+
+Eigen::VectorXd gravityAt(const model::NumericRobot& r, const Eigen::VectorXd& q) {
+  model::NumericWorkspace ws(r);
+  Eigen::VectorXd g;
+  model::gravityVector(r, q, ws, g);
+  return g;
+}
+
+double wrap(double x) {
+  while (x > M_PI) x -= 2 * M_PI;
+  while (x <= -M_PI) x += 2 * M_PI;
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("every equilibrium found has g = 0 and Newton finds no other", "[inertia][equilibria]") {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> start(-M_PI, M_PI);
+  int found = 0, newtonRoots = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 1 + trial % 3;
+    const testing::RandomChain rc = testing::randomChain(rng, n, /*allowPrismatic=*/true, /*absolute=*/false);
+    const auto Mi = model::linkInertiaMatrices(rc.robot);
+    const auto d = model::DynamicModel::fromRobot(rc.robot, Mi).terms;
+    io::Report rep;
+    problems::addEquilibria(rep, problems::Presenter(rc.robot), rc.values, d.g);
+    const io::Section& sec = rep.section("Equilibria");
+    std::vector<Eigen::VectorXd> points;
+    for (const auto& item : sec.items)
+      if (item.numeric) points.push_back(item.value.numbers.reshaped());
+    bool complete = sec.notes.empty();
+    for (const auto& q : points) {
+      INFO("q = " << q.transpose());
+      CHECK(gravityAt(rc.numeric, q).norm() < 1e-8);
+      ++found;
+    }
+    if (!complete) continue;
+    // Newton on g from random starts, finite-difference Jacobian: every root it reaches is a point above
+    for (int s = 0; s < 60; ++s) {
+      Eigen::VectorXd q(n);
+      for (int i = 0; i < n; ++i) q[i] = start(rng);
+      for (int it = 0; it < 60; ++it) {
+        const Eigen::VectorXd g = gravityAt(rc.numeric, q);
+        Eigen::MatrixXd J(n, n);
+        for (int j = 0; j < n; ++j) {
+          Eigen::VectorXd h = q;
+          h[j] += 1e-7;
+          J.col(j) = (gravityAt(rc.numeric, h) - g) / 1e-7;
+        }
+        q -= J.completeOrthogonalDecomposition().solve(g);
+      }
+      if (gravityAt(rc.numeric, q).norm() > 1e-10) continue;
+      for (int i = 0; i < n; ++i)
+        if (rc.robot.joints[static_cast<std::size_t>(i)].type == model::JointType::Revolute) q[i] = wrap(q[i]);
+      bool near = false;
+      for (const auto& p : points) {
+        Eigen::VectorXd diff = p - q;
+        for (int i = 0; i < n; ++i)
+          if (rc.robot.joints[static_cast<std::size_t>(i)].type == model::JointType::Revolute) diff[i] = wrap(diff[i]);
+        near = near || diff.norm() < 1e-6;
+      }
+      INFO("Newton root " << q.transpose());
+      CHECK(near);
+      ++newtonRoots;
+    }
+  }
+  CHECK(found > 20);
+  CHECK(newtonRoots > 200);
+}
