@@ -23,7 +23,7 @@ std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic) {
   return vars;
 }
 
-core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars) {
+core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars, bool linearAngles) {
   ex e = node.scalar();
   for (const auto& s : core::freeSymbols(e)) {
     const std::string& name = s.get_name();
@@ -32,11 +32,28 @@ core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& v
     if (core::isJointVariable(name) && !ownQ)
       throw InputError(node.path(), name + " is not one of the model's joint variables q1..q" + std::to_string(vars.size()));
   }
-  core::TrigPoly p(static_cast<int>(vars.size()));
+  const int n = static_cast<int>(vars.size());
+  ex linear = 0;  // sum a_j q_j over revolute joints, a_j free of q (an orientation: q1 + q2 + q3 - beta)
+  if (linearAngles) {
+    e = e.expand();
+    for (int j = 0; j < n; ++j) {
+      if (!vars[j].is_equal(core::q(j)) || e.degree(core::q(j)) != 1) continue;
+      const ex a = e.coeff(core::q(j), 1);
+      bool constant = true;
+      for (int k = 0; k < n; ++k) constant = constant && !a.has(core::q(k));
+      if (!constant) continue;
+      linear += a * core::q(j);
+      e = (e - a * core::q(j)).expand();
+    }
+  }
+  core::TrigPoly p(n);
   try {
-    p = core::TrigPoly::fromEx(e, vars);
-  } catch (const std::domain_error& e) {
-    throw InputError(node.path(), e.what());
+    p = core::TrigPoly::fromEx(e, vars) + core::TrigPoly::constant(n, linear);
+  } catch (const std::domain_error& err) {
+    throw InputError(node.path(), std::string(err.what()) +
+                                      (linearAngles ? " (a constraint is a polynomial in the sines and cosines of the angles, "
+                                                      "plus a linear combination of the angles: q1 + q2 + q3 - beta)"
+                                                    : ""));
   }
   // a prismatic position (no angle variable) lives in the coefficients, polynomially: sin(q2) is no polynomial
   for (int j = 0; j < static_cast<int>(vars.size()); ++j) {

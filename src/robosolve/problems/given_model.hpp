@@ -22,7 +22,7 @@ std::vector<core::symbol> angleVariables(const std::vector<bool>& prismatic);
 
 /// An expression in q1..qn (n = vars.size()) in canonical trigonometric form; InputError naming the node when
 /// it names another joint variable or is not a polynomial in sines and cosines of the angles.
-core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars);
+core::TrigPoly readTrig(const io::Node& node, const std::vector<core::symbol>& vars, bool linearAngles = false);
 
 /// The fields of "model", and the root field "model" itself.
 const io::Table& modelTable();

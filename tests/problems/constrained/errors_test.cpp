@@ -38,7 +38,8 @@ TEST_CASE("constraint errors name the field: too many constraints, no robot for 
   CHECK(errorOf(R"J("constraint": {"h": "a + b"})J") == "constraint.h: this constraint does not depend on q (A has a zero row)");
   CHECK(errorOf(R"J("constraint": {"link": 3, "axis": "x"})J") == "constraint.link: expected a link number from 1 to 2, got 3");
   CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "z"})J") == "constraint.axis: expected \"x\" or \"y\", got \"z\"");
-  CHECK(errorOf(R"J("constraint": {"h": "q1"})J").find("constraint.h: ") == 0);
+  CHECK(errorOf(R"J("constraint": {"h": "q1*cos(q2)"})J").find("constraint.h: ") == 0);
+  CHECK(errorOf(R"J("constraint": {"h": "q1"})J") == "(no error)");  // joint 1 locked: linear in the angles
   CHECK(errorOf(R"J("constraint": {"link": 2, "axis": "x", "extra": 1})J").find("constraint.extra") == 0);
   nlohmann::json j = nlohmann::json::parse(R"J({"problem": "constrained", "model": {"M": [["a", 0], [0, "b"]]},
                                                "constraint": {"link": 2, "axis": "x"}})J");

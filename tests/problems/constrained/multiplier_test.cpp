@@ -204,3 +204,23 @@ TEST_CASE("a u without numbers gives lambda symbolically only, with a note sayin
   for (const auto& n : j["notes"]) said = said || n.get<std::string>().find("u needs a number for every entry") != std::string::npos;
   CHECK(said);
 }
+
+TEST_CASE("a constraint linear in the angles (q1 + q2 + q3 - beta) has A = [1 1 1], and lambda agrees with the KKT solution", "[constrained][multiplier]") {
+  const std::string text = R"x({"problem": "constrained",
+      "model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)", 0], ["a3 + a2*cos(q2)", "a3", 0], [0, 0, "a4"]],
+                "g": ["a5*cos(q1)", 0, "a5*sin(q3)"]},
+      "constraint": [{"h": "q1 + q2 + q3 - beta"}, {"h": "cos(q1) + cos(q1 + q2) - 1"}]})x";
+  GiNaC::exmap v = seedValues();
+  v[core::sym("beta")] = 0.3;
+  const json s = solveText(text)["symbolic"];
+  for (int j = 0; j < 3; ++j) CHECK(s["A"][0][j] == "1");
+  checkAgainstKkt(text, v, 3, 2, 100);
+}
+
+TEST_CASE("a constraint with an angle times a function of q is refused, saying what a constraint may be", "[constrained][errors]") {
+  json j = json::parse(R"x({"problem": "constrained", "model": {"M": [["1", 0], [0, "1"]]},
+      "constraint": {"h": "q1*sin(q2)"}})x");
+  io::Node root(j, "");
+  CHECK_THROWS_WITH(constrained::readConstrainedCase(root),
+                    Catch::Contains("constraint.h") && Catch::Contains("linear combination of the angles"));
+}

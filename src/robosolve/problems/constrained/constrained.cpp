@@ -83,7 +83,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   problems::addDynamicModel(rep, pr, ev, dyn);
   const std::vector<TrigPoly> h = constraintFunctions(c);
   refuseReservedNames(c, M, dyn, h);
-  const TrigMatrix A = jacobian(h, c.prismatic);
+  const TrigMatrix A = constraintJacobian(h, c.prismatic);
   for (int i = 0; i < A.rows; ++i) {
     bool zero = true;
     for (int j = 0; j < n; ++j) zero = zero && A(i, j).isZero();

@@ -100,9 +100,9 @@ void readConstraintObject(const io::Node& n, const ConstrainedCase& c, std::vect
     io::Node h = n.at("h");
     if (h.json().is_array()) {
       if (h.size() == 0) throw InputError(h.path(), "expected at least one constraint");
-      for (size_t i = 0; i < h.size(); ++i) out.push_back({h.at(i).path(), problems::readTrig(h.at(i), vars), -1, 0, 0, {}});
+      for (size_t i = 0; i < h.size(); ++i) out.push_back({h.at(i).path(), problems::readTrig(h.at(i), vars, /*linearAngles=*/true), -1, 0, 0, {}});
     } else {
-      out.push_back({h.path(), problems::readTrig(h, vars), -1, 0, 0, {}});
+      out.push_back({h.path(), problems::readTrig(h, vars, /*linearAngles=*/true), -1, 0, 0, {}});
     }
     return;
   }

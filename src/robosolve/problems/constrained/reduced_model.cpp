@@ -8,6 +8,15 @@
 
 namespace robosolve::constrained {
 
+TrigMatrix constraintJacobian(const std::vector<TrigPoly>& h, const std::vector<bool>& inCoefficients) {
+  // a constraint linear in the angles (q1 + q2 + q3 - beta) has revolute q_j in its coefficients
+  std::vector<bool> inConstraint = inCoefficients;
+  for (std::size_t j = 0; j < inConstraint.size(); ++j)
+    for (const auto& hi : h)
+      for (const auto& [key, coeff] : hi.terms()) inConstraint[j] = inConstraint[j] || coeff.has(core::q(static_cast<int>(j)));
+  return jacobian(h, inConstraint);
+}
+
 ConstrainedModel constrainedModel(const TrigMatrix& M, const std::vector<TrigPoly>& c, const std::vector<TrigPoly>& g,
                                   const std::vector<TrigPoly>& h, const TrigMatrix& D,
                                   const std::vector<bool>& inCoefficients) {
@@ -22,7 +31,7 @@ ConstrainedModel constrainedModel(const TrigMatrix& M, const std::vector<TrigPol
   m.g = g;
   m.h = h;
   m.D = D;
-  m.A = jacobian(h, inCoefficients);
+  m.A = constraintJacobian(h, inCoefficients);
   m.Adot = timeDerivative(m.A, inCoefficients);
   m.Ddot = timeDerivative(D, inCoefficients);
   const TrigMatrix AD = stackRows(m.A, D);

@@ -30,6 +30,10 @@ struct ConstrainedModel {
   TrigMatrix reducedNumerator;     // adjF^T M adjF = det^2 F^T M F
 };
 
+/// A = dh/dq; q_j is differentiated in the coefficients where it is a prismatic position (inCoefficients) or
+/// where a constraint is linear in the angle q_j (q1 + q2 + q3 - beta).
+TrigMatrix constraintJacobian(const std::vector<TrigPoly>& h, const std::vector<bool>& inCoefficients);
+
 /// A, Adot, Ddot, det, adj, v, drift and the reduced inertia's numerator from M, c, g, h and D.
 ConstrainedModel constrainedModel(const TrigMatrix& M, const std::vector<TrigPoly>& c, const std::vector<TrigPoly>& g,
                                   const std::vector<TrigPoly>& h, const TrigMatrix& D,
