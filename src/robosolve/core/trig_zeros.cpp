@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
+#include <tuple>
 
 namespace robosolve::core {
 
@@ -128,6 +130,28 @@ std::optional<TrigFactorization> factorIn(const TrigPoly& p, const ex& normal, c
   return out;
 }
 
+/// A value of e with every free symbol set to a number drawn from its name: the same for equal
+/// expressions, whatever order GiNaC keeps their terms in (which follows the order symbols were made).
+double fingerprint(const ex& e) {
+  GiNaC::exmap at;
+  for (const auto& s : freeSymbols(e)) {
+    std::size_t h = std::hash<std::string>{}(s.get_name());
+    at[s] = 1.0 + static_cast<double>(h % 9973) / 9973.0;
+  }
+  const ex v = e.subs(at).evalf();
+  return GiNaC::is_a<GiNaC::numeric>(v) ? GiNaC::ex_to<GiNaC::numeric>(v).real().to_double() : 0.0;
+}
+
+/// Factors in an order that is a function of the factors alone: by their angles and waves, then by value.
+void sortFactors(std::vector<TrigFactor>& factors, const std::vector<symbol>& vars) {
+  auto key = [&](const TrigFactor& f) {
+    std::vector<std::pair<AngleCoeffs, int>> keys;
+    for (const auto& [k, coeff] : f.poly.terms()) keys.emplace_back(k.angle, static_cast<int>(k.wave));
+    return std::make_tuple(keys, fingerprint(f.poly.toEx(vars)), f.power);
+  };
+  std::stable_sort(factors.begin(), factors.end(), [&](const TrigFactor& a, const TrigFactor& b) { return key(a) < key(b); });
+}
+
 int multiplicity(const TrigFactorization& f) {
   int k = 0;
   for (const auto& x : f.factors) k += x.power;
@@ -171,7 +195,9 @@ TrigFactorization factorTrig(const TrigPoly& p, const std::vector<symbol>& vars)
         (multiplicity(*f) == multiplicity(*best) && f->factors.size() < best->factors.size()))
       best = std::move(f);
   }
-  return best ? *best : whole;
+  if (!best) return whole;
+  sortFactors(best->factors, vars);
+  return *best;
 }
 
 namespace {

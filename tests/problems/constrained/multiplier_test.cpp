@@ -224,3 +224,57 @@ TEST_CASE("a constraint with an angle times a function of q is refused, saying w
   CHECK_THROWS_WITH(constrained::readConstrainedCase(root),
                     Catch::Contains("constraint.h") && Catch::Contains("linear combination of the angles"));
 }
+
+TEST_CASE("the law with velocity and force feedback makes vdot = vdot_c and lambda = lambda_c in the KKT dynamics", "[constrained][feedback]") {
+  const std::string text = std::string(R"({"problem": "constrained", "kv": 4, "kf": 0.5, "lambda_d": "ld", )") + kSeedModel + "}";
+  const json out = solveText(text);
+  const json& s = out["symbolic"];
+  REQUIRE(s.contains("closed_loop"));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), unit(-1, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 400 && checked < 100; ++trial) {
+    GiNaC::exmap m = seedValues();
+    Eigen::Vector2d q(angle(rng), angle(rng));
+    for (int i = 0; i < 2; ++i) m[core::q(i)] = q[i], m[core::dq(i)] = 0;
+    const Eigen::MatrixXd A = matrixAt(s["A"], m), D = matrixAt(s["D"], m);
+    Eigen::Matrix2d AD;
+    AD << A, D;
+    if (std::fabs(AD.determinant()) < 1e-2) continue;
+    const Eigen::Vector2d qdot = Eigen::FullPivLU<Eigen::MatrixXd>(A).kernel() * unit(rng);
+    for (int i = 0; i < 2; ++i) m[core::dq(i)] = qdot[i];
+    const double vd = unit(rng), vdotD = unit(rng), lambdaMeasured = 3 * unit(rng), ld = unit(rng);
+    m[core::sym("vd")] = vd, m[core::sym("vdot_d")] = vdotD, m[core::sym("lambda_m")] = lambdaMeasured, m[core::sym("ld")] = ld;
+    const double vdotC = at(s["velocity_command"][0], m);
+    m[core::sym("vdot_c")] = vdotC;
+    const Eigen::VectorXd tau = matrixAt(s["tau"], m);
+    const Eigen::MatrixXd M = matrixAt(s["M"], m), Adot = matrixAt(s["A_dot"], m), Ddot = matrixAt(s["D_dot"], m);
+    const Eigen::VectorXd c = matrixAt(s["c"], m), g = matrixAt(s["g"], m);
+    Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
+    K.topLeftCorner(2, 2) = M;
+    K.topRightCorner(2, 1) = -A.transpose();
+    K.bottomLeftCorner(1, 2) = A;
+    Eigen::Vector3d rhs;
+    rhs << tau - c - g, -(Adot * qdot)(0);
+    const Eigen::Vector3d sol = K.fullPivLu().solve(rhs);
+    const double vdot = (D * sol.head(2) + Ddot * qdot)(0), lambda = sol[2];
+    // the commands are what the dynamics does, whatever lambda was measured
+    CHECK(vdot == Approx(vdotC).margin(1e-9));
+    CHECK(lambda == Approx(ld + 0.5 * (ld - lambdaMeasured)).margin(1e-9));
+    CHECK(vdotC == Approx(vdotD + 4 * (vd - (D * qdot)(0))).margin(1e-9));
+    // the closed loop's velocity equation at the true vdot and v = D qdot
+    m[core::sym("vdot")] = vdot, m[core::sym("v")] = (D * qdot)(0);
+    CHECK(at(s["closed_loop"][0]["lhs"], m) == Approx(0).margin(1e-9));
+    ++checked;
+  }
+  CHECK(checked == 100);
+}
+
+TEST_CASE("feedback gains have the sizes n - k and k, and the law's own names are refused as parameters", "[constrained][feedback][errors]") {
+  json j = json::parse(std::string(R"({"problem": "constrained", "kv": [1, 2], )") + kSeedModel + "}");
+  io::Node root(j, "");
+  CHECK_THROWS_WITH(constrained::readConstrainedCase(root), "kv: expected 1 entries or rows (n - k = 1), got 2");
+  json r = json::parse(std::string(R"({"problem": "constrained", "kf": 1, "lambda_d": "lambda_m", )") + kSeedModel + "}");
+  io::Node rr(r, "");
+  CHECK_THROWS_WITH(constrained::solveConstrained(constrained::readConstrainedCase(rr), {}), Catch::Contains("lambda_d: the parameter name lambda_m"));
+}

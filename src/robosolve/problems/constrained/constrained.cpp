@@ -27,13 +27,19 @@ void refuseReservedNames(const ConstrainedCase& c, const TrigMatrix& M, const mo
   std::set<std::string> reserved = {"vdot", "vdot_d"};
   for (int i = 1; i <= n; ++i)
     for (const char* stem : {"u", "vdot", "vdot_d"}) reserved.insert(stem + std::to_string(i));
+  if (c.kv || c.kf) {  // the feedback law's own symbols
+    for (const char* stem : {"vd", "v", "lambda_m", "vdot_c"}) {
+      reserved.insert(stem);
+      for (int i = 1; i <= n; ++i) reserved.insert(stem + std::to_string(i));
+    }
+  }
   const auto qs = core::qSymbols(n);
   const auto check = [&](const ex& e, const std::string& where) {
     for (const auto& s : core::freeSymbols(e))
       if (reserved.count(s.get_name()))
         throw InputError(where, fmt::format("the parameter name {} is robosolve's own here (u1..u{} the joint input, vdot and "
-                                            "vdot_d the pseudo-accelerations): rename it",
-                                            s.get_name(), n));
+                                            "vdot_d the pseudo-accelerations{}): rename it",
+                                            s.get_name(), n, c.kv || c.kf ? "; v, vd, vdot_c, lambda_m the feedback law's" : ""));
   };
   const std::string model = c.given ? "model" : "robot";
   for (const auto& p : M.data) check(p.toEx(qs), model);
@@ -41,6 +47,9 @@ void refuseReservedNames(const ConstrainedCase& c, const TrigMatrix& M, const mo
   for (const auto& p : dyn.g) check(p.toEx(qs), model);
   for (const auto& p : h) check(p.toEx(qs), "constraint");
   for (const auto& l : c.lambdaD) check(l, "lambda_d");
+  for (const auto* K : {&c.kv, &c.kf})
+    if (*K)
+      for (const auto& e : **K) check(e, K == &c.kv ? "kv" : "kf");
   if (c.u)
     for (const auto& e : *c.u) check(e, "u");
   for (const auto& [k, v] : c.common.values.map)  // values.vdot_d gives the law's pseudo-acceleration: allowed

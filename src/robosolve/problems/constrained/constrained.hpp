@@ -67,6 +67,8 @@ struct ConstrainedCase {
   std::optional<TrajectorySpec> trajectory;
   std::vector<ex> lambdaD;                    // one per constraint (default 0)
   std::optional<std::vector<ex>> u;           // the joint input for lambda and vdot at (q, qdot)
+  std::optional<std::vector<ex>> kv;          // velocity feedback K_v, (n-k) x (n-k) row-major ("kv")
+  std::optional<std::vector<ex>> kf;          // force feedback K_f, k x k row-major ("kf")
   std::optional<SimulateSpec> simulate;
 };
 

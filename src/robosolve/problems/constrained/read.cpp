@@ -244,10 +244,39 @@ const io::Table& caseTable() {
       io::Field{"trajectory", io::Object, "the desired motion"}.of(trajectoryTable()),
       {"lambda_d", io::Scalar | io::ScalarArray, "the desired constraint forces, one per constraint"},
       {"u", io::ScalarArray, "a joint input (one entry per joint): lambda and vdot at (q, qdot, u)"},
+      {"kv", io::Scalar | io::ScalarArray | io::ScalarMatrix, "velocity feedback K_v: a scalar, n - k diagonal entries or an (n-k) x (n-k) matrix"},
+      {"kf", io::Scalar | io::ScalarArray | io::ScalarMatrix, "force feedback K_f: a scalar, k diagonal entries or a k x k matrix"},
       io::Field{"simulate", io::Object, "the simulation (with a trajectory)"}.of(simulateTable()),
   });
   return t;
 }
+
+namespace {
+
+// A gain matrix, size x size row-major: a scalar (times I), `size` diagonal entries, or the matrix.
+std::vector<ex> readGain(const io::Node& g, int size, const char* what) {
+  std::vector<ex> K(static_cast<std::size_t>(size * size), ex(0));
+  if (!g.json().is_array()) {
+    const ex k = io::parameter(g);
+    for (int i = 0; i < size; ++i) K[static_cast<std::size_t>(i * size + i)] = k;
+    return K;
+  }
+  if (static_cast<int>(g.size()) != size)
+    throw InputError(g.path(), fmt::format("expected {} entries or rows ({} = {}), got {}", size, what, size, g.size()));
+  for (int i = 0; i < size; ++i) {
+    io::Node row = g.at(static_cast<std::size_t>(i));
+    if (!row.json().is_array()) {
+      K[static_cast<std::size_t>(i * size + i)] = io::parameter(row);
+      continue;
+    }
+    if (static_cast<int>(row.size()) != size)
+      throw InputError(row.path(), fmt::format("expected {} entries ({} = {}), got {}", size, what, size, row.size()));
+    for (int j = 0; j < size; ++j) K[static_cast<std::size_t>(i * size + j)] = io::parameter(row.at(static_cast<std::size_t>(j)));
+  }
+  return K;
+}
+
+}  // namespace
 
 ConstrainedCase readConstrainedCase(const io::Node& root) {
   root.allowOnly(caseTable());
@@ -283,6 +312,8 @@ ConstrainedCase readConstrainedCase(const io::Node& root) {
     c.u.emplace();
     for (size_t i = 0; i < u->size(); ++i) c.u->push_back(io::parameter(u->at(i)));
   }
+  if (auto g = root.find("kv")) c.kv = readGain(*g, c.dof - k, "n - k");
+  if (auto g = root.find("kf")) c.kf = readGain(*g, k, "k");
   if (auto s = root.find("simulate")) {
     if (!c.trajectory) throw InputError(s->path(), "a simulation follows the \"trajectory\": give one");
     c.simulate = readSimulate(*s, c.dof);

@@ -46,18 +46,26 @@ ConstrainedModel constrainedModel(const TrigMatrix& M, const std::vector<TrigPol
   return m;
 }
 
-std::vector<core::symbol> pseudoAccelerationSymbols(int count) {
+std::vector<core::symbol> indexedSymbols(const std::string& stem, int count) {
   std::vector<core::symbol> out;
-  if (count == 1) return {core::sym("vdot_d")};
-  for (int i = 0; i < count; ++i) out.push_back(core::sym(fmt::format("vdot_d{}", i + 1)));
+  if (count == 1) return {core::sym(stem)};
+  for (int i = 0; i < count; ++i) out.push_back(core::sym(fmt::format("{}{}", stem, i + 1)));
   return out;
 }
 
+std::vector<core::symbol> pseudoAccelerationSymbols(int count) { return indexedSymbols("vdot_d", count); }
+
 std::vector<TrigPoly> scaledDesiredAcceleration(const ConstrainedModel& m, const std::vector<core::ex>& vdot) {
+  std::vector<TrigPoly> a;
+  for (const auto& e : vdot) a.push_back(TrigPoly::constant(m.n, e));
+  return scaledDesiredAcceleration(m, a);
+}
+
+std::vector<TrigPoly> scaledDesiredAcceleration(const ConstrainedModel& m, const std::vector<TrigPoly>& a) {
   std::vector<TrigPoly> out;
   for (int i = 0; i < m.n; ++i) {
     TrigPoly::Builder b(m.n);
-    for (int j = 0; j < m.n - m.k; ++j) b.add(m.adjF(i, j), vdot[j]);
+    for (int j = 0; j < m.n - m.k; ++j) b.add(m.adjF(i, j) * a[static_cast<std::size_t>(j)]);
     b.add(m.drift[i], -1);
     out.push_back(b.build());
   }
@@ -65,8 +73,14 @@ std::vector<TrigPoly> scaledDesiredAcceleration(const ConstrainedModel& m, const
 }
 
 ControlLaw controlLaw(const ConstrainedModel& m, const std::vector<core::ex>& vdot, const std::vector<core::ex>& lambda) {
+  std::vector<TrigPoly> a;
+  for (const auto& e : vdot) a.push_back(TrigPoly::constant(m.n, e));
+  return controlLaw(m, a, lambda);
+}
+
+ControlLaw controlLaw(const ConstrainedModel& m, const std::vector<TrigPoly>& a, const std::vector<core::ex>& lambda) {
   ControlLaw law;
-  law.inertial = columnOf(multiply(m.M, columnMatrix(scaledDesiredAcceleration(m, vdot))), 0);
+  law.inertial = columnOf(multiply(m.M, columnMatrix(scaledDesiredAcceleration(m, a))), 0);
   for (int i = 0; i < m.n; ++i) {
     TrigPoly::Builder b(m.n);
     b.add(m.c[i]);

@@ -44,6 +44,11 @@ std::vector<core::symbol> pseudoAccelerationSymbols(int count);
 
 /// det times the desired acceleration: adjF vdot_d - drift, with vdot_d the given entries (symbols or numbers).
 std::vector<TrigPoly> scaledDesiredAcceleration(const ConstrainedModel& m, const std::vector<core::ex>& vdot);
+/// The same for a commanded pseudo-acceleration a(q, qdot).
+std::vector<TrigPoly> scaledDesiredAcceleration(const ConstrainedModel& m, const std::vector<TrigPoly>& a);
+
+/// stem (one) or stem1, stem2, ... (count of them): vd, lambda, v, vdot for the feedback law.
+std::vector<core::symbol> indexedSymbols(const std::string& stem, int count);
 
 /// tau = (1/det) M (det qdd_d) + c + g - A^T lambda_d, as the pair (M (det qdd_d), c + g - A^T lambda_d).
 struct ControlLaw {
@@ -51,5 +56,7 @@ struct ControlLaw {
   std::vector<TrigPoly> rest;      // c + g - A^T lambda_d
 };
 ControlLaw controlLaw(const ConstrainedModel& m, const std::vector<core::ex>& vdot, const std::vector<core::ex>& lambda);
+/// The same with a commanded pseudo-acceleration that depends on the state (a = vdot_d + K_v (v_d - v)).
+ControlLaw controlLaw(const ConstrainedModel& m, const std::vector<TrigPoly>& a, const std::vector<core::ex>& lambda);
 
 }  // namespace robosolve::constrained

@@ -134,13 +134,77 @@ void addReducedInertia(io::Report& rep, const Context& x, const ConstrainedModel
                     true, llt.info() == Eigen::Success ? "positive definite" : "NOT positive definite: check M"});
 }
 
+namespace {
+
+/// vdot_c = vdot_d + K_v (v_d - v) with v = D qdot (vdot_d alone without K_v).
+std::vector<TrigPoly> commandedAcceleration(const Context& x, const ConstrainedModel& m) {
+  const int r = m.n - m.k;
+  const auto vdotD = pseudoAccelerationSymbols(r), vd = indexedSymbols("vd", r);
+  std::vector<TrigPoly> a;
+  for (int i = 0; i < r; ++i) {
+    TrigPoly ai = TrigPoly::constant(m.n, vdotD[static_cast<std::size_t>(i)]);
+    if (x.c.kv)
+      for (int j = 0; j < r; ++j) {
+        const ex K = (*x.c.kv)[static_cast<std::size_t>(i * r + j)];
+        if (!K.is_zero()) ai += (TrigPoly::constant(m.n, vd[static_cast<std::size_t>(j)]) - m.v[static_cast<std::size_t>(j)]).scaled(K);
+      }
+    a.push_back(std::move(ai));
+  }
+  return a;
+}
+
+/// lambda_c = lambda_d + K_f (lambda_d - lambda_m), lambda_m the measured constraint force (lambda_d alone without K_f).
+std::vector<ex> commandedForce(const Context& x, const ConstrainedModel& m) {
+  const auto lambda = indexedSymbols("lambda_m", m.k);
+  std::vector<ex> out;
+  for (int i = 0; i < m.k; ++i) {
+    ex li = x.c.lambdaD[static_cast<std::size_t>(i)];
+    if (x.c.kf)
+      for (int j = 0; j < m.k; ++j)
+        li += (*x.c.kf)[static_cast<std::size_t>(i * m.k + j)] * (x.c.lambdaD[static_cast<std::size_t>(j)] - lambda[static_cast<std::size_t>(j)]);
+    out.push_back(li);
+  }
+  return out;
+}
+
+/// The closed loop under the law with feedback: (vdot_d - vdot) + K_v (v_d - v) = 0 and (I + K_f)(lambda_m - lambda_d) = 0
+/// (the measured force is the true one).
+std::vector<io::Relation> closedLoop(const Context& x, const ConstrainedModel& m) {
+  const int r = m.n - m.k;
+  const auto vdotD = pseudoAccelerationSymbols(r), vdot = indexedSymbols("vdot", r), vd = indexedSymbols("vd", r),
+             v = indexedSymbols("v", r), lambda = indexedSymbols("lambda_m", m.k);
+  std::vector<io::Relation> out;
+  for (int i = 0; i < r; ++i) {
+    ex lhs = vdotD[static_cast<std::size_t>(i)] - vdot[static_cast<std::size_t>(i)];
+    if (x.c.kv)
+      for (int j = 0; j < r; ++j)
+        lhs += (*x.c.kv)[static_cast<std::size_t>(i * r + j)] * (vd[static_cast<std::size_t>(j)] - v[static_cast<std::size_t>(j)]);
+    out.push_back({lhs, "=", 0});
+  }
+  for (int i = 0; i < m.k; ++i) {
+    ex lhs = 0;
+    for (int j = 0; j < m.k; ++j) {
+      const ex K = (i == j ? ex(1) : ex(0)) + (x.c.kf ? (*x.c.kf)[static_cast<std::size_t>(i * m.k + j)] : ex(0));
+      lhs += K * (lambda[static_cast<std::size_t>(j)] - x.c.lambdaD[static_cast<std::size_t>(j)]);
+    }
+    out.push_back({lhs, "=", 0});
+  }
+  return out;
+}
+
+}  // namespace
+
 void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m) {
   const std::string sec = "Control law";
   const int r = m.n - m.k;
-  std::vector<ex> vdot;
-  for (const auto& s : pseudoAccelerationSymbols(r)) vdot.push_back(s);
-  const auto scaledQdd = scaledDesiredAcceleration(m, vdot);
-  const ControlLaw law = controlLaw(m, vdot, x.c.lambdaD);
+  const bool feedback = x.c.kv || x.c.kf;
+  const std::vector<TrigPoly> a = commandedAcceleration(x, m);
+  const std::vector<ex> lambdaC = commandedForce(x, m);
+  // the formulas keep the command as a name (vdot_c, given below), as the law is written; the numbers use a itself
+  std::vector<ex> shownCommand;
+  for (const auto& s : x.c.kv ? indexedSymbols("vdot_c", r) : pseudoAccelerationSymbols(r)) shownCommand.push_back(s);
+  const auto scaledQdd = scaledDesiredAcceleration(m, shownCommand);
+  const ControlLaw shownLaw = controlLaw(m, shownCommand, lambdaC), law = controlLaw(m, a, lambdaC);
   std::vector<ex> qdd, tau;
   for (int i = 0; i < m.n; ++i) {
     qdd.push_back(ratio(x.pr.expr(scaledQdd[i]), x.detShown));
@@ -148,12 +212,27 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
     GiNaC::exvector prod;
     for (int j = 0; j < m.n; ++j)
       if (!m.M(i, j).isZero() && !scaledQdd[j].isZero()) prod.push_back(x.pr.expr(m.M(i, j)) * x.pr.expr(scaledQdd[j]));
-    tau.push_back(ratio(GiNaC::add(prod), x.detShown) + x.pr.expr(law.rest[i]));
+    tau.push_back(ratio(GiNaC::add(prod), x.detShown) + x.pr.expr(shownLaw.rest[i]));
   }
   rep.add(sec, Item{"/lambda_d", "lambda_d", Value::exprVector(x.c.lambdaD), false, "the desired constraint force"});
-  rep.add(sec, Item{"/qddot_d", "qdd_d = F vdot_d - (E A_dot + F D_dot) qdot", Value::exprVector(qdd), false, ""});
+  if (x.c.kv)
+    rep.add(sec, Item{"/velocity_command", "vdot_c = vdot_d + K_v (v_d - v)", x.pr.vector(a), false,
+                      fmt::format("v = D qdot; v_d ({}) the desired v", r == 1 ? "vd" : "vd1, vd2, ...")});
+  if (x.c.kf)
+    rep.add(sec, Item{"/force_command", "lambda_c = lambda_d + K_f (lambda_d - lambda_m)", Value::exprVector(lambdaC), false,
+                      m.k == 1 ? "lambda_m the measured constraint force" : "lambda_m1, lambda_m2, ... the measured constraint forces"});
+  const std::string a_ = x.c.kv ? "vdot_c" : "vdot_d", l_ = x.c.kf ? "lambda_c" : "lambda_d";
+  rep.add(sec, Item{"/qddot_d", fmt::format("qdd_d = F {} - (E A_dot + F D_dot) qdot", a_), Value::exprVector(qdd), false, ""});
   rep.add(sec, Item{"/tau", "tau", Value::exprVector(tau), false,
-                    "tau = M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g - A^T lambda_d: vdot = vdot_d, lambda = lambda_d"});
+                    feedback ? fmt::format("tau = M (F {} - (E A_dot + F D_dot) qdot) + c + g - A^T {}", a_, l_)
+                             : "tau = M (F vdot_d - (E A_dot + F D_dot) qdot) + c + g - A^T lambda_d: vdot = vdot_d, lambda = lambda_d"});
+  if (feedback)
+    rep.section(sec).notes.push_back("the simulation (when asked) applies the law without feedback: with the exact model and "
+                                     "a start on the desired motion, v = v_d and lambda = lambda_d, so the feedback terms stay zero");
+  if (feedback)
+    rep.add(sec, Item{"/closed_loop", "closed loop", Value::relationList(closedLoop(x, m)), false,
+                      "vdot = vdot_c and lambda = lambda_c: e_v = v_d - v obeys e_v' + K_v e_v = 0, and with lambda_m = lambda "
+                      "(I + K_f)(lambda - lambda_d) = 0 gives lambda = lambda_d where I + K_f is nonsingular"});
   if (!x.ev.hasQ() || !x.ev.hasQdot()) return;
   auto det = x.ev.scalar(m.det);
   auto in = x.ev.vector(law.inertial);
