@@ -168,3 +168,20 @@ TEST_CASE("a period outside [1e-6, 1e6] s, also through the simulation's values,
   j["simulate"]["values"]["T"] = 1;
   CHECK(testing::solveError(j) == "(no error)");
 }
+
+TEST_CASE("with a given model and D, trajectory.axis v tracks the coordinate whose rate is v: vdot_d = s_d''", "[constrained]") {
+  nlohmann::json j = nlohmann::json::parse(R"J({"problem": "constrained",
+    "model": {"M": [["a1 + 2*a2*cos(q2)", "a3 + a2*cos(q2)"], ["a3 + a2*cos(q2)", "a3"]], "g": ["0", "0"]},
+    "constraint": {"h": "cos(q1) + cos(q1 + q2)"}, "completion": {"D": [["cos(q1) + cos(q1 + q2)", "cos(q1 + q2)"]]},
+    "trajectory": {"type": "quintic", "axis": "v", "from": 0, "to": 1, "duration": 2}})J");
+  io::Node root(j, "");
+  const auto out = io::toJson(constrained::solveConstrained(constrained::readConstrainedCase(root), {}).report);
+  CHECK(out.dump().find("J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically") != std::string::npos);
+  constrained::ConstrainedOptions sim;
+  sim.simulate = true;
+  CHECK_THROWS_WITH(constrained::solveConstrained(constrained::readConstrainedCase(root), sim),
+                    Catch::StartsWith("trajectory.axis: the motion needs the tracked coordinate as a function of q"));
+  j.erase("completion");
+  io::Node noD(j, "");
+  CHECK_THROWS_WITH(constrained::readConstrainedCase(noD), Catch::Contains("give the \"completion\" D"));
+}

@@ -185,6 +185,13 @@ Tracked trackedCoordinate(const ConstrainedCase& c) {
     out.description = fmt::format("the joint variable q{}", t.joint + 1);
     return out;
   }
+  if (t.alongV) {  // s' = v = D qdot: J_s = D (s itself, a function of q, is not needed by the law)
+    out.Jy = *c.D;
+    out.Jydot = timeDerivative(out.Jy, c.prismatic);
+    out.name = "s";
+    out.description = "the coordinate s whose rate is v = D qdot";
+    return out;
+  }
   int link = n - 1;
   LinkPointSpec at;
   if (t.link) {

@@ -43,6 +43,7 @@ struct TrajectorySpec {
   bool cycle = true;            // "quintic-cycle" (period) or "quintic" (duration)
   int axis = 1;                 // 0 = x, 1 = y, 2 = z (DH) of a point ...
   int joint = -1;               // ... or q_<joint+1>
+  bool alongV = false;          // ... or "v": the coordinate s whose rate is v = D qdot (a given completion of one row)
   std::optional<int> link;      // the tracked point: the tip of this link (0-based)
   ex from = 0, to = 0, time = 1;  // time: the period or the duration
 };

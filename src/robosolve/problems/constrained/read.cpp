@@ -43,7 +43,7 @@ const io::Table& completionTable() {
 const io::Table& trajectoryTable() {
   static const io::Table t{"constrained.trajectory", "the desired motion of one coordinate", {
       io::Field{"type", io::String, "a rest-to-rest quintic, or there and back"}.oneOfStrings({"quintic-cycle", "quintic"}).required(),
-      io::Field{"axis", io::String, "the coordinate: \"x\", \"y\" (of a link point) or a joint \"q1\"..\"qn\""}.required(),
+      io::Field{"axis", io::String, "the coordinate: \"x\", \"y\" (of a link point), a joint \"q1\"..\"qn\", or \"v\" (the coordinate whose rate is v = D qdot, with a given completion D)"}.required(),
       io::Field{"from", io::Scalar, "the start value"}.required(),
       io::Field{"to", io::Scalar, "the end value"}.required(),
       {"period", io::Scalar, "quintic-cycle: the period"},
@@ -156,15 +156,20 @@ TrajectorySpec readTrajectory(const io::Node& n, const ConstrainedCase& c) {
     long j = std::stol(a.substr(1, 9));
     if (j < 1 || j > c.dof) throw InputError(ax.path(), fmt::format("expected q1..q{}, got \"{}\"", c.dof, a));
     t.joint = static_cast<int>(j - 1);
+  } else if (a == "v") {  // s with s' = v = D qdot: needs the given D of one row
+    if (!c.D) throw InputError(ax.path(), "\"v\" is the coordinate whose rate is v = D qdot: give the \"completion\" D");
+    if (c.D->rows != 1)
+      throw InputError(ax.path(), fmt::format("\"v\" tracks one coordinate, but v = D qdot has {} entries", c.D->rows));
+    t.alongV = true;
   } else if (a == "x" || a == "y" || (a == "z" && c.dh)) {
     t.axis = a == "x" ? 0 : a == "y" ? 1 : 2;
     if (!c.robot && !c.dh) throw InputError(ax.path(), "tracking x or y needs the case's \"robot\" (or use \"q<i>\")");
   } else {
-    throw InputError(ax.path(), fmt::format("expected \"x\", \"y\"{} or a joint \"q1\"..\"q{}\", got \"{}\"",
+    throw InputError(ax.path(), fmt::format("expected \"x\", \"y\"{}, a joint \"q1\"..\"q{}\" or \"v\", got \"{}\"",
                                             c.dh ? ", \"z\"" : "", c.dof, a));
   }
   if (auto l = n.find("link")) {
-    if (t.joint >= 0) throw InputError(l->path(), "a joint coordinate has no link");
+    if (t.joint >= 0 || t.alongV) throw InputError(l->path(), t.alongV ? "\"v\" has no link" : "a joint coordinate has no link");
     t.link = linkOf(*l, c.dof);
   }
   return t;
