@@ -95,15 +95,16 @@ TEST_CASE("a product of factors in different joints is factored back into at lea
 
 TEST_CASE("closed-form zeros are zeros, and a fine scan finds no other sign change", "[trig_zeros]") {
   std::mt19937 rng(11);
-  std::uniform_int_distribution<int> coef(-3, 3), shape(0, 2);
+  std::uniform_int_distribution<int> coef(-3, 3), shape(0, 3);
   const double pi = 3.14159265358979323846;
   int solved = 0;
   for (int trial = 0; trial < 300; ++trial) {
     int a = coef(rng), b = coef(rng), d = coef(rng);
-    switch (shape(rng)) {  // one of the three closed forms: a + b cos, a + d sin, b cos + d sin
+    switch (shape(rng)) {  // the closed forms: a + b cos, a + d sin, b cos + d sin, a + b cos + d sin
       case 0: d = 0; break;
       case 1: b = 0; break;
-      default: a = 0;
+      case 2: a = 0; break;
+      default: break;
     }
     if (b == 0 && d == 0) continue;
     const TrigPoly f = poly(fmt::format("{} + {}*cos(q2) + {}*sin(q2)", a, b, d));
@@ -133,7 +134,7 @@ TEST_CASE("closed-form zeros are zeros, and a fine scan finds no other sign chan
     if (z->never) CHECK(z->values.empty());
     ++solved;
   }
-  CHECK(solved > 200);
+  CHECK(solved > 250);
 }
 
 TEST_CASE("a symbolic l1 cos(q2) + l2 = 0 gives q2 = +-acos(-l2/l1) where |l2| <= |l1|", "[trig_zeros]") {

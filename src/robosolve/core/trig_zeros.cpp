@@ -94,11 +94,30 @@ bool hasJointVariable(const ex& e, const CosSin& cs, const std::vector<symbol>& 
 
 /// GiNaC's factorization of the normal form, split into a constant and joint-dependent factors;
 /// nullopt when factor fails or the product does not give p back.
+/// The common monomial of an expanded polynomial (each symbol to its lowest power) times the rest: the cheap
+/// part of a factorization, for polynomials too large for GiNaC's factor.
+ex monomialContent(const ex& e) {
+  ex common = 1;
+  try {
+    for (const auto& x : freeSymbols(e)) {
+      const int k = e.ldegree(x);
+      if (k > 0) common *= GiNaC::pow(x, k);
+    }
+  } catch (const std::exception&) {
+    return e;
+  }
+  return common.is_equal(1) ? e : common * (e / common).expand();
+}
+
 std::optional<TrigFactorization> factorIn(const TrigPoly& p, const ex& normal, const CosSin& cs,
                                           const std::vector<symbol>& vars) {
   ex f;
+  // GiNaC's multivariate factorization takes minutes on a 6R's minors (many symbols): beyond these sizes only the
+  // common monomial is taken out
+  const bool large = (GiNaC::is_a<GiNaC::add>(normal) && normal.nops() > kMaxFactoredTerms) ||
+                     freeSymbols(normal).size() > kMaxFactoredSymbols;
   try {
-    f = GiNaC::factor(normal);
+    f = large ? monomialContent(normal) : GiNaC::factor(normal);
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -171,7 +190,8 @@ std::vector<int> jointsOf(const TrigPoly& p, const std::vector<symbol>& vars) {
   return out;
 }
 
-TrigFactorization factorTrig(const TrigPoly& p, const std::vector<symbol>& vars) {
+TrigFactorization factorTrig(const TrigPoly& p0, const std::vector<symbol>& vars) {
+  const TrigPoly p = p0.withConstantPhasesReduced();  // cos(3/10)^2 + sin(3/10)^2 -> 1 first
   TrigFactorization whole;
   if (p.isZero()) {
     whole.constant = 0;
@@ -184,8 +204,6 @@ TrigFactorization factorTrig(const TrigPoly& p, const std::vector<symbol>& vars)
     return whole;
   }
   whole.factors.push_back({p, 1});
-  // GiNaC's multivariate factorization grows fast with the number of terms: a longer polynomial stays whole
-  if (GiNaC::is_a<GiNaC::add>(poly) && poly.nops() > kMaxFactoredTerms) return whole;
   std::optional<TrigFactorization> best;
   for (bool cosineSquares : {true, false}) {
     auto f = factorIn(p, normalForm(poly, cs, cosineSquares), cs, vars);
@@ -225,8 +243,20 @@ ex wrapped(const ex& angle) {
   return a;
 }
 
+/// A number that is a simple rational multiple of pi (to 1e-13) written as one: asin(sqrt(3)/2) -> pi/3.
+ex recognizedAngle(const ex& v) {
+  double x = 0;
+  if (!isNumber(v, x)) return v;
+  const double turns = x / 3.14159265358979323846;
+  for (int den = 1; den <= 24; ++den) {
+    const double num = std::round(turns * den);
+    if (std::abs(turns * den - num) < 1e-12 * den) return GiNaC::numeric(static_cast<long>(num), den) * GiNaC::Pi;
+  }
+  return v;
+}
+
 void addUnique(std::vector<ex>& values, const ex& v) {
-  const ex w = wrapped(v);
+  const ex w = recognizedAngle(wrapped(v));
   for (const ex& u : values)
     if ((u - w).expand().is_zero()) return;
     else {
@@ -250,13 +280,17 @@ std::optional<FactorZeros> singleAngleZeros(const TrigPoly& f, int j, const CosS
   const ex a = P.coeff(c, 0).coeff(s, 0), b = P.coeff(c, 1).coeff(s, 0), d = P.coeff(c, 0).coeff(s, 1);
   if (!P.coeff(c, 1).coeff(s, 1).is_zero()) return std::nullopt;
   const ex pi = GiNaC::Pi;
+  auto unsigned_ = [](const ex& e) {  // abs(-a) reads abs(a)
+    const ex m = (-e).expand();
+    return toString(m).size() < toString(e).size() ? m : e;
+  };
   auto ratio = [&](const ex& num, const ex& den, ex& x) {  // x = num/den; false when it is a number outside [-1, 1]
     x = (num / den).normal();
     double v = 0;
     if (isNumber(x, v)) {
       if (std::abs(v) > 1 + 1e-12) return false;
     } else {
-      out.domain.push_back({GiNaC::abs(num), "<=", GiNaC::abs(den)});
+      out.domain.push_back({GiNaC::abs(unsigned_(num)), "<=", GiNaC::abs(unsigned_(den))});
     }
     return true;
   };
@@ -291,6 +325,17 @@ std::optional<FactorZeros> singleAngleZeros(const TrigPoly& f, int j, const CosS
   if (a.is_zero() && !b.is_zero() && !d.is_zero()) {  // b cos x + d sin x = 0: tan x = -b/d
     addUnique(out.values, GiNaC::atan2(-b, d));
     addUnique(out.values, GiNaC::atan2(b, -d));
+    return out;
+  }
+  if (!a.is_zero() && !b.is_zero() && !d.is_zero()) {  // a + R cos(x - phi) = 0, R = sqrt(b^2 + d^2), phi = atan2(d, b)
+    const ex R = GiNaC::sqrt(b * b + d * d), phi = GiNaC::atan2(d, b);
+    ex x;
+    if (!ratio(-a, R, x)) {
+      out.never = true;
+      return out;
+    }
+    addUnique(out.values, phi + GiNaC::acos(x));
+    addUnique(out.values, phi - GiNaC::acos(x));
     return out;
   }
   return std::nullopt;
@@ -415,6 +460,7 @@ struct Search {
 
   /// Splits the first member worth splitting on its factors, then recurses on the rest (see commonZeros).
   void solve(std::vector<TrigPoly> system, ZeroBranch br, std::vector<TrigPoly> unsolved) {
+    for (auto& p : system) p = p.withConstantPhasesReduced();
     system.erase(std::remove_if(system.begin(), system.end(), [](const TrigPoly& p) { return p.isZero(); }), system.end());
     if (system.empty()) return finish(std::move(br), std::move(unsolved));
     std::vector<TrigFactorization> fs;
@@ -480,9 +526,31 @@ struct Search {
 
 }  // namespace
 
+namespace {
+
+/// Every q_j = v of `small` is also in `large`: large's solutions are among small's.
+bool fixesSubset(const ZeroBranch& small, const ZeroBranch& large) {
+  for (const auto& [j, v] : small.fixed) {
+    auto it = std::find_if(large.fixed.begin(), large.fixed.end(), [&](const auto& f) { return f.first == j; });
+    if (it == large.fixed.end() || !(it->second - v).expand().is_zero()) return false;
+  }
+  return small.fixed.size() < large.fixed.size();
+}
+
+}  // namespace
+
 CommonZeros commonZeros(const std::vector<TrigPoly>& system, const std::vector<symbol>& vars, int maxBranches) {
   Search s{vars, maxBranches, {}};
   s.solve(system, {}, {});
+  // a branch inside another (q1 = pi/2, q2 = pi/2 inside q1 = pi/2) says nothing more
+  std::vector<ZeroBranch> kept;
+  for (const auto& b : s.out.branches) {
+    bool inside = false;
+    for (const auto& o : s.out.branches)
+      inside = inside || (&o != &b && b.unsolved.empty() && o.unsolved.empty() && o.domain.empty() && fixesSubset(o, b));
+    if (!inside) kept.push_back(b);
+  }
+  s.out.branches = std::move(kept);
   return s.out;
 }
 

@@ -27,8 +27,9 @@ struct TrigFactorization {
 /// product is checked to equal p, otherwise p is returned as one factor. Angle combinations come back in
 /// canonical form (c2 c3 - s2 s3 -> cos(q2 + q3)). Factors that share an angle may stay merged (their
 /// product's normal form can hide them: sin(q1) (l2 + l1 cos(q1))); the product is exact either way.
-/// Longer polynomials (terms in c_i, s_i) are not factored (returned as one factor).
-constexpr std::size_t kMaxFactoredTerms = 400;
+/// Larger polynomials (terms in c_i, s_i, or symbols) get only their common monomial taken out.
+constexpr std::size_t kMaxFactoredTerms = 120;
+constexpr std::size_t kMaxFactoredSymbols = 12;
 TrigFactorization factorTrig(const TrigPoly& p, const std::vector<symbol>& vars);
 
 /// The joint variables that p depends on (0-based): angles in its keys and positions in its coefficients.

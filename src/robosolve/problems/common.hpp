@@ -46,6 +46,7 @@ class Presenter {
   /// The matrix at the case's q (and values), still symbolic in whatever has no value.
   io::Value matrixAt(const core::TrigMatrix& m, const class Evaluator& at, bool symmetric) const;
   const GiNaC::lst& groupBy() const { return form_.groupBy(); }
+  int dof() const { return n_; }
 
  private:
   int n_;

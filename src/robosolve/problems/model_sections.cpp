@@ -90,7 +90,6 @@ void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev
 void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& values, const std::vector<core::TrigPoly>& g,
                    const std::map<int, std::array<core::ex, 2>>& limits) {
   const std::string sec = "Equilibria";
-  const int n = static_cast<int>(g.size());
   std::vector<core::TrigPoly> system;
   for (const auto& gi : g)
     if (!gi.isZero()) system.push_back(gi);
@@ -99,57 +98,8 @@ void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& val
                       "no gravity torque: every configuration is an equilibrium"});
     return;
   }
-  core::CommonZeros z;
-  try {
-    core::TermBudget scope(100000);
-    z = core::commonZeros(system, core::qSymbols(n));
-  } catch (const core::TermBudgetExceeded&) {
-    rep.section(sec).notes.push_back("the equilibria's conditions exceed 100000 terms: not solved");
-    return;
-  } catch (const std::length_error& e) {
-    rep.section(sec).notes.push_back(std::string("equilibria not solved: ") + e.what());
-    return;
-  }
-  addZeroSet(rep, sec, "/equilibria", "g(q) = 0", z, pr, &values);
-  // the isolated ones in numbers: every joint fixed, nothing left unsolved, the values make each a real number
-  std::vector<Eigen::VectorXd> points;
-  int partial = 0, outside = 0;
-  for (const auto& b : z.branches) {
-    if (static_cast<int>(b.fixed.size()) != n || !b.unsolved.empty()) {
-      ++partial;
-      continue;
-    }
-    Eigen::VectorXd q(n);
-    bool numeric = true;
-    for (const auto& [j, v] : b.fixed) {
-      const ex x = values.subs(v).evalf();
-      numeric = numeric && GiNaC::is_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_real();
-      if (numeric) q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
-    }
-    if (!numeric) continue;
-    bool inside = true;
-    for (const auto& [j, range] : limits) {
-      double lo = 0, hi = 0;
-      if (core::toDouble(values.subs(range[0]), lo) && core::toDouble(values.subs(range[1]), hi))
-        inside = inside && q[j] >= lo - 1e-12 && q[j] <= hi + 1e-12;
-    }
-    if (!inside) {
-      ++outside;
-      continue;
-    }
-    bool seen = false;
-    for (const auto& p : points) seen = seen || (p - q).norm() < 1e-12;
-    if (!seen) points.push_back(q);
-  }
-  for (std::size_t k = 0; k < points.size(); ++k)
-    rep.add(sec, Item{fmt::format("/equilibria/{}", k), fmt::format("equilibrium {}", k + 1), Value::numberVector(points[k]),
-                      true, ""});
-  if (outside > 0)
-    rep.section(sec).notes.push_back(fmt::format("{} equilibria with a prismatic joint outside its limits are left out", outside));
-  if (partial > 0)
-    rep.section(sec).notes.push_back(fmt::format("{} of the solutions leave a joint free or a condition unsolved: a curve "
-                                                 "of equilibria (or no closed form), given by its conditions only",
-                                                 partial));
+  const ZeroSet z = zeroSet(system, static_cast<int>(g.size()), values);
+  addZeroSet(rep, sec, "/equilibria", "/equilibria", {"g(q) = 0", "equilibrium", "equilibria"}, z, pr, values, limits);
 }
 
 }  // namespace robosolve::problems

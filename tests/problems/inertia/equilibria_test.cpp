@@ -14,6 +14,7 @@
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "support/random_robot.hpp"
+#include "support/solve_error.hpp"
 
 using namespace robosolve;
 
@@ -87,4 +88,22 @@ TEST_CASE("every equilibrium found has g = 0 and Newton finds no other", "[inert
   }
   CHECK(found > 20);
   CHECK(newtonRoots > 200);
+}
+
+TEST_CASE("a counterbalanced first link makes the equilibria curves, said with the values and not given as points", "[inertia][equilibria]") {
+  // m1 dc1 + m2 l1 = 0: g = 0 wherever cos(q1 + q2) = 0, q1 free
+  nlohmann::json j = nlohmann::json::parse(R"J({"problem": "inertia", "equilibria": true,
+    "robot": {"joints": [{"l": "l1", "dc": "dc1", "m": "m1", "I": "I1"}, {"l": "l2", "dc": "dc2", "m": "m2", "I": "I2"}], "gravity": [0, "-g0"]},
+    "values": {"l1": 0.5, "dc1": -0.5, "dc2": 0.2, "m1": 2, "m2": 2, "I1": 0.1, "I2": 0.05, "g0": 9.81}})J");
+  const auto out = testing::solvedReport(j);
+  CHECK_FALSE(out["numeric"].contains("equilibria"));
+  CHECK(out["symbolic"]["equilibria"].contains("with_values"));
+  CHECK(out.dump().find("curves of equilibria") != std::string::npos);
+}
+
+TEST_CASE("a closed form out of its domain with the values gives no equilibrium, not an error", "[inertia][equilibria]") {
+  nlohmann::json j = nlohmann::json::parse(R"J({"problem": "inertia", "equilibria": true,
+    "model": {"M": [["1", "0"], ["0", "1"]], "g": ["a + b*cos(q1)", "sin(q2)"]}, "values": {"a": 3, "b": 1}})J");
+  const auto out = testing::solvedReport(j);
+  CHECK(out.dump().find("with the case's values: no equilibrium") != std::string::npos);
 }

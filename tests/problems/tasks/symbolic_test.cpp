@@ -196,3 +196,38 @@ TEST_CASE("a condition in one angle combination is solved for its last joint", "
   CHECK(sol[0][0]["rhs"] == "-q1");
   CHECK(sol[1][0]["rhs"] == "pi-q1");
 }
+
+TEST_CASE("an algorithmic singularity found by the general closed form a + b cos + d sin is given", "[tasks][symbolic]") {
+  // neither task loses rank; the stack does where 1 + cos(q1) + sin(q1) = 0: q1 = pi and q1 = -pi/2
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "tasks": [{"name": "a", "J": [["1", "1"]], "v": [1]}, {"name": "b", "J": [["1", "2 + cos(q1) + sin(q1)"]], "v": [0]}]})J"));
+  const json& alg = out["symbolic"]["singularities"]["algorithmic"];
+  REQUIRE(alg.size() == 2);
+  CHECK(alg[0][0]["rhs"] == "pi");
+  CHECK(alg[1][0]["rhs"] == "-1/2*pi");
+}
+
+TEST_CASE("with the values, a parameter factor that vanishes is solved again in numbers", "[tasks][symbolic]") {
+  // J = [a + 2 cos(q1), sin(q1)] never loses rank for a != +-2; with a = 2 it does at q1 = pi
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks", "values": {"a": 2},
+    "tasks": [{"name": "a", "J": [["a + 2*cos(q1)", "sin(q1)"]], "v": [1]}]})J"));
+  const json& pts = out["numeric"]["singularities"]["a"];
+  REQUIRE(pts.size() == 1);
+  CHECK(pts[0][0].get<double>() == Approx(M_PI));
+  CHECK(out["symbolic"]["singularities"]["a"].contains("assumed_nonzero"));
+}
+
+TEST_CASE("an explicit Jacobian may hold a prismatic position polynomially", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "tasks": [{"name": "p", "J": [["-q2*sin(q1)", "cos(q1)"], ["q2*cos(q1)", "sin(q1)"]], "v": [1, 0]}]})J"));
+  CHECK(out["symbolic"]["singularities"]["p"]["det"] == "-q2");
+  const json bad = json::parse(R"J({"problem": "tasks", "tasks": [{"name": "p", "J": [["q1*sin(q1)", "1"]], "v": [1]}]})J");
+  CHECK_THAT(testing::solveError(bad), Catch::Contains("q1 enters both inside sin/cos"));
+}
+
+TEST_CASE("a 5R chain with q symbolic is analysed without stalling (large minors keep only their monomial factor)", "[tasks][symbolic]") {
+  const json out = testing::solvedReport(json::parse(R"J({"problem": "tasks",
+    "robot": {"joints": [{"l": "l1"}, {"l": "l2"}, {"l": "l3"}, {"l": "l4"}, {"l": "l5"}]},
+    "tasks": [{"name": "e", "link": 5, "v": [0.2, -0.1]}, {"name": "h", "link": 2, "v": [0.1, 0]}]})J"));
+  CHECK(out["symbolic"]["singularities"].contains("stacked"));
+}

@@ -35,6 +35,44 @@ std::string sub(const std::string& stem, const std::string& name) {
   return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
 }
 
+/// sin(...) and cos(...) replaced by 1: what is left of q_j is outside them.
+struct OutsideTrig : GiNaC::map_function {
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) return 1;
+    return e.map(*this);
+  }
+};
+
+/// True when q_j is an argument of some sin or cos in e.
+bool insideTrig(const ex& e, const ex& qj) {
+  if ((GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) && e.has(qj)) return true;
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (insideTrig(e.op(i), qj)) return true;
+  return false;
+}
+
+/// The variables an explicit J is read in: q_j, or a placeholder where q_j enters polynomially (a prismatic
+/// position, kept in the coefficients as the robot route keeps it). A q_j both inside sin/cos and outside is an error.
+std::vector<GiNaC::symbol> explicitVariables(const TaskSpec& t, int n) {
+  std::vector<GiNaC::symbol> vars = core::qSymbols(n);
+  OutsideTrig strip;
+  for (int j = 0; j < n; ++j) {
+    bool outside = false, inside = false;
+    for (const auto& row : t.J)
+      for (const auto& e : row) {
+        outside = outside || strip(e).has(core::q(j));
+        inside = inside || insideTrig(e, core::q(j));
+      }
+    if (!outside) continue;
+    if (inside)
+      throw InputError(t.path + ".J", fmt::format("q{0} enters both inside sin/cos (an angle) and outside them (a "
+                                                  "position): a joint is one or the other",
+                                                  j + 1));
+    vars[static_cast<std::size_t>(j)] = GiNaC::symbol(fmt::format("position{}", j + 1));
+  }
+  return vars;
+}
+
 /// J of a task as trigonometric polynomials in q, the fixed joints substituted exactly.
 TrigMatrix taskJacobian(const TasksCase& c, const TaskSpec& t) {
   const auto qs = core::qSymbols(c.dof);
@@ -43,10 +81,11 @@ TrigMatrix taskJacobian(const TasksCase& c, const TaskSpec& t) {
   if (J.trig) {
     out = *J.trig;
   } else {
+    const auto vars = explicitVariables(t, c.dof);
     out = TrigMatrix(J.rows, J.cols, c.dof);
     for (int i = 0; i < J.rows; ++i)
       for (int j = 0; j < J.cols; ++j) try {
-          out(i, j) = TrigPoly::fromEx(J.entries[static_cast<std::size_t>(i * J.cols + j)], qs);
+          out(i, j) = TrigPoly::fromEx(J.entries[static_cast<std::size_t>(i * J.cols + j)], vars);
         } catch (const std::domain_error& e) {
           throw InputError(fmt::format("{}.J[{}][{}]", t.path, i, j),
                            std::string("with q symbolic an entry must be a polynomial in sines and cosines of q (give "
@@ -93,7 +132,7 @@ struct RankLoss {
   ex detShown;                       // det J factored, or det(J J^T) as the sum of the squared factored minors
   std::vector<TrigPoly> minors;      // the nonzero maximal minors (square: det J)
   std::vector<std::vector<int>> minorColumns;
-  core::CommonZeros zeros;
+  problems::ZeroSet zeros;
 };
 
 /// det(J W^-1 J^T) = sum over column sets S of (prod_{j in S} 1/w_j) det(J_S)^2 (Cauchy-Binet, W diagonal), each
@@ -109,7 +148,7 @@ ex cauchyBinet(const RankLoss& r, const std::vector<ex>& inverseWeights, const p
   return sum;
 }
 
-RankLoss rankLoss(const TrigMatrix& J, const std::string& label, int n, const problems::Presenter& pr) {
+RankLoss rankLoss(const TrigMatrix& J, const std::string& label, int n, const problems::Presenter& pr, const core::Values& values) {
   RankLoss out;
   const auto qs = core::qSymbols(n);
   const int m = J.rows;
@@ -146,7 +185,7 @@ RankLoss rankLoss(const TrigMatrix& J, const std::string& label, int n, const pr
       out.always = fmt::format("every maximal minor of {} is zero: it has less than full rank {} for every q", label, m);
       return out;
     }
-    out.zeros = core::commonZeros(out.minors, qs);
+    out.zeros = problems::zeroSet(out.minors, n, values);
   } catch (const core::TermBudgetExceeded&) {
     out.skipped = fmt::format("the minors of {} exceed {} terms: give a numeric q", label, core::termCount(kSymbolicBudget));
   } catch (const std::length_error& e) {
@@ -167,7 +206,8 @@ void addRankLoss(io::Report& rep, const std::string& sec, const std::string& bas
   }
   rep.add(sec, Item{base + "/det", r.detLabel, Value::expr(r.detShown), false,
                     r.minors.size() > 1 && r.detLabel.rfind("det(", 0) == 0 ? "Cauchy-Binet: the squares of the maximal minors, added" : ""});
-  problems::addZeroSet(rep, sec, base, label + " loses rank", r.zeros, pr, &values);
+  problems::addZeroSet(rep, sec, base, base, {label + " loses rank", "singular configuration", "singular configurations"}, r.zeros,
+                       pr, values);
 }
 
 /// True when the fixed joints of a branch make every maximal minor of a task zero (the task itself is singular).
@@ -249,7 +289,12 @@ void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& 
         if (m == 1) return 1;
         return i == j ? g[static_cast<std::size_t>(3 - 3 * i)] : ex(-g[static_cast<std::size_t>(i * 2 + j)]);
       };
-      if (m == 2) rep.add(sec, Item{"/gram/" + t.name, G, Value::exprMatrix(2, 2, g, true), false, ""});
+      if (m == 2) {
+        rep.add(sec, Item{"/gram/" + t.name, G, Value::exprMatrix(2, 2, g, true), false, ""});
+        rep.add(sec, Item{"/gram_adjugate/" + t.name, "adj(" + G + ")", Value::exprMatrix(2, 2, {g[3], -g[1], -g[2], g[0]}, true),
+                          false, ""});
+        rep.add(sec, Item{"/gram_det/" + t.name, "det(" + G + ")", Value::expr(den), false, ""});
+      }
       for (int i = 0; i < n; ++i) {
         ex q = 0;
         for (int j = 0; j < m; ++j) {
@@ -264,10 +309,20 @@ void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& 
     const std::string formula = square     ? fmt::format("adj {0} / det {0}", label)
                                 : weighted ? fmt::format("W^-1 {}^T ({})^-1", label, G)
                                            : fmt::format("{}^T ({})^-1", label, G);
-    rep.add(sec, Item{"/pseudoinverses/" + t.name, name + "(q)", Value::exprMatrix(n, m, cells), false,
-                      formula + ", where " + label + " has full rank"});
-    rep.add(sec, Item{"/qdot/" + t.name, fmt::format("qdot = {} {}", name, sub("v", t.name)), Value::exprVector(qdot), false,
-                      "task " + t.name + " alone, minimum " + (weighted ? "weighted norm" : "norm")});
+    // two rows: the entries run to hundreds of characters; the text gives the formula with G, adj G, det G above
+    const bool long_ = !square && m == 2;
+    Item pinv{"/pseudoinverses/" + t.name, name + "(q)", Value::exprMatrix(n, m, cells), false,
+              formula + ", where " + label + " has full rank"};
+    Item qd{"/qdot/" + t.name, fmt::format("qdot = {} {}", name, sub("v", t.name)), Value::exprVector(qdot), false,
+            "task " + t.name + " alone, minimum " + (weighted ? "weighted norm" : "norm")};
+    pinv.jsonOnly = qd.jsonOnly = long_;
+    rep.add(sec, pinv);
+    rep.add(sec, qd);
+    if (long_)
+      rep.section(sec).notes.push_back(fmt::format("{0} = {1}{2}^T adj({3}) / det({3}), with {3}, adj({3}) and det({3}) above; "
+                                                   "the entries of {0} and qdot = {0} {4} are in the JSON output "
+                                                   "(symbolic.pseudoinverses, symbolic.qdot)",
+                                                   name, weighted ? "W^-1 " : "", label, G, sub("v", t.name)));
   } catch (const core::TermBudgetExceeded&) {
     rep.section(sec).notes.push_back(
         fmt::format("{}: its pseudoinverse exceeds {} terms: give a numeric q", label, core::termCount(kSymbolicBudget)));
@@ -302,7 +357,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
   std::vector<std::string> free;
   for (int i = 0; i < n; ++i)
     if (c.qFree[static_cast<std::size_t>(i)]) free.push_back(core::q(i).get_name());
-  rep.notes.push_back(fmt::format("q symbolic ({}): the results are formulas in q; the schemes' numbers need a numeric q",
+  rep.notes.push_back(fmt::format("q symbolic ({}): the results are formulas in q; the numbers of the schemes need a numeric q",
                                   core::join(free, ", ")));
   if (c.options.damping) rep.notes.push_back("damping acts on the numeric schemes only: the pseudoinverses here are exact");
   problems::Presenter pr = c.robot ? problems::Presenter(*c.robot) : problems::Presenter(n, GiNaC::lst{});
@@ -325,7 +380,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
   std::vector<RankLoss> losses;
   for (std::size_t i = 0; i < c.tasks.size(); ++i) {
     const std::string label = sub("J", c.tasks[i].name);
-    losses.push_back(rankLoss(Js[i], label, n, pr));
+    losses.push_back(rankLoss(Js[i], label, n, pr, c.common.values));
     addRankLoss(rep, secS, "/singularities/" + c.tasks[i].name, label, losses.back(), pr, c.common.values);
   }
   if (c.tasks.size() > 1) {
@@ -336,16 +391,19 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
       parts.push_back(sub("J", c.tasks[i].name));
     }
     const std::string label = "J = (" + core::join(parts, "; ") + ")";
-    const RankLoss all = rankLoss(stacked, "J", n, pr);
+    const RankLoss all = rankLoss(stacked, "J", n, pr, c.common.values);
     rep.add(secS, Item{"/singularities/stacked/jacobian", label, Value::text(fmt::format("{} x {}", stacked.rows, n)), false,
                        "the tasks stacked"});
     addRankLoss(rep, secS, "/singularities/stacked", "J", all, pr, c.common.values);
     // algorithmic: the stack loses rank where no task does (there J_2 P_1 loses rank with J_1, J_2 of full rank)
-    if (all.always.empty() && all.skipped.empty()) {
+    if (all.always.empty() && all.skipped.empty() && all.zeros.unsolvedReason.empty()) {
       std::vector<io::Relation> none;
-      std::size_t k = 0;
-      for (const auto& b : all.zeros.branches) {
-        if (!b.unsolved.empty()) continue;
+      std::size_t k = 0, undecided = 0;
+      for (const auto& b : all.zeros.symbolic.branches) {
+        if (!b.unsolved.empty()) {
+          ++undecided;
+          continue;
+        }
         bool kinematic = false;
         for (const auto& l : losses) kinematic = kinematic || singularOn(l, b, n);
         if (kinematic) continue;
@@ -355,12 +413,18 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
         for (const auto& [j, v] : fixed) s.push_back(io::Relation{core::q(j), "=", v});
         for (const auto& d : b.domain) s.push_back(io::Relation{d.lhs, d.rel, d.rhs});
         rep.add(secS, Item{fmt::format("/singularities/algorithmic/{}", k), fmt::format("algorithmic singularity {}", k + 1),
-                           Value::relationList(s), false, "every task has full rank, the stack has not"});
+                           Value::relationList(s), false,
+                           "the tasks keep full rank there (except where a task's own conditions above hold), the stack not"});
         ++k;
       }
-      if (k == 0)
+      if (k == 0 && undecided == 0)
         rep.add(secS, Item{"/singularities/algorithmic", "algorithmic singularities", Value::relationList(none), false,
-                           "none solved in closed form: every configuration where the stack loses rank is a task's own"});
+                           "none: every configuration where the stack loses rank is a task's own"});
+      if (undecided > 0)
+        rep.section(secS).notes.push_back(fmt::format(
+            "{} of the stack's solutions keep a condition without a closed form: whether they are algorithmic "
+            "singularities is not decided here (compare them with the tasks' conditions)",
+            undecided));
     } else if (!all.always.empty()) {
       rep.section(secS).notes.push_back("the stack has more rows than joints: task priority always leaves a conflict "
                                         "(J_k P_{k-1} cannot have full rank at every level)");
