@@ -231,3 +231,30 @@ TEST_CASE("a 5R chain with q symbolic is analysed without stalling (large minors
     "tasks": [{"name": "e", "link": 5, "v": [0.2, -0.1]}, {"name": "h", "link": 2, "v": [0.1, 0]}]})J"));
   CHECK(out["symbolic"]["singularities"].contains("stacked"));
 }
+
+TEST_CASE("the two-level priority formula agrees with the numeric recursion at random q", "[tasks][symbolic]") {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 2 + trial % 2;
+    const Chain c = randomChain(rng, n);
+    json cs = {{"problem", "tasks"}, {"robot", c.robot}, {"values", c.values}, {"solve", {"x>h"}},
+               {"tasks", {{{"name", "x"}, {"link", n}, {"axis", "x"}, {"v", 0.7}}, {{"name", "h"}, {"link", 1}, {"axis", "y"}, {"v", -0.4}}}}};
+    const json sym = testing::solvedReport(cs)["symbolic"];
+    if (!sym.contains("priority")) continue;  // the pair conflicts everywhere (parallel prismatic joints)
+    INFO(cs.dump());
+    for (int k = 0; k < 8; ++k) {
+      Eigen::VectorXd q(n);
+      for (int i = 0; i < n; ++i) q[i] = angle(rng);
+      const GiNaC::exmap at = pointOf(c, q);
+      if (std::abs(eval(sym["priority"]["x>h"]["delta"], at)) < 1e-3) continue;
+      json withQ = cs;
+      withQ["q"] = std::vector<double>(q.data(), q.data() + n);
+      const json num = testing::solvedReport(withQ)["numeric"]["solutions"][0]["qdot"];
+      for (int i = 0; i < n; ++i) CHECK(eval(sym["priority"]["x>h"]["qdot"][i], at) == Approx(num[i].get<double>()).margin(1e-8));
+      ++compared;
+    }
+  }
+  CHECK(compared > 50);
+}

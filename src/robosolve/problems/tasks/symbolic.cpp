@@ -329,6 +329,62 @@ void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& 
   }
 }
 
+/// qdot = J_1^# v_1 + (J_2 P_1)^# (v_2 - J_2 J_1^# v_1) for two one-row tasks, in closed form: with d_i = J_i J_i^T,
+/// c = J_2 J_1^T and w = d_1 J_2 - c J_1 (so J_2 P_1 = w / d_1, and w w^T = d_1 Delta, Delta = d_1 d_2 - c^2),
+/// qdot = J_1^T v_1 / d_1 + w^T (d_1 v_2 - c v_1) / (d_1 Delta). Delta = 0 is the pair's algorithmic singularity.
+void addTwoLevelPriority(io::Report& rep, const std::string& sec, const TasksCase& c, const Scheme& scheme,
+                         const std::vector<TrigMatrix>& Js, const problems::Presenter& pr) {
+  const int n = c.dof;
+  const auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < c.tasks.size(); ++i)
+      if (c.tasks[i].name == name) return i;
+    return c.tasks.size();
+  };
+  const std::size_t i1 = index(scheme.levels[0][0]), i2 = index(scheme.levels[1][0]);
+  const TrigMatrix &J1 = Js[i1], &J2 = Js[i2];
+  const auto qs = core::qSymbols(n);
+  try {
+    core::TermBudget scope(kSymbolicBudget);
+    const TrigPoly d1 = core::multiply(J1, core::transpose(J1))(0, 0), d2 = core::multiply(J2, core::transpose(J2))(0, 0),
+                   cc = core::multiply(J2, core::transpose(J1))(0, 0);
+    const TrigPoly delta = d1 * d2 - cc * cc;  // only to know whether the tasks conflict everywhere
+    const ex v1 = core::exactNumber(c.tasks[i1].v[0]), v2 = core::exactNumber(c.tasks[i2].v[0]);
+    if (delta.isZero()) {
+      rep.section(sec).notes.push_back(fmt::format("{}: the two tasks conflict for every q (d_1 d_2 - c^2 = 0)", scheme.text));
+      return;
+    }
+    // written with J's entries unexpanded: d_1 = sum J1_j^2, c = sum J2_j J1_j, Delta = sum_{i<j} (J1_i J2_j - J1_j J2_i)^2
+    // (Lagrange's identity), each minor factored; expanded, these products run to pages
+    ex D1 = 0, C = 0, Delta = 0;
+    for (int j = 0; j < n; ++j) {
+      D1 += GiNaC::pow(pr.expr(J1(0, j)), 2);
+      C += pr.expr(J2(0, j)) * pr.expr(J1(0, j));
+      for (int k = j + 1; k < n; ++k) {
+        const TrigPoly minor = J1(0, j) * J2(0, k) - J1(0, k) * J2(0, j);
+        if (!minor.isZero()) Delta += GiNaC::pow(problems::factoredForm(core::factorTrig(minor, qs), pr), 2);
+      }
+    }
+    const ex rhs = D1 * v2 - C * v1;  // d_1 v_2 - c v_1
+    std::vector<ex> qdot;
+    for (int j = 0; j < n; ++j) {
+      const ex w = D1 * pr.expr(J2(0, j)) - C * pr.expr(J1(0, j));
+      qdot.push_back(pr.expr(J1(0, j)) * v1 / D1 + w * rhs / (D1 * Delta));
+    }
+    const std::string a = sub("J", scheme.levels[0][0]), b = sub("J", scheme.levels[1][0]);
+    rep.add(sec, Item{"/priority/" + scheme.text + "/delta", fmt::format("Delta = d_1 d_2 - c^2"), Value::expr(Delta), false,
+                      fmt::format("d_1 = {0} {0}^T, d_2 = {1} {1}^T, c = {1} {0}^T; Delta = 0: the algorithmic singularity of {2}",
+                                  a, b, scheme.text)});
+    if (D1.is_zero()) return;
+    rep.add(sec, Item{"/priority/" + scheme.text + "/qdot", fmt::format("qdot ({})", scheme.text), Value::exprVector(qdot), false,
+                      fmt::format("{0}^# v_1 + ({1} P_1)^# (v_2 - {1} {0}^# v_1) = {0}^T v_1/d_1 + w^T (d_1 v_2 - c v_1)/(d_1 Delta), "
+                                  "w = d_1 {1} - c {0}",
+                                  a, b)});
+  } catch (const core::TermBudgetExceeded&) {
+    rep.section(sec).notes.push_back(fmt::format("{}: the priority solution exceeds {} terms", scheme.text,
+                                                 core::termCount(kSymbolicBudget)));
+  }
+}
+
 /// The rank of J at a random configuration (and random numbers for parameters without a value): its generic rank.
 int genericRank(const TasksCase& c, const TrigMatrix& J) {
   std::mt19937 rng(20261224);
@@ -433,6 +489,28 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
 
   const std::string secP = "Pseudoinverses";
   for (std::size_t i = 0; i < c.tasks.size(); ++i) addPseudoinverse(rep, secP, c, c.tasks[i], Js[i], losses[i], pr);
+  // two levels of one-row tasks (n <= 3) in closed form; other schemes need a numeric q
+  const std::string secQ = "Task priority";
+  std::vector<std::string> numericOnly;
+  for (const auto& scheme : c.schemes) {
+    if (scheme.levels.size() == 1) continue;  // one level: the pseudoinverses above
+    bool small = scheme.levels.size() == 2 && n <= 3 && !c.options.weights;
+    for (const auto& level : scheme.levels) {
+      small = small && level.size() == 1;
+      for (const auto& name : level)
+        for (std::size_t i = 0; i < c.tasks.size(); ++i)
+          if (c.tasks[i].name == name) small = small && Js[i].rows == 1;
+    }
+    if (small)
+      addTwoLevelPriority(rep, secQ, c, scheme, Js, pr);
+    else
+      numericOnly.push_back(scheme.text);
+  }
+  if (!numericOnly.empty())
+    rep.notes.push_back(fmt::format("scheme{} {}: task priority is given as a formula for two levels of one-row tasks (at "
+                                    "most 3 joints, no weights); give a numeric q for {}",
+                                    numericOnly.size() > 1 ? "s" : "", core::join(numericOnly, ", "),
+                                    numericOnly.size() > 1 ? "their numbers" : "its numbers"));
   return problems::Solution{std::move(rep), {}};
 }
 
