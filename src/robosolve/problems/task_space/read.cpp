@@ -305,6 +305,10 @@ std::string describeTask(const TaskSpec& t) {
   return "";
 }
 
+std::string sub(const std::string& stem, const std::string& name) {
+  return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
+}
+
 // ------------------------------------------------------------------------------------------- reading
 namespace {
 TasksCase readConstantTasksCase(const Node& root, TasksCase c);

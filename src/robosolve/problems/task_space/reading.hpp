@@ -29,6 +29,8 @@ const io::Table& requestTable(Level level);
 TaskSpec readTask(const io::Node& t, const TasksCase& c, Level level);
 /// The non-empty "tasks" array, names unique.
 std::vector<TaskSpec> readTaskList(const io::Node& tasks, const TasksCase& c, Level level);
+/// "e" -> "J_e", "ee" -> "J_{ee}" (one subscript group, readable in text and valid in LaTeX).
+std::string sub(const std::string& stem, const std::string& name);
 /// "tip of link 2", "x coordinate of the tip of link 3", "explicit Jacobian".
 std::string describeTask(const TaskSpec& t);
 

@@ -31,10 +31,6 @@ constexpr double kSymbolicBudget = 100000;
 /// Maximal minors examined for the rank of a wide Jacobian (C(n, m)).
 constexpr std::size_t kMaxMinors = 35;
 
-std::string sub(const std::string& stem, const std::string& name) {
-  return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
-}
-
 /// sin(...) and cos(...) replaced by 1: what is left of q_j is outside them.
 struct OutsideTrig : GiNaC::map_function {
   ex operator()(const ex& e) override {

@@ -37,15 +37,6 @@ using io::Value;
 
 namespace {
 
-/// "e" -> "J_e", "ee" -> "J_{ee}" (one subscript group, readable in text and valid in LaTeX).
-std::string sub(const std::string& stem, const std::string& name) {
-  return name.size() == 1 ? stem + "_" + name : stem + "_{" + name + "}";
-}
-
-}  // namespace
-
-namespace {
-
 /// J_e for one task, J_{b+c} for a level of several.
 std::string levelLabel(const std::string& stem, const std::vector<std::string>& names) {
   return names.size() == 1 ? sub(stem, names[0]) : stem + "_{" + core::join(names, "+") + "}";
