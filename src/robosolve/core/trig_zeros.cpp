@@ -403,6 +403,36 @@ std::optional<FactorZeros> closedFormZeros(const TrigPoly& f, const std::vector<
   return z;
 }
 
+namespace {
+
+/// sin(acos x) = sqrt(1 - x^2), cos(asin x) = sqrt(1 - x^2), sin/cos(atan2(y, x)) = y/r, x/r: what a joint set to a
+/// closed form leaves in the coefficients, written without the inverse function.
+struct InverseTrig : GiNaC::map_function {
+  ex operator()(const ex& e0) override {
+    const ex e = e0.map(*this);
+    const bool isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e), isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+    if (!isSin && !isCos) return e;
+    ex arg = e.op(0), sign = 1;
+    if (GiNaC::is_a<GiNaC::mul>(arg) && arg.nops() == 2 && arg.op(1).is_equal(-1)) arg = arg.op(0), sign = -1;
+    if (GiNaC::is_a<GiNaC::mul>(arg) && arg.nops() == 2 && arg.op(0).is_equal(-1)) arg = arg.op(1), sign = -1;
+    if (GiNaC::is_the_function<GiNaC::acos_SERIAL>(arg)) {
+      const ex x = arg.op(0);
+      return isSin ? sign * GiNaC::sqrt(1 - x * x) : x;
+    }
+    if (GiNaC::is_the_function<GiNaC::asin_SERIAL>(arg)) {
+      const ex x = arg.op(0);
+      return isSin ? sign * x : GiNaC::sqrt(1 - x * x);
+    }
+    if (GiNaC::is_the_function<GiNaC::atan2_SERIAL>(arg)) {
+      const ex y = arg.op(0), x = arg.op(1), r = GiNaC::sqrt(x * x + y * y);
+      return isSin ? sign * y / r : x / r;
+    }
+    return e;
+  }
+};
+
+}  // namespace
+
 TrigPoly substituteJoint(const TrigPoly& p, int j, const ex& value, const std::vector<symbol>& vars) {
   TrigPoly out(p.angles());
   const std::size_t ju = static_cast<std::size_t>(j);
@@ -424,7 +454,8 @@ TrigPoly substituteJoint(const TrigPoly& p, int j, const ex& value, const std::v
     for (std::size_t i = 0; i < rest.size(); ++i) rest[i] += aj * lin->a[i];
     out += TrigPoly::shiftedWave(rest, aj * lin->rest, k.wave, c);
   }
-  return out.withConstantPhasesReduced();
+  InverseTrig inverse;
+  return out.mapCoefficients([&](const ex& x) { return inverse(x).expand(); }).withConstantPhasesReduced();
 }
 
 namespace {
