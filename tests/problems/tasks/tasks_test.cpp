@@ -385,7 +385,7 @@ TEST_CASE("Task names must be unique identifiers and each task has exactly one o
   CHECK(errorOf(fourR(R"([{"name": "e", "link": 4, "angle": 4, "v": [1, 0]}])")) ==
         "tasks[0].angle: give only one of \"link\", \"angle\" and \"J\" (this task already has \"link\")");
   CHECK(errorOf(fourR(R"([{"name": "e", "link": 4, "v": [1, 0], "vel": 1}])")) ==
-        "tasks[0].vel: unknown field (expected one of: name, v, link, at, J, angle, angular, axis)");
+        "tasks[0].vel: unknown field (expected one of: name, v, link, at, J, angle, angular, axis, distance_to)");
   CHECK(errorOf(fourR(kExamTasks, R"("qdot": [0, 0, 0, 0])")).rfind("qdot: unknown field", 0) == 0);
 }
 

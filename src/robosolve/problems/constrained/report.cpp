@@ -229,6 +229,13 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
   if (feedback)
     rep.section(sec).notes.push_back("the simulation (when asked) applies the law without feedback: with the exact model and "
                                      "a start on the desired motion, v = v_d and lambda = lambda_d, so the feedback terms stay zero");
+  if (x.c.kf) {  // I + K_f singular: the force error is not regulated
+    GiNaC::matrix IK(m.k, m.k);
+    for (int i = 0; i < m.k; ++i)
+      for (int j = 0; j < m.k; ++j) IK(i, j) = (i == j ? ex(1) : ex(0)) + (*x.c.kf)[static_cast<std::size_t>(i * m.k + j)];
+    if (x.c.common.values.subs(IK.determinant()).expand().is_zero())
+      rep.section(sec).notes.push_back("WARNING: I + K_f is singular: the closed loop does not fix lambda = lambda_d");
+  }
   if (feedback)
     rep.add(sec, Item{"/closed_loop", "closed loop", Value::relationList(closedLoop(x, m)), false,
                       "vdot = vdot_c and lambda = lambda_c: e_v = v_d - v obeys e_v' + K_v e_v = 0, and with lambda_m = lambda "
@@ -239,7 +246,9 @@ void addControlLaw(io::Report& rep, const Context& x, const ConstrainedModel& m)
   auto rest = x.ev.vector(law.rest);
   if (det && in && rest && std::fabs(*det) > 1e-9)
     rep.add(sec, Item{"/tau", "tau at (q, qdot)", Value::numberVector(*in / *det + *rest), true,
-                      "with values.vdot_d and lambda_d"});
+                      feedback ? "with the values of vdot_d, lambda_d, vd, lambda_m and the gains" : "with values.vdot_d and lambda_d"});
+  else if (feedback)
+    rep.section(sec).notes.push_back("tau at (q, qdot) needs values for vdot_d, vd, lambda_m (and the gains)");
   if (auto l = io::numbers(x.c.lambdaD, x.c.common.values))
     rep.add(sec, Item{"/lambda_d", "lambda_d", Value::numberVector(*l), true, ""});
 }
@@ -428,7 +437,9 @@ void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, co
   rep.add(sec, Item{"/vdot_d_profile/command", "vdot_d",
                     Value::text(exact ? yname + "''(t)"
                                       : fmt::format("(J_y F)^# ({}'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot)", yname)),
-                    false, exact ? "J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically"
+                    false, exact ? fmt::format("J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically "
+                                               "(y = {}, J_y = {})",
+                                               t.name, t.joint < 0 && !t.y ? "D" : "d" + t.name + "/dq")
                                  : "J_y = d" + t.name + "/dq: the command that makes the coordinate follow the profile"});
 }
 

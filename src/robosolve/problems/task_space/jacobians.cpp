@@ -100,6 +100,19 @@ SymbolicJacobian symbolicJacobian(const TasksCase& c, const TaskSpec& task) {
   const model::Robot& robot = *c.robot;
   const auto angles = model::linkAngles(robot);
   core::TrigMatrix J;
+  if (task.kind == TaskKind::Distance) {  // J_rho = (p - p_t)^T J_p / rho: a square root, not a trigonometric polynomial
+    const model::PlanarVector p = task.at ? model::linkPoint(robot, task.link, *task.at) : model::linkTip(robot, task.link);
+    const core::TrigMatrix Jp = model::pointJacobian(p, angles);
+    const auto xy = model::components(p, angles);
+    const auto qs = core::qSymbols(n);
+    // numerator and rho^2 in canonical form (products turned into sums: the squares of the link terms collapse)
+    const core::TrigPoly dx = xy[0] - core::TrigPoly::constant(n, task.target[0]),
+                         dy = xy[1] - core::TrigPoly::constant(n, task.target[1]);
+    const ex rho = GiNaC::sqrt((dx * dx + dy * dy).toEx(qs));
+    out.rows = 1;
+    for (int j = 0; j < n; ++j) out.entries.push_back((dx * Jp(0, j) + dy * Jp(1, j)).toEx(qs) / rho);
+    return out;
+  }
   if (task.kind == TaskKind::LinkPoint) {
     model::PlanarVector p = task.at ? model::linkPoint(robot, task.link, *task.at) : model::linkTip(robot, task.link);
     J = model::pointJacobian(p, angles);
@@ -147,6 +160,18 @@ Eigen::MatrixXd numericLinkJacobian(const TasksCase& c, const model::NumericRobo
     along = *x;
   }
   Eigen::MatrixXd J = model::pointJacobian(nr, c.q, t.link, along);
+  if (t.kind == TaskKind::Distance) {
+    const Eigen::Vector2d p = model::linkPoint(nr, c.q, t.link, along);
+    Eigen::Vector2d target;
+    for (int i = 0; i < 2; ++i) {
+      auto x = io::number(t.target[static_cast<std::size_t>(i)], c.common.values);
+      if (!x) throw InputError(t.path + ".distance_to", "expected numbers");
+      target[i] = *x;
+    }
+    const double rho = (p - target).norm();
+    if (!(rho > 0)) throw InputError(t.path + ".distance_to", "the point is at the target: the distance has no gradient there");
+    return (p - target).transpose() * J / rho;
+  }
   if (t.axis) return J.row(*t.axis);
   return J;
 }

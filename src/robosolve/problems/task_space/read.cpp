@@ -114,8 +114,13 @@ const io::Table& taskTable(Level level) {
         io::Field{"axis", io::String, "only the x or y (DH: or z) coordinate of a link point or angular velocity"}.oneOfStrings({"x", "y", "z"}),
     };
   };
-  static const io::Table velocity{"tasks.task", "a velocity-level task: one of link, angle or J, and its velocity v",
-                                  fields("v", "the desired task velocity (one entry per task row)")};
+  static const io::Table velocity = [&] {
+    io::Table t{"tasks.task", "a velocity-level task: one of link, angle or J, and its velocity v",
+                fields("v", "the desired task velocity (one entry per task row)")};
+    t.fields.push_back({"distance_to", io::ScalarArray,
+                        "with link (and at): a distance task, rho = ||p - p_t|| from this fixed point [x, y] (v: rho_dot)"});
+    return t;
+  }();
   static const io::Table acceleration = [&] {
     io::Table t{"acceleration.task", "an acceleration-level task: one of link, angle or J, and its acceleration a",
                 fields("a", "the desired task acceleration (one entry per task row)")};
@@ -242,6 +247,17 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
 
   const bool point = given[0] == "link";
   task.kind = point ? TaskKind::LinkPoint : TaskKind::LinkAngle;
+  if (auto d = t.find("distance_to")) {  // the distance of the link point from a fixed point
+    if (!point) throw InputError(d->path(), "a distance task is the distance of a \"link\" point");
+    if (task.axis) throw InputError(t.childPath("axis"), "a distance task has one row already (no \"axis\")");
+    d->requireArray();
+    if (d->size() != 2) throw InputError(d->path(), fmt::format("expected the point [x, y], got {} entries", d->size()));
+    for (std::size_t i = 0; i < 2; ++i) {
+      numberWithValues(d->at(i), c.common.values);
+      task.target[i] = d->at(i).scalar();
+    }
+    task.kind = TaskKind::Distance;
+  }
   Node ln = t.at(given[0]);
   if (!c.robot) throw InputError(ln.path(), fmt::format("a \"{}\" task needs the case's \"robot\"", given[0]));
   // An integer beyond the range of long (e.g. 18446744073709551615) is out of range, not its wrapped value.
@@ -256,8 +272,10 @@ TaskSpec readTask(const Node& t, const TasksCase& c, Level level) {
       numberWithValues(*at, c.common.values);  // a distance: numeric once the values are in
       task.at = at->scalar();
     }
-    const int rows = task.axis ? 1 : 2;
+    const int rows = task.axis || task.kind == TaskKind::Distance ? 1 : 2;
     const char* what = acc ? "acceleration" : "velocity";
+    if (task.v.size() != rows && task.kind == TaskKind::Distance)
+      throw InputError(vNode.path(), fmt::format("expected 1 entry (the rate of the distance), got {}", task.v.size()));
     if (task.v.size() != rows)
       throw InputError(vNode.path(), task.axis ? fmt::format("expected 1 entry (the {} {} of the point), got {}",
                                                              *task.axis == 0 ? "x" : "y", what, task.v.size())
@@ -299,6 +317,11 @@ std::string describeTask(const TaskSpec& t) {
       return fmt::format("{}point of link {} at {} from joint {}", coord, t.link + 1, io::formatText(*t.at), t.link + 1);
     case TaskKind::LinkAngle:
       return fmt::format("angle phi_{} of link {}", t.link + 1, t.link + 1);
+    case TaskKind::Distance:
+      return fmt::format("distance of {} from ({}, {})",
+                         t.at ? fmt::format("the point at {} on link {}", io::formatText(*t.at), t.link + 1)
+                              : fmt::format("the tip of link {}", t.link + 1),
+                         io::formatText(t.target[0]), io::formatText(t.target[1]));
     case TaskKind::Explicit:
       return "explicit Jacobian";
   }

@@ -4,6 +4,7 @@
 // A case names its tasks (a point on a link, the angle of a link, or an explicit Jacobian), the desired
 // velocities and the schemes to compare (pseudoinverse of one task, stacking, task priority: see
 // priority.hpp for the scheme grammar and the recursive formula).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ enum class TaskKind {
   LinkAngle,  // the direction angle phi_link of link `link`: J = d phi / d q (1 x n)
   Explicit,   // J given entry by entry, expressions in q1..qn and the case's symbols
   Angular,    // DH robot: the angular velocity of frame `link` in the base frame, J = Jw (3 x n)
+  Distance,   // the distance rho = ||p - p_t|| of a link point p from a fixed point p_t: J = (p - p_t)^T J_p / rho (1 x n)
 };
 
 struct TaskSpec {
@@ -38,6 +40,7 @@ struct TaskSpec {
   std::optional<int> axis;          // LinkPoint (or Angular) with "axis": 0 = x, 1 = y, 2 = z (a 1-row task)
   std::vector<std::vector<core::ex>> Jdot;  // Explicit, acceleration level: J_dot in q, dq (empty: dJ/dt of J)
   std::optional<model::Vector3> atPoint;  // LinkPoint of a DH robot: coordinates in frame `link` + 1 (absent: its origin)
+  std::array<core::ex, 2> target{};        // Distance: the fixed point p_t ("distance_to": [x, y])
 };
 
 struct TasksCase {

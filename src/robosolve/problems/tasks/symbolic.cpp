@@ -71,6 +71,9 @@ std::vector<GiNaC::symbol> explicitVariables(const TaskSpec& t, int n) {
 
 /// J of a task as trigonometric polynomials in q, the fixed joints substituted exactly.
 TrigMatrix taskJacobian(const TasksCase& c, const TaskSpec& t) {
+  if (t.kind == TaskKind::Distance)
+    throw InputError(t.path, "a distance task's J = (p - p_t)^T J_p / rho has a square root: with q symbolic give a numeric "
+                             "q (or task the point itself)");
   const auto qs = core::qSymbols(c.dof);
   SymbolicJacobian J = symbolicJacobian(c, t);
   TrigMatrix out;
@@ -478,8 +481,9 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
             "singularities is not decided here (compare them with the tasks' conditions)",
             undecided));
     } else if (!all.always.empty()) {
-      rep.section(secS).notes.push_back("the stack has more rows than joints: task priority always leaves a conflict "
-                                        "(J_k P_{k-1} cannot have full rank at every level)");
+      rep.section(secS).notes.push_back(fmt::format("the stack loses rank for every q ({}): task priority always leaves a "
+                                                    "conflict (J_k P_{{k-1}} cannot have full rank at every level)",
+                                                    all.always));
     }
   }
 

@@ -1,0 +1,78 @@
+// The distance task (docs/tasks.md): J_rho at q against central differences of rho(q) = ||p(q) - p_t||, with p(q)
+// written here by hand for planar R chains, and its errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "support/solve_error.hpp"
+
+using namespace robosolve;
+using nlohmann::json;
+
+namespace {
+
+double rho(const std::vector<double>& l, const std::vector<double>& q, int link, double tx, double ty) {
+  double x = 0, y = 0, phi = 0;
+  for (int i = 0; i <= link; ++i) {
+    phi += q[static_cast<std::size_t>(i)];
+    x += l[static_cast<std::size_t>(i)] * std::cos(phi);
+    y += l[static_cast<std::size_t>(i)] * std::sin(phi);
+  }
+  return std::hypot(x - tx, y - ty);
+}
+
+}  // namespace
+
+TEST_CASE("the distance task's Jacobian is the gradient of the distance", "[tasks][distance]") {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> len(0.3, 1.5), angle(-3, 3), point(-2, 2);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + trial % 3, link = static_cast<int>(rng() % static_cast<unsigned>(n));
+    std::vector<double> l(static_cast<std::size_t>(n)), q(static_cast<std::size_t>(n));
+    json joints = json::array();
+    for (int i = 0; i < n; ++i) {
+      l[static_cast<std::size_t>(i)] = std::round(len(rng) * 1000) / 1000;
+      q[static_cast<std::size_t>(i)] = std::round(angle(rng) * 1000) / 1000;
+      joints.push_back({{"l", l[static_cast<std::size_t>(i)]}});
+    }
+    const double tx = std::round(point(rng) * 1000) / 1000, ty = std::round(point(rng) * 1000) / 1000;
+    if (rho(l, q, link, tx, ty) < 1e-2) continue;
+    const json cs = {{"problem", "tasks"}, {"robot", {{"joints", joints}}}, {"q", q}, {"solve", "d"},
+                     {"tasks", {{{"name", "d"}, {"link", link + 1}, {"distance_to", {tx, ty}}, {"v", 0.3}}}}};
+    const json out = testing::solvedReport(cs);
+    const json& J = out["numeric"]["jacobians"]["d"][0];
+    INFO(cs.dump());
+    for (int j = 0; j < n; ++j) {
+      auto qp = q, qm = q;
+      qp[static_cast<std::size_t>(j)] += 1e-6;
+      qm[static_cast<std::size_t>(j)] -= 1e-6;
+      const double fd = (rho(l, qp, link, tx, ty) - rho(l, qm, link, tx, ty)) / 2e-6;
+      CHECK(J[static_cast<std::size_t>(j)].get<double>() == Approx(fd).margin(1e-7));
+    }
+    // the task alone is met: J_rho qdot = v
+    double achieved = 0;
+    for (int j = 0; j < n; ++j)
+      achieved += J[static_cast<std::size_t>(j)].get<double>() * out["numeric"]["solutions"][0]["qdot"][static_cast<std::size_t>(j)].get<double>();
+    CHECK(achieved == Approx(0.3).margin(1e-9));
+  }
+}
+
+TEST_CASE("a distance task is one row of a link point, at velocity level, with a numeric q", "[tasks][distance][errors]") {
+  const json base = json::parse(R"J({"problem": "tasks", "robot": {"joints": [{"l": 1}, {"l": 1}]}, "q": [0.1, 0.2],
+    "tasks": [{"name": "d", "link": 2, "distance_to": [1, 1], "v": 0.1}]})J");
+  json axis = base;
+  axis["tasks"][0]["axis"] = "x";
+  CHECK(testing::solveError(axis) == "tasks[0].axis: a distance task has one row already (no \"axis\")");
+  json size = base;
+  size["tasks"][0]["distance_to"] = {1, 2, 3};
+  CHECK(testing::solveError(size) == "tasks[0].distance_to: expected the point [x, y], got 3 entries");
+  json v = base;
+  v["tasks"][0]["v"] = {1, 2};
+  CHECK(testing::solveError(v) == "tasks[0].v: expected 1 entry (the rate of the distance), got 2");
+  json symbolic = base;
+  symbolic.erase("q");
+  CHECK_THAT(testing::solveError(symbolic), Catch::StartsWith("tasks[0]: a distance task's J"));
+}
