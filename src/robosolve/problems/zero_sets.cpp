@@ -1,6 +1,7 @@
 #include "robosolve/problems/zero_sets.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <fmt/format.h>
@@ -164,8 +165,13 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
       ++outside;
       continue;
     }
+    auto same = [&](const Eigen::VectorXd& p) {  // NaN: a joint the conditions leave free, in both
+      for (int j = 0; j < n; ++j)
+        if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > 1e-12)) return false;
+      return true;
+    };
     bool seen = false;
-    for (const auto& p : points) seen = seen || ((p - q).array().isNaN() == false).all() && (p - q).norm() < 1e-12;
+    for (const auto& p : points) seen = seen || same(p);
     if (!seen) points.push_back(q);
   }
   const bool everyJoint = static_cast<int>(joints.size()) == n;
