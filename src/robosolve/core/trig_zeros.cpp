@@ -467,7 +467,8 @@ struct Search {
 
   bool sameFixed(const ZeroBranch& x, const ZeroBranch& y) const {
     if (x.fixed.size() != y.fixed.size()) return false;
-    for (const auto& [j, v] : x.fixed) {
+    for (const auto& [joint, v] : x.fixed) {
+      const int j = joint;  // a structured binding cannot be captured before C++20
       auto it = std::find_if(y.fixed.begin(), y.fixed.end(), [&](const auto& f) { return f.first == j; });
       if (it == y.fixed.end() || !(it->second - v).expand().is_zero()) return false;
     }
@@ -561,7 +562,8 @@ namespace {
 
 /// Every q_j = v of `small` is also in `large`: large's solutions are among small's.
 bool fixesSubset(const ZeroBranch& small, const ZeroBranch& large) {
-  for (const auto& [j, v] : small.fixed) {
+  for (const auto& [joint, v] : small.fixed) {
+    const int j = joint;  // a structured binding cannot be captured before C++20
     auto it = std::find_if(large.fixed.begin(), large.fixed.end(), [&](const auto& f) { return f.first == j; });
     if (it == large.fixed.end() || !(it->second - v).expand().is_zero()) return false;
   }

@@ -76,3 +76,30 @@ TEST_CASE("a distance task is one row of a link point, at velocity level, with a
   symbolic.erase("q");
   CHECK_THAT(testing::solveError(symbolic), Catch::StartsWith("tasks[0]: a distance task's J"));
 }
+
+TEST_CASE("weights M are the inertia matrix at q, and weights may depend on q", "[tasks][weights]") {
+  const json robot = json::parse(R"J({"joints": [{"l": 1, "m": 2, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.05},
+                                               {"l": 0.5, "m": 0.5, "dc": 0.25, "I": 0.01}]})J");
+  const json tasks = json::parse(R"J([{"name": "e", "link": 3, "v": [0.2, 0]}])J");
+  const std::vector<double> q{0.3, 0.8, -0.4};
+  // M(q) from the inertia kind (the symbolic model at q), given as an explicit matrix: the same qdot
+  const json inertia = testing::solvedReport({{"problem", "inertia"}, {"robot", robot}, {"q", q}});
+  const json M = inertia["numeric"]["M"];
+  const json byName = testing::solvedReport({{"problem", "tasks"}, {"robot", robot}, {"q", q}, {"tasks", tasks}, {"solve", "e"}, {"weights", "M"}});
+  const json byMatrix = testing::solvedReport({{"problem", "tasks"}, {"robot", robot}, {"q", q}, {"tasks", tasks}, {"solve", "e"}, {"weights", M}});
+  for (int i = 0; i < 3; ++i)
+    CHECK(byName["numeric"]["solutions"][0]["qdot"][i].get<double>() ==
+          Approx(byMatrix["numeric"]["solutions"][0]["qdot"][i].get<double>()).margin(1e-12));
+  // entries in q are taken at q
+  const json inQ = testing::solvedReport({{"problem", "tasks"}, {"robot", robot}, {"q", q}, {"tasks", tasks}, {"solve", "e"},
+                                          {"weights", {"1", "1 + q2^2", "2"}}});
+  const json numbers = testing::solvedReport({{"problem", "tasks"}, {"robot", robot}, {"q", q}, {"tasks", tasks}, {"solve", "e"},
+                                              {"weights", {1, 1 + 0.8 * 0.8, 2}}});
+  for (int i = 0; i < 3; ++i)
+    CHECK(inQ["numeric"]["solutions"][0]["qdot"][i].get<double>() ==
+          Approx(numbers["numeric"]["solutions"][0]["qdot"][i].get<double>()).margin(1e-12));
+  json massless = {{"problem", "tasks"}, {"robot", {{"joints", {{{"l", 1}}, {{"l", 1}}}}}}, {"q", {0.1, 0.2}},
+                   {"tasks", tasks}, {"weights", "M"}};
+  massless["tasks"][0]["link"] = 2;
+  CHECK(testing::solveError(massless) == "robot.joints[0].m: missing field (weights \"M\" need every mass)");
+}

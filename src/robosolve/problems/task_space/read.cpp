@@ -353,7 +353,8 @@ const io::Table& caseTable() {
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(taskTable(Level::Velocity)).required(),
       {"solve", io::String | io::StringArray, "the schemes to solve: \"e+p\" (stacked), \"e>p\" (priority), or a list"},
       {"damping", io::Scalar, "damped least squares factor lambda >= 0"},
-      {"weights", io::ScalarArray | io::ScalarMatrix, "joint weights (diagonal) or a symmetric positive definite W"},
+      {"weights", io::ScalarArray | io::ScalarMatrix | io::String,
+       "joint weights (diagonal) or a symmetric positive definite W, entries possibly in q; or \"M\", the inertia matrix at q"},
       {"tolerance", io::Scalar, "the rank tolerance on singular values"},
       io::Field{"redundancy", io::ArrayOf, "null-space optimization requests (docs/redundancy.md)"}.of(requestTable(Level::Velocity)),
   });
@@ -505,7 +506,24 @@ void readTasksAndSchemes(const Node& root, TasksCase& c) {
     if (lambda > 0) c.options.damping = lambda;
   }
   if (auto tol = root.find("tolerance")) c.options.tolerance = nonNegative(*tol, c.common.values, "rank tolerance");
-  if (auto w = root.find("weights")) c.options.weights = readWeights(*w, c.common.values, c.dof);
+  if (auto w = root.find("weights")) {
+    if (w->json().is_string()) {  // W = M(q): the kinetic-energy metric
+      if (w->string() != "M") throw InputError(w->path(), "expected \"M\" (the inertia matrix), a list of weights or a matrix");
+      if (c.symbolicQ) throw InputError(w->path(), "\"M\" is taken at a numeric configuration q");
+      if (!c.robot && !c.dh) throw InputError(w->path(), "\"M\" needs the case's \"robot\" with its masses");
+      if (c.robot)
+        for (std::size_t i = 0; i < c.robot->joints.size(); ++i)
+          if (!c.robot->joints[i].m)
+            throw InputError(root.childPath("robot") + fmt::format(".joints[{}].m", i), "missing field (weights \"M\" need every mass)");
+      c.massWeights = true;
+    } else {
+      // entries may depend on q: evaluated at the case's configuration
+      core::Values atQ = c.common.values;
+      if (c.qGiven && !c.symbolicQ)
+        for (int i = 0; i < c.dof; ++i) atQ.map[core::q(i)] = core::exactNumber(c.q[i]);
+      c.options.weights = readWeights(*w, atQ, c.dof);
+    }
+  }
   if (auto r = root.find("redundancy")) c.requests = readRequests(*r, c, Level::Velocity);
 }
 

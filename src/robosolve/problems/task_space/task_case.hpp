@@ -56,6 +56,7 @@ struct TasksCase {
   std::vector<TaskSpec> tasks;
   std::vector<Scheme> schemes;        // "solve" (default: defaultSchemes of the task names, none with "redundancy")
   Options options;                    // damping, weights, tolerance
+  bool massWeights = false;           // "weights": "M": W = M(q) at the case's q (set into options when solved)
   std::vector<Request> requests;      // "redundancy" (requests.hpp)
 };
 

@@ -168,8 +168,9 @@ void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& e
   if (c.options.weights) {
     const Eigen::MatrixXd& W = *c.options.weights;
     rep.notes.push_back(fmt::format("weighted norm: the solutions minimize qdot^T W qdot, W = {}",
-                                    W.isDiagonal() ? "diag" + problems::formatVector(W.diagonal())
-                                                   : "the case's \"weights\" matrix"));
+                                    c.massWeights     ? "M(q), the inertia matrix at q (the kinetic energy)"
+                                    : W.isDiagonal() ? "diag" + problems::formatVector(W.diagonal())
+                                                      : "the case's \"weights\" matrix"));
   }
 }
 
@@ -394,9 +395,17 @@ std::vector<problems::Flag> tasksFlags(TasksOptions& o) {
 
 }  // namespace
 
-problems::Solution solveTasks(const TasksCase& c, const TasksOptions& opt) {
+problems::Solution solveTasks(const TasksCase& given, const TasksOptions& opt) {
   if (!opt.plotScheme.empty() && opt.plot.empty()) throw CommandLineError("--plot-scheme needs --plot FILE.svg");
-  if (c.symbolicQ) return solveSymbolicTasks(c, opt);
+  if (given.symbolicQ) return solveSymbolicTasks(given, opt);
+  TasksCase withM;  // "weights": "M": W = M(q) at q, then solved as any weighted case
+  if (given.massWeights) {
+    withM = given;
+    const auto d = numericDynamics(given, Eigen::VectorXd());
+    if (!d) throw InputError("weights", "\"M\" needs a mass for every joint");
+    withM.options.weights = d->M;
+  }
+  const TasksCase& c = given.massWeights ? withM : given;
   Solved s{c, {}, {}, {}, 0, 0, {}, "pinv", "pinv", {}, {}};
   const GiNaC::exmap at = atQ(c);
   // Above core::kSymbolicJoints joints the link tasks' Jacobians are numeric only (the Eigen path).
