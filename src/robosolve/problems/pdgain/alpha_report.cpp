@@ -127,16 +127,6 @@ void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values&
                                                    fmtNumber(*sv), fmtNumber(alphaNum)));
 }
 
-/// The search's evaluation budget scaled to the cost of one evaluation of dg/dq (its terms times its entries), so
-/// that a spatial chain's many-termed dg/dq stays within seconds: a budget stop still gives a certified upper bound
-/// (and kp_min uses it). Applied to DH robots only (planar chains keep the given budget).
-AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt) {
-  constexpr double kTermEvaluations = 4e8;
-  const double cost = std::max<double>(1.0, static_cast<double>(H.terms.size()) * H.rows * H.cols);
-  opt.maxEvaluations = std::min<long>(opt.maxEvaluations, std::max<long>(10000, static_cast<long>(kTermEvaluations / cost)));
-  return opt;
-}
-
 /// "K_P > alpha I holds: kp_min = 136.4 < K_P,min = 200" (the bound over the joints that need it), or why not.
 std::string kpSentence(const std::string& verdict, const std::vector<std::string>& details,
                        const std::optional<Eigen::VectorXd>& kp, const std::optional<double>& bound, const SymbolicAlpha& sa) {
@@ -154,6 +144,16 @@ std::string kpSentence(const std::string& verdict, const std::vector<std::string
 }
 
 }  // namespace
+
+/// The search's evaluation budget scaled to the cost of one evaluation of dg/dq (its terms times its entries), so
+/// that a spatial chain's many-termed dg/dq stays within seconds: a budget stop still gives a certified upper bound
+/// (and kp_min uses it). Applied to DH robots only (planar chains keep the given budget).
+AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt) {
+  constexpr double kTermEvaluations = 4e8;
+  const double cost = std::max<double>(1.0, static_cast<double>(H.terms.size()) * H.rows * H.cols);
+  opt.maxEvaluations = std::min<long>(opt.maxEvaluations, std::max<long>(10000, static_cast<long>(kTermEvaluations / cost)));
+  return opt;
+}
 
 /// The symbolic alpha (structure.hpp): exact, a closed-form bound, or unbounded; C and a maximiser.
 void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityModel& m, int n) {

@@ -147,6 +147,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
   if (c.equilibria || opt.equilibria) problems::addEquilibria(rep, pr, c.common.values, m.g, c.limits);
   addHessianSection(rep, m, pr, ev);
   addSymbolicAlpha(rep, sa, m, n);
+  if (sa.kind == AlphaKind::Unbounded) addAffineAlpha(rep, c, m, sa, pr, opt.alpha, opt.steps);
   const NumericAlpha num = sa.kind == AlphaKind::Unbounded ? NumericAlpha{} : addNumericAlpha(rep, c, m, sa, opt.alpha);
   addGainConditions(rep, sa, num, n);
   if (c.kp) addKpCheck(rep, c, sa, num);

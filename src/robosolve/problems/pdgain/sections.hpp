@@ -71,6 +71,14 @@ NumericAlpha addNumericAlpha(io::Report& rep, const PdgainCase& c, const Gravity
 void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAlpha& num, int n);
 void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, const NumericAlpha& num);
 void addKdCheck(io::Report& rep, const PdgainCase& c);
+/// The search's options for dg/dq's size (a DH robot's many terms: a smaller evaluation budget).
+AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt);
+
+// alpha_affine.cpp
+/// A prismatic position in dg/dq without limits: ||dg/dq|| <= alpha + sum_p beta_p |q_p| (alpha_affine),
+/// symbolic (not for a DH robot) and certified with the case's numbers.
+void addAffineAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m, const SymbolicAlpha& sa,
+                    const problems::Presenter& pr, const AlphaOptions& opt, bool steps);
 
 // simulation_report.cpp
 /// With --simulate (or --plot, --csv): the closed loop's final error and speed; the CSV and the plot as files.
