@@ -1,8 +1,9 @@
 // The distance task (docs/tasks.md): J_rho at q against central differences of rho(q) = ||p(q) - p_t||, with p(q)
-// written here by hand for planar R chains, and its errors.
+// written here by hand for planar R chains, and its errors; weights "M" (of a robot and of a given model) and weights in q.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -102,4 +103,50 @@ TEST_CASE("weights M are the inertia matrix at q, and weights may depend on q", 
                    {"tasks", tasks}, {"weights", "M"}};
   massless["tasks"][0]["link"] = 2;
   CHECK(testing::solveError(massless) == "robot.joints[0].m: missing field (weights \"M\" need every mass)");
+}
+
+TEST_CASE("weights M of a given model equal the robot's: the model written as the inertia kind's M(q) and g(q)",
+          "[tasks][weights][acceleration]") {
+  std::ifstream in(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/redundancy/3r-acceleration.json");
+  const json robotCase = json::parse(in);
+  const json inertia = testing::solvedReport({{"problem", "inertia"}, {"robot", robotCase["robot"]}, {"q", robotCase["q"]}, {"dynamics", true}});
+  const json byRobot = testing::solvedReport(robotCase);
+  // the same case with the model as expressions and the task's J written out: M, c (Christoffel), g from the strings
+  json byModelCase = robotCase;
+  byModelCase.erase("robot");
+  byModelCase["model"] = {{"M", inertia["symbolic"]["M"]}, {"g", inertia["symbolic"]["g"]}};
+  byModelCase["tasks"] = json::array({{{"name", "e"}, {"J", byRobot["symbolic"]["jacobians"]["e"]}, {"a", robotCase["tasks"][0]["a"]}}});
+  byModelCase["redundancy"] = json::array();
+  for (const auto& r : robotCase["redundancy"])
+    if (r.value("task", "") == "e" && !r.contains("method")) byModelCase["redundancy"].push_back(r);
+  REQUIRE(byModelCase["redundancy"].size() >= 4);  // the weight M and the three torque objectives among them
+  const json byModel = testing::solvedReport(byModelCase);
+  for (const auto& r : byModelCase["redundancy"]) {
+    const std::string name = r["name"];
+    INFO(name);
+    for (int i = 0; i < 3; ++i)
+      CHECK(byModel["numeric"]["redundancy"][name]["qddot"][i].get<double>() ==
+            Approx(byRobot["numeric"]["redundancy"][name]["qddot"][i].get<double>()).margin(1e-9));
+  }
+  // tasks at the velocity level: weights "M" of the model
+  json velocity = {{"problem", "tasks"}, {"model", byModelCase["model"]}, {"q", robotCase["q"]},
+                   {"tasks", {{{"name", "e"}, {"J", byRobot["symbolic"]["jacobians"]["e"]}, {"v", {0.2, 0}}}}},
+                   {"solve", "e"}, {"weights", "M"}};
+  json velocityRobot = {{"problem", "tasks"}, {"robot", robotCase["robot"]}, {"q", robotCase["q"]},
+                        {"tasks", {{{"name", "e"}, {"link", 3}, {"v", {0.2, 0}}}}}, {"solve", "e"}, {"weights", "M"}};
+  const json a = testing::solvedReport(velocity), b = testing::solvedReport(velocityRobot);
+  for (int i = 0; i < 3; ++i)
+    CHECK(a["numeric"]["solutions"][0]["qdot"][i].get<double>() ==
+          Approx(b["numeric"]["solutions"][0]["qdot"][i].get<double>()).margin(1e-12));
+  // a model of the wrong size, both robot and model, a link task beside a model
+  json wrong = velocity;
+  wrong["model"]["M"] = json::array({json::array({"1", "0"}), json::array({"0", "1"})});
+  wrong["model"].erase("g");
+  CHECK_THAT(testing::solveError(wrong), Catch::Contains("q"));
+  json both = velocity;
+  both["robot"] = robotCase["robot"];
+  CHECK(testing::solveError(both) == "model: give either \"robot\" or \"model\", not both");
+  json link = velocity;
+  link["tasks"][0] = {{"name", "e"}, {"link", 3}, {"v", {0.2, 0}}};
+  CHECK_THAT(testing::solveError(link), Catch::Contains("needs the case's \"robot\""));
 }

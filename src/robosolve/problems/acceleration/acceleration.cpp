@@ -47,6 +47,12 @@ const io::Table& caseTable() {
   static const io::Table t = io::rootTable("acceleration", "acceleration-level redundancy: weighted pseudoinverse, null-space damping, minimum torque, SNS", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"),
       io::common("q").required(), io::common("qdot").required(), io::common("coordinates"), io::anyRobotField(),
+      [] {
+        io::Field m = problems::modelField();
+        m.description = "instead of a robot: M (and g) as expressions, for weights \"M\" and the torque objectives "
+                        "of explicit Jacobians (docs/inertia.md)";
+        return m;
+      }(),
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(tasks::taskTable(tasks::Level::Acceleration)).required(),
       {"tolerance", io::Scalar, "the rank tolerance on singular values"},
       io::Field{"redundancy", io::ArrayOf, "the requests (docs/redundancy.md)"}.of(tasks::requestTable(tasks::Level::Acceleration)).required(),
@@ -59,17 +65,10 @@ AccelerationCase readAccelerationCase(const Node& root) {
   AccelerationCase out;
   TasksCase& c = out.base;
   c.common = io::readCommon(root);
-  const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
-    c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
-    c.dhKin = model::dhKinematics(*c.dh);
-  } else if (r) {
-    c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
-    io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
-  }
+  tasks::readTaskDynamics(root, c);
   if (!c.common.q) throw InputError(root.childPath("q"), "missing field (the acceleration level is solved at a numeric state q, qdot)");
   if (!c.common.qdot) throw InputError(root.childPath("qdot"), "missing field (the acceleration level needs qdot)");
-  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : static_cast<int>(c.common.q->size());
+  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : c.given ? c.given->M.rows : static_cast<int>(c.common.q->size());
   if (c.dof == 0) throw InputError(root.childPath("q"), "expected one entry per joint, got none");
   // The task Jacobians and their drift terms are derived symbolically before the state is put in: 20 joints
   // take about 2 s, 60 joints minutes.

@@ -333,6 +333,22 @@ std::string sub(const std::string& stem, const std::string& name) {
 }
 
 // ------------------------------------------------------------------------------------------- reading
+
+void readTaskDynamics(const Node& root, TasksCase& c) {
+  const model::Coordinates coords = io::readCoordinates(root);
+  if (root.has("model")) {
+    if (root.has("robot")) throw InputError(root.childPath("model"), "give either \"robot\" or \"model\", not both");
+    c.given = problems::readGivenModel(root.at("model"));
+    if (c.common.q) problems::checkInertiaPositiveDefinite(*c.given, c.common, root);
+  } else if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
+    c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
+    c.dhKin = model::dhKinematics(*c.dh);
+  } else if (r) {
+    c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
+    io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
+  }
+}
+
 namespace {
 TasksCase readConstantTasksCase(const Node& root, TasksCase c);
 std::vector<ex> qSymbolsAsEx(int n);
@@ -350,6 +366,12 @@ const io::Table& caseTable() {
       }(),
       // qdot is not used at the velocity level, but a redundancy case may state it
       io::common("qdot").needing("redundancy"), io::common("coordinates"), io::anyRobotField(),
+      [] {
+        io::Field m = problems::modelField();
+        m.description = "instead of a robot: M (and g) as expressions, for weights \"M\" and the torque objectives "
+                        "of explicit Jacobians (docs/inertia.md)";
+        return m;
+      }(),
       io::Field{"tasks", io::ArrayOf, "the tasks (names unique)"}.of(taskTable(Level::Velocity)).required(),
       {"solve", io::String | io::StringArray, "the schemes to solve: \"e+p\" (stacked), \"e>p\" (priority), or a list"},
       {"damping", io::Scalar, "damped least squares factor lambda >= 0"},
@@ -365,22 +387,15 @@ TasksCase readTasksCase(const Node& root) {
   root.allowOnly(caseTable());
   TasksCase c;
   c.common = io::readCommon(root);
-  const model::Coordinates coords = io::readCoordinates(root);
-  if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
-    c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
-    c.dhKin = model::dhKinematics(*c.dh);
-    if (c.dh->dof() > core::kSymbolicModelJoints)
-      throw InputError(r->childPath("dh"), model::symbolicModelJointsMessage("tasks with a DH robot", c.dh->dof()));
-  } else if (r) {
-    c.robot = io::readRobot(*r, coords, /*needMasses=*/false);
-    io::checkMassesAndInertias(*c.robot, c.common.values, *r);  // M as weights, minimum torque: no negative mass
-  }
+  readTaskDynamics(root, c);
+  if (c.dh && c.dh->dof() > core::kSymbolicModelJoints)
+    throw InputError(root.at("robot").childPath("dh"), model::symbolicModelJointsMessage("tasks with a DH robot", c.dh->dof()));
 
   if (!c.common.q && c.dh) throw InputError(root.childPath("q"), "missing field (the tasks are solved at a numeric configuration q)");
   if (!c.common.q) return readConstantTasksCase(root, std::move(c));
   Node qn = root.at("q");
-  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : static_cast<int>(c.common.q->size());
-  if (c.robot || c.dh) problems::checkJointVectors(c.common, c.dof, root);
+  c.dof = c.robot ? c.robot->dof() : c.dh ? c.dh->dof() : c.given ? c.given->M.rows : static_cast<int>(c.common.q->size());
+  if (c.robot || c.dh || c.given) problems::checkJointVectors(c.common, c.dof, root);
   if (c.dof == 0) throw InputError(qn.path(), "expected one entry per joint, got none");
   io::requireJointCount(static_cast<std::size_t>(c.dof), qn.path());
   c.q.resize(c.dof);
@@ -436,6 +451,8 @@ TasksCase readConstantTasksCase(const Node& root, TasksCase c) {
   }
   if (c.dof == 0) throw InputError(root.childPath("q"), why);
   io::requireJointCount(static_cast<std::size_t>(c.dof), tn.at(0).childPath("J"));
+  if (c.given && c.given->M.rows != c.dof)
+    throw InputError(root.at("model").childPath("M"), fmt::format("expected {} rows (the columns of J), got {}", c.dof, c.given->M.rows));
   c.q = Eigen::VectorXd::Zero(c.dof);
   c.common.q = std::vector<ex>(static_cast<std::size_t>(c.dof), ex(0));
   c.qGiven = false;
@@ -510,7 +527,8 @@ void readTasksAndSchemes(const Node& root, TasksCase& c) {
     if (w->json().is_string()) {  // W = M(q): the kinetic-energy metric
       if (w->string() != "M") throw InputError(w->path(), "expected \"M\" (the inertia matrix), a list of weights or a matrix");
       if (c.symbolicQ) throw InputError(w->path(), "\"M\" is taken at a numeric configuration q");
-      if (!c.robot && !c.dh) throw InputError(w->path(), "\"M\" needs the case's \"robot\" with its masses");
+      if (!c.robot && !c.dh && !c.given)
+        throw InputError(w->path(), "\"M\" needs the case's \"robot\" with its masses, or its \"model\"");
       if (c.robot)
         for (std::size_t i = 0; i < c.robot->joints.size(); ++i)
           if (!c.robot->joints[i].m)

@@ -28,6 +28,8 @@ const io::Table& requestTable(Level level);
 /// One task: "v" (velocity level) or "a" and an optional "Jdot" (acceleration level).
 TaskSpec readTask(const io::Node& t, const TasksCase& c, Level level);
 /// The non-empty "tasks" array, names unique.
+/// "robot" (a planar chain or a DH table) or "model" (M and g as expressions), at most one of them.
+void readTaskDynamics(const io::Node& root, TasksCase& c);
 std::vector<TaskSpec> readTaskList(const io::Node& tasks, const TasksCase& c, Level level);
 /// "e" -> "J_e", "ee" -> "J_{ee}" (one subscript group, readable in text and valid in LaTeX).
 std::string sub(const std::string& stem, const std::string& name);

@@ -41,6 +41,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool hasMasses(const TasksCase& c) {
+  if (c.given) return true;  // M given as expressions
   if (c.dh) return std::all_of(c.dh->rows.begin(), c.dh->rows.end(), [](const auto& r) { return r.m.has_value(); });
   if (!c.robot) return false;
   for (const auto& j : c.robot->joints)

@@ -12,7 +12,9 @@
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/model/dh_numeric.hpp"
+#include "robosolve/model/dynamic_model.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
+#include "robosolve/problems/common.hpp"
 #include "robosolve/problems/task_space/reading.hpp"
 #include "robosolve/problems/task_space/redundancy_report.hpp"
 
@@ -33,10 +35,26 @@ std::optional<Dynamics> dhDynamics(const TasksCase& c, const Eigen::VectorXd& qd
   return d;
 }
 
+// A given model's M, c (Christoffel), g at (q, qdot) from its expressions.
+std::optional<Dynamics> givenDynamics(const TasksCase& c, const Eigen::VectorXd& qdot) {
+  const model::DynamicModel m = model::DynamicModel::fromGiven(c.given->M, c.given->prismatic, c.given->g);
+  io::CaseCommon at = c.common;
+  at.q = std::vector<core::ex>(c.q.data(), c.q.data() + c.q.size());
+  at.qdot = qdot.size() == c.q.size() ? std::vector<core::ex>(qdot.data(), qdot.data() + qdot.size())
+                                      : std::vector<core::ex>(static_cast<std::size_t>(c.dof), core::ex(0));
+  const problems::Evaluator ev(at, c.dof);
+  auto M = ev.matrix(m.M);
+  auto cv = ev.vector(m.terms.c);
+  auto g = ev.vector(m.terms.g);
+  if (!M || !cv || !g) throw InputError("model", "the dynamic model needs a value for every parameter of M and g (give it in \"values\")");
+  return Dynamics{*M, *cv, *g};
+}
+
 }  // namespace
 
 std::optional<Dynamics> numericDynamics(const TasksCase& c, const Eigen::VectorXd& qdot) {
   if (c.dh) return dhDynamics(c, qdot);
+  if (c.given) return givenDynamics(c, qdot);
   if (!c.robot) return std::nullopt;
   for (const auto& j : c.robot->joints)
     if (!j.m) return std::nullopt;

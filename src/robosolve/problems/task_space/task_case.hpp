@@ -16,6 +16,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/robot.hpp"
+#include "robosolve/problems/given_model.hpp"
 #include "robosolve/problems/task_space/priority.hpp"
 #include "robosolve/problems/task_space/requests.hpp"
 
@@ -48,6 +49,8 @@ struct TasksCase {
   std::optional<model::Robot> robot;  // needed by link and angle tasks and by the plot
   std::optional<model::DHRobot> dh;   // a DH robot instead (link and angular tasks; docs/spatial.md)
   std::optional<model::DHKinematics> dhKin;  // its A_i and 0T_i, computed once when it is read
+  std::optional<problems::GivenModel> given;  // or "model": M (and g) as expressions, for weights "M" and torque
+                                              // objectives beside explicit Jacobians
   int dof = 0;                        // joints: the robot's, or the length of q without a robot
   Eigen::VectorXd q;                  // the configuration (numeric)
   bool qGiven = true;                 // false: no "q" (every task an explicit constant J, or q symbolic)
