@@ -258,3 +258,63 @@ TEST_CASE("the two-level priority formula agrees with the numeric recursion at r
   }
   CHECK(compared > 50);
 }
+
+TEST_CASE("two-level priority with two-row tasks agrees with the numeric recursion at random q", "[tasks][symbolic]") {
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  struct Pair {
+    int n;
+    json first, second;
+  };
+  // 2 + 1 and 1 + 2 on 3 joints (both tasks met: the stack's inverse), 2 + 2 on 3 and 1 + 2 on 2 (one free direction)
+  const std::vector<Pair> pairs{
+      {3, {{"name", "a"}, {"link", 3}, {"v", {0.2, -0.1}}}, {{"name", "b"}, {"angle", 3}, {"v", 0.5}}},
+      {3, {{"name", "a"}, {"link", 2}, {"axis", "x"}, {"v", 0.3}}, {{"name", "b"}, {"link", 3}, {"v", {0.2, -0.1}}}},
+      {3, {{"name", "a"}, {"link", 3}, {"v", {0.2, -0.1}}}, {{"name", "b"}, {"link", 2}, {"v", {0.1, 0.3}}}},
+      {2, {{"name", "a"}, {"link", 2}, {"axis", "y"}, {"v", -0.4}}, {{"name", "b"}, {"link", 1}, {"v", {0.1, 0.3}}}},
+  };
+  std::map<int, int> compared;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int p = trial % 4;
+    const Pair& pair = pairs[static_cast<std::size_t>(p)];
+    const Chain c = randomChain(rng, pair.n);
+    json cs = {{"problem", "tasks"}, {"robot", c.robot}, {"values", c.values}, {"solve", {"a>b"}},
+               {"tasks", {pair.first, pair.second}}};
+    const json sym = testing::solvedReport(cs)["symbolic"];
+    if (!sym.contains("priority")) continue;  // the pair conflicts everywhere (parallel prismatic joints)
+    INFO(cs.dump());
+    for (int k = 0; k < 8; ++k) {
+      Eigen::VectorXd q(pair.n);
+      for (int i = 0; i < pair.n; ++i) q[i] = angle(rng);
+      const GiNaC::exmap at = pointOf(c, q);
+      if (std::abs(eval(sym["priority"]["a>b"]["delta"], at)) < 1e-3) continue;
+      json withQ = cs;
+      withQ["q"] = std::vector<double>(q.data(), q.data() + pair.n);
+      const json out = testing::solvedReport(withQ)["numeric"];
+      if (out["ranks"]["a"].get<int>() < static_cast<int>(pair.first.contains("axis") || pair.first.contains("angle") ? 1 : 2)) continue;
+      if (p == 2) {  // 2 + 2 on 3 joints: qdot is not written out; z spans the null space of J_a, Delta = |J_b z|^2
+        Eigen::Vector3d z;
+        for (int i = 0; i < 3; ++i) z[i] = eval(sym["priority"]["a>b"]["null_direction"][i], at);
+        Eigen::Matrix3d Ja = Eigen::Matrix3d::Zero();
+        Eigen::MatrixXd Jb(2, 3);
+        for (int r = 0; r < 2; ++r)
+          for (int j = 0; j < 3; ++j) {
+            Ja(r, j) = out["jacobians"]["a"][r][j].get<double>();
+            Jb(r, j) = out["jacobians"]["b"][r][j].get<double>();
+          }
+        CHECK((Ja * z).norm() <= 1e-9 * std::max(1.0, z.norm()));
+        CHECK(z.norm() > 1e-6);
+        CHECK(eval(sym["priority"]["a>b"]["delta"], at) == Approx((Jb * z).squaredNorm()).margin(1e-9));
+        ++compared[p];
+        continue;
+      }
+      const json num = out["solutions"][0]["qdot"];
+      for (int i = 0; i < pair.n; ++i) CHECK(eval(sym["priority"]["a>b"]["qdot"][i], at) == Approx(num[i].get<double>()).margin(1e-7));
+      ++compared[p];
+    }
+  }
+  for (int p = 0; p < 4; ++p) {
+    INFO("pair " << p);
+    CHECK(compared[p] > 15);
+  }
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -328,18 +329,66 @@ void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& 
   }
 }
 
+/// Of two equal forms, the one that prints shorter (a sum of squares of factored entries against its reduction with
+/// c^2 + s^2 = 1, which may bring multiple angles: (l1 l2 c12 s1)^2 + (l1 l2 c1 c12)^2 reduces to l1^2 l2^2 c12^2, while
+/// (l1 c1 + l2 c12)^2 + (l2 c12)^2 expands to cos(2 q1) terms).
+ex shorterForm(const ex& a, const ex& b) {
+  std::ostringstream sa, sb;
+  sa << a;
+  sb << b;
+  return sb.str().size() < sa.str().size() ? b : a;
+}
+
+/// |u|^2 as an examiner writes it: the factors common to every u_i taken out squared, the rest reduced with
+/// c^2 + s^2 = 1 (u = l1 l2 c12 (s1, -c1) gives l1^2 l2^2 c12^2), or the plain sum of squares where that is shorter.
+ex squaredNorm(const std::vector<TrigPoly>& u, const std::vector<core::symbol>& qs, const problems::Presenter& pr) {
+  const int n = static_cast<int>(qs.size());
+  std::vector<core::TrigFactorization> f;
+  ex plain = 0;
+  for (const auto& e : u) {
+    f.push_back(core::factorTrig(e, qs));
+    plain += GiNaC::pow(problems::factoredForm(f.back(), pr), 2);
+  }
+  std::vector<std::pair<TrigPoly, int>> common;  // (factor, power) in every nonzero u_i
+  for (const auto& x : f.front().factors) {
+    int power = x.power;
+    for (std::size_t i = 1; i < f.size() && power > 0; ++i) {
+      int here = 0;
+      for (const auto& y : f[i].factors)
+        if ((y.poly - x.poly).isZero()) here = y.power;
+      power = std::min(power, here);
+    }
+    if (power > 0) common.emplace_back(x.poly, power);
+  }
+  TrigPoly rest(n);
+  for (const auto& fi : f) {
+    TrigPoly r = TrigPoly::constant(n, fi.constant);
+    for (const auto& x : fi.factors) {
+      int power = x.power;
+      for (const auto& [p, k] : common)
+        if ((p - x.poly).isZero()) power -= k;
+      for (int k = 0; k < power; ++k) r = r * x.poly;
+    }
+    rest += r * r;
+  }
+  ex out = rest.isZero() ? ex(0) : problems::factoredForm(core::factorTrig(rest, qs), pr);
+  for (const auto& [p, k] : common) out *= GiNaC::pow(pr.expr(p), 2 * k);
+  return shorterForm(out, plain);
+}
+
+std::size_t taskIndex(const TasksCase& c, const std::string& name) {
+  for (std::size_t i = 0; i < c.tasks.size(); ++i)
+    if (c.tasks[i].name == name) return i;
+  return c.tasks.size();
+}
+
 /// qdot = J_1^# v_1 + (J_2 P_1)^# (v_2 - J_2 J_1^# v_1) for two one-row tasks, in closed form: with d_i = J_i J_i^T,
 /// c = J_2 J_1^T and w = d_1 J_2 - c J_1 (so J_2 P_1 = w / d_1, and w w^T = d_1 Delta, Delta = d_1 d_2 - c^2),
 /// qdot = J_1^T v_1 / d_1 + w^T (d_1 v_2 - c v_1) / (d_1 Delta). Delta = 0 is the pair's algorithmic singularity.
 void addTwoLevelPriority(io::Report& rep, const std::string& sec, const TasksCase& c, const Scheme& scheme,
                          const std::vector<TrigMatrix>& Js, const problems::Presenter& pr) {
   const int n = c.dof;
-  const auto index = [&](const std::string& name) {
-    for (std::size_t i = 0; i < c.tasks.size(); ++i)
-      if (c.tasks[i].name == name) return i;
-    return c.tasks.size();
-  };
-  const std::size_t i1 = index(scheme.levels[0][0]), i2 = index(scheme.levels[1][0]);
+  const std::size_t i1 = taskIndex(c, scheme.levels[0][0]), i2 = taskIndex(c, scheme.levels[1][0]);
   const TrigMatrix &J1 = Js[i1], &J2 = Js[i2];
   const auto qs = core::qSymbols(n);
   try {
@@ -382,6 +431,113 @@ void addTwoLevelPriority(io::Report& rep, const std::string& sec, const TasksCas
     rep.section(sec).notes.push_back(fmt::format("{}: the priority solution exceeds {} terms", scheme.text,
                                                  core::termCount(kSymbolicBudget)));
   }
+}
+
+/// Two levels whose row counts fill the joints (m_1 + m_2 = n): where the stack S = [J_1; J_2] is nonsingular, J_2 P_1
+/// has full rank and the priority solution meets both tasks, so qdot = S^-1 (v_1, v_2) = adj S (v_1, v_2) / det S.
+/// det S = 0 with J_1 of full rank is the algorithmic singularity.
+void addFilledPriority(io::Report& rep, const std::string& sec, const TasksCase& c, const Scheme& scheme, std::size_t i1,
+                       std::size_t i2, const std::vector<TrigMatrix>& Js, const problems::Presenter& pr) {
+  const int n = c.dof;
+  const auto qs = core::qSymbols(n);
+  TrigMatrix S(n, n, n);
+  std::vector<double> v;
+  int row = 0;
+  for (std::size_t t : {i1, i2})
+    for (int r = 0; r < Js[t].rows; ++r, ++row) {
+      for (int j = 0; j < n; ++j) S(row, j) = Js[t](r, j);
+      v.push_back(c.tasks[t].v[r]);
+    }
+  const TrigPoly det = core::determinant(S);
+  if (det.isZero()) {
+    rep.section(sec).notes.push_back(fmt::format("{}: the two tasks conflict for every q (det [J_1; J_2] = 0)", scheme.text));
+    return;
+  }
+  const ex detShown = problems::factoredForm(core::factorTrig(det, qs), pr);
+  const TrigMatrix adj = core::adjugate(S);
+  std::vector<ex> qdot;
+  for (int i = 0; i < n; ++i) {
+    TrigPoly sum(n);
+    ex cofactors = 0;  // sum_k adj_ik v_k with each cofactor factored: shorter where the sum brings multiple angles
+    for (int k = 0; k < n; ++k) {
+      sum += adj(i, k).scaled(core::exactNumber(v[static_cast<std::size_t>(k)]));
+      if (!adj(i, k).isZero())
+        cofactors += problems::factoredForm(core::factorTrig(adj(i, k), qs), pr) * core::exactNumber(v[static_cast<std::size_t>(k)]);
+    }
+    qdot.push_back(shorterForm(pr.expr(sum), cofactors) / detShown);
+  }
+  const std::string a = sub("J", scheme.levels[0][0]), b = sub("J", scheme.levels[1][0]);
+  rep.add(sec, Item{"/priority/" + scheme.text + "/delta", fmt::format("Delta = det [{}; {}]", a, b), Value::expr(detShown), false,
+                    fmt::format("Delta = 0 with {} of full rank: the algorithmic singularity of {}", a, scheme.text)});
+  rep.add(sec, Item{"/priority/" + scheme.text + "/qdot", fmt::format("qdot ({})", scheme.text), Value::exprVector(qdot), false,
+                    fmt::format("{0}^# v_1 + ({1} P_1)^# (v_2 - {1} {0}^# v_1) = [{0}; {1}]^-1 (v_1, v_2) where Delta != 0: "
+                                "both tasks are met",
+                                a, b)});
+}
+
+/// Two levels where J_1 (full rank) leaves one free direction (n - m_1 = 1) and J_2 has more rows than it can meet:
+/// with z spanning the null space of J_1 (the cross product of its rows for n = 3, (-J_12, J_11) for n = 2), P_1 =
+/// z z^T / |z|^2 and J_2 P_1 = u z^T / |z|^2 with u = J_2 z, so (J_2 P_1)^# = z u^T / |u|^2 and
+/// qdot = qdot_1 + z u^T (v_2 - J_2 qdot_1) / |u|^2,  qdot_1 = J_1^# v_1.  u = 0 is the algorithmic singularity.
+void addOneDirectionPriority(io::Report& rep, const std::string& sec, const TasksCase& c, const Scheme& scheme,
+                             std::size_t i1, std::size_t i2, const std::vector<TrigMatrix>& Js, const problems::Presenter& pr) {
+  const int n = c.dof;
+  const auto qs = core::qSymbols(n);
+  const TrigMatrix &J1 = Js[i1], &J2 = Js[i2];
+  const int m1 = J1.rows, m2 = J2.rows;
+  std::vector<TrigPoly> z;
+  if (n == 2) {
+    z = {-J1(0, 1), J1(0, 0)};
+  } else {
+    for (int j = 0; j < 3; ++j) {
+      const int a = (j + 1) % 3, b = (j + 2) % 3;
+      z.push_back(J1(0, a) * J1(1, b) - J1(0, b) * J1(1, a));
+    }
+  }
+  std::vector<ex> zShown, uShown;
+  for (const auto& e : z) zShown.push_back(problems::factoredForm(core::factorTrig(e, qs), pr));
+  TrigPoly uu(n);  // |u|^2: only whether it vanishes identically
+  std::vector<TrigPoly> us;
+  for (int i = 0; i < m2; ++i) {
+    TrigPoly u(n);
+    for (int j = 0; j < n; ++j) u += J2(i, j) * z[static_cast<std::size_t>(j)];
+    uShown.push_back(problems::factoredForm(core::factorTrig(u, qs), pr));
+    us.push_back(u);
+    uu += u * u;
+  }
+  const ex Delta = uu.isZero() ? ex(0) : squaredNorm(us, qs, pr);
+  if (Delta.is_zero()) {
+    rep.section(sec).notes.push_back(fmt::format("{}: the second task is orthogonal to J_1's null space for every q", scheme.text));
+    return;
+  }
+  const std::string a = sub("J", scheme.levels[0][0]), b = sub("J", scheme.levels[1][0]);
+  rep.add(sec, Item{"/priority/" + scheme.text + "/null_direction", fmt::format("z (the null space of {})", a), Value::exprVector(zShown),
+                    false, n == 3 ? "the cross product of its rows" : ""});
+  rep.add(sec, Item{"/priority/" + scheme.text + "/u", fmt::format("u = {} z", b), Value::exprVector(uShown), false, ""});
+  rep.add(sec, Item{"/priority/" + scheme.text + "/delta", "Delta = |u|^2", Value::expr(Delta), false,
+                    fmt::format("Delta = 0 with {} of full rank: the algorithmic singularity of {}", a, scheme.text)});
+  const std::string formula = fmt::format("qdot = qdot_1 + z u^T (v_2 - {1} qdot_1) / |u|^2, qdot_1 = {0}^# v_1 (P_1 = z z^T / |z|^2)", a, b);
+  if (m1 == 2) {  // qdot_1 of a two-row task over the cross products: its entries run to pages
+    rep.section(sec).notes.push_back(fmt::format("{}: {}; not written out (its entries run to pages): give a numeric q for its "
+                                                 "numbers",
+                                                 scheme.text, formula));
+    return;
+  }
+  // qdot_1 = J_1^T v_1 / d_1, and u^T (v_2 - J_2 qdot_1) = N / d_1 with N = d_1 u^T v_2 - v_1 u^T J_2 J_1^T, kept unexpanded
+  std::vector<TrigPoly> row1;
+  for (int j = 0; j < n; ++j) row1.push_back(J1(0, j));
+  const ex D = squaredNorm(row1, qs, pr), v1 = core::exactNumber(c.tasks[i1].v[0]);
+  ex uv2 = 0, uJJ = 0;
+  for (int i = 0; i < m2; ++i) {
+    TrigPoly J2J1(n);
+    for (int j = 0; j < n; ++j) J2J1 += J2(i, j) * J1(0, j);
+    uv2 += uShown[static_cast<std::size_t>(i)] * core::exactNumber(c.tasks[i2].v[i]);
+    if (!J2J1.isZero()) uJJ += uShown[static_cast<std::size_t>(i)] * problems::factoredForm(core::factorTrig(J2J1, qs), pr);
+  }
+  const ex N = D * uv2 - v1 * uJJ;
+  std::vector<ex> qdot;
+  for (int j = 0; j < n; ++j) qdot.push_back(pr.expr(J1(0, j)) * v1 / D + zShown[static_cast<std::size_t>(j)] * N / (D * Delta));
+  rep.add(sec, Item{"/priority/" + scheme.text + "/qdot", fmt::format("qdot ({})", scheme.text), Value::exprVector(qdot), false, formula});
 }
 
 /// The rank of J at a random configuration (and random numbers for parameters without a value): its generic rank.
@@ -494,21 +650,33 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
   std::vector<std::string> numericOnly;
   for (const auto& scheme : c.schemes) {
     if (scheme.levels.size() == 1) continue;  // one level: the pseudoinverses above
-    bool small = scheme.levels.size() == 2 && n <= 3 && !c.options.weights;
-    for (const auto& level : scheme.levels) {
-      small = small && level.size() == 1;
-      for (const auto& name : level)
-        for (std::size_t i = 0; i < c.tasks.size(); ++i)
-          if (c.tasks[i].name == name) small = small && Js[i].rows == 1;
+    const bool small = scheme.levels.size() == 2 && n <= 3 && !c.options.weights && scheme.levels[0].size() == 1 &&
+                       scheme.levels[1].size() == 1;
+    const std::size_t i1 = small ? taskIndex(c, scheme.levels[0][0]) : 0, i2 = small ? taskIndex(c, scheme.levels[1][0]) : 0;
+    const int m1 = small ? Js[i1].rows : 0, m2 = small ? Js[i2].rows : 0;
+    try {
+      core::TermBudget scope(kSymbolicBudget);
+      if (small && m1 == n)
+        rep.section(secQ).notes.push_back(fmt::format("{}: P_1 = 0 where {} is nonsingular, so qdot = {}^-1 v_1 (above) and the "
+                                                      "second task has no effect",
+                                                      scheme.text, sub("J", scheme.levels[0][0]), sub("J", scheme.levels[0][0])));
+      else if (!small || m2 > 2 || m1 > 2)
+        numericOnly.push_back(scheme.text);
+      else if (m1 == 1 && m2 == 1)
+        addTwoLevelPriority(rep, secQ, c, scheme, Js, pr);
+      else if (m1 + m2 == n)
+        addFilledPriority(rep, secQ, c, scheme, i1, i2, Js, pr);
+      else
+        addOneDirectionPriority(rep, secQ, c, scheme, i1, i2, Js, pr);
+    } catch (const core::TermBudgetExceeded&) {
+      rep.section(secQ).notes.push_back(fmt::format("{}: the priority solution exceeds {} terms", scheme.text,
+                                                    core::termCount(kSymbolicBudget)));
     }
-    if (small)
-      addTwoLevelPriority(rep, secQ, c, scheme, Js, pr);
-    else
-      numericOnly.push_back(scheme.text);
   }
   if (!numericOnly.empty())
-    rep.notes.push_back(fmt::format("scheme{} {}: task priority is given as a formula for two levels of one-row tasks (at "
-                                    "most 3 joints, no weights); give a numeric q for {}",
+    rep.notes.push_back(fmt::format("scheme{} {}: task priority is given as a formula for two levels of one task each of at "
+                                    "most 2 rows (at most 3 joints, the first task leaving a free direction, no weights); "
+                                    "give a numeric q for {}",
                                     numericOnly.size() > 1 ? "s" : "", core::join(numericOnly, ", "),
                                     numericOnly.size() > 1 ? "their numbers" : "its numbers"));
   return problems::Solution{std::move(rep), {}};
