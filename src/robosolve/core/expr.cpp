@@ -62,6 +62,8 @@ const symbol& sym(const std::string& name) {
     const int i = std::stoi(std::string(n.digits)) - 1;
     return n.stem == "q" ? q(i) : n.stem == "dq" ? dq(i) : n.stem == "th" ? th(i) : qd(i);
   }
+  // the word results print where no bound exists (pdgain): the same symbol when a JSON output is read back
+  if (name == "unbounded") return table.emplace(name, symbol(name, "\\text{unbounded}")).first->second;
   return table.emplace(name, symbol(name, defaultTexName(name))).first->second;
 }
 

@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 
 #include "robosolve/core/budget.hpp"
+#include "robosolve/core/compiled_trig.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/core/trig_roots.hpp"
 #include "robosolve/io/format.hpp"
 
 namespace robosolve::problems {
@@ -57,6 +59,119 @@ bool numbersOnly(const std::vector<core::TrigPoly>& system, int n) {
   return true;
 }
 
+
+/// A branch's points in numbers: its fixed joints, and the joints of its conditions without a closed form solved by
+/// the certified search (core/trig_roots) over (-pi, pi] (revolute) or the limits (prismatic).
+struct BranchPoints {
+  enum class Kind { Points, Curve, Undecided } kind = Kind::Points;
+  std::vector<Eigen::VectorXd> points;     // NaN: a joint the system does not involve
+  std::vector<Eigen::VectorXd> undecided;  // where the search could not decide (a multiple zero)
+  bool searched = false;
+  std::string why;                         // Curve: why no points
+};
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrapAngle(double x) {
+  const double y = std::remainder(x, 2 * kPi);  // [-pi, pi]
+  return y <= -kPi ? y + 2 * kPi : y;
+}
+
+/// The joints whose variable sits in a coefficient of a condition (prismatic positions; angles are in the waves).
+std::set<int> prismaticJoints(const core::CommonZeros& z, int n) {
+  std::set<int> out;
+  for (const auto& b : z.branches)
+    for (const auto* list : {&b.conditions, &b.unsolved})
+      for (const auto& u : *list)
+        for (const auto& [k, c] : u.terms())
+          for (int j = 0; j < n; ++j)
+            if (c.has(core::q(j))) out.insert(j);
+  return out;
+}
+
+BranchPoints branchPoints(const core::ZeroBranch& b, const std::set<int>& joints, const std::set<int>& prismatic,
+                          const core::Values& values, const std::map<int, std::array<ex, 2>>& limits, int n) {
+  BranchPoints out;
+  const auto qs = core::qSymbols(n);
+  std::set<int> R;  // the joints of the unsolved conditions
+  for (const auto& u : b.unsolved)
+    for (int j : core::jointsOf(u, qs)) R.insert(j);
+  for (int j : joints)
+    if (!R.count(j) && std::none_of(b.fixed.begin(), b.fixed.end(), [&](const auto& f) { return f.first == j; })) {
+      out.kind = BranchPoints::Kind::Curve;
+      out.why = fmt::format("q{} free", j + 1);
+      return out;
+    }
+  std::vector<Eigen::VectorXd> roots{Eigen::VectorXd::Constant(n, std::nan(""))};
+  if (!R.empty()) {
+    if (b.unsolved.size() < R.size()) {
+      out.kind = BranchPoints::Kind::Curve;
+      out.why = "fewer conditions than joints";
+      return out;
+    }
+    std::vector<core::CompiledPoly> f;
+    for (const auto& u : b.unsolved)
+      if (auto c = core::compile(u, values)) f.push_back(*c);
+    if (f.size() != b.unsolved.size()) {
+      out.kind = BranchPoints::Kind::Curve;
+      out.why = "a condition is not numeric";
+      return out;
+    }
+    const std::vector<int> vars(R.begin(), R.end());
+    Eigen::VectorXd lo(static_cast<Eigen::Index>(vars.size())), hi(lo.size());
+    constexpr double kShift = 0.0123456789;  // off the round numbers a zero is likely at (the box faces)
+    for (std::size_t i = 0; i < vars.size(); ++i) {
+      const int j = vars[i];
+      if (!prismatic.count(j)) {
+        lo[static_cast<Eigen::Index>(i)] = -kPi + kShift;
+        hi[static_cast<Eigen::Index>(i)] = kPi + kShift;
+        continue;
+      }
+      const auto it = limits.find(j);
+      double a = 0, z = 0;
+      if (it == limits.end() || !core::toDouble(values.subs(it->second[0]), a) || !core::toDouble(values.subs(it->second[1]), z)) {
+        out.kind = BranchPoints::Kind::Curve;
+        out.why = fmt::format("q{} is prismatic without numeric limits: not searched", j + 1);
+        return out;
+      }
+      lo[static_cast<Eigen::Index>(i)] = a - 1e-7 * (1 + std::fabs(a)) - kShift * 1e-3;
+      hi[static_cast<Eigen::Index>(i)] = z + 1e-7 * (1 + std::fabs(z));
+    }
+    const core::RootSearchResult r = core::isolateRoots(f, vars, Eigen::VectorXd::Zero(n), lo, hi);
+    out.searched = true;
+    roots.clear();
+    for (auto q : r.roots) {
+      for (int j = 0; j < n; ++j)
+        if (!R.count(j)) q[j] = std::nan("");
+      roots.push_back(q);
+    }
+    for (const auto& q : r.undecided) out.undecided.push_back(q);
+    if (!r.complete || !r.undecided.empty()) out.kind = BranchPoints::Kind::Undecided;
+  }
+  for (Eigen::VectorXd q : roots) {  // the fixed joints at the solved ones (q2 = pi/2 - q1)
+    GiNaC::exmap at;
+    for (int j = 0; j < n; ++j)
+      if (!std::isnan(q[j])) at[core::q(j)] = q[j];
+    bool real = true;
+    for (int pass = 0; pass < n && real; ++pass)
+      for (const auto& [j, v] : b.fixed) {
+        const ex x = v.subs(at).evalf();
+        if (!GiNaC::is_a<GiNaC::numeric>(x)) continue;  // depends on a fixed joint not yet known
+        if (!GiNaC::ex_to<GiNaC::numeric>(x).is_real()) {
+          real = false;
+          break;
+        }
+        q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
+        at[core::q(j)] = q[j];
+      }
+    if (!real) continue;
+    for (int j = 0; j < n; ++j)
+      if (!std::isnan(q[j]) && !prismatic.count(j)) q[j] = wrapAngle(q[j]);
+    out.points.push_back(q);
+  }
+  return out;
+}
+
 }  // namespace
 
 ZeroSet zeroSet(const std::vector<core::TrigPoly>& system, int n, const core::Values& values) {
@@ -68,7 +183,7 @@ ZeroSet zeroSet(const std::vector<core::TrigPoly>& system, int n, const core::Va
     std::vector<core::TrigPoly> valued;
     for (const auto& p : system)
       valued.push_back(p.mapCoefficients([&](const ex& c) { return values.subs(c).expand(); }).withConstantPhasesReduced());
-    if (!values.map.empty() && numbersOnly(valued, n)) out.withValues = core::commonZeros(valued, qs);
+    if (numbersOnly(valued, n)) out.withValues = core::commonZeros(valued, qs);
   } catch (const core::TermBudgetExceeded&) {
     out.unsolvedReason = fmt::format("the conditions exceed {} terms", core::termCount(kZeroSetBudget));
   } catch (const std::length_error& e) {
@@ -136,43 +251,46 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     for (const auto& u : b.unsolved)
       for (int j : core::jointsOf(u, core::qSymbols(pr.dof()))) joints.insert(j);
   }
-  std::vector<Eigen::VectorXd> points;
-  int partial = 0, outside = 0;
+  std::vector<Eigen::VectorXd> points, undecidedAt;
+  int partial = 0, outside = 0, undecided = 0;
+  bool searched = false;
   const int n = pr.dof();
+  const std::set<int> prismatic = prismaticJoints(*z.withValues, n);
+  std::vector<std::pair<const core::ZeroBranch*, bool>> listed;  // curves (true) and undecided branches, as relations
   for (const auto& b : z.withValues->branches) {
-    bool all = b.unsolved.empty();
-    for (int j : joints)
-      all = all && std::any_of(b.fixed.begin(), b.fixed.end(), [&](const auto& f) { return f.first == j; });
-    if (!all) {
+    const BranchPoints bp = branchPoints(b, joints, prismatic, values, limits, n);
+    searched = searched || bp.searched;
+    if (bp.kind == BranchPoints::Kind::Curve) {
       ++partial;
+      listed.emplace_back(&b, true);
       continue;
     }
-    Eigen::VectorXd q = Eigen::VectorXd::Constant(n, std::nan(""));
-    bool real = true;
-    for (const auto& [j, v] : b.fixed) {
-      const ex x = v.evalf();
-      real = real && GiNaC::is_a<GiNaC::numeric>(x) && GiNaC::ex_to<GiNaC::numeric>(x).is_real();
-      if (real) q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
+    if (bp.kind == BranchPoints::Kind::Undecided) {
+      ++undecided;
+      listed.emplace_back(&b, false);
+      undecidedAt.insert(undecidedAt.end(), bp.undecided.begin(), bp.undecided.end());
     }
-    if (!real) continue;
-    bool inside = true;
-    for (const auto& [j, range] : limits) {
-      double lo = 0, hi = 0;
-      if (!std::isnan(q[j]) && core::toDouble(values.subs(range[0]), lo) && core::toDouble(values.subs(range[1]), hi))
-        inside = inside && q[j] >= lo - 1e-12 && q[j] <= hi + 1e-12;
+    for (const Eigen::VectorXd& q : bp.points) {
+      bool inside = true;
+      for (const auto& [j, range] : limits) {
+        double lo = 0, hi = 0;
+        if (!std::isnan(q[j]) && core::toDouble(values.subs(range[0]), lo) && core::toDouble(values.subs(range[1]), hi))
+          inside = inside && q[j] >= lo - 1e-12 && q[j] <= hi + 1e-12;
+      }
+      if (!inside) {
+        ++outside;
+        continue;
+      }
+      auto same = [&](const Eigen::VectorXd& p) {  // NaN: a joint the conditions leave free, in both
+        for (int j = 0; j < n; ++j)
+          if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > 1e-9 * (1 + std::abs(q[j]))))
+            return false;
+        return true;
+      };
+      bool seen = false;
+      for (const auto& p : points) seen = seen || same(p);
+      if (!seen) points.push_back(q);
     }
-    if (!inside) {
-      ++outside;
-      continue;
-    }
-    auto same = [&](const Eigen::VectorXd& p) {  // NaN: a joint the conditions leave free, in both
-      for (int j = 0; j < n; ++j)
-        if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > 1e-12)) return false;
-      return true;
-    };
-    bool seen = false;
-    for (const auto& p : points) seen = seen || same(p);
-    if (!seen) points.push_back(q);
   }
   const bool everyJoint = static_cast<int>(joints.size()) == n;
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -182,30 +300,46 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     rep.add(sec, Item{fmt::format("{}/{}", numericBase, k), fmt::format("{} {} (with the values)", words.one, k + 1),
                       Value::numberVector(shown), true, ""});
   }
-  if (points.empty() && partial == 0)
+  if (points.empty() && partial == 0 && undecided == 0)
     rep.section(sec).notes.push_back(fmt::format("with the case's values: no {}", words.one));
   if (!points.empty() && !everyJoint)
     rep.section(sec).notes.push_back(fmt::format("the {} in numbers leave the joints the conditions do not involve free "
                                                  "(shown as 0)",
                                                  words.many));
+  if (searched)
+    rep.section(sec).notes.push_back(fmt::format("conditions without a closed form are solved in numbers by a certified search "
+                                                 "(core/trig_roots: interval Krawczyk tests over (-pi, pi] and the limits): "
+                                                 "each {} listed is proven isolated{}",
+                                                 words.one, undecided ? "" : ", and there is no other"));
   if (outside > 0)
     rep.section(sec).notes.push_back(fmt::format("{} {} with a prismatic joint outside its limits left out", outside, outside == 1 ? words.one : words.many));
-  if (partial == 0) return;
-  rep.section(sec).notes.push_back(fmt::format("with the case's values, {} of the solutions leave a joint free or a "
-                                               "condition without a closed form: curves of {} (with_values)",
-                                               partial, words.many));
-  std::size_t k = 0;
-  for (const auto& b : z.withValues->branches) {
-    bool all = b.unsolved.empty();
-    for (int j : joints)
-      all = all && std::any_of(b.fixed.begin(), b.fixed.end(), [&](const auto& f) { return f.first == j; });
-    if (all) continue;
+  if (undecided > 0) {
+    std::vector<std::string> at;
+    for (const auto& q : undecidedAt) {
+      Eigen::VectorXd shown = q;
+      for (int j = 0; j < n; ++j)
+        if (std::isnan(shown[j])) shown[j] = 0;
+      std::vector<std::string> entries;
+      for (int j = 0; j < n; ++j) entries.push_back(fmt::format("{:.6g}", shown[j]));
+      at.push_back("(" + core::join(entries, ", ") + ")");
+      if (at.size() == 4) break;
+    }
+    rep.section(sec).notes.push_back(fmt::format("WARNING: the search left {} place{} undecided (a multiple zero, or a zero on "
+                                                 "a curve) near q = {}: the solutions there are given as relations "
+                                                 "(with_values)",
+                                                 undecidedAt.size(), undecidedAt.size() == 1 ? "" : "s", core::join(at, ", ")));
+  }
+  if (partial > 0)
+    rep.section(sec).notes.push_back(fmt::format("with the case's values, {} of the solutions leave a joint free or a "
+                                                 "condition the search cannot take: curves of {} (with_values)",
+                                                 partial, words.many));
+  for (std::size_t k = 0; k < listed.size(); ++k) {
+    const core::ZeroBranch& b = *listed[k].first;
     std::vector<Relation> s;
     for (const auto& [j, v] : b.fixed) s.push_back(Relation{core::q(j), "=", v});
     for (const auto& u : b.unsolved) s.push_back(isZero(pr.expr(u)));
     rep.add(sec, Item{fmt::format("{}/with_values/{}", base, k), fmt::format("with the values, solution {}", k + 1),
-                      Value::relationList(s), false, "the other joints free"});
-    ++k;
+                      Value::relationList(s), false, listed[k].second ? "the other joints free" : "undecided by the search"});
   }
 }
 

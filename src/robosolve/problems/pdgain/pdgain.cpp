@@ -34,10 +34,7 @@ using io::Value;
 
 std::string childPath(const std::string& root, const std::string& key) { return root.empty() ? key : root + "." + key; }
 
-const core::symbol& unboundedSymbol() {
-  static const core::symbol s("unbounded", "\\text{unbounded}");
-  return s;
-}
+const core::symbol& unboundedSymbol() { return core::sym("unbounded"); }
 
 std::string fmtNumber(double x) { return fmt::format("{:.6g}", x); }
 
