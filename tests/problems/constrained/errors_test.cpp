@@ -181,6 +181,12 @@ TEST_CASE("with a given model and D, trajectory.axis v tracks the coordinate who
   sim.simulate = true;
   CHECK_THROWS_WITH(constrained::solveConstrained(constrained::readConstrainedCase(root), sim),
                     Catch::StartsWith("trajectory.axis: the motion needs the tracked coordinate as a function of q"));
+  // the case's own "simulate" is refused when the case is read, so that check (which only reads) agrees with solve
+  nlohmann::json withSim = j;
+  withSim["simulate"] = nlohmann::json::object();
+  io::Node simRoot(withSim, "");
+  CHECK_THROWS_WITH(constrained::readConstrainedCase(simRoot),
+                    Catch::StartsWith("trajectory.axis: the motion needs the tracked coordinate as a function of q"));
   j.erase("completion");
   io::Node noD(j, "");
   CHECK_THROWS_WITH(constrained::readConstrainedCase(noD), Catch::Contains("give the \"completion\" D"));

@@ -121,9 +121,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
     Tracked t = trackedCoordinate(c);
     addProfile(rep, x, m, t);
     const bool wantSim = c.simulate || opt.simulate || !opt.plot.empty() || !opt.csv.empty();
-    if (wantSim && c.trajectory->alongV)
-      throw InputError(c.trajectory->path + ".axis", "the motion needs the tracked coordinate as a function of q: with \"v\" "
-                                                     "the law and the profile are given, not the motion (track x, y or q<i> to simulate)");
+    if (wantSim && c.trajectory->alongV) throw alongVSimulationError(*c.trajectory);
     if (wantSim) {
       Motion mo = scanTrajectory(rep, c, m, t);
       ConstrainedSimulation sim = addSimulation(rep, mo);

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/core/trig.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/model/robot.hpp"
@@ -82,6 +83,8 @@ struct ConstrainedOptions {
 /// The fields of a case (the reader checks them; the JSON Schema is generated from them).
 const io::Table& caseTable();
 ConstrainedCase readConstrainedCase(const io::Node& root);
+/// A simulation of a trajectory along "v": refused (the motion needs the tracked coordinate as a function of q).
+InputError alongVSimulationError(const TrajectorySpec& t);
 problems::Solution solveConstrained(const ConstrainedCase& c, const ConstrainedOptions& opt);
 
 /// The `constrained` kind (registry entry).

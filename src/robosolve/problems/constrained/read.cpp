@@ -321,9 +321,15 @@ ConstrainedCase readConstrainedCase(const io::Node& root) {
   if (auto g = root.find("kf")) c.kf = readGain(*g, k, "k");
   if (auto s = root.find("simulate")) {
     if (!c.trajectory) throw InputError(s->path(), "a simulation follows the \"trajectory\": give one");
+    if (c.trajectory->alongV) throw alongVSimulationError(*c.trajectory);
     c.simulate = readSimulate(*s, c.dof);
   }
   return c;
+}
+
+InputError alongVSimulationError(const TrajectorySpec& t) {
+  return InputError(t.path + ".axis", "the motion needs the tracked coordinate as a function of q: with \"v\" the law and the "
+                                      "profile are given, not the motion (track x, y or q<i> to simulate)");
 }
 
 }  // namespace robosolve::constrained
