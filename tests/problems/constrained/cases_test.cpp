@@ -8,6 +8,7 @@
 
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "support/run.hpp"
 
 using namespace robosolve;
@@ -58,4 +59,18 @@ TEST_CASE("a 3R robot with two constraints has a scalar v; a 4R one a 2-dimensio
   m << R[0][0].get<double>(), R[0][1].get<double>(), R[1][0].get<double>(), R[1][1].get<double>();
   CHECK(Eigen::LLT<Eigen::Matrix2d>(m).info() == Eigen::Success);
   CHECK(four["numeric"]["simulation"]["max_lambda_error"].get<double>() < 1e-6);
+}
+
+TEST_CASE("--steps gives the law with feedback when kv or kf is given, and not otherwise", "[constrained][steps]") {
+  problems::CommonOptions steps;
+  steps.steps = true;
+  auto solved = [&](const std::string& file) {
+    const io::CaseFile f = io::loadCaseFile(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/constrained/" + file);
+    return io::toJson(problems::solveCase(io::casesOf(f).at(0), "", steps).report);
+  };
+  const nlohmann::json fb = solved("seed-feedback.json");
+  REQUIRE(fb["steps"].contains("feedback"));
+  CHECK(fb["steps"]["feedback"].size() == 3);
+  CHECK(fb["steps"]["feedback"][0].get<std::string>().find("e_v' + K_v e_v = 0") != std::string::npos);
+  CHECK_FALSE(solved("2r-circle.json")["steps"].contains("feedback"));
 }

@@ -415,6 +415,19 @@ void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, cons
                                      "gives M (qdd - qdd_d) = A^T (lambda - lambda_d) with A (qdd - qdd_d) = 0 (A E = I, A F = 0)",
                                      "so (A M^-1 A^T)(lambda - lambda_d) = 0: lambda = lambda_d, and then qdd = qdd_d, vdot = vdot_d"}),
                     false, ""});
+  if (x.c.kv || x.c.kf) {
+    std::vector<std::string> fb;
+    if (x.c.kv)
+      fb.push_back("velocity feedback: vdot_c = vdot_d + K_v (v_d - v) takes the place of vdot_d in tau, so vdot = vdot_c: "
+                   "e_v' + K_v e_v = 0 with e_v = v_d - v (e_v -> 0 for K_v > 0)");
+    if (x.c.kf)
+      fb.push_back("force feedback: lambda_c = lambda_d + K_f (lambda_d - lambda_m) takes the place of lambda_d in tau, so "
+                   "lambda = lambda_c; with the measured lambda_m = lambda: (I + K_f)(lambda - lambda_d) = 0, lambda = lambda_d "
+                   "where I + K_f is nonsingular");
+    fb.push_back("the same argument as above with the commanded vdot_c, lambda_c: M (qdd - qdd_c) = A^T (lambda - lambda_c) and "
+                 "A (qdd - qdd_c) = 0 give lambda = lambda_c and vdot = vdot_c");
+    rep.add(sec, Item{"/steps/feedback", "the law with feedback", Value::textList(fb), false, ""});
+  }
   if (x.c.trajectory)
     rep.add(sec, Item{"/steps/profile", "the profile",
                       Value::textList({"y(0) = from, y(Ts) = to, y' = y'' = 0 at both ends of each segment of length Ts",
