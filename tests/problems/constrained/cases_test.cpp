@@ -2,10 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/reader.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/registry.hpp"
@@ -73,4 +75,47 @@ TEST_CASE("--steps gives the law with feedback when kv or kf is given, and not o
   CHECK(fb["steps"]["feedback"].size() == 3);
   CHECK(fb["steps"]["feedback"][0].get<std::string>().find("e_v' + K_v e_v = 0") != std::string::npos);
   CHECK_FALSE(solved("2r-circle.json")["steps"].contains("feedback"));
+}
+
+TEST_CASE("results on a constraint linear in the angles equal the general ones at random points of the constraint",
+          "[constrained][on_constraint]") {
+  json j = json::parse(testing::slurp(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/constrained/3r-line-last-link-angle.json"));
+  j["values"].erase("beta");  // beta symbolic: cos(beta)^2 + sin(beta)^2 = 1 may be used
+  j.erase("trajectory");
+  j.erase("simulate");
+  io::Node root(j, "");
+  const json s = io::toJson(constrained::solveConstrained(constrained::readConstrainedCase(root), {}).report)["symbolic"];
+  REQUIRE(s.contains("on_constraint"));
+  const json& on = s["on_constraint"];
+  CHECK(on.contains("A"));
+  CHECK(on.contains("qddot_d"));
+  CHECK(on["qddot_d"].dump().find("q3") == std::string::npos);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  int compared = 0;
+  for (int k = 0; k < 50; ++k) {
+    const double q1 = u(rng), q2 = u(rng), beta = u(rng), dq1 = u(rng), dq2 = u(rng);
+    if (std::fabs(std::sin(q2)) < 0.1) continue;
+    GiNaC::exmap at{{core::q(0), q1}, {core::q(1), q2}, {core::q(2), beta - q1 - q2}, {core::dq(0), dq1}, {core::dq(1), dq2},
+                    {core::dq(2), -dq1 - dq2}, {core::sym("beta"), beta}, {core::sym("vdot_d"), u(rng)}};
+    auto value = [&](const std::string& text) {
+      const core::ex e = core::parseExpression(text, "test").subs(at).evalf();
+      REQUIRE(GiNaC::is_a<GiNaC::numeric>(e));
+      return GiNaC::ex_to<GiNaC::numeric>(e).to_double();
+    };
+    for (const auto& [key, full] : on.items()) {
+      INFO(key);
+      const std::string flat = full.dump();
+      for (std::size_t i = 0; i < full.size(); ++i) {
+        if (full[i].is_array()) {
+          for (std::size_t c = 0; c < full[i].size(); ++c)
+            CHECK(value(full[i][c]) == Approx(value(s[key][i][c])).margin(1e-9));
+        } else {
+          CHECK(value(full[i]) == Approx(value(s[key][i])).margin(1e-9));
+        }
+      }
+    }
+    ++compared;
+  }
+  CHECK(compared > 30);
 }

@@ -117,6 +117,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   addReducedInertia(rep, x, m);
   addConstraintForce(rep, x, m);
   addControlLaw(rep, x, m);
+  addOnConstraint(rep, h, n);
   if (c.trajectory) {
     Tracked t = trackedCoordinate(c);
     addProfile(rep, x, m, t);

@@ -100,6 +100,8 @@ void addConstraintForce(io::Report& rep, const Context& x, const ConstrainedMode
 // --steps: the derivation in the exam's order (each step's intermediate result).
 void addSteps(io::Report& rep, const Context& x, const ConstrainedModel& m, const model::DynamicTerms& dyn);
 void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, const Tracked& t);
+// Where a constraint is linear in the angles: A, v, F, F^T M F, qdd_d, lambda with h = 0 and A qdot = 0 used.
+void addOnConstraint(io::Report& rep, const std::vector<core::TrigPoly>& h, int n);
 
 struct Motion {
   NumericSystem system;
