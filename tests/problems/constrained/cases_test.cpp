@@ -63,7 +63,7 @@ TEST_CASE("a 3R robot with two constraints has a scalar v; a 4R one a 2-dimensio
   CHECK(four["numeric"]["simulation"]["max_lambda_error"].get<double>() < 1e-6);
 }
 
-TEST_CASE("--steps gives the law with feedback when kv or kf is given, and not otherwise", "[constrained][steps]") {
+TEST_CASE("the derivation gives the law with feedback when kv or kf is given, and not otherwise", "[constrained][steps]") {
   problems::CommonOptions steps;
   steps.steps = true;
   auto solved = [&](const std::string& file) {
