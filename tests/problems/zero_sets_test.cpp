@@ -10,6 +10,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/core/expr.hpp"
+#include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
+#include "robosolve/problems/registry.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -121,4 +125,31 @@ TEST_CASE("a double zero without a closed form is said to be undecided, with its
   CHECK_FALSE(claimsAll);
   CHECK_FALSE(out["numeric"].contains("equilibria"));
   CHECK(out["symbolic"]["equilibria"].contains("with_values"));
+}
+
+TEST_CASE("the derivation gives each condition factored, equal to the member it factors", "[zero_sets][steps]") {
+  problems::CommonOptions steps;
+  steps.steps = true;
+  const io::CaseFile f = io::loadCaseFile(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/inertia/2r-vertical-equilibria.json");
+  const json out = io::toJson(problems::solveCase(io::casesOf(f).at(0), "", steps).report);
+  REQUIRE(out["steps"]["equilibria"].contains("factored"));
+  CHECK(out["steps"]["zero_sets"]["method"].size() == 5);
+  const json& factored = out["steps"]["equilibria"]["factored"];
+  const json& g = out["symbolic"]["g"];
+  REQUIRE(factored.size() == g.size());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int k = 0; k < 20; ++k) {
+    GiNaC::exmap at{{core::q(0), u(rng)}, {core::q(1), u(rng)}};
+    for (const char* p : {"m1", "m2", "dc1", "dc2", "l1", "g0"}) at[core::sym(p)] = u(rng);
+    auto value = [&](const std::string& text) {
+      const core::ex e = core::parseExpression(text, "test").subs(at).evalf();
+      REQUIRE(GiNaC::is_a<GiNaC::numeric>(e));
+      return GiNaC::ex_to<GiNaC::numeric>(e).to_double();
+    };
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      CHECK(factored[i]["rhs"] == "0");
+      CHECK(std::fabs(value(factored[i]["lhs"])) == Approx(std::fabs(value(g[i]))).margin(1e-9));
+    }
+  }
 }

@@ -88,7 +88,7 @@ void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev
 }
 
 void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& values, const std::vector<core::TrigPoly>& g,
-                   const std::map<int, std::array<core::ex, 2>>& limits) {
+                   const std::map<int, std::array<core::ex, 2>>& limits, bool steps) {
   const std::string sec = "Equilibria";
   std::vector<core::TrigPoly> system;
   for (const auto& gi : g)
@@ -99,7 +99,9 @@ void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& val
     return;
   }
   const ZeroSet z = zeroSet(system, static_cast<int>(g.size()), values);
-  addZeroSet(rep, sec, "/equilibria", "/equilibria", {"g(q) = 0", "equilibrium", "equilibria"}, z, pr, values, limits);
+  const ZeroSetWords words{"g(q) = 0", "equilibrium", "equilibria"};
+  if (steps) addZeroSetSteps(rep, "/equilibria", words, z, pr);
+  addZeroSet(rep, sec, "/equilibria", "/equilibria", words, z, pr, values, limits);
 }
 
 }  // namespace robosolve::problems

@@ -42,6 +42,6 @@ void addFactorizations(io::Report& rep, const Presenter& pr, const Evaluator& ev
 /// case's values make a solution fix every joint to a number, numeric.equilibria[k] (q in (-pi, pi]); with
 /// `limits` (prismatic joint -> [lo, hi]) the numeric ones outside them are left out, and said.
 void addEquilibria(io::Report& rep, const Presenter& pr, const core::Values& values, const std::vector<core::TrigPoly>& g,
-                   const std::map<int, std::array<core::ex, 2>>& limits = {});
+                   const std::map<int, std::array<core::ex, 2>>& limits = {}, bool steps = false);
 
 }  // namespace robosolve::problems

@@ -176,6 +176,7 @@ BranchPoints branchPoints(const core::ZeroBranch& b, const std::set<int>& joints
 
 ZeroSet zeroSet(const std::vector<core::TrigPoly>& system, int n, const core::Values& values) {
   ZeroSet out;
+  out.system = system;
   const auto qs = core::qSymbols(n);
   try {
     core::TermBudget scope(kZeroSetBudget);
@@ -341,6 +342,32 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     rep.add(sec, Item{fmt::format("{}/with_values/{}", base, k), fmt::format("with the values, solution {}", k + 1),
                       Value::relationList(s), false, listed[k].second ? "the other joints free" : "undecided by the search"});
   }
+}
+
+void addZeroSetSteps(io::Report& rep, const std::string& base, const ZeroSetWords& words, const ZeroSet& z, const Presenter& pr) {
+  const std::string sec = "Derivation";
+  std::vector<Relation> factored;
+  try {
+    core::TermBudget scope(kZeroSetBudget);
+    for (const auto& p : z.system) factored.push_back(isZero(factoredForm(core::factorTrig(p, core::qSymbols(pr.dof())), pr)));
+  } catch (const core::TermBudgetExceeded&) {
+    rep.section(sec).notes.push_back(fmt::format("{}: the factored members exceed {} terms", words.what, core::termCount(kZeroSetBudget)));
+    return;
+  }
+  rep.add(sec, Item{"/steps" + base + "/factored", words.what + " where all of these vanish", Value::relationList(factored), false,
+                    "each factored in cos q_i, sin q_i (c^2 + s^2 = 1) and the prismatic positions"});
+  for (const auto& s : rep.sections)
+    for (const auto& it : s.items)
+      if (it.pointer == "/steps/zero_sets/method") return;  // said once per report
+  rep.add(sec, Item{"/steps/zero_sets/method", "how the conditions are solved",
+                    Value::textList({"a product vanishes where one of its factors does: each factor gives an alternative",
+                                     "a factor in one joint, or in one angle combination (cos(q1 + q2) = 0), is solved for that "
+                                     "joint in (-pi, pi] (a + b cos x + d sin x = 0: x = atan2(d, b) +- acos(-a / sqrt(b^2 + d^2)))",
+                                     "the value found is put into the other members, which are solved in turn",
+                                     "factors of the parameters alone are taken as nonzero (listed)",
+                                     "with the values: conditions left without a closed form are solved by the certified search "
+                                     "(interval Krawczyk tests)"}),
+                    false, ""});
 }
 
 }  // namespace robosolve::problems

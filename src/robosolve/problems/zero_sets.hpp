@@ -22,6 +22,7 @@ io::Relation isZero(const core::ex& lhs);
 /// as symbols) and, where the case's values give every parameter a number, the same solved again with the
 /// numbers (so a factor the values make zero, or a closed form the values put out of its domain, is right there).
 struct ZeroSet {
+  std::vector<core::TrigPoly> system;  // the members, as given
   core::CommonZeros symbolic;
   std::optional<core::CommonZeros> withValues;
   std::string unsolvedReason;  // nonempty: too large to solve (the budget or the branch count)
@@ -42,5 +43,9 @@ struct ZeroSetWords {
 void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base, const std::string& numericBase,
                 const ZeroSetWords& words, const ZeroSet& z, const Presenter& pr, const core::Values& values,
                 const std::map<int, std::array<core::ex, 2>>& limits = {});
+
+/// --steps: under /steps<base> the members factored (`factored`: relations factor product = 0), and once per report how
+/// they are solved (/steps/zero_sets/method), in the section "Derivation".
+void addZeroSetSteps(io::Report& rep, const std::string& base, const ZeroSetWords& words, const ZeroSet& z, const Presenter& pr);
 
 }  // namespace robosolve::problems

@@ -85,7 +85,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, gm.M, d, ev);
     if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, gm.M, gm.prismatic);
-    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g);
+    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g, {}, opt.steps);
   }
   return rep;
 }
@@ -200,7 +200,7 @@ io::Report solveRobot(const InertiaCase& c, const InertiaOptions& opt) {
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
     if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, M, model::coefficientVariables(robot));
-    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g);
+    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g, {}, opt.steps);
   }
   return rep;
 }

@@ -180,7 +180,7 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
     problems::addDynamicModel(rep, pr, ev, d);
     if (c.qddot) addTorque(rep, c, M, d, ev);
     if (wantsFactorizations(c, opt)) problems::addFactorizations(rep, pr, ev, M, prismatic);
-    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g);
+    if (wantsEquilibria(c, opt)) problems::addEquilibria(rep, pr, c.common.values, d.g, {}, opt.steps);
   }
   return rep;
 }

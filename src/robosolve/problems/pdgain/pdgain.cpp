@@ -141,7 +141,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
                                 : symbolicAlpha(m.U, m.H, m.inCoef, c.limits, pr.groupBy(), &c.common.values);
   if (opt.steps) addDerivation(rep, c, m, sa, pr);
   addGravitySection(rep, c, m, pr, ev);
-  if (c.equilibria || opt.equilibria) problems::addEquilibria(rep, pr, c.common.values, m.g, c.limits);
+  if (c.equilibria || opt.equilibria) problems::addEquilibria(rep, pr, c.common.values, m.g, c.limits, opt.steps);
   addHessianSection(rep, m, pr, ev);
   addSymbolicAlpha(rep, sa, m, n);
   if (sa.kind == AlphaKind::Unbounded) addAffineAlpha(rep, c, m, sa, pr, opt.alpha, opt.steps);

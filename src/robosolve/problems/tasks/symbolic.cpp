@@ -195,7 +195,7 @@ RankLoss rankLoss(const TrigMatrix& J, const std::string& label, int n, const pr
 }
 
 void addRankLoss(io::Report& rep, const std::string& sec, const std::string& base, const std::string& label,
-                 const RankLoss& r, const problems::Presenter& pr, const core::Values& values) {
+                 const RankLoss& r, const problems::Presenter& pr, const core::Values& values, bool steps) {
   if (!r.always.empty()) {
     rep.add(sec, Item{base + "/always", label + " loses rank", Value::text("for every q"), false, r.always});
     return;
@@ -206,8 +206,9 @@ void addRankLoss(io::Report& rep, const std::string& sec, const std::string& bas
   }
   rep.add(sec, Item{base + "/det", r.detLabel, Value::expr(r.detShown), false,
                     r.minors.size() > 1 && r.detLabel.rfind("det(", 0) == 0 ? "Cauchy-Binet: the squares of the maximal minors, added" : ""});
-  problems::addZeroSet(rep, sec, base, base, {label + " loses rank", "singular configuration", "singular configurations"}, r.zeros,
-                       pr, values);
+  const problems::ZeroSetWords words{label + " loses rank", "singular configuration", "singular configurations"};
+  if (steps) problems::addZeroSetSteps(rep, base, words, r.zeros, pr);
+  problems::addZeroSet(rep, sec, base, base, words, r.zeros, pr, values);
 }
 
 /// True when the fixed joints of a branch make every maximal minor of a task zero (the task itself is singular).
@@ -592,7 +593,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
   for (std::size_t i = 0; i < c.tasks.size(); ++i) {
     const std::string label = sub("J", c.tasks[i].name);
     losses.push_back(rankLoss(Js[i], label, n, pr, c.common.values));
-    addRankLoss(rep, secS, "/singularities/" + c.tasks[i].name, label, losses.back(), pr, c.common.values);
+    addRankLoss(rep, secS, "/singularities/" + c.tasks[i].name, label, losses.back(), pr, c.common.values, opt.steps);
   }
   if (c.tasks.size() > 1) {
     TrigMatrix stacked = Js[0];
@@ -605,7 +606,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
     const RankLoss all = rankLoss(stacked, "J", n, pr, c.common.values);
     rep.add(secS, Item{"/singularities/stacked/jacobian", label, Value::text(fmt::format("{} x {}", stacked.rows, n)), false,
                        "the tasks stacked"});
-    addRankLoss(rep, secS, "/singularities/stacked", "J", all, pr, c.common.values);
+    addRankLoss(rep, secS, "/singularities/stacked", "J", all, pr, c.common.values, opt.steps);
     // algorithmic: the stack loses rank where no task does (there J_2 P_1 loses rank with J_1, J_2 of full rank)
     if (all.always.empty() && all.skipped.empty() && all.zeros.unsolvedReason.empty()) {
       std::vector<io::Relation> none;
