@@ -9,6 +9,9 @@ namespace robosolve::core {
 /// Natural order of names: by stem, then by the trailing number (l2 < l10, a2 < a10).
 bool naturalLess(const std::string& a, const std::string& b);
 
+/// "1 joint", "3 joints"; `plural` for the irregular ones ("entry", "entries").
+std::string counted(long n, const std::string& singular, const std::string& plural = "");
+
 /// parts[0] + sep + parts[1] + ...
 std::string join(const std::vector<std::string>& parts, const std::string& sep);
 

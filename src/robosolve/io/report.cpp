@@ -514,7 +514,7 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
       std::string idx = cols == 1 ? std::to_string(i + 1) : fmt::format("{},{}", i + 1, j + 1);
       entries.emplace_back("\\bigl[" + (stem.empty() ? "\\,\\cdot\\," : stem) + "\\bigr]_{" + idx + "}", cells[i * cols + j]);
     }
-  std::string shape = cols == 1 ? fmt::format("{} entries", rows) : fmt::format("${} \\times {}$", rows, cols);
+  std::string shape = cols == 1 ? core::counted(rows, "entry", "entries") : fmt::format("${} \\times {}$", rows, cols);
   return "$" + lhs + "$ (" + shape + (v.symmetric ? ", symmetric" : "") + "), entry by entry:\n" + alignRows(entries);
 }
 

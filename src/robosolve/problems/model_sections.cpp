@@ -8,6 +8,7 @@
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/trig_zeros.hpp"
 #include "robosolve/problems/zero_sets.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::problems {
 
@@ -18,7 +19,7 @@ void addRobotNotes(io::Report& rep, const model::Robot& robot) {
   const int n = robot.dof();
   const bool absolute = robot.coordinates == model::Coordinates::Absolute;
   const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
-  rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, jointTypes(robot), qs));
+  rep.notes.push_back(fmt::format("{} ({}), coordinates {}", core::counted(n, "joint"), jointTypes(robot), qs));
   if (robot.payload)
     rep.notes.push_back(fmt::format("the payload is rigidly attached at the tip of link {0}: its kinetic energy is part of T_{0}", n));
 }

@@ -16,6 +16,7 @@
 #include "robosolve/problems/inertia/spatial.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/robot_picture.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::inertia {
 
@@ -77,7 +78,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   io::Report rep = problems::newReport("inertia", c.common);
   const problems::Presenter pr = problems::Presenter::forJoints(gm.prismatic);
   problems::Evaluator ev(c.common, n);
-  rep.notes.push_back(fmt::format("{} joints ({}), inertia matrix given as expressions", n, problems::jointTypes(gm.prismatic)));
+  rep.notes.push_back(fmt::format("{} ({}), inertia matrix given as expressions", core::counted(n, "joint"), problems::jointTypes(gm.prismatic)));
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
   if (wantsDynamics(c, opt)) {

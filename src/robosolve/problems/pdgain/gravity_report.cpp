@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "robosolve/model/dynamics.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::pdgain {
 
@@ -95,7 +96,7 @@ void addIntroNotes(io::Report& rep, const PdgainCase& c) {
                                     "over the angles and the prismatic limits; no closed form for a spatial chain)",
                                     n, problems::jointTypes(c.prismatic())));
   } else {
-    rep.notes.push_back(fmt::format("{} joints ({}), coordinates {}", n, problems::jointTypes(robot),
+    rep.notes.push_back(fmt::format("{} ({}), coordinates {}", core::counted(n, "joint"), problems::jointTypes(robot),
                                     robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
                                                                                        : "q (DH joint variables)"));
   }

@@ -97,9 +97,9 @@ std::string solutionTag(std::size_t i, std::size_t count) {
 
 // ------------------------------------------------------------------------------------------- solving
 std::string jointsNote(const TasksCase& c) {
-  if (c.dh) return fmt::format("{} joints ({}), DH table: Jacobians in the base frame", c.dof, problems::jointTypes(c.dh->prismatic()));
+  if (c.dh) return fmt::format("{} ({}), DH table: Jacobians in the base frame", core::counted(c.dof, "joint"), problems::jointTypes(c.dh->prismatic()));
   if (!c.robot) return fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof);
-  return fmt::format("{} joints ({}), coordinates q ({})", c.dof, problems::jointTypes(*c.robot),
+  return fmt::format("{} ({}), coordinates q ({})", core::counted(c.dof, "joint"), problems::jointTypes(*c.robot),
                      c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles" : "DH joint variables");
 }
 
@@ -214,8 +214,10 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
     rows += t.J.rows();
     parts.push_back(sub("J", t.name));
   }
-  rep.add(secJ, Item{"/ranks/stacked", (parts.size() == 1 ? "rank of " + parts[0] : "rank of (" + core::join(parts, "; ") + ")"), Value::integer(s.analysis.stackedRank),
-                     true, fmt::format("{} rows, {} joints", rows, c.dof)});
+  Item stacked{"/ranks/stacked", (parts.size() == 1 ? "rank of " + parts[0] : "rank of (" + core::join(parts, "; ") + ")"),
+               Value::integer(s.analysis.stackedRank), true, core::counted(rows, "row") + ", " + core::counted(c.dof, "joint")};
+  stacked.jsonOnly = parts.size() == 1;  // one task: its own rank above, said again
+  rep.add(secJ, stacked);
   rep.add(secJ, Item{"/checks/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
 }
 

@@ -13,6 +13,7 @@
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/trajectory/output.hpp"
 #include "robosolve/problems/trajectory/scaling.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::trajectory {
 
@@ -129,7 +130,7 @@ struct Solver {
 
 void Solver::addModel() {
   problems::Presenter pr = c.given || c.dh ? problems::Presenter(c.dof(), terms.groupBy) : problems::Presenter(c.robot);
-  if (c.given) rep.notes.push_back(fmt::format("{} joints ({}), model given as expressions", c.dof(), problems::jointTypes(c.given->prismatic)));
+  if (c.given) rep.notes.push_back(fmt::format("{} ({}), model given as expressions", core::counted(c.dof(), "joint"), problems::jointTypes(c.given->prismatic)));
   else if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.dh->prismatic()));
   else problems::addRobotNotes(rep, c.robot);
   const std::string sec = "Dynamic model";
