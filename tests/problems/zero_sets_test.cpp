@@ -118,7 +118,7 @@ TEST_CASE("a double zero without a closed form is said to be undecided, with its
   const json out = testing::solvedReport(cs);
   bool said = false, claimsAll = false;
   for (const auto& s : out["notes"]) {
-    said = said || s.get<std::string>().find("undecided (a multiple zero, or a zero on a curve) near q = (") != std::string::npos;
+    said = said || s.get<std::string>().find("undecided (a multiple zero) near q = (") != std::string::npos;
     claimsAll = claimsAll || s.get<std::string>().find("no other") != std::string::npos;
   }
   CHECK(said);
@@ -152,4 +152,31 @@ TEST_CASE("the derivation gives each condition factored, equal to the member it 
       CHECK(std::fabs(value(factored[i]["lhs"])) == Approx(std::fabs(value(g[i]))).margin(1e-9));
     }
   }
+}
+
+TEST_CASE("a prismatic joint without limits, dependent conditions and a double zero at a fixed joint are each said as they are",
+          "[zero_sets][equilibria]") {
+  const json M = json::array({json::array({"3", "0"}), json::array({"0", "1"})});
+  auto notes = [](const json& out) {
+    std::string all;
+    for (const auto& s : out["notes"]) all += s.get<std::string>() + "\n";
+    return all;
+  };
+  // q2 prismatic without limits: not searched (said so, not called a curve)
+  const json rp = testing::solvedReport({{"problem", "inertia"},
+                                         {"model", {{"M", M}, {"joints", "RP"}, {"g", {"q2*cos(q1) + 0.3*sin(2*q1)", "sin(q1) + 0.2*q2 - 0.1"}}}},
+                                         {"equilibria", true}});
+  CHECK_THAT(notes(rp), Catch::Contains("q2 is prismatic without numeric limits") && !Catch::Contains("curves"));
+  // g2 = 2 g1: the search runs out of boxes at once and says so, with a few places
+  const json dep = testing::solvedReport({{"problem", "inertia"},
+                                          {"model", {{"M", M}, {"g", {"cos(q1) + cos(q2) + 0.3*sin(q1+q2)", "2*cos(q1) + 2*cos(q2) + 0.6*sin(q1+q2)"}}}},
+                                          {"equilibria", true}});
+  CHECK_THAT(notes(dep), Catch::Contains("ran out of its boxes on 1 solution") && !Catch::Contains("no other") &&
+                             !Catch::Contains("proven isolated"));
+  // a double zero on a branch q2 = pi: no undecided place at the wrong q2 = 0, and the listed points stand
+  const json fix = testing::solvedReport({{"problem", "inertia"},
+                                          {"model", {{"M", M}, {"g", {"sin(q1)*cos(q2) + 0.5*sin(2*q1)", "sin(q2)*cos(q1)+0.3*sin(2*q2)"}}}},
+                                          {"equilibria", true}});
+  CHECK_THAT(notes(fix), !Catch::Contains("near q = (6.3"));
+  CHECK(fix["numeric"]["equilibria"].size() == 8);
 }

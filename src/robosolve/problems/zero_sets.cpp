@@ -63,11 +63,12 @@ bool numbersOnly(const std::vector<core::TrigPoly>& system, int n) {
 /// A branch's points in numbers: its fixed joints, and the joints of its conditions without a closed form solved by
 /// the certified search (core/trig_roots) over (-pi, pi] (revolute) or the limits (prismatic).
 struct BranchPoints {
-  enum class Kind { Points, Curve, Undecided } kind = Kind::Points;
+  enum class Kind { Points, Curve, Unsearched, Undecided } kind = Kind::Points;
   std::vector<Eigen::VectorXd> points;     // NaN: a joint the system does not involve
   std::vector<Eigen::VectorXd> undecided;  // where the search could not decide (a multiple zero)
   bool searched = false;
-  std::string why;                         // Curve: why no points
+  bool exhausted = false;                  // the search ran out of boxes (dependent conditions, a curve of zeros)
+  std::string why;                         // Curve, Unsearched: why no points
 };
 
 constexpr double kPi = 3.14159265358979323846;
@@ -88,6 +89,12 @@ std::set<int> prismaticJoints(const core::CommonZeros& z, int n) {
             if (c.has(core::q(j))) out.insert(j);
   return out;
 }
+
+std::optional<Eigen::VectorXd> withFixed(Eigen::VectorXd q, const core::ZeroBranch& b, const std::set<int>& prismatic, int n);
+
+/// Boxes per branch: isolated zeros take a few hundred; dependent conditions or a curve of zeros exhaust them
+/// (about a second), and are said.
+constexpr long kBranchBoxes = 20000;
 
 BranchPoints branchPoints(const core::ZeroBranch& b, const std::set<int>& joints, const std::set<int>& prismatic,
                           const core::Values& values, const std::map<int, std::array<ex, 2>>& limits, int n) {
@@ -130,46 +137,57 @@ BranchPoints branchPoints(const core::ZeroBranch& b, const std::set<int>& joints
       const auto it = limits.find(j);
       double a = 0, z = 0;
       if (it == limits.end() || !core::toDouble(values.subs(it->second[0]), a) || !core::toDouble(values.subs(it->second[1]), z)) {
-        out.kind = BranchPoints::Kind::Curve;
-        out.why = fmt::format("q{} is prismatic without numeric limits: not searched", j + 1);
+        out.kind = BranchPoints::Kind::Unsearched;
+        out.why = fmt::format("q{} is prismatic without numeric limits", j + 1);
         return out;
       }
       lo[static_cast<Eigen::Index>(i)] = a - 1e-7 * (1 + std::fabs(a)) - kShift * 1e-3;
       hi[static_cast<Eigen::Index>(i)] = z + 1e-7 * (1 + std::fabs(z));
     }
-    const core::RootSearchResult r = core::isolateRoots(f, vars, Eigen::VectorXd::Zero(n), lo, hi);
+    core::RootSearchOptions opt;
+    opt.maxBoxes = kBranchBoxes;
+    const core::RootSearchResult r = core::isolateRoots(f, vars, Eigen::VectorXd::Zero(n), lo, hi, opt);
     out.searched = true;
+    out.exhausted = !r.complete;
     roots.clear();
     for (auto q : r.roots) {
       for (int j = 0; j < n; ++j)
         if (!R.count(j)) q[j] = std::nan("");
       roots.push_back(q);
     }
-    for (const auto& q : r.undecided) out.undecided.push_back(q);
+    for (auto q : r.undecided) {
+      for (int j = 0; j < n; ++j)
+        if (!R.count(j)) q[j] = std::nan("");
+      out.undecided.push_back(withFixed(q, b, prismatic, n).value_or(q));
+    }
     if (!r.complete || !r.undecided.empty()) out.kind = BranchPoints::Kind::Undecided;
   }
-  for (Eigen::VectorXd q : roots) {  // the fixed joints at the solved ones (q2 = pi/2 - q1)
-    GiNaC::exmap at;
-    for (int j = 0; j < n; ++j)
-      if (!std::isnan(q[j])) at[core::q(j)] = q[j];
-    bool real = true;
-    for (int pass = 0; pass < n && real; ++pass)
-      for (const auto& [j, v] : b.fixed) {
-        const ex x = v.subs(at).evalf();
-        if (!GiNaC::is_a<GiNaC::numeric>(x)) continue;  // depends on a fixed joint not yet known
-        if (!GiNaC::ex_to<GiNaC::numeric>(x).is_real()) {
-          real = false;
-          break;
-        }
-        q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
-        at[core::q(j)] = q[j];
-      }
-    if (!real) continue;
-    for (int j = 0; j < n; ++j)
-      if (!std::isnan(q[j]) && !prismatic.count(j)) q[j] = wrapAngle(q[j]);
-    out.points.push_back(q);
-  }
+  for (const Eigen::VectorXd& q : roots)
+    if (auto p = withFixed(q, b, prismatic, n)) out.points.push_back(*p);
   return out;
+}
+
+/// q with the branch's fixed joints at the solved ones (q2 = pi/2 - q1), angles wrapped; nullopt where one is not real.
+std::optional<Eigen::VectorXd> withFixed(Eigen::VectorXd q, const core::ZeroBranch& b, const std::set<int>& prismatic, int n) {
+  GiNaC::exmap at;
+  for (int j = 0; j < n; ++j)
+    if (!std::isnan(q[j])) at[core::q(j)] = q[j];
+  bool real = true;
+  for (int pass = 0; pass < n && real; ++pass)
+    for (const auto& [j, v] : b.fixed) {
+      const ex x = v.subs(at).evalf();
+      if (!GiNaC::is_a<GiNaC::numeric>(x)) continue;  // depends on a fixed joint not yet known
+      if (!GiNaC::ex_to<GiNaC::numeric>(x).is_real()) {
+        real = false;
+        break;
+      }
+      q[j] = GiNaC::ex_to<GiNaC::numeric>(x).to_double();
+      at[core::q(j)] = q[j];
+    }
+  if (!real) return std::nullopt;
+  for (int j = 0; j < n; ++j)
+    if (!std::isnan(q[j]) && !prismatic.count(j)) q[j] = wrapAngle(q[j]);
+  return q;
 }
 
 }  // namespace
@@ -253,7 +271,8 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
       for (int j : core::jointsOf(u, core::qSymbols(pr.dof()))) joints.insert(j);
   }
   std::vector<Eigen::VectorXd> points, undecidedAt;
-  int partial = 0, outside = 0, undecided = 0;
+  int partial = 0, outside = 0, undecided = 0, exhausted = 0;
+  std::vector<std::string> unsearched;
   bool searched = false;
   const int n = pr.dof();
   const std::set<int> prismatic = prismaticJoints(*z.withValues, n);
@@ -266,8 +285,14 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
       listed.emplace_back(&b, true);
       continue;
     }
+    if (bp.kind == BranchPoints::Kind::Unsearched) {
+      unsearched.push_back(bp.why);
+      listed.emplace_back(&b, false);
+      continue;
+    }
     if (bp.kind == BranchPoints::Kind::Undecided) {
       ++undecided;
+      exhausted += bp.exhausted;
       listed.emplace_back(&b, false);
       undecidedAt.insert(undecidedAt.end(), bp.undecided.begin(), bp.undecided.end());
     }
@@ -301,35 +326,58 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     rep.add(sec, Item{fmt::format("{}/{}", numericBase, k), fmt::format("{} {} (with the values)", words.one, k + 1),
                       Value::numberVector(shown), true, ""});
   }
-  if (points.empty() && partial == 0 && undecided == 0)
+  if (points.empty() && partial == 0 && undecided == 0 && unsearched.empty())
     rep.section(sec).notes.push_back(fmt::format("with the case's values: no {}", words.one));
   if (!points.empty() && !everyJoint)
     rep.section(sec).notes.push_back(fmt::format("the {} in numbers leave the joints the conditions do not involve free "
                                                  "(shown as 0)",
                                                  words.many));
+  // the undecided places: not a point already listed, clustered (a curve of zeros leaves many boxes)
+  std::vector<Eigen::VectorXd> places;
+  for (const auto& q : undecidedAt) {
+    auto near = [&](const Eigen::VectorXd& p, double tol) {
+      for (int j = 0; j < n; ++j)
+        if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > tol)) return false;
+      return true;
+    };
+    if (std::any_of(points.begin(), points.end(), [&](const auto& p) { return near(p, 1e-5); })) continue;
+    if (std::none_of(places.begin(), places.end(), [&](const auto& p) { return near(p, exhausted ? 0.3 : 1e-4); })) places.push_back(q);
+  }
+  // boxes left in one small region are a multiple zero, spread ones dependent conditions or a curve of zeros
+  double spread = 0;
+  for (const auto& a : undecidedAt)
+    for (const auto& b : undecidedAt)
+      for (int j = 0; j < n; ++j)
+        if (!std::isnan(a[j]) && !std::isnan(b[j])) spread = std::max(spread, std::abs(a[j] - b[j]));
+  const bool curve = exhausted && spread > 1e-3;
   if (searched)
-    rep.section(sec).notes.push_back(fmt::format("conditions without a closed form are solved in numbers by a certified search "
-                                                 "(core/trig_roots: interval Krawczyk tests over (-pi, pi] and the limits): "
-                                                 "each {} listed is proven isolated{}",
-                                                 words.one, undecided ? "" : ", and there is no other"));
+    rep.section(sec).notes.push_back(fmt::format(
+        "conditions without a closed form are solved in numbers by a certified search (core/trig_roots: interval Krawczyk "
+        "tests over (-pi, pi] and the limits){}",
+        points.empty() ? "" : fmt::format(": each {} listed is proven isolated{}", words.one,
+                                          places.empty() && unsearched.empty() ? ", and there is no other" : "")));
   if (outside > 0)
     rep.section(sec).notes.push_back(fmt::format("{} {} with a prismatic joint outside its limits left out", outside, outside == 1 ? words.one : words.many));
-  if (undecided > 0) {
+  if (!places.empty()) {
     std::vector<std::string> at;
-    for (const auto& q : undecidedAt) {
-      Eigen::VectorXd shown = q;
-      for (int j = 0; j < n; ++j)
-        if (std::isnan(shown[j])) shown[j] = 0;
+    for (const auto& q : places) {
       std::vector<std::string> entries;
-      for (int j = 0; j < n; ++j) entries.push_back(fmt::format("{:.6g}", shown[j]));
+      for (int j = 0; j < n; ++j) entries.push_back(fmt::format("{:.6g}", std::isnan(q[j]) ? 0.0 : q[j]));
       at.push_back("(" + core::join(entries, ", ") + ")");
       if (at.size() == 4) break;
     }
-    rep.section(sec).notes.push_back(fmt::format("WARNING: the search left {} place{} undecided (a multiple zero, or a zero on "
-                                                 "a curve) near q = {}: the solutions there are given as relations "
-                                                 "(with_values)",
-                                                 undecidedAt.size(), undecidedAt.size() == 1 ? "" : "s", core::join(at, ", ")));
+    rep.section(sec).notes.push_back(
+        curve ? fmt::format("WARNING: the search ran out of its boxes on {} (dependent conditions, or a curve of "
+                                "zeros), around q = {}{}: those solutions are given as relations (with_values)",
+                                core::counted(exhausted, "solution"), core::join(at, ", "), places.size() > at.size() ? ", ..." : "")
+                  : fmt::format("WARNING: the search left {} undecided (a multiple zero) near q = {}: the solutions there are "
+                                "given as relations (with_values)",
+                                core::counted(static_cast<long>(places.size()), "place"), core::join(at, ", ")));
   }
+  if (!unsearched.empty())
+    rep.section(sec).notes.push_back(fmt::format("{} not solved in numbers ({}: the search needs a bounded range; pdgain takes "
+                                                 "\"limits\"), given as relations (with_values)",
+                                                 core::counted(static_cast<long>(unsearched.size()), "solution"), unsearched.front()));
   if (partial > 0)
     rep.section(sec).notes.push_back(fmt::format("with the case's values, {} of the solutions leave a joint free or a "
                                                  "condition the search cannot take: curves of {} (with_values)",
@@ -340,7 +388,7 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     for (const auto& [j, v] : b.fixed) s.push_back(Relation{core::q(j), "=", v});
     for (const auto& u : b.unsolved) s.push_back(isZero(pr.expr(u)));
     rep.add(sec, Item{fmt::format("{}/with_values/{}", base, k), fmt::format("with the values, solution {}", k + 1),
-                      Value::relationList(s), false, listed[k].second ? "the other joints free" : "undecided by the search"});
+                      Value::relationList(s), false, listed[k].second ? "the other joints free" : "not decided in numbers"});
   }
 }
 

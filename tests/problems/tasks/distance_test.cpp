@@ -146,6 +146,10 @@ TEST_CASE("weights M of a given model equal the robot's: the model written as th
   json both = velocity;
   both["robot"] = robotCase["robot"];
   CHECK(testing::solveError(both) == "model: give either \"robot\" or \"model\", not both");
+  json noQ = velocity;  // M at which q? refused, as for a robot
+  noQ.erase("q");
+  noQ["tasks"][0]["J"] = json::array({json::array({1, 1, 1}), json::array({0, 1, 1})});
+  CHECK(testing::solveError(noQ) == "weights: \"M\" is taken at a numeric configuration q: give \"q\"");
   json link = velocity;
   link["tasks"][0] = {{"name", "e"}, {"link", 3}, {"v", {0.2, 0}}};
   CHECK_THAT(testing::solveError(link), Catch::Contains("needs the case's \"robot\""));

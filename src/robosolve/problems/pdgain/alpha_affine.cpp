@@ -150,18 +150,28 @@ void addAffineAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m,
   rep.add(kSecA, Item{"/alpha_affine/alpha", "alpha (affine bound)", Value::number(*alpha->value), true,
                       "max ||G_0||, attained"});
   rep.add(kSecA, Item{"/alpha_affine/alpha_upper", "certified upper bound of alpha", Value::number(*alpha->upper), true, ""});
-  std::vector<std::string> bound{fmtNumber(*alpha->upper)}, limits;
+  double constant = *alpha->upper;  // plus beta_p L_p for the prismatic joints the case gives limits
+  std::vector<std::string> bound, limits, given;
   for (const auto& [p, b] : betas) {
     rep.add(kSecA, Item{fmt::format("/alpha_affine/beta/q{}", p + 1), fmt::format("beta_{}", p + 1), Value::number(*b.value),
                         true, fmt::format("max ||G_{}||, attained", p + 1)});
     rep.add(kSecA, Item{fmt::format("/alpha_affine/beta_upper/q{}", p + 1), fmt::format("certified upper bound of beta_{}", p + 1),
                         Value::number(*b.upper), true, ""});
+    double lo = 0, hi = 0;
+    if (auto it = c.limits.find(p); it != c.limits.end() && core::toDouble(c.common.values.subs(it->second[0]), lo) &&
+                                    core::toDouble(c.common.values.subs(it->second[1]), hi)) {
+      constant += *b.upper * std::max(std::fabs(lo), std::fabs(hi));
+      given.push_back(fmt::format("q{}", p + 1));
+      continue;
+    }
     bound.push_back(fmt::format("{} L_{}", fmtNumber(*b.upper), p + 1));
     limits.push_back(fmt::format("|q{}| <= L_{}", p + 1, p + 1));
   }
+  bound.insert(bound.begin(), fmtNumber(constant));
   rep.section(kSecK).notes.push_back(fmt::format(
-      "no constant K_P suffices for every q; with {} (\"limits\"), K_P,min > {} does (by alpha_affine)",
-      core::join(limits, ", "), core::join(bound, " + ")));
+      "no constant K_P suffices for every q; with {} (\"limits\"), K_P,min > {} does (by alpha_affine{})",
+      core::join(limits, ", "), core::join(bound, " + "),
+      given.empty() ? "" : ", with the case's limits of " + core::join(given, ", ")));
 }
 
 }  // namespace robosolve::pdgain

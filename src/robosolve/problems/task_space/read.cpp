@@ -339,7 +339,7 @@ void readTaskDynamics(const Node& root, TasksCase& c) {
   if (root.has("model")) {
     if (root.has("robot")) throw InputError(root.childPath("model"), "give either \"robot\" or \"model\", not both");
     c.given = problems::readGivenModel(root.at("model"));
-    if (c.common.q) problems::checkInertiaPositiveDefinite(*c.given, c.common, root);
+    problems::checkInertiaPositiveDefinite(*c.given, c.common, root);
   } else if (auto r = root.find("robot"); r && io::isDHRobot(*r)) {
     c.dh = io::readCaseDHRobot(root, *r, /*needMasses=*/false, c.common.values);
     c.dhKin = model::dhKinematics(*c.dh);
@@ -526,7 +526,7 @@ void readTasksAndSchemes(const Node& root, TasksCase& c) {
   if (auto w = root.find("weights")) {
     if (w->json().is_string()) {  // W = M(q): the kinetic-energy metric
       if (w->string() != "M") throw InputError(w->path(), "expected \"M\" (the inertia matrix), a list of weights or a matrix");
-      if (c.symbolicQ) throw InputError(w->path(), "\"M\" is taken at a numeric configuration q");
+      if (c.symbolicQ || !c.qGiven) throw InputError(w->path(), "\"M\" is taken at a numeric configuration q: give \"q\"");
       if (!c.robot && !c.dh && !c.given)
         throw InputError(w->path(), "\"M\" needs the case's \"robot\" with its masses, or its \"model\"");
       if (c.robot)
