@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run.hpp"
 #include "support/solve_error.hpp"
 
 using namespace robosolve;
@@ -153,4 +154,14 @@ TEST_CASE("weights M of a given model equal the robot's: the model written as th
   json link = velocity;
   link["tasks"][0] = {{"name", "e"}, {"link", 3}, {"v", {0.2, 0}}};
   CHECK_THAT(testing::solveError(link), Catch::Contains("needs the case's \"robot\""));
+  json potential = velocity;  // U(q) is not in a model of M and g
+  potential.erase("solve");
+  potential.erase("weights");
+  potential["redundancy"] = json::array(
+      {{{"name", "p"}, {"task", "e"}, {"null", {{"objective", {{"type", "potential"}}}, {"goal", "min"}, {"step", 0.01}}}}});
+  CHECK_THAT(testing::solveError(potential), Catch::EndsWith("a given \"model\" has g, not U"));
+  // g's note names where g comes from: the model, not a robot's gravity
+  const auto text = testing::runRobosolve("acceleration '" + testing::tempCase("model-g", byModelCase.dump()) + "'");
+  REQUIRE(text.status == 0);
+  CHECK_THAT(text.out, Catch::Contains("the model's g"));
 }

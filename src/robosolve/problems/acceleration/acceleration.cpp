@@ -165,7 +165,12 @@ void addModel(io::Report& rep, const Solved& s) {
     const std::string secD = "Dynamic model at (q, qdot)";
     rep.add(secD, Item{"/M", "M(q)", Value::numberMatrix(s.ctx.dyn->M, true), true, ""});
     rep.add(secD, Item{"/c", "c(q, qdot)", Value::numberVector(s.ctx.dyn->c), true, "Christoffel"});
-    rep.add(secD, Item{"/g", "g(q)", Value::numberVector(s.ctx.dyn->g), true, (c.dh ? c.dh->gravity.has_value() : c.robot->gravity.has_value()) ? "(dU/dq)^T" : "no gravity: g = 0"});
+    const bool hasGravity = c.given ? c.given->g.has_value()
+                            : c.dh  ? c.dh->gravity.has_value()
+                                    : c.robot && c.robot->gravity.has_value();
+    const char* gNote = c.given ? (hasGravity ? "the model's g" : "the model gives no g: g = 0")
+                                : (hasGravity ? "(dU/dq)^T" : "no gravity: g = 0");
+    rep.add(secD, Item{"/g", "g(q)", Value::numberVector(s.ctx.dyn->g), true, gNote});
   }
 }
 

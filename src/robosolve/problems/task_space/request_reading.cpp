@@ -247,6 +247,8 @@ ObjectiveSpec readObjective(const Node& o, const TasksCase& c, const std::vector
   } else if (type == "potential") {
     o.allowOnly(objectiveTables().potential);
     spec.type = ObjectiveType::Potential;
+    if (c.given && !c.robot && !c.dh)
+      throw InputError(o.path(), "the potential objective needs the robot's U(q): a given \"model\" has g, not U");
     if (c.dh ? !c.dh->gravity : (!c.robot || !c.robot->gravity))
       throw InputError(o.path(), "the potential objective needs the robot's \"gravity\"");
     if (!hasMasses(c)) throw InputError(o.path(), "the potential objective needs the robot's masses (every joint needs \"m\")");
