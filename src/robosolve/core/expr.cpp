@@ -389,6 +389,8 @@ std::string toString(const ex& e) {
   return os.str();
 }
 
+ex shorterPrinted(const ex& a, const ex& b) { return toString(b).size() < toString(a).size() ? b : a; }
+
 // The grammar's functions that can be non-real at a real argument (the others are real there: sin, exp, atan2, ...).
 bool canLeaveTheReals(const ex& e) {
   static const std::set<std::string> names = {"asin", "acos", "acosh", "atanh", "log"};

@@ -104,6 +104,9 @@ bool hasNonRealNumber(const ex& e);
 /// e in GiNaC's default notation.
 std::string toString(const ex& e);
 
+/// Of two equal forms, the one that prints shorter in that notation (a on a tie).
+ex shorterPrinted(const ex& a, const ex& b);
+
 /// The free symbols of e (no constants), sorted by name.
 std::vector<symbol> freeSymbols(const ex& e);
 

@@ -39,6 +39,16 @@ Relation isZero(const ex& lhs0) {
 
 namespace {
 
+/// p and q within tol in every joint (tol (1 + |q_j|) when relative); NaN, a joint the conditions leave free, only
+/// matches NaN.
+bool samePoint(const Eigen::VectorXd& p, const Eigen::VectorXd& q, double tol, bool relative) {
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    if (std::isnan(p[j]) != std::isnan(q[j])) return false;
+    if (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > (relative ? tol * (1 + std::abs(q[j])) : tol)) return false;
+  }
+  return true;
+}
+
 /// Terms of expanded coefficients the zero sets of one case may create.
 constexpr double kZeroSetBudget = 100000;
 
@@ -307,15 +317,8 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
         ++outside;
         continue;
       }
-      auto same = [&](const Eigen::VectorXd& p) {  // NaN: a joint the conditions leave free, in both
-        for (int j = 0; j < n; ++j)
-          if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > 1e-9 * (1 + std::abs(q[j]))))
-            return false;
-        return true;
-      };
-      bool seen = false;
-      for (const auto& p : points) seen = seen || same(p);
-      if (!seen) points.push_back(q);
+      if (std::none_of(points.begin(), points.end(), [&](const auto& p) { return samePoint(p, q, 1e-9, true); }))
+        points.push_back(q);
     }
   }
   const bool everyJoint = static_cast<int>(joints.size()) == n;
@@ -335,13 +338,9 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
   // the undecided places: not a point already listed, clustered (a curve of zeros leaves many boxes)
   std::vector<Eigen::VectorXd> places;
   for (const auto& q : undecidedAt) {
-    auto near = [&](const Eigen::VectorXd& p, double tol) {
-      for (int j = 0; j < n; ++j)
-        if (std::isnan(p[j]) != std::isnan(q[j]) || (!std::isnan(p[j]) && std::abs(p[j] - q[j]) > tol)) return false;
-      return true;
-    };
-    if (std::any_of(points.begin(), points.end(), [&](const auto& p) { return near(p, 1e-5); })) continue;
-    if (std::none_of(places.begin(), places.end(), [&](const auto& p) { return near(p, exhausted ? 0.3 : 1e-4); })) places.push_back(q);
+    if (std::any_of(points.begin(), points.end(), [&](const auto& p) { return samePoint(p, q, 1e-5, false); })) continue;
+    if (std::none_of(places.begin(), places.end(), [&](const auto& p) { return samePoint(p, q, exhausted ? 0.3 : 1e-4, false); }))
+      places.push_back(q);
   }
   // boxes left in one small region are a multiple zero, spread ones dependent conditions or a curve of zeros
   double spread = 0;

@@ -2,7 +2,6 @@
 // (h = a.q - beta, a_j = +-1 for some j), h = 0 and A qdot = 0 give q_j = (beta - sum_{i != j} a_i q_i) / a_j and
 // dq_j = -(sum_{i != j} a_i dq_i) / a_j, so cos(q1 + q2 + q3) = cos(beta) and (dq1 + dq2 + dq3) = 0 in A, v, F,
 // qdd_d and the multiplier; then cos^2 + sin^2 = 1 of the constant angles. Valid on the constraint only.
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -16,12 +15,6 @@ using core::ex;
 using io::Item;
 
 namespace {
-
-std::string text(const ex& e) {
-  std::ostringstream s;
-  s << e;
-  return s.str();
-}
 
 /// e with sin(x)^2 -> 1 - cos(x)^2 for the angles free of joint variables, when that prints shorter.
 ex withPythagoras(const ex& e, int n) {
@@ -37,7 +30,7 @@ ex withPythagoras(const ex& e, int n) {
     }
   if (squares.empty()) return e;
   const ex r = e.subs(squares).expand();
-  return text(r).size() < text(e).size() ? r : e;
+  return core::shorterPrinted(e, r);
 }
 
 /// Polynomials in the rates expanded wherever they stand alone (2 (dq1 + dq2) dq1 + ... - (dq1 + dq2)^2 is 0 once

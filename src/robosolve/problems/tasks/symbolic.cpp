@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <random>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -330,15 +329,6 @@ void addPseudoinverse(io::Report& rep, const std::string& sec, const TasksCase& 
   }
 }
 
-/// Of two equal forms, the one that prints shorter (a sum of squares of factored entries against its reduction with
-/// c^2 + s^2 = 1, which may bring multiple angles: (l1 l2 c12 s1)^2 + (l1 l2 c1 c12)^2 reduces to l1^2 l2^2 c12^2, while
-/// (l1 c1 + l2 c12)^2 + (l2 c12)^2 expands to cos(2 q1) terms).
-ex shorterForm(const ex& a, const ex& b) {
-  std::ostringstream sa, sb;
-  sa << a;
-  sb << b;
-  return sb.str().size() < sa.str().size() ? b : a;
-}
 
 /// |u|^2 as an examiner writes it: the factors common to every u_i taken out squared, the rest reduced with
 /// c^2 + s^2 = 1 (u = l1 l2 c12 (s1, -c1) gives l1^2 l2^2 c12^2), or the plain sum of squares where that is shorter.
@@ -374,7 +364,7 @@ ex squaredNorm(const std::vector<TrigPoly>& u, const std::vector<core::symbol>& 
   }
   ex out = rest.isZero() ? ex(0) : problems::factoredForm(core::factorTrig(rest, qs), pr);
   for (const auto& [p, k] : common) out *= GiNaC::pow(pr.expr(p), 2 * k);
-  return shorterForm(out, plain);
+  return core::shorterPrinted(out, plain);
 }
 
 std::size_t taskIndex(const TasksCase& c, const std::string& name) {
@@ -465,7 +455,7 @@ void addFilledPriority(io::Report& rep, const std::string& sec, const TasksCase&
       if (!adj(i, k).isZero())
         cofactors += problems::factoredForm(core::factorTrig(adj(i, k), qs), pr) * core::exactNumber(v[static_cast<std::size_t>(k)]);
     }
-    qdot.push_back(shorterForm(pr.expr(sum), cofactors) / detShown);
+    qdot.push_back(core::shorterPrinted(pr.expr(sum), cofactors) / detShown);
   }
   const std::string a = sub("J", scheme.levels[0][0]), b = sub("J", scheme.levels[1][0]);
   rep.add(sec, Item{"/priority/" + scheme.text + "/delta", fmt::format("Delta = det [{}; {}]", a, b), Value::expr(detShown), false,
