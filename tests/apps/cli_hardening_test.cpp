@@ -166,13 +166,15 @@ TEST_CASE("no bundled case prints nan: a value that is not there reads none, in 
   CHECK_THAT(t.out, Catch::Contains("joint 1: v_bound = none"));
 }
 
-TEST_CASE("no bundled case prints the unexaminer-like forms: 1 joints, 1 entries, t/1, 2/2, a difference of numbers", "[hardening][cli]") {
+TEST_CASE("no bundled case prints the unexaminer-like forms: 1 joints, 1 entries, t/1, 2/2, a difference of numbers, internal keys, booleans, W^{-1}/2", "[hardening][cli]") {
   const std::string cases = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases";
   for (const char* format : {"", "--latex "}) {
     INFO(format);
     const auto r = testing::runRobosolve(std::string("solve ") + format + cases);
     CHECK(r.status == 0);
-    for (const char* bad : {"1 joints", "1 entries", "1 rows", "t/1,", "(2/2)", " - (-", "(1.45 - 0.95)", "(0.3 - (-0.2))"}) {
+    for (const char* bad : {"1 joints", "1 entries", "1 rows", "t/1,", "(2/2)", " - (-", "(1.45 - 0.95)", "(0.3 - (-0.2))",
+                            "alpha_kind", "= true", "= false", "= from", ": from =", "W^{-1}/2", "$pinv$", "$pg$", "$rg$",
+                            "$sns$", "> unbounded"}) {
       INFO(bad);
       CHECK(r.out.find(bad) == std::string::npos);
     }

@@ -97,7 +97,11 @@ TEST_CASE("floats inside expressions get the requested decimals", "[format]") {
 TEST_CASE("numbers keep their decimals and print the shortest round trip from 15 decimals on", "[format]") {
   CHECK(io::formatNumber(250, 4) == "250.0000");
   CHECK(io::formatNumber(0.32, 4) == "0.3200");
-  CHECK(io::formatNumber(-1e-17, 4) == "0.0000");
+  CHECK(io::formatNumber(-1e-17, 4) == "-1.0000e-17");  // a residual is said, not rounded to 0
+  CHECK(io::formatNumber(8.128e-12, 4) == "8.1280e-12");
+  CHECK(io::formatNumber(-1e-17, 4, 1.0) == "0.0000");  // rounding noise beside an entry of 1
+  CHECK(io::formatNumber(-0.0, 4) == "0.0000");
+  CHECK(io::formatNumber(2e-5, 4, 1.0) == "2.0000e-05");
   CHECK(io::formatNumber(0.32, 17) == "0.32");
   CHECK(io::formatNumber(0.1 + 0.2, 17) == "0.30000000000000004");
   CHECK(io::formatNumber(1.0 / 3.0, 15) == "0.333333333333333");

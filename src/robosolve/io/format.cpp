@@ -399,11 +399,11 @@ int roundTripDecimals(double x, int maxDecimals, bool scientific) {
 }
 }  // namespace
 
-std::string formatNumber(double x, int decimals) {
+std::string formatNumber(double x, int decimals, double scale) {
   if (std::isnan(x)) return "none";  // the reports' "no value" (JSON null): no bound, a torque not measured
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   decimals = std::max(0, decimals);
-  if (std::fabs(x) < 0.5 * std::pow(10.0, -decimals)) x = 0.0;
+  if (std::fabs(x) <= 1e-12 * scale || x == 0.0) x = 0.0;  // and -0.0 prints as 0
   // 1.2346e+308, not a 309-digit integer; 5.0000e-05, not 0.0001
   const bool scientific = std::fabs(x) >= 1e6 || (x != 0.0 && std::fabs(x) < 1e-4);
   // from 15 decimals on, the printed digits would show the binary representation: 0.32, not 0.32000000000000001

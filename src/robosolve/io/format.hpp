@@ -14,10 +14,11 @@ namespace robosolve::io {
 std::string formatText(const core::ex& e, int decimals = 4, bool* roundedExact = nullptr);
 std::string formatLatex(const core::ex& e, int decimals = 4, bool* roundedExact = nullptr);
 
-/// A number with `decimals` decimals (trailing zeros kept: 250.0000); tiny values print as 0, |x| >= 1e6 and
-/// nonzero |x| < 1e-4 in scientific notation; from 15 decimals on, the shortest decimal that reads back as x
-/// when it is shorter (0.32, not 0.32000000000000001).
-std::string formatNumber(double x, int decimals);
+/// A number with `decimals` decimals (trailing zeros kept: 250.0000); |x| >= 1e6 and nonzero |x| < 1e-4 in
+/// scientific notation (a residual 8.1281e-12 is not 0.0000); 0 for |x| <= 1e-12 scale, the rounding noise of
+/// an entry of a matrix whose largest entry is `scale`; from 15 decimals on, the shortest decimal that reads back
+/// as x when it is shorter (0.32, not 0.32000000000000001).
+std::string formatNumber(double x, int decimals, double scale = 0);
 
 /// A number inside an expression: as formatNumber without trailing zeros (0.5*m2, 1.2346e+08*m1), and
 /// nonzero numbers that would round to 0 in scientific notation (1e-17*m2, not 0*m2).

@@ -459,8 +459,10 @@ std::vector<Role> roles(const std::vector<Token>& t) {
   const size_t n = t.size();
   enum class C { Prose, Math, Neutral };
   std::vector<C> cls(n, C::Neutral);
+  bool quoted = false;  // "pg", "limits": the case's own words, literally
   for (size_t i = 0; i < n; ++i) {
-    if (t[i].kind == Tok::Word) cls[i] = isProseWord(t[i].s) ? C::Prose : C::Math;
+    if (t[i].kind == Tok::Quote) quoted = !quoted;
+    if (t[i].kind == Tok::Word) cls[i] = quoted || isProseWord(t[i].s) ? C::Prose : C::Math;
     if (t[i].kind == Tok::Op) cls[i] = C::Math;
   }
   // Slotine-Li, abs/rel, rad/s: a - or / between words without spaces continues the prose
@@ -692,6 +694,15 @@ std::string latexProse(const std::string& text) {
                   for (size_t i = 0; i < m.size(); ++i) out += m.compare(i, 2, ", ") == 0 ? ",\\allowbreak" : std::string(1, m[i]);
                   return "$" + out + "$";
                 });
+}
+
+std::string latexValueText(const std::string& text) {
+  // a case's option value on its own (method: pinv, pg, sns): a keyword, not a product of italic letters
+  static const std::set<std::string> words = {"none", "yes", "all", "any", "one", "two", "the", "and", "not", "max", "min"};
+  const bool keyword = text.size() >= 2 && text.size() <= 4 &&
+                       std::all_of(text.begin(), text.end(), [](char ch) { return ch >= 'a' && ch <= 'z'; }) &&
+                       !isGreek(text) && operatorName(text).empty() && !englishPair(text) && words.count(text) == 0;
+  return keyword ? "\\texttt{" + text + "}" : latexProse(text);
 }
 
 std::string latexMath(const std::string& ascii) {

@@ -24,6 +24,10 @@ std::string latexDocumentEnd();
 /// Text-mode LaTeX of a mixed note: words as text, formulas in $...$.
 std::string latexProse(const std::string& ascii);
 
+/// Text-mode LaTeX of a text value: as latexProse, but a lone keyword (a case's option value, `pinv`) in
+/// typewriter type rather than as a product of italic letters.
+std::string latexValueText(const std::string& text);
+
 /// Math-mode LaTeX of a mixed label: formulas as they are, words in \text{...}.
 std::string latexMath(const std::string& ascii);
 

@@ -241,7 +241,7 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     if (!latex)  // a name from the case: its control characters escaped (LaTeX: latexProse does it)
       for (auto& c : cells) c = core::oneLine(c);
   } else if (v.kind == Value::Kind::Boolean) {
-    cells.push_back(v.numbers(0, 0) != 0 ? "true" : "false");
+    cells.push_back(v.numbers(0, 0) != 0 ? "yes" : "no");  // prose: "feasible: yes" (JSON: true)
   } else if (v.kind == Value::Kind::Relation) {
     for (size_t k = 0; k < v.texts.size(); ++k) {
       const ex &lhs = v.exprs[2 * k], &rhs = v.exprs[2 * k + 1];
@@ -249,10 +249,14 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
                             : textOf(lhs, nt, opt.precision) + " " + v.texts[k] + " " + textOf(rhs, nt, opt.precision));
     }
   } else {
+    double scale = 0;  // entries below 1e-12 of the largest are rounding noise: 0, not 6.1232e-17
+    if (v.numbers.size() > 1)
+      for (Eigen::Index k = 0; k < v.numbers.size(); ++k)
+        if (std::isfinite(v.numbers.data()[k])) scale = std::max(scale, std::fabs(v.numbers.data()[k]));
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
         cells.push_back(v.kind == Value::Kind::Integer ? fmt::format("{}", static_cast<long>(v.numbers(i, j)))
-                                                       : formatNumber(v.numbers(i, j), opt.precision));
+                                                       : formatNumber(v.numbers(i, j), opt.precision, scale));
   }
   return cells;
 }
@@ -296,7 +300,7 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   std::vector<std::string> cells = cellTexts(v, opt, nt, false);
   switch (v.shape) {
     case Value::Shape::Scalar:  // a sentence reads "check: J qdot = v holds", a value "T = 1.2961"
-      return item.label + (v.kind == Value::Kind::Text || v.kind == Value::Kind::Relation ? ": " : " = ") + cells[0] + "\n";
+      return item.label + (v.kind == Value::Kind::Text || v.kind == Value::Kind::Relation || v.kind == Value::Kind::Boolean ? ": " : " = ") + cells[0] + "\n";
     case Value::Shape::List: {
       if (cells.empty()) return item.label + ": none\n";
       std::string out = item.label + ":\n";
@@ -487,12 +491,12 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
     std::string label = latexProse(item.label);
     if (v.shape != Value::Shape::List) {
       std::string body;
-      for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexProse(c);
+      for (const auto& c : cells) body += (body.empty() ? "" : "; ") + latexValueText(c);
       return "\\begin{sloppypar}\n" + label + ": " + body + "\n\\end{sloppypar}\n\n";  // a long sentence breaks
     }
     if (cells.empty()) return label + ": none\n\n";
     std::string out = label + ":\n\\begin{itemize}\n";
-    for (const auto& c : cells) out += "\\item " + latexProse(c) + "\n";
+    for (const auto& c : cells) out += "\\item " + latexValueText(c) + "\n";
     return out + "\\end{itemize}\n";
   }
   std::vector<std::string> cells = latexCells(v, opt, nt);
@@ -592,7 +596,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   auto para = [](const std::string& n) { return "\\begin{sloppypar}\n" + latexProse(n) + "\n\\end{sloppypar}\n\n"; };
   for (const auto& n : r.notes) out += para(n);
   for (const auto& s : r.sections) {
-    out += "\\subsection*{" + latexProse(s.title) + "}\n";
+    out += "\\subsection*{\\raggedright " + latexProse(s.title) + "}\n";  // a long title breaks between words
     for (const auto& item : s.items) {
       if (item.jsonOnly) continue;
       Notation nt;

@@ -1,5 +1,7 @@
 #include "robosolve/problems/common.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -50,7 +52,10 @@ std::string jointTypes(const model::Robot& robot) {
 
 std::string formatVector(const Eigen::VectorXd& v, int decimals) {
   std::string out;
-  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::formatNumber(v[i], decimals);
+  double scale = 0;  // rounding noise beside the largest entry prints as 0
+  for (int i = 0; i < v.size(); ++i)
+    if (std::isfinite(v[i])) scale = std::max(scale, std::abs(v[i]));
+  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::formatNumber(v[i], decimals, v.size() > 1 ? scale : 0);
   return "(" + out + ")";
 }
 

@@ -183,7 +183,8 @@ TEST_CASE("ex2 text output prints each scheme's qdot, errors and norms with four
   CHECK_THAT(t, Catch::Contains("e_t = v_t - J_t qdot = (-0.7598, 1.7160)"));
   CHECK_THAT(t, Catch::Contains("||e_t|| = 1.8767"));
   CHECK_THAT(t, Catch::Contains("||e|| = 1.3195"));
-  CHECK_THAT(t, Catch::Contains("qdot = (0.0000, -0.8660, 0.0000, 0.0000)"));
+  // the exam's 0: v_t = (-0.5, 0.8660) rounds sqrt(3)/2, so q1 moves by -2.5e-5, said rather than rounded away
+  CHECK_THAT(t, Catch::Contains("qdot = (-2.5404e-05, -0.8660, 8.5087e-07, 8.5087e-07)"));
 }
 
 TEST_CASE("ex2 in absolute coordinates also gives the DH joint rates thetadot = T^-1 qdot", "[tasks][exam]") {

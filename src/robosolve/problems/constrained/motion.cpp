@@ -165,7 +165,7 @@ Motion scanTrajectory(io::Report& rep, const ConstrainedCase& c, const Constrain
                           c.trajectory->path + ".from");
   }
   mo.q0 = *q0;
-  rep.add(sec, Item{"/motion/q0", fmt::format("start q0 (h = 0, {} = from)", t.name), Value::numberVector(mo.q0), true,
+  rep.add(sec, Item{"/motion/q0", fmt::format("start q0 (h = 0, {} = {:g})", t.name, mo.profile.from), Value::numberVector(mo.q0), true,
                     "Newton from " + problems::formatVector(guess)});
   const int samples = std::max(201, static_cast<int>(std::min(2001.0, 200 * mo.spec.duration / mo.profile.segment)));
   MotionScan scan = scanMotion(mo.system, mo.profile, mo.spec.duration, mo.q0, samples);

@@ -158,11 +158,12 @@ AlphaOptions searchOptions(const NumericTrigMatrix& H, AlphaOptions opt) {
 /// The symbolic alpha (structure.hpp): exact, a closed-form bound, or unbounded; C and a maximiser.
 void addSymbolicAlpha(io::Report& rep, const SymbolicAlpha& sa, const GravityModel& m, int n) {
   if (sa.numericOnly && sa.kind != AlphaKind::Unbounded) {
-    rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text("numeric"), false, ""});
+    rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text("numeric"), false, "", /*jsonOnly=*/true});
     rep.section(kSecA).notes.push_back("alpha: " + sa.method);
     return;
   }
-  rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, ""});
+  // for scripts: the labels say it ("alpha", "alpha (upper bound)", "alpha: unbounded")
+  rep.add(kSecA, Item{"/alpha_kind", "alpha_kind", Value::text(alphaKindName(sa.kind)), false, "", /*jsonOnly=*/true});
   if (sa.kind == AlphaKind::Unbounded)
     rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), false, sa.method});
   else if (isPureNumber(sa.value))  // every parameter a number: the number below; the exact form in --steps
@@ -255,10 +256,10 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
   for (int i = 0; i < n; ++i) condSym.push_back(sa.support[i] ? alphaSym : ex(0));
   if (unbounded) {
     rep.add(kSecK, Item{"/kp_min", "kp_min", Value::text("unbounded"), false, "no constant K_P satisfies the condition"});
-    // a script reading "numeric" finds every key
-    rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), true, ""});
-    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::text("unbounded"), true, ""});
-    rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), true, ""});
+    // a script reading "numeric" finds every key; the text has said it once
+    rep.add(kSecA, Item{"/alpha", "alpha", Value::text("unbounded"), true, "", /*jsonOnly=*/true});
+    rep.add(kSecK, Item{"/kp_min", "kp_min", Value::text("unbounded"), true, "", /*jsonOnly=*/true});
+    rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), true, "", /*jsonOnly=*/true});
   } else {
     std::vector<std::string> relaxed;  // joints whose row and column of dg/dq vanish: K_P,i > 0 is enough
     for (int i = 0; i < n; ++i)
@@ -267,12 +268,21 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
     if (anySupport && !relaxed.empty())
       note += fmt::format("; by the per-joint conditions below, joint{} {} need{} only K_P,i > 0", relaxed.size() > 1 ? "s" : "",
                           core::join(relaxed, ", "), relaxed.size() > 1 ? "" : "s");
-    if (pure)
+    // a closed-form bound of alpha is not the numeric kp_min below (the exact maximum): its own name, kp_bound
+    const bool bound = sa.kind == AlphaKind::Bound && anySupport;
+    if (pure) {
       rep.section(kSecK).notes.push_back("kp_min: " + note);
-    else
+    } else if (bound) {
+      rep.add(kSecK, Item{"/kp_bound", "kp_bound", Value::expr(alphaSym), false,
+                          "sufficient: K_P,min > kp_bound, the closed-form upper bound of alpha (kp_min below is the maximum "
+                          "itself, where computed)"});
+      rep.add(kSecK, Item{"/kp_min", "kp_min", Value::expr(alphaSym), false, note, /*jsonOnly=*/true});  // kept for scripts
+    } else {
       rep.add(kSecK, Item{"/kp_min", "kp_min", Value::expr(anySupport ? alphaSym : ex(0)), false, note});
+    }
   }
-  if (!pure) rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, ""});
+  // per joint: said by the notes K_P,i > ... below
+  if (!pure) rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::exprVector(condSym), false, "", /*jsonOnly=*/true});
   std::optional<double> alphaNum = num.value;
   // a search stopped at its budget has found alpha only to within its certified upper bound: the sufficient
   // condition must use the bound
@@ -290,9 +300,9 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
     rep.add(kSecK, Item{"/kp_conditions", "lower bounds (K_P,i > entry i)", Value::numberVector(condNum), true, ""});
   }
   for (int i = 0; i < n; ++i) {
-    std::string what = sa.support[i] ? (unbounded ? "unbounded: no global bound" : "alpha")
-                                     : fmt::format("0: row and column {} of dg/dq vanish identically", i + 1);
-    rep.section(kSecK).notes.push_back(fmt::format("K_P,{} > {}", i + 1, what));
+    std::string what = sa.support[i] ? (unbounded ? ": no constant bound (alpha is unbounded)" : " > alpha")
+                                     : fmt::format(" > 0: row and column {} of dg/dq vanish identically", i + 1);
+    rep.section(kSecK).notes.push_back(fmt::format("K_P,{}{}", i + 1, what));
   }
   if (!sa.prismaticInH.empty() && !unbounded)
     rep.section(kSecK).notes.push_back("the conditions hold for q within the limits only");

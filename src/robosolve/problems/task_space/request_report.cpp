@@ -100,7 +100,7 @@ void addSteps(io::Report& rep, const std::string& sec, const std::string& base, 
 
 void addRequest(io::Report& rep, const LevelContext& ctx, const Request& r, const RequestResult& res, bool steps) {
   const Names nm = namesOf(ctx.level);
-  const std::string sec = fmt::format("Redundancy {}: {} (task {})", r.name, methodTitle(r, ctx.level), r.task.text);
+  const std::string sec = fmt::format("Redundancy \"{}\": {} (task {})", r.name, methodTitle(r, ctx.level), r.task.text);
   const std::string base = "/redundancy/" + r.name;
   auto num = [&](const std::string& key, const std::string& label, Value v, const std::string& note = "") {
     rep.add(sec, Item{base + "/" + key, label, std::move(v), true, note});
@@ -116,7 +116,7 @@ void addRequest(io::Report& rep, const LevelContext& ctx, const Request& r, cons
     num("grad_H", "grad H at q", Value::numberVector(res.objective->gradient));
   }
   if (res.W) num("weights", "W", Value::numberMatrix(*res.W, true));
-  if (res.rank) num("rank", "rank J W^-1/2", Value::integer(*res.rank));
+  if (res.rank) num("rank", "rank J W^(-1/2)", Value::integer(*res.rank));
   if (res.x0) num(nm.x0, nm.x0 + " (preferred)", Value::numberVector(*res.x0));
   if (res.rg) {
     num("split/a", "q_a (joints of J_a)", integers(res.rg->a));

@@ -159,9 +159,11 @@ std::optional<MotionEvaluator> Solver::addInverseDynamics(const Motion& m, const
           tau[i] = tau[i] + c.friction->coulomb[i] * sg;
         }
       const std::string p = fmt::format("/trajectory/{}", k), seg = fmt::format("segment {}", k + 1);
-      rep.add(sec, Item{p + "/from", seg + ": from", Value::expr(s.from), false, ""});
-      rep.add(sec, Item{p + "/to", seg + ": to", Value::expr(s.to), false, ""});
-      rep.add(sec, Item{p + "/q", seg + ": q(t)", Value::exprVector(s.q), false, ""});
+      // the interval in the label of q(t) ("segment 1, 0 <= t <= T/2: q(t)"): from and to for scripts
+      rep.add(sec, Item{p + "/from", seg + ": from", Value::expr(s.from), false, "", /*jsonOnly=*/true});
+      rep.add(sec, Item{p + "/to", seg + ": to", Value::expr(s.to), false, "", /*jsonOnly=*/true});
+      rep.add(sec, Item{p + "/q", fmt::format("{}, {} <= t <= {}: q(t)", seg, core::toString(s.from), core::toString(s.to)),
+                        Value::exprVector(s.q), false, ""});
       if (opt.steps) {
         std::vector<ex> qd, qdd;
         for (const auto& q : s.q) {
@@ -181,10 +183,12 @@ std::optional<MotionEvaluator> Solver::addInverseDynamics(const Motion& m, const
   for (size_t k = 0; k < ev->segments().size(); ++k) {
     const auto& s = ev->segments()[k];
     const std::string p = fmt::format("{}/segments/{}", base, k), lab = fmt::format("segment {}", k + 1);
-    rep.add(nsec, Item{p + "/from", lab + ": from", Value::number(s.a), true, ""});
-    rep.add(nsec, Item{p + "/to", lab + ": to", Value::number(s.b), true, ""});
-    rep.add(nsec, Item{p + "/tau_start", lab + ": tau at the start (right limit)", Value::numberVector(ev->at(k, s.a).tau()), true, ""});
-    rep.add(nsec, Item{p + "/tau_end", lab + ": tau at the end (left limit)", Value::numberVector(ev->at(k, s.b).tau()), true, ""});
+    rep.add(nsec, Item{p + "/from", lab + ": from", Value::number(s.a), true, "", /*jsonOnly=*/true});  // in the labels below
+    rep.add(nsec, Item{p + "/to", lab + ": to", Value::number(s.b), true, "", /*jsonOnly=*/true});
+    rep.add(nsec, Item{p + "/tau_start", fmt::format("{}: tau at its start t = {:g} (right limit)", lab, s.a),
+                       Value::numberVector(ev->at(k, s.a).tau()), true, ""});
+    rep.add(nsec, Item{p + "/tau_end", fmt::format("{}: tau at its end t = {:g} (left limit)", lab, s.b),
+                       Value::numberVector(ev->at(k, s.b).tau()), true, ""});
   }
   auto tauMax = maxAbsAlong(*ev, 0);
   Eigen::VectorXd mx(n), tm(n), sv(n), qdm(n), qddm(n);
