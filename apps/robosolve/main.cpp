@@ -13,6 +13,7 @@
 #include "robosolve/check/check.hpp"
 #include "robosolve/batch/run.hpp"
 #include "robosolve/core/error.hpp"
+#include "robosolve/core/text.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/latex.hpp"
 #include "robosolve/io/report.hpp"
@@ -210,7 +211,8 @@ int runCommand(int argc, char** argv) {
     const std::vector<std::string>& names = kindNames;
     if (argc > 1 && argv[1][0] != '-' && argv[1] != std::string("generate") &&
         std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
-      std::cerr << "robosolve: unknown subcommand '" << core::oneLine(argv[1]) << "' (kinds: " << core::join(names, ", ")
+      std::cerr << "robosolve: unknown subcommand '" << core::oneLine(argv[1]) << "'" << core::didYouMean(argv[1], commands)
+                << " (kinds: " << core::join(names, ", ")
                 << "; or solve, for any kind)\nRun with --help for more information.\n";
       return static_cast<int>(ExitCode::BadCommandLine);
     }

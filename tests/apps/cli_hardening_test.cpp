@@ -13,11 +13,13 @@
 
 using namespace robosolve;
 
-TEST_CASE("an unknown subcommand is named with the known kinds, exit 2", "[hardening][cli]") {
+TEST_CASE("an unknown subcommand is named with the known kinds and the one it is a typo of, exit 2", "[hardening][cli]") {
   auto r = testing::runRobosolve("inertiaa x.json");
   CHECK(r.status == 2);
-  CHECK_THAT(r.err, Catch::StartsWith("robosolve: unknown subcommand 'inertiaa' (kinds: inertia, tasks, "));
+  CHECK_THAT(r.err, Catch::StartsWith("robosolve: unknown subcommand 'inertiaa', did you mean \"inertia\"? (kinds: inertia, tasks, "));
   CHECK_THAT(r.err, Catch::Contains("; or solve, for any kind)"));
+  auto far = testing::runRobosolve("dynamics x.json");  // no kind is near: no guess
+  CHECK_THAT(far.err, Catch::StartsWith("robosolve: unknown subcommand 'dynamics' (kinds: "));
   auto none = testing::runRobosolve("");  // no subcommand at all: CLI11's message stands
   CHECK(none.status == 2);
   CHECK_THAT(none.err, Catch::StartsWith("A subcommand is required"));

@@ -28,12 +28,21 @@ TEST_CASE("an unknown field is an error, not ignored", "[case]") {
   CHECK_THAT(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"m": 1, "mass": 2}]}})"),
              Catch::StartsWith("robot.joints[0].mass: unknown field (expected one of: type, l, offset, m, dc, dcy, I"));
   CHECK_THAT(errorOf(std::string(R"({"problem": "inertia", "coordinate": "dh", "robot": {)") + kTwoLinks + "}}"),
-             Catch::StartsWith("coordinate: unknown field"));
+             Catch::StartsWith("coordinate: unknown field, did you mean \"coordinates\"? (expected one of: "));
+  CHECK_THAT(errorOf(R"({"problem": "inertia", "robot": {"joints": [{"m": 1, "ofset": 2}]}})"),
+             Catch::StartsWith("robot.joints[0].ofset: unknown field, did you mean \"offset\"? (expected one of: "));
 }
 
 TEST_CASE("a vector of the wrong length names its field", "[case]") {
   CHECK(errorOf(std::string(R"({"problem": "inertia", "q": [0, 1, 2], "robot": {)") + kTwoLinks + "}}") ==
         "q: expected 2 entries (one per joint), got 3");
+  // q and qdot disagree: the one that does not match the robot is named (a short q, not qdot)
+  CHECK(errorOf(std::string(R"({"problem": "inertia", "q": [0], "qdot": [0, 1], "robot": {)") + kTwoLinks + "}}") ==
+        "q: expected 2 entries (one per joint), got 1");
+  CHECK(errorOf(std::string(R"({"problem": "inertia", "q": [0, 1], "qdot": [0], "robot": {)") + kTwoLinks + "}}") ==
+        "qdot: expected 2 entries like q, got 1");
+  CHECK(errorOf(R"({"problem": "inertia", "q": [0, 1], "robot": {"joints": [{"l": 1, "m": 1}]}})") ==
+        "q: expected 1 entry (one per joint), got 2");
   CHECK(errorOf(std::string(R"({"problem": "inertia", "robot": {"gravity": [0, 1, 2], )") + kTwoLinks + "}}") ==
         "robot.gravity: expected 2 entries [gx, gy], got 3");
 }
@@ -46,6 +55,8 @@ TEST_CASE("an unparsable expression names its field", "[case]") {
 TEST_CASE("an unknown problem kind lists the known ones", "[case]") {
   CHECK_THAT(errorOf(R"({"problem": "motion"})"),
              Catch::StartsWith("problem: unknown problem kind \"motion\" (expected one of: inertia"));
+  CHECK_THAT(errorOf(R"({"problem": "constraind"})"),
+             Catch::StartsWith("problem: unknown problem kind \"constraind\", did you mean \"constrained\"? (expected"));
 }
 
 TEST_CASE("a missing mass is an error where the problem needs it", "[case]") {

@@ -1,5 +1,6 @@
 #include "robosolve/core/text.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <utility>
 
@@ -15,6 +16,51 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
   return out;
+}
+
+namespace {
+
+// Optimal string alignment distance (Damerau-Levenshtein without repeated edits of one substring).
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::string lower(std::string s) {
+  for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+}  // namespace
+
+std::string closestName(const std::string& name, const std::vector<std::string>& allowed) {
+  if (name.size() > 64) return "";  // no typo of a field name; and the table stays small
+  const std::size_t budget = name.size() <= 4 ? 1 : name.size() <= 8 ? 2 : 3;
+  std::string best;
+  std::size_t bestDistance = budget + 1;
+  for (const auto& a : allowed) {
+    if (a.size() > name.size() + budget || a.size() + budget < name.size()) continue;
+    const std::size_t d = editDistance(lower(name), lower(a));
+    if (d < bestDistance && d < std::max(name.size(), a.size())) {  // "x" is no typo of "q"
+      best = a;
+      bestDistance = d;
+    }
+  }
+  return best;
+}
+
+std::string didYouMean(const std::string& name, const std::vector<std::string>& allowed) {
+  const std::string c = closestName(name, allowed);
+  return c.empty() ? "" : ", did you mean \"" + c + "\"?";
 }
 
 bool naturalLess(const std::string& a, const std::string& b) {

@@ -15,6 +15,14 @@ std::string counted(long n, const std::string& singular, const std::string& plur
 /// parts[0] + sep + parts[1] + ...
 std::string join(const std::vector<std::string>& parts, const std::string& sep);
 
+/// The allowed name closest to `name` by edit distance (insertions, deletions, substitutions and swaps of two
+/// neighbours, case ignored), when it is close enough to be a typo: at most 1 edit for names of up to 4
+/// characters, 2 up to 8, 3 beyond; "" otherwise ("mas" -> "mass", "inertai" -> "inertia").
+std::string closestName(const std::string& name, const std::vector<std::string>& allowed);
+
+/// ', did you mean "mass"?' for a typo of an allowed name, "" otherwise.
+std::string didYouMean(const std::string& name, const std::vector<std::string>& allowed);
+
 /// Length of the valid UTF-8 sequence starting at s[i] (0 when s[i] does not start one).
 std::size_t utf8Length(const std::string& s, std::size_t i);
 

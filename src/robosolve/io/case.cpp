@@ -44,13 +44,14 @@ void Node::requireObject() const {
 }
 InputError jointCountError(const std::string& path, int joints, std::size_t got, bool oneForAll,
                            const std::string& noun) {
-  return InputError(path, fmt::format("expected {} {} (one per joint){}, got {}", joints, noun,
+  const std::string what = joints != 1 ? noun : noun == "entries" ? "entry" : noun == "columns" ? "column" : noun;
+  return InputError(path, fmt::format("expected {} {} (one per joint){}, got {}", joints, what,
                                       oneForAll ? " or one for all" : "", got));
 }
 
 InputError jointCountError(const Node& n, int joints, bool oneForAll) {
   if (n.json().is_array()) return jointCountError(n.path(), joints, n.size(), oneForAll);
-  return InputError(n.path(), fmt::format("expected an array of {} entries (one per joint){}, got {}", joints,
+  return InputError(n.path(), fmt::format("expected an array of {} (one per joint){}, got {}", core::counted(joints, "entry", "entries"),
                                           oneForAll ? " or one for all" : "", describe(n.json())));
 }
 
@@ -126,7 +127,8 @@ void Node::allowOnly(const std::vector<std::string>& allowed) const {
   requireObject();
   for (auto it = j_->begin(); it != j_->end(); ++it) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
-    throw InputError(childPath(it.key()), "unknown field (expected one of: " + core::join(allowed, ", ") + ")");
+    throw InputError(childPath(it.key()),
+                     "unknown field" + core::didYouMean(it.key(), allowed) + " (expected one of: " + core::join(allowed, ", ") + ")");
   }
 }
 
@@ -272,8 +274,17 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
   }
   if (auto q = root.find("q")) c.q = stateEntries(*q, core::q);
   if (auto qd = root.find("qdot")) c.qdot = stateEntries(*qd, core::dq);
-  if (c.q && c.qdot && c.q->size() != c.qdot->size())
-    throw InputError(root.childPath("qdot"), fmt::format("expected {} entries like q, got {}", c.q->size(), c.qdot->size()));
+  if (c.q && c.qdot && c.q->size() != c.qdot->size()) {
+    // the one of the two that does not match the robot's joints is at fault (a short q, not qdot)
+    const nlohmann::json& j = root.json();
+    std::optional<std::size_t> joints;
+    if (j.contains("robot") && j["robot"].is_object())
+      for (const char* key : {"joints", "dh"})
+        if (j["robot"].contains(key) && j["robot"][key].is_array()) joints = j["robot"][key].size();
+    if (joints && c.q->size() != *joints) throw jointCountError(root.childPath("q"), static_cast<int>(*joints), c.q->size());
+    throw InputError(root.childPath("qdot"), fmt::format("expected {} like q, got {}", core::counted(static_cast<long>(c.q->size()), "entry", "entries"),
+                                                         c.qdot->size()));
+  }
   return c;
 }
 

@@ -39,17 +39,19 @@ Kind* findKind(const std::string& name) {
 
 namespace {
 
-std::string kindNames() {
+std::vector<std::string> kindNames() {
   std::vector<std::string> names;
   for (const Kind* k : kinds()) names.push_back(k->name());
-  return core::join(names, ", ");
+  return names;
 }
 
 const Kind& kindFor(const io::Node& root, const std::string& expected) {
   root.requireObject();
   const std::string kind = root.at("problem").string();
   const Kind* k = findKind(kind);
-  if (!k) throw InputError("problem", "unknown problem kind \"" + kind + "\" (expected one of: " + kindNames() + ")");
+  if (!k)
+    throw InputError("problem", "unknown problem kind \"" + kind + "\"" + core::didYouMean(kind, kindNames()) +
+                                    " (expected one of: " + core::join(kindNames(), ", ") + ")");
   if (!expected.empty() && expected != kind)
     throw InputError("problem", "this is a '" + kind + "' case: run `robosolve " + kind + "` or `robosolve solve`");
   return *k;

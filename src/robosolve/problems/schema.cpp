@@ -167,7 +167,8 @@ json caseSchema(const std::string& kind) {
     if (!k) {
       std::vector<std::string> names;
       for (const Kind* kk : kinds()) names.push_back(kk->name());
-      throw std::invalid_argument("unknown problem kind \"" + kind + "\" (expected one of: " + core::join(names, ", ") + ")");
+      throw std::invalid_argument("unknown problem kind \"" + kind + "\"" + core::didYouMean(kind, names) +
+                                  " (expected one of: " + core::join(names, ", ") + ")");
     }
     caseRef = kindSchema(*k, defs, seen);
     title = "robosolve " + kind + " case file";
