@@ -1,5 +1,8 @@
 #include "robosolve/problems/registry.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "robosolve/core/budget.hpp"
@@ -119,10 +122,15 @@ void validateCase(const io::Node& root, const std::string& expected) {
 
 void writeFiles(Solution& s) {
   for (const OutputFile& f : s.files) {
+    namespace fs = std::filesystem;
+    const fs::path parent = fs::path(f.path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec) && !fs::create_directories(parent, ec) && ec)
+      throw UnsolvableError("cannot create the directory " + parent.string() + " for " + f.path + ": " + ec.message());
     std::ofstream out(f.path, std::ios::binary);
     out << f.content;
     out.close();
-    if (!out) throw UnsolvableError("cannot write the file " + f.path);
+    if (!out) throw UnsolvableError("cannot write the file " + f.path + ": " + std::strerror(errno));
     s.report.notes.push_back(f.what + " written to " + f.path);
   }
 }

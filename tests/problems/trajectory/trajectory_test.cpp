@@ -6,6 +6,7 @@
 // odeint integration of the forward dynamics under the bang torques.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <functional>
 
 #include <chrono>
@@ -658,4 +659,24 @@ TEST_CASE("a finite motion value beyond 1e15 is said with its size, not called i
   j["values"] = {{"a", 0}, {"b", "1e300"}, {"T", 1}, {"m", 1}, {"d", 0.5}, {"Ic", 0.1}, {"l", 1}, {"g0", 9.81}};
   CHECK(testing::solveError(j) == "trajectory.joints[0]: the motion is not smooth on [0, T]: its acceleration is 9.87e+300, "
                                   "beyond 1e15 (a pole double precision missed, or a value far beyond a robot's) at t = 0");
+}
+
+TEST_CASE("the plot and csv files draw the minimum-time motion, refuse a samples-only case and create their directory",
+          "[trajectory][files]") {
+  const std::string cases = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/trajectory/";
+  const std::string dir = "/tmp/robosolve_plot_" + std::to_string(::getpid());
+  std::remove((dir + "/new/min.svg").c_str());
+  auto r = testing::runRobosolve("trajectory --plot " + dir + "/new/min.svg --csv " + dir + "/new/min.csv " + cases +
+                                 "minimum-time-pp-decoupled.json");
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("plot of the minimum-time motion written to " + dir + "/new/min.svg"));
+  const std::string svg = testing::slurp(dir + "/new/min.svg"), csv = testing::slurp(dir + "/new/min.csv");
+  CHECK_THAT(svg, Catch::StartsWith("<svg") || Catch::StartsWith("<?xml"));
+  CHECK(std::count(csv.begin(), csv.end(), '\n') > 10);
+  auto samples = testing::runRobosolve("trajectory --plot " + dir + "/s.svg " + cases + "samples-2r.json");
+  CHECK(samples.status == 1);
+  CHECK_THAT(samples.err, Catch::Contains("samples: --plot: the case has samples only, no motion to draw"));
+  auto blocked = testing::runRobosolve("trajectory --plot " + dir + "/new/min.svg/x.svg " + cases + "cubic-2r-gravity.json");
+  CHECK(blocked.status != 0);  // a file where the directory should be: said, not ignored
+  CHECK_THAT(blocked.err, Catch::Contains("cannot create the directory"));
 }

@@ -125,7 +125,9 @@ struct Solver {
   void addTauAt(const Motion& m, const std::optional<MotionEvaluator>& ev);
   std::optional<double> addScaling(const MotionEvaluator& ev);
   void addSamples();
-  void addMinimumTime();
+  void addMinimumTime(problems::Solution& out);
+  void addFiles(problems::Solution& out, const std::optional<MotionEvaluator>& ev, std::optional<double> k,
+                const std::string& what);
 };
 
 void Solver::addModel() {
@@ -371,7 +373,7 @@ void Solver::addSamples() {
   }
 }
 
-void Solver::addMinimumTime() {
+void Solver::addMinimumTime(problems::Solution& out) {
   const std::string sec = "Minimum time (rest to rest)";
   SymbolicBounds sb = *c.bounds;
   MinimumTimeResult r = minimumTime(*c.minimumTime, model, *numeric, sb, *bounds, c.common.values);
@@ -417,6 +419,20 @@ void Solver::addMinimumTime() {
     rep.add(sec, Item{"/minimum_time/feasible", "every bound holds along the optimal motion",
                       Value::boolean(check.feasibleByScaling && check.k <= 1 + 1e-9), true, ""});
   }
+  if (!c.trajectory) addFiles(out, ev, std::nullopt, "the minimum-time motion");  // with a trajectory: that one
+}
+
+// --plot and --csv of a motion (the case's trajectory, or the minimum-time motion when there is none)
+void Solver::addFiles(problems::Solution& out, const std::optional<MotionEvaluator>& ev, std::optional<double> k,
+                      const std::string& what) {
+  if (!opt.plot.empty()) {
+    if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
+    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic()), "plot of " + what});
+  }
+  if (!opt.csv.empty()) {
+    if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");
+    out.files.push_back({opt.csv, samplesCsv(*ev, k), "samples of q, qdot, qddot, tau along " + what});
+  }
 }
 
 void Solver::addTrajectory(problems::Solution& out) {
@@ -425,14 +441,7 @@ void Solver::addTrajectory(problems::Solution& out) {
   addTauAt(m, ev);
   std::optional<double> k;
   if (ev && bounds) k = addScaling(*ev);
-  if (!opt.plot.empty()) {
-    if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
-    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic()), "plot"});
-  }
-  if (!opt.csv.empty()) {
-    if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");
-    out.files.push_back({opt.csv, samplesCsv(*ev, k), "samples of q, qdot, qddot, tau"});
-  }
+  addFiles(out, ev, k, "the trajectory");
 }
 
 std::optional<Bounds> numericBounds(const SymbolicBounds& b, const core::Values& values) {
@@ -473,8 +482,14 @@ problems::Solution solveTrajectory(const TrajectoryCase& c, const TrajectoryOpti
     if (!s.numeric) throw InputError("values", "samples and minimum_time need a value for every symbol of the model");
     if (!s.bounds) throw InputError("bounds", "samples and minimum_time need numeric bounds (\"values\")");
   }
+  if (!c.trajectory && !c.minimumTime)  // samples only: points, no motion in time to draw
+    for (const std::string* o : {&opt.plot, &opt.csv})
+      if (!o->empty())
+        throw InputError("samples", fmt::format("{}: the case has samples only, no motion to draw or sample (give a "
+                                                "\"trajectory\" or \"minimum_time\")",
+                                                o == &opt.plot ? "--plot" : "--csv"));
   if (c.samples) s.addSamples();
-  if (c.minimumTime) s.addMinimumTime();
+  if (c.minimumTime) s.addMinimumTime(out);
   return out;
 }
 
