@@ -100,7 +100,7 @@ std::string place(const std::string& svgDoc, double x, double y) {
 }  // namespace
 
 std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& bounds, std::optional<double> k,
-                    const std::string& title, const std::vector<bool>& prismatic) {
+                    const std::string& title, const std::vector<bool>& prismatic, const std::string& motion) {
   const int n = ev.dof();
   std::vector<std::pair<int, double>> tauLevels, qdLevels;
   if (bounds)
@@ -124,7 +124,7 @@ std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& boun
   for (int col = 0; col < cols; ++col) {
     const double s = col == 0 ? 1.0 : 1.0 / *k;
     const Curve c = sample(ev, s);
-    const std::string what = col == 0 ? "given motion" : fmt::format("scaled motion (k = {:.6g})", *k);
+    const std::string what = col == 0 ? motion : fmt::format("scaled motion (k = {:.6g})", *k);
     fig.raw(place(panel(c.t, c.q, {}, "q(t), " + what, "q", qU, p), 480.0 * col, 30));
     fig.raw(place(panel(c.t, c.qdot, qdLevels, "qdot(t), " + what, "qdot", qdotU, p), 480.0 * col, 280));
     fig.raw(place(panel(c.t, c.tau, tauLevels, "tau(t), " + what, "tau", tauU, p), 480.0 * col, 530));

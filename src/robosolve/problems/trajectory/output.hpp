@@ -9,9 +9,10 @@
 
 namespace robosolve::trajectory {
 
-/// `prismatic`: per joint, whether it is a P joint (its q in m, tau in N; an R joint's in rad, N m).
+/// `prismatic`: per joint, whether it is a P joint (its q in m, tau in N; an R joint's in rad, N m); `motion`
+/// names the drawn motion in the panel titles ("given motion", "minimum-time motion").
 std::string plotSvg(const MotionEvaluator& ev, const std::optional<Bounds>& bounds, std::optional<double> k,
-                    const std::string& title, const std::vector<bool>& prismatic);
+                    const std::string& title, const std::vector<bool>& prismatic, const std::string& motion = "given motion");
 
 /// t, q_i, qdot_i, qddot_i, tau_i per row (200 samples per segment, one-sided at the ends); with k also
 /// the scaled motion's t', qdot, qddot and tau columns.

@@ -427,7 +427,8 @@ void Solver::addFiles(problems::Solution& out, const std::optional<MotionEvaluat
                       const std::string& what) {
   if (!opt.plot.empty()) {
     if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
-    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic()), "plot of " + what});
+    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic(), c.trajectory ? "given motion" : "minimum-time motion"),
+                         "plot of " + what});
   }
   if (!opt.csv.empty()) {
     if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");
