@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <random>
+
+#include "robosolve/core/reader.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/io/report.hpp"
 
@@ -35,4 +38,42 @@ TEST_CASE("an item marked jsonOnly is in the JSON output and printed in neither 
   CHECK(latex.find("joint 1: joint") == std::string::npos);
   CHECK(latex.find("\\text{joint}") == std::string::npos);
   CHECK(io::toJson(r)["numeric"]["minimum_time"]["joints"][0]["joint"] == 1);
+}
+
+TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and the printed form reads back equal",
+          "[report]") {
+  const ex t = core::sym("t"), a = core::sym("a");
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> at(-2, 2);
+  const std::vector<ex> xs = {t, -t, 2 * t - 3 * a, (3 * GiNaC::pow(t, 2) - 2 * GiNaC::pow(t, 3)) * GiNaC::Pi / 2,
+                              (2 * GiNaC::pow(t, 3) - 3 * GiNaC::pow(t, 2)) * GiNaC::Pi / 2, a - t};
+  int checked = 0;
+  for (const auto& x : xs)
+    for (int k = -5; k <= 5; ++k)
+      for (int f = 0; f < 2; ++f) {
+        const ex arg = x + k * GiNaC::Pi / 2;
+        const ex e = a * (f ? GiNaC::cos(arg) : GiNaC::sin(arg)) + t;
+        for (bool full : {false, true}) {
+          io::Report r;
+          r.problem = "trajectory";
+          r.add("S", io::Item{"/e", "e", io::Value::expr(e), false, ""});
+          io::PrintOptions opt;
+          opt.fullNotation = full;
+          std::string text = io::toText(r, opt);
+          const size_t from = text.find("e = ") + 4;
+          text = text.substr(from, text.find('\n', from) - from);
+          INFO(text);
+          CHECK(text.find("pi/2") == std::string::npos);  // no quarter turn left in an argument
+          CHECK(text.find("(-") == std::string::npos);    // cos(-x), sin(-x)
+          const ex back = core::parseExpression(text, "e");
+          for (int s = 0; s < 3; ++s) {
+            GiNaC::exmap v{{t, at(rng)}, {a, at(rng)}};
+            const double want = GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(e.subs(v))).to_double();
+            const double got = GiNaC::ex_to<GiNaC::numeric>(GiNaC::evalf(back.subs(v))).to_double();
+            CHECK(got == Approx(want).margin(1e-12));
+          }
+          ++checked;
+        }
+      }
+  CHECK(checked == 6 * 11 * 2 * 2);
 }

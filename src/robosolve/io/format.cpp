@@ -24,6 +24,7 @@ struct Style {
   int decimals = 4;  // of floating-point numbers
   mutable bool rootsCombined = false;  // a product of roots of numbers was printed combined
   mutable bool roundedExact = false;   // an exact number of more than 15 digits was printed rounded
+  mutable bool angle = false;          // the sum being printed is the argument of cos, sin or tan
 };
 
 std::string print(const ex& e, const Style& st, bool inProduct = false);
@@ -198,7 +199,7 @@ std::string powerText(const ex& e, const Style& st) {
   if (int sign = negatedSumPower(e, positive)) return (sign < 0 ? "-" : "") + powerText(positive, st);
   ex b = e.op(0), k = e.op(1);
   bool simpleBase = is_a<GiNaC::symbol>(b) || (is_a<GiNaC::numeric>(b) && GiNaC::ex_to<GiNaC::numeric>(b).is_pos_integer()) ||
-                    (st.latex && is_a<GiNaC::constant>(b));  // \pi^{2}, not (\pi)^{2}
+                    is_a<GiNaC::constant>(b);  // pi^2 and \pi^{2}, not (pi)^2
   if (k.is_equal(GiNaC::numeric(1, 2))) return st.latex ? "\\sqrt{" + print(b, st) + "}" : "sqrt(" + print(b, st) + ")";
   std::string base = simpleBase || is_a<GiNaC::function>(b) ? print(b, st) : "(" + print(b, st) + ")";
   std::string expo = print(k, st);
@@ -302,6 +303,8 @@ std::string sumText(const ex& e, const Style& st) {
     int degree;
   };
   std::vector<Term> terms;
+  const bool angle = st.angle;
+  st.angle = false;
   const bool outer = st.rootsCombined;
   st.rootsCombined = false;
   for (const auto& t : e) terms.push_back({trigKey(t), print(t, st), degree(t)});
@@ -319,6 +322,11 @@ std::string sumText(const ex& e, const Style& st) {
     const std::string ba = bare(a.text), bb = bare(b.text);
     return ba != bb ? core::naturalLess(ba, bb) : a.text < b.text;
   });
+  // an angle opens with a positive term, as one writes it: cos(q2 - q1), sin(t*pi - pi/4)
+  if (angle) {
+    auto positive = std::find_if(terms.begin(), terms.end(), [](const Term& t) { return !t.text.empty() && t.text[0] != '-'; });
+    if (positive != terms.end()) std::rotate(terms.begin(), positive, positive + 1);
+  }
   std::string out;
   for (const auto& t : terms) {
     const std::string& s = t.text;
@@ -335,7 +343,12 @@ std::string functionText(const ex& e, const Style& st) {
   const auto& f = GiNaC::ex_to<GiNaC::function>(e);
   std::string name = f.get_name();
   std::string args;
-  for (size_t i = 0; i < e.nops(); ++i) args += (i ? ", " : "") + print(e.op(i), st);
+  const bool trig = name == "cos" || name == "sin" || name == "tan";
+  for (size_t i = 0; i < e.nops(); ++i) {
+    st.angle = trig && is_a<GiNaC::add>(e.op(i));
+    args += (i ? ", " : "") + print(e.op(i), st);
+    st.angle = false;
+  }
   if (st.latex) {
     if (name == "cos" || name == "sin" || name == "tan" || name == "exp" || name == "log")
       return "\\" + name + "\\left(" + args + "\\right)";

@@ -153,6 +153,7 @@ struct Notation {
   std::map<std::string, core::symbol> symbols;            // display name -> symbol
   std::vector<std::pair<std::string, std::string>> legend;  // display name -> meaning
   bool roundedExact = false;  // an exact number of more than 15 digits was printed rounded
+  int shifting = 0;           // depth of cos/sin rewrites under way
 
   struct Recurse : GiNaC::map_function {
     Notation* nt;
@@ -164,14 +165,51 @@ struct Notation {
     return e.map(r);
   }
 
+  // cos(x - pi/2) = sin(x), sin(x + pi) = -sin(x), ...: a quarter-turn shift k pi/2 in the argument is taken out
+  static std::optional<ex> withoutQuarterTurns(const ex& e, bool isCos) {
+    const ex arg = e.op(0);
+    // cos(-x) = cos(x), sin(-x) = -sin(x) where the argument prints with a leading minus and its negative not
+    // (cos(-1/2*(3*t^2 - 2*t^3)*pi), as the printer writes 1/2*(2*t^3 - 3*t^2)*pi)
+    if (GiNaC::is_a<GiNaC::mul>(arg)) {
+      if (formatText(arg, 17).rfind('-', 0) == 0 && formatText(-arg, 17).rfind('-', 0) != 0)
+        return isCos ? GiNaC::cos(-arg) : -GiNaC::sin(-arg);
+      return std::nullopt;
+    }
+    if (!GiNaC::is_a<GiNaC::add>(arg)) return std::nullopt;
+    GiNaC::numeric c = 0;
+    for (const auto& term : arg)
+      if (term.is_equal(GiNaC::Pi)) c += 1;
+      else if (GiNaC::is_a<GiNaC::mul>(term) && term.nops() == 2)
+        for (int k = 0; k < 2; ++k)  // Pi times a number, in either order of the product's operands
+          if (term.op(k).is_equal(GiNaC::Pi) && GiNaC::is_a<GiNaC::numeric>(term.op(1 - k)) &&
+              GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k)).is_rational())
+            c += GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k));
+    const GiNaC::numeric twice = 2 * c;
+    if (c.is_zero() || !twice.is_integer()) return std::nullopt;
+    const ex x = (arg - c * GiNaC::Pi).expand() == 0 ? ex(0) : arg - c * GiNaC::Pi;
+    if (x.is_zero()) return std::nullopt;  // a number: GiNaC's own value
+    const int m = static_cast<int>(GiNaC::mod(twice, 4).to_int());  // x + m pi/2
+    const ex cx = GiNaC::cos(x), sx = GiNaC::sin(x);
+    static const int cosSign[4] = {1, -1, -1, 1}, sinSign[4] = {1, 1, -1, -1};
+    if (isCos) return cosSign[m] * (m % 2 ? sx : cx);
+    return sinSign[m] * (m % 2 ? cx : sx);
+  }
+
   // cos/sin of an integer combination of q's (or th's) -> a display symbol c12, s_{2-1}.
   ex convert(const ex& e) {
-    if (full) return e;
     bool isCos = GiNaC::is_the_function<GiNaC::cos_SERIAL>(e), isSin = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
+    if ((isCos || isSin) && shifting < 4)  // (bounded: GiNaC may evaluate a form back)
+      if (auto shifted = withoutQuarterTurns(e, isCos); shifted && !shifted->is_equal(e)) {
+        ++shifting;
+        const ex r = convert(*shifted);
+        --shifting;
+        return r;
+      }
     if (!isCos && !isSin) {
       if (e.nops() == 0) return e;
       return mapChildren(e);
     }
+    if (full) return mapChildren(e);  // cos(q2 - q1) as it is
     // the joint variables in the argument: all of one family, q1..qn or th1..thn (symbols robosolve made)
     std::string family;
     int top = 0;
