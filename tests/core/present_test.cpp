@@ -97,3 +97,38 @@ TEST_CASE("the terms grouped on a symbol have the symbols they all share taken o
   CHECK(found);
   CHECK((shown - p).expand().is_zero());
 }
+
+TEST_CASE("squaresOfSums writes the square of a linear form as that square and leaves every other sum, equal to it",
+          "[present]") {
+  const std::vector<ex> x = {core::sym("dq1"), core::sym("dq2"), core::sym("dq3"), core::sym("m2")};
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> coeff(-4, 4), pick(0, 3), count(2, 4);
+  int squares = 0, others = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    ex L = 0;
+    for (int k = count(rng); k-- > 0;) L += GiNaC::numeric(coeff(rng), 1 + pick(rng)) * x[static_cast<size_t>(pick(rng))];
+    const int sign = trial % 2 ? 1 : -1;
+    ex e = (sign * GiNaC::pow(L, 2)).expand();
+    const bool perturbed = trial % 3 == 0;  // one coefficient off: no square
+    if (perturbed) e = (e + x[0] * x[1]).expand();
+    const ex shown = core::squaresOfSums(e);
+    INFO(e << " -> " << shown);
+    CHECK((shown - e).expand().is_zero());
+    const bool asSquare = GiNaC::is_a<GiNaC::power>(shown) || (GiNaC::is_a<GiNaC::mul>(shown) && shown.nops() == 2 &&
+                                                                GiNaC::is_a<GiNaC::power>(shown.op(0)));
+    if (GiNaC::is_a<GiNaC::add>(e) && e.nops() >= 3 && !perturbed) {
+      CHECK(asSquare);
+      ++squares;
+    } else if (perturbed && GiNaC::is_a<GiNaC::add>(e)) {
+      // x0 x1 added to s L^2: a square only if the sum is again one (checked by expanding it back above)
+      if (!asSquare) ++others;
+    }
+  }
+  CHECK(squares > 300);
+  CHECK(others > 300);
+  // inside a product, in the exam's Coriolis term
+  const ex c = core::sym("m2") * (2 * x[0] * x[1] + GiNaC::pow(x[0], 2) + GiNaC::pow(x[1], 2)) * core::sym("s2");
+  CHECK(core::squaresOfSums(c).is_equal(core::sym("m2") * GiNaC::pow(x[0] + x[1], 2) * core::sym("s2")));
+  const ex notSquare = 2 * x[0] * x[1] + GiNaC::pow(x[1], 2);  // dq2 (2 dq1 + dq2)
+  CHECK(core::squaresOfSums(notSquare).is_equal(notSquare));
+}

@@ -3,6 +3,7 @@
 #include "robosolve/core/surd.hpp"
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 namespace robosolve::core {
@@ -254,6 +255,96 @@ ex simplifyTrig(const ex& e, const std::vector<symbol>& vars, const GiNaC::lst& 
   } catch (const std::domain_error&) {
     return GiNaC::normal(e);
   }
+}
+
+namespace {
+
+// The square root of a positive rational that is a square (9/4 -> 3/2), else 0.
+GiNaC::numeric rationalSqrt(const GiNaC::numeric& a) {
+  if (!a.is_rational() || !a.is_positive()) return 0;
+  const GiNaC::numeric n = a.numer(), d = a.denom(), rn = GiNaC::isqrt(n), rd = GiNaC::isqrt(d);
+  return rn * rn == n && rd * rd == d ? rn / rd : GiNaC::numeric(0);
+}
+
+// c x y or c x^2 (x, y symbols, c rational): the coefficient and the one or two symbols; false otherwise.
+bool quadraticTerm(const ex& t, GiNaC::numeric& c, std::vector<ex>& xs) {
+  c = 1;
+  xs.clear();
+  auto factor = [&](const ex& f) {
+    if (GiNaC::is_a<GiNaC::numeric>(f) && GiNaC::ex_to<GiNaC::numeric>(f).is_rational()) {
+      c *= GiNaC::ex_to<GiNaC::numeric>(f);
+      return true;
+    }
+    if (GiNaC::is_a<GiNaC::symbol>(f)) {
+      xs.push_back(f);
+      return true;
+    }
+    if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::symbol>(f.op(0)) && f.op(1).is_equal(2)) {
+      xs.push_back(f.op(0));
+      xs.push_back(f.op(0));
+      return true;
+    }
+    return false;
+  };
+  if (GiNaC::is_a<GiNaC::mul>(t)) {
+    for (const auto& f : t)
+      if (!factor(f)) return false;
+  } else if (!factor(t)) {
+    return false;
+  }
+  return xs.size() == 2;
+}
+
+std::optional<ex> squareOfLinear(const ex& sum) {
+  if (sum.nops() < 3 || sum.nops() > 10) return std::nullopt;
+  std::optional<ex> x;  // a variable with a square term, of coefficient s r^2
+  GiNaC::numeric r = 0;
+  int s = 0;
+  for (const auto& t : sum) {
+    GiNaC::numeric c;
+    std::vector<ex> xs;
+    if (!quadraticTerm(t, c, xs)) return std::nullopt;
+    if (!x && xs[0].is_equal(xs[1])) {
+      s = c.is_positive() ? 1 : -1;
+      r = rationalSqrt(s * c);
+      if (r.is_zero()) return std::nullopt;
+      x = xs[0];
+    }
+  }
+  if (!x) return std::nullopt;
+  // L = r x + sum_y b_xy/(2 s r) y from the cross terms b_xy x y; then sum = s L^2 exactly, or no square
+  ex L = r * *x;
+  for (const auto& t : sum) {
+    GiNaC::numeric c;
+    std::vector<ex> xs;
+    quadraticTerm(t, c, xs);
+    if (xs[0].is_equal(xs[1])) continue;
+    if (xs[0].is_equal(*x)) L += c / (2 * s * r) * xs[1];
+    else if (xs[1].is_equal(*x)) L += c / (2 * s * r) * xs[0];
+  }
+  if (!(s * GiNaC::pow(L, 2) - sum).expand().is_zero()) return std::nullopt;
+  return s * GiNaC::pow(L, 2);
+}
+
+struct SquaresOfSums : GiNaC::map_function {
+  bool found = false;
+  ex operator()(const ex& e) override {
+    const ex inner = e.nops() ? e.map(*this) : e;
+    if (GiNaC::is_a<GiNaC::add>(inner))
+      if (auto sq = squareOfLinear(inner)) {
+        found = true;
+        return *sq;
+      }
+    return inner;
+  }
+};
+
+}  // namespace
+
+ex squaresOfSums(const ex& e) {
+  SquaresOfSums f;
+  const ex out = f(e);
+  return f.found ? out : e;  // rebuilt only where a square is: GiNaC may regroup a product it evaluates again
 }
 
 }  // namespace robosolve::core

@@ -32,4 +32,9 @@ class ExamForm {
 /// expressions that are not trigonometric polynomials are returned normalized.
 ex simplifyTrig(const ex& e, const std::vector<symbol>& vars, const GiNaC::lst& groupBy);
 
+/// Every sum in e that is the square of a linear form, as that square: 2*dq1*dq2 + dq1^2 + dq2^2 ->
+/// (dq1 + dq2)^2, -(dq1^2 + 4*dq1*dq2 + 4*dq2^2) -> -(dq1 + 2*dq2)^2 (sums of up to 10 terms of degree 2 with
+/// rational coefficients; any other sum is left as it is).
+ex squaresOfSums(const ex& e);
+
 }  // namespace robosolve::core

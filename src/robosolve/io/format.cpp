@@ -1,5 +1,6 @@
 #include "robosolve/io/format.hpp"
 
+#include "robosolve/core/present.hpp"
 #include "robosolve/core/surd.hpp"
 #include "robosolve/core/text.hpp"
 #include "robosolve/io/latex.hpp"
@@ -390,13 +391,13 @@ std::string print(const ex& e, const Style& st, bool) {
 
 std::string formatText(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{false, decimals};
-  std::string out = print(e, st);
+  std::string out = print(core::squaresOfSums(e), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }
 std::string formatLatex(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{true, decimals};
-  std::string out = print(e, st);
+  std::string out = print(core::squaresOfSums(e), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }
