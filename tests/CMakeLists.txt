@@ -43,6 +43,11 @@ set_tests_properties(dh_model_agrees_with_sympy PROPERTIES SKIP_RETURN_CODE 77 T
 add_test(NAME schema_validates_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_cases.py $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
 set_tests_properties(schema_validates_cases PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Every string under "symbolic" of every bundled case reads in SymPy (README, JSON output). Skipped (exit 77)
+# where Debian's python3-sympy is missing.
+add_test(NAME symbolic_strings_read_in_sympy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/symbolic_strings_test.py $<TARGET_FILE:robosolve> ${PROJECT_SOURCE_DIR})
+set_tests_properties(symbolic_strings_read_in_sympy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # `cmake --install` puts bin/robosolve, the man page and the bash completion script under the prefix.
 add_test(NAME cli_install COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
          -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/install_test.cmake)

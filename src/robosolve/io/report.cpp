@@ -600,12 +600,12 @@ nlohmann::json toJson(const Report& r) {
   // The same top-level keys for every case of every kind.
   json j = {{"problem", r.problem}, {"name", r.name},        {"description", r.description},
             {"source", r.source},   {"symbolic", json::object()}, {"numeric", json::object()},
-            {"checks", json::object()}, {"steps", json::object()}};
+            {"checks", json::object()}, {"steps", json::object()}, {"descriptions", json::object()}};
   std::vector<std::string> notes = r.notes;
   std::set<std::string> symbols;  // every free symbol of the expressions: how a script reads them exactly
   for (const auto& s : r.sections) {
     for (const auto& item : s.items) {
-      json* part = item.numeric ? &j["numeric"] : &j["symbolic"];
+      json* part = item.prose ? &j["descriptions"] : item.numeric ? &j["numeric"] : &j["symbolic"];
       std::string pointer = item.pointer;
       for (const char* p : {"steps", "checks"}) {
         const std::string prefix = std::string("/") + p + "/";

@@ -59,6 +59,7 @@ struct Item {
   bool numeric = false;
   std::string note;  // printed after the value, e.g. "rank 3 < 4: algorithmic singularity"
   bool jsonOnly = false;  // already said by the labels around it ("joint 1: ..."): kept for scripts only
+  bool prose = false;     // words, not an expression: JSON "descriptions", never "symbolic"
 };
 
 struct Section {

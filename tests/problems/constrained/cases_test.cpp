@@ -33,15 +33,15 @@ TEST_CASE("on the guide x = 0.6 with lambda_d = 5 N the simulated reaction force
 
 TEST_CASE("on the horizontal guide v is the tip's velocity along x and vdot_d = p_x,d''", "[constrained]") {
   json out = solveCase("2r-horizontal-guide.json");
-  CHECK(out["symbolic"]["v_meaning"] == "the velocity of the tip of link 2 along x");
-  CHECK(out["symbolic"]["vdot_d_profile"]["command"] == "p_x,d''(t)");
+  CHECK(out["descriptions"]["v_meaning"] == "the velocity of the tip of link 2 along x");
+  CHECK(out["descriptions"]["vdot_d_profile"]["command"] == "p_x,d''(t)");
   CHECK(out["numeric"]["simulation"]["max_abs_lambda"].get<double>() < 1e-6);
 }
 
 TEST_CASE("on the circle with D = (1, 0) v is the rate of joint 1 and the command is the general one", "[constrained]") {
   json out = solveCase("2r-circle.json");
-  CHECK(out["symbolic"]["v_meaning"] == "dq1, the rate of joint 1");
-  CHECK(out["symbolic"]["vdot_d_profile"]["command"].get<std::string>().find("(J_y F)^#") == 0);
+  CHECK(out["descriptions"]["v_meaning"] == "dq1, the rate of joint 1");
+  CHECK(out["descriptions"]["vdot_d_profile"]["command"].get<std::string>().find("(J_y F)^#") == 0);
   CHECK(out["numeric"]["simulation"]["max_tracking_error"].get<double>() < 1e-6);
   CHECK(out["numeric"]["simulation"]["max_vdot_error"].get<double>() < 1e-6);
 }
@@ -54,7 +54,7 @@ TEST_CASE("a 3R robot with two constraints has a scalar v; a 4R one a 2-dimensio
   CHECK(three["numeric"]["simulation"]["max_constraint_violation"].get<double>() < 1e-9);
   json four = solveCase("4r-line-orientation-2d.json");
   CHECK(four["symbolic"]["v"].size() == 2);
-  CHECK(four["symbolic"]["v_meaning"].size() == 2);
+  CHECK(four["descriptions"]["v_meaning"].size() == 2);
   const json& R = four["numeric"]["reduced_inertia"];
   REQUIRE(R.size() == 2);
   Eigen::Matrix2d m;

@@ -79,7 +79,7 @@ TEST_CASE("the exam's Exercise 4: A_dot, D_dot, v = v_y and F^T M F as printed",
   CHECK(same(s["D_dot"][0][0], "-sin(q1)*dq1 - sin(q1+q2)*(dq1 + dq2)"));
   CHECK(same(s["D_dot"][0][1], "-sin(q1+q2)*(dq1 + dq2)"));
   CHECK(same(s["v"][0], "cos(q1)*dq1 + cos(q1+q2)*(dq1 + dq2)"));
-  CHECK(s["v_meaning"] == "the velocity of the tip of link 2 along y");
+  CHECK(out["descriptions"]["v_meaning"] == "the velocity of the tip of link 2 along y");  // words, not under symbolic
   CHECK(sameTimes(s["reduced_inertia"], "sin(q2)^2",
                   "a3*sin(q1)^2 + (a1 - a3)*sin(q1+q2)^2 - 2*a2*sin(q1)*sin(q1+q2)*cos(q2)"));
 }
@@ -158,7 +158,7 @@ TEST_CASE("the exam's Exercise 4 at q = (pi/6, 2 pi/3): M equals the physical ro
 TEST_CASE("the command of the exam's cyclic motion is vdot_d = p_y,d'' = 60 (B_y - A_y)/(T/2)^2 (s - 3 s^2 + 2 s^3)",
           "[constrained][seed]") {
   json out = solveText(testing::slurp(kSeed));
-  CHECK(out["symbolic"]["vdot_d_profile"]["command"] == "p_y,d''(t)");
+  CHECK(out["descriptions"]["vdot_d_profile"]["command"] == "p_y,d''(t)");
   constrained::QuinticProfile p;
   p.from = 0.95;
   p.to = 1.45;

@@ -219,10 +219,10 @@ TEST_CASE("the seed's a1..a5 model has Y in those five, of full rank, and is not
   CHECK(out["symbolic"]["rank"] == 5);
   CHECK(out["checks"]["rank"] == 5);
   // the physical reduction: a5 = g0 a2 / l1, four coefficients
-  REQUIRE(out["symbolic"]["reduced"]["relations"].size() == 1);
+  REQUIRE(out["descriptions"]["reduced"]["relations"].size() == 1);
   CHECK(out["symbolic"]["reduced"]["a"].size() == 4);
   CHECK(out["symbolic"]["reduced"]["a_physical"].size() == 4);
-  std::string rel = out["symbolic"]["reduced"]["relations"][0];
+  std::string rel = out["descriptions"]["reduced"]["relations"][0];
   CHECK(rel.find("a5 = ") == 0);
   ex r = P(rel.substr(5));
   CHECK((r - P("g0*a2/l1")).normal().is_zero());

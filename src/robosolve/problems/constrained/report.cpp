@@ -80,7 +80,8 @@ void addCompletion(io::Report& rep, const Context& x, const ConstrainedModel& m,
   for (size_t i = 0; i < comp.meaning.size(); ++i)
     meaning.push_back(comp.meaning[i].empty() ? fmt::format("v{} = row {} of D times qdot (no simpler meaning found)", i + 1, i + 1)
                                               : comp.meaning[i]);
-  rep.add(sec, Item{"/v_meaning", "meaning of v", meaning.size() == 1 ? Value::text(meaning[0]) : Value::textList(meaning), false, ""});
+  rep.add(sec, Item{"/v_meaning", "meaning of v", meaning.size() == 1 ? Value::text(meaning[0]) : Value::textList(meaning), false, "",
+                    false, /*prose=*/true});
   if (!x.ev.hasQ()) return;
   auto det = x.ev.scalar(m.det);
   addNumericMatrix(rep, sec, x, "/D", "D at q", m.D, false);
@@ -442,18 +443,19 @@ void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, co
   const bool exact = commandIsProfileAcceleration(m, t);
   const std::string yname = t.name + ",d";
   ProfileFormulas f = profileFormulas(tr.cycle, tr.from, tr.to, tr.time, yname, exact ? "vdot_d" : yname + "''");
-  rep.add(sec, Item{"/tracked", "tracked coordinate", Value::text(t.description), false, ""});
+  rep.add(sec, Item{"/tracked", "tracked coordinate", Value::text(t.description), false, "", false, /*prose=*/true});
   rep.add(sec, Item{"/vdot_d_profile/position", yname + "(t)", Value::textList(f.position), false,
-                    tr.cycle ? "quintic rest to rest, out and back in one period" : "quintic rest to rest"});
+                    tr.cycle ? "quintic rest to rest, out and back in one period" : "quintic rest to rest", false,
+                    /*prose=*/true});
   rep.add(sec, Item{"/vdot_d_profile/acceleration", exact ? "vdot_d(t) = " + yname + "''(t)" : yname + "''(t)",
-                    Value::textList(f.acceleration), false, ""});
+                    Value::textList(f.acceleration), false, "", false, /*prose=*/true});
   rep.add(sec, Item{"/vdot_d_profile/command", "vdot_d",
                     Value::text(exact ? yname + "''(t)"
                                       : fmt::format("(J_y F)^# ({}'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot)", yname)),
                     false, exact ? fmt::format("J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically "
                                                "(y = {}, J_y = {})",
                                                t.name, t.joint < 0 && !t.y ? "D" : "d" + t.name + "/dq")
-                                 : "J_y = d" + t.name + "/dq: the command that makes the coordinate follow the profile"});
+                                 : "J_y = d" + t.name + "/dq: the command that makes the coordinate follow the profile", false, /*prose=*/true});
 }
 
 }  // namespace robosolve::constrained

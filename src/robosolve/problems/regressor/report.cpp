@@ -229,7 +229,8 @@ void addGivenMinimality(io::Report& rep, const RegressorCase& c, const Derived& 
   rep.notes.push_back(fmt::format("the {} given coefficients are NOT minimal: with the expressions of {} in \"values\" and {} known, "
                                   "tau needs only {}{}", d.p.rank(), names(defined), names(known), pp.rank(),
                                   red.relations.empty() ? "" : " (" + core::join(red.relations, "; ") + ")"));
-  rep.add(sec, Item{"/reduced/relations", "relations among the given coefficients", Value::textList(red.relations), false, ""});
+  rep.add(sec, Item{"/reduced/relations", "relations among the given coefficients", Value::textList(red.relations), false, "", false,
+                    /*prose=*/true});
   std::vector<ex> cells, kept;
   for (size_t b = 0; b < d.p.a.size(); ++b)
     if (!red.dropped[b]) kept.push_back(d.p.a[b]);

@@ -595,7 +595,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
     const std::string label = "J = (" + core::join(parts, "; ") + ")";
     const RankLoss all = rankLoss(stacked, "J", n, pr, c.common.values);
     rep.add(secS, Item{"/singularities/stacked/jacobian", label, Value::text(fmt::format("{} x {}", stacked.rows, n)), false,
-                       "the tasks stacked"});
+                       "the tasks stacked", false, /*prose=*/true});
     addRankLoss(rep, secS, "/singularities/stacked", "J", all, pr, c.common.values, opt.steps);
     // algorithmic: the stack loses rank where no task does (there J_2 P_1 loses rank with J_1, J_2 of full rank)
     if (all.always.empty() && all.skipped.empty() && all.zeros.unsolvedReason.empty()) {
