@@ -316,6 +316,13 @@ TEST_CASE("tasks requests report pg, rg and sns under numeric.redundancy.<name>"
   // sns: within |qdot_i| <= 0.3
   CHECK(vec(R["sns"]["qdot"]).cwiseAbs().maxCoeff() <= 0.3 + 1e-9);
   CHECK(R["sns"]["feasible"].is_boolean());
+  // the task check is a verdict: holds where the error vanishes, fails (the note says why) where it does not
+  for (const char* name : {"pg", "rg", "sns", "ax"}) {
+    INFO(name);
+    const std::string verdict = out["checks"]["redundancy"][name]["task"];
+    const double err = vec(R[name]["errors"][R[name]["task"].get<std::string>()]).norm();
+    CHECK(verdict == (err < 1e-9 ? "holds" : "fails"));
+  }
   // the axis task is one row; null = no bound
   CHECK(json::parse(out.dump())["numeric"]["redundancy"]["ax"]["bounds"]["max"][1].is_null());  // no bound
   CHECK(vec(R["ax"]["qdot"]).cwiseAbs().maxCoeff() <= 0.2 + 1e-9);

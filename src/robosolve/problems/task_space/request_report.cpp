@@ -1,4 +1,6 @@
 // The report sections of the redundancy requests: numeric.redundancy.<name>.* (docs/redundancy.md, 5.2).
+#include <utility>
+
 #include <fmt/format.h>
 
 #include "robosolve/core/linalg.hpp"
@@ -68,19 +70,18 @@ std::string formula(const Request& r, const RequestResult& res, Level level) {
   return fmt::format("qddot = qddot0 + {0}(J) (a - Jdot qdot - J qddot0)", pinv);
 }
 
-/// Whether the primary task is executed, as a sentence for people.
-std::string taskCheck(const Request& r, const RequestResult& res, const Names& nm) {
+/// Whether the primary task is executed: the verdict ("holds" or "fails") and, when it fails, why in words.
+std::pair<std::string, std::string> taskCheck(const Request& r, const RequestResult& res, const Names& nm) {
   const Eigen::VectorXd e = res.t - res.J * res.x - res.h;
   const double tol = 1e-9 * std::max(1.0, res.t.lpNorm<Eigen::Infinity>());
-  const std::string eq = nm.x == "qdot" ? "J qdot = v" : "J qddot + Jdot qdot = a";
-  if (e.lpNorm<Eigen::Infinity>() <= tol) return eq + " holds";
+  if (e.lpNorm<Eigen::Infinity>() <= tol) return {"holds", ""};
   if (res.scale < 1 && (r.method == Method::Sns || res.bounds)) {
-    if (!res.feasible) return fmt::format("{} cannot hold: no scale s in [0, 1] satisfies the bounds (s = 0)", eq);
-    return fmt::format("{} holds only scaled: the task is executed at s = {:.6g} of the desired {}", eq, res.scale, nm.t);
+    if (!res.feasible) return {"fails", "no scale s in [0, 1] satisfies the bounds (s = 0)"};
+    return {"fails", fmt::format("only scaled: the task is executed at s = {:.6g} of the desired {}", res.scale, nm.t)};
   }
-  if (r.damping > 0) return fmt::format("{} holds approximately (damped least squares, |error| = {:.3g})", eq, e.norm());
-  return fmt::format("{} cannot hold: {} is not in the range of J (rank {} < {} rows): least squares, |error| = {:.3g}",
-                     eq, nm.t, core::numericalRank(res.J, res.tol), res.J.rows(), e.norm());
+  if (r.damping > 0) return {"fails", fmt::format("approximately only (damped least squares, |error| = {:.3g})", e.norm())};
+  return {"fails", fmt::format("{} is not in the range of J (rank {} < {} rows): least squares, |error| = {:.3g}", nm.t,
+                               core::numericalRank(res.J, res.tol), res.J.rows(), e.norm())};
 }
 
 void addSteps(io::Report& rep, const std::string& sec, const std::string& base, const RequestResult& res, const Names& nm) {
@@ -148,7 +149,9 @@ void addRequest(io::Report& rep, const LevelContext& ctx, const Request& r, cons
   }
   for (const auto& t : ctx.tasks)
     num("error_norms/" + t.name, "|e_" + t.name + "|", Value::number(res.errors.at(t.name).norm()));
-  rep.add(sec, Item{"/checks" + base + "/task", "check", Value::text(taskCheck(r, res, nm)), true, ""});
+  const auto [verdict, why] = taskCheck(r, res, nm);
+  rep.add(sec, Item{"/checks" + base + "/task", nm.x == "qdot" ? "check J qdot = v" : "check J qddot + Jdot qdot = a",
+                    Value::text(verdict), true, why});
 }
 
 }  // namespace
