@@ -43,6 +43,8 @@ TEST_CASE("a vector of the wrong length names its field", "[case]") {
         "qdot: expected 2 entries like q, got 1");
   CHECK(errorOf(R"({"problem": "inertia", "q": [0, 1], "robot": {"joints": [{"l": 1, "m": 1}]}})") ==
         "q: expected 1 entry (one per joint), got 2");
+  CHECK(errorOf(R"({"problem": "inertia", "model": {"M": [["1"]]}, "q": [0, 0], "qdot": [0]})") ==
+        "q: expected 1 entry (one per joint), got 2");  // a given model's joints: the rows of M
   CHECK(errorOf(std::string(R"({"problem": "inertia", "robot": {"gravity": [0, 1, 2], )") + kTwoLinks + "}}") ==
         "robot.gravity: expected 2 entries [gx, gy], got 3");
 }

@@ -102,6 +102,9 @@ TEST_CASE("numbers keep their decimals and print the shortest round trip from 15
   CHECK(io::formatNumber(-1e-17, 4, 1.0) == "0.0000");  // rounding noise beside an entry of 1
   CHECK(io::formatNumber(-0.0, 4) == "0.0000");
   CHECK(io::formatNumber(2e-5, 4, 1.0) == "2.0000e-05");
+  CHECK(io::formatNumber(-0.0039, 2) == "-3.90e-03");  // not -0.00 at --precision 2
+  CHECK(io::formatNumber(0.3, 0) == "3e-01");
+  CHECK(io::formatNumber(0.0039, 2, 1.0) == "3.90e-03");
   CHECK(io::formatNumber(0.32, 17) == "0.32");
   CHECK(io::formatNumber(0.1 + 0.2, 17) == "0.30000000000000004");
   CHECK(io::formatNumber(1.0 / 3.0, 15) == "0.333333333333333");

@@ -281,7 +281,10 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
     if (j.contains("robot") && j["robot"].is_object())
       for (const char* key : {"joints", "dh"})
         if (j["robot"].contains(key) && j["robot"][key].is_array()) joints = j["robot"][key].size();
-    if (joints && c.q->size() != *joints) throw jointCountError(root.childPath("q"), static_cast<int>(*joints), c.q->size());
+    if (j.contains("model") && j["model"].is_object() && j["model"].contains("M") && j["model"]["M"].is_array())
+      joints = j["model"]["M"].size();
+    if (joints && *joints > 0 && c.q->size() != *joints)  // (no joints: the robot's reader says so)
+      throw jointCountError(root.childPath("q"), static_cast<int>(*joints), c.q->size());
     throw InputError(root.childPath("qdot"), fmt::format("expected {} like q, got {}", core::counted(static_cast<long>(c.q->size()), "entry", "entries"),
                                                          c.qdot->size()));
   }

@@ -419,7 +419,9 @@ std::string formatNumber(double x, int decimals, double scale) {
   decimals = std::max(0, decimals);
   if (std::fabs(x) <= 1e-12 * scale || x == 0.0) x = 0.0;  // and -0.0 prints as 0
   // 1.2346e+308, not a 309-digit integer; 5.0000e-05, not 0.0001
-  const bool scientific = std::fabs(x) >= 1e6 || (x != 0.0 && std::fabs(x) < 1e-4);
+  // (and below what `decimals` shows: --precision 2 prints 3.9e-03, not -0.00)
+  const bool scientific =
+      std::fabs(x) >= 1e6 || (x != 0.0 && std::fabs(x) < std::max(1e-4, 0.5 * std::pow(10.0, -decimals)));
   // from 15 decimals on, the printed digits would show the binary representation: 0.32, not 0.32000000000000001
   const int d = decimals >= 15 ? roundTripDecimals(x, decimals, scientific) : decimals;
   return scientific ? fmt::format("{:.{}e}", x, d) : fmt::format("{:.{}f}", x, d);

@@ -164,7 +164,7 @@ std::optional<MotionEvaluator> Solver::addInverseDynamics(const Motion& m, const
       // the interval in the label of q(t) ("segment 1, 0 <= t <= T/2: q(t)"): from and to for scripts
       rep.add(sec, Item{p + "/from", seg + ": from", Value::expr(s.from), false, "", /*jsonOnly=*/true});
       rep.add(sec, Item{p + "/to", seg + ": to", Value::expr(s.to), false, "", /*jsonOnly=*/true});
-      rep.add(sec, Item{p + "/q", fmt::format("{}, {} <= t <= {}: q(t)", seg, core::toString(s.from), core::toString(s.to)),
+      rep.add(sec, Item{p + "/q", fmt::format("{}, {} <= t <= {}: q(t)", seg, io::formatText(s.from), io::formatText(s.to)),
                         Value::exprVector(s.q), false, ""});
       if (opt.steps) {
         std::vector<ex> qd, qdd;
