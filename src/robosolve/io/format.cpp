@@ -413,6 +413,14 @@ int roundTripDecimals(double x, int maxDecimals, bool scientific) {
 }
 }  // namespace
 
+double noiseScale(const double* entries, long count) {
+  double scale = 0;
+  if (count > 1)
+    for (long k = 0; k < count; ++k)
+      if (std::isfinite(entries[k])) scale = std::max(scale, std::fabs(entries[k]));
+  return scale;
+}
+
 std::string formatNumber(double x, int decimals, double scale) {
   if (std::isnan(x)) return "none";  // the reports' "no value" (JSON null): no bound, a torque not measured
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";

@@ -20,6 +20,10 @@ std::string formatLatex(const core::ex& e, int decimals = 4, bool* roundedExact 
 /// as x when it is shorter (0.32, not 0.32000000000000001).
 std::string formatNumber(double x, int decimals, double scale = 0);
 
+/// The scale of formatNumber for the entries of a vector or matrix: the largest finite |entry|; 0 for a single
+/// number (a number alone is never noise).
+double noiseScale(const double* entries, long count);
+
 /// A number inside an expression: as formatNumber without trailing zeros (0.5*m2, 1.2346e+08*m1), and
 /// nonzero numbers that would round to 0 in scientific notation (1e-17*m2, not 0*m2).
 std::string formatFloat(double x, int decimals);

@@ -170,11 +170,13 @@ bool shortName(const std::string& w, std::string& stem, std::string& sub) {
   return false;
 }
 
-// English words of two letters (longer words are prose unless they are mathematics).
-bool englishPair(const std::string& w) {
+// Short English words: prose, not products of italic letters (a longer word is prose unless it is mathematics).
+bool shortEnglishWord(const std::string& w) {
   static const std::set<std::string> words = {"of", "in", "at", "is", "to", "by", "on", "be", "no", "or", "an",
                                               "as", "if", "it", "up", "so", "we", "do", "DH", "vs", "On", "At",
-                                              "In", "If", "No", "By", "To", "Is", "An", "As", "Or", "It"};
+                                              "In", "If", "No", "By", "To", "Is", "An", "As", "Or", "It",
+                                              "none", "yes", "all", "any", "one", "two", "the", "and", "not",
+                                              "max", "min"};
   return words.count(w) > 0;
 }
 
@@ -199,7 +201,7 @@ bool isProseWord(const std::string& w) {
   std::string stem = w.substr(0, letters);
   if (letters < w.size()) return stem.size() >= 4 && !isMathWordName(stem);  // dopri5, not alpha2 or dc1
   if (isMathWordName(w)) return false;
-  return w.size() >= 3 || englishPair(w);
+  return w.size() >= 3 || shortEnglishWord(w);
 }
 
 // --------------------------------------------------------------------------------- text mode
@@ -698,10 +700,9 @@ std::string latexProse(const std::string& text) {
 
 std::string latexValueText(const std::string& text) {
   // a case's option value on its own (method: pinv, pg, sns): a keyword, not a product of italic letters
-  static const std::set<std::string> words = {"none", "yes", "all", "any", "one", "two", "the", "and", "not", "max", "min"};
   const bool keyword = text.size() >= 2 && text.size() <= 4 &&
                        std::all_of(text.begin(), text.end(), [](char ch) { return ch >= 'a' && ch <= 'z'; }) &&
-                       !isGreek(text) && operatorName(text).empty() && !englishPair(text) && words.count(text) == 0;
+                       !isGreek(text) && operatorName(text).empty() && !shortEnglishWord(text);
   return keyword ? "\\texttt{" + text + "}" : latexProse(text);
 }
 

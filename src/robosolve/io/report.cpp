@@ -287,10 +287,7 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
                             : textOf(lhs, nt, opt.precision) + " " + v.texts[k] + " " + textOf(rhs, nt, opt.precision));
     }
   } else {
-    double scale = 0;  // entries below 1e-12 of the largest are rounding noise: 0, not 6.1232e-17
-    if (v.numbers.size() > 1)
-      for (Eigen::Index k = 0; k < v.numbers.size(); ++k)
-        if (std::isfinite(v.numbers.data()[k])) scale = std::max(scale, std::fabs(v.numbers.data()[k]));
+    const double scale = noiseScale(v.numbers.data(), v.numbers.size());  // 0, not 6.1232e-17, beside 1
     for (int i = 0; i < v.numbers.rows(); ++i)
       for (int j = 0; j < v.numbers.cols(); ++j)
         cells.push_back(v.kind == Value::Kind::Integer ? fmt::format("{}", static_cast<long>(v.numbers(i, j)))

@@ -52,10 +52,8 @@ std::string jointTypes(const model::Robot& robot) {
 
 std::string formatVector(const Eigen::VectorXd& v, int decimals) {
   std::string out;
-  double scale = 0;  // rounding noise beside the largest entry prints as 0
-  for (int i = 0; i < v.size(); ++i)
-    if (std::isfinite(v[i])) scale = std::max(scale, std::abs(v[i]));
-  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::formatNumber(v[i], decimals, v.size() > 1 ? scale : 0);
+  const double scale = io::noiseScale(v.data(), v.size());
+  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::formatNumber(v[i], decimals, scale);
   return "(" + out + ")";
 }
 

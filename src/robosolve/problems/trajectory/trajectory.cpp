@@ -127,7 +127,7 @@ struct Solver {
   void addSamples();
   void addMinimumTime(problems::Solution& out);
   void addFiles(problems::Solution& out, const std::optional<MotionEvaluator>& ev, std::optional<double> k,
-                const std::string& what);
+                bool minimumTime);
 };
 
 void Solver::addModel() {
@@ -419,19 +419,21 @@ void Solver::addMinimumTime(problems::Solution& out) {
     rep.add(sec, Item{"/minimum_time/feasible", "every bound holds along the optimal motion",
                       Value::boolean(check.feasibleByScaling && check.k <= 1 + 1e-9), true, ""});
   }
-  if (!c.trajectory) addFiles(out, ev, std::nullopt, "the minimum-time motion");  // with a trajectory: that one
+  if (!c.trajectory) addFiles(out, ev, std::nullopt, true);  // with a trajectory: that one
 }
 
 // --plot and --csv of a motion (the case's trajectory, or the minimum-time motion when there is none)
 void Solver::addFiles(problems::Solution& out, const std::optional<MotionEvaluator>& ev, std::optional<double> k,
-                      const std::string& what) {
+                      bool minimumTime) {
+  const std::string name = minimumTime ? "minimum-time motion" : "given motion";
+  const std::string what = minimumTime ? "the minimum-time motion" : "the trajectory";
+  const std::string field = minimumTime ? "values" : "trajectory";  // what lacks the numbers
   if (!opt.plot.empty()) {
-    if (!ev) throw InputError("trajectory", "--plot: the motion needs numeric values to be drawn");
-    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic(), c.trajectory ? "given motion" : "minimum-time motion"),
-                         "plot of " + what});
+    if (!ev) throw InputError(field, "--plot: the motion needs numeric values to be drawn");
+    out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic(), name), "plot of " + what});
   }
   if (!opt.csv.empty()) {
-    if (!ev) throw InputError("trajectory", "--csv: the motion needs numeric values to be sampled");
+    if (!ev) throw InputError(field, "--csv: the motion needs numeric values to be sampled");
     out.files.push_back({opt.csv, samplesCsv(*ev, k), "samples of q, qdot, qddot, tau along " + what});
   }
 }
@@ -442,7 +444,7 @@ void Solver::addTrajectory(problems::Solution& out) {
   addTauAt(m, ev);
   std::optional<double> k;
   if (ev && bounds) k = addScaling(*ev);
-  addFiles(out, ev, k, "the trajectory");
+  addFiles(out, ev, k, false);
 }
 
 std::optional<Bounds> numericBounds(const SymbolicBounds& b, const core::Values& values) {
