@@ -88,7 +88,15 @@ TEST_CASE("a key given both bare and in its object is an error", "[check]") {
   CHECK(r.errors[0].message.find("also given") != std::string::npos);
 }
 
-TEST_CASE("text verdicts compare as text", "[check]") {
-  CHECK(check::compareExpect(json::parse(R"J({"checks": {"kp": "holds"}})J"), kOutput, 1e-6).ok());
-  CHECK(!check::compareExpect(json::parse(R"J({"checks": {"kp": "fails"}})J"), kOutput, 1e-6).ok());
+TEST_CASE("verdicts compare as verdicts: holds, yes and true agree; fails, no, false and other words do not", "[check]") {
+  for (const char* same : {R"J("holds")J", R"J("Holds")J", R"J("yes")J", "true"})
+    CHECK(check::compareExpect(json::parse(std::string(R"J({"checks": {"kp": )J") + same + "}}"), kOutput, 1e-6).ok());
+  for (const char* other : {R"J("fails")J", R"J("no")J", "false", R"J("undecided")J"}) {
+    auto r = check::compareExpect(json::parse(std::string(R"J({"checks": {"kp": )J") + other + "}}"), kOutput, 1e-6);
+    REQUIRE(r.mismatches.size() == 1);
+    CHECK(r.mismatches[0].message.find("robosolve's verdict is 'holds'") != std::string::npos);
+  }
+  auto r = check::compareExpect(json::parse(R"J({"checks": {"kp": "ok"}})J"), kOutput, 1e-6);
+  REQUIRE(r.mismatches.size() == 1);
+  CHECK(r.mismatches[0].message == "expected by the case 'ok', which is no verdict (holds, fails or undecided); robosolve says 'holds' (checks.kp)");
 }

@@ -1,6 +1,7 @@
 #include "robosolve/check/compare.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -42,6 +43,22 @@ bool sameNumber(double a, double b, double rtol) {
   return a == b || gap <= rtol * std::max(std::fabs(a), std::fabs(b)) || gap <= 1e-12;
 }
 
+bool isVerdict(const json& j) {
+  return j.is_string() && (j == "holds" || j == "fails" || j == "undecided");
+}
+
+// A student's verdict: holds / fails / undecided, or true / false, yes / no (any case); nullopt for other text.
+std::optional<std::string> verdictOf(const json& j) {
+  if (j.is_boolean()) return j.get<bool>() ? "holds" : "fails";
+  if (!j.is_string()) return std::nullopt;
+  std::string w = j.get<std::string>();
+  std::transform(w.begin(), w.end(), w.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  if (w == "holds" || w == "true" || w == "yes") return "holds";
+  if (w == "fails" || w == "false" || w == "no") return "fails";
+  if (w == "undecided") return w;
+  return std::nullopt;
+}
+
 bool sameLeaf(const json& want, const json& got, double rtol) {
   if (want.is_number() && got.is_number()) return sameNumber(want.get<double>(), got.get<double>(), rtol);
   if (want.is_boolean() || got.is_boolean() || want.is_null() || got.is_null()) return want == got;
@@ -75,6 +92,16 @@ struct Walker {
         const std::string idx = "[" + std::to_string(i) + "]";
         value(want[i], got[i], ep + idx, op + idx);
       }
+      return;
+    }
+    if (isVerdict(got)) {  // a check: compared as a verdict, never as the symbol "holds"
+      const auto v = verdictOf(want);
+      if (!v)
+        mismatch(ep, op, want, got, "expected by the case '" + shown(want) + "', which is no verdict (holds, fails or undecided); robosolve says '" + shown(got) + "'");
+      else if (*v == got.get<std::string>())
+        out.matches.push_back(op);
+      else
+        mismatch(ep, op, want, got, "expected by the case '" + shown(want) + "', robosolve's verdict is '" + shown(got) + "'");
       return;
     }
     if (sameLeaf(want, got, rtol))

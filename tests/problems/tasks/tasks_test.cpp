@@ -133,7 +133,9 @@ TEST_CASE("ex2-tasks.json has ranks 2 and 2, stacked rank 3 < 4 and reports the 
   CHECK(num["ranks"]["e"] == 2);
   CHECK(num["ranks"]["t"] == 2);
   CHECK(num["ranks"]["stacked"] == 3);
-  CHECK(exam().j["checks"]["singularities"] == json::array({"rank of the stacked Jacobian = 3 < 4: algorithmic singularity"}));
+  CHECK(exam().j["descriptions"]["singularities"] == json::array({"rank of the stacked Jacobian = 3 < 4: algorithmic singularity"}));
+  // the verdicts scripts read: each task of full row rank, the stack not
+  CHECK(exam().j["checks"]["full_rank"] == json({{"e", "holds"}, {"t", "holds"}, {"stacked", "fails"}}));
   CHECK_THAT(exam().text, Catch::Contains("  - rank of the stacked Jacobian = 3 < 4: algorithmic singularity"));
 }
 
@@ -271,6 +273,17 @@ TEST_CASE("An explicit Jacobian keeps the case's symbols in its formula and is e
   CHECK(r["numeric"]["jacobians"]["x"][0][0].get<double>() == Approx(-2.0));
   CHECK(r["symbols"] == json::parse(R"J(["k", "q1", "q2"])J"));
   checkVector(r["numeric"]["solutions"][0]["qdot"], {-0.4, 0.2}, 1e-12);
+}
+
+TEST_CASE("A task that loses rank at q fails its full-rank check and is named in the singularities", "[tasks]") {
+  // J_x = [-sin(q1), 0] has rank 1; J_y = [0, 0] at q2 = 0 has rank 0 < 1 row
+  json j = json::parse(R"J({"problem": "tasks", "q": [0.3, 0],
+                           "tasks": [{"name": "x", "J": [["-sin(q1)", "0"]], "v": [1]},
+                                     {"name": "y", "J": [["0", "sin(q2)"]], "v": [0]}]})J");
+  io::Node root(j, "");
+  json r = io::toJson(problems::solveCase(root, "tasks", {}).report);
+  CHECK(r["checks"]["full_rank"] == json({{"x", "holds"}, {"y", "fails"}, {"stacked", "fails"}}));
+  CHECK(r["descriptions"]["singularities"] == json::array({"task 'y': rank J_y = 0 < 1 row: kinematic singularity"}));
 }
 
 // --------------------------------------------------------------------------- the bundled cases

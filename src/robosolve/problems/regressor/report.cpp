@@ -133,7 +133,7 @@ void addChecks(io::Report& rep, const RegressorCase& c, const Derived& d) {
   const std::string sec = "Checks";
   bool zero = true;
   for (const auto& r : identityResidual(d.p, d.tau)) zero = zero && r.isZero();
-  rep.add(sec, Item{"/checks/identity", "Y a - tau = 0", Value::text(zero ? "holds" : "FAILS"), false,
+  rep.add(sec, Item{"/checks/identity", "Y a - tau = 0", Value::text(zero ? "holds" : "fails"), false,
                     "symbolically, tau from the model's M, c (S), g"});
   std::mt19937 rng(7);
   const int n = c.dof(), p = d.p.rank();
@@ -142,6 +142,9 @@ void addChecks(io::Report& rep, const RegressorCase& c, const Derived& d) {
   int r = stackedRank(d.p, states, rng, &rows);
   rep.add(sec, Item{"/checks/rank", "rank of Y stacked at random states", Value::integer(r), false,
                     fmt::format("{} states, {} x {}: {}", states, rows, p, r == p ? "full column rank, a is minimal" : "NOT full column rank")});
+  Item minimal{"/checks/minimal", "a is minimal (Y stacked has full column rank)", Value::text(r == p ? "holds" : "fails"), false, ""};
+  minimal.jsonOnly = true;  // the rank's note says it
+  rep.add(sec, minimal);
 }
 
 // tau with the coefficients replaced by their expressions, reduced in the symbols of those expressions.
@@ -374,7 +377,7 @@ void addState(io::Report& rep, const RegressorCase& c, const Derived& d, const S
   if (auto t = numericModelTau(c, *qn, *qdn, *qddn)) {
     double err = (*t - *s.tau).norm();
     rep.add(sec, Item{"/checks/numeric_model", "Y a = M qdd + c + g of the numeric model",
-                      Value::text(err <= 1e-9 * std::max(1.0, t->norm()) ? "holds" : "FAILS"), true,
+                      Value::text(err <= 1e-9 * std::max(1.0, t->norm()) ? "holds" : "fails"), true,
                       fmt::format("|difference| = {:.1e}", err)});
   }
   (void)sh;

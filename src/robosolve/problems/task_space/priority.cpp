@@ -12,6 +12,7 @@
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/names.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/core/text.hpp"
 
 namespace robosolve::tasks {
 
@@ -305,8 +306,8 @@ Analysis analyzeTasks(const std::vector<Task>& tasks, double tol) {
     a.ranks[t.name] = rank;
     if (rank < t.J.rows()) {
       allFullRowRank = false;
-      a.singularities.push_back(fmt::format("task '{}': rank J_{} = {} < {} rows: kinematic singularity", t.name,
-                                            t.name, rank, t.J.rows()));
+      a.singularities.push_back(fmt::format("task '{}': rank J_{} = {} < {}: kinematic singularity", t.name,
+                                            t.name, rank, core::counted(t.J.rows(), "row")));
     }
     stack.middleRows(r0, t.J.rows()) = t.J;
     r0 += t.J.rows();

@@ -218,7 +218,22 @@ void addTasksAndJacobians(io::Report& rep, const Solved& s) {
                Value::integer(s.analysis.stackedRank), true, core::counted(rows, "row") + ", " + core::counted(c.dof, "joint")};
   stacked.jsonOnly = parts.size() == 1;  // one task: its own rank above, said again
   rep.add(secJ, stacked);
-  rep.add(secJ, Item{"/checks/singularities", "singularities", Value::textList(s.analysis.singularities), true, ""});
+  // verdicts for scripts ("holds": full row rank at q), the sentences for people
+  for (std::size_t i = 0; i < c.tasks.size(); ++i) {
+    const Eigen::Index r = s.tasks[i].J.rows();
+    const int rank = s.analysis.ranks.at(c.tasks[i].name);
+    Item full{"/checks/full_rank/" + c.tasks[i].name, sub("J", c.tasks[i].name) + " has full row rank",
+              Value::text(rank == r ? "holds" : "fails"), true, ""};
+    full.jsonOnly = true;
+    rep.add(secJ, full);
+  }
+  if (c.tasks.size() > 1) {
+    Item full{"/checks/full_rank/stacked", "(" + core::join(parts, "; ") + ") has full row rank",
+              Value::text(s.analysis.stackedRank == rows ? "holds" : "fails"), true, ""};
+    full.jsonOnly = true;
+    rep.add(secJ, full);
+  }
+  rep.add(secJ, Item{"/singularities", "singularities", Value::textList(s.analysis.singularities), true, "", false, /*prose=*/true});
 }
 
 /// --steps: per level J_k, J_k^#, J_k P_{k-1} and the inverse used in the update, qdot_k, P_k.
