@@ -177,7 +177,7 @@ TEST_CASE("no bundled case prints the unexaminer-like forms: 1 joints, 1 entries
     for (const char* bad : {"1 joints", "1 entries", "1 rows", "t/1,", "(2/2)", " - (-", "(1.45 - 0.95)", "(0.3 - (-0.2))",
                             "alpha_kind", "= true", "= false", "= from", ": from =", "W^{-1}/2", "$pinv$", "$pg$", "$rg$",
                             "$sns$", "> unbounded", "(pi)^2", "cos(pi/2", "sin(pi/2", "cos(-", "sin(-", "\\cos(-",
-                            "\\sin(-", "2*dq1*dq2 + dq1^2 + dq2^2)"}) {
+                            "\\sin(-", "2*dq1*dq2 + dq1^2 + dq2^2)", "vdot_d*s2 - vdot_d*s12", "constraint}\\bigr]"}) {
       INFO(bad);
       CHECK(r.out.find(bad) == std::string::npos);
     }

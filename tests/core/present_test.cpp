@@ -4,6 +4,7 @@
 #include <random>
 
 #include "robosolve/core/present.hpp"
+#include "robosolve/core/expr.hpp"
 #include "robosolve/core/surd.hpp"
 
 using namespace robosolve;
@@ -131,4 +132,52 @@ TEST_CASE("squaresOfSums writes the square of a linear form as that square and l
   CHECK(core::squaresOfSums(c).is_equal(core::sym("m2") * GiNaC::pow(x[0] + x[1], 2) * core::sym("s2")));
   const ex notSquare = 2 * x[0] * x[1] + GiNaC::pow(x[1], 2);  // dq2 (2 dq1 + dq2)
   CHECK(core::squaresOfSums(notSquare).is_equal(notSquare));
+}
+
+TEST_CASE("cancelFractions divides out common factors, keeps the value of random fractions and never prints longer",
+          "[present]") {
+  const ex vd = core::sym("vdot_d"), s2 = GiNaC::sin(core::q(1)), s12 = GiNaC::sin(core::q(0) + core::q(1));
+  const ex l1 = core::sym("l1"), l2 = core::sym("l2"), d1 = core::sym("dq1"), d2 = core::sym("dq2");
+  // the constrained 2R's qdd_d, in functions and in shorthand symbols
+  CHECK(core::cancelFractions((vd * s2 - vd * s12) / (s2 - s12)).is_equal(vd));
+  const ex s2sym = core::sym("s2"), s12sym = core::sym("s12");
+  CHECK(core::cancelFractions((vd * s2sym - vd * s12sym) / (s2sym - s12sym)).is_equal(vd));
+  // a monomial out of both, the square kept: ((dq1 + dq2)^2 l2^2 + l2 x)/(l1 l2 s2)
+  const ex x = core::sym("x");
+  const ex mono = (GiNaC::pow(d1 + d2, 2) * GiNaC::pow(l2, 2) + l2 * x) / (l1 * l2 * s2);
+  CHECK(core::cancelFractions(mono).is_equal((GiNaC::pow(d1 + d2, 2) * l2 + x) / (l1 * s2)));
+  // a part of the numerator divisible by the denominator comes out
+  const ex part = (2 * vd * (s2 - s12) + x) / (s2 - s12);
+  CHECK(core::cancelFractions(part).is_equal(2 * vd + x / (s2 - s12)));
+  // no common factor: unchanged
+  const ex plain = (x + l1) / (s2 - s12);
+  CHECK(core::cancelFractions(plain).is_equal(plain));
+
+  // random fractions P Q / (P R): equal to the input at random points, never printed longer
+  const std::vector<ex> v = {core::sym("a"), core::sym("b"), GiNaC::cos(core::q(0)), GiNaC::sin(core::q(1)), l1};
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> coeff(-3, 3), pick(0, 4), count(1, 3);
+  auto poly = [&]() {
+    ex p = 0;
+    for (int k = count(rng); k-- > 0;) p += GiNaC::numeric(coeff(rng) == 0 ? 1 : coeff(rng)) * v[pick(rng)] * (pick(rng) < 2 ? v[pick(rng)] : ex(1));
+    return p.is_zero() ? ex(v[0]) : p;
+  };
+  std::uniform_real_distribution<double> at(-2, 2);
+  int shorter = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const ex P = poly(), Q = poly(), R = poly();
+    const ex e = (P * Q).expand() / (P * R).expand();
+    const ex c = core::cancelFractions(e);
+    INFO(e << " -> " << c);
+    CHECK(core::toString(c).size() <= core::toString(e).size());
+    if (core::toString(c).size() < core::toString(e).size()) ++shorter;
+    for (int k = 0; k < 3; ++k) {
+      GiNaC::exmap point = {{v[0], at(rng)}, {v[1], at(rng)}, {core::q(0), at(rng)}, {core::q(1), at(rng)}, {l1, at(rng)}};
+      const ex den = (P * R).subs(point).evalf();
+      if (std::fabs(GiNaC::ex_to<GiNaC::numeric>(den).to_double()) < 1e-3) continue;
+      const double a = valueOf(e.subs(point)), b = valueOf(c.subs(point));
+      CHECK(b == Approx(a).epsilon(1e-9).margin(1e-9));
+    }
+  }
+  CHECK(shorter > 500);
 }

@@ -23,7 +23,7 @@ bool hasDoubleNegative(const std::string& s) {
 }
 
 bool parsesBackEqual(const ex& e, const std::string& text) {
-  return (core::parseExpression(text, "printed") - e).expand().is_zero();
+  return (core::parseExpression(text, "printed") - e).normal().is_zero();
 }
 
 }  // namespace

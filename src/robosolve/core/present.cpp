@@ -339,7 +339,137 @@ struct SquaresOfSums : GiNaC::map_function {
   }
 };
 
+// Nodes of e's tree, counted up to `limit`.
+size_t nodesUpTo(const ex& e, size_t limit) {
+  size_t n = 1;
+  for (size_t i = 0; i < e.nops() && n < limit; ++i) n += nodesUpTo(e.op(i), limit - n);
+  return n;
+}
+
+// A factor 1/d with d not a number: the term is a fraction worth a gcd.
+bool hasSymbolicDenominator(const ex& term) {
+  auto denominatorFactor = [](const ex& f) {
+    return GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+           GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative() && !GiNaC::is_a<GiNaC::numeric>(f.op(0));
+  };
+  if (GiNaC::is_a<GiNaC::mul>(term)) {
+    for (size_t i = 0; i < term.nops(); ++i)
+      if (denominatorFactor(term.op(i))) return true;
+    return false;
+  }
+  return denominatorFactor(term);
+}
+
+// term = num / den, read off its factors (negative powers make den), with num's one sum, if any, apart:
+// num = k * sum.
+struct Fraction {
+  ex k = 1, sum = 1, den = 1;
+  int sums = 0;
+};
+
+Fraction splitFraction(const ex& term) {
+  Fraction f;
+  auto factor = [&](const ex& x) {
+    if (GiNaC::is_a<GiNaC::power>(x) && GiNaC::is_a<GiNaC::numeric>(x.op(1)) && GiNaC::ex_to<GiNaC::numeric>(x.op(1)).is_negative())
+      f.den *= GiNaC::pow(x.op(0), -x.op(1));
+    else if (GiNaC::is_a<GiNaC::add>(x) && f.sums++ == 0)
+      f.sum = x;
+    else
+      f.k *= x;
+  };
+  if (GiNaC::is_a<GiNaC::mul>(term))
+    for (size_t i = 0; i < term.nops(); ++i) factor(term.op(i));
+  else
+    factor(term);
+  return f;
+}
+
+// No factor 1/x with x not a number anywhere at the top of x's product.
+bool clean(const ex& x) { return !hasSymbolicDenominator(x); }
+
+struct CancelFractions : GiNaC::map_function {
+  bool found = false;
+  ex operator()(const ex& e) override {
+    const ex inner = e.nops() ? e.map(*this) : e;
+    if (!hasSymbolicDenominator(inner) || nodesUpTo(inner, 401) > 400 || hasFloat(inner)) return inner;
+    try {
+      GiNaC::exmap repl;  // sin(q2), s12, sqrt(l1) -> variables of a rational function
+      const ex nd = inner.to_rational(repl).numer_denom();  // normal form: the gcd divided out
+      const ex cancelled = nd.op(0).subs(repl) / nd.op(1).subs(repl);
+      const ex shorter = shorterPrinted(shorterPrinted(shorterPrinted(inner, cancelled), monomialOut(inner)), splitOff(inner));
+      if (shorter.is_equal(inner)) return inner;
+      found = true;
+      return shorter;
+    } catch (const std::exception&) {  // a gcd GiNaC cannot take: the fraction as it is
+      return inner;
+    }
+  }
+
+  // Floats have no exact gcd: such a fraction is printed as computed.
+  static bool hasFloat(const ex& e) {
+    if (GiNaC::is_a<GiNaC::numeric>(e)) return !GiNaC::ex_to<GiNaC::numeric>(e).is_rational();
+    for (size_t i = 0; i < e.nops(); ++i)
+      if (hasFloat(e.op(i))) return true;
+    return false;
+  }
+
+  // A common monomial of numerator and denominator divided out without expanding either, so that their
+  // forms stay: ((dq1 + dq2)^2*l2^2 + l2*x)/(l1*l2*s2) -> ((dq1 + dq2)^2*l2 + x)/(l1*s2).
+  static ex monomialOut(const ex& term) {
+    const Fraction f = splitFraction(term);
+    if (f.sums > 1) return term;
+    GiNaC::exmap repl;
+    const ex num = (f.k * f.sum).to_rational(repl).expand(), den = f.den.to_rational(repl).expand();
+    if (!num.info(GiNaC::info_flags::rational_polynomial) || !den.info(GiNaC::info_flags::rational_polynomial))
+      return term;  // a nested fraction: no polynomial gcd
+    const ex g = GiNaC::gcd(num, den).subs(repl);
+    if (GiNaC::is_a<GiNaC::numeric>(g) || GiNaC::is_a<GiNaC::add>(g)) return term;  // a sum: normal form's case
+    ex top;
+    if (clean(f.k / g)) {
+      top = f.k / g * f.sum;
+    } else {
+      if (f.sums == 0) return term;
+      ex spread = 0;
+      for (size_t i = 0; i < f.sum.nops(); ++i) {
+        const ex t = f.sum.op(i) / g;
+        if (!clean(t)) return term;
+        spread += t;
+      }
+      top = f.k * spread;
+    }
+    const ex bottom = f.den / g;
+    return clean(bottom) ? top / bottom : term;
+  }
+
+  // K (t_1 + ... + t_k)/D with some t_i divisible by D: those quotients, plus the rest over D
+  // ((2*vdot_d*(s2 - s12) + x)/(s2 - s12) -> 2*vdot_d + x/(s2 - s12)).
+  static ex splitOff(const ex& term) {
+    const Fraction f = splitFraction(term);
+    if (f.sums != 1) return term;
+    ex whole = 0, rest = 0;
+    bool any = false;
+    for (size_t i = 0; i < f.sum.nops(); ++i) {
+      GiNaC::exmap repl;
+      const ex nd = (f.sum.op(i) / f.den).to_rational(repl).numer_denom();
+      if (GiNaC::is_a<GiNaC::numeric>(nd.op(1))) {
+        whole += nd.op(0).subs(repl) / nd.op(1);
+        any = true;
+      } else {
+        rest += f.sum.op(i);
+      }
+    }
+    if (!any || rest.is_zero()) return term;  // nothing divides, or all of it (the gcd's case)
+    return f.k * whole + f.k * rest / f.den;
+  }
+};
+
 }  // namespace
+
+ex cancelFractions(const ex& e) {
+  CancelFractions f;
+  const ex out = f(e);
+  return f.found ? out : e;
+}
 
 ex squaresOfSums(const ex& e) {
   SquaresOfSums f;

@@ -37,4 +37,10 @@ ex simplifyTrig(const ex& e, const std::vector<symbol>& vars, const GiNaC::lst& 
 /// rational coefficients; any other sum is left as it is).
 ex squaresOfSums(const ex& e);
 
+/// Every fraction in e with its numerator and denominator's common factor divided out, both read as
+/// polynomials in the functions and roots they contain (s2 and sin(q1 + q2) are variables):
+/// (vdot_d*s2 - vdot_d*s12)/(s2 - s12) -> vdot_d. A fraction is rewritten only when the result prints shorter;
+/// terms of more than a few hundred nodes are left as they are (gcd cost).
+ex cancelFractions(const ex& e);
+
 }  // namespace robosolve::core

@@ -284,8 +284,7 @@ std::string productText(const ex& e, const Style& st) {
     if (st.latex && num.size() == 1 && is_a<GiNaC::add>(num[0]) && p.is_equal(1)) n = print(num[0], st);  // \frac{a + b}{c}
     if (st.latex) return sign + "\\frac{" + n + "}{" + d + "}";
     bool multiDen = den.size() > 1 || !q.is_equal(1);
-    bool multiNum = num.size() > 1 || (!p.is_equal(1) && !top.empty());
-    return sign + (multiNum ? "(" + n + ")" : n) + "/" + (multiDen ? "(" + d + ")" : d);
+    return sign + n + "/" + (multiDen ? "(" + d + ")" : d);  // a*b/(c*d) is (a*b)/(c*d), as SymPy prints it
   }
   if (a.is_equal(1)) return sign + (top.empty() ? "1" : top);
   if (num.size() == 1 && a.is_rational() && !a.is_integer() && !is_a<GiNaC::add>(num[0])) {
@@ -391,13 +390,13 @@ std::string print(const ex& e, const Style& st, bool) {
 
 std::string formatText(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{false, decimals};
-  std::string out = print(core::squaresOfSums(e), st);
+  std::string out = print(core::squaresOfSums(core::cancelFractions(e)), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }
 std::string formatLatex(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{true, decimals};
-  std::string out = print(core::squaresOfSums(e), st);
+  std::string out = print(core::squaresOfSums(core::cancelFractions(e)), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }

@@ -439,7 +439,12 @@ std::string entryStem(const std::string& label) {
     if (end == 0 || !std::isalpha(static_cast<unsigned char>(label[0]))) return "";
     stem = latexMath(label.substr(0, end));
   }
-  return stem.rfind("\\text", 0) == 0 ? "" : stem;  // "segment 1 [0, 1]: tau(t)" has no name
+  // the name before the words: "A on the constraint" is entry [A]_{1,1}; "segment 1 [0, 1]: tau(t)" has none
+  if (size_t words = stem.find("\\text"); words != std::string::npos) {
+    stem.erase(words);
+    while (!stem.empty() && stem.back() == ' ') stem.pop_back();
+  }
+  return stem;
 }
 
 // Rows "lhs &= rhs" of an align*, each rhs broken over lines at its terms when it is too wide.
