@@ -136,22 +136,23 @@ TEST_CASE("squaresOfSums writes the square of a linear form as that square and l
 
 TEST_CASE("cancelFractions divides out common factors, keeps the value of random fractions and never prints longer",
           "[present]") {
+  const std::function<std::string(const ex&)> printed = [](const ex& x) { return core::toString(x); };
   const ex vd = core::sym("vdot_d"), s2 = GiNaC::sin(core::q(1)), s12 = GiNaC::sin(core::q(0) + core::q(1));
   const ex l1 = core::sym("l1"), l2 = core::sym("l2"), d1 = core::sym("dq1"), d2 = core::sym("dq2");
   // the constrained 2R's qdd_d, in functions and in shorthand symbols
-  CHECK(core::cancelFractions((vd * s2 - vd * s12) / (s2 - s12)).is_equal(vd));
+  CHECK(core::cancelFractions((vd * s2 - vd * s12) / (s2 - s12), printed).is_equal(vd));
   const ex s2sym = core::sym("s2"), s12sym = core::sym("s12");
-  CHECK(core::cancelFractions((vd * s2sym - vd * s12sym) / (s2sym - s12sym)).is_equal(vd));
+  CHECK(core::cancelFractions((vd * s2sym - vd * s12sym) / (s2sym - s12sym), printed).is_equal(vd));
   // a monomial out of both, the square kept: ((dq1 + dq2)^2 l2^2 + l2 x)/(l1 l2 s2)
   const ex x = core::sym("x");
   const ex mono = (GiNaC::pow(d1 + d2, 2) * GiNaC::pow(l2, 2) + l2 * x) / (l1 * l2 * s2);
-  CHECK(core::cancelFractions(mono).is_equal((GiNaC::pow(d1 + d2, 2) * l2 + x) / (l1 * s2)));
+  CHECK(core::cancelFractions(mono, printed).is_equal((GiNaC::pow(d1 + d2, 2) * l2 + x) / (l1 * s2)));
   // a part of the numerator divisible by the denominator comes out
   const ex part = (2 * vd * (s2 - s12) + x) / (s2 - s12);
-  CHECK(core::cancelFractions(part).is_equal(2 * vd + x / (s2 - s12)));
+  CHECK(core::cancelFractions(part, printed).is_equal(2 * vd + x / (s2 - s12)));
   // no common factor: unchanged
   const ex plain = (x + l1) / (s2 - s12);
-  CHECK(core::cancelFractions(plain).is_equal(plain));
+  CHECK(core::cancelFractions(plain, printed).is_equal(plain));
 
   // random fractions P Q / (P R): equal to the input at random points, never printed longer
   const std::vector<ex> v = {core::sym("a"), core::sym("b"), GiNaC::cos(core::q(0)), GiNaC::sin(core::q(1)), l1};
@@ -167,7 +168,7 @@ TEST_CASE("cancelFractions divides out common factors, keeps the value of random
   for (int trial = 0; trial < 1000; ++trial) {
     const ex P = poly(), Q = poly(), R = poly();
     const ex e = (P * Q).expand() / (P * R).expand();
-    const ex c = core::cancelFractions(e);
+    const ex c = core::cancelFractions(e, printed);
     INFO(e << " -> " << c);
     CHECK(core::toString(c).size() <= core::toString(e).size());
     if (core::toString(c).size() < core::toString(e).size()) ++shorter;

@@ -191,3 +191,47 @@ TEST_CASE("a number beside a single sum in a LaTeX fraction keeps the sum's pare
   const std::string three = io::formatLatex(P("3*(a + b)/c"));
   CHECK(three.find("3 (a + b)") != std::string::npos);
 }
+
+TEST_CASE("a number in a sentence is printed at the report's precision, and with 6 digits in JSON", "[format]") {
+  const std::string s = "kp_min = " + io::proseNumber(60.82201234) + " < " + io::proseNumber(150) + " = K_P,min";
+  CHECK(io::withNumbers(s, 2) == "kp_min = 60.82 < 150 = K_P,min");
+  CHECK(io::withNumbers(s, 6) == "kp_min = 60.822012 < 150 = K_P,min");
+  CHECK(io::withNumbers(s, -1) == "kp_min = 60.822 < 150 = K_P,min");
+  CHECK(io::withNumbers("residual " + io::proseNumber(1.5e-13), 4) == "residual 1.5e-13");
+  // a marker that is not a number (a case's own control characters) is left for the printer to escape
+  const std::string foreign = std::string("name \x02") + "abc\x03";
+  CHECK(io::withNumbers(foreign, 4) == foreign);
+  CHECK(io::withNumbers("no number", 4) == "no number");
+}
+
+TEST_CASE("a cancelled fraction prints alike whatever order its symbols were made in", "[format]") {
+  // GiNaC's normal form picks the signs of numerator and denominator by storage order; the printed choice must not
+  const auto first = testing::symbolsMadeIn({"a", "c1", "s12", "m2", "dq1"}, 0),
+             second = testing::symbolsMadeIn({"dq1", "m2", "s12", "c1", "a"}, 5);
+  const std::vector<std::string> names = {"a", "c1", "s12", "m2", "dq1"};
+  int cancelledOnes = 0;
+  for (unsigned seed = 0; seed < 500; ++seed) {
+    auto fraction = [&](const std::map<std::string, ex>& syms) {
+      std::mt19937 rng(seed);
+      auto poly = [&]() {
+        ex p = 0;
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 3); ++k)
+          p += GiNaC::numeric(static_cast<int>(rng() % 7) - 3) * syms.at(names[rng() % 5]) * syms.at(names[rng() % 5]);
+        return p.is_zero() ? syms.at("a") : p;
+      };
+      const ex P = poly(), Q = poly(), R = poly();
+      return std::make_pair((P * Q).expand() / (P * R).expand(), R);
+    };
+    const auto [e1, r1] = fraction(first);
+    const auto [e2, r2] = fraction(second);
+    if (r1.is_zero()) continue;
+    INFO("seed " << seed << ": " << e1 << " and " << e2);
+    const std::string t1 = io::formatText(e1);
+    CHECK(t1 == io::formatText(e2));
+    CHECK(io::formatLatex(e1) == io::formatLatex(e2));
+    std::ostringstream g;
+    g << e1;
+    if (t1.size() + 4 < g.str().size()) ++cancelledOnes;
+  }
+  CHECK(cancelledOnes > 100);
+}

@@ -2,7 +2,10 @@
 
 #include "robosolve/core/surd.hpp"
 
+#include <functional>
 #include <map>
+#include <string>
+#include <vector>
 #include <optional>
 #include <stdexcept>
 
@@ -388,15 +391,33 @@ Fraction splitFraction(const ex& term) {
 bool clean(const ex& x) { return !hasSymbolicDenominator(x); }
 
 struct CancelFractions : GiNaC::map_function {
+  const std::function<std::string(const ex&)>& printed;
   bool found = false;
+  explicit CancelFractions(const std::function<std::string(const ex&)>& p) : printed(p) {}
+
+  // The candidate that prints shortest, ties to the smaller text: the same choice in every run (GiNaC's
+  // normal form picks the signs of numerator and denominator by its own storage order).
+  ex shortest(const std::vector<ex>& candidates) const {
+    ex best = candidates[0];
+    std::string bestText = printed(best);
+    for (size_t i = 1; i < candidates.size(); ++i) {
+      std::string t = printed(candidates[i]);
+      if (t.size() < bestText.size() || (t.size() == bestText.size() && t < bestText)) {
+        best = candidates[i];
+        bestText = std::move(t);
+      }
+    }
+    return best;
+  }
+
   ex operator()(const ex& e) override {
     const ex inner = e.nops() ? e.map(*this) : e;
     if (!hasSymbolicDenominator(inner) || nodesUpTo(inner, 401) > 400 || hasFloat(inner)) return inner;
     try {
       GiNaC::exmap repl;  // sin(q2), s12, sqrt(l1) -> variables of a rational function
       const ex nd = inner.to_rational(repl).numer_denom();  // normal form: the gcd divided out
-      const ex cancelled = nd.op(0).subs(repl) / nd.op(1).subs(repl);
-      const ex shorter = shorterPrinted(shorterPrinted(shorterPrinted(inner, cancelled), monomialOut(inner)), splitOff(inner));
+      const ex num = nd.op(0).subs(repl), den = nd.op(1).subs(repl);
+      const ex shorter = shortest({inner, num / den, (-num).expand() / (-den).expand(), monomialOut(inner), splitOff(inner)});
       if (shorter.is_equal(inner)) return inner;
       found = true;
       return shorter;
@@ -465,8 +486,8 @@ struct CancelFractions : GiNaC::map_function {
 
 }  // namespace
 
-ex cancelFractions(const ex& e) {
-  CancelFractions f;
+ex cancelFractions(const ex& e, const std::function<std::string(const ex&)>& printed) {
+  CancelFractions f(printed);
   const ex out = f(e);
   return f.found ? out : e;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // Exam-style presentation of canonical results: the form an examiner writes, not a different value.
+#include <functional>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "robosolve/core/trig.hpp"
@@ -39,8 +41,9 @@ ex squaresOfSums(const ex& e);
 
 /// Every fraction in e with its numerator and denominator's common factor divided out, both read as
 /// polynomials in the functions and roots they contain (s2 and sin(q1 + q2) are variables):
-/// (vdot_d*s2 - vdot_d*s12)/(s2 - s12) -> vdot_d. A fraction is rewritten only when the result prints shorter;
-/// terms of more than a few hundred nodes are left as they are (gcd cost).
-ex cancelFractions(const ex& e);
+/// (vdot_d*s2 - vdot_d*s12)/(s2 - s12) -> vdot_d. A fraction is rewritten only when the result prints shorter
+/// by `printed` (the printer's own text, so that the choice is the same in every run; ties go to the smaller
+/// text); terms of more than a few hundred nodes and terms with floats are left as they are.
+ex cancelFractions(const ex& e, const std::function<std::string(const ex&)>& printed);
 
 }  // namespace robosolve::core

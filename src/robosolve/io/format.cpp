@@ -388,15 +388,23 @@ std::string print(const ex& e, const Style& st, bool) {
 
 }  // namespace
 
+// e with its fractions cancelled where that prints shorter in this style
+static core::ex cancelled(const core::ex& e, const Style& st) {
+  return core::cancelFractions(e, [&](const core::ex& x) {
+    Style copy = st;
+    return print(core::squaresOfSums(x), copy);
+  });
+}
+
 std::string formatText(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{false, decimals};
-  std::string out = print(core::squaresOfSums(core::cancelFractions(e)), st);
+  std::string out = print(core::squaresOfSums(cancelled(e, st)), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }
 std::string formatLatex(const core::ex& e, int decimals, bool* roundedExact) {
   Style st{true, decimals};
-  std::string out = print(core::squaresOfSums(core::cancelFractions(e)), st);
+  std::string out = print(core::squaresOfSums(cancelled(e, st)), st);
   if (roundedExact) *roundedExact = *roundedExact || st.roundedExact;
   return out;
 }
@@ -411,6 +419,32 @@ int roundTripDecimals(double x, int maxDecimals, bool scientific) {
   return maxDecimals;
 }
 }  // namespace
+
+namespace {
+constexpr char kNumberOpen = '\x02', kNumberClose = '\x03';  // never in a printed sentence (oneLine escapes them)
+}  // namespace
+
+std::string proseNumber(double x) { return kNumberOpen + fmt::format("{:.17g}", x) + kNumberClose; }
+
+std::string withNumbers(const std::string& s, int decimals) {
+  if (s.find(kNumberOpen) == std::string::npos) return s;
+  std::string out;
+  size_t at = 0;
+  while (at < s.size()) {
+    const size_t open = s.find(kNumberOpen, at), close = open == std::string::npos ? open : s.find(kNumberClose, open);
+    if (close == std::string::npos) break;
+    const std::string digits = s.substr(open + 1, close - open - 1);
+    char* end = nullptr;
+    const double x = std::strtod(digits.c_str(), &end);
+    out += s.substr(at, open - at);
+    if (end && *end == '\0' && !digits.empty())
+      out += decimals < 0 ? fmt::format("{:.6g}", x) : formatFloat(x, decimals);
+    else
+      out += s.substr(open, close + 1 - open);  // not one of ours: left for oneLine to escape
+    at = close + 1;
+  }
+  return out + s.substr(std::min(at, s.size()));
+}
 
 double noiseScale(const double* entries, long count) {
   double scale = 0;

@@ -24,6 +24,14 @@ std::string formatNumber(double x, int decimals, double scale = 0);
 /// number (a number alone is never noise).
 double noiseScale(const double* entries, long count);
 
+/// A number inside a sentence (a note, a verdict's reason) that follows --precision: a marker that
+/// withNumbers replaces when the sentence is printed ("kp_min = " + proseNumber(97.73) + " < 100").
+std::string proseNumber(double x);
+
+/// s with each proseNumber in it printed by formatFloat(x, decimals) (no trailing zeros: 60.822, 100); decimals < 0: with 6 significant
+/// digits, as JSON's notes have them.
+std::string withNumbers(const std::string& s, int decimals);
+
 /// A number inside an expression: as formatNumber without trailing zeros (0.5*m2, 1.2346e+08*m1), and
 /// nonzero numbers that would round to 0 in scientific notation (1e-17*m2, not 0*m2).
 std::string formatFloat(double x, int decimals);

@@ -276,6 +276,7 @@ std::vector<std::string> cellTexts(const Value& v, const PrintOptions& opt, Nota
     for (const auto& e : v.exprs) cells.push_back(latex ? latexOf(e, nt, opt.precision) : textOf(e, nt, opt.precision));
   } else if (v.kind == Value::Kind::Text) {
     cells = v.texts;
+    for (auto& c : cells) c = withNumbers(c, opt.precision);
     if (!latex)  // a name from the case: its control characters escaped (LaTeX: latexProse does it)
       for (auto& c : cells) c = core::oneLine(c);
   } else if (v.kind == Value::Kind::Boolean) {
@@ -377,7 +378,7 @@ nlohmann::json jsonValue(const Value& v) {
       case Value::Kind::Integer:
         return static_cast<long>(v.numbers(i, j));
       case Value::Kind::Text:
-        return v.texts[i * v.cols + j];
+        return withNumbers(v.texts[i * v.cols + j], -1);
       case Value::Kind::Boolean:
         return v.numbers(i, j) != 0;
       case Value::Kind::Relation:
@@ -576,7 +577,7 @@ std::string latexLegend(const Notation& nt) {
 
 std::string toText(const Report& r, const PrintOptions& opt) {
   // names, sources and notes may come from the case: one line each, control characters escaped
-  const auto line = [](const std::string& s) { return core::oneLine(s); };
+  const auto line = [&](const std::string& s) { return core::oneLine(withNumbers(s, opt.precision)); };
   std::string out = fmt::format("robosolve {}: {}", r.problem, line(r.name.empty() ? r.source : r.name));
   if (!r.name.empty() && !r.source.empty()) out += fmt::format("  ({})", line(r.source));
   out += "\n";
@@ -622,6 +623,7 @@ nlohmann::json toJson(const Report& r) {
     }
     notes.insert(notes.end(), s.notes.begin(), s.notes.end());
   }
+  for (auto& n : notes) n = withNumbers(n, -1);
   j["notes"] = notes;
   j["symbols"] = symbols;
   return j;
@@ -633,7 +635,9 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
   std::string out = fmt::format("% robosolve {}: {}\n", r.problem, core::oneLine(title));
   out += "% needs \\usepackage{amsmath}; laid out for a 345 pt text width (article, 10 pt)\n";
   // notes are paragraphs with formulas in them: sloppypar rather than a line running into the margin
-  auto para = [](const std::string& n) { return "\\begin{sloppypar}\n" + latexProse(n) + "\n\\end{sloppypar}\n\n"; };
+  auto para = [&](const std::string& n) {
+    return "\\begin{sloppypar}\n" + latexProse(withNumbers(n, opt.precision)) + "\n\\end{sloppypar}\n\n";
+  };
   for (const auto& n : r.notes) out += para(n);
   for (const auto& s : r.sections) {
     out += "\\subsection*{\\raggedright " + latexProse(s.title) + "}\n";  // a long title breaks between words

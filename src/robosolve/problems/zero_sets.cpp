@@ -361,7 +361,7 @@ void addZeroSet(io::Report& rep, const std::string& sec, const std::string& base
     std::vector<std::string> at;
     for (const auto& q : places) {
       std::vector<std::string> entries;
-      for (int j = 0; j < n; ++j) entries.push_back(fmt::format("{:.6g}", std::isnan(q[j]) ? 0.0 : q[j]));
+      for (int j = 0; j < n; ++j) entries.push_back(io::proseNumber(std::isnan(q[j]) ? 0.0 : q[j]));
       at.push_back("(" + core::join(entries, ", ") + ")");
       if (at.size() == 4) break;
     }

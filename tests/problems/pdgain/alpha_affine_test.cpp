@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/io/format.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
@@ -147,6 +148,6 @@ TEST_CASE("the RP arm's affine bound is beta = m2 g0 symbolically, and the gain 
   CHECK(number(r, "/alpha_affine/beta/q2") == Approx(4 * 9.81).epsilon(1e-9));
   bool noted = false;
   for (const auto& s : r.sections)
-    for (const auto& n : s.notes) noted = noted || n.find("K_P,min > 39.855 + 39.24 L_2") != std::string::npos;
+    for (const auto& n : s.notes) noted = noted || io::withNumbers(n, -1).find("K_P,min > 39.855 + 39.24 L_2") != std::string::npos;
   CHECK(noted);
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/io/format.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
@@ -152,8 +153,8 @@ TEST_CASE("the K_P condition is a sentence with the numbers it compares", "[pdga
   const io::Report r = solve(j);
   const io::Item& chk = item(r, "/checks/kp");
   CHECK(chk.value.texts[0] == "holds");
-  CHECK_THAT(chk.note, Catch::StartsWith("K_P > alpha I holds: kp_min = "));
-  CHECK_THAT(chk.note, Catch::EndsWith("< K_P,min = 300"));
+  CHECK_THAT(io::withNumbers(chk.note, -1), Catch::StartsWith("K_P > alpha I holds: kp_min = "));
+  CHECK_THAT(io::withNumbers(chk.note, -1), Catch::EndsWith("< K_P,min = 300"));
 }
 
 TEST_CASE("a negative kp fails the check because K_P is not positive definite, and --simulate refuses it", "[pdgain][limits]") {
@@ -162,7 +163,7 @@ TEST_CASE("a negative kp fails the check because K_P is not positive definite, a
   const io::Report r = solve(j);
   const io::Item& chk = item(r, "/checks/kp");
   CHECK(chk.value.texts[0] == "fails");
-  CHECK_THAT(chk.note, Catch::Contains("K_P,1 = -100 is not positive (K_P must be positive definite"));
+  CHECK_THAT(io::withNumbers(chk.note, -1), Catch::Contains("K_P,1 = -100 is not positive (K_P must be positive definite"));
   CHECK(simulateError(R"({"kp": -100})") ==
         "kp: kp must be positive: K_P,1 = -100 makes K_P not positive definite, so the closed loop is unstable (qd is "
         "not an asymptotically stable equilibrium)");

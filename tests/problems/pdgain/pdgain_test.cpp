@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "robosolve/io/format.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
@@ -267,7 +268,7 @@ TEST_CASE("gains below alpha fail the check and say which joint", "[pdgain]") {
       "robot": {"gravity": [0, -9.81], "joints": [{"type": "R", "l": 1, "dc": 0.5, "m": 10}, {"type": "R", "dc": 0.4, "m": 6}]}})");
   const auto& check = item(r, "/checks/kp");
   CHECK(check.value.texts[0] == "fails");
-  CHECK_THAT(check.note, Catch::Contains("K_P,2 = 20"));
+  CHECK_THAT(io::withNumbers(check.note, -1), Catch::Contains("K_P,2 = 20"));
   CHECK(item(r, "/checks/kd").value.texts[0] == "fails");
 }
 

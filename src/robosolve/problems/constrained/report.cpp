@@ -299,7 +299,7 @@ void addConstraintForceAtState(io::Report& rep, const std::string& sec, const Co
   const Eigen::VectorXd Aq = *A * *qdot;
   if (Aq.norm() > 1e-9 * (1 + qdot->norm())) {
     notes.push_back(fmt::format("vdot at (q, qdot, u) is not given: the reduced dynamics hold on the constraint, and "
-                                "the case's qdot has |A qdot| = {:.4g}", Aq.norm()));
+                                "the case's qdot has |A qdot| = {}", io::proseNumber(Aq.norm())));
     return;
   }
   if (std::fabs(*det) < 1e-12) return notes.push_back("vdot at (q, qdot, u) is not given: det [A; D] = 0 at q");

@@ -11,6 +11,8 @@
 // and bound of alpha.hpp; the symbolic forms are symbolicAlpha's on (U_p, G_p) and on G_0.
 #include "robosolve/problems/pdgain/sections.hpp"
 
+#include "robosolve/io/format.hpp"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -164,10 +166,10 @@ void addAffineAlpha(io::Report& rep, const PdgainCase& c, const GravityModel& m,
       given.push_back(fmt::format("q{}", p + 1));
       continue;
     }
-    bound.push_back(fmt::format("{} L_{}", fmtNumber(*b.upper), p + 1));
+    bound.push_back(fmt::format("{} L_{}", io::proseNumber(*b.upper), p + 1));
     limits.push_back(fmt::format("|q{}| <= L_{}", p + 1, p + 1));
   }
-  bound.insert(bound.begin(), fmtNumber(constant));
+  bound.insert(bound.begin(), io::proseNumber(constant));
   rep.section(kSecK).notes.push_back(fmt::format(
       "no constant K_P suffices for every q; with {} (\"limits\"), K_P,min > {} does (by alpha_affine{})",
       core::join(limits, ", "), core::join(bound, " + "),

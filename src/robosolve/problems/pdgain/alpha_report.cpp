@@ -2,6 +2,8 @@
 // gain conditions and the checks of a given K_P and K_D.
 #include "robosolve/problems/pdgain/sections.hpp"
 
+#include "robosolve/io/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -121,10 +123,10 @@ void compareAlphas(io::Report& rep, const SymbolicAlpha& sa, const core::Values&
   if (sa.kind == AlphaKind::Exact && std::fabs(*sv - alphaNum) > tol)
     rep.section(kSecA).notes.push_back(fmt::format("WARNING: the exact symbolic alpha evaluates to {} but the search "
                                                    "found {}",
-                                                   fmtNumber(*sv), fmtNumber(alphaNum)));
+                                                   io::proseNumber(*sv), io::proseNumber(alphaNum)));
   if (sa.kind == AlphaKind::Bound)
     rep.section(kSecA).notes.push_back(fmt::format("the closed-form bound evaluates to {} (the true maximum is {})",
-                                                   fmtNumber(*sv), fmtNumber(alphaNum)));
+                                                   io::proseNumber(*sv), io::proseNumber(alphaNum)));
 }
 
 /// "K_P > alpha I holds: kp_min = 136.4 < K_P,min = 200" (the bound over the joints that need it), or why not.
@@ -136,11 +138,11 @@ std::string kpSentence(const std::string& verdict, const std::vector<std::string
   for (int i = 0; i < kp->size(); ++i)
     if (sa.support[static_cast<size_t>(i)]) smallest = std::min(smallest, (*kp)[i]);
   if (!std::isfinite(smallest)) return "K_P > 0 holds (dg/dq = 0: every positive K_P will do)";
-  return fmt::format("K_P > alpha I holds: kp_min = {} < {} = {}", fmtNumber(*bound),
+  return fmt::format("K_P > alpha I holds: kp_min = {} < {} = {}", io::proseNumber(*bound),
                      std::count(sa.support.begin(), sa.support.end(), true) == static_cast<long>(sa.support.size())
                          ? "K_P,min"
                          : "the smallest K_P,i of the joints in dg/dq",
-                     fmtNumber(smallest));
+                     io::proseNumber(smallest));
 }
 
 }  // namespace
@@ -290,7 +292,7 @@ void addGainConditions(io::Report& rep, const SymbolicAlpha& sa, const NumericAl
     alphaNum = num.upper;
     rep.section(kSecK).notes.push_back(fmt::format("kp_min is the certified upper bound {} of alpha (the search stopped at "
                                                    "its evaluation budget with alpha >= {} attained)",
-                                                   fmtNumber(*num.upper), fmtNumber(*num.value)));
+                                                   io::proseNumber(*num.upper), io::proseNumber(*num.value)));
   }
   if (!alphaNum && pure && !unbounded && !sa.numericOnly) alphaNum = io::number(sa.value, core::Values{});
   if (alphaNum) {
@@ -334,10 +336,10 @@ void addKpCheck(io::Report& rep, const PdgainCase& c, const SymbolicAlpha& sa, c
       verdict = "fails";
       details.push_back(fmt::format("K_P,{} = {} is not positive (K_P must be positive definite: the closed loop is "
                                     "unstable otherwise)",
-                                    i + 1, fmtNumber(*k)));
+                                    i + 1, io::proseNumber(*k)));
     } else if (!(*k > *bound)) {
       verdict = "fails";
-      details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, fmtNumber(*k), fmtNumber(*bound)));
+      details.push_back(fmt::format("K_P,{} = {} is not > {}", i + 1, io::proseNumber(*k), io::proseNumber(*bound)));
     }
   }
   auto kpv = io::numbers(*c.kp, values);

@@ -5,6 +5,7 @@
 
 #include "robosolve/core/linalg.hpp"
 #include "robosolve/core/text.hpp"
+#include "robosolve/io/format.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/task_space/redundancy_report.hpp"
 
@@ -77,11 +78,11 @@ std::pair<std::string, std::string> taskCheck(const Request& r, const RequestRes
   if (e.lpNorm<Eigen::Infinity>() <= tol) return {"holds", ""};
   if (res.scale < 1 && (r.method == Method::Sns || res.bounds)) {
     if (!res.feasible) return {"fails", "no scale s in [0, 1] satisfies the bounds (s = 0)"};
-    return {"fails", fmt::format("only scaled: the task is executed at s = {:.6g} of the desired {}", res.scale, nm.t)};
+    return {"fails", fmt::format("only scaled: the task is executed at s = {} of the desired {}", io::proseNumber(res.scale), nm.t)};
   }
-  if (r.damping > 0) return {"fails", fmt::format("approximately only (damped least squares, |error| = {:.3g})", e.norm())};
-  return {"fails", fmt::format("{} is not in the range of J (rank {} < {} rows): least squares, |error| = {:.3g}", nm.t,
-                               core::numericalRank(res.J, res.tol), res.J.rows(), e.norm())};
+  if (r.damping > 0) return {"fails", fmt::format("approximately only (damped least squares, |error| = {})", io::proseNumber(e.norm()))};
+  return {"fails", fmt::format("{} is not in the range of J (rank {} < {}): least squares, |error| = {}", nm.t,
+                               core::numericalRank(res.J, res.tol), core::counted(res.J.rows(), "row"), io::proseNumber(e.norm()))};
 }
 
 void addSteps(io::Report& rep, const std::string& sec, const std::string& base, const RequestResult& res, const Names& nm) {
@@ -93,7 +94,7 @@ void addSteps(io::Report& rep, const std::string& sec, const std::string& base, 
       const std::string b = fmt::format("/steps{}/iterations/{}", base, k);
       rep.add(sec, Item{b + "/" + nm.x, fmt::format("iteration {}: {}", k + 1, nm.x), Value::numberVector(it.x), true,
                         it.saturated < 0 ? "within the bounds (or the best scaling returned)"
-                                         : fmt::format("scaling factor {:.6g}; joint {} saturated next", it.factor,
+                                         : fmt::format("scaling factor {}; joint {} saturated next", io::proseNumber(it.factor),
                                                        it.saturated + 1)});
     }
   }
