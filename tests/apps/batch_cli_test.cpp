@@ -224,3 +224,24 @@ TEST_CASE("an unreadable subdirectory is one failing input; the readable cases b
   fs::permissions(dir / "locked", fs::perms::owner_all);
   fs::remove_all(dir);
 }
+
+TEST_CASE("A batch case that cannot be drawn is solved without its picture, with a note and a line on stderr", "[batch][cli]") {
+  const std::string cases = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/";
+  const fs::path dir = fs::temp_directory_path() / "robosolve-batch-plot";
+  fs::remove_all(dir);
+  const std::string numeric = cases + "inertia/2r-vertical-numeric.json", symbolic = cases + "tasks/3r-symbolic-singularities.json";
+  const auto r = runRobosolve("solve --json " + numeric + " " + symbolic + " --plot " + dir.string() + "/");
+  CHECK(r.status == 0);
+  CHECK(fs::exists(dir / "2r-vertical-numeric.svg"));
+  CHECK(!fs::exists(dir / "3r-symbolic-singularities.svg"));
+  CHECK(r.err == symbolic + ": q: --plot: the robot is drawn at a numeric q (give q) (solved without the file)\n");
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.size() == 2);
+  CHECK(j[1]["symbolic"].contains("singularities"));  // the answer is all there
+  CHECK(j[1]["notes"].dump().find("no file for this case: q: --plot: the robot is drawn at a numeric q") != std::string::npos);
+  // one case alone: the file it was asked for is an error
+  const auto alone = runRobosolve("solve " + symbolic + " --plot " + (dir / "x.svg").string());
+  CHECK(alone.status == 1);
+  CHECK(alone.err.find("q: --plot: the robot is drawn at a numeric q (give q)") != std::string::npos);
+  fs::remove_all(dir);
+}

@@ -46,7 +46,8 @@ TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and 
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> at(-2, 2);
   const std::vector<ex> xs = {t, -t, 2 * t - 3 * a, (3 * GiNaC::pow(t, 2) - 2 * GiNaC::pow(t, 3)) * GiNaC::Pi / 2,
-                              (2 * GiNaC::pow(t, 3) - 3 * GiNaC::pow(t, 2)) * GiNaC::Pi / 2, a - t};
+                              (2 * GiNaC::pow(t, 3) - 3 * GiNaC::pow(t, 2)) * GiNaC::Pi / 2, a - t, -t - a,
+                              -2 * t - 3 * a};  // the last two: no term to open the angle with a plus
   int checked = 0;
   for (const auto& x : xs)
     for (int k = -5; k <= 5; ++k)
@@ -64,7 +65,7 @@ TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and 
           text = text.substr(from, text.find('\n', from) - from);
           INFO(text);
           CHECK(text.find("pi/2") == std::string::npos);  // no quarter turn left in an argument
-          CHECK(text.find("(-") == std::string::npos);    // cos(-x), sin(-x)
+          CHECK(text.find("(-") == std::string::npos);    // cos(-x), sin(-x), sin(-t - a)
           const ex back = core::parseExpression(text, "e");
           for (int s = 0; s < 3; ++s) {
             GiNaC::exmap v{{t, at(rng)}, {a, at(rng)}};
@@ -75,5 +76,5 @@ TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and 
           ++checked;
         }
       }
-  CHECK(checked == 6 * 11 * 2 * 2);
+  CHECK(checked == 8 * 11 * 2 * 2);
 }

@@ -84,12 +84,13 @@ TEST_CASE("solveCase sees each case of a file from its own root and puts the ind
   }
 }
 
-TEST_CASE("a --plot error of a case in an array keeps the case's index", "[registry][cli]") {
+TEST_CASE("a plot that a case in an array cannot give is said with the case's index, and the case is solved", "[registry][cli]") {
   std::string path = testing::tempCase("arr_plot", R"([{"problem": "inertia", "q": [0], "robot": {"joints": [{"l": 1, "m": 1}]}},
     {"problem": "inertia", "q": [0], "robot": {"joints": [{"l": "l1", "m": 1}]}}])");
   auto r = testing::runRobosolve("inertia --plot /tmp/robosolve_arr_plot_{}.svg " + path);
-  CHECK(r.status == 1);
-  CHECK(r.err == path + ": [1].robot: --plot: every length, offset and mass needs a value to draw the robot (missing: l1)\n");
+  CHECK(r.status == 0);
+  CHECK(r.err == path + ": [1].robot: --plot: every length, offset and mass needs a value to draw the robot (missing: l1) (solved without the file)\n");
+  CHECK(r.out.find("M(q) =") != std::string::npos);
 }
 
 TEST_CASE("errors carry their exit codes: bad input 1, unsolvable 1, command line 2", "[registry]") {

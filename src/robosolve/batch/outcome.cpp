@@ -1,5 +1,6 @@
 #include "robosolve/batch/outcome.hpp"
 
+#include "robosolve/core/text.hpp"
 #include "robosolve/io/latex.hpp"
 #include "robosolve/problems/registry.hpp"
 
@@ -31,12 +32,14 @@ Outcome solveItem(const CaseItem& item, const Settings& s) {
     problems::Solution sol = problems::solveCase(*item.root, s.kind, common);
     problems::writeFiles(sol);
     sol.report.source = item.source;
+    std::string err;  // solved, but a file it cannot give is said on stderr too
+    for (const auto& why : sol.filesLeftOut) err += core::oneLine(item.file) + ": " + core::oneLine(why) + " (solved without the file)\n";
     switch (s.format) {
-      case Format::Text: return {ExitCode::Solved, io::toText(sol.report, s.print), ""};
-      case Format::Latex: return {ExitCode::Solved, io::toLatex(sol.report, s.print), ""};
-      case Format::LatexDocument: return {ExitCode::Solved, io::latexDocumentSection(sol.report, s.print), ""};
-      case Format::Json: return {ExitCode::Solved, compact(io::toJson(sol.report)), ""};
-      case Format::Jsonl: return {ExitCode::Solved, compact(io::toJson(sol.report)) + "\n", ""};
+      case Format::Text: return {ExitCode::Solved, io::toText(sol.report, s.print), err};
+      case Format::Latex: return {ExitCode::Solved, io::toLatex(sol.report, s.print), err};
+      case Format::LatexDocument: return {ExitCode::Solved, io::latexDocumentSection(sol.report, s.print), err};
+      case Format::Json: return {ExitCode::Solved, compact(io::toJson(sol.report)), err};
+      case Format::Jsonl: return {ExitCode::Solved, compact(io::toJson(sol.report)) + "\n", err};
     }
   } catch (const Error& e) {
     return failed(item, Failure::of(e), s.format);

@@ -24,7 +24,7 @@ void Printer::deliver(size_t k, Outcome o) {
 void Printer::print(const Outcome& o) {
   status_ = std::max(status_, static_cast<int>(o.code));
   if (!o.err.empty()) {
-    ++failed_;
+    if (o.code != ExitCode::Solved) ++failed_;  // a solved case may say what it left out
     clearProgress();
     std::fputs(o.err.c_str(), setup_.err);
   }

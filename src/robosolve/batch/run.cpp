@@ -92,7 +92,9 @@ int run(const std::vector<std::string>& paths, const RunOptions& options) {
   setup.progress = n > 50 && ::isatty(STDERR_FILENO);
   setup.summary = format == Format::Jsonl || setup.progress;
   Printer printer(setup);
-  auto solve = [&](size_t k) { return solveItem(b.items[k], options.settings); };
+  Settings settings = options.settings;
+  settings.common.fileErrorsAsNotes = n > 1;  // one case that cannot be drawn does not fail a batch
+  auto solve = [&](size_t k) { return solveItem(b.items[k], settings); };
   const int jobs = static_cast<int>(std::min<size_t>(static_cast<size_t>(std::max(options.jobs, 1)), n));
   // several cases: in workers, so that a case that stalls or aborts (GMP out of memory) takes no other with it
   const bool inWorkers = jobs > 1 || (n > 1 && options.caseSeconds > 0);
@@ -105,7 +107,7 @@ int run(const std::vector<std::string>& paths, const RunOptions& options) {
       CaseItem failed = b.items[k];
       failed.root.reset();
       failed.failure = f;
-      return solveItem(failed, options.settings);
+      return solveItem(failed, settings);
     };
     work.deliver = [&](size_t k, Outcome o) { printer.deliver(k, std::move(o)); };
     work.caseSeconds = options.caseSeconds;

@@ -49,6 +49,13 @@ class InputError : public Error {
       : Error(ExitCode::BadInput, std::move(where), what, std::move(excerpt)) {}
 };
 
+/// A file the command line asks for (--plot, --csv) that this case cannot give (a symbolic robot is not
+/// drawn), though the rest of its answer can be given: a batch solves the case without it.
+class FileOptionError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// The case is well formed but has no answer (singular constraint, no global bound, ...).
 class UnsolvableError : public Error {
  public:

@@ -185,7 +185,13 @@ struct Notation {
               GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k)).is_rational())
             c += GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k));
     const GiNaC::numeric twice = 2 * c;
-    if (c.is_zero() || !twice.is_integer()) return std::nullopt;
+    if (c.is_zero()) {  // no term opens the angle with a plus: cos(-a - b) = cos(a + b), sin(-a - b) = -sin(a + b)
+      bool allNegative = true;
+      for (const auto& term : arg) allNegative = allNegative && formatText(term, 17).rfind('-', 0) == 0;
+      if (allNegative) return isCos ? GiNaC::cos(-arg) : -GiNaC::sin(-arg);
+      return std::nullopt;
+    }
+    if (!twice.is_integer()) return std::nullopt;
     const ex x = (arg - c * GiNaC::Pi).expand() == 0 ? ex(0) : arg - c * GiNaC::Pi;
     if (x.is_zero()) return std::nullopt;  // a number: GiNaC's own value
     const int m = static_cast<int>(GiNaC::mod(twice, 4).to_int());  // x + m pi/2

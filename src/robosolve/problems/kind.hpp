@@ -23,12 +23,15 @@ struct OutputFile {
 struct Solution {
   io::Report report;
   std::vector<OutputFile> files;
+  std::vector<std::string> filesLeftOut;  // fileErrorsAsNotes: why a file is not written ("robot: --plot: ...")
 };
 
 /// Options every kind has (its own options struct has a `steps` field too, set from here).
 struct CommonOptions {
   bool steps = false;  // the derivation, step by step
   std::string caseName;  // names this case's output files (outputPath): "ex1-inertia", "arr-2" ("" = "case")
+  bool fileErrorsAsNotes = false;  // a batch: a case that cannot give a --plot/--csv file is solved without it
+  bool withoutFiles = false;       // the file options left out (how such a case is solved again)
 };
 
 /// A command-line flag of a kind, as data: `target` is a field of the kind's own options struct.
@@ -86,7 +89,7 @@ class KindOf final : public Kind {
     o.steps = o.steps || common.steps;
     for (const Flag& f : flags_(o))  // the same flags bound to this case's copy: per-case file names
       if (auto* s = std::get_if<std::string*>(&f.target); s && !f.file.empty() && !(*s)->empty())
-        **s = outputPath(**s, common.caseName, f.file);
+        **s = common.withoutFiles ? "" : outputPath(**s, common.caseName, f.file);
     return solve_(read_(root), o);
   }
   void validate(const io::Node& root) const override { (void)read_(root); }

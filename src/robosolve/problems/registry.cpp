@@ -110,7 +110,20 @@ nlohmann::json withoutExpect(const io::Node& root) {
 }
 
 Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
-  return guarded(root, [&](const io::Node& relative) { return kindFor(relative, expected).solve(relative, common); });
+  auto solveWith = [&](const CommonOptions& o) {
+    return guarded(root, [&](const io::Node& relative) { return kindFor(relative, expected).solve(relative, o); });
+  };
+  if (!common.fileErrorsAsNotes) return solveWith(common);
+  try {
+    return solveWith(common);
+  } catch (const FileOptionError& e) {  // the answer without the file, and why it is not there
+    CommonOptions without = common;
+    without.withoutFiles = true;
+    Solution s = solveWith(without);
+    s.report.notes.push_back(std::string("no file for this case: ") + e.what());
+    s.filesLeftOut.push_back(e.what());
+    return s;
+  }
 }
 
 void validateCase(const io::Node& root, const std::string& expected) {

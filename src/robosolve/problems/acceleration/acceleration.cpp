@@ -176,10 +176,10 @@ void addModel(io::Report& rep, const Solved& s) {
 
 problems::OutputFile drawPlot(const Solved& s, const std::string& path) {
   const TasksCase& c = s.ac.base;
-  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
-  if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
+  if (c.dh) throw FileOptionError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
+  if (!c.robot) throw FileOptionError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
-  if (!nr) throw InputError("robot", "--plot: every length and offset needs a value to draw the robot");
+  if (!nr) throw FileOptionError("robot", "--plot: every length and offset needs a value to draw the robot");
   problems::PlotInput in;
   in.robot = *nr;
   in.q = c.q;

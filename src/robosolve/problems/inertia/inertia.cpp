@@ -92,14 +92,14 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
 }
 
 problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
-  if (c.given) throw InputError("model", "--plot: a given model has no robot to draw");
-  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
+  if (c.given) throw FileOptionError("model", "--plot: a given model has no robot to draw");
+  if (c.dh) throw FileOptionError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
   auto nr = io::numericRobot(c.robot, c.common.values);
   if (!nr)
-    throw InputError("robot", io::missingValuesMessage("--plot: every length, offset and mass needs a value to draw the robot",
+    throw FileOptionError("robot", io::missingValuesMessage("--plot: every length, offset and mass needs a value to draw the robot",
                                                        io::missingRobotValues(c.robot, c.common.values)));
   auto qn = ev.qNumbers();
-  if (!qn) throw InputError("q", "--plot: the robot is drawn at q, which needs numeric entries");
+  if (!qn) throw FileOptionError("q", "--plot: the robot is drawn at q, which needs numeric entries");
   problems::PlotInput in;
   in.robot = *nr;
   in.q = Eigen::Map<const Eigen::VectorXd>(qn->data(), static_cast<Eigen::Index>(qn->size()));

@@ -552,7 +552,7 @@ int genericRank(const TasksCase& c, const TrigMatrix& J) {
 }  // namespace
 
 problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& opt) {
-  if (!opt.plot.empty()) throw InputError("q", "--plot: the robot is drawn at a numeric q (give q)");
+  if (!opt.plot.empty()) throw FileOptionError("q", "--plot: the robot is drawn at a numeric q (give q)");
   const int n = c.dof;
   io::Report rep = problems::newReport("tasks", c.common);
   rep.notes.push_back(jointsNote(c));

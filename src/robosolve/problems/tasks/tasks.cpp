@@ -349,11 +349,11 @@ Eigen::VectorXd drawRequest(const Solved& s, const TasksOptions& opt, const mode
 
 problems::OutputFile drawPlot(const Solved& s, const TasksOptions& opt) {
   const TasksCase& c = s.c;
-  if (c.dh) throw InputError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
-  if (!c.robot) throw InputError("", "--plot: the case has no \"robot\" to draw");
+  if (c.dh) throw FileOptionError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
+  if (!c.robot) throw FileOptionError("", "--plot: the case has no \"robot\" to draw");
   auto nr = io::numericRobot(*c.robot, c.common.values);
   if (!nr)
-    throw InputError("robot", io::missingValuesMessage("--plot: every length and offset needs a value to draw the robot",
+    throw FileOptionError("robot", io::missingValuesMessage("--plot: every length and offset needs a value to draw the robot",
                                                        io::missingRobotValues(*c.robot, c.common.values)));
   problems::PlotInput in;
   in.robot = *nr;

@@ -429,11 +429,11 @@ void Solver::addFiles(problems::Solution& out, const std::optional<MotionEvaluat
   const std::string what = minimumTime ? "the minimum-time motion" : "the trajectory";
   const std::string field = minimumTime ? "values" : "trajectory";  // what lacks the numbers
   if (!opt.plot.empty()) {
-    if (!ev) throw InputError(field, "--plot: the motion needs numeric values to be drawn");
+    if (!ev) throw FileOptionError(field, "--plot: the motion needs numeric values to be drawn");
     out.files.push_back({opt.plot, plotSvg(*ev, bounds, k, c.common.name, c.prismatic(), name), "plot of " + what});
   }
   if (!opt.csv.empty()) {
-    if (!ev) throw InputError(field, "--csv: the motion needs numeric values to be sampled");
+    if (!ev) throw FileOptionError(field, "--csv: the motion needs numeric values to be sampled");
     out.files.push_back({opt.csv, samplesCsv(*ev, k), "samples of q, qdot, qddot, tau along " + what});
   }
 }
