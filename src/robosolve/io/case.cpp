@@ -152,6 +152,8 @@ const Table& commonTable() {
           .oneOfStrings({"dh", "absolute"}),
       Field{"robot", Object, "a planar serial chain"}.of(robotTable()),
       {"expect", AnyObject, "an answer to compare with (a student's, an exam's)"},
+      Field{"units", String, "SI: the text and LaTeX answers give each number its unit (N m, kg m^2, rad/s, ...); "
+                             "absent: numbers alone"}.oneOfStrings({"SI"}),
   }};
   return t;
 }
@@ -164,7 +166,7 @@ Field common(const std::string& name) {
 
 Table rootTable(std::string kind, std::string description, std::vector<Field> fields) {
   Table t{std::move(kind), std::move(description), std::move(fields)};
-  for (const char* always : {"expect"})
+  for (const char* always : {"expect", "units"})
     if (!t.find(always)) t.fields.push_back(common(always));
   return t;
 }
@@ -255,6 +257,10 @@ CaseCommon readCommon(const Node& root, const std::vector<std::string>& desiredN
   c.problem = root.at("problem").string();
   if (auto n = root.find("name")) c.name = n->string();
   if (auto d = root.find("description")) c.description = d->string();
+  if (auto u = root.find("units")) {
+    if (u->string() != "SI") throw InputError(u->path(), "expected \"SI\" (numbers with their SI units) or no field (numbers alone), got \"" + u->string() + "\"");
+    c.siUnits = true;
+  }
   if (auto v = root.find("values")) {
     v->requireObject();
     std::vector<std::pair<std::string, ex>> raw;

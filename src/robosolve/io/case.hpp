@@ -88,12 +88,13 @@ ex parameter(const Node& n);
 /// The fields every problem kind shares.
 struct CaseCommon {
   std::string problem, name, description;
+  bool siUnits = false;  // "units": "SI"
   core::Values values;
   std::optional<std::vector<ex>> q, qdot;
 };
 
 /// The fields a case's root may take from here: problem, name, description, values, q, qdot, coordinates,
-/// robot, expect (a kind's table picks those it uses with common("q")).
+/// robot, expect, units (a kind's table picks those it uses with common("q")).
 const Table& commonTable();
 Field common(const std::string& name);
 /// A kind's root table: `fields`, and the fields every case may have ("expect") appended.

@@ -337,9 +337,42 @@ std::string textMatrix(const std::string& label, int rows, int cols, const std::
   return out;
 }
 
+// "units": "SI": whether every entry has one unit, then the unit after each scalar or vector entry (a shared
+// one after the whole vector), and a line after a matrix.
+bool sharedUnit(const std::vector<std::string>& u) {
+  return !u.empty() && std::all_of(u.begin(), u.end(), [&](const std::string& x) { return x == u[0]; });
+}
+
+std::string matrixUnitsText(const Item& item) {
+  const auto& u = item.units;
+  if (u.empty() || item.value.shape != Value::Shape::Matrix) return "";
+  if (sharedUnit(u)) return "  in " + u[0] + "\n";
+  std::string rows;
+  for (int i = 0; i < item.value.rows; ++i) {
+    std::vector<std::string> row(u.begin() + i * item.value.cols, u.begin() + (i + 1) * item.value.cols);
+    rows += (i ? "; " : "") + core::join(row, ", ");
+  }
+  return "  units by entry: [" + rows + "]\n";
+}
+
+// kg m^2 -> \mathrm{kg\,m^{2}}
+std::string latexUnit(const std::string& u) {
+  std::string out;
+  for (size_t i = 0; i < u.size(); ++i) {
+    if (u[i] == ' ') out += "\\,";
+    else if (u[i] == '^' && i + 1 < u.size()) out += std::string("^{") + u[++i] + "}";
+    else out += u[i];
+  }
+  return "\\mathrm{" + out + "}";
+}
+
 std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   const Value& v = item.value;
   std::vector<std::string> cells = cellTexts(v, opt, nt, false);
+  const auto& u = item.units;
+  const bool shared = sharedUnit(u) && v.shape == Value::Shape::Vector;
+  if (!u.empty() && u.size() == cells.size() && !shared && v.shape != Value::Shape::Matrix)
+    for (size_t k = 0; k < cells.size(); ++k) cells[k] += " " + u[k];
   switch (v.shape) {
     case Value::Shape::Scalar:  // a sentence reads "check: J qdot = v holds", a value "T = 1.2961"
       return item.label + (v.kind == Value::Kind::Text || v.kind == Value::Kind::Relation || v.kind == Value::Kind::Boolean ? ": " : " = ") + cells[0] + "\n";
@@ -354,7 +387,7 @@ std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
       if (v.kind != Value::Kind::Expr) {
         std::string out;
         for (const auto& c : cells) out += (out.empty() ? "" : ", ") + c;
-        return item.label + " = (" + out + ")\n";
+        return item.label + " = (" + out + ")" + (shared ? " " + u[0] : "") + "\n";
       }
       return textMatrix(item.label, v.rows, 1, cells, false, true);
     case Value::Shape::Matrix:
@@ -547,6 +580,8 @@ std::string latexItem(const Item& item, const PrintOptions& opt, Notation& nt) {
     return out + "\\end{itemize}\n";
   }
   std::vector<std::string> cells = latexCells(v, opt, nt);
+  if (!item.units.empty() && item.units.size() == cells.size() && v.shape != Value::Shape::Matrix)
+    for (size_t k = 0; k < cells.size(); ++k) cells[k] += "\\," + latexUnit(item.units[k]);
   const std::string lhs = latexMath(item.label);
   const double lhsWidth = latexWidth(lhs) + 14;
   if (v.shape == Value::Shape::Scalar) {
@@ -594,7 +629,7 @@ std::string toText(const Report& r, const PrintOptions& opt) {
       if (item.jsonOnly) continue;
       Notation nt;
       nt.full = opt.fullNotation;
-      out += textValue(item, opt, nt);
+      out += textValue(item, opt, nt) + matrixUnitsText(item);
       if (std::string legend = nt.legendLine(); !legend.empty()) out += "  where " + legend + "\n";
       if (nt.roundedExact) out += std::string("  ") + kRoundedExactNote + "\n";
       if (!item.note.empty()) out += "  " + line(item.note) + "\n";
@@ -653,6 +688,8 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
       nt.latex = true;
       nt.full = opt.fullNotation;
       out += latexItem(item, opt, nt);
+      if (std::string u = matrixUnitsText(item); !u.empty())  // "in kg m^2", or the units entry by entry
+        out += "\\begin{sloppypar}\n" + latexProse(u.substr(2, u.size() - 3)) + "\n\\end{sloppypar}\n\n";
       out += latexLegend(nt);
       if (nt.roundedExact) out += para(kRoundedExactNote);
       if (!item.note.empty()) out += para(item.note);

@@ -60,6 +60,7 @@ struct Item {
   std::string note;  // printed after the value, e.g. "rank 3 < 4: algorithmic singularity"
   bool jsonOnly = false;  // already said by the labels around it ("joint 1: ..."): kept for scripts only
   bool prose = false;     // words, not an expression: JSON "descriptions", never "symbolic"
+  std::vector<std::string> units;  // "units": "SI": one per entry ("N m", "kg m^2"), printed after the numbers
 };
 
 struct Section {
@@ -72,6 +73,8 @@ struct Report {
   std::string problem, name, description, source;
   std::vector<Section> sections;
   std::vector<std::string> notes;  // remarks about the whole case
+  bool siUnits = false;            // the case asks for units ("units": "SI")
+  std::vector<bool> prismatic;     // the joint types, where the kind knows them (units of q, tau, M)
 
   Section& section(const std::string& title);
   void add(const std::string& sectionTitle, Item item);

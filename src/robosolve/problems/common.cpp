@@ -19,6 +19,7 @@ io::Report newReport(const std::string& problem, const io::CaseCommon& c) {
   r.problem = problem;
   r.name = c.name;
   r.description = c.description;
+  r.siUnits = c.siUnits;
   return r;
 }
 
@@ -44,11 +45,13 @@ std::string jointTypes(const std::vector<bool>& prismatic) {
   return s;
 }
 
-std::string jointTypes(const model::Robot& robot) {
+std::vector<bool> prismaticJoints(const model::Robot& robot) {
   std::vector<bool> prismatic;
   for (const auto& j : robot.joints) prismatic.push_back(j.type == model::JointType::Prismatic);
-  return jointTypes(prismatic);
+  return prismatic;
 }
+
+std::string jointTypes(const model::Robot& robot) { return jointTypes(prismaticJoints(robot)); }
 
 std::string formatVector(const Eigen::VectorXd& v, int decimals) {
   std::string out;

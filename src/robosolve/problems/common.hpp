@@ -23,6 +23,8 @@ io::Report newReport(const std::string& problem, const io::CaseCommon& c);
 void checkJointVectors(const io::CaseCommon& c, int dof, const io::Node& root);
 
 /// "RRPR".
+/// Which joints are prismatic, in order.
+std::vector<bool> prismaticJoints(const model::Robot& robot);
 std::string jointTypes(const model::Robot& robot);
 std::string jointTypes(const std::vector<bool>& prismatic);
 std::string formatVector(const Eigen::VectorXd& v, int decimals = 4);

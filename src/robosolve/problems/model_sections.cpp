@@ -20,6 +20,7 @@ void addRobotNotes(io::Report& rep, const model::Robot& robot) {
   const bool absolute = robot.coordinates == model::Coordinates::Absolute;
   const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
   rep.notes.push_back(fmt::format("{} ({}), coordinates {}", core::counted(n, "joint"), jointTypes(robot), qs));
+  rep.prismatic = prismaticJoints(robot);
   if (robot.payload)
     rep.notes.push_back(fmt::format("the payload is rigidly attached at the tip of link {0}: its kinetic energy is part of T_{0}", n));
 }

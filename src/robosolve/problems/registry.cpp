@@ -17,6 +17,7 @@
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
+#include "robosolve/problems/units.hpp"
 
 namespace robosolve::problems {
 
@@ -111,7 +112,11 @@ nlohmann::json withoutExpect(const io::Node& root) {
 
 Solution solveCase(const io::Node& root, const std::string& expected, const CommonOptions& common) {
   auto solveWith = [&](const CommonOptions& o) {
-    return guarded(root, [&](const io::Node& relative) { return kindFor(relative, expected).solve(relative, o); });
+    return guarded(root, [&](const io::Node& relative) {
+      Solution s = kindFor(relative, expected).solve(relative, o);
+      if (s.report.siUnits) attachUnits(s.report);
+      return s;
+    });
   };
   if (!common.fileErrorsAsNotes) return solveWith(common);
   try {

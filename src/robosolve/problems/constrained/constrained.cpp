@@ -84,6 +84,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   problems::Evaluator ev(c.common, n);
   if (c.robot) problems::addRobotNotes(rep, *c.robot);
   if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.prismatic));
+  if (!c.prismatic.empty()) rep.prismatic = c.prismatic;
   if (c.given)
     rep.notes.push_back("the dynamic model is given as expressions" + std::string(hasGeometry(c) ? "; the robot gives the geometry" : ""));
   TrigMatrix M;

@@ -79,6 +79,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   const problems::Presenter pr = problems::Presenter::forJoints(gm.prismatic);
   problems::Evaluator ev(c.common, n);
   rep.notes.push_back(fmt::format("{} ({}), inertia matrix given as expressions", core::counted(n, "joint"), problems::jointTypes(gm.prismatic)));
+  rep.prismatic = gm.prismatic;
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
   if (wantsDynamics(c, opt)) {

@@ -91,6 +91,7 @@ std::vector<TrigPoly> linkPotentials(const PdgainCase& c) {
 void addIntroNotes(io::Report& rep, const PdgainCase& c) {
   const model::Robot& robot = c.robot;
   const int n = c.dof();
+  rep.prismatic = c.prismatic();
   if (c.dh) {
     rep.notes.push_back(fmt::format("{} joints ({}), DH table: alpha is computed numerically (the certified branch and bound "
                                     "over the angles and the prismatic limits; no closed form for a spatial chain)",

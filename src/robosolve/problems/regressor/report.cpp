@@ -93,6 +93,7 @@ std::vector<core::symbol> eliminated(const RegressorCase& c, const Derived& d) {
 }
 
 void addNotes(io::Report& rep, const RegressorCase& c, const Derived& d) {
+  rep.prismatic = d.prismatic;
   if (c.given)
     rep.notes.push_back(fmt::format("{} joints ({}), model given as expressions: every symbol not in \"known\" is a dynamic coefficient",
                                     c.dof(), problems::jointTypes(d.prismatic)));

@@ -38,6 +38,8 @@ std::string describeTask(const TaskSpec& t);
 
 /// "3 joints (RRR), coordinates q (DH joint variables)", or "... explicit task Jacobians (no robot)".
 std::string jointsNote(const TasksCase& c);
+/// Which joints are prismatic (a robot's or a DH table's); empty for explicit Jacobians.
+std::vector<bool> prismaticJoints(const TasksCase& c);
 /// q_i -> the case's configuration, every symbol -> its value.
 GiNaC::exmap atQ(const TasksCase& c);
 /// e at `at` as a double; InputError(where, "<what> is not a number at q ...") otherwise.

@@ -96,6 +96,11 @@ std::string solutionTag(std::size_t i, std::size_t count) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------------- solving
+std::vector<bool> prismaticJoints(const TasksCase& c) {
+  if (c.dh) return c.dh->prismatic();
+  return c.robot ? problems::prismaticJoints(*c.robot) : std::vector<bool>{};
+}
+
 std::string jointsNote(const TasksCase& c) {
   if (c.dh) return fmt::format("{} ({}), DH table: Jacobians in the base frame", core::counted(c.dof, "joint"), problems::jointTypes(c.dh->prismatic()));
   if (!c.robot) return fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof);
@@ -141,6 +146,7 @@ Solution solveScheme(const Solved& s, const Scheme& scheme) {
 void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& ev) {
   const TasksCase& c = s.c;
   rep.notes.push_back(jointsNote(c));
+  rep.prismatic = prismaticJoints(c);
   rep.notes.push_back(c.qGiven ? "configuration " + ev.qNote() : "no q: every task Jacobian is constant");
   if (c.options.tolerance) {
     rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",

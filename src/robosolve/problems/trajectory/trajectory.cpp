@@ -135,6 +135,7 @@ void Solver::addModel() {
   if (c.given) rep.notes.push_back(fmt::format("{} ({}), model given as expressions", core::counted(c.dof(), "joint"), problems::jointTypes(c.given->prismatic)));
   else if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.dh->prismatic()));
   else problems::addRobotNotes(rep, c.robot);
+  rep.prismatic = c.prismatic();
   const std::string sec = "Dynamic model";
   rep.add(sec, Item{"/M", "M(q)", pr.matrix(terms.M, true), false, ""});
   rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(terms.d.c), false, "from the Christoffel symbols of M(q)"});
