@@ -366,6 +366,19 @@ std::string latexUnit(const std::string& u) {
   return "\\mathrm{" + out + "}";
 }
 
+// The LaTeX of matrixUnitsText: "in $\mathrm{kg\,m^{2}}$", or the units entry by entry in a matrix.
+std::string matrixUnitsLatex(const Item& item) {
+  const auto& u = item.units;
+  if (u.empty() || item.value.shape != Value::Shape::Matrix) return "";
+  if (sharedUnit(u)) return "in $" + latexUnit(u[0]) + "$\n\n";
+  std::string rows;
+  for (int i = 0; i < item.value.rows; ++i)
+    for (int j = 0; j < item.value.cols; ++j)
+      rows += latexUnit(u[static_cast<size_t>(i * item.value.cols + j)]) +
+              (j + 1 < item.value.cols ? " & " : i + 1 < item.value.rows ? " \\\\ " : "");
+  return "units by entry: $\\begin{bmatrix} " + rows + " \\end{bmatrix}$\n\n";
+}
+
 std::string textValue(const Item& item, const PrintOptions& opt, Notation& nt) {
   const Value& v = item.value;
   std::vector<std::string> cells = cellTexts(v, opt, nt, false);
@@ -688,8 +701,7 @@ std::string toLatex(const Report& r, const PrintOptions& opt) {
       nt.latex = true;
       nt.full = opt.fullNotation;
       out += latexItem(item, opt, nt);
-      if (std::string u = matrixUnitsText(item); !u.empty())  // "in kg m^2", or the units entry by entry
-        out += "\\begin{sloppypar}\n" + latexProse(u.substr(2, u.size() - 3)) + "\n\\end{sloppypar}\n\n";
+      out += matrixUnitsLatex(item);
       out += latexLegend(nt);
       if (nt.roundedExact) out += para(kRoundedExactNote);
       if (!item.note.empty()) out += para(item.note);

@@ -434,10 +434,12 @@ bool legendTasks(LegendPen& pen, const PlotInput& in) {
     pen.arrowSample(desiredStyle(i));
     pen.text(fmt::format("{}: {}", t.name, t.description), 38, color(i));
     const std::string& unit = t.kind == PictureMark::Angle ? in.angularUnit : in.velocityUnit;
-    pen.text(fmt::format("desired {} = {} {}", t.kind == PictureMark::Angle ? "w" : "v", formatVector(t.v, 3), unit));
+    const char* quantity = in.accelerations ? (t.kind == PictureMark::Angle ? "wdot" : "a") : (t.kind == PictureMark::Angle ? "w" : "v");
+    pen.text(fmt::format("desired {} = {} {}", quantity, formatVector(t.v, 3), unit));
     if (t.achieved) {
       pen.arrowSample(achievedStyle());
-      pen.text(fmt::format("J_{} qdot = {} {}", t.name, formatVector(*t.achieved, 3), unit));
+      const std::string achieved = in.accelerations ? fmt::format("J_{0} qddot + Jdot_{0} qdot", t.name) : fmt::format("J_{} qdot", t.name);
+      pen.text(fmt::format("{} = {} {}", achieved, formatVector(*t.achieved, 3), unit));
     }
     pen.ly += 4;
   }

@@ -42,6 +42,7 @@ struct PlotInput {
   std::vector<PlotObstacle> obstacles;  // drawn as <g class="obstacle">
   bool centresOfMass = false;  // mark each link's CoM (at dc_i, dcy_i) and the payload (when it has a mass)
   std::string velocityUnit = "m/s", angularUnit = "rad/s";  // of the task vectors (m/s^2 for accelerations)
+  bool accelerations = false;  // the task vectors are accelerations: "desired a", "J qddot + Jdot qdot"
 };
 
 /// The SVG document. Desired arrows are groups <g class="task-arrow desired" data-task="NAME">, achieved

@@ -379,3 +379,13 @@ TEST_CASE("tasks --plot draws a redundancy request: its obstacle and the null-sp
   CHECK(bad.status == 1);
   CHECK_THAT(bad.err, Catch::Contains("--plot-request: no redundancy request named 'nope'"));
 }
+
+TEST_CASE("acceleration --plot names the desired accelerations a, in m/s^2, and never a velocity v", "[redundancy][plot][cli]") {
+  const std::string svg = "/tmp/robosolve_acceleration_plot_" + std::to_string(::getpid()) + ".svg";
+  const auto r = testing::runRobosolve("solve --plot " + svg + " " + std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/redundancy/3r-acceleration.json");
+  REQUIRE(r.status == 0);
+  const std::string text = testing::slurp(svg);
+  CHECK_THAT(text, Catch::Contains("desired a = (0.500, -0.200) m/s^2"));
+  CHECK_THAT(text, !Catch::Contains("desired v"));
+  std::remove(svg.c_str());
+}

@@ -186,6 +186,7 @@ problems::OutputFile drawPlot(const Solved& s, const std::string& path) {
   in.title = c.common.name.empty() ? "acceleration tasks at q" : c.common.name;
   in.velocityUnit = "m/s^2";
   in.angularUnit = "rad/s^2";
+  in.accelerations = true;
   const GiNaC::exmap at = tasks::atQ(c);
   for (const auto& t : c.tasks) {
     if (t.kind != tasks::TaskKind::LinkPoint) continue;
