@@ -36,6 +36,9 @@ TEST_CASE("on the horizontal guide v is the tip's velocity along x and vdot_d = 
   CHECK(out["descriptions"]["v_meaning"] == "the velocity of the tip of link 2 along x");
   CHECK(out["descriptions"]["vdot_d_profile"]["command"] == "p_x,d''(t)");
   CHECK(out["numeric"]["simulation"]["max_abs_lambda"].get<double>() < 1e-6);
+  // the tracked x has its own Jacobian's name, J_x, never J_y
+  CHECK(out.dump().find("J_x F = 1") != std::string::npos);
+  CHECK(out.dump().find("J_y") == std::string::npos);
 }
 
 TEST_CASE("on the circle with D = (1, 0) v is the rate of joint 1 and the command is the general one", "[constrained]") {

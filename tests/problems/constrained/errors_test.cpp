@@ -176,7 +176,7 @@ TEST_CASE("with a given model and D, trajectory.axis v tracks the coordinate who
     "trajectory": {"type": "quintic", "axis": "v", "from": 0, "to": 1, "duration": 2}})J");
   io::Node root(j, "");
   const auto out = io::toJson(constrained::solveConstrained(constrained::readConstrainedCase(root), {}).report);
-  CHECK(out.dump().find("J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically") != std::string::npos);
+  CHECK(out.dump().find("J_s F = 1 and J_s (E A_dot + F D_dot) qdot = J_s_dot qdot identically (J_s = D)") != std::string::npos);
   constrained::ConstrainedOptions sim;
   sim.simulate = true;
   CHECK_THROWS_WITH(constrained::solveConstrained(constrained::readConstrainedCase(root), sim),

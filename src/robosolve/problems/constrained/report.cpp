@@ -449,13 +449,15 @@ void addProfile(io::Report& rep, const Context& x, const ConstrainedModel& m, co
                     /*prose=*/true});
   rep.add(sec, Item{"/vdot_d_profile/acceleration", exact ? "vdot_d(t) = " + yname + "''(t)" : yname + "''(t)",
                     Value::textList(f.acceleration), false, "", false, /*prose=*/true});
+  // the tracked coordinate's own Jacobian: J_x for p_x, J_y for p_y, J_q3 for a joint
+  const std::string J = "J_" + (t.name.rfind("p_", 0) == 0 ? t.name.substr(2) : t.name);
   rep.add(sec, Item{"/vdot_d_profile/command", "vdot_d",
                     Value::text(exact ? yname + "''(t)"
-                                      : fmt::format("(J_y F)^# ({}'' - J_y_dot qdot + J_y (E A_dot + F D_dot) qdot)", yname)),
-                    false, exact ? fmt::format("J_y F = 1 and J_y (E A_dot + F D_dot) qdot = J_y_dot qdot identically "
-                                               "(y = {}, J_y = {})",
-                                               t.name, t.joint < 0 && !t.y ? "D" : "d" + t.name + "/dq")
-                                 : "J_y = d" + t.name + "/dq: the command that makes the coordinate follow the profile", false, /*prose=*/true});
+                                      : fmt::format("({0} F)^# ({1}'' - {0}_dot qdot + {0} (E A_dot + F D_dot) qdot)", J, yname)),
+                    false, exact ? fmt::format("{0} F = 1 and {0} (E A_dot + F D_dot) qdot = {0}_dot qdot identically "
+                                               "({0} = {1})",
+                                               J, t.joint < 0 && !t.y ? "D" : "d" + t.name + "/dq")
+                                 : J + " = d" + t.name + "/dq: the command that makes the coordinate follow the profile", false, /*prose=*/true});
 }
 
 }  // namespace robosolve::constrained
