@@ -239,6 +239,12 @@ TEST_CASE("A batch case that cannot be drawn is solved without its picture, with
   REQUIRE(j.size() == 2);
   CHECK(j[1]["symbolic"].contains("singularities"));  // the answer is all there
   CHECK(j[1]["notes"].dump().find("no file for this case: q: --plot: the robot is drawn at a numeric q") != std::string::npos);
+  // a pdgain case without gains: the closed loop its plot needs cannot be simulated
+  const std::string noGains = cases + "pdgain/2r-symbolic.json";
+  const auto p = runRobosolve("solve " + numeric + " " + noGains + " --plot " + dir.string() + "/");
+  CHECK(p.status == 0);
+  CHECK_THAT(p.err, Catch::Contains("2r-symbolic.json: kp: --plot: the simulation it needs cannot run: missing field"));
+  CHECK_THAT(p.out, Catch::Contains("alpha"));
   // one case alone: the file it was asked for is an error
   const auto alone = runRobosolve("solve " + symbolic + " --plot " + (dir / "x.svg").string());
   CHECK(alone.status == 1);

@@ -108,7 +108,6 @@ TEST_CASE("help shows the defaults of the common options and the exit codes", "[
 TEST_CASE("The precision option sets the numbers in sentences too: the K_P verdict's reason", "[cli]") {
   const std::string c = std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/pdgain/rp-limits.json";
   CHECK_THAT(runRobosolve("solve " + c + " --precision 2").out, Catch::Contains("K_P > alpha I holds: kp_min = 60.82 < K_P,min = 150"));
-  CHECK_THAT(runRobosolve("solve " + c + " --precision 7").out, Catch::Contains("K_P > alpha I holds: kp_min = 60.822"));
-  CHECK_THAT(runRobosolve("solve " + c + " --precision 7").out, !Catch::Contains("kp_min = 60.82 <"));
+  CHECK_THAT(runRobosolve("solve " + c + " --precision 1").out, Catch::Contains("K_P > alpha I holds: kp_min = 60.8 < K_P,min = 150"));
   CHECK_THAT(runRobosolve("solve " + c + " --json").out, Catch::Contains("kp_min = 60.822 < K_P,min = 150"));
 }

@@ -74,7 +74,7 @@ TEST_CASE("an expect key the output does not have is an error naming its path", 
                                 kOutput, 1e-6);
   REQUIRE(r.errors.size() == 3);
   CHECK(r.errors[0].expectPath == "expect.foo");
-  CHECK(r.errors[0].message == "robosolve's output has no result 'foo' (in symbolic, numeric, checks or steps)");
+  CHECK(r.errors[0].message == "robosolve's output has no result 'foo' (in symbolic, numeric, checks, steps or descriptions)");
   std::vector<std::string> paths;
   for (const auto& e : r.errors) paths.push_back(e.expectPath);
   CHECK(std::count(paths.begin(), paths.end(), "expect.numeric.bar") == 1);

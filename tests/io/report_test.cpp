@@ -47,7 +47,7 @@ TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and 
   std::uniform_real_distribution<double> at(-2, 2);
   const std::vector<ex> xs = {t, -t, 2 * t - 3 * a, (3 * GiNaC::pow(t, 2) - 2 * GiNaC::pow(t, 3)) * GiNaC::Pi / 2,
                               (2 * GiNaC::pow(t, 3) - 3 * GiNaC::pow(t, 2)) * GiNaC::Pi / 2, a - t, -t - a,
-                              -2 * t - 3 * a};  // the last two: no term to open the angle with a plus
+                              -2 * t - 3 * a, -t - GiNaC::Pi / 3};  // the last three: no term to open the angle with a plus
   int checked = 0;
   for (const auto& x : xs)
     for (int k = -5; k <= 5; ++k)
@@ -76,5 +76,5 @@ TEST_CASE("text takes quarter turns and a leading minus out of cos and sin, and 
           ++checked;
         }
       }
-  CHECK(checked == 8 * 11 * 2 * 2);
+  CHECK(checked == 9 * 11 * 2 * 2);
 }

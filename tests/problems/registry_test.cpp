@@ -11,6 +11,7 @@
 #include "robosolve/core/error.hpp"
 #include "robosolve/problems/registry.hpp"
 #include "support/run.hpp"
+#include "support/solve_error.hpp"
 
 namespace fs = std::filesystem;
 using namespace robosolve;
@@ -122,4 +123,11 @@ TEST_CASE("a symbolic blow-up stops at the registry's term budget in every kind 
       CHECK(e.message().rfind("the symbolic model would exceed 200000 terms", 0) == 0);
     }
   }
+}
+
+TEST_CASE("A numeric result beyond double precision names the case's largest number", "[registry][limits]") {
+  const nlohmann::json j = nlohmann::json::parse(R"J({"problem": "inertia", "q": [0.1, 0.2], "qdot": [1, 0],
+    "model": {"M": [["1e300*m1^2", "0"], ["0", "1"]]}, "values": {"m1": 1e10}})J");
+  CHECK(testing::solveError<Error>(j) == "model.M[0][0]: a numeric result cannot be given: it is too large for floating point "
+                                  "(about 1e320): the case's largest number, 1e+300, is here");
 }

@@ -131,7 +131,7 @@ struct Walker {
 }  // namespace
 
 const std::vector<std::string>& resultObjects() {
-  static const std::vector<std::string> all = {"symbolic", "numeric", "checks", "steps"};
+  static const std::vector<std::string> all = {"symbolic", "numeric", "checks", "steps", "descriptions"};
   return all;
 }
 
@@ -159,7 +159,7 @@ Comparison compareExpect(const json& expect, const json& output, double rtol) {
       return output.contains(o) && output.at(o).contains(key);
     });
     if (home == objects.end()) {
-      w.out.errors.push_back({ep, "robosolve's output has no result '" + key + "' (in symbolic, numeric, checks or steps)"});
+      w.out.errors.push_back({ep, "robosolve's output has no result '" + key + "' (in symbolic, numeric, checks, steps or descriptions)"});
       continue;
     }
     place(*home, key, it.value(), ep);

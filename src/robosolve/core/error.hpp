@@ -63,6 +63,12 @@ class UnsolvableError : public Error {
       : Error(ExitCode::Unsolvable, std::move(where), what) {}
 };
 
+/// A numeric result beyond double precision (1e300 squared): solveCase names the case's largest number.
+class NumberOverflowError : public UnsolvableError {
+ public:
+  using UnsolvableError::UnsolvableError;
+};
+
 /// The command line asks for something impossible (an option without the one it needs).
 class CommandLineError : public Error {
  public:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -371,30 +372,55 @@ std::optional<InputError> findFailingField(const Node& root) {
   return std::nullopt;
 }
 
+namespace {
+// Every leaf of the case outside "expect": a JSON number as itself, an expression string parsed (names and
+// keywords that are no expression are skipped).
+void forEachLeaf(const Node& n, const std::function<void(const Node&, const ex&)>& visit) {
+  const nlohmann::json& j = n.json();
+  if (j.is_number()) {
+    visit(n, core::exactNumber(j.get<double>()));
+  } else if (j.is_string()) {
+    ex e;
+    try {
+      e = core::parseExpression(j.get<std::string>(), n.path());
+    } catch (const std::exception&) {  // a name or a keyword, not an expression
+      return;
+    }
+    visit(n, e);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) forEachLeaf(n.at(i), visit);
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key() != "expect") forEachLeaf(Node(it.value(), n.childPath(it.key())), visit);
+  }
+}
+}  // namespace
+
+std::optional<std::pair<std::string, double>> largestNumberField(const Node& root) {
+  std::optional<std::pair<std::string, double>> best;
+  const std::function<void(const ex&, const std::string&)> inExpression = [&](const ex& e, const std::string& path) {
+    if (GiNaC::is_a<GiNaC::numeric>(e) && GiNaC::ex_to<GiNaC::numeric>(e).is_real()) {
+      const double size = std::fabs(GiNaC::ex_to<GiNaC::numeric>(e).to_double());
+      if (std::isfinite(size) && (!best || size > best->second)) best = {path, size};
+    }
+    for (size_t i = 0; i < e.nops(); ++i) inExpression(e.op(i), path);
+  };
+  forEachLeaf(root, [&](const Node& n, const ex& e) { inExpression(e, n.path()); });
+  return best;
+}
+
 std::string largestExpressionField(const Node& root) {
   std::string where;
   if (auto r = root.find("robot"); r && r->json().is_object())
     where = r->has("dh") ? r->childPath("dh") : r->childPath("joints");
   double largest = 9;
-  const std::function<void(const Node&)> walk = [&](const Node& n) {
-    const nlohmann::json& j = n.json();
-    if (j.is_string()) {
-      try {
-        const double t = core::estimatedTerms(core::parseExpression(j.get<std::string>(), n.path()));
-        if (t > largest) {
-          largest = t;
-          where = n.path();
-        }
-      } catch (const std::exception&) {  // a name or a keyword, not an expression
-      }
-    } else if (j.is_array()) {
-      for (std::size_t i = 0; i < j.size(); ++i) walk(n.at(i));
-    } else if (j.is_object()) {
-      for (auto it = j.begin(); it != j.end(); ++it)
-        if (it.key() != "expect") walk(Node(it.value(), n.childPath(it.key())));
+  forEachLeaf(root, [&](const Node& n, const ex& e) {
+    if (!n.json().is_string()) return;
+    if (const double t = core::estimatedTerms(e); t > largest) {
+      largest = t;
+      where = n.path();
     }
-  };
-  walk(root);
+  });
   return where;
 }
 

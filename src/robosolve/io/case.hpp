@@ -128,6 +128,10 @@ std::optional<InputError> findFailingField(const Node& root);
 /// largest (at least 10 terms: one that multiplies out), else "robot.joints" (a chain too long), else "".
 std::string largestExpressionField(const Node& root);
 
+/// After a numeric result overflowed: the JSON path of the case's number of the largest size (a JSON number,
+/// a number inside an expression string, a value), and that size; nullopt when the case has no number.
+std::optional<std::pair<std::string, double>> largestNumberField(const Node& root);
+
 /// A file's cases: a JSON object or an array of them, each with the JSON path of its root ("" or "[2]").
 struct CaseFile {
   std::string path;

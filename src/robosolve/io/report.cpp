@@ -185,7 +185,8 @@ struct Notation {
               GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k)).is_rational())
             c += GiNaC::ex_to<GiNaC::numeric>(term.op(1 - k));
     const GiNaC::numeric twice = 2 * c;
-    if (c.is_zero()) {  // no term opens the angle with a plus: cos(-a - b) = cos(a + b), sin(-a - b) = -sin(a + b)
+    if (c.is_zero() || !twice.is_integer()) {  // no term opens the angle with a plus (cos(-a - b) = cos(a + b),
+                                               // sin(-pi/3 - c t) = -sin(c t + pi/3))
       bool allNegative = true;
       for (const auto& term : arg) allNegative = allNegative && formatText(term, 17).rfind('-', 0) == 0;
       if (allNegative) return isCos ? GiNaC::cos(-arg) : -GiNaC::sin(-arg);

@@ -60,7 +60,7 @@ struct Item {
   std::string note;  // printed after the value, e.g. "rank 3 < 4: algorithmic singularity"
   bool jsonOnly = false;  // already said by the labels around it ("joint 1: ..."): kept for scripts only
   bool prose = false;     // words, not an expression: JSON "descriptions", never "symbolic"
-  std::vector<std::string> units;  // "units": "SI": one per entry ("N m", "kg m^2"), printed after the numbers
+  std::vector<std::string> units = {};  // "units": "SI": one per entry ("N m", "kg m^2"), printed after the numbers
 };
 
 struct Section {

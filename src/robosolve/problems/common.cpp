@@ -204,8 +204,10 @@ std::optional<double> Evaluator::value(const ex& e) const {
   if (core::toDouble(v, x)) return x;
   // a number that is no finite double is never left out of the numeric results in silence (1e308^3)
   if (core::freeSymbols(v).empty())
-    if (const std::string why = core::numberProblem(v); !why.empty())
+    if (const std::string why = core::numberProblem(v); !why.empty()) {
+      if (why.find("too large") != std::string::npos) throw NumberOverflowError("a numeric result cannot be given: " + why);
       throw UnsolvableError("a numeric result cannot be given: " + why);
+    }
   return std::nullopt;
 }
 

@@ -23,7 +23,7 @@ struct OutputFile {
 struct Solution {
   io::Report report;
   std::vector<OutputFile> files;
-  std::vector<std::string> filesLeftOut;  // fileErrorsAsNotes: why a file is not written ("robot: --plot: ...")
+  std::vector<std::string> filesLeftOut = {};  // fileErrorsAsNotes: why a file is not written ("robot: --plot: ...")
 };
 
 /// Options every kind has (its own options struct has a `steps` field too, set from here).

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/text.hpp"
@@ -84,6 +86,14 @@ Solution guarded(const io::Node& root, Work work) {
     return s;
   } catch (const core::TermBudgetExceeded& e) {
     InputError err(io::largestExpressionField(io::Node(stripped, "")), model::budgetMessage(e));
+    err.within(root.path());
+    throw err;
+  } catch (const NumberOverflowError& e) {  // which input made it so large: the case's largest number
+    const auto largest = io::largestNumberField(io::Node(stripped, ""));
+    UnsolvableError err(largest && largest->second >= 1e100
+                            ? fmt::format("{}: the case's largest number, {:.3g}, is here", e.message(), largest->second)
+                            : e.message(),
+                        largest && largest->second >= 1e100 ? largest->first : e.where());
     err.within(root.path());
     throw err;
   } catch (Error& e) {

@@ -393,6 +393,8 @@ TEST_CASE("A case whose tasks are all constant explicit Jacobians needs no q", "
 TEST_CASE("Task names must be unique identifiers and each task has exactly one of link, angle, J", "[tasks][errors]") {
   CHECK(errorOf(fourR(R"([{"name": "e", "link": 4, "v": [1, 0]}, {"name": "e", "link": 2, "v": [1, 0]}])")) ==
         "tasks[1].name: task 'e' is given twice (also tasks[0])");
+  CHECK(errorOf(fourR(R"([{"name": "stacked", "link": 4, "v": [1, 0]}])")) ==
+        "tasks[0].name: 'stacked' names the stacked Jacobian of all tasks: give the task another name");
   CHECK(errorOf(fourR(R"([{"name": "a b", "link": 4, "v": [1, 0]}])")) ==
         "tasks[0].name: expected a name made of letters, digits and '_' (not starting with a digit), got \"a b\"");
   CHECK(errorOf(fourR(R"([{"name": "e", "v": [1, 0]}])")) == "tasks[0]: a task needs one of \"link\", \"angle\" or \"J\"");

@@ -123,8 +123,9 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
     Tracked t = trackedCoordinate(c);
     addProfile(rep, x, m, t);
     const bool wantSim = c.simulate || opt.simulate || !opt.plot.empty() || !opt.csv.empty();
-    if (wantSim && c.trajectory->alongV) throw alongVSimulationError(*c.trajectory);
-    if (wantSim) {
+    const bool forFilesOnly = !c.simulate && !opt.simulate;  // --plot or --csv alone ask for the simulation
+    if (wantSim) try {
+      if (c.trajectory->alongV) throw alongVSimulationError(*c.trajectory);
       Motion mo = scanTrajectory(rep, c, m, t);
       ConstrainedSimulation sim = addSimulation(rep, mo);
       if (!opt.csv.empty())
@@ -133,6 +134,9 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
         auto picture = c.robot ? io::numericRobot(*c.robot, simulationValues(c)) : std::nullopt;
         out.files.push_back({opt.plot, motionPlotSvg(c, picture, mo.system, sim, t.name), "plot"});
       }
+    } catch (const Error& e) {  // the answer holds without the files the simulation was run for
+      if (!forFilesOnly) throw;
+      throw FileOptionError(e.where(), std::string(opt.plot.empty() ? "--csv" : "--plot") + ": the simulation it needs cannot run: " + e.message());
     }
   }
   out.report = std::move(rep);

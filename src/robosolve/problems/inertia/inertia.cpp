@@ -92,9 +92,10 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   return rep;
 }
 
-problems::OutputFile drawRobot(const InertiaCase& c, const problems::Evaluator& ev, const std::string& path) {
+problems::OutputFile drawRobot(const InertiaCase& c, const std::string& path) {
   if (c.given) throw FileOptionError("model", "--plot: a given model has no robot to draw");
   if (c.dh) throw FileOptionError("robot.dh", "--plot: only planar chains are drawn (a DH robot is not)");
+  const problems::Evaluator ev(c.common, c.robot.dof());
   auto nr = io::numericRobot(c.robot, c.common.values);
   if (!nr)
     throw FileOptionError("robot", io::missingValuesMessage("--plot: every length, offset and mass needs a value to draw the robot",
@@ -239,8 +240,7 @@ std::vector<problems::Flag> inertiaFlags(InertiaOptions& o) {
 
 problems::Solution solveInertia(const InertiaCase& c, const InertiaOptions& opt) {
   problems::Solution out;
-  if (!opt.plot.empty())
-    out.files.push_back(drawRobot(c, problems::Evaluator(c.common, c.given ? c.given->M.rows : c.robot.dof()), opt.plot));
+  if (!opt.plot.empty()) out.files.push_back(drawRobot(c, opt.plot));
   out.report = c.dh ? solveDHRobot(c, opt) : c.given ? solveGivenModel(c, opt) : solveWithinLimits(c, opt);
   return out;
 }

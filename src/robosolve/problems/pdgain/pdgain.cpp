@@ -149,7 +149,15 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
   addGainConditions(rep, sa, num, n);
   if (c.kp) addKpCheck(rep, c, sa, num);
   if (c.kd) addKdCheck(rep, c);
-  if (opt.simulate || !opt.plot.empty() || !opt.csv.empty()) addSimulationSection(rep, out.files, c, opt);
+  if (opt.simulate) {
+    addSimulationSection(rep, out.files, c, opt);
+  } else if (!opt.plot.empty() || !opt.csv.empty()) {
+    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
+      addSimulationSection(rep, out.files, c, opt);
+    } catch (const Error& e) {
+      throw FileOptionError(e.where(), std::string(opt.plot.empty() ? "--csv" : "--plot") + ": the simulation it needs cannot run: " + e.message());
+    }
+  }
   out.report = std::move(rep);
   return out;
 }

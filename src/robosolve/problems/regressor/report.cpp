@@ -143,7 +143,8 @@ void addChecks(io::Report& rep, const RegressorCase& c, const Derived& d) {
   int r = stackedRank(d.p, states, rng, &rows);
   rep.add(sec, Item{"/checks/rank", "rank of Y stacked at random states", Value::integer(r), false,
                     fmt::format("{} states, {} x {}: {}", states, rows, p, r == p ? "full column rank, a is minimal" : "NOT full column rank")});
-  Item minimal{"/checks/minimal", "a is minimal (Y stacked has full column rank)", Value::text(r == p ? "holds" : "fails"), false, ""};
+  Item minimal{"/checks/full_column_rank", "Y stacked has full column rank (no coefficient of a is a combination of the others)",
+               Value::text(r == p ? "holds" : "fails"), false, ""};
   minimal.jsonOnly = true;  // the rank's note says it
   rep.add(sec, minimal);
 }

@@ -295,6 +295,8 @@ std::vector<TaskSpec> readTaskList(const Node& tn, const TasksCase& c, Level lev
   std::vector<TaskSpec> out;
   for (std::size_t i = 0; i < tn.size(); ++i) {
     TaskSpec t = readTask(tn.at(i), c, level);
+    if (t.name == "stacked")  // ranks.stacked, checks.full_rank.stacked, singularities.stacked are the stack's
+      throw InputError(t.path + ".name", "'stacked' names the stacked Jacobian of all tasks: give the task another name");
     if (auto it = seen.find(t.name); it != seen.end())
       throw InputError(t.path + ".name", fmt::format("task '{}' is given twice (also {})", t.name, it->second));
     seen[t.name] = t.path;

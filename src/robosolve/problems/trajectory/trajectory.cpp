@@ -489,7 +489,7 @@ problems::Solution solveTrajectory(const TrajectoryCase& c, const TrajectoryOpti
   if (!c.trajectory && !c.minimumTime)  // samples only: points, no motion in time to draw
     for (const std::string* o : {&opt.plot, &opt.csv})
       if (!o->empty())
-        throw InputError("samples", fmt::format("{}: the case has samples only, no motion to draw or sample (give a "
+        throw FileOptionError("samples", fmt::format("{}: the case has samples only, no motion to draw or sample (give a "
                                                 "\"trajectory\" or \"minimum_time\")",
                                                 o == &opt.plot ? "--plot" : "--csv"));
   if (c.samples) s.addSamples();
