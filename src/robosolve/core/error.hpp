@@ -54,6 +54,11 @@ class InputError : public Error {
 class FileOptionError : public InputError {
  public:
   using InputError::InputError;
+
+  /// "--plot: the simulation it needs cannot run: <why>", for --plot or --csv given without --simulate.
+  static FileOptionError simulationCannotRun(const std::string& option, const Error& why) {
+    return FileOptionError(why.where(), option + ": the simulation it needs cannot run: " + why.message());
+  }
 };
 
 /// The case is well formed but has no answer (singular constraint, no global bound, ...).

@@ -18,17 +18,16 @@ using io::Value;
 void addRobotNotes(io::Report& rep, const model::Robot& robot) {
   const int n = robot.dof();
   const bool absolute = robot.coordinates == model::Coordinates::Absolute;
-  const std::string qs = absolute ? "q (absolute link angles)" : "q (DH joint variables)";
-  rep.notes.push_back(fmt::format("{} ({}), coordinates {}", core::counted(n, "joint"), jointTypes(robot), qs));
-  rep.prismatic = prismaticJoints(robot);
+  addJointsNote(rep, n, prismaticJoints(robot),
+                absolute ? "coordinates q (absolute link angles)" : "coordinates q (DH joint variables)");
   if (robot.payload)
     rep.notes.push_back(fmt::format("the payload is rigidly attached at the tip of link {0}: its kinetic energy is part of T_{0}", n));
 }
 
-std::string dhJointsNote(const std::vector<bool>& prismatic) {
-  const size_t n = prismatic.size();
-  return fmt::format("{} joint{} ({}), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)", n, n == 1 ? "" : "s",
-                     jointTypes(prismatic));
+void addJointsNote(io::Report& rep, int n, const std::vector<bool>& prismatic, const std::string& description) {
+  rep.notes.push_back(prismatic.empty() ? fmt::format("{}, {}", core::counted(n, "joint"), description)
+                                        : fmt::format("{} ({}), {}", core::counted(n, "joint"), jointTypes(prismatic), description));
+  rep.prismatic = prismatic;
 }
 
 Value addInertiaMatrix(io::Report& rep, const Presenter& pr, const Evaluator& ev, const core::TrigMatrix& M) {

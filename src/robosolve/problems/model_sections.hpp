@@ -18,8 +18,12 @@ namespace robosolve::problems {
 /// "2 joints (RR), coordinates q (DH joint variables)" and the payload remark.
 void addRobotNotes(io::Report& rep, const model::Robot& robot);
 
-/// "3 joints (RRP), DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)".
-std::string dhJointsNote(const std::vector<bool>& prismatic);
+/// The note "3 joints (RRP), <description>" (without types when they are not known: prismatic empty),
+/// and Report::prismatic with it: the one place a kind says what its joints are (units of q, tau, M).
+void addJointsNote(io::Report& rep, int n, const std::vector<bool>& prismatic, const std::string& description);
+
+/// The description of a DH table's joint variables, for addJointsNote.
+inline constexpr const char* kDHJointVariables = "DH table: q_i is theta_i - theta_i0 (R) or d_i - d_i0 (P)";
 
 /// M(q), and at q: numbers when everything has a value, else M with what is known substituted.
 /// Returns the presented M (for T).

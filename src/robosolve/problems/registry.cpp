@@ -90,10 +90,10 @@ Solution guarded(const io::Node& root, Work work) {
     throw err;
   } catch (const NumberOverflowError& e) {  // which input made it so large: the case's largest number
     const auto largest = io::largestNumberField(io::Node(stripped, ""));
-    UnsolvableError err(largest && largest->second >= 1e100
-                            ? fmt::format("{}: the case's largest number, {:.3g}, is here", e.message(), largest->second)
-                            : e.message(),
-                        largest && largest->second >= 1e100 ? largest->first : e.where());
+    const bool named = largest && largest->second >= 1e100;  // a number large enough to be the cause
+    UnsolvableError err(named ? fmt::format("{}: the case's largest number, {:.3g}, is here", e.message(), largest->second)
+                              : e.message(),
+                        named ? largest->first : e.where());
     err.within(root.path());
     throw err;
   } catch (Error& e) {

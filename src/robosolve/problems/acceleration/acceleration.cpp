@@ -231,8 +231,7 @@ problems::Solution solveAcceleration(const AccelerationCase& ac, const Accelerat
   }
   s.ctx.dyn = tasks::numericDynamics(c, ac.qdot);
   io::Report rep = problems::newReport("acceleration", c.common);
-  rep.notes.push_back(tasks::jointsNote(c));
-  rep.prismatic = tasks::prismaticJoints(c);
+  tasks::addJointsNote(rep, c);
   rep.notes.push_back("state q = " + problems::formatVector(c.q) + ", qdot = " + problems::formatVector(ac.qdot));
   if (!s.ctx.dyn) rep.notes.push_back("no masses: M, c, g and tau are not computed");
   addModel(rep, s);

@@ -83,8 +83,8 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
   problems::Presenter pr = c.robot && !c.given ? problems::Presenter(*c.robot) : problems::Presenter(n, groupBy);
   problems::Evaluator ev(c.common, n);
   if (c.robot) problems::addRobotNotes(rep, *c.robot);
-  if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.prismatic));
-  if (!c.prismatic.empty()) rep.prismatic = c.prismatic;
+  if (c.dh) problems::addJointsNote(rep, n, c.prismatic, problems::kDHJointVariables);
+  if (c.given) rep.prismatic = c.prismatic;  // no joints note of its own: the model's note below
   if (c.given)
     rep.notes.push_back("the dynamic model is given as expressions" + std::string(hasGeometry(c) ? "; the robot gives the geometry" : ""));
   TrigMatrix M;
@@ -136,7 +136,7 @@ problems::Solution solveWithinBudget(const ConstrainedCase& c, const Constrained
       }
     } catch (const Error& e) {  // the answer holds without the files the simulation was run for
       if (!forFilesOnly) throw;
-      throw FileOptionError(e.where(), std::string(opt.plot.empty() ? "--csv" : "--plot") + ": the simulation it needs cannot run: " + e.message());
+      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
     }
   }
   out.report = std::move(rep);

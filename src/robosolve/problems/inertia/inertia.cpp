@@ -78,8 +78,7 @@ io::Report solveGivenModel(const InertiaCase& c, const InertiaOptions& opt) {
   io::Report rep = problems::newReport("inertia", c.common);
   const problems::Presenter pr = problems::Presenter::forJoints(gm.prismatic);
   problems::Evaluator ev(c.common, n);
-  rep.notes.push_back(fmt::format("{} ({}), inertia matrix given as expressions", core::counted(n, "joint"), problems::jointTypes(gm.prismatic)));
-  rep.prismatic = gm.prismatic;
+  problems::addJointsNote(rep, n, gm.prismatic, "inertia matrix given as expressions");
   const Value Mshown = problems::addInertiaMatrix(rep, pr, ev, gm.M);
   problems::addTotalKineticEnergy(rep, pr, ev, gm.M, Mshown);
   if (wantsDynamics(c, opt)) {

@@ -164,8 +164,7 @@ io::Report solveDHTable(const InertiaCase& c, const model::DHRobot& robot, const
   io::Report rep = problems::newReport("inertia", c.common);
   const problems::Presenter pr = problems::Presenter::forJoints(prismatic);
   problems::Evaluator ev(c.common, n);
-  rep.notes.push_back(problems::dhJointsNote(prismatic));
-  rep.prismatic = prismatic;
+  problems::addJointsNote(rep, n, prismatic, problems::kDHJointVariables);
   const model::DHKinematics kin = model::dhKinematics(robot);
   const std::vector<model::MovingFrame> frames = model::movingFrames(robot, kin);
   addMovingFrames(rep, frames, pr, ev);

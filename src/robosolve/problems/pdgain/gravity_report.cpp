@@ -1,5 +1,6 @@
 // pdgain's gravity sections: the notes, U and g (with the feedforward g(qd)), dg/dq, and the derivation (--steps).
 #include "robosolve/problems/pdgain/sections.hpp"
+#include "robosolve/problems/model_sections.hpp"
 
 #include <fmt/format.h>
 
@@ -91,16 +92,13 @@ std::vector<TrigPoly> linkPotentials(const PdgainCase& c) {
 void addIntroNotes(io::Report& rep, const PdgainCase& c) {
   const model::Robot& robot = c.robot;
   const int n = c.dof();
-  rep.prismatic = c.prismatic();
-  if (c.dh) {
-    rep.notes.push_back(fmt::format("{} joints ({}), DH table: alpha is computed numerically (the certified branch and bound "
-                                    "over the angles and the prismatic limits; no closed form for a spatial chain)",
-                                    n, problems::jointTypes(c.prismatic())));
-  } else {
-    rep.notes.push_back(fmt::format("{} ({}), coordinates {}", core::counted(n, "joint"), problems::jointTypes(robot),
-                                    robot.coordinates == model::Coordinates::Absolute ? "q (absolute link angles)"
-                                                                                       : "q (DH joint variables)"));
-  }
+  if (c.dh)
+    problems::addJointsNote(rep, n, c.prismatic(), "DH table: alpha is computed numerically (the certified branch and bound "
+                                                   "over the angles and the prismatic limits; no closed form for a spatial chain)");
+  else
+    problems::addJointsNote(rep, n, c.prismatic(), robot.coordinates == model::Coordinates::Absolute
+                                                       ? "coordinates q (absolute link angles)"
+                                                       : "coordinates q (DH joint variables)");
   rep.notes.push_back("control law tau = K_P (qd - q) - K_D qdot + g(qd), K_P and K_D diagonal and positive; qd is "
                       "globally asymptotically stable when K_P,min > alpha >= ||dg/dq|| for all q");
   if (robot.payload) rep.notes.push_back("the payload at the tip of link " + std::to_string(n) + " is part of U");

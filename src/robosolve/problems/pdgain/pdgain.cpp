@@ -155,7 +155,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
     try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
       addSimulationSection(rep, out.files, c, opt);
     } catch (const Error& e) {
-      throw FileOptionError(e.where(), std::string(opt.plot.empty() ? "--csv" : "--plot") + ": the simulation it needs cannot run: " + e.message());
+      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
     }
   }
   out.report = std::move(rep);

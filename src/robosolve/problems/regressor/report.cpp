@@ -12,6 +12,7 @@
 #include "robosolve/io/format.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 #include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
 #include "robosolve/core/sign.hpp"
 #include "robosolve/io/robot.hpp"
 
@@ -93,13 +94,11 @@ std::vector<core::symbol> eliminated(const RegressorCase& c, const Derived& d) {
 }
 
 void addNotes(io::Report& rep, const RegressorCase& c, const Derived& d) {
-  rep.prismatic = d.prismatic;
   if (c.given)
-    rep.notes.push_back(fmt::format("{} joints ({}), model given as expressions: every symbol not in \"known\" is a dynamic coefficient",
-                                    c.dof(), problems::jointTypes(d.prismatic)));
+    problems::addJointsNote(rep, c.dof(), d.prismatic, "model given as expressions: every symbol not in \"known\" is a dynamic coefficient");
   else if (c.dh)
-    rep.notes.push_back(fmt::format("{} joints ({}), DH table: the DH parameters and gravity are known, the masses, CoMs and "
-                                    "inertias dynamic coefficients", c.dof(), problems::jointTypes(d.prismatic)));
+    problems::addJointsNote(rep, c.dof(), d.prismatic, "DH table: the DH parameters and gravity are known, the masses, CoMs and "
+                                                       "inertias dynamic coefficients");
   else
     problems::addRobotNotes(rep, c.robot);
   rep.notes.push_back("unknown parameters (only in a): " + names(d.p.parameters));

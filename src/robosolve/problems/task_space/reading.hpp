@@ -8,6 +8,7 @@
 
 #include "robosolve/core/expr.hpp"
 #include "robosolve/io/case.hpp"
+#include "robosolve/io/report.hpp"
 #include "robosolve/problems/task_space/task_case.hpp"
 
 namespace robosolve::tasks {
@@ -36,8 +37,9 @@ std::string sub(const std::string& stem, const std::string& name);
 /// "tip of link 2", "x coordinate of the tip of link 3", "explicit Jacobian".
 std::string describeTask(const TaskSpec& t);
 
-/// "3 joints (RRR), coordinates q (DH joint variables)", or "... explicit task Jacobians (no robot)".
-std::string jointsNote(const TasksCase& c);
+/// The joints note "3 joints (RRR), coordinates q (DH joint variables)", or "... explicit task Jacobians (no
+/// robot)", with the joint types (problems::addJointsNote).
+void addJointsNote(io::Report& rep, const TasksCase& c);
 /// Which joints are prismatic (a robot's or a DH table's); empty for explicit Jacobians.
 std::vector<bool> prismaticJoints(const TasksCase& c);
 /// q_i -> the case's configuration, every symbol -> its value.

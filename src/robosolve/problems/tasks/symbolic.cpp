@@ -555,8 +555,7 @@ problems::Solution solveSymbolicTasks(const TasksCase& c, const TasksOptions& op
   if (!opt.plot.empty()) throw FileOptionError("q", "--plot: the robot is drawn at a numeric q (give q)");
   const int n = c.dof;
   io::Report rep = problems::newReport("tasks", c.common);
-  rep.notes.push_back(jointsNote(c));
-  rep.prismatic = prismaticJoints(c);
+  addJointsNote(rep, c);
   std::vector<std::string> free;
   for (int i = 0; i < n; ++i)
     if (c.qFree[static_cast<std::size_t>(i)]) free.push_back(core::q(i).get_name());

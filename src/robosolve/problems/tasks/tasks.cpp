@@ -27,6 +27,7 @@
 #include "robosolve/io/robot.hpp"
 #include "robosolve/problems/task_space/reading.hpp"
 #include "robosolve/problems/task_space/redundancy_report.hpp"
+#include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::tasks {
 
@@ -101,11 +102,13 @@ std::vector<bool> prismaticJoints(const TasksCase& c) {
   return c.robot ? problems::prismaticJoints(*c.robot) : std::vector<bool>{};
 }
 
-std::string jointsNote(const TasksCase& c) {
-  if (c.dh) return fmt::format("{} ({}), DH table: Jacobians in the base frame", core::counted(c.dof, "joint"), problems::jointTypes(c.dh->prismatic()));
-  if (!c.robot) return fmt::format("{} joints, explicit task Jacobians (no robot)", c.dof);
-  return fmt::format("{} ({}), coordinates q ({})", core::counted(c.dof, "joint"), problems::jointTypes(*c.robot),
-                     c.robot->coordinates == model::Coordinates::Absolute ? "absolute link angles" : "DH joint variables");
+void addJointsNote(io::Report& rep, const TasksCase& c) {
+  const std::string description = c.dh      ? "DH table: Jacobians in the base frame"
+                                  : !c.robot ? "explicit task Jacobians (no robot)"
+                                  : c.robot->coordinates == model::Coordinates::Absolute
+                                      ? "coordinates q (absolute link angles)"
+                                      : "coordinates q (DH joint variables)";
+  problems::addJointsNote(rep, c.dof, prismaticJoints(c), description);
 }
 
 namespace {
@@ -145,8 +148,7 @@ Solution solveScheme(const Solved& s, const Scheme& scheme) {
 
 void addCaseNotes(io::Report& rep, const Solved& s, const problems::Evaluator& ev) {
   const TasksCase& c = s.c;
-  rep.notes.push_back(jointsNote(c));
-  rep.prismatic = prismaticJoints(c);
+  addJointsNote(rep, c);
   rep.notes.push_back(c.qGiven ? "configuration " + ev.qNote() : "no q: every task Jacobian is constant");
   if (c.options.tolerance) {
     rep.notes.push_back(fmt::format("rank tolerance {:.3g} (given): singular values at or below it count as zero",

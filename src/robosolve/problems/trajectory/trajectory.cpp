@@ -132,10 +132,9 @@ struct Solver {
 
 void Solver::addModel() {
   problems::Presenter pr = c.given || c.dh ? problems::Presenter(c.dof(), terms.groupBy) : problems::Presenter(c.robot);
-  if (c.given) rep.notes.push_back(fmt::format("{} ({}), model given as expressions", core::counted(c.dof(), "joint"), problems::jointTypes(c.given->prismatic)));
-  else if (c.dh) rep.notes.push_back(problems::dhJointsNote(c.dh->prismatic()));
+  if (c.given) problems::addJointsNote(rep, c.dof(), c.given->prismatic, "model given as expressions");
+  else if (c.dh) problems::addJointsNote(rep, c.dof(), c.dh->prismatic(), problems::kDHJointVariables);
   else problems::addRobotNotes(rep, c.robot);
-  rep.prismatic = c.prismatic();
   const std::string sec = "Dynamic model";
   rep.add(sec, Item{"/M", "M(q)", pr.matrix(terms.M, true), false, ""});
   rep.add(sec, Item{"/c", "c(q, qdot)", pr.vector(terms.d.c), false, "from the Christoffel symbols of M(q)"});
