@@ -18,6 +18,7 @@
 #include "robosolve/problems/pdgain/pdgain.hpp"
 #include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/tasks/tasks.hpp"
+#include "robosolve/problems/taskspace/taskspace.hpp"
 #include "robosolve/problems/trajectory/trajectory.hpp"
 #include "robosolve/problems/units.hpp"
 
@@ -33,6 +34,7 @@ const std::vector<Kind*>& kinds() {
       &regressor::kind(),
       &trajectory::kind(),
       &kinematics::kind(),
+      &taskspace::kind(),
   };
   return all;
 }

@@ -1,0 +1,223 @@
+#include "robosolve/problems/cartesian/point.hpp"
+
+#include <cmath>
+
+#include <Eigen/Core>
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/expr.hpp"
+#include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/io/dh_table.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/io/robot.hpp"
+#include "robosolve/model/kinematics.hpp"
+
+namespace robosolve::cartesian {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+
+problems::Presenter Source::presenter() const {
+  return robot && !given ? problems::Presenter(*robot) : problems::Presenter::forJoints(prismatic);
+}
+
+Source readSource(const io::Node& root, const io::CaseCommon& common, const std::string& kind) {
+  const problems::DynamicsFrom from = problems::robotOrModel(root, /*bothAllowed=*/true);
+  Source s;
+  if (from != problems::DynamicsFrom::Robot) {
+    s.given = problems::readGivenModel(root.at("model"));
+    problems::checkInertiaPositiveDefinite(*s.given, common, root);
+    s.prismatic = s.given->prismatic;
+  }
+  if (from != problems::DynamicsFrom::Model) {
+    const io::Node rn = root.at("robot");
+    if (io::isDHRobot(rn))
+      throw InputError(rn.childPath("dh"), kind + " takes a planar chain (\"joints\"): its points and forces are planar");
+    s.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/!s.given);
+    if (!s.given) io::checkMassesAndInertias(*s.robot, common.values, rn);
+    const std::vector<bool> pr = problems::prismaticJoints(*s.robot);
+    if (s.given && static_cast<int>(pr.size()) != s.given->M.rows)
+      throw InputError("robot.joints", fmt::format("the model has {} joints, the robot {}", s.given->M.rows, pr.size()));
+    if (s.given && pr != s.prismatic)
+      throw InputError("model.joints", "the joint types differ from the robot's (" + problems::jointTypes(pr) + ")");
+    s.prismatic = pr;
+  } else if (root.has("coordinates")) {
+    throw InputError("coordinates", "applies to a \"robot\", not to a \"model\"");
+  }
+  s.model = s.given ? model::DynamicModel::fromGiven(s.given->M, s.prismatic, s.given->g)
+                    : model::DynamicModel::fromRobot(*s.robot);
+  problems::checkJointVectors(common, s.dof(), root);
+  return s;
+}
+
+const io::Table& pointTable() {
+  static const io::Table t{"point", "a point of the chain: {\"link\": k, \"at\": s} or {\"p\": [expressions in q]}", {
+      {"link", io::Integer, "the link (1..n) the point is on"},
+      {"at", io::Scalar, "its distance along the link from the link's joint (default: the link's length, the tip)"},
+      {"angle", io::Bool, "append the link's direction angle phi_k (a 3-row task x, y, alpha)"},
+      io::Field{"axis", io::String, "keep one coordinate of the point"}.oneOfStrings({"x", "y"}),
+      {"p", io::ScalarArray, "the point's coordinates as expressions in q (without a robot)"},
+  }};
+  return t;
+}
+
+PointSpec readPoint(const io::Node& node, const Source& s, bool withRows) {
+  node.requireObject();
+  if (withRows) node.allowOnly(pointTable());
+  else node.allowOnly({"link", "at", "p"});
+  PointSpec p;
+  if (auto given = node.find("p")) {
+    if (node.has("link")) throw InputError(node.childPath("link"), "give either p (the point's coordinates) or link and at, not both");
+    if (node.has("at")) throw InputError(node.childPath("at"), "applies to a point on a link (\"link\"), not to a given p");
+    const std::vector<core::symbol> vars = problems::angleVariables(s.prismatic);
+    given->requireArray();
+    if (given->size() < 1 || given->size() > 2)
+      throw InputError(given->path(), fmt::format("expected 1 or 2 coordinates, got {}", given->size()));
+    for (size_t i = 0; i < given->size(); ++i) p.p.push_back(problems::readTrig(given->at(i), vars));
+    p.given = true;
+  } else {
+    if (!s.robot) throw InputError(node.childPath("p"), "missing field (without a robot the point is given as \"p\": [expressions in q])");
+    const io::Node ln = node.at("link");
+    const long k = ln.integer();
+    if (k < 1 || k > s.dof()) throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", s.dof(), k));
+    p.link = static_cast<int>(k - 1);
+    if (auto at = node.find("at")) p.at = at->scalar();
+  }
+  if (auto a = node.find("angle")) {
+    p.angle = a->boolean();
+    if (p.angle && p.given) throw InputError(a->path(), "applies to a point on a link (\"link\"), not to a given p");
+  }
+  if (auto ax = node.find("axis")) {
+    const std::string v = ax->string();
+    if (v != "x" && v != "y") throw InputError(ax->path(), fmt::format("expected \"x\" or \"y\", got \"{}\"", v));
+    if (p.angle) throw InputError(ax->path(), "keeps one coordinate of the point: not with \"angle\"");
+    if (p.given && p.p.size() < 2) throw InputError(ax->path(), "the given p has one coordinate already");
+    p.axis = v == "x" ? 0 : 1;
+  }
+  return p;
+}
+
+PointSpec lastTip(const Source& s, const std::string& path) {
+  if (!s.robot) throw InputError(path, "missing field (without a robot the point is given as \"p\": [expressions in q])");
+  PointSpec p;
+  p.link = s.dof() - 1;
+  return p;
+}
+
+std::string describePoint(const PointSpec& p) {
+  if (p.given) return p.axis ? fmt::format("the coordinate {} of the given point p(q)", *p.axis ? "y" : "x") : "the given point p(q)";
+  std::string where = p.at ? fmt::format("the point at s = {} of link {}", io::formatText(*p.at), p.link + 1)
+                           : fmt::format("the tip of link {}", p.link + 1);
+  if (p.axis) where = fmt::format("the {} coordinate of {}", *p.axis ? "y" : "x", where);
+  if (p.angle) where += fmt::format(" and the link angle phi_{}", p.link + 1);
+  return where;
+}
+
+PointKinematics pointKinematics(const PointSpec& spec, const Source& s) {
+  const int n = s.dof();
+  const problems::Presenter pr = s.presenter();
+  std::vector<TrigPoly> rows;
+  TrigMatrix J;
+  if (spec.given) {
+    rows = spec.p;
+    J = core::jacobian(rows, s.prismatic);
+  } else {
+    const std::vector<model::LinkAngle> angles = model::linkAngles(*s.robot);
+    const model::PlanarVector point = spec.at ? model::linkPoint(*s.robot, spec.link, *spec.at) : model::linkTip(*s.robot, spec.link);
+    const auto xy = model::components(point, angles);
+    rows = {xy[0], xy[1]};
+    J = model::pointJacobian(point, angles);
+  }
+  if (spec.axis) {
+    rows = {rows[static_cast<size_t>(*spec.axis)]};
+    J = core::rowMatrix(std::vector<TrigPoly>(J.data.begin() + *spec.axis * n, J.data.begin() + (*spec.axis + 1) * n));
+  }
+  PointKinematics k;
+  for (const auto& r : rows) k.p.push_back(pr.expr(r));
+  if (spec.angle) {  // phi_k = a . q + offset: a constant row of J
+    const model::LinkAngle phi = model::linkAngles(*s.robot)[static_cast<size_t>(spec.link)];
+    ex value = phi.offset;
+    std::vector<TrigPoly> row;
+    for (int j = 0; j < n; ++j) {
+      value += phi.coeffs[static_cast<size_t>(j)] * core::q(j);
+      row.push_back(TrigPoly::constant(n, phi.coeffs[static_cast<size_t>(j)]));
+    }
+    k.p.push_back(value);
+    J = core::stackRows(J, core::rowMatrix(row));
+  }
+  k.J = J;
+  k.Jdot = core::timeDerivative(J, s.prismatic);
+  return k;
+}
+
+TrigPoly atRest(const TrigPoly& p, int n) {
+  TrigPoly::Builder kept(n);
+  for (const auto& [key, c] : p.terms()) {
+    bool rate = false;
+    for (unsigned char r : key.rates) rate = rate || r != 0;
+    if (!rate) kept.add(key, c);
+  }
+  return kept.build();
+}
+
+bool isConstantInQ(const TrigPoly& p, const std::vector<bool>& prismatic) {
+  const std::vector<core::symbol> qs = core::qSymbols(static_cast<int>(prismatic.size()));
+  for (const auto& [key, c] : p.terms()) {
+    if (!key.isConstant() || !key.rates.empty()) return false;
+    for (size_t j = 0; j < prismatic.size(); ++j)
+      if (prismatic[j] && c.has(qs[j])) return false;
+  }
+  return true;
+}
+
+}  // namespace robosolve::cartesian
+
+namespace robosolve::cartesian {
+
+std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evaluator& ev) {
+  Eigen::MatrixXd m(shown.rows, shown.cols);
+  for (int i = 0; i < shown.rows; ++i)
+    for (int j = 0; j < shown.cols; ++j) {
+      const auto x = ev.value(shown.exprs[static_cast<size_t>(i * shown.cols + j)]);
+      if (!x) return std::nullopt;
+      m(i, j) = *x;
+    }
+  if (shown.shape == io::Value::Shape::Scalar) return io::Value::number(m(0, 0));
+  if (shown.shape == io::Value::Shape::Vector) return io::Value::numberVector(Eigen::VectorXd(m.reshaped()));
+  return io::Value::numberMatrix(m, shown.symmetric);
+}
+
+void addResult(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
+               const io::Value& shown, const problems::Evaluator& ev, const std::string& note) {
+  rep.add(section, io::Item{"/" + key, label, shown, false, note});
+  const std::string atState = label.substr(0, label.find(" = ")) + " at the state";
+  if (auto numbers = numbersAt(shown, ev)) {
+    rep.add(section, io::Item{"/" + key, atState, *numbers, true, ""});
+  } else if (ev.qGiven()) {
+    io::Value at = shown;
+    for (auto& e : at.exprs) e = ev.substitute(e).normal();
+    rep.add(section, io::Item{"/" + key + "_at_state", atState, at, false, ""});
+  }
+}
+
+ex ratio(const ex& num, const ex& den) { return den.is_equal(1) ? num : num / den; }
+
+void addErrorDynamics(io::Report& rep, const std::string& section, const std::vector<double>& kp, const std::vector<double>& kd) {
+  std::vector<std::string> oscillatory;
+  Eigen::VectorXd zeta(static_cast<Eigen::Index>(kp.size()));
+  for (size_t i = 0; i < kp.size(); ++i) {
+    const double disc = kd[i] * kd[i] - 4 * kp[i];
+    Eigen::MatrixXd roots(2, 2);
+    if (disc < 0) roots << -kd[i] / 2, -std::sqrt(-disc) / 2, -kd[i] / 2, std::sqrt(-disc) / 2;
+    else roots << (-kd[i] - std::sqrt(disc)) / 2, 0, (-kd[i] + std::sqrt(disc)) / 2, 0;
+    rep.add(section, io::Item{fmt::format("/error_poles/{}", i), fmt::format("poles of s^2 + kd{0} s + kp{0} (axis {0})", i + 1),
+                              io::Value::numberMatrix(roots), true, "[re, im]"});
+    oscillatory.push_back(disc < 0 ? "yes" : "no");
+    zeta[static_cast<Eigen::Index>(i)] = kp[i] > 0 ? kd[i] / (2 * std::sqrt(kp[i])) : std::nan("");
+  }
+  rep.add(section, io::Item{"/oscillatory", "oscillatory (kd^2 < 4 kp)", io::Value::textList(oscillatory), true, ""});
+  if (zeta.allFinite()) rep.add(section, io::Item{"/damping_ratio", "damping ratio kd / (2 sqrt(kp))", io::Value::numberVector(zeta), true, ""});
+}
+
+}  // namespace robosolve::cartesian

@@ -1,0 +1,367 @@
+#include "robosolve/problems/taskspace/taskspace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/expr.hpp"
+#include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/core/trig_zeros.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
+#include "robosolve/problems/zero_sets.hpp"
+
+namespace robosolve::taskspace {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+const io::Table& accelerationTable() {
+  static const io::Table t{"taskspace_acceleration", "a joint torque and a force at the point", {
+      {"tau", io::ScalarArray, "the joint torques (default 0)"},
+      {"force", io::ScalarArray, "the force F at the point, one entry per task row (default 0)"},
+      {"at_rest", io::Bool, "qdot = 0 (no velocity terms)"},
+  }};
+  return t;
+}
+
+const io::Table& controlTable() {
+  static const io::Table t{"taskspace_control", "the Cartesian feedback-linearizing law", {
+      io::Field{"kp", io::Scalar | io::ScalarArray, "the proportional gains, diagonal K_P (one scalar for every row)"}.required(),
+      io::Field{"kd", io::Scalar | io::ScalarArray, "the derivative gains, diagonal K_D (one scalar for every row)"}.required(),
+      {"p_d", io::ScalarArray, "the desired position (default: the symbols pd1..pdm)"},
+      {"pdot_d", io::ScalarArray, "the desired velocity (default 0)"},
+      {"pddot_d", io::ScalarArray, "the desired acceleration (default 0)"},
+  }};
+  return t;
+}
+
+/// m entries (or one scalar for all where `oneForAll`), none a joint variable.
+std::vector<ex> taskEntries(const io::Node& node, int m, bool oneForAll, const char* what) {
+  if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(m), io::parameter(node));
+  node.requireArray();
+  if (static_cast<int>(node.size()) != m)
+    throw InputError(node.path(), fmt::format("expected {} entries ({}), got {}", m, what, node.size()));
+  std::vector<ex> v;
+  for (size_t i = 0; i < node.size(); ++i) v.push_back(io::parameter(node.at(i)));
+  return v;
+}
+
+int taskRows(const cartesian::PointSpec& p) {
+  if (p.axis) return 1;
+  return (p.given ? static_cast<int>(p.p.size()) : 2) + (p.angle ? 1 : 0);
+}
+
+}  // namespace
+
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("taskspace", "Cartesian dynamics of a point: M_p, accelerations, the Cartesian law", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::Field{"point", io::Object, "the task point (default: the tip of the last link)"}.of(cartesian::pointTable()),
+      io::Field{"acceleration", io::Object, "accelerations from a torque and a force at the point"}.of(accelerationTable()),
+      io::Field{"control", io::Object, "the Cartesian feedback-linearizing law"}.of(controlTable()),
+  });
+  return t;
+}
+
+TaskspaceCase readTaskspaceCase(const io::Node& root) {
+  root.allowOnly(caseTable());
+  TaskspaceCase c;
+  c.common = io::readCommon(root);
+  c.source = cartesian::readSource(root, c.common, "taskspace");
+  const int n = c.source.dof();
+  c.point = root.has("point") ? cartesian::readPoint(root.at("point"), c.source, /*withRows=*/true)
+                              : cartesian::lastTip(c.source, root.childPath("point"));
+  const int m = taskRows(c.point);
+  if (auto a = root.find("acceleration")) {
+    a->requireObject();
+    a->allowOnly(accelerationTable());
+    Acceleration acc;
+    acc.tau.assign(static_cast<size_t>(n), ex(0));
+    acc.force.assign(static_cast<size_t>(m), ex(0));
+    if (auto tau = a->find("tau")) {
+      acc.tau = taskEntries(*tau, n, false, "one per joint");
+      acc.hasTau = true;
+    }
+    if (auto f = a->find("force")) {
+      acc.force = taskEntries(*f, m, false, "one per task row");
+      acc.hasForce = true;
+    }
+    if (auto r = a->find("at_rest")) acc.atRest = r->boolean();
+    c.acceleration = acc;
+  }
+  if (auto k = root.find("control")) {
+    k->requireObject();
+    k->allowOnly(controlTable());
+    if (m != n)
+      throw InputError(k->path(), fmt::format("Cartesian feedback linearization needs a square Jacobian (task of {} rows, {} joints)", m, n));
+    Control law;
+    law.kp = taskEntries(k->at("kp"), m, true, "one per task row");
+    law.kd = taskEntries(k->at("kd"), m, true, "one per task row");
+    for (int i = 0; i < m; ++i) law.pd.push_back(core::sym(fmt::format("pd{}", i + 1)));
+    law.pdotd.assign(static_cast<size_t>(m), ex(0));
+    law.pddotd.assign(static_cast<size_t>(m), ex(0));
+    if (auto v = k->find("p_d")) law.pd = taskEntries(*v, m, false, "one per task row");
+    if (auto v = k->find("pdot_d")) law.pdotd = taskEntries(*v, m, false, "one per task row");
+    if (auto v = k->find("pddot_d")) law.pddotd = taskEntries(*v, m, false, "one per task row");
+    c.control = law;
+  }
+  return c;
+}
+
+namespace {
+
+/// What every section needs: the case, its point's kinematics, the model and their numbers at the state.
+struct Context {
+  const TaskspaceCase& c;
+  int n, m;
+  problems::Presenter pr;
+  problems::Evaluator ev;
+  cartesian::PointKinematics k;
+  const model::DynamicModel& dyn;
+  std::vector<core::symbol> qs;
+  bool square;
+  std::optional<TrigPoly> detJ;
+  ex detJShown = 1;
+  bool symbolicInverse = false;  // J square and (n <= 2 or det J free of q): J^-1 in closed form
+  // at the state (numbers): present when q and every parameter have values
+  std::optional<Eigen::MatrixXd> J, M;
+};
+
+Value matrixOf(const std::vector<ex>& cells, int rows, int cols, bool symmetric = false) {
+  return cols == 1 ? Value::exprVector(cells) : Value::exprMatrix(rows, cols, cells, symmetric);
+}
+
+std::vector<TrigPoly> constants(const std::vector<ex>& v, int n) {
+  std::vector<TrigPoly> out;
+  for (const auto& e : v) out.push_back(TrigPoly::constant(n, e));
+  return out;
+}
+
+void addPointSection(io::Report& rep, Context& x) {
+  const std::string sec = "Task point";
+  const problems::Evaluator& ev = x.ev;
+  cartesian::addResult(rep, sec, "p", "p(q)", Value::exprVector(x.k.p), ev, cartesian::describePoint(x.c.point));
+  cartesian::addResult(rep, sec, "J", "J(q) = dp/dq", x.pr.matrix(x.k.J, false), ev);
+  cartesian::addResult(rep, sec, "J_dot", "J_dot(q, qdot)", x.pr.matrix(x.k.Jdot, false), ev);
+  if (x.square) rep.add(sec, Item{"/det_J", "det J(q)", Value::expr(x.detJShown), false, ""});
+  cartesian::addResult(rep, "Inertia matrix", "M", "M(q)", x.pr.matrix(x.dyn.M, true), ev);
+}
+
+void addCartesianInertia(io::Report& rep, Context& x) {
+  const std::string sec = "Cartesian inertia";
+  const int n = x.n, m = x.m;
+  if (x.symbolicInverse) {  // M_p = J^-T M J^-1 = adj(J)^T M adj(J) / det(J)^2
+    const TrigMatrix adj = core::adjugate(x.k.J);
+    const TrigMatrix num = core::multiply(core::multiply(core::transpose(adj), x.dyn.M), adj);
+    std::vector<ex> cells;
+    for (const auto& e : num.data) cells.push_back(cartesian::ratio(x.pr.expr(e), GiNaC::pow(x.detJShown, 2)));
+    rep.add(sec, Item{"/M_p", "M_p(q) = J^-T M J^-1", matrixOf(cells, m, m, true), false, ""});
+  }
+  if (!x.J || !x.M) return;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(*x.J);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const double tol = 1e-9 * std::max(1.0, sv.size() ? sv.maxCoeff() : 0.0);
+  const long rank = (sv.array() > tol).count();
+  rep.add(sec, Item{"/rank_J", "rank J at q", Value::integer(rank), true, ""});
+  if (rank < m)
+    throw InputError("q", fmt::format("J is singular at q (rank {} < {}): the Cartesian inertia is not defined", rank, m));
+  const Eigen::MatrixXd Minv = x.M->inverse();
+  const Eigen::MatrixXd Mpinv = *x.J * Minv * x.J->transpose();
+  const Eigen::MatrixXd Mp = Mpinv.inverse();
+  const Eigen::MatrixXd Mps = (Mp + Mp.transpose()) / 2;
+  rep.add(sec, Item{"/M_p", "M_p at q", Value::numberMatrix(Mps, true), true, "(J M^-1 J^T)^-1"});
+  rep.add(sec, Item{"/M_p_inverse", "M_p^-1 = J M^-1 J^T at q", Value::numberMatrix((Mpinv + Mpinv.transpose()) / 2, true), true, ""});
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mps);
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  rep.add(sec, Item{"/M_p_eigenvalues", "eigenvalues of M_p", Value::numberVector(lambda), true, "ascending"});
+  bool distinct = true;
+  for (int i = 1; i < m; ++i)
+    distinct = distinct && lambda[i] - lambda[i - 1] > 1e-9 * std::max(1.0, std::fabs(lambda[i]));
+  if (!distinct) {
+    rep.section(sec).notes.push_back("equal eigenvalues: the eigen-directions are not unique (not given)");
+    return;
+  }
+  Eigen::MatrixXd vectors(m, m);  // one per row
+  for (int i = 0; i < m; ++i) {
+    Eigen::VectorXd v = eig.eigenvectors().col(i).normalized();
+    for (int j = 0; j < m; ++j)
+      if (std::fabs(v[j]) > 1e-9) {
+        if (v[j] < 0) v = -v;
+        break;
+      }
+    vectors.row(i) = v.transpose();
+  }
+  (void)n;
+  rep.add(sec, Item{"/M_p_eigenvectors", "unit eigenvectors of M_p (one row per eigenvalue)", Value::numberMatrix(vectors), true,
+                    "the largest eigenvalue's direction is the hardest to accelerate"});
+}
+
+/// qdd = M^-1 (tau + J^T F - c - g),  p_dd = J qdd + J_dot qdot  (at rest: qdot = 0).
+void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
+  const std::string sec = "Accelerations";
+  const int n = x.n, m = x.m;
+  const auto rest = [&](const TrigPoly& p) { return a.atRest ? cartesian::atRest(p, n) : p; };
+  std::vector<TrigPoly> w(static_cast<size_t>(n));  // tau + J^T F - c - g
+  const std::vector<TrigPoly> F = constants(a.force, n), tau = constants(a.tau, n);
+  for (int i = 0; i < n; ++i) {
+    TrigPoly s = tau[static_cast<size_t>(i)] - rest(x.dyn.terms.c[static_cast<size_t>(i)]) - x.dyn.terms.g[static_cast<size_t>(i)];
+    for (int r = 0; r < m; ++r) s = s + x.k.J(r, i) * F[static_cast<size_t>(r)];
+    w[static_cast<size_t>(i)] = s;
+  }
+  std::vector<TrigPoly> Jdq = core::timesRates(x.k.Jdot);
+  for (auto& p : Jdq) p = rest(p);
+  const TrigPoly detM = core::determinant(x.dyn.M);
+  const bool closed = n <= 2 || cartesian::isConstantInQ(detM, x.c.source.prismatic);
+  const std::string restNote = a.atRest ? "at rest (qdot = 0)" : "";
+  if (closed) {
+    const ex den = problems::factoredForm(core::factorTrig(detM, x.qs), x.pr);
+    const std::vector<TrigPoly> num = core::columnOf(core::multiply(core::adjugate(x.dyn.M), core::columnMatrix(w)), 0);
+    std::vector<ex> qdd, pdd;
+    for (const auto& p : num) qdd.push_back(cartesian::ratio(x.pr.expr(p), den));
+    const std::vector<TrigPoly> Jnum = core::columnOf(core::multiply(x.k.J, core::columnMatrix(num)), 0);
+    TrigPoly norm2(n);
+    for (int r = 0; r < m; ++r) {
+      const TrigPoly pr = Jnum[static_cast<size_t>(r)] + detM * Jdq[static_cast<size_t>(r)];
+      pdd.push_back(cartesian::ratio(x.pr.expr(pr), den));
+      norm2 = norm2 + pr * pr;
+    }
+    cartesian::addResult(rep, sec, "qddot", "qddot = M^-1 (tau + J^T F - c - g)", Value::exprVector(qdd), x.ev, restNote);
+    cartesian::addResult(rep, sec, "p_ddot", "p_ddot = J qddot + J_dot qdot", Value::exprVector(pdd), x.ev);
+    cartesian::addResult(rep, sec, "p_ddot_norm2", "||p_ddot||^2", Value::expr(cartesian::ratio(x.pr.expr(norm2), GiNaC::pow(den, 2))), x.ev);
+    return;
+  }
+  // numbers only (det M depends on q): LU at the state
+  const auto Mn = x.ev.matrix(x.dyn.M);
+  const auto wn = x.ev.vector(w);
+  const auto Jn = x.ev.matrix(x.k.J);
+  const auto Jdqn = x.ev.vector(Jdq);
+  if (!Mn || !wn || !Jn || !Jdqn) {
+    rep.section(sec).notes.push_back(fmt::format("det M depends on q ({} joints): qddot and p_ddot are given at a numeric state only", n));
+    return;
+  }
+  const Eigen::VectorXd qdd = Mn->lu().solve(*wn);
+  const Eigen::VectorXd pdd = *Jn * qdd + *Jdqn;
+  rep.add(sec, Item{"/qddot", "qddot at the state", Value::numberVector(qdd), true, restNote});
+  rep.add(sec, Item{"/p_ddot", "p_ddot at the state", Value::numberVector(pdd), true, ""});
+  rep.add(sec, Item{"/p_ddot_norm2", "||p_ddot||^2 at the state", Value::number(pdd.squaredNorm()), true, ""});
+}
+
+/// With a force only, at rest, 2 rows: is p_dd along F?  |p_dd x F| <= 1e-9 ||p_dd|| ||F||.
+void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) {
+  if (x.m != 2 || !a.hasForce || a.hasTau || !a.atRest) return;
+  const std::vector<TrigPoly> F = constants(a.force, x.n);
+  const auto f = x.ev.vector(F);
+  const auto Mn = x.ev.matrix(x.dyn.M);
+  if (!f || !Mn || !x.J) return;
+  Eigen::VectorXd gn = Eigen::VectorXd::Zero(x.n);
+  if (auto g = x.ev.vector(x.dyn.terms.g)) gn = *g;
+  else return;
+  const Eigen::VectorXd pdd = *x.J * Mn->lu().solve(x.J->transpose() * *f - gn);
+  const double cross = pdd[0] * (*f)[1] - pdd[1] * (*f)[0];
+  const bool parallel = std::fabs(cross) <= 1e-9 * pdd.norm() * f->norm();
+  rep.add("Accelerations", Item{"/p_ddot_parallel_F", "p_ddot parallel to F", Value::text(parallel ? "yes" : "no"), true,
+                                parallel ? "F is along an eigen-direction of M_p (or gravity aligns them)" : ""});
+}
+
+/// a = pddot_d + K_D (pdot_d - J qdot) + K_P (p_d - p),  tau = M J^-1 (a - J_dot qdot) + c + g.
+void addControl(io::Report& rep, const Context& x, const Control& law) {
+  const std::string sec = "Cartesian feedback linearization";
+  const int n = x.n, m = x.m;
+  rep.section(sec).notes.push_back("tau = M(q) J^-1(q) (a - J_dot qdot) + c(q, qdot) + g(q) gives p_ddot = a, so e = p_d - p obeys "
+                                   "e_dd + K_D e_d + K_P e = 0 axis by axis");
+  const std::vector<TrigPoly> Jq = core::timesRates(x.k.J), Jdq = core::timesRates(x.k.Jdot);
+  std::vector<ex> a;
+  for (int i = 0; i < m; ++i) {
+    const size_t s = static_cast<size_t>(i);
+    a.push_back(law.pddotd[s] + law.kd[s] * (law.pdotd[s] - x.pr.expr(Jq[s])) + law.kp[s] * (law.pd[s] - x.k.p[s]));
+  }
+  cartesian::addResult(rep, sec, "a", "a = pddot_d + K_D (pdot_d - J qdot) + K_P (p_d - p)", Value::exprVector(a), x.ev);
+  if (x.symbolicInverse) {
+    const TrigMatrix adj = core::adjugate(x.k.J);
+    std::vector<ex> qcmd, tau;
+    for (int i = 0; i < n; ++i) {
+      ex s = 0;
+      for (int j = 0; j < m; ++j) s += x.pr.expr(adj(i, j)) * (a[static_cast<size_t>(j)] - x.pr.expr(Jdq[static_cast<size_t>(j)]));
+      qcmd.push_back(cartesian::ratio(s, x.detJShown));
+    }
+    for (int i = 0; i < n; ++i) {
+      ex s = x.pr.expr(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
+      for (int j = 0; j < n; ++j) s += x.pr.expr(x.dyn.M(i, j)) * qcmd[static_cast<size_t>(j)];
+      tau.push_back(s);
+    }
+    cartesian::addResult(rep, sec, "qddot_command", "qddot = J^-1 (a - J_dot qdot)", Value::exprVector(qcmd), x.ev);
+    cartesian::addResult(rep, sec, "tau", "tau = M qddot + c + g", Value::exprVector(tau), x.ev);
+  } else if (x.J && x.M) {  // numbers at the state: J^-1 by LU
+    std::vector<TrigPoly> cg;
+    for (int i = 0; i < n; ++i) cg.push_back(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
+    const auto an = cartesian::numbersAt(Value::exprVector(a), x.ev);
+    const auto Jdqn = x.ev.vector(Jdq);
+    const auto cgn = x.ev.vector(cg);
+    if (an && Jdqn && cgn) {
+      const Eigen::VectorXd qcmd = x.J->lu().solve(Eigen::VectorXd(an->numbers.reshaped()) - *Jdqn);
+      rep.add(sec, Item{"/qddot_command", "qddot = J^-1 (a - J_dot qdot) at the state", Value::numberVector(qcmd), true, ""});
+      rep.add(sec, Item{"/tau", "tau = M qddot + c + g at the state", Value::numberVector(*x.M * qcmd + *cgn), true, ""});
+    }
+  }
+  std::vector<double> kp, kd;
+  for (int i = 0; i < m; ++i) {
+    const auto p = x.ev.value(law.kp[static_cast<size_t>(i)]), d = x.ev.value(law.kd[static_cast<size_t>(i)]);
+    if (!p || !d) return;
+    kp.push_back(*p);
+    kd.push_back(*d);
+  }
+  cartesian::addErrorDynamics(rep, "Error dynamics", kp, kd);
+}
+
+}  // namespace
+
+problems::Solution solveTaskspace(const TaskspaceCase& c, const TaskspaceOptions&) {
+  const cartesian::Source& s = c.source;
+  const int n = s.dof();
+  io::Report rep = problems::newReport("taskspace", c.common);
+  if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
+  else problems::addJointsNote(rep, n, s.prismatic, s.robot ? "model given as expressions; the robot gives the geometry"
+                                                             : "model given as expressions");
+  Context x{c, n, 0, s.presenter(), problems::Evaluator(c.common, n), cartesian::pointKinematics(c.point, s), s.model,
+            core::qSymbols(n), false, std::nullopt, ex(1), false, std::nullopt, std::nullopt};
+  x.m = x.k.rows();
+  x.square = x.m == n;
+  if (x.square) {
+    x.detJ = core::determinant(x.k.J);
+    x.detJShown = problems::factoredForm(core::factorTrig(*x.detJ, x.qs), x.pr);
+    x.symbolicInverse = n <= 2 || cartesian::isConstantInQ(*x.detJ, s.prismatic);
+  }
+  x.J = x.ev.hasQ() ? x.ev.matrix(x.k.J) : std::nullopt;
+  x.M = x.ev.hasQ() ? x.ev.matrix(s.model.M) : std::nullopt;
+  if (c.common.q) rep.notes.push_back("state " + x.ev.qNote());
+  addPointSection(rep, x);
+  addCartesianInertia(rep, x);
+  if (c.acceleration) {
+    addAcceleration(rep, x, *c.acceleration);
+    addParallelCheck(rep, x, *c.acceleration);
+  }
+  if (c.control) addControl(rep, x, *c.control);
+  return problems::Solution{std::move(rep), {}};
+}
+
+namespace {
+std::vector<problems::Flag> taskspaceFlags(TaskspaceOptions&) { return {}; }
+}  // namespace
+
+problems::Kind& kind() {
+  static problems::KindOf<TaskspaceCase, TaskspaceOptions> k{
+      "taskspace", "Cartesian dynamics of a point: M_p, accelerations, the Cartesian law", "docs/taskspace.md",
+      readTaskspaceCase, solveTaskspace, taskspaceFlags, &caseTable()};
+  return k;
+}
+
+}  // namespace robosolve::taskspace
