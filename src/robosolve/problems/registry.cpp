@@ -12,6 +12,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/model/size.hpp"
 #include "robosolve/problems/acceleration/acceleration.hpp"
+#include "robosolve/problems/collision/collision.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/kinematics/kinematics.hpp"
@@ -35,6 +36,7 @@ const std::vector<Kind*>& kinds() {
       &trajectory::kind(),
       &kinematics::kind(),
       &taskspace::kind(),
+      &collision::kind(),
   };
   return all;
 }

@@ -62,10 +62,10 @@ const io::Table& pointTable() {
   return t;
 }
 
-PointSpec readPoint(const io::Node& node, const Source& s, bool withRows) {
+PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool ownFields) {
   node.requireObject();
-  if (withRows) node.allowOnly(pointTable());
-  else node.allowOnly({"link", "at", "p"});
+  if (ownFields && withRows) node.allowOnly(pointTable());
+  else if (ownFields) node.allowOnly({"link", "at", "p"});
   PointSpec p;
   if (auto given = node.find("p")) {
     if (node.has("link")) throw InputError(node.childPath("link"), "give either p (the point's coordinates) or link and at, not both");
@@ -191,7 +191,8 @@ std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evalu
 void addResult(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
                const io::Value& shown, const problems::Evaluator& ev, const std::string& note) {
   rep.add(section, io::Item{"/" + key, label, shown, false, note});
-  const std::string atState = label.substr(0, label.find(" = ")) + " at the state";
+  // "tau giving qddot = 0: c + g - J^T F" -> "tau giving qddot = 0 at the state"; "J(q) = dp/dq" -> "J(q) at the state"
+  const std::string atState = label.substr(0, label.find(": ") != std::string::npos ? label.find(": ") : label.find(" = ")) + " at the state";
   if (auto numbers = numbersAt(shown, ev)) {
     rep.add(section, io::Item{"/" + key, atState, *numbers, true, ""});
   } else if (ev.qGiven()) {

@@ -45,8 +45,9 @@ struct PointSpec {
 
 /// The fields of a point; `withRows`: "angle" and "axis" (a task point) besides link, at and p.
 const io::Table& pointTable();
-/// Reads a point object (`withRows`: angle and axis allowed). Link numbers 1..n.
-PointSpec readPoint(const io::Node& node, const Source& s, bool withRows);
+/// Reads a point object (`withRows`: angle and axis allowed; `ownFields`: the object has only the point's fields,
+/// else its caller checked them). Link numbers 1..n.
+PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool ownFields = true);
 /// The tip of the last link (a robot is needed: InputError naming `path` otherwise).
 PointSpec lastTip(const Source& s, const std::string& path);
 /// "the tip of link 2", "the point at s = 0.5 of link 1 and phi_1", "the given point p(q)".

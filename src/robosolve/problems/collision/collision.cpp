@@ -1,0 +1,319 @@
+#include "robosolve/problems/collision/collision.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/expr.hpp"
+#include "robosolve/core/text.hpp"
+#include "robosolve/core/trig_algebra.hpp"
+#include "robosolve/io/format.hpp"
+#include "robosolve/model/kinematics.hpp"
+#include "robosolve/problems/common.hpp"
+#include "robosolve/problems/model_sections.hpp"
+
+namespace robosolve::collision {
+
+using core::TrigMatrix;
+using core::TrigPoly;
+using io::Item;
+using io::Value;
+
+namespace {
+
+struct Context {
+  const CollisionCase& c;
+  int n;
+  problems::Presenter pr;
+  problems::Evaluator ev;
+  const model::DynamicModel& dyn;
+};
+
+std::vector<TrigPoly> constants(const std::vector<ex>& v, int n) {
+  std::vector<TrigPoly> out;
+  for (const auto& e : v) out.push_back(TrigPoly::constant(n, e));
+  return out;
+}
+
+std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const problems::Evaluator& ev) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) {
+    const auto x = ev.value(v[i]);
+    if (!x) return std::nullopt;
+    out[static_cast<Eigen::Index>(i)] = *x;
+  }
+  return out;
+}
+
+/// The largest i (1-based) with |r_i| > 1e-9 max(1, max |r|): the last joint that sees the contact is on the link
+/// hit (J_k^T has zero rows past joint k); 0 when nothing is detected.
+int isolatedLink(const Eigen::VectorXd& r) {
+  const double tol = 1e-9 * std::max(1.0, r.size() ? r.cwiseAbs().maxCoeff() : 0.0);
+  for (Eigen::Index i = r.size(); i-- > 0;)
+    if (std::fabs(r[i]) > tol) return static_cast<int>(i + 1);
+  return 0;
+}
+
+std::string jointsSeeing(const Eigen::VectorXd& r) {
+  const double tol = 1e-9 * std::max(1.0, r.size() ? r.cwiseAbs().maxCoeff() : 0.0);
+  std::vector<std::string> on;
+  for (Eigen::Index i = 0; i < r.size(); ++i)
+    if (std::fabs(r[i]) > tol) on.push_back(std::to_string(i + 1));
+  return core::join(on, ", ");
+}
+
+/// M qdot, S^T qdot = Mdot qdot - c, beta = g - S^T qdot, and T + U.
+struct ResidualTerms {
+  std::vector<TrigPoly> momentum, STqdot, beta;
+  std::optional<TrigPoly> energy;
+};
+
+ResidualTerms residualTerms(const Context& x) {
+  ResidualTerms t;
+  const int n = x.n;
+  t.momentum = core::timesRates(x.dyn.M);
+  const std::vector<TrigPoly> Mdq = core::timesRates(core::timeDerivative(x.dyn.M, x.dyn.prismatic));
+  TrigPoly T(n);
+  for (int i = 0; i < n; ++i) {
+    const size_t s = static_cast<size_t>(i);
+    t.STqdot.push_back(Mdq[s] - x.dyn.terms.c[s]);
+    t.beta.push_back(x.dyn.terms.g[s] - t.STqdot[s]);
+    T = T + t.momentum[s].timesRate(i);
+  }
+  if (x.dyn.terms.U) t.energy = T.scaled(GiNaC::numeric(1, 2)) + *x.dyn.terms.U;
+  return t;
+}
+
+void addResidualTerms(io::Report& rep, const Context& x, const ResidualTerms& t) {
+  const std::string sec = "Residual terms";
+  rep.section(sec).notes.push_back("r = K (M qdot - p(0) - int_0^t (tau + S^T qdot - g + r) ds), r(0) = 0: r_dot = K (tau_ext - r), "
+                                   "so r -> tau_ext with time constant 1/k_i");
+  rep.add(sec, Item{"/K", "K (diagonal)", Value::exprVector(x.c.gains), false, ""});
+  cartesian::addResult(rep, sec, "M", "M(q)", x.pr.matrix(x.dyn.M, true), x.ev);
+  cartesian::addResult(rep, sec, "c", "c(q, qdot)", x.pr.vector(x.dyn.terms.c), x.ev, "from the Christoffel symbols of M(q)");
+  cartesian::addResult(rep, sec, "g", "g(q)", x.pr.vector(x.dyn.terms.g), x.ev, x.dyn.terms.gNote);
+  cartesian::addResult(rep, sec, "momentum", "p = M qdot", x.pr.vector(t.momentum), x.ev);
+  cartesian::addResult(rep, sec, "ST_qdot", "S^T qdot = Mdot qdot - c", x.pr.vector(t.STqdot), x.ev,
+                       "the same for every factorization with Mdot - 2S skew-symmetric");
+  cartesian::addResult(rep, sec, "beta", "beta = g - S^T qdot", x.pr.vector(t.beta), x.ev, "r = K (p - p(0) - int (tau - beta + r) ds)");
+  if (t.energy) {
+    cartesian::addResult(rep, sec, "energy", "T + U", x.pr.scalar(*t.energy), x.ev,
+                         "energy residual sigma = k0 (T + U - int (qdot^T tau + sigma) ds): sigma_dot = k0 (qdot^T tau_ext - sigma)");
+  } else {
+    rep.section(sec).notes.push_back("no U (g given as expressions): the energy residual needs T + U");
+  }
+}
+
+void addContact(io::Report& rep, const Context& x, const Contact& ct) {
+  const int n = x.n;
+  const std::string sec = "Contact " + ct.name, key = "contacts/" + ct.name + "/";
+  const cartesian::PointKinematics k = cartesian::pointKinematics(ct.point, x.c.source);
+  const std::vector<TrigPoly> F = constants(ct.F, n);
+  std::vector<TrigPoly> tauExt, tauMin;
+  TrigPoly power(n);
+  for (int i = 0; i < n; ++i) {
+    TrigPoly s(n);
+    for (int r = 0; r < 2; ++r) s = s + k.J(r, i) * F[static_cast<size_t>(r)];
+    tauExt.push_back(s);
+    tauMin.push_back(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)] - s);
+    power = power + s.timesRate(i);
+  }
+  std::vector<ex> rdot;
+  for (int i = 0; i < n; ++i) rdot.push_back(x.c.gains[static_cast<size_t>(i)] * x.pr.expr(tauExt[static_cast<size_t>(i)]));
+  const std::string label = ct.point.given ? "J" : fmt::format("J_{}", ct.point.link + 1);
+  rep.section(sec).notes.push_back(fmt::format("{}, F = ({}) in the base frame", cartesian::describePoint(ct.point),
+                                               io::formatText(ct.F[0]) + ", " + io::formatText(ct.F[1])));
+  cartesian::addResult(rep, sec, key + "J", label + "(q)", x.pr.matrix(k.J, false), x.ev);
+  cartesian::addResult(rep, sec, key + "tau_ext", "tau_ext = " + label + "^T F", x.pr.vector(tauExt), x.ev);
+  cartesian::addResult(rep, sec, key + "r_dot", "r_dot at the impact = K tau_ext", Value::exprVector(rdot), x.ev, "r = 0 at the impact");
+  cartesian::addResult(rep, sec, key + "power", "qdot^T tau_ext = v_c^T F", x.pr.scalar(power), x.ev);
+  cartesian::addResult(rep, sec, key + "tau_min_qddot", "tau giving qddot = 0: c + g - " + label + "^T F", x.pr.vector(tauMin), x.ev);
+  const auto te = x.ev.vector(tauExt);
+  if (!te) return;
+  rep.add(sec, Item{"/" + key + "r_steady", "r in steady state = tau_ext", Value::numberVector(*te), true, ""});
+  const int isolated = isolatedLink(*te);
+  const bool detected = isolated > 0;
+  rep.add(sec, Item{"/" + key + "detected_momentum", "detected by the momentum residual", Value::text(detected ? "yes" : "no"), true,
+                    detected ? "" : "tau_ext = 0: F is along a singular direction of " + label + "^T"});
+  if (const auto v = x.ev.hasQdot() ? x.ev.vector(core::timesRates(k.J)) : std::nullopt) {
+    rep.add(sec, Item{"/" + key + "v_c", "v_c = " + label + " qdot", Value::numberVector(*v), true, ""});
+    const auto p = x.ev.scalar(power);
+    const bool seen = p && std::fabs(*p) > 1e-9 * std::max(1.0, te->norm() * v->norm());
+    rep.add(sec, Item{"/" + key + "detected_energy", "detected by the energy residual", Value::text(seen ? "yes" : "no"), true,
+                      seen ? "" : "qdot^T tau_ext = v_c^T F = 0: no power exchanged"});
+  }
+  rep.add(sec, Item{"/" + key + "isolated_link", "isolated link", Value::integer(isolated), true, ""});
+  const bool correct = !ct.point.given && isolated == ct.point.link + 1;
+  if (!ct.point.given)
+    rep.add(sec, Item{"/" + key + "isolation_correct", "isolation finds the link hit", Value::text(correct ? "yes" : "no"), true,
+                      correct ? "" : fmt::format("the link hit is {}: joints past {} do not see F", ct.point.link + 1, isolated)});
+  if (detected)
+    rep.section(sec).notes.push_back(fmt::format("r_dot(t_c) = K {}^T F: detected on joints {}; isolated link: {}", label,
+                                                 jointsSeeing(*te), isolated));
+}
+
+/// The residual of a static equilibrium (r = g(q) - tau) or as given; its isolation.
+std::optional<Eigen::VectorXd> addResidual(io::Report& rep, const Context& x) {
+  const CollisionCase& c = x.c;
+  const std::string sec = "Residual";
+  std::optional<Eigen::VectorXd> r;
+  if (c.r) {
+    r = numbers(*c.r, x.ev);
+    if (!r) throw InputError("r", "expected numbers (with the case's values)");
+  } else if (c.tau || c.cartesianPD) {
+    const auto g = x.ev.vector(x.dyn.terms.g);
+    if (!g) throw InputError("q", "a static equilibrium's residual r = g(q) - tau needs q and every parameter as numbers");
+    Eigen::VectorXd tau;
+    if (c.tau) {
+      const auto t = numbers(*c.tau, x.ev);
+      if (!t) throw InputError("tau", "expected numbers (with the case's values)");
+      tau = *t;
+    } else {  // tau = J^T K_P (p_d - p) + g at rest
+      const CartesianPD& law = *c.cartesianPD;
+      const cartesian::PointKinematics k = cartesian::pointKinematics(law.point, c.source);
+      const auto J = x.ev.matrix(k.J);
+      const auto p = numbers(k.p, x.ev), pd = numbers(law.pd, x.ev), kp = numbers(law.kp, x.ev);
+      if (!J || !p || !pd || !kp) throw InputError("tau.cartesian_pd", "expected numbers (with the case's values) for p_d, kp and the point");
+      const Eigen::VectorXd Fc = kp->cwiseProduct(*pd - *p);
+      rep.add(sec, Item{"/p", "p at q", Value::numberVector(*p), true, cartesian::describePoint(law.point)});
+      rep.add(sec, Item{"/F_control", "F = K_P (p_d - p)", Value::numberVector(Fc), true, "qdot = 0: the K_D term vanishes"});
+      tau = J->transpose() * Fc + *g;
+    }
+    rep.add(sec, Item{"/tau", "tau", Value::numberVector(tau), true, "a static equilibrium: qdot = 0"});
+    r = *g - tau;
+    rep.section(sec).notes.push_back("static equilibrium: M qdd = 0 = tau + tau_ext - g, so r = tau_ext = g(q) - tau");
+  } else {
+    return std::nullopt;
+  }
+  rep.add(sec, Item{"/r", "r", Value::numberVector(*r), true, ""});
+  const int isolated = isolatedLink(*r);
+  rep.add(sec, Item{"/detected", "contact detected", Value::text(isolated ? "yes" : "no"), true, ""});
+  rep.add(sec, Item{"/isolated_link", "isolated link", Value::integer(isolated), true,
+                    isolated ? fmt::format("r is nonzero on joints {}", jointsSeeing(*r)) : ""});
+  return r;
+}
+
+const char* identified(long rank) { return rank >= 2 ? "complete" : rank == 1 ? "partial" : "none"; }
+
+void addEstimateItems(io::Report& rep, const std::string& sec, const std::string& key, const ForceEstimate& e) {
+  rep.add(sec, Item{key + "/link", "link", Value::integer(e.link + 1), true, ""});
+  rep.add(sec, Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
+  rep.add(sec, Item{key + "/J", fmt::format("J_{} at q", e.link + 1), Value::numberMatrix(e.J), true, ""});
+  rep.add(sec, Item{key + "/rank", fmt::format("rank J_{}^T", e.link + 1), Value::integer(e.rank), true, ""});
+  rep.add(sec, Item{key + "/F", "F (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
+  rep.add(sec, Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true, "x along the link, y its normal"});
+  rep.add(sec, Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
+}
+
+void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
+  const CollisionCase& c = x.c;
+  const Estimate& est = *c.estimate;
+  const std::string sec = "Force estimate";
+  const int isolated = isolatedLink(r);
+  if (!est.link && isolated == 0) {
+    rep.section(sec).notes.push_back("r = 0: no contact to estimate (identified: none)");
+    rep.add(sec, Item{"/estimate/identified", "identified", Value::text("none"), true, ""});
+    return;
+  }
+  const int link = est.link ? *est.link : isolated - 1;
+  const model::Robot& robot = *c.source.robot;
+  const model::LinkAngle phi = model::linkAngles(robot)[static_cast<size_t>(link)];
+  ex phiEx = phi.offset;
+  for (int j = 0; j < x.n; ++j) phiEx += phi.coeffs[static_cast<size_t>(j)] * core::q(j);
+  const auto phiN = x.ev.value(phiEx);
+  cartesian::PointSpec at0, at1;
+  at0.link = at1.link = link;
+  at0.at = 0;
+  at1.at = 1;
+  const auto A = x.ev.matrix(cartesian::pointKinematics(at0, c.source).J);
+  const auto A1 = x.ev.matrix(cartesian::pointKinematics(at1, c.source).J);
+  const auto length = x.ev.value(robot.joints[static_cast<size_t>(link)].l);
+  if (!A || !A1 || !phiN || !length) throw InputError(est.path, "needs q and every parameter of the robot as numbers");
+  const Eigen::MatrixXd B = *A1 - *A;  // J(s) = A + s B: the point moves along u(phi_k)
+  if (est.unknownAt) {
+    const int joints = link + 1;
+    if (joints < 3)
+      throw InputError(est.path + ".at", fmt::format("the contact location cannot be determined from r: link {} has {} joint{} up to it ({} "
+                                                     "equation{} for 3 unknowns F_x, F_y, at); give the distance",
+                                                     link + 1, joints, joints == 1 ? "" : "s", joints, joints == 1 ? "" : "s"));
+    const std::vector<ForceEstimate> found = estimateWithUnknownDistance(*A, B, *phiN, *length, r);
+    rep.section(sec).notes.push_back("at unknown: J_k(s)^T F = r is linear in (F, z = s n_k^T F); solved exactly, every solution listed");
+    for (size_t i = 0; i < found.size(); ++i) {
+      ForceEstimate e = found[i];
+      e.link = link;
+      addEstimateItems(rep, sec, fmt::format("/estimate/candidates/{}", i), e);
+    }
+    if (found.empty()) {
+      rep.section(sec).notes.push_back("no unique solution: r does not fix the location (F along the link, or the equations are dependent)");
+      rep.add(sec, Item{"/estimate/identified", "identified", Value::text("none"), true, ""});
+      return;
+    }
+    ForceEstimate best = found.front();
+    best.link = link;
+    addEstimateItems(rep, sec, "/estimate", best);
+    rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(best.rank)), true, ""});
+    return;
+  }
+  double s = *length;
+  if (est.at) {
+    const auto v = x.ev.value(*est.at);
+    if (!v) throw InputError(est.path + ".at", "expected a number (with the case's values)");
+    s = *v;
+  }
+  ForceEstimate e = estimateAtDistance(*A, B, s, *phiN, r);
+  e.link = link;
+  addEstimateItems(rep, sec, "/estimate", e);
+  rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank)), true,
+                    e.rank < 2 ? "rank J^T < 2: the component of F in the null space of J^T is not seen" : ""});
+}
+
+/// A fault on joint j: r_j = k_j (int (u_j - alpha_j - r_j) ds - p_j), alpha_j = beta_j; r_dot_j = k_j (u_f - r_j).
+void addFault(io::Report& rep, const Context& x, const ResidualTerms& t) {
+  const Fault& f = *x.c.fault;
+  const size_t j = static_cast<size_t>(f.joint);
+  const std::string sec = fmt::format("Actuator fault on joint {}", f.joint + 1);
+  const ex k = x.c.gains[j], r = core::sym(fmt::format("r{}", f.joint + 1)), time = core::sym("t");
+  rep.section(sec).notes.push_back(fmt::format("actuator {} delivers u_{} - u_f: the residual sees tau_ext,{} = u_f", f.joint + 1, f.joint + 1, f.joint + 1));
+  rep.add(sec, Item{"/fault/momentum", fmt::format("p_{} = (M qdot)_{}", f.joint + 1, f.joint + 1), Value::expr(x.pr.expr(t.momentum[j])), false, ""});
+  rep.add(sec, Item{"/fault/alpha", fmt::format("alpha_{} = beta_{}", f.joint + 1, f.joint + 1), Value::expr(x.pr.expr(t.beta[j])), false, ""});
+  rep.add(sec, Item{"/fault/r_dot", fmt::format("r_dot_{}", f.joint + 1), Value::expr(k * (f.uf - r)), false, ""});
+  rep.add(sec, Item{"/fault/r_t", fmt::format("r_{}(t) from rest", f.joint + 1), Value::expr(f.uf * (1 - GiNaC::exp(-k * time))), false,
+                    "constant u_f"});
+  rep.add(sec, Item{"/fault/r_steady", "r in steady state", Value::expr(f.uf), false, ""});
+  if (const auto v = x.ev.value(f.uf)) rep.add(sec, Item{"/fault/r_steady", "r in steady state", Value::number(*v), true, ""});
+}
+
+}  // namespace
+
+problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions&) {
+  const cartesian::Source& s = c.source;
+  const int n = s.dof();
+  io::Report rep = problems::newReport("collision", c.common);
+  if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
+  else problems::addJointsNote(rep, n, s.prismatic, s.robot ? "model given as expressions; the robot gives the geometry"
+                                                             : "model given as expressions");
+  const Context x{c, n, s.presenter(), problems::Evaluator(c.common, n), s.model};
+  if (c.common.q) rep.notes.push_back("state " + x.ev.qNote());
+  const ResidualTerms t = residualTerms(x);
+  addResidualTerms(rep, x, t);
+  for (const auto& ct : c.contacts) addContact(rep, x, ct);
+  const auto r = addResidual(rep, x);
+  if (c.estimate && r) addEstimate(rep, x, *r);
+  if (c.fault) addFault(rep, x, t);
+  return problems::Solution{std::move(rep), {}};
+}
+
+namespace {
+std::vector<problems::Flag> collisionFlags(CollisionOptions&) { return {}; }
+}  // namespace
+
+problems::Kind& kind() {
+  static problems::KindOf<CollisionCase, CollisionOptions> k{
+      "collision", "momentum-residual collision detection, isolation and force estimation", "docs/collision.md",
+      readCollisionCase, solveCollision, collisionFlags, &caseTable()};
+  return k;
+}
+
+}  // namespace robosolve::collision

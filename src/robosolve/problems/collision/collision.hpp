@@ -1,0 +1,87 @@
+#pragma once
+// `collision`: the momentum-based residual of collision detection for a planar chain (docs/collision.md):
+//   r = K (M qdot - p(0) - int_0^t (tau + S^T qdot - g + r) ds),  r_dot = K (tau_ext - r),
+//   S^T qdot = Mdot qdot - c,  beta = g - S^T qdot;  the energy residual sigma_dot = k0 (qdot^T tau_ext - sigma);
+//   a contact force F on link k: tau_ext = J_k^T F (r_dot = K tau_ext at the impact, r = tau_ext in steady state);
+//   isolation (the last joint that sees it), the force estimated from r, an actuator fault.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robosolve/io/case.hpp"
+#include "robosolve/problems/cartesian/point.hpp"
+#include "robosolve/problems/kind.hpp"
+
+namespace robosolve::collision {
+
+using core::ex;
+
+struct Contact {
+  std::string name, path;
+  cartesian::PointSpec point;
+  std::vector<ex> F;  // base frame
+};
+
+/// tau = J^T (K_P (p_d - p) - K_D J qdot) + g(q) at a static equilibrium.
+struct CartesianPD {
+  cartesian::PointSpec point;
+  std::vector<ex> pd, kp, kd;
+};
+
+struct Estimate {
+  std::optional<int> link;  // 0-based; absent: the isolated link
+  std::optional<ex> at;     // absent: the tip
+  bool unknownAt = false;   // "at": "unknown"
+  std::string path;
+};
+
+struct Fault {
+  int joint = 0;  // 0-based
+  ex uf;
+};
+
+struct CollisionCase {
+  io::CaseCommon common;
+  cartesian::Source source;
+  std::vector<ex> gains;  // K = diag(k_1..k_n)
+  std::vector<Contact> contacts;
+  std::optional<std::vector<ex>> r;    // a measured residual
+  std::optional<std::vector<ex>> tau;  // the torque at a static equilibrium
+  std::optional<CartesianPD> cartesianPD;
+  std::optional<Estimate> estimate;
+  std::optional<Fault> fault;
+};
+
+struct CollisionOptions {
+  bool steps = false;
+};
+
+/// The contact force on link k from a residual r: F = (J_k^T)^# r, or, with the distance unknown, F and s solving
+/// J_k(s)^T F = r (see estimate.cpp).
+struct ForceEstimate {
+  int link = 0;  // 0-based
+  double at = 0;
+  Eigen::MatrixXd J;  // 2 x n at `at`
+  long rank = 0;
+  Eigen::Vector2d F = Eigen::Vector2d::Zero(), Flink = Eigen::Vector2d::Zero();
+  double fitError = 0;
+  bool onLink = true;  // 0 <= at <= l_k
+};
+/// J_k(s) = A + s B exactly (the point moves along the link's axis u(phi_k)); `phi` the link's angle at q.
+ForceEstimate estimateAtDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double s, double phi,
+                                 const Eigen::VectorXd& r);
+/// Every (F, s) with J_k(s)^T F = r (in the least-squares sense), s unknown: with z = s (n(phi) . F) the system is
+/// linear, [A^T | B^T F / (n . F)] (F, z) = r, since B^T F = a (n(phi) . F) for the angle coefficients a of phi_k.
+/// One solution where that n x 3 system has rank 3 and n . F != 0; none otherwise.
+std::vector<ForceEstimate> estimateWithUnknownDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double phi,
+                                                       double length, const Eigen::VectorXd& r);
+
+const io::Table& caseTable();
+CollisionCase readCollisionCase(const io::Node& root);
+problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions& opt);
+
+problems::Kind& kind();
+
+}  // namespace robosolve::collision

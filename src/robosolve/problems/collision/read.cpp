@@ -1,0 +1,178 @@
+#include <map>
+
+#include <fmt/format.h>
+
+#include "robosolve/core/error.hpp"
+#include "robosolve/core/expr.hpp"
+#include "robosolve/problems/collision/collision.hpp"
+
+namespace robosolve::collision {
+
+namespace {
+
+const io::Table& contactTable() {
+  static const io::Table t{"contact", "a contact force F on a point of the chain", {
+      {"name", io::String, "the contact's name (default c1, c2, ...)"},
+      {"link", io::Integer, "the link (1..n) hit"},
+      {"at", io::Scalar, "the distance along the link from its joint (default: the tip)"},
+      {"p", io::ScalarArray, "the contact point as expressions in q (instead of link and at)"},
+      io::Field{"F", io::ScalarArray, "the contact force, 2 entries in the base frame"}.required().withLength(2),
+  }};
+  return t;
+}
+
+const io::Table& cartesianPDTable() {
+  static const io::Table t{"cartesian_pd", "tau = J^T (K_P (p_d - p) - K_D J qdot) + g(q)", {
+      io::Field{"p_d", io::ScalarArray, "the desired position of the point"}.required(),
+      io::Field{"kp", io::Scalar | io::ScalarArray, "the proportional gains (one scalar for both axes)"}.required(),
+      {"kd", io::Scalar | io::ScalarArray, "the derivative gains (no effect at rest)"},
+      io::Field{"point", io::Object, "the controlled point (default: the tip)"}.of(cartesian::pointTable()),
+  }};
+  return t;
+}
+
+const io::Table& tauObjectTable() {
+  static const io::Table t{"collision_tau", "the torque of a Cartesian PD law", {
+      io::Field{"cartesian_pd", io::Object, "tau = J^T (K_P (p_d - p) - K_D J qdot) + g(q)"}.required().of(cartesianPDTable()),
+  }};
+  return t;
+}
+
+const io::Table& estimateTable() {
+  static const io::Table t{"estimate", "the contact force estimated from r on link k", {
+      {"link", io::Integer, "the link of the contact (default: the isolated link)"},
+      {"at", io::Scalar | io::String, "the distance along the link (default: the tip), or \"unknown\""},
+  }};
+  return t;
+}
+
+const io::Table& faultTable() {
+  static const io::Table t{"fault", "actuator j delivers u_j - u_f", {
+      io::Field{"joint", io::Integer, "the faulty joint (1..n)"}.required(),
+      {"u_f", io::Scalar, "the torque lost (default: the symbol u_f)"},
+  }};
+  return t;
+}
+
+/// `count` entries, or one scalar for all where `oneForAll`; none a joint variable.
+std::vector<ex> entries(const io::Node& node, int count, bool oneForAll, const char* what) {
+  if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(count), io::parameter(node));
+  node.requireArray();
+  if (static_cast<int>(node.size()) != count)
+    throw InputError(node.path(), fmt::format("expected {} entries ({}), got {}", count, what, node.size()));
+  std::vector<ex> v;
+  for (size_t i = 0; i < node.size(); ++i) v.push_back(io::parameter(node.at(i)));
+  return v;
+}
+
+int numberIn(const io::Node& node, int n, const char* what) {
+  const long k = node.integer();
+  if (k < 1 || k > n) throw InputError(node.path(), fmt::format("expected a {} number from 1 to {}, got {}", what, n, k));
+  return static_cast<int>(k - 1);
+}
+
+std::vector<Contact> readContacts(const io::Node& list, const cartesian::Source& s) {
+  list.requireArray();
+  std::vector<Contact> out;
+  std::map<std::string, std::string> seen;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const io::Node cn = list.at(i);
+    cn.requireObject();
+    cn.allowOnly(contactTable());
+    Contact c;
+    c.path = cn.path();
+    c.name = cn.has("name") ? cn.at("name").string() : fmt::format("c{}", i + 1);
+    if (!core::isIdentifier(c.name))
+      throw InputError(cn.childPath("name"), fmt::format("expected a name of letters, digits and _, got \"{}\"", c.name));
+    if (auto it = seen.find(c.name); it != seen.end())
+      throw InputError(cn.childPath("name"), fmt::format("contact '{}' is given twice (also {})", c.name, it->second));
+    seen[c.name] = cn.path();
+    if (!cn.has("F")) throw InputError(cn.childPath("F"), "missing field (the contact force, 2 entries in the base frame)");
+    c.point = cartesian::readPoint(cn, s, /*withRows=*/false, /*ownFields=*/false);
+    if (c.point.given && c.point.p.size() != 2)
+      throw InputError(cn.childPath("p"), "expected 2 coordinates (a point of the plane)");
+    c.F = entries(cn.at("F"), 2, false, "the force in the base frame");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace
+
+const io::Table& caseTable() {
+  static const io::Table t = io::rootTable("collision", "momentum-residual collision detection, isolation and force estimation", {
+      io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
+      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      {"gains", io::Scalar | io::ScalarArray, "K = diag(k_1..k_n), the residual's gains (default: the symbols k1..kn)"},
+      io::Field{"contacts", io::ArrayOf, "contact forces on the chain"}.of(contactTable()),
+      {"r", io::ScalarArray, "a residual vector, for isolation and estimation"},
+      io::Field{"tau", io::ScalarArray | io::Object, "the torque at a static equilibrium (qdot = 0): a list, or {\"cartesian_pd\": ...}"}
+          .of(tauObjectTable()),
+      io::Field{"estimate", io::Object, "the contact force estimated from r"}.of(estimateTable()),
+      io::Field{"fault", io::Object, "an actuator fault"}.of(faultTable()),
+  });
+  return t;
+}
+
+CollisionCase readCollisionCase(const io::Node& root) {
+  root.allowOnly(caseTable());
+  CollisionCase c;
+  c.common = io::readCommon(root);
+  c.source = cartesian::readSource(root, c.common, "collision");
+  const int n = c.source.dof();
+  for (int i = 0; i < n; ++i) c.gains.push_back(core::sym(fmt::format("k{}", i + 1)));
+  if (auto g = root.find("gains")) c.gains = entries(*g, n, true, "one per joint");
+  if (auto cs = root.find("contacts")) c.contacts = readContacts(*cs, c.source);
+  if (auto r = root.find("r")) c.r = entries(*r, n, false, "one per joint");
+  if (auto tau = root.find("tau")) {
+    if (c.r) throw InputError(tau->path(), "give either r (the residual) or tau (the torque at a static equilibrium), not both");
+    if (tau->json().is_object()) {
+      tau->allowOnly(tauObjectTable());
+      const io::Node pd = tau->at("cartesian_pd");
+      pd.requireObject();
+      pd.allowOnly(cartesianPDTable());
+      CartesianPD law;
+      law.point = pd.has("point") ? cartesian::readPoint(pd.at("point"), c.source, /*withRows=*/false)
+                                  : cartesian::lastTip(c.source, pd.childPath("point"));
+      if (law.point.given && law.point.p.size() != 2)
+        throw InputError(pd.at("point").childPath("p"), "expected 2 coordinates (a point of the plane)");
+      law.pd = entries(pd.at("p_d"), 2, false, "x and y");
+      law.kp = entries(pd.at("kp"), 2, true, "x and y");
+      law.kd = pd.has("kd") ? entries(pd.at("kd"), 2, true, "x and y") : std::vector<ex>(2, ex(0));
+      c.cartesianPD = law;
+    } else {
+      c.tau = entries(*tau, n, false, "one per joint");
+    }
+    if (c.common.qdot)
+      for (size_t i = 0; i < c.common.qdot->size(); ++i)
+        if (!c.common.values.subs((*c.common.qdot)[i]).is_zero())
+          throw InputError(root.childPath("qdot"), "a static equilibrium has qdot = 0");
+    if (!c.common.qdot) c.common.qdot = std::vector<ex>(static_cast<size_t>(n), ex(0));
+  }
+  if (auto e = root.find("estimate")) {
+    e->requireObject();
+    e->allowOnly(estimateTable());
+    if (!c.r && !c.tau && !c.cartesianPD)
+      throw InputError(e->path(), "needs the residual: give r, or tau at a static equilibrium");
+    if (!c.source.robot) throw InputError(e->path(), "needs a robot: the force is estimated on a link");
+    Estimate est;
+    est.path = e->path();
+    if (auto l = e->find("link")) est.link = numberIn(*l, n, "link");
+    if (auto at = e->find("at")) {
+      if (at->json().is_string() && at->string() == "unknown") est.unknownAt = true;
+      else est.at = at->scalar();
+    }
+    c.estimate = est;
+  }
+  if (auto f = root.find("fault")) {
+    f->requireObject();
+    f->allowOnly(faultTable());
+    Fault fault;
+    fault.joint = numberIn(f->at("joint"), n, "joint");
+    fault.uf = f->has("u_f") ? io::parameter(f->at("u_f")) : ex(core::sym("u_f"));
+    c.fault = fault;
+  }
+  return c;
+}
+
+}  // namespace robosolve::collision
