@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "robosolve/core/compiled_trig.hpp"
+
 #include "robosolve/model/dh_numeric.hpp"
 #include "robosolve/model/numeric_dynamics.hpp"
 
@@ -65,6 +67,23 @@ class DHNumericModel final : public NumericModel {
   NumericDHRobot robot_;
   DHWorkspace ws_;
   Eigen::VectorXd zero_;
+};
+
+/// A model given as expressions (M, c, g compiled from the symbolic model): the plant of a simulation without a
+/// robot's masses.
+class CompiledNumericModel final : public NumericModel {
+ public:
+  CompiledNumericModel(core::CompiledMatrix M, core::CompiledMatrix c, core::CompiledMatrix g)
+      : Mc_(std::move(M)), cc_(std::move(c)), gc_(std::move(g)) {}
+  int dof() const override { return Mc_.rows; }
+  void inertiaMatrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) override { Mc_.evaluate(q, q, M); }
+  void coriolisVector(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, Eigen::VectorXd& c) override {
+    c = cc_(q, qdot).col(0);
+  }
+  void gravityVector(const Eigen::VectorXd& q, Eigen::VectorXd& g) override { g = gc_(q, q).col(0); }
+
+ private:
+  core::CompiledMatrix Mc_, cc_, gc_;
 };
 
 }  // namespace robosolve::model

@@ -1,6 +1,7 @@
 #include "robosolve/problems/collision/collision.hpp"
 
 #include <cmath>
+#include <memory>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -10,6 +11,8 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/io/format.hpp"
+#include "robosolve/io/robot.hpp"
+#include "robosolve/problems/collision/simulate.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/model_sections.hpp"
@@ -285,9 +288,99 @@ void addFault(io::Report& rep, const Context& x, const ResidualTerms& t) {
   if (const auto v = x.ev.value(f.uf)) rep.add(sec, Item{"/fault/r_steady", "r in steady state", Value::number(*v), true, ""});
 }
 
+/// A number of the simulation: InputError naming `path` when it is not one.
+double simulationNumber(const ex& e, const problems::Evaluator& ev, const std::string& path) {
+  const auto v = ev.value(e);
+  if (!v || !std::isfinite(*v)) throw InputError(path, "--simulate needs a number (with the case's values)");
+  return *v;
+}
+
+Eigen::VectorXd simulationVector(const std::vector<ex>& v, const problems::Evaluator& ev, const std::string& path) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) out[static_cast<Eigen::Index>(i)] = simulationNumber(v[i], ev, fmt::format("{}[{}]", path, i));
+  return out;
+}
+
+/// The residual observed on the robot hit by a contact from t_c on (simulate.hpp): r(t) -> tau_ext(t).
+void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, const Context& x, const ResidualTerms& t,
+                   const CollisionOptions& opt) {
+  const CollisionCase& c = x.c;
+  const int n = x.n;
+  const std::string sec = "Residual simulation";
+  if (c.contacts.empty()) throw InputError("contacts", "missing field: --simulate needs a contact force");
+  const Contact* ct = &c.contacts.front();
+  for (const auto& k : c.contacts)
+    if (c.simulation.contact && k.name == *c.simulation.contact) ct = &k;
+  if (!x.ev.hasQ()) throw InputError("q", "missing field: --simulate starts from a numeric q (and qdot, default 0)");
+  ResidualSimulationSpec spec;
+  spec.q0 = Eigen::Map<const Eigen::VectorXd>(x.ev.qNumbers()->data(), n);
+  spec.qdot0 = c.common.qdot ? simulationVector(*c.common.qdot, x.ev, "qdot") : Eigen::VectorXd::Zero(n);
+  spec.K = simulationVector(c.gains, x.ev, "gains");
+  for (int i = 0; i < n; ++i)
+    if (!(spec.K[i] > 0)) throw InputError("gains", fmt::format("--simulate needs positive gains, k{} = {}", i + 1, spec.K[i]));
+  spec.kp = c.simulation.kp ? simulationVector(*c.simulation.kp, x.ev, "simulate.kp") : Eigen::VectorXd::Zero(n);
+  spec.kd = c.simulation.kd ? simulationVector(*c.simulation.kd, x.ev, "simulate.kd") : Eigen::VectorXd::Zero(n);
+  spec.F = simulationVector(ct->F, x.ev, ct->path + ".F");
+  spec.tc = c.simulation.tc ? simulationNumber(*c.simulation.tc, x.ev, "simulate.t_c") : 0.2;
+  spec.duration = c.simulation.duration ? simulationNumber(*c.simulation.duration, x.ev, "simulate.duration")
+                                        : spec.tc + 6 / spec.K.minCoeff();
+  if (!(spec.tc >= 0)) throw InputError("simulate.t_c", "expected t_c >= 0");
+  if (!(spec.duration > spec.tc)) throw InputError("simulate.duration", "expected a duration longer than t_c");
+  const core::Values& values = c.common.values;
+  std::unique_ptr<model::NumericModel> plant;
+  if (c.source.robot && !c.source.given) {
+    if (auto r = io::numericRobot(*c.source.robot, values)) plant = std::make_unique<model::PlanarNumericModel>(*r);
+  } else {
+    auto M = core::compile(x.dyn.M, values);
+    auto cc = core::compileColumn(x.dyn.terms.c, values), g = core::compileColumn(x.dyn.terms.g, values);
+    if (M && cc && g) plant = std::make_unique<model::CompiledNumericModel>(*M, *cc, *g);
+  }
+  const auto M = core::compile(x.dyn.M, values);
+  const auto beta = core::compileColumn(t.beta, values);
+  const auto J = core::compile(cartesian::pointKinematics(ct->point, c.source).J, values);
+  if (!plant || !M || !beta || !J) throw InputError("values", "--simulate needs a value for every parameter");
+  ResidualSimulation sim;
+  try {
+    sim = simulateResidual(*plant, ResidualObserver{*M, *beta, *J}, spec);
+  } catch (const std::length_error& e) {
+    throw InputError("simulate.duration", std::string(e.what()) + ": shorten the duration or lower the gains");
+  } catch (const std::domain_error& e) {
+    throw UnsolvableError(std::string("simulation: ") + e.what());
+  }
+  const Eigen::VectorXd& rT = sim.r.back();
+  const Eigen::VectorXd& extT = sim.tauExt.back();
+  double before = 0;
+  for (size_t k = 0; k < sim.t.size() && sim.t[k] < spec.tc; ++k) before = std::max(before, sim.r[k].cwiseAbs().maxCoeff());
+  Eigen::VectorXd atTau(n), extAtTau(n);  // r_i and tau_ext,i one time constant 1/k_i after t_c
+  for (int i = 0; i < n; ++i) {
+    const double ti = spec.tc + 1 / spec.K[i];
+    size_t k = 0;
+    while (k + 1 < sim.t.size() && sim.t[k + 1] <= ti) ++k;
+    atTau[i] = sim.r[k][i];
+    extAtTau[i] = sim.tauExt[k][i];
+  }
+  rep.add(sec, Item{"/simulation/contact", "contact", Value::text(ct->name), true,
+                    fmt::format("F from t_c = {:.4g} s; tau = g(q) + K_P (q(0) - q) - K_D qdot", spec.tc)});
+  rep.add(sec, Item{"/simulation/t_c", "t_c [s]", Value::number(spec.tc), true, ""});
+  rep.add(sec, Item{"/simulation/duration", "duration [s]", Value::number(spec.duration), true,
+                    fmt::format("{} samples, dopri5 (abs/rel tolerance {:g})", sim.t.size(), spec.absTol)});
+  rep.add(sec, Item{"/simulation/max_r_before_contact", "max |r| before t_c", Value::number(before), true, "no false alarm: r = 0 without contact"});
+  rep.add(sec, Item{"/simulation/r_at_time_constant", "r_i(t_c + 1/k_i)", Value::numberVector(atTau), true,
+                    "about (1 - 1/e) tau_ext,i = 0.632 tau_ext,i while tau_ext is nearly constant"});
+  rep.add(sec, Item{"/simulation/tau_ext_at_time_constant", "tau_ext,i(t_c + 1/k_i)", Value::numberVector(extAtTau), true, ""});
+  rep.add(sec, Item{"/simulation/final_r", "r(T)", Value::numberVector(rT), true, ""});
+  rep.add(sec, Item{"/simulation/final_tau_ext", "tau_ext(T) = J_k^T F", Value::numberVector(extT), true, ""});
+  rep.add(sec, Item{"/simulation/final_error", "||r(T) - tau_ext(T)||", Value::number((rT - extT).norm()), true, ""});
+  rep.add(sec, Item{"/simulation/rhs_evaluations", "dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
+  if (!opt.csv.empty()) files.push_back({opt.csv, residualCsv(sim), fmt::format("r(t) ({} samples)", sim.t.size())});
+  if (!opt.plot.empty())
+    files.push_back({opt.plot, residualPlotSvg(sim, spec.tc, c.common.name.empty() ? "momentum residual" : c.common.name),
+                     "plot of r(t) against tau_ext(t)"});
+}
+
 }  // namespace
 
-problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions&) {
+problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions& opt) {
   const cartesian::Source& s = c.source;
   const int n = s.dof();
   io::Report rep = problems::newReport("collision", c.common);
@@ -302,11 +395,25 @@ problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions
   const auto r = addResidual(rep, x);
   if (c.estimate && r) addEstimate(rep, x, *r);
   if (c.fault) addFault(rep, x, t);
-  return problems::Solution{std::move(rep), {}};
+  problems::Solution out{std::move(rep), {}};
+  if (opt.simulate) {
+    addSimulation(out.report, out.files, x, t, opt);
+  } else if (!opt.plot.empty() || !opt.csv.empty()) {
+    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
+      addSimulation(out.report, out.files, x, t, opt);
+    } catch (const Error& e) {
+      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
+    }
+  }
+  return out;
 }
 
 namespace {
-std::vector<problems::Flag> collisionFlags(CollisionOptions&) { return {}; }
+std::vector<problems::Flag> collisionFlags(CollisionOptions& o) {
+  return {{"--simulate", "simulate the robot hit by a contact force and its residual r(t)", &o.simulate, ""},
+          {"--plot", "plot r(t) against tau_ext(t) into this SVG file (implies --simulate)", &o.plot, "", ".svg"},
+          {"--csv", "write t, q(t), r(t), tau_ext(t) into this CSV file (implies --simulate)", &o.csv, "", ".csv"}};
+}
 }  // namespace
 
 problems::Kind& kind() {

@@ -42,6 +42,13 @@ struct Fault {
   ex uf;
 };
 
+/// "simulate": the robot hit by one contact's force from t_c on, its residual observed (simulate.hpp).
+struct SimulationFields {
+  std::optional<std::string> contact;  // absent: the first contact
+  std::optional<ex> tc, duration;
+  std::optional<std::vector<ex>> kp, kd;  // the joint PD holding q(0) (default 0: gravity compensation only)
+};
+
 struct CollisionCase {
   io::CaseCommon common;
   cartesian::Source source;
@@ -52,10 +59,14 @@ struct CollisionCase {
   std::optional<CartesianPD> cartesianPD;
   std::optional<Estimate> estimate;
   std::optional<Fault> fault;
+  SimulationFields simulation;
 };
 
 struct CollisionOptions {
   bool steps = false;
+  bool simulate = false;  // also implied by plot or csv
+  std::string plot;       // SVG of r(t) and tau_ext(t)
+  std::string csv;        // t, q(t), r(t), tau_ext(t)
 };
 
 /// The contact force on link k from a residual r: F = (J_k^T)^# r, or, with the distance unknown, F and s solving

@@ -54,6 +54,17 @@ const io::Table& faultTable() {
   return t;
 }
 
+const io::Table& simulationTable() {
+  static const io::Table t{"collision_simulation", "the residual observed on a simulated robot hit by a contact force", {
+      {"contact", io::String, "the contact whose force acts (default: the first)"},
+      {"t_c", io::Scalar, "when the force starts, in s (default 0.2)"},
+      {"duration", io::Scalar, "the simulated time in s (default t_c + 6/k_min)"},
+      {"kp", io::Scalar | io::ScalarArray, "the joint PD holding q(0): tau = g(q) + K_P (q(0) - q) - K_D qdot (default 0)"},
+      {"kd", io::Scalar | io::ScalarArray, "its derivative gains (default 0)"},
+  }};
+  return t;
+}
+
 /// `count` entries, or one scalar for all where `oneForAll`; none a joint variable.
 std::vector<ex> entries(const io::Node& node, int count, bool oneForAll, const char* what) {
   if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(count), io::parameter(node));
@@ -110,6 +121,7 @@ const io::Table& caseTable() {
           .of(tauObjectTable()),
       io::Field{"estimate", io::Object, "the contact force estimated from r"}.of(estimateTable()),
       io::Field{"fault", io::Object, "an actuator fault"}.of(faultTable()),
+      io::Field{"simulate", io::Object, "the residual simulation (--simulate): contact, t_c, duration, kp, kd"}.of(simulationTable()),
   });
   return t;
 }
@@ -171,6 +183,21 @@ CollisionCase readCollisionCase(const io::Node& root) {
     fault.joint = numberIn(f->at("joint"), n, "joint");
     fault.uf = f->has("u_f") ? io::parameter(f->at("u_f")) : ex(core::sym("u_f"));
     c.fault = fault;
+  }
+  if (auto sn = root.find("simulate")) {
+    sn->requireObject();
+    sn->allowOnly(simulationTable());
+    if (auto k = sn->find("contact")) {
+      const std::string name = k->string();
+      bool found = false;
+      for (const auto& ct : c.contacts) found = found || ct.name == name;
+      if (!found) throw InputError(k->path(), fmt::format("no contact named '{}' in contacts", name));
+      c.simulation.contact = name;
+    }
+    if (auto t = sn->find("t_c")) c.simulation.tc = io::parameter(*t);
+    if (auto t = sn->find("duration")) c.simulation.duration = io::parameter(*t);
+    if (auto k = sn->find("kp")) c.simulation.kp = entries(*k, n, true, "one per joint");
+    if (auto k = sn->find("kd")) c.simulation.kd = entries(*k, n, true, "one per joint");
   }
   return c;
 }

@@ -286,20 +286,36 @@ void addControl(io::Report& rep, const Context& x, const Control& law) {
   }
   cartesian::addResult(rep, sec, "a", "a = pddot_d + K_D (pdot_d - J qdot) + K_P (p_d - p)", Value::exprVector(a), x.ev);
   if (x.symbolicInverse) {
+    // The formulas in a_1..a_m (what an exam writes), and in full (a substituted) for scripts and the numbers.
     const TrigMatrix adj = core::adjugate(x.k.J);
-    std::vector<ex> qcmd, tau;
-    for (int i = 0; i < n; ++i) {
-      ex s = 0;
-      for (int j = 0; j < m; ++j) s += x.pr.expr(adj(i, j)) * (a[static_cast<size_t>(j)] - x.pr.expr(Jdq[static_cast<size_t>(j)]));
-      qcmd.push_back(cartesian::ratio(s, x.detJShown));
-    }
-    for (int i = 0; i < n; ++i) {
-      ex s = x.pr.expr(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
-      for (int j = 0; j < n; ++j) s += x.pr.expr(x.dyn.M(i, j)) * qcmd[static_cast<size_t>(j)];
-      tau.push_back(s);
-    }
-    cartesian::addResult(rep, sec, "qddot_command", "qddot = J^-1 (a - J_dot qdot)", Value::exprVector(qcmd), x.ev);
-    cartesian::addResult(rep, sec, "tau", "tau = M qddot + c + g", Value::exprVector(tau), x.ev);
+    std::vector<ex> aSyms;
+    for (int i = 0; i < m; ++i) aSyms.push_back(core::sym(fmt::format("a_{}", i + 1)));
+    const auto law = [&](const std::vector<ex>& acc, std::vector<ex>& qcmd, std::vector<ex>& tau) {
+      for (int i = 0; i < n; ++i) {
+        ex s = 0;
+        for (int j = 0; j < m; ++j) s += x.pr.expr(adj(i, j)) * (acc[static_cast<size_t>(j)] - x.pr.expr(Jdq[static_cast<size_t>(j)]));
+        qcmd.push_back(cartesian::ratio(s, x.detJShown));
+      }
+      for (int i = 0; i < n; ++i) {
+        ex s = x.pr.expr(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
+        for (int j = 0; j < n; ++j) s += x.pr.expr(x.dyn.M(i, j)) * qcmd[static_cast<size_t>(j)];
+        tau.push_back(s);
+      }
+    };
+    std::vector<ex> qcmdA, tauA, qcmd, tau;
+    law(aSyms, qcmdA, tauA);
+    law(a, qcmd, tau);
+    rep.add(sec, Item{"/steps/qddot_command_of_a", "qddot = J^-1 (a - J_dot qdot)", Value::exprVector(qcmdA), false, "in the components a_i of a"});
+    rep.add(sec, Item{"/steps/tau_of_a", "tau = M J^-1 (a - J_dot qdot) + c + g", Value::exprVector(tauA), false, "in the components a_i of a"});
+    Item full{"/qddot_command", "qddot", Value::exprVector(qcmd), false, "a substituted"};
+    full.jsonOnly = true;
+    rep.add(sec, full);
+    full = Item{"/tau", "tau", Value::exprVector(tau), false, "a substituted"};
+    full.jsonOnly = true;
+    rep.add(sec, full);
+    for (const auto& [key, v] : {std::pair{"qddot_command", &qcmd}, std::pair{"tau", &tau}})
+      if (auto at = cartesian::numbersAt(Value::exprVector(*v), x.ev))
+        rep.add(sec, Item{fmt::format("/{}", key), fmt::format("{} at the state", key == std::string("tau") ? "tau" : "qddot"), *at, true, ""});
   } else if (x.J && x.M) {  // numbers at the state: J^-1 by LU
     std::vector<TrigPoly> cg;
     for (int i = 0; i < n; ++i) cg.push_back(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
