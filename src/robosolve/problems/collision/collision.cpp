@@ -200,14 +200,18 @@ std::optional<Eigen::VectorXd> addResidual(io::Report& rep, const Context& x) {
 
 const char* identified(long rank) { return rank >= 2 ? "complete" : rank == 1 ? "partial" : "none"; }
 
-void addEstimateItems(io::Report& rep, const std::string& sec, const std::string& key, const ForceEstimate& e) {
-  rep.add(sec, Item{key + "/link", "link", Value::integer(e.link + 1), true, ""});
-  rep.add(sec, Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
-  rep.add(sec, Item{key + "/J", fmt::format("J_{} at q", e.link + 1), Value::numberMatrix(e.J), true, ""});
-  rep.add(sec, Item{key + "/rank", fmt::format("rank J_{}^T", e.link + 1), Value::integer(e.rank), true, ""});
-  rep.add(sec, Item{key + "/F", "F (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
-  rep.add(sec, Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true, "x along the link, y its normal"});
-  rep.add(sec, Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
+void addEstimateItems(io::Report& rep, const std::string& sec, const std::string& key, const ForceEstimate& e, bool jsonOnly = false) {
+  const auto add = [&](Item item) {
+    item.jsonOnly = jsonOnly;
+    rep.add(sec, std::move(item));
+  };
+  add(Item{key + "/link", "link", Value::integer(e.link + 1), true, ""});
+  add(Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
+  add(Item{key + "/J", fmt::format("J_{} at q", e.link + 1), Value::numberMatrix(e.J), true, ""});
+  add(Item{key + "/rank", fmt::format("rank J_{}^T", e.link + 1), Value::integer(e.rank), true, ""});
+  add(Item{key + "/F", "F (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
+  add(Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true, "x along the link, y its normal"});
+  add(Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
 }
 
 void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
@@ -242,11 +246,13 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
                                                      "equation{} for 3 unknowns F_x, F_y, at); give the distance",
                                                      link + 1, joints, joints == 1 ? "" : "s", joints, joints == 1 ? "" : "s"));
     const std::vector<ForceEstimate> found = estimateWithUnknownDistance(*A, B, *phiN, *length, r);
-    rep.section(sec).notes.push_back("at unknown: J_k(s)^T F = r is linear in (F, z = s n_k^T F); solved exactly, every solution listed");
+    rep.section(sec).notes.push_back(fmt::format(
+        "at unknown: J_{0}(s)^T F = r is linear in (F, z = s n_{0}^T F), solved exactly: {1}", link + 1,
+        found.empty() ? "no solution" : found.size() == 1 ? "the one solution (estimate.candidates)" : "every solution in estimate.candidates"));
     for (size_t i = 0; i < found.size(); ++i) {
       ForceEstimate e = found[i];
       e.link = link;
-      addEstimateItems(rep, sec, fmt::format("/estimate/candidates/{}", i), e);
+      addEstimateItems(rep, sec, fmt::format("/estimate/candidates/{}", i), e, /*jsonOnly=*/found.size() == 1);
     }
     if (found.empty()) {
       rep.section(sec).notes.push_back("no unique solution: r does not fix the location (F along the link, or the equations are dependent)");
