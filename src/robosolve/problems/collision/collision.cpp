@@ -85,7 +85,10 @@ ResidualTerms residualTerms(const Context& x) {
     t.beta.push_back(x.dyn.terms.g[s] - t.STqdot[s]);
     T = T + t.momentum[s].timesRate(i);
   }
+  bool noGravity = true;  // g = 0: U = 0 (a constant)
+  for (const auto& gi : x.dyn.terms.g) noGravity = noGravity && gi.isZero();
   if (x.dyn.terms.U) t.energy = T.scaled(GiNaC::numeric(1, 2)) + *x.dyn.terms.U;
+  else if (noGravity) t.energy = T.scaled(GiNaC::numeric(1, 2));
   return t;
 }
 
@@ -105,7 +108,7 @@ void addResidualTerms(io::Report& rep, const Context& x, const ResidualTerms& t)
     cartesian::addResult(rep, sec, "energy", "T + U", x.pr.scalar(*t.energy), x.ev,
                          "energy residual sigma = k0 (T + U - int (qdot^T tau + sigma) ds): sigma_dot = k0 (qdot^T tau_ext - sigma)");
   } else {
-    rep.section(sec).notes.push_back("no U (g given as expressions): the energy residual needs T + U");
+    rep.section(sec).notes.push_back("no U (g given as expressions, not as a potential): the energy residual needs T + U");
   }
 }
 

@@ -228,15 +228,15 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
     std::vector<ex> qdd, pdd;
     for (const auto& p : num) qdd.push_back(cartesian::ratio(x.pr.expr(p), den));
     const std::vector<TrigPoly> Jnum = core::columnOf(core::multiply(x.k.J, core::columnMatrix(num)), 0);
-    TrigPoly norm2(n);
+    ex norm2 = 0;  // the sum of the squared numerators as they print (expanded, it is ten times longer)
     for (int r = 0; r < m; ++r) {
-      const TrigPoly pr = Jnum[static_cast<size_t>(r)] + detM * Jdq[static_cast<size_t>(r)];
-      pdd.push_back(cartesian::ratio(x.pr.expr(pr), den));
-      norm2 = norm2 + pr * pr;
+      const ex shown = x.pr.expr(Jnum[static_cast<size_t>(r)] + detM * Jdq[static_cast<size_t>(r)]);
+      pdd.push_back(cartesian::ratio(shown, den));
+      norm2 += GiNaC::pow(shown, 2);
     }
     cartesian::addResult(rep, sec, "qddot", "qddot = M^-1 (tau + J^T F - c - g)", Value::exprVector(qdd), x.ev, restNote);
     cartesian::addResult(rep, sec, "p_ddot", "p_ddot = J qddot + J_dot qdot", Value::exprVector(pdd), x.ev);
-    cartesian::addResult(rep, sec, "p_ddot_norm2", "||p_ddot||^2", Value::expr(cartesian::ratio(x.pr.expr(norm2), GiNaC::pow(den, 2))), x.ev);
+    cartesian::addResult(rep, sec, "p_ddot_norm2", "||p_ddot||^2", Value::expr(cartesian::ratio(norm2, GiNaC::pow(den, 2))), x.ev);
     return;
   }
   // numbers only (det M depends on q): LU at the state
@@ -354,7 +354,8 @@ problems::Solution solveTaskspace(const TaskspaceCase& c, const TaskspaceOptions
   if (x.square) {
     x.detJ = core::determinant(x.k.J);
     x.detJShown = problems::factoredForm(core::factorTrig(*x.detJ, x.qs), x.pr);
-    x.symbolicInverse = n <= 2 || cartesian::isConstantInQ(*x.detJ, s.prismatic);
+    // det J = 0 for every q (a point on link 1 of a 2R arm): singular everywhere, no inverse at all
+    x.symbolicInverse = !x.detJ->isZero() && (n <= 2 || cartesian::isConstantInQ(*x.detJ, s.prismatic));
   }
   x.J = x.ev.hasQ() ? x.ev.matrix(x.k.J) : std::nullopt;
   x.M = x.ev.hasQ() ? x.ev.matrix(s.model.M) : std::nullopt;
