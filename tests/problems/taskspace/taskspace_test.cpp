@@ -195,7 +195,11 @@ TEST_CASE("taskspace errors name the field", "[taskspace]") {
   CHECK(err(robot + R"J(, "acceleration": {"force": [1, 2, 3]})J") == "acceleration.force: expected 2 entries (one per task row), got 3");
   CHECK(err(robot + R"J(, "values": {"q1": 1})J").find("values.q1: ") == 0);
   CHECK(err(robot + R"J(, "foo": 1)J").find("foo: unknown field") == 0);
-  CHECK(err(R"J("robot": {"dh": [{"a": 1, "alpha": 0, "d": 0, "theta": "q1", "m": 1}]})J").find("robot.dh: taskspace takes a planar chain") == 0);
+  const std::string dh = R"J("robot": {"dh": [{"a": 1, "alpha": 0, "d": 0, "theta": "q1", "m": 1}, {"a": 1, "alpha": 0, "d": 0, "theta": "q2", "m": 1}]})J";
+  CHECK(err(dh + R"J(, "point": {"link": 2, "at": 0.5})J") == "point.at: expected 3 entries [x, y, z] in frame 2 (a DH robot), got 0.5");
+  CHECK(err(dh + R"J(, "point": {"link": 2, "angle": true})J").find("point.angle: a planar chain's link angle") == 0);
+  CHECK(err(robot + R"J(, "point": {"link": 2, "axis": "z"}, "q": [0, 1])J") == "point.axis: expected \"x\" or \"y\", got \"z\"");
+  CHECK(err(dh + R"J(, "point": {"link": 2, "axis": "z"}, "q": [0, 1])J").find("q: J is singular at q (rank 0 < 1)") == 0);  // planar DH arm: z = 0
   // a given p(q) without a robot
   CHECK(err(R"J("model": {"M": [["a", 0], [0, "b"]]}, "point": {"p": ["cos(q1) + cos(q1 + q2)", "sin(q1) + sin(q1 + q2)"]}, "values": {"a": 1, "b": 2}, "q": [0.1, 0.2])J") ==
         "(no error)");

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <fmt/format.h>
 
+#include "robosolve/core/budget.hpp"
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
 #include "robosolve/core/trig_algebra.hpp"
@@ -12,6 +13,8 @@
 #include "robosolve/io/format.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/model/kinematics.hpp"
+#include "robosolve/model/size.hpp"
+#include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::cartesian {
 
@@ -32,13 +35,21 @@ Source readSource(const io::Node& root, const io::CaseCommon& common, const std:
   }
   if (from != problems::DynamicsFrom::Model) {
     const io::Node rn = root.at("robot");
-    if (io::isDHRobot(rn))
-      throw InputError(rn.childPath("dh"), kind + " takes a planar chain (\"joints\"): its points and forces are planar");
-    s.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/!s.given);
-    if (!s.given) io::checkMassesAndInertias(*s.robot, common.values, rn);
-    const std::vector<bool> pr = problems::prismaticJoints(*s.robot);
+    std::vector<bool> pr;
+    if (io::isDHRobot(rn)) {
+      s.dh = io::readCaseDHRobot(root, rn, /*needMasses=*/!s.given, common.values);
+      if (!s.given && s.dh->dof() > core::kSymbolicModelJoints)
+        throw InputError(rn.childPath("dh"), model::symbolicModelJointsMessage(kind + " with a DH robot", s.dh->dof()));
+      s.dhKin = model::dhKinematics(*s.dh);
+      pr = s.dh->prismatic();
+    } else {
+      s.robot = io::readRobot(rn, io::readCoordinates(root), /*needMasses=*/!s.given);
+      if (!s.given) io::checkMassesAndInertias(*s.robot, common.values, rn);
+      pr = problems::prismaticJoints(*s.robot);
+    }
+    const std::string robotPath = s.dh ? "robot.dh" : "robot.joints";
     if (s.given && static_cast<int>(pr.size()) != s.given->M.rows)
-      throw InputError("robot.joints", fmt::format("the model has {} joints, the robot {}", s.given->M.rows, pr.size()));
+      throw InputError(robotPath, fmt::format("the model has {} joints, the robot {}", s.given->M.rows, pr.size()));
     if (s.given && pr != s.prismatic)
       throw InputError("model.joints", "the joint types differ from the robot's (" + problems::jointTypes(pr) + ")");
     s.prismatic = pr;
@@ -46,6 +57,7 @@ Source readSource(const io::Node& root, const io::CaseCommon& common, const std:
     throw InputError("coordinates", "applies to a \"robot\", not to a \"model\"");
   }
   s.model = s.given ? model::DynamicModel::fromGiven(s.given->M, s.prismatic, s.given->g)
+            : s.dh  ? model::DynamicModel::fromDH(*s.dh, *s.dhKin)
                     : model::DynamicModel::fromRobot(*s.robot);
   problems::checkJointVectors(common, s.dof(), root);
   return s;
@@ -54,9 +66,10 @@ Source readSource(const io::Node& root, const io::CaseCommon& common, const std:
 const io::Table& pointTable() {
   static const io::Table t{"point", "a point of the chain: {\"link\": k, \"at\": s} or {\"p\": [expressions in q]}", {
       {"link", io::Integer, "the link (1..n) the point is on"},
-      {"at", io::Scalar, "its distance along the link from the link's joint (default: the link's length, the tip)"},
-      {"angle", io::Bool, "append the link's direction angle phi_k (a 3-row task x, y, alpha)"},
-      io::Field{"axis", io::String, "keep one coordinate of the point"}.oneOfStrings({"x", "y"}),
+      {"at", io::Scalar | io::ScalarArray, "planar: its distance along the link from the link's joint (default: the link's length, "
+                                           "the tip); DH: [x, y, z] in frame k (default: its origin)"},
+      {"angle", io::Bool, "append the link's direction angle phi_k (a 3-row task x, y, alpha; planar chains)"},
+      io::Field{"axis", io::String, "keep one coordinate of the point (z: DH robots)"}.oneOfStrings({"x", "y", "z"}),
       {"p", io::ScalarArray, "the point's coordinates as expressions in q (without a robot)"},
   }};
   return t;
@@ -72,44 +85,74 @@ PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool o
     if (node.has("at")) throw InputError(node.childPath("at"), "applies to a point on a link (\"link\"), not to a given p");
     const std::vector<core::symbol> vars = problems::angleVariables(s.prismatic);
     given->requireArray();
-    if (given->size() < 1 || given->size() > 2)
-      throw InputError(given->path(), fmt::format("expected 1 or 2 coordinates, got {}", given->size()));
+    if (given->size() < 1 || static_cast<int>(given->size()) > s.dimensions())
+      throw InputError(given->path(), fmt::format("expected 1 to {} coordinates, got {}", s.dimensions(), given->size()));
     for (size_t i = 0; i < given->size(); ++i) p.p.push_back(problems::readTrig(given->at(i), vars));
     p.given = true;
   } else {
-    if (!s.robot) throw InputError(node.childPath("p"), "missing field (without a robot the point is given as \"p\": [expressions in q])");
+    if (!s.hasGeometry())
+      throw InputError(node.childPath("p"), "missing field (without a robot the point is given as \"p\": [expressions in q])");
     const io::Node ln = node.at("link");
     const long k = ln.integer();
     if (k < 1 || k > s.dof()) throw InputError(ln.path(), fmt::format("expected a link number from 1 to {}, got {}", s.dof(), k));
     p.link = static_cast<int>(k - 1);
-    if (auto at = node.find("at")) p.at = at->scalar();
+    if (auto at = node.find("at")) {
+      if (s.dh) {
+        if (!at->json().is_array() || at->size() != 3)
+          throw InputError(at->path(), fmt::format("expected 3 entries [x, y, z] in frame {} (a DH robot), got {}", k, at->json().dump()));
+        model::Vector3 v;
+        for (size_t i = 0; i < 3; ++i) v[i] = io::parameter(at->at(i));
+        p.inFrame = v;
+      } else {
+        p.at = io::parameter(*at);
+      }
+    }
   }
   if (auto a = node.find("angle")) {
     p.angle = a->boolean();
     if (p.angle && p.given) throw InputError(a->path(), "applies to a point on a link (\"link\"), not to a given p");
+    if (p.angle && s.dh)
+      throw InputError(a->path(), "a planar chain's link angle: the orientation of a DH frame is not one angle (use the kind tasks' angular task)");
   }
   if (auto ax = node.find("axis")) {
     const std::string v = ax->string();
-    if (v != "x" && v != "y") throw InputError(ax->path(), fmt::format("expected \"x\" or \"y\", got \"{}\"", v));
+    if (v != "x" && v != "y" && !(s.dh && v == "z"))
+      throw InputError(ax->path(), s.dh ? fmt::format("expected \"x\", \"y\" or \"z\", got \"{}\"", v)
+                                        : fmt::format("expected \"x\" or \"y\", got \"{}\"", v));
     if (p.angle) throw InputError(ax->path(), "keeps one coordinate of the point: not with \"angle\"");
     if (p.given && p.p.size() < 2) throw InputError(ax->path(), "the given p has one coordinate already");
-    p.axis = v == "x" ? 0 : 1;
+    p.axis = v[0] - 'x';
   }
   return p;
 }
 
+void addSourceNotes(io::Report& rep, const Source& s) {
+  if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
+  else if (s.dh && !s.given) problems::addJointsNote(rep, s.dof(), s.prismatic, problems::kDHJointVariables);
+  else problems::addJointsNote(rep, s.dof(), s.prismatic, s.hasGeometry() ? "model given as expressions; the robot gives the geometry"
+                                                                         : "model given as expressions");
+}
+
+int rowsOf(const PointSpec& p, const Source& s) {
+  if (p.axis) return 1;
+  return (p.given ? static_cast<int>(p.p.size()) : s.dimensions()) + (p.angle ? 1 : 0);
+}
+
 PointSpec lastTip(const Source& s, const std::string& path) {
-  if (!s.robot) throw InputError(path, "missing field (without a robot the point is given as \"p\": [expressions in q])");
+  if (!s.hasGeometry()) throw InputError(path, "missing field (without a robot the point is given as \"p\": [expressions in q])");
   PointSpec p;
   p.link = s.dof() - 1;
   return p;
 }
 
 std::string describePoint(const PointSpec& p) {
-  if (p.given) return p.axis ? fmt::format("the coordinate {} of the given point p(q)", *p.axis ? "y" : "x") : "the given point p(q)";
-  std::string where = p.at ? fmt::format("the point at s = {} of link {}", io::formatText(*p.at), p.link + 1)
-                           : fmt::format("the tip of link {}", p.link + 1);
-  if (p.axis) where = fmt::format("the {} coordinate of {}", *p.axis ? "y" : "x", where);
+  const std::string axis = p.axis ? std::string(1, static_cast<char>('x' + *p.axis)) : "";
+  if (p.given) return p.axis ? fmt::format("the coordinate {} of the given point p(q)", axis) : "the given point p(q)";
+  std::string where = p.inFrame ? fmt::format("the point ({}, {}, {}) of frame {}", io::formatText((*p.inFrame)[0]),
+                                              io::formatText((*p.inFrame)[1]), io::formatText((*p.inFrame)[2]), p.link + 1)
+                      : p.at    ? fmt::format("the point at s = {} of link {}", io::formatText(*p.at), p.link + 1)
+                                : fmt::format("the tip of link {}", p.link + 1);
+  if (p.axis) where = fmt::format("the {} coordinate of {}", axis, where);
   if (p.angle) where += fmt::format(" and the link angle phi_{}", p.link + 1);
   return where;
 }
@@ -122,6 +165,11 @@ PointKinematics pointKinematics(const PointSpec& spec, const Source& s) {
   if (spec.given) {
     rows = spec.p;
     J = core::jacobian(rows, s.prismatic);
+  } else if (s.dh) {  // p = 0T_k (at, 1), J its linear geometric Jacobian
+    const model::Vector3 at = spec.inFrame.value_or(model::Vector3{0, 0, 0});
+    const model::TrigVector3 p = model::framePoint(*s.dhKin, spec.link + 1, at);
+    rows = {p[0], p[1], p[2]};
+    J = model::pointJacobian(*s.dhKin, spec.link + 1, at).Jv;
   } else {
     const std::vector<model::LinkAngle> angles = model::linkAngles(*s.robot);
     const model::PlanarVector point = spec.at ? model::linkPoint(*s.robot, spec.link, *spec.at) : model::linkTip(*s.robot, spec.link);

@@ -1,8 +1,10 @@
 #pragma once
 // What the kinds taskspace and collision share: the case's robot and/or model (the model gives the dynamics,
 // the robot the geometry of points), and a point of the chain with its differential kinematics:
-//   {"link": k, "at": s}: p = p_k + ((q_k if P) + s) u(phi_k), s = l_k by default (the tip);
-//   "angle": true appends phi_k; "axis": "x" | "y" keeps one row; without a robot {"p": [expressions in q]};
+//   planar chain {"link": k, "at": s}: p = p_k + ((q_k if P) + s) u(phi_k), s = l_k by default (the tip);
+//     "angle": true appends phi_k; "axis": "x" | "y" keeps one row;
+//   DH table {"link": k, "at": [x, y, z]}: p = 0T_k (at, 1), the origin of frame k by default; "axis" x, y or z;
+//   without a robot {"p": [expressions in q]};
 //   J = dp/dq,  J_dot = sum_k dJ/dq_k dq_k.
 #include <optional>
 #include <string>
@@ -12,6 +14,7 @@
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/fields.hpp"
 #include "robosolve/io/report.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/dynamic_model.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/common.hpp"
@@ -21,22 +24,28 @@ namespace robosolve::cartesian {
 
 using core::ex;
 
-/// The case's "robot" (a planar chain) and/or "model"; the dynamic model of whichever gives the dynamics.
+/// The case's "robot" (a planar chain or a DH table) and/or "model"; the dynamic model of whichever gives the dynamics.
 struct Source {
   std::optional<model::Robot> robot;           // the geometry of points; the dynamics too without a model
+  std::optional<model::DHRobot> dh;            // or a DH table
+  std::optional<model::DHKinematics> dhKin;    // its A_i and 0T_i
   std::optional<problems::GivenModel> given;   // M and g as expressions
   model::DynamicModel model;                   // M, c, S, g
   std::vector<bool> prismatic;
   int dof() const { return static_cast<int>(prismatic.size()); }
+  /// Coordinates of a point and of a force: 3 for a DH table, else 2.
+  int dimensions() const { return dh ? 3 : 2; }
+  bool hasGeometry() const { return robot || dh; }
   problems::Presenter presenter() const;
 };
 /// Reads "robot" and/or "model" (both: the model's joints must be the robot's). Every mass is needed when the robot
-/// gives the dynamics. A DH table is refused for `kind` (points are planar here).
+/// gives the dynamics. `kind` names the kind in the joint-count message of a symbolic DH model.
 Source readSource(const io::Node& root, const io::CaseCommon& common, const std::string& kind);
 
 struct PointSpec {
   int link = 0;                   // 0-based
   std::optional<ex> at;           // distance along the link from its joint (absent: its length)
+  std::optional<model::Vector3> inFrame;  // DH: coordinates in frame link + 1 (absent: its origin)
   bool angle = false;             // append phi_link
   std::optional<int> axis;        // 0 = x, 1 = y: one row
   std::vector<core::TrigPoly> p;  // given as expressions (no robot)
@@ -48,6 +57,10 @@ const io::Table& pointTable();
 /// Reads a point object (`withRows`: angle and axis allowed; `ownFields`: the object has only the point's fields,
 /// else its caller checked them). Link numbers 1..n.
 PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool ownFields = true);
+/// The joints note: "2 joints (RR), coordinates q (...)", "3 joints (RRR), DH table: ...", "model given as expressions".
+void addSourceNotes(io::Report& rep, const Source& s);
+/// The rows of the point's p and J.
+int rowsOf(const PointSpec& p, const Source& s);
 /// The tip of the last link (a robot is needed: InputError naming `path` otherwise).
 PointSpec lastTip(const Source& s, const std::string& path);
 /// "the tip of link 2", "the point at s = 0.5 of link 1 and phi_1", "the given point p(q)".

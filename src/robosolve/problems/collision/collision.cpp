@@ -11,6 +11,7 @@
 #include "robosolve/core/text.hpp"
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/io/format.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/problems/collision/simulate.hpp"
 #include "robosolve/model/kinematics.hpp"
@@ -121,7 +122,7 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   TrigPoly power(n);
   for (int i = 0; i < n; ++i) {
     TrigPoly s(n);
-    for (int r = 0; r < 2; ++r) s = s + k.J(r, i) * F[static_cast<size_t>(r)];
+    for (int r = 0; r < k.J.rows; ++r) s = s + k.J(r, i) * F[static_cast<size_t>(r)];
     tauExt.push_back(s);
     tauMin.push_back(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)] - s);
     power = power + s.timesRate(i);
@@ -129,8 +130,9 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   std::vector<ex> rdot;
   for (int i = 0; i < n; ++i) rdot.push_back(x.c.gains[static_cast<size_t>(i)] * x.pr.expr(tauExt[static_cast<size_t>(i)]));
   const std::string label = ct.point.given ? "J" : fmt::format("J_{}", ct.point.link + 1);
-  rep.section(sec).notes.push_back(fmt::format("{}, F = ({}) in the base frame", cartesian::describePoint(ct.point),
-                                               io::formatText(ct.F[0]) + ", " + io::formatText(ct.F[1])));
+  std::vector<std::string> force;
+  for (const auto& f : ct.F) force.push_back(io::formatText(f));
+  rep.section(sec).notes.push_back(fmt::format("{}, F = ({}) in the base frame", cartesian::describePoint(ct.point), core::join(force, ", ")));
   cartesian::addResult(rep, sec, key + "J", label + "(q)", x.pr.matrix(k.J, false), x.ev);
   cartesian::addResult(rep, sec, key + "tau_ext", "tau_ext = " + label + "^T F", x.pr.vector(tauExt), x.ev);
   cartesian::addResult(rep, sec, key + "r_dot", "r_dot at the impact = K tau_ext", Value::exprVector(rdot), x.ev, "r = 0 at the impact");
@@ -201,19 +203,23 @@ std::optional<Eigen::VectorXd> addResidual(io::Report& rep, const Context& x) {
   return r;
 }
 
-const char* identified(long rank) { return rank >= 2 ? "complete" : rank == 1 ? "partial" : "none"; }
+/// Every component of F seen (rank J_k^T = 2, 3 for a DH point), some, or none.
+const char* identified(long rank, int dimensions) { return rank >= dimensions ? "complete" : rank >= 1 ? "partial" : "none"; }
 
-void addEstimateItems(io::Report& rep, const std::string& sec, const std::string& key, const ForceEstimate& e, bool jsonOnly = false) {
+void addEstimateItems(io::Report& rep, const std::string& sec, const std::string& key, const ForceEstimate& e, bool jsonOnly = false,
+                      const std::optional<Eigen::Vector3d>& inFrame = std::nullopt) {
   const auto add = [&](Item item) {
     item.jsonOnly = jsonOnly;
     rep.add(sec, std::move(item));
   };
   add(Item{key + "/link", "link", Value::integer(e.link + 1), true, ""});
-  add(Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
+  if (inFrame) add(Item{key + "/at", fmt::format("at (frame {})", e.link + 1), Value::numberVector(*inFrame), true, ""});
+  else add(Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
   add(Item{key + "/J", fmt::format("J_{} at q", e.link + 1), Value::numberMatrix(e.J), true, ""});
   add(Item{key + "/rank", fmt::format("rank J_{}^T", e.link + 1), Value::integer(e.rank), true, ""});
   add(Item{key + "/F", "F (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
-  add(Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true, "x along the link, y its normal"});
+  add(Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true,
+           inFrame ? fmt::format("0R_{}^T F", e.link + 1) : "x along the link, y its normal"});
   add(Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
 }
 
@@ -228,6 +234,27 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
     return;
   }
   const int link = est.link ? *est.link : isolated - 1;
+  if (c.source.dh) {  // F = (J^T)^# r at the point of frame k, F_link = 0R_k^T F
+    cartesian::PointSpec point;
+    point.link = link;
+    point.inFrame = est.inFrame;
+    const auto J = x.ev.matrix(cartesian::pointKinematics(point, c.source).J);
+    const auto R = x.ev.matrix(model::rotationOf(c.source.dhKin->T0[static_cast<size_t>(link + 1)]));
+    std::optional<Eigen::Vector3d> at = Eigen::Vector3d::Zero();
+    if (est.inFrame)
+      for (int i = 0; i < 3; ++i) {
+        const auto v = x.ev.value((*est.inFrame)[static_cast<size_t>(i)]);
+        if (!v) at.reset();
+        else if (at) (*at)[i] = *v;
+      }
+    if (!J || !R || !at) throw InputError(est.path, "needs q and every parameter of the robot as numbers");
+    ForceEstimate e = estimateAtPoint(*J, *R, r);
+    e.link = link;
+    addEstimateItems(rep, sec, "/estimate", e, false, at);
+    rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank, 3)), true,
+                      e.rank < 3 ? fmt::format("rank J^T = {} < 3: the component of F in the null space of J^T is not seen", e.rank) : ""});
+    return;
+  }
   const model::Robot& robot = *c.source.robot;
   const model::LinkAngle phi = model::linkAngles(robot)[static_cast<size_t>(link)];
   ex phiEx = phi.offset;
@@ -265,7 +292,7 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
     ForceEstimate best = found.front();
     best.link = link;
     addEstimateItems(rep, sec, "/estimate", best);
-    rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(best.rank)), true, ""});
+    rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(best.rank, 2)), true, ""});
     return;
   }
   double s = *length;
@@ -277,7 +304,7 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
   ForceEstimate e = estimateAtDistance(*A, B, s, *phiN, r);
   e.link = link;
   addEstimateItems(rep, sec, "/estimate", e);
-  rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank)), true,
+  rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank, 2)), true,
                     e.rank < 2 ? "rank J^T < 2: the component of F in the null space of J^T is not seen" : ""});
 }
 
@@ -339,6 +366,8 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
   std::unique_ptr<model::NumericModel> plant;
   if (c.source.robot && !c.source.given) {
     if (auto r = io::numericRobot(*c.source.robot, values)) plant = std::make_unique<model::PlanarNumericModel>(*r);
+  } else if (c.source.dh && !c.source.given) {
+    if (auto r = io::numericDHRobot(*c.source.dh, values)) plant = std::make_unique<model::DHNumericModel>(*r);
   } else {
     auto M = core::compile(x.dyn.M, values);
     auto cc = core::compileColumn(x.dyn.terms.c, values), g = core::compileColumn(x.dyn.terms.g, values);
@@ -393,9 +422,7 @@ problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions
   const cartesian::Source& s = c.source;
   const int n = s.dof();
   io::Report rep = problems::newReport("collision", c.common);
-  if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
-  else problems::addJointsNote(rep, n, s.prismatic, s.robot ? "model given as expressions; the robot gives the geometry"
-                                                             : "model given as expressions");
+  cartesian::addSourceNotes(rep, s);
   const Context x{c, n, s.presenter(), problems::Evaluator(c.common, n), s.model};
   if (c.common.q) rep.notes.push_back("state " + x.ev.qNote());
   const ResidualTerms t = residualTerms(x);

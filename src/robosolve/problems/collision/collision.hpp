@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "robosolve/io/case.hpp"
+#include "robosolve/model/dh_chain.hpp"
 #include "robosolve/problems/cartesian/point.hpp"
 #include "robosolve/problems/kind.hpp"
 
@@ -33,6 +34,7 @@ struct CartesianPD {
 struct Estimate {
   std::optional<int> link;  // 0-based; absent: the isolated link
   std::optional<ex> at;     // absent: the tip
+  std::optional<model::Vector3> inFrame;  // DH: the point in the link's frame (absent: its origin)
   bool unknownAt = false;   // "at": "unknown"
   std::string path;
 };
@@ -74,13 +76,15 @@ struct CollisionOptions {
 struct ForceEstimate {
   int link = 0;  // 0-based
   double at = 0;
-  Eigen::MatrixXd J;  // 2 x n at `at`
+  Eigen::MatrixXd J;  // 2 x n (3 x n for a DH robot) at the point
   long rank = 0;
-  Eigen::Vector2d F = Eigen::Vector2d::Zero(), Flink = Eigen::Vector2d::Zero();
+  Eigen::VectorXd F, Flink;
   double fitError = 0;
   bool onLink = true;  // 0 <= at <= l_k
 };
-/// J_k(s) = A + s B exactly (the point moves along the link's axis u(phi_k)); `phi` the link's angle at q.
+/// At a known point with Jacobian J: F = (J^T)^# r, F_link = R^T F with R the link frame's orientation at q.
+ForceEstimate estimateAtPoint(const Eigen::MatrixXd& J, const Eigen::MatrixXd& R, const Eigen::VectorXd& r);
+/// A planar link: J_k(s) = A + s B exactly (the point moves along the link's axis u(phi_k)), phi the link's angle.
 ForceEstimate estimateAtDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double s, double phi,
                                  const Eigen::VectorXd& r);
 /// Every (F, s) with J_k(s)^T F = r (in the least-squares sense), s unknown: with z = s (n(phi) . F) the system is

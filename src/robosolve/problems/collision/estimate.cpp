@@ -12,26 +12,32 @@ namespace {
 
 double rankTolerance(const Eigen::MatrixXd& X) { return core::defaultRankTolerance(core::largestSingularValue(X)); }
 
-/// F_link = R(phi)^T F: x along the link, y along its normal.
-Eigen::Vector2d inLinkFrame(const Eigen::Vector2d& F, double phi) {
-  const double c = std::cos(phi), s = std::sin(phi);
-  return {c * F[0] + s * F[1], -s * F[0] + c * F[1]};
+/// R(phi): x along the link, y along its normal.
+Eigen::Matrix2d planarRotation(double phi) {
+  Eigen::Matrix2d R;
+  R << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
+  return R;
 }
 
 }  // namespace
 
-// F = (J^T)^# r: the minimum-norm force that explains r; rank J^T < 2 leaves F along the null space unknown.
-ForceEstimate estimateAtDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double s, double phi,
-                                 const Eigen::VectorXd& r) {
+// F = (J^T)^# r: the minimum-norm force that explains r; rank J^T < rows leaves F along the null space unknown.
+ForceEstimate estimateAtPoint(const Eigen::MatrixXd& J, const Eigen::MatrixXd& R, const Eigen::VectorXd& r) {
   ForceEstimate e;
-  e.at = s;
-  e.J = A + s * B;
-  const Eigen::MatrixXd JT = e.J.transpose();
+  e.J = J;
+  const Eigen::MatrixXd JT = J.transpose();
   const core::Pinv p = core::pseudoInverse(JT, rankTolerance(JT));
   e.rank = p.rank;
   e.F = p.pinv * r;
-  e.Flink = inLinkFrame(e.F, phi);
+  e.Flink = R.transpose() * e.F;
   e.fitError = (JT * e.F - r).norm();
+  return e;
+}
+
+ForceEstimate estimateAtDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double s, double phi,
+                                 const Eigen::VectorXd& r) {
+  ForceEstimate e = estimateAtPoint(A + s * B, planarRotation(phi), r);
+  e.at = s;
   return e;
 }
 

@@ -4,6 +4,7 @@
 
 #include "robosolve/core/error.hpp"
 #include "robosolve/core/expr.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/problems/collision/collision.hpp"
 
 namespace robosolve::collision {
@@ -14,9 +15,9 @@ const io::Table& contactTable() {
   static const io::Table t{"contact", "a contact force F on a point of the chain", {
       {"name", io::String, "the contact's name (default c1, c2, ...)"},
       {"link", io::Integer, "the link (1..n) hit"},
-      {"at", io::Scalar, "the distance along the link from its joint (default: the tip)"},
+      {"at", io::Scalar | io::ScalarArray, "the distance along the link from its joint (default: the tip); DH: [x, y, z] in frame k"},
       {"p", io::ScalarArray, "the contact point as expressions in q (instead of link and at)"},
-      io::Field{"F", io::ScalarArray, "the contact force, 2 entries in the base frame"}.required().withLength(2),
+      io::Field{"F", io::ScalarArray, "the contact force in the base frame: 2 entries (3 for a DH robot)"}.required(),
   }};
   return t;
 }
@@ -98,11 +99,12 @@ std::vector<Contact> readContacts(const io::Node& list, const cartesian::Source&
     if (auto it = seen.find(c.name); it != seen.end())
       throw InputError(cn.childPath("name"), fmt::format("contact '{}' is given twice (also {})", c.name, it->second));
     seen[c.name] = cn.path();
-    if (!cn.has("F")) throw InputError(cn.childPath("F"), "missing field (the contact force, 2 entries in the base frame)");
+    const int d = s.dimensions();
+    if (!cn.has("F")) throw InputError(cn.childPath("F"), fmt::format("missing field (the contact force, {} entries in the base frame)", d));
     c.point = cartesian::readPoint(cn, s, /*withRows=*/false, /*ownFields=*/false);
-    if (c.point.given && c.point.p.size() != 2)
-      throw InputError(cn.childPath("p"), "expected 2 coordinates (a point of the plane)");
-    c.F = entries(cn.at("F"), 2, false, "the force in the base frame");
+    if (c.point.given && static_cast<int>(c.point.p.size()) != d)
+      throw InputError(cn.childPath("p"), fmt::format("expected {} coordinates (a point of the {})", d, d == 2 ? "plane" : "space"));
+    c.F = entries(cn.at("F"), d, false, "the force in the base frame");
     out.push_back(std::move(c));
   }
   return out;
@@ -113,7 +115,7 @@ std::vector<Contact> readContacts(const io::Node& list, const cartesian::Source&
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("collision", "momentum-residual collision detection, isolation and force estimation", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
-      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::common("qdot"), io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       {"gains", io::Scalar | io::ScalarArray, "K = diag(k_1..k_n), the residual's gains (default: the symbols k1..kn)"},
       io::Field{"contacts", io::ArrayOf, "contact forces on the chain"}.of(contactTable()),
       {"r", io::ScalarArray, "a residual vector, for isolation and estimation"},
@@ -146,11 +148,13 @@ CollisionCase readCollisionCase(const io::Node& root) {
       CartesianPD law;
       law.point = pd.has("point") ? cartesian::readPoint(pd.at("point"), c.source, /*withRows=*/false)
                                   : cartesian::lastTip(c.source, pd.childPath("point"));
-      if (law.point.given && law.point.p.size() != 2)
-        throw InputError(pd.at("point").childPath("p"), "expected 2 coordinates (a point of the plane)");
-      law.pd = entries(pd.at("p_d"), 2, false, "x and y");
-      law.kp = entries(pd.at("kp"), 2, true, "x and y");
-      law.kd = pd.has("kd") ? entries(pd.at("kd"), 2, true, "x and y") : std::vector<ex>(2, ex(0));
+      const int d = c.source.dimensions();
+      if (law.point.given && static_cast<int>(law.point.p.size()) != d)
+        throw InputError(pd.at("point").childPath("p"), fmt::format("expected {} coordinates", d));
+      const char* axes = d == 2 ? "x and y" : "x, y and z";
+      law.pd = entries(pd.at("p_d"), d, false, axes);
+      law.kp = entries(pd.at("kp"), d, true, axes);
+      law.kd = pd.has("kd") ? entries(pd.at("kd"), d, true, axes) : std::vector<ex>(static_cast<size_t>(d), ex(0));
       c.cartesianPD = law;
     } else {
       c.tau = entries(*tau, n, false, "one per joint");
@@ -166,13 +170,24 @@ CollisionCase readCollisionCase(const io::Node& root) {
     e->allowOnly(estimateTable());
     if (!c.r && !c.tau && !c.cartesianPD)
       throw InputError(e->path(), "needs the residual: give r, or tau at a static equilibrium");
-    if (!c.source.robot) throw InputError(e->path(), "needs a robot: the force is estimated on a link");
+    if (!c.source.hasGeometry()) throw InputError(e->path(), "needs a robot: the force is estimated on a link");
     Estimate est;
     est.path = e->path();
     if (auto l = e->find("link")) est.link = numberIn(*l, n, "link");
     if (auto at = e->find("at")) {
-      if (at->json().is_string() && at->string() == "unknown") est.unknownAt = true;
-      else est.at = at->scalar();
+      if (at->json().is_string() && at->string() == "unknown") {
+        if (c.source.dh)
+          throw InputError(at->path(), "the location along a link is a planar chain's unknown: with a DH robot give the point [x, y, z] in frame k");
+        est.unknownAt = true;
+      } else if (c.source.dh) {
+        if (!at->json().is_array() || at->size() != 3)
+          throw InputError(at->path(), fmt::format("expected 3 entries [x, y, z] in the link's frame (a DH robot), got {}", at->json().dump()));
+        model::Vector3 v;
+        for (size_t i = 0; i < 3; ++i) v[i] = io::parameter(at->at(i));
+        est.inFrame = v;
+      } else {
+        est.at = io::parameter(*at);
+      }
     }
     c.estimate = est;
   }

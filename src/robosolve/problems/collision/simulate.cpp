@@ -19,7 +19,7 @@ ResidualSimulation simulateResidual(model::NumericModel& plant, const ResidualOb
   const int n = plant.dof();
   ResidualSimulation sim;
   Eigen::VectorXd q(n), qdot(n), I(n), tau(n), g(n), qddot(n), r(n), tauExt(n);
-  Eigen::MatrixXd M(n, n), beta(n, 1), J(2, n);
+  Eigen::MatrixXd M(n, n), beta(n, 1), J(observer.Jk.rows, n);
   bool contact = false;
   // x = (q, qdot, I), I = int (tau - beta + r) ds;  r = K (M qdot - p(0) - I)
   observer.M.evaluate(spec.q0, spec.qdot0, M);

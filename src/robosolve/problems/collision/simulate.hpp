@@ -16,14 +16,14 @@ namespace robosolve::collision {
 struct ResidualSimulationSpec {
   Eigen::VectorXd q0, qdot0;
   Eigen::VectorXd K, kp, kd;  // residual gains, the joint PD holding q(0)
-  Eigen::Vector2d F = Eigen::Vector2d::Zero();
+  Eigen::VectorXd F;  // base frame: 2 entries (3 for a DH robot), the rows of J_k
   double tc = 0, duration = 1;
   int samples = 1001;
   double absTol = 1e-10, relTol = 1e-10;
   long maxEvaluations = 2'000'000;
 };
 
-/// What the observer computes with: M(q) for p = M qdot, beta(q, qdot), and the contact's J_k(q) (2 x n).
+/// What the observer computes with: M(q) for p = M qdot, beta(q, qdot), and the contact's J_k(q) (2 x n or 3 x n).
 struct ResidualObserver {
   core::CompiledMatrix M, beta, Jk;
 };

@@ -10,6 +10,7 @@
 #include "robosolve/core/expr.hpp"
 #include "robosolve/core/trig_algebra.hpp"
 #include "robosolve/core/trig_zeros.hpp"
+#include "robosolve/io/dh_table.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/model_sections.hpp"
 #include "robosolve/problems/zero_sets.hpp"
@@ -54,17 +55,12 @@ std::vector<ex> taskEntries(const io::Node& node, int m, bool oneForAll, const c
   return v;
 }
 
-int taskRows(const cartesian::PointSpec& p) {
-  if (p.axis) return 1;
-  return (p.given ? static_cast<int>(p.p.size()) : 2) + (p.angle ? 1 : 0);
-}
-
 }  // namespace
 
 const io::Table& caseTable() {
   static const io::Table t = io::rootTable("taskspace", "Cartesian dynamics of a point: M_p, accelerations, the Cartesian law", {
       io::common("problem"), io::common("name"), io::common("description"), io::common("values"), io::common("q"),
-      io::common("qdot"), io::common("coordinates"), io::common("robot"), problems::modelField(),
+      io::common("qdot"), io::common("coordinates"), io::anyRobotField(), problems::modelField(),
       io::Field{"point", io::Object, "the task point (default: the tip of the last link)"}.of(cartesian::pointTable()),
       io::Field{"acceleration", io::Object, "accelerations from a torque and a force at the point"}.of(accelerationTable()),
       io::Field{"control", io::Object, "the Cartesian feedback-linearizing law"}.of(controlTable()),
@@ -80,7 +76,7 @@ TaskspaceCase readTaskspaceCase(const io::Node& root) {
   const int n = c.source.dof();
   c.point = root.has("point") ? cartesian::readPoint(root.at("point"), c.source, /*withRows=*/true)
                               : cartesian::lastTip(c.source, root.childPath("point"));
-  const int m = taskRows(c.point);
+  const int m = cartesian::rowsOf(c.point, c.source);
   if (auto a = root.find("acceleration")) {
     a->requireObject();
     a->allowOnly(accelerationTable());
@@ -219,8 +215,13 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
   }
   std::vector<TrigPoly> Jdq = core::timesRates(x.k.Jdot);
   for (auto& p : Jdq) p = rest(p);
-  const TrigPoly detM = core::determinant(x.dyn.M);
-  const bool closed = n <= 2 || cartesian::isConstantInQ(detM, x.c.source.prismatic);
+  // det M of a DH table's M (3 joints and more) is costly and depends on q but for exceptional robots: M itself
+  // is tested there (constant M, constant det M)
+  bool constantM = true;
+  for (const auto& e : x.dyn.M.data) constantM = constantM && cartesian::isConstantInQ(e, x.c.source.prismatic);
+  const bool computeDet = n <= 2 || constantM || !x.c.source.dh;
+  const TrigPoly detM = computeDet ? core::determinant(x.dyn.M) : TrigPoly(n);
+  const bool closed = computeDet && (n <= 2 || cartesian::isConstantInQ(detM, x.c.source.prismatic));
   const std::string restNote = a.atRest ? "at rest (qdot = 0)" : "";
   if (closed) {
     const ex den = problems::factoredForm(core::factorTrig(detM, x.qs), x.pr);
@@ -255,9 +256,9 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
   rep.add(sec, Item{"/p_ddot_norm2", "||p_ddot||^2 at the state", Value::number(pdd.squaredNorm()), true, ""});
 }
 
-/// With a force only, at rest, 2 rows: is p_dd along F?  |p_dd x F| <= 1e-9 ||p_dd|| ||F||.
+/// With a force only, at rest, 2 rows (3 for a DH point): is p_dd along F?  |p_dd x F| <= 1e-9 ||p_dd|| ||F||.
 void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) {
-  if (x.m != 2 || !a.hasForce || a.hasTau || !a.atRest) return;
+  if (!(x.m == 2 || (x.m == 3 && x.c.source.dh)) || !a.hasForce || a.hasTau || !a.atRest) return;
   const std::vector<TrigPoly> F = constants(a.force, x.n);
   const auto f = x.ev.vector(F);
   const auto Mn = x.ev.matrix(x.dyn.M);
@@ -266,8 +267,9 @@ void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) 
   if (auto g = x.ev.vector(x.dyn.terms.g)) gn = *g;
   else return;
   const Eigen::VectorXd pdd = *x.J * Mn->lu().solve(x.J->transpose() * *f - gn);
-  const double cross = pdd[0] * (*f)[1] - pdd[1] * (*f)[0];
-  const bool parallel = std::fabs(cross) <= 1e-9 * pdd.norm() * f->norm();
+  const double cross = x.m == 2 ? std::fabs(pdd[0] * (*f)[1] - pdd[1] * (*f)[0])
+                                 : Eigen::Vector3d(pdd).cross(Eigen::Vector3d(*f)).norm();
+  const bool parallel = cross <= 1e-9 * pdd.norm() * f->norm();
   rep.add("Accelerations", Item{"/p_ddot_parallel_F", "p_ddot parallel to F", Value::text(parallel ? "yes" : "no"), true,
                                 parallel ? "F is along an eigen-direction of M_p (or gravity aligns them)" : ""});
 }
@@ -344,9 +346,7 @@ problems::Solution solveTaskspace(const TaskspaceCase& c, const TaskspaceOptions
   const cartesian::Source& s = c.source;
   const int n = s.dof();
   io::Report rep = problems::newReport("taskspace", c.common);
-  if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
-  else problems::addJointsNote(rep, n, s.prismatic, s.robot ? "model given as expressions; the robot gives the geometry"
-                                                             : "model given as expressions");
+  cartesian::addSourceNotes(rep, s);
   Context x{c, n, 0, s.presenter(), problems::Evaluator(c.common, n), cartesian::pointKinematics(c.point, s), s.model,
             core::qSymbols(n), false, std::nullopt, ex(1), false, std::nullopt, std::nullopt};
   x.m = x.k.rows();
