@@ -204,3 +204,20 @@ TEST_CASE("collision errors name the field", "[collision]") {
   CHECK(err(R"J("foo": 1)J").find("foo: unknown field") == 0);
   CHECK(err(R"J("q": [0, 1], "r": [0, 0], "estimate": {})J") == "(no error)");  // nothing detected: identified none
 }
+
+TEST_CASE("gains must be positive, an overflow is an error, and a force that does not fit r is said", "[collision]") {
+  const std::string robot = R"J("robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]})J";
+  const auto err = [&](const std::string& body) {
+    return testing::solveError<Error>(nlohmann::json::parse("{\"problem\": \"collision\", " + robot + ", " + body + "}"));
+  };
+  CHECK(err(R"J("gains": -1, "fault": {"joint": 1, "u_f": 2})J").find("gains: expected positive gains: k1 = -1") == 0);
+  CHECK(err(R"J("gains": [1, 0])J").find("gains[1]: expected positive gains: k2 = 0") == 0);
+  CHECK(err(R"J("q": [0.3, 1.1], "tau": [1.7e308, -1.7e308], "estimate": {})J").find("tau[0]: ") == 0);
+  const nlohmann::json out = testing::solvedJson(nlohmann::json::parse(R"J({"problem": "collision",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]},
+    "q": [0.3, 1.1, -0.5], "qdot": [0, 0, 0], "r": [1, 2, 3], "estimate": {"link": 3, "at": 0.5},
+    "contacts": [{"name": "none", "link": 2, "F": [0, 0]}]})J"));
+  CHECK(out["numeric"]["estimate"]["fit_error"].get<double>() > 0.1);
+  CHECK(out["notes"].dump().find("no force at this point gives r") != std::string::npos);
+  CHECK(out["numeric"]["contacts"]["none"]["detected_momentum"] == "no");
+}

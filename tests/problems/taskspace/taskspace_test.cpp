@@ -204,3 +204,37 @@ TEST_CASE("taskspace errors name the field", "[taskspace]") {
   CHECK(err(R"J("model": {"M": [["a", 0], [0, "b"]]}, "point": {"p": ["cos(q1) + cos(q1 + q2)", "sin(q1) + sin(q1 + q2)"]}, "values": {"a": 1, "b": 2}, "q": [0.1, 0.2])J") ==
         "(no error)");
 }
+
+TEST_CASE("a massless link: M_p = J^-T M J^-1 without M^-1, accelerations refused, and an overflow is an error", "[taskspace]") {
+  const std::string massless = R"J("robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 0}]}, "q": [0.3, 1.1])J";
+  const nlohmann::json out = testing::solvedJson(nlohmann::json::parse("{\"problem\": \"taskspace\", " + massless + "}"));
+  const Eigen::MatrixXd J = matrixOf(out["numeric"]["J"]), M = matrixOf(out["numeric"]["M"]);
+  CHECK(relativeError(matrixOf(out["numeric"]["M_p"]), J.transpose().inverse() * M * J.inverse()) < 1e-12);
+  CHECK_FALSE(out["numeric"].contains("M_p_inverse"));
+  const auto err = [](const std::string& body) {
+    return testing::solveError<Error>(nlohmann::json::parse("{\"problem\": \"taskspace\", " + body + "}"));
+  };
+  CHECK(err(massless + R"J(, "acceleration": {"force": [1, 0]})J").find("acceleration: M(q) is singular for every q") == 0);
+  const std::string robot = R"J("robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]})J";
+  CHECK(err(robot + R"J(, "point": {"link": 1}, "control": {"kp": 1, "kd": 1})J") ==
+        "control: J is singular for every q (det J = 0): the Cartesian law tau = M J^-1 (a - J_dot qdot) + c + g needs J^-1");
+  CHECK(err(robot + R"J(, "q": [0.3, 1.1], "acceleration": {"force": [1e308, 1e308], "at_rest": true})J").find("acceleration.force") == 0);
+  // a parameter that makes det J = 0 at the state: the formula is given, its value said to be undefined
+  const nlohmann::json l0 = testing::solvedJson(nlohmann::json::parse(R"J({"problem": "taskspace",
+    "robot": {"joints": [{"l": "l1", "m": 1}, {"l": "l2", "m": 1}]}, "values": {"l2": 0}, "q": [0.3, 1.1], "control": {"kp": 1, "kd": 1}})J"));
+  CHECK(l0["symbolic"].contains("tau"));
+  CHECK_FALSE(l0["symbolic"].contains("tau_at_state"));
+}
+
+TEST_CASE("error poles of huge gains stay finite and negative; negative gains are said to be unstable", "[taskspace]") {
+  const std::string robot = R"J("robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]})J";
+  const nlohmann::json big = testing::solvedJson(nlohmann::json::parse("{\"problem\": \"taskspace\", " + robot +
+                                                                       R"J(, "control": {"kp": 1e300, "kd": 1e300}})J"));
+  const Eigen::MatrixXd p = matrixOf(big["numeric"]["error_poles"][0]);
+  CHECK(p(0, 0) == Approx(-1e300));
+  CHECK(p(1, 0) == Approx(-1.0));
+  const nlohmann::json neg = testing::solvedJson(nlohmann::json::parse("{\"problem\": \"taskspace\", " + robot +
+                                                                       R"J(, "control": {"kp": -4, "kd": 1}})J"));
+  CHECK(matrixOf(neg["numeric"]["error_poles"][0])(1, 0) > 0);
+  CHECK(neg["notes"].dump().find("a pole with real part >= 0") != std::string::npos);
+}

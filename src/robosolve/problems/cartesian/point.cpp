@@ -1,5 +1,6 @@
 #include "robosolve/problems/cartesian/point.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -227,7 +228,14 @@ std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evalu
   Eigen::MatrixXd m(shown.rows, shown.cols);
   for (int i = 0; i < shown.rows; ++i)
     for (int j = 0; j < shown.cols; ++j) {
-      const auto x = ev.value(shown.exprs[static_cast<size_t>(i * shown.cols + j)]);
+      std::optional<double> x;
+      try {
+        x = ev.value(shown.exprs[static_cast<size_t>(i * shown.cols + j)]);
+      } catch (const Error&) {  // an overflow: an error naming the case's largest number
+        throw;
+      } catch (const std::exception&) {  // a denominator the state's numbers make 0: no number there
+        return std::nullopt;
+      }
       if (!x) return std::nullopt;
       m(i, j) = *x;
     }
@@ -241,13 +249,27 @@ void addResult(io::Report& rep, const std::string& section, const std::string& k
   rep.add(section, io::Item{"/" + key, label, shown, false, note});
   // "tau giving qddot = 0: c + g - J^T F" -> "tau giving qddot = 0 at the state"; "J(q) = dp/dq" -> "J(q) at the state"
   const std::string atState = label.substr(0, label.find(": ") != std::string::npos ? label.find(": ") : label.find(" = ")) + " at the state";
-  if (auto numbers = numbersAt(shown, ev)) {
-    rep.add(section, io::Item{"/" + key, atState, *numbers, true, ""});
-  } else if (ev.qGiven()) {
-    io::Value at = shown;
-    for (auto& e : at.exprs) e = ev.substitute(e).normal();
-    rep.add(section, io::Item{"/" + key + "_at_state", atState, at, false, ""});
+  try {
+    if (auto numbers = numbersAt(shown, ev)) {
+      rep.add(section, io::Item{"/" + key, atState, *numbers, true, ""});
+    } else if (ev.qGiven()) {
+      io::Value at = shown;
+      for (auto& e : at.exprs) e = ev.substitute(e).normal();
+      rep.add(section, io::Item{"/" + key + "_at_state", atState, at, false, ""});
+    }
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception&) {  // a denominator (det J, det M) that the state's numbers make 0
+    rep.section(section).notes.push_back(label.substr(0, label.find(" = ")) +
+                                         " is not defined at the state: a denominator of its formula is 0 there (singular)");
   }
+}
+
+void requireFiniteNumbers(const io::Report& rep) {
+  for (const auto& section : rep.sections)
+    for (const auto& item : section.items)
+      if (item.value.kind == io::Value::Kind::Number && !item.value.numbers.allFinite())
+        throw NumberOverflowError(item.label + " is not a finite number (an overflow in floating point)");
 }
 
 ex ratio(const ex& num, const ex& den) { return den.is_equal(1) ? num : num / den; }
@@ -255,17 +277,27 @@ ex ratio(const ex& num, const ex& den) { return den.is_equal(1) ? num : num / de
 void addErrorDynamics(io::Report& rep, const std::string& section, const std::vector<double>& kp, const std::vector<double>& kd) {
   std::vector<std::string> oscillatory;
   Eigen::VectorXd zeta(static_cast<Eigen::Index>(kp.size()));
+  bool unstable = false;
   for (size_t i = 0; i < kp.size(); ++i) {
-    const double disc = kd[i] * kd[i] - 4 * kp[i];
+    // in long double: kd^2 of a gain near 1e300 does not overflow
+    const long double b = kd[i], c = kp[i], disc = b * b - 4 * c;
     Eigen::MatrixXd roots(2, 2);
-    if (disc < 0) roots << -kd[i] / 2, -std::sqrt(-disc) / 2, -kd[i] / 2, std::sqrt(-disc) / 2;
-    else roots << (-kd[i] - std::sqrt(disc)) / 2, 0, (-kd[i] + std::sqrt(disc)) / 2, 0;
+    if (disc < 0) {
+      const double im = static_cast<double>(std::sqrt(-disc) / 2);
+      roots << -kd[i] / 2, -im, -kd[i] / 2, im;
+    } else {  // the root of larger magnitude first, the other as c / it (no cancellation)
+      const long double big = b >= 0 ? (-b - std::sqrt(disc)) / 2 : (-b + std::sqrt(disc)) / 2;
+      const long double other = big != 0 ? c / big : 0;
+      roots << static_cast<double>(std::min(big, other)), 0, static_cast<double>(std::max(big, other)), 0;
+    }
+    unstable = unstable || roots(1, 0) >= 0;
     rep.add(section, io::Item{fmt::format("/error_poles/{}", i), fmt::format("poles of s^2 + kd{0} s + kp{0} (axis {0})", i + 1),
                               io::Value::numberMatrix(roots), true, "[re, im]"});
     oscillatory.push_back(disc < 0 ? "yes" : "no");
     zeta[static_cast<Eigen::Index>(i)] = kp[i] > 0 ? kd[i] / (2 * std::sqrt(kp[i])) : std::nan("");
   }
   rep.add(section, io::Item{"/oscillatory", "oscillatory (kd^2 < 4 kp)", io::Value::textList(oscillatory), true, ""});
+  if (unstable) rep.section(section).notes.push_back("a pole with real part >= 0: the error does not converge (K_P, K_D must be positive)");
   if (zeta.allFinite()) rep.add(section, io::Item{"/damping_ratio", "damping ratio kd / (2 sqrt(kp))", io::Value::numberVector(zeta), true, ""});
 }
 

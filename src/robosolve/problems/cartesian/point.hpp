@@ -86,8 +86,12 @@ namespace robosolve::cartesian {
 /// "numeric") when every entry evaluates, else, with q given, the formula at the state (`key`_at_state).
 void addResult(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
                const io::Value& shown, const problems::Evaluator& ev, const std::string& note = "");
-/// The entries of `shown` as numbers at the case's state (nullopt when one does not evaluate).
+/// The entries of `shown` as numbers at the case's state (nullopt when one does not evaluate, or divides by 0 there).
 std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evaluator& ev);
+
+/// Every number of the report is a finite double: NumberOverflowError (which names the case's largest number)
+/// otherwise. A result of these kinds is never "none".
+void requireFiniteNumbers(const io::Report& rep);
 
 /// num / den, without "/1".
 ex ratio(const ex& num, const ex& den);

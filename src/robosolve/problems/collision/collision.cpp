@@ -143,12 +143,14 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   rep.add(sec, Item{"/" + key + "r_steady", "r in steady state = tau_ext", Value::numberVector(*te), true, ""});
   const int isolated = isolatedLink(*te);
   const bool detected = isolated > 0;
+  const auto Fn = x.ev.vector(F);
+  const bool noForce = Fn && Fn->stableNorm() == 0;
   rep.add(sec, Item{"/" + key + "detected_momentum", "detected by the momentum residual", Value::text(detected ? "yes" : "no"), true,
-                    detected ? "" : "tau_ext = 0: F is along a singular direction of " + label + "^T"});
+                    detected ? "" : noForce ? "F = 0" : "tau_ext = 0: F is along a singular direction of " + label + "^T"});
   if (const auto v = x.ev.hasQdot() ? x.ev.vector(core::timesRates(k.J)) : std::nullopt) {
     rep.add(sec, Item{"/" + key + "v_c", "v_c = " + label + " qdot", Value::numberVector(*v), true, ""});
     const auto p = x.ev.scalar(power);
-    const bool seen = p && std::fabs(*p) > 1e-9 * std::max(1.0, te->norm() * v->norm());
+    const bool seen = p && std::fabs(*p) > 1e-9 * std::max(1.0, te->stableNorm() * v->stableNorm());
     rep.add(sec, Item{"/" + key + "detected_energy", "detected by the energy residual", Value::text(seen ? "yes" : "no"), true,
                       seen ? "" : "qdot^T tau_ext = v_c^T F = 0: no power exchanged"});
   }
@@ -223,6 +225,13 @@ void addEstimateItems(io::Report& rep, const std::string& sec, const std::string
   add(Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
 }
 
+/// A force at that point that does not reproduce r: the contact is elsewhere (another point, another link, two contacts).
+void addFitNote(io::Report& rep, const std::string& sec, const ForceEstimate& e, const Eigen::VectorXd& r) {
+  if (e.fitError > 1e-6 * std::max(1.0, r.stableNorm()))
+    rep.section(sec).notes.push_back("no force at this point gives r: ||J^T F - r|| = " + io::proseNumber(e.fitError) +
+                                     " (the contact is elsewhere, or there are several)");
+}
+
 void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
   const CollisionCase& c = x.c;
   const Estimate& est = *c.estimate;
@@ -251,6 +260,7 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
     ForceEstimate e = estimateAtPoint(*J, *R, r);
     e.link = link;
     addEstimateItems(rep, sec, "/estimate", e, false, at);
+    addFitNote(rep, sec, e, r);
     rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank, 3)), true,
                       e.rank < 3 ? fmt::format("rank J^T = {} < 3: the component of F in the null space of J^T is not seen", e.rank) : ""});
     return;
@@ -285,13 +295,15 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
       addEstimateItems(rep, sec, fmt::format("/estimate/candidates/{}", i), e, /*jsonOnly=*/found.size() == 1);
     }
     if (found.empty()) {
-      rep.section(sec).notes.push_back("no unique solution: r does not fix the location (F along the link, or the equations are dependent)");
+      rep.section(sec).notes.push_back("no solution: no force on this link gives r with one location (F along the link leaves the "
+                                       "location unseen, or the joints' equations are dependent)");
       rep.add(sec, Item{"/estimate/identified", "identified", Value::text("none"), true, ""});
       return;
     }
     ForceEstimate best = found.front();
     best.link = link;
     addEstimateItems(rep, sec, "/estimate", best);
+    addFitNote(rep, sec, best, r);
     rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(best.rank, 2)), true, ""});
     return;
   }
@@ -303,7 +315,9 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
   }
   ForceEstimate e = estimateAtDistance(*A, B, s, *phiN, r);
   e.link = link;
+  e.onLink = s >= -1e-9 * std::max(1.0, *length) && s <= *length * (1 + 1e-9) + 1e-9;
   addEstimateItems(rep, sec, "/estimate", e);
+  addFitNote(rep, sec, e, r);
   rep.add(sec, Item{"/estimate/identified", "identified", Value::text(identified(e.rank, 2)), true,
                     e.rank < 2 ? "rank J^T < 2: the component of F in the null space of J^T is not seen" : ""});
 }
@@ -358,6 +372,12 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
   spec.kd = c.simulation.kd ? simulationVector(*c.simulation.kd, x.ev, "simulate.kd") : Eigen::VectorXd::Zero(n);
   spec.F = simulationVector(ct->F, x.ev, ct->path + ".F");
   spec.tc = c.simulation.tc ? simulationNumber(*c.simulation.tc, x.ev, "simulate.t_c") : 0.2;
+  if (1 / spec.K.maxCoeff() < 1e-6)
+    throw InputError("gains", fmt::format("--simulate: the residual's time constant 1/k = {:.3g} s is too short to integrate (at most "
+                                          "k = 1e6)", 1 / spec.K.maxCoeff()));
+  if (!c.simulation.duration && 6 / spec.K.minCoeff() > 1000)
+    throw InputError("gains", fmt::format("--simulate: the residual's time constant 1/k = {:.3g} s: give simulate.duration",
+                                          1 / spec.K.minCoeff()));
   spec.duration = c.simulation.duration ? simulationNumber(*c.simulation.duration, x.ev, "simulate.duration")
                                         : spec.tc + 6 / spec.K.minCoeff();
   if (!(spec.tc >= 0)) throw InputError("simulate.t_c", "expected t_c >= 0");
@@ -382,8 +402,12 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
     sim = simulateResidual(*plant, ResidualObserver{*M, *beta, *J}, spec);
   } catch (const std::length_error& e) {
     throw InputError("simulate.duration", std::string(e.what()) + ": shorten the duration or lower the gains");
-  } catch (const std::domain_error& e) {
-    throw UnsolvableError(std::string("simulation: ") + e.what());
+  } catch (const std::domain_error& e) {  // a state that overflows, or an M that is not positive definite
+    const std::string why = e.what();
+    if (why.find("positive definite") != std::string::npos)
+      throw InputError(c.source.dh ? "robot.dh" : c.source.robot ? "robot.joints" : "model.M",
+                       "--simulate: M(q) is not positive definite on the way (a massless link?): " + why);
+    throw InputError("simulate.duration", "--simulate: " + why + " (the motion diverges: shorten the duration)");
   }
   const Eigen::VectorXd& rT = sim.r.back();
   const Eigen::VectorXd& extT = sim.tauExt.back();
@@ -441,6 +465,7 @@ problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions
       throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
     }
   }
+  cartesian::requireFiniteNumbers(out.report);
   return out;
 }
 

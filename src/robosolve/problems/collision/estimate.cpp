@@ -30,7 +30,7 @@ ForceEstimate estimateAtPoint(const Eigen::MatrixXd& J, const Eigen::MatrixXd& R
   e.rank = p.rank;
   e.F = p.pinv * r;
   e.Flink = R.transpose() * e.F;
-  e.fitError = (JT * e.F - r).norm();
+  e.fitError = (JT * e.F - r).stableNorm();
   return e;
 }
 

@@ -135,7 +135,16 @@ CollisionCase readCollisionCase(const io::Node& root) {
   c.source = cartesian::readSource(root, c.common, "collision");
   const int n = c.source.dof();
   for (int i = 0; i < n; ++i) c.gains.push_back(core::sym(fmt::format("k{}", i + 1)));
-  if (auto g = root.find("gains")) c.gains = entries(*g, n, true, "one per joint");
+  if (auto g = root.find("gains")) {
+    c.gains = entries(*g, n, true, "one per joint");
+    for (size_t i = 0; i < c.gains.size(); ++i) {  // r_dot = K (tau_ext - r) converges to tau_ext only for k_i > 0
+      const ex k = c.common.values.subs(c.gains[i]).evalf();
+      if (GiNaC::is_a<GiNaC::numeric>(k) && !(GiNaC::ex_to<GiNaC::numeric>(k).to_double() > 0))
+        throw InputError(g->json().is_array() ? fmt::format("{}[{}]", g->path(), i) : g->path(),
+                         fmt::format("expected positive gains: k{} = {} (r_dot = K (tau_ext - r) converges to tau_ext only for k_i > 0)",
+                                     i + 1, GiNaC::ex_to<GiNaC::numeric>(k).to_double()));
+    }
+  }
   if (auto cs = root.find("contacts")) c.contacts = readContacts(*cs, c.source);
   if (auto r = root.find("r")) c.r = entries(*r, n, false, "one per joint");
   if (auto tau = root.find("tau")) {

@@ -155,6 +155,7 @@ void addPointSection(io::Report& rep, Context& x) {
 void addCartesianInertia(io::Report& rep, Context& x) {
   const std::string sec = "Cartesian inertia";
   const int n = x.n, m = x.m;
+  if (x.square && x.detJ->isZero()) rep.section(sec).notes.push_back("det J = 0 for every q: J is singular everywhere, M_p is not defined");
   if (x.symbolicInverse) {  // M_p = J^-T M J^-1 = adj(J)^T M adj(J) / det(J)^2
     const TrigMatrix adj = core::adjugate(x.k.J);
     const TrigMatrix num = core::multiply(core::multiply(core::transpose(adj), x.dyn.M), adj);
@@ -170,12 +171,25 @@ void addCartesianInertia(io::Report& rep, Context& x) {
   rep.add(sec, Item{"/rank_J", "rank J at q", Value::integer(rank), true, ""});
   if (rank < m)
     throw InputError("q", fmt::format("J is singular at q (rank {} < {}): the Cartesian inertia is not defined", rank, m));
-  const Eigen::MatrixXd Minv = x.M->inverse();
-  const Eigen::MatrixXd Mpinv = *x.J * Minv * x.J->transpose();
-  const Eigen::MatrixXd Mp = Mpinv.inverse();
+  // M singular at q (a massless link): J M^-1 J^T does not exist, but J^-T M J^-1 does for a square J
+  const Eigen::FullPivLU<Eigen::MatrixXd> Mlu(*x.M);
+  const bool Minvertible = Mlu.rank() == n && Mlu.rcond() > 1e-13;
+  Eigen::MatrixXd Mp, Mpinv;
+  if (Minvertible) {
+    Mpinv = *x.J * Mlu.solve(x.J->transpose());
+    Mp = Mpinv.inverse();
+  } else if (x.square) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> Jlu(*x.J);
+    Mp = Jlu.transpose().solve(Eigen::MatrixXd(*x.M * Jlu.inverse()));
+  } else {
+    throw InputError("q", "M is singular at q (a massless link?): M_p = (J M^-1 J^T)^-1 needs M^-1 when J is not square");
+  }
   const Eigen::MatrixXd Mps = (Mp + Mp.transpose()) / 2;
-  rep.add(sec, Item{"/M_p", "M_p at q", Value::numberMatrix(Mps, true), true, "(J M^-1 J^T)^-1"});
-  rep.add(sec, Item{"/M_p_inverse", "M_p^-1 = J M^-1 J^T at q", Value::numberMatrix((Mpinv + Mpinv.transpose()) / 2, true), true, ""});
+  rep.add(sec, Item{"/M_p", "M_p at q", Value::numberMatrix(Mps, true), true, Minvertible ? "(J M^-1 J^T)^-1" : "J^-T M J^-1"});
+  if (Minvertible)
+    rep.add(sec, Item{"/M_p_inverse", "M_p^-1 = J M^-1 J^T at q", Value::numberMatrix((Mpinv + Mpinv.transpose()) / 2, true), true, ""});
+  else
+    rep.section(sec).notes.push_back("M is singular at q (a massless link): M^-1 and M_p^-1 = J M^-1 J^T do not exist");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mps);
   const Eigen::VectorXd lambda = eig.eigenvalues();
   rep.add(sec, Item{"/M_p_eigenvalues", "eigenvalues of M_p", Value::numberVector(lambda), true, "ascending"});
@@ -221,6 +235,9 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
   for (const auto& e : x.dyn.M.data) constantM = constantM && cartesian::isConstantInQ(e, x.c.source.prismatic);
   const bool computeDet = n <= 2 || constantM || !x.c.source.dh;
   const TrigPoly detM = computeDet ? core::determinant(x.dyn.M) : TrigPoly(n);
+  if (computeDet && detM.isZero())
+    throw InputError("acceleration", "M(q) is singular for every q (det M = 0: a massless link?): qddot = M^-1 (tau + J^T F - c - g) "
+                                     "is not defined");
   const bool closed = computeDet && (n <= 2 || cartesian::isConstantInQ(detM, x.c.source.prismatic));
   const std::string restNote = a.atRest ? "at rest (qdot = 0)" : "";
   if (closed) {
@@ -229,15 +246,19 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
     std::vector<ex> qdd, pdd;
     for (const auto& p : num) qdd.push_back(cartesian::ratio(x.pr.expr(p), den));
     const std::vector<TrigPoly> Jnum = core::columnOf(core::multiply(x.k.J, core::columnMatrix(num)), 0);
-    ex norm2 = 0;  // the sum of the squared numerators as they print (expanded, it is ten times longer)
+    ex norm2 = 0;  // the sum of the squared entries as they print (expanded, it is ten times longer)
     for (int r = 0; r < m; ++r) {
-      const ex shown = x.pr.expr(Jnum[static_cast<size_t>(r)] + detM * Jdq[static_cast<size_t>(r)]);
-      pdd.push_back(cartesian::ratio(shown, den));
+      // one fraction over det M, or, where that expanded numerator is the longer, J qddot + J_dot qdot of the printed parts
+      const ex expanded = cartesian::ratio(x.pr.expr(Jnum[static_cast<size_t>(r)] + detM * Jdq[static_cast<size_t>(r)]), den);
+      ex composed = x.pr.expr(Jdq[static_cast<size_t>(r)]);
+      for (int j = 0; j < n; ++j) composed += x.pr.expr(x.k.J(r, j)) * qdd[static_cast<size_t>(j)];
+      const ex shown = core::toString(composed).size() < core::toString(expanded).size() ? composed : expanded;
+      pdd.push_back(shown);
       norm2 += GiNaC::pow(shown, 2);
     }
     cartesian::addResult(rep, sec, "qddot", "qddot = M^-1 (tau + J^T F - c - g)", Value::exprVector(qdd), x.ev, restNote);
     cartesian::addResult(rep, sec, "p_ddot", "p_ddot = J qddot + J_dot qdot", Value::exprVector(pdd), x.ev);
-    cartesian::addResult(rep, sec, "p_ddot_norm2", "||p_ddot||^2", Value::expr(cartesian::ratio(norm2, GiNaC::pow(den, 2))), x.ev);
+    cartesian::addResult(rep, sec, "p_ddot_norm2", "||p_ddot||^2", Value::expr(norm2), x.ev);
     return;
   }
   // numbers only (det M depends on q): LU at the state
@@ -249,7 +270,10 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
     rep.section(sec).notes.push_back(fmt::format("det M depends on q ({} joints): qddot and p_ddot are given at a numeric state only", n));
     return;
   }
-  const Eigen::VectorXd qdd = Mn->lu().solve(*wn);
+  const Eigen::FullPivLU<Eigen::MatrixXd> Mlu(*Mn);
+  if (Mlu.rank() < n || Mlu.rcond() <= 1e-13)
+    throw InputError("acceleration", "M is singular at q (a massless link?): qddot = M^-1 (tau + J^T F - c - g) is not defined");
+  const Eigen::VectorXd qdd = Mlu.solve(*wn);
   const Eigen::VectorXd pdd = *Jn * qdd + *Jdqn;
   rep.add(sec, Item{"/qddot", "qddot at the state", Value::numberVector(qdd), true, restNote});
   rep.add(sec, Item{"/p_ddot", "p_ddot at the state", Value::numberVector(pdd), true, ""});
@@ -266,10 +290,16 @@ void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) 
   Eigen::VectorXd gn = Eigen::VectorXd::Zero(x.n);
   if (auto g = x.ev.vector(x.dyn.terms.g)) gn = *g;
   else return;
-  const Eigen::VectorXd pdd = *x.J * Mn->lu().solve(x.J->transpose() * *f - gn);
+  const Eigen::FullPivLU<Eigen::MatrixXd> Mlu(*Mn);
+  if (Mlu.rank() < x.n) return;
+  const Eigen::VectorXd pdd = *x.J * Mlu.solve(x.J->transpose() * *f - gn);
+  if (f->stableNorm() == 0 || pdd.stableNorm() == 0) {
+    rep.section("Accelerations").notes.push_back("F = 0 or p_ddot = 0: whether p_ddot is along F is not asked");
+    return;
+  }
   const double cross = x.m == 2 ? std::fabs(pdd[0] * (*f)[1] - pdd[1] * (*f)[0])
                                  : Eigen::Vector3d(pdd).cross(Eigen::Vector3d(*f)).norm();
-  const bool parallel = cross <= 1e-9 * pdd.norm() * f->norm();
+  const bool parallel = cross <= 1e-9 * pdd.stableNorm() * f->stableNorm();
   rep.add("Accelerations", Item{"/p_ddot_parallel_F", "p_ddot parallel to F", Value::text(parallel ? "yes" : "no"), true,
                                 parallel ? "F is along an eigen-direction of M_p (or gravity aligns them)" : ""});
 }
@@ -357,6 +387,11 @@ problems::Solution solveTaskspace(const TaskspaceCase& c, const TaskspaceOptions
     // det J = 0 for every q (a point on link 1 of a 2R arm): singular everywhere, no inverse at all
     x.symbolicInverse = !x.detJ->isZero() && (n <= 2 || cartesian::isConstantInQ(*x.detJ, s.prismatic));
   }
+  if (x.square && x.detJ->isZero()) {
+    if (c.control)
+      throw InputError("control", "J is singular for every q (det J = 0): the Cartesian law tau = M J^-1 (a - J_dot qdot) + c + g "
+                                  "needs J^-1");
+  }
   x.J = x.ev.hasQ() ? x.ev.matrix(x.k.J) : std::nullopt;
   x.M = x.ev.hasQ() ? x.ev.matrix(s.model.M) : std::nullopt;
   if (c.common.q) rep.notes.push_back("state " + x.ev.qNote());
@@ -367,6 +402,7 @@ problems::Solution solveTaskspace(const TaskspaceCase& c, const TaskspaceOptions
     addParallelCheck(rep, x, *c.acceleration);
   }
   if (c.control) addControl(rep, x, *c.control);
+  cartesian::requireFiniteNumbers(rep);
   return problems::Solution{std::move(rep), {}};
 }
 
