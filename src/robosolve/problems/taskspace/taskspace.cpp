@@ -211,8 +211,8 @@ void addCartesianInertia(io::Report& rep, Context& x) {
     vectors.row(i) = v.transpose();
   }
   (void)n;
-  rep.add(sec, Item{"/M_p_eigenvectors", "unit eigenvectors of M_p (one row per eigenvalue)", Value::numberMatrix(vectors), true,
-                    "the largest eigenvalue's direction is the hardest to accelerate"});
+  rep.add(sec, Item{"/M_p_eigenvectors", "eigenvectors of M_p", Value::numberMatrix(vectors), true,
+                    "unit length, one row per eigenvalue; along the largest one the point is the hardest to accelerate"});
 }
 
 /// qdd = M^-1 (tau + J^T F - c - g),  p_dd = J qdd + J_dot qdot  (at rest: qdot = 0).
