@@ -238,3 +238,17 @@ TEST_CASE("error poles of huge gains stay finite and negative; negative gains ar
   CHECK(matrixOf(neg["numeric"]["error_poles"][0])(1, 0) > 0);
   CHECK(neg["notes"].dump().find("a pole with real part >= 0") != std::string::npos);
 }
+
+TEST_CASE("the law at the state with p_d symbolic equals the law with p_d given, without a closed-form J^-1", "[taskspace]") {
+  nlohmann::json c = nlohmann::json::parse(R"J({"problem": "taskspace",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 0.8, "m": 1, "dc": 0.4, "I": 0.1}, {"l": 0.5, "m": 1, "dc": 0.25, "I": 0.05}],
+              "gravity": [0, -9.81]},
+    "q": [0.2, 0.9, -0.4], "qdot": [0.1, -0.2, 0.3], "point": {"link": 3, "angle": true}, "control": {"kp": [4, 9, 16], "kd": [4, 6, 8]}})J");
+  const nlohmann::json symbolic = testing::solvedJson(c);
+  c["control"]["p_d"] = {1.1, 0.7, 0.3};
+  const nlohmann::json numeric = testing::solvedJson(c);
+  const std::map<std::string, double> pd = {{"pd1", 1.1}, {"pd2", 0.7}, {"pd3", 0.3}};
+  for (const char* key : {"qddot_command", "tau"})
+    CHECK(relativeError(testing::evaluateStrings(symbolic["symbolic"][std::string(key) + "_at_state"], pd),
+                        matrixOf(numeric["numeric"][key])) < 1e-9);
+}

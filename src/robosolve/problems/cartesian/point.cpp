@@ -244,18 +244,43 @@ std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evalu
   return io::Value::numberMatrix(m, shown.symmetric);
 }
 
+namespace {
+
+// "tau giving qddot = 0: c + g - J^T F" -> "tau giving qddot = 0 at the state"; "J(q) = dp/dq" -> "J(q) at the state"
+std::string atStateLabel(const std::string& label) {
+  return label.substr(0, label.find(": ") != std::string::npos ? label.find(": ") : label.find(" = ")) + " at the state";
+}
+
+void addSubstituted(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
+                    const io::Value& shown, const problems::Evaluator& ev) {
+  io::Value at = shown;
+  for (auto& e : at.exprs) e = ev.substitute(e).normal();
+  rep.add(section, io::Item{"/" + key + "_at_state", atStateLabel(label), at, false, ""});
+}
+
+}  // namespace
+
+void addFormulaAtState(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
+                       const io::Value& shown, const problems::Evaluator& ev) {
+  if (!ev.qGiven() || numbersAt(shown, ev)) return;
+  try {
+    addSubstituted(rep, section, key, label, shown, ev);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception&) {
+    rep.section(section).notes.push_back(label.substr(0, label.find(" = ")) +
+                                         " is not defined at the state: a denominator of its formula is 0 there (singular)");
+  }
+}
+
 void addResult(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
                const io::Value& shown, const problems::Evaluator& ev, const std::string& note) {
   rep.add(section, io::Item{"/" + key, label, shown, false, note});
-  // "tau giving qddot = 0: c + g - J^T F" -> "tau giving qddot = 0 at the state"; "J(q) = dp/dq" -> "J(q) at the state"
-  const std::string atState = label.substr(0, label.find(": ") != std::string::npos ? label.find(": ") : label.find(" = ")) + " at the state";
   try {
     if (auto numbers = numbersAt(shown, ev)) {
-      rep.add(section, io::Item{"/" + key, atState, *numbers, true, ""});
+      rep.add(section, io::Item{"/" + key, atStateLabel(label), *numbers, true, ""});
     } else if (ev.qGiven()) {
-      io::Value at = shown;
-      for (auto& e : at.exprs) e = ev.substitute(e).normal();
-      rep.add(section, io::Item{"/" + key + "_at_state", atState, at, false, ""});
+      addSubstituted(rep, section, key, label, shown, ev);
     }
   } catch (const Error&) {
     throw;
@@ -299,6 +324,7 @@ void addErrorDynamics(io::Report& rep, const std::string& section, const std::ve
   rep.add(section, io::Item{"/oscillatory", "oscillatory (kd^2 < 4 kp)", io::Value::textList(oscillatory), true, ""});
   if (unstable) rep.section(section).notes.push_back("a pole with real part >= 0: the error does not converge (K_P, K_D must be positive)");
   if (zeta.allFinite()) rep.add(section, io::Item{"/damping_ratio", "damping ratio kd / (2 sqrt(kp))", io::Value::numberVector(zeta), true, ""});
+  else rep.section(section).notes.push_back("no damping ratio: it needs every kp > 0");
 }
 
 }  // namespace robosolve::cartesian

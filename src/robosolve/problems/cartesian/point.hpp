@@ -86,6 +86,9 @@ namespace robosolve::cartesian {
 /// "numeric") when every entry evaluates, else, with q given, the formula at the state (`key`_at_state).
 void addResult(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
                const io::Value& shown, const problems::Evaluator& ev, const std::string& note = "");
+/// With q given and some entry of `shown` not a number at the state: the formula at the state, `key`_at_state.
+void addFormulaAtState(io::Report& rep, const std::string& section, const std::string& key, const std::string& label,
+                       const io::Value& shown, const problems::Evaluator& ev);
 /// The entries of `shown` as numbers at the case's state (nullopt when one does not evaluate, or divides by 0 there).
 std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evaluator& ev);
 

@@ -130,12 +130,18 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   std::vector<ex> rdot;
   for (int i = 0; i < n; ++i) rdot.push_back(x.c.gains[static_cast<size_t>(i)] * x.pr.expr(tauExt[static_cast<size_t>(i)]));
   const std::string label = ct.point.given ? "J" : fmt::format("J_{}", ct.point.link + 1);
+  if (ct.point.at && x.c.source.robot) {
+    const auto s = x.ev.value(*ct.point.at), l = x.ev.value(x.c.source.robot->joints[static_cast<size_t>(ct.point.link)].l);
+    if (s && l && (*s < 0 || *s > *l))
+      rep.section(sec).notes.push_back(fmt::format("at = {} is off link {} (0 <= at <= l_{}): the point is on its axis, beyond the link",
+                                                   io::formatText(*ct.point.at), ct.point.link + 1, ct.point.link + 1));
+  }
   std::vector<std::string> force;
   for (const auto& f : ct.F) force.push_back(io::formatText(f));
   rep.section(sec).notes.push_back(fmt::format("{}, F = ({}) in the base frame", cartesian::describePoint(ct.point), core::join(force, ", ")));
   cartesian::addResult(rep, sec, key + "J", label + "(q)", x.pr.matrix(k.J, false), x.ev);
   cartesian::addResult(rep, sec, key + "tau_ext", "tau_ext = " + label + "^T F", x.pr.vector(tauExt), x.ev);
-  cartesian::addResult(rep, sec, key + "r_dot", "r_dot at the impact = K tau_ext", Value::exprVector(rdot), x.ev, "r = 0 at the impact");
+  cartesian::addResult(rep, sec, key + "r_dot", "r_dot(t_c) = K tau_ext", Value::exprVector(rdot), x.ev, "at the impact t_c, r = 0");
   cartesian::addResult(rep, sec, key + "power", "qdot^T tau_ext = v_c^T F", x.pr.scalar(power), x.ev);
   cartesian::addResult(rep, sec, key + "tau_min_qddot", "tau giving qddot = 0: c + g - " + label + "^T F", x.pr.vector(tauMin), x.ev);
   const auto te = x.ev.vector(tauExt);
@@ -158,7 +164,9 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   const bool correct = !ct.point.given && isolated == ct.point.link + 1;
   if (!ct.point.given)
     rep.add(sec, Item{"/" + key + "isolation_correct", "isolation finds the link hit", Value::text(correct ? "yes" : "no"), true,
-                      correct ? "" : fmt::format("the link hit is {}: joints past {} do not see F", ct.point.link + 1, isolated)});
+                      correct    ? ""
+                      : isolated ? fmt::format("the link hit is {}: joints past {} do not see F", ct.point.link + 1, isolated)
+                                 : "not detected: tau_ext = 0"});
   if (detected)
     rep.section(sec).notes.push_back(fmt::format("r_dot(t_c) = K {}^T F: detected on joints {}; isolated link: {}", label,
                                                  jointsSeeing(*te), isolated));
@@ -187,7 +195,7 @@ std::optional<Eigen::VectorXd> addResidual(io::Report& rep, const Context& x) {
       const auto p = numbers(k.p, x.ev), pd = numbers(law.pd, x.ev), kp = numbers(law.kp, x.ev);
       if (!J || !p || !pd || !kp) throw InputError("tau.cartesian_pd", "expected numbers (with the case's values) for p_d, kp and the point");
       const Eigen::VectorXd Fc = kp->cwiseProduct(*pd - *p);
-      rep.add(sec, Item{"/p", "p at q", Value::numberVector(*p), true, cartesian::describePoint(law.point)});
+      rep.add(sec, Item{"/p", "the point's position at q", Value::numberVector(*p), true, cartesian::describePoint(law.point)});
       rep.add(sec, Item{"/F_control", "F = K_P (p_d - p)", Value::numberVector(Fc), true, "qdot = 0: the K_D term vanishes"});
       tau = J->transpose() * Fc + *g;
     }
@@ -219,7 +227,7 @@ void addEstimateItems(io::Report& rep, const std::string& sec, const std::string
   else add(Item{key + "/at", "at", Value::number(e.at), true, e.onLink ? "" : "outside the link (0 <= at <= l)"});
   add(Item{key + "/J", fmt::format("J_{} at q", e.link + 1), Value::numberMatrix(e.J), true, ""});
   add(Item{key + "/rank", fmt::format("rank J_{}^T", e.link + 1), Value::integer(e.rank), true, ""});
-  add(Item{key + "/F", "F (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
+  add(Item{key + "/F", "F on the robot (base frame)", Value::numberVector(e.F), true, "F = (J^T)^# r"});
   add(Item{key + "/F_link", "F in the link frame", Value::numberVector(e.Flink), true,
            inFrame ? fmt::format("0R_{}^T F", e.link + 1) : "x along the link, y its normal"});
   add(Item{key + "/fit_error", "||J^T F - r||", Value::number(e.fitError), true, ""});
@@ -328,7 +336,9 @@ void addFault(io::Report& rep, const Context& x, const ResidualTerms& t) {
   const size_t j = static_cast<size_t>(f.joint);
   const std::string sec = fmt::format("Actuator fault on joint {}", f.joint + 1);
   const ex k = x.c.gains[j], r = core::sym(fmt::format("r{}", f.joint + 1)), time = core::sym("t");
-  rep.section(sec).notes.push_back(fmt::format("actuator {} delivers u_{} - u_f: the residual sees tau_ext,{} = u_f", f.joint + 1, f.joint + 1, f.joint + 1));
+  rep.section(sec).notes.push_back(fmt::format(
+      "actuator {0} delivers u_{0} - u_f: to the residual above it is tau_ext,{0} = -u_f; the fault residual "
+      "r_{0} = k_{0} (int (u_{0} - alpha_{0} - r_{0}) ds - p_{0}) has the opposite sign, so r_{0} -> +u_f", f.joint + 1));
   rep.add(sec, Item{"/fault/momentum", fmt::format("p_{} = (M qdot)_{}", f.joint + 1, f.joint + 1), Value::expr(x.pr.expr(t.momentum[j])), false, ""});
   rep.add(sec, Item{"/fault/alpha", fmt::format("alpha_{} = beta_{}", f.joint + 1, f.joint + 1), Value::expr(x.pr.expr(t.beta[j])), false, ""});
   rep.add(sec, Item{"/fault/r_dot", fmt::format("r_dot_{}", f.joint + 1), Value::expr(k * (f.uf - r)), false, ""});

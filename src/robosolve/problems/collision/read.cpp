@@ -188,6 +188,12 @@ CollisionCase readCollisionCase(const io::Node& root) {
         if (c.source.dh)
           throw InputError(at->path(), "the location along a link is a planar chain's unknown: with a DH robot give the point [x, y, z] in frame k");
         est.unknownAt = true;
+        const int joints = est.link ? *est.link + 1 : n;  // the joints up to the link (at most n)
+        if (joints < 3)
+          throw InputError(at->path(), fmt::format("the contact location cannot be determined from r: link {} has {} joint{} up to it "
+                                                   "({} equation{} for 3 unknowns F_x, F_y, at); give the distance",
+                                                   est.link ? *est.link + 1 : n, joints, joints == 1 ? "" : "s", joints,
+                                                   joints == 1 ? "" : "s"));
       } else if (c.source.dh) {
         if (!at->json().is_array() || at->size() != 3)
           throw InputError(at->path(), fmt::format("expected 3 entries [x, y, z] in the link's frame (a DH robot), got {}", at->json().dump()));

@@ -161,7 +161,9 @@ void addCartesianInertia(io::Report& rep, Context& x) {
     const TrigMatrix num = core::multiply(core::multiply(core::transpose(adj), x.dyn.M), adj);
     std::vector<ex> cells;
     for (const auto& e : num.data) cells.push_back(cartesian::ratio(x.pr.expr(e), GiNaC::pow(x.detJShown, 2)));
-    rep.add(sec, Item{"/M_p", "M_p(q) = J^-T M J^-1", matrixOf(cells, m, m, true), false, ""});
+    const Value Mp = matrixOf(cells, m, m, true);
+    rep.add(sec, Item{"/M_p", "M_p(q) = J^-T M J^-1", Mp, false, ""});
+    if (!x.J || !x.M) cartesian::addFormulaAtState(rep, sec, "M_p", "M_p", Mp, x.ev);
   }
   if (!x.J || !x.M) return;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(*x.J);
@@ -267,7 +269,8 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
   const auto Jn = x.ev.matrix(x.k.J);
   const auto Jdqn = x.ev.vector(Jdq);
   if (!Mn || !wn || !Jn || !Jdqn) {
-    rep.section(sec).notes.push_back(fmt::format("det M depends on q ({} joints): qddot and p_ddot are given at a numeric state only", n));
+    rep.section(sec).notes.push_back(fmt::format("det M depends on q ({} joints): qddot and p_ddot are given at a numeric state only: "
+                                                 "q, qdot (or \"at_rest\": true) and every parameter as numbers", n));
     return;
   }
   const Eigen::FullPivLU<Eigen::MatrixXd> Mlu(*Mn);
@@ -300,8 +303,11 @@ void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) 
   const double cross = x.m == 2 ? std::fabs(pdd[0] * (*f)[1] - pdd[1] * (*f)[0])
                                  : Eigen::Vector3d(pdd).cross(Eigen::Vector3d(*f)).norm();
   const bool parallel = cross <= 1e-9 * pdd.stableNorm() * f->stableNorm();
+  const bool against = pdd.dot(*f) < 0;
   rep.add("Accelerations", Item{"/p_ddot_parallel_F", "p_ddot parallel to F", Value::text(parallel ? "yes" : "no"), true,
-                                parallel ? "F is along an eigen-direction of M_p (or gravity aligns them)" : ""});
+                                !parallel ? ""
+                                : against ? "p_ddot points against F (gravity outweighs it)"
+                                          : "F is along an eigen-direction of M_p (or gravity aligns them)"});
 }
 
 /// a = pddot_d + K_D (pdot_d - J qdot) + K_P (p_d - p),  tau = M J^-1 (a - J_dot qdot) + c + g.
@@ -345,9 +351,13 @@ void addControl(io::Report& rep, const Context& x, const Control& law) {
     full = Item{"/tau", "tau", Value::exprVector(tau), false, "a substituted"};
     full.jsonOnly = true;
     rep.add(sec, full);
-    for (const auto& [key, v] : {std::pair{"qddot_command", &qcmd}, std::pair{"tau", &tau}})
+    for (const auto& [key, v] : {std::pair{"qddot_command", &qcmd}, std::pair{"tau", &tau}}) {
+      const std::string label = key == std::string("tau") ? "tau" : "qddot = J^-1 (a - J_dot qdot)";
       if (auto at = cartesian::numbersAt(Value::exprVector(*v), x.ev))
-        rep.add(sec, Item{fmt::format("/{}", key), fmt::format("{} at the state", key == std::string("tau") ? "tau" : "qddot"), *at, true, ""});
+        rep.add(sec, Item{fmt::format("/{}", key), label + " at the state", *at, true, ""});
+      else
+        cartesian::addFormulaAtState(rep, sec, key, label, Value::exprVector(*v), x.ev);
+    }
   } else if (x.J && x.M) {  // numbers at the state: J^-1 by LU
     std::vector<TrigPoly> cg;
     for (int i = 0; i < n; ++i) cg.push_back(x.dyn.terms.c[static_cast<size_t>(i)] + x.dyn.terms.g[static_cast<size_t>(i)]);
@@ -358,7 +368,27 @@ void addControl(io::Report& rep, const Context& x, const Control& law) {
       const Eigen::VectorXd qcmd = x.J->lu().solve(Eigen::VectorXd(an->numbers.reshaped()) - *Jdqn);
       rep.add(sec, Item{"/qddot_command", "qddot = J^-1 (a - J_dot qdot) at the state", Value::numberVector(qcmd), true, ""});
       rep.add(sec, Item{"/tau", "tau = M qddot + c + g at the state", Value::numberVector(*x.M * qcmd + *cgn), true, ""});
+    } else {  // J and M are numbers, a (p_d, qdot, gains) not every one: J^-1 numeric times the formulas at the state
+      const Eigen::MatrixXd Jinv = x.J->inverse();
+      std::vector<ex> rhs, qcmd, tau;
+      for (int j = 0; j < m; ++j)
+        rhs.push_back(x.ev.substitute(a[static_cast<size_t>(j)] - x.pr.expr(Jdq[static_cast<size_t>(j)])));
+      for (int i = 0; i < n; ++i) {
+        ex s = 0;
+        for (int j = 0; j < m; ++j) s += GiNaC::numeric(Jinv(i, j)) * rhs[static_cast<size_t>(j)];
+        qcmd.push_back(s.expand().evalf());
+      }
+      for (int i = 0; i < n; ++i) {
+        ex s = x.ev.substitute(x.pr.expr(cg[static_cast<size_t>(i)]));
+        for (int j = 0; j < n; ++j) s += GiNaC::numeric((*x.M)(i, j)) * qcmd[static_cast<size_t>(j)];
+        tau.push_back(s.expand().evalf());
+      }
+      rep.add(sec, Item{"/qddot_command_at_state", "qddot = J^-1 (a - J_dot qdot) at the state", Value::exprVector(qcmd), false, ""});
+      rep.add(sec, Item{"/tau_at_state", "tau = M qddot + c + g at the state", Value::exprVector(tau), false, ""});
     }
+  } else {
+    rep.section(sec).notes.push_back(fmt::format("qddot = J^-1 (a - J_dot qdot) and tau are given at a numeric q with every parameter a "
+                                                 "number: J^-1 has no closed form here ({} joints, det J depends on q)", n));
   }
   std::vector<double> kp, kd;
   for (int i = 0; i < m; ++i) {
