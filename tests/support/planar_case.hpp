@@ -1,6 +1,10 @@
 #pragma once
 // Planar chains as case-file JSON (numbers only), and results read back from a solved case: for tests that
 // solve a case as the CLI does and check its numbers against an independent computation.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
 #include <string>
 
 #include <Eigen/Core>
@@ -28,10 +32,31 @@ inline nlohmann::json robotJson(const model::NumericRobot& r) {
   return robot;
 }
 
+/// n numbers uniform in [lo, hi], rounded to thousandths (what a case file would hold).
+inline Eigen::VectorXd randomVector(std::mt19937& rng, int n, double lo, double hi) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = std::round(u(rng) * 1000) / 1000;
+  return v;
+}
+
+/// ||a - b|| / max(1, ||b||).
+inline double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
+
+/// A case of `problem` on the chain at (q, qdot), in the chain's own coordinates.
+inline nlohmann::json chainCase(const std::string& problem, const model::NumericRobot& r, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qdot);
+
 inline nlohmann::json vectorJson(const Eigen::VectorXd& v) {
   nlohmann::json a = nlohmann::json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
+}
+
+inline nlohmann::json chainCase(const std::string& problem, const model::NumericRobot& r, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qdot) {
+  return {{"problem", problem}, {"robot", robotJson(r)}, {"q", vectorJson(q)}, {"qdot", vectorJson(qdot)},
+          {"coordinates", r.coordinates == model::Coordinates::Absolute ? "absolute" : "dh"}};
 }
 
 /// The JSON answer of a case solved as the CLI solves it.

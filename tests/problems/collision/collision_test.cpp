@@ -18,19 +18,14 @@ using testing::matrixOf;
 
 namespace {
 
-Eigen::VectorXd randomVector(std::mt19937& rng, int n, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = std::round(u(rng) * 1000) / 1000;
-  return v;
-}
+using testing::randomVector;
+using testing::relativeError;
 
 nlohmann::json caseOf(const model::NumericRobot& r, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
-  return {{"problem", "collision"}, {"robot", testing::robotJson(r)}, {"q", testing::vectorJson(q)}, {"qdot", testing::vectorJson(qdot)},
-          {"coordinates", r.coordinates == model::Coordinates::Absolute ? "absolute" : "dh"}, {"gains", 20}};
+  nlohmann::json c = testing::chainCase("collision", r, q, qdot);
+  c["gains"] = 20;
+  return c;
 }
-
-double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
 
 }  // namespace
 

@@ -16,14 +16,8 @@ using testing::matrixOf;
 
 namespace {
 
-Eigen::VectorXd randomVector(std::mt19937& rng, int n, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = std::round(u(rng) * 1000) / 1000;
-  return v;
-}
-
-double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
+using testing::randomVector;
+using testing::relativeError;
 
 /// The point `at` of frame k (1-based) at q, by 4 x 4 products.
 Eigen::Vector3d framePoint(const testing::RandomDH& r, const Eigen::VectorXd& q, int k, const Eigen::Vector3d& at) {

@@ -127,6 +127,22 @@ PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool o
   return p;
 }
 
+std::vector<ex> readEntries(const io::Node& node, int count, bool oneForAll, const char* what) {
+  if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(count), io::parameter(node));
+  node.requireArray();
+  if (static_cast<int>(node.size()) != count)
+    throw InputError(node.path(), fmt::format("expected {} entries ({}), got {}", count, what, node.size()));
+  std::vector<ex> v;
+  for (size_t i = 0; i < node.size(); ++i) v.push_back(io::parameter(node.at(i)));
+  return v;
+}
+
+std::vector<TrigPoly> constants(const std::vector<ex>& v, int n) {
+  std::vector<TrigPoly> out;
+  for (const auto& e : v) out.push_back(TrigPoly::constant(n, e));
+  return out;
+}
+
 void addSourceNotes(io::Report& rep, const Source& s) {
   if (s.robot && !s.given) problems::addRobotNotes(rep, *s.robot);
   else if (s.dh && !s.given) problems::addJointsNote(rep, s.dof(), s.prismatic, problems::kDHJointVariables);

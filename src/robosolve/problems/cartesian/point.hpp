@@ -57,6 +57,12 @@ const io::Table& pointTable();
 /// Reads a point object (`withRows`: angle and axis allowed; `ownFields`: the object has only the point's fields,
 /// else its caller checked them). Link numbers 1..n.
 PointSpec readPoint(const io::Node& node, const Source& s, bool withRows, bool ownFields = true);
+/// `count` entries of a task-space or per-joint list (one scalar for all where `oneForAll`), none a joint variable;
+/// "expected 2 entries (one per task row), got 3" otherwise (`what` says what the entries are).
+std::vector<ex> readEntries(const io::Node& node, int count, bool oneForAll, const char* what);
+/// Constants (no q) as trigonometric polynomials in n angles.
+std::vector<core::TrigPoly> constants(const std::vector<ex>& v, int n);
+
 /// The joints note: "2 joints (RR), coordinates q (...)", "3 joints (RRR), DH table: ...", "model given as expressions".
 void addSourceNotes(io::Report& rep, const Source& s);
 /// The rows of the point's p and J.

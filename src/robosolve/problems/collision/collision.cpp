@@ -35,11 +35,6 @@ struct Context {
   const model::DynamicModel& dyn;
 };
 
-std::vector<TrigPoly> constants(const std::vector<ex>& v, int n) {
-  std::vector<TrigPoly> out;
-  for (const auto& e : v) out.push_back(TrigPoly::constant(n, e));
-  return out;
-}
 
 std::optional<Eigen::VectorXd> numbers(const std::vector<ex>& v, const problems::Evaluator& ev) {
   Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
@@ -117,7 +112,7 @@ void addContact(io::Report& rep, const Context& x, const Contact& ct) {
   const int n = x.n;
   const std::string sec = "Contact " + ct.name, key = "contacts/" + ct.name + "/";
   const cartesian::PointKinematics k = cartesian::pointKinematics(ct.point, x.c.source);
-  const std::vector<TrigPoly> F = constants(ct.F, n);
+  const std::vector<TrigPoly> F = cartesian::constants(ct.F, n);
   std::vector<TrigPoly> tauExt, tauMin;
   TrigPoly power(n);
   for (int i = 0; i < n; ++i) {

@@ -66,17 +66,6 @@ const io::Table& simulationTable() {
   return t;
 }
 
-/// `count` entries, or one scalar for all where `oneForAll`; none a joint variable.
-std::vector<ex> entries(const io::Node& node, int count, bool oneForAll, const char* what) {
-  if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(count), io::parameter(node));
-  node.requireArray();
-  if (static_cast<int>(node.size()) != count)
-    throw InputError(node.path(), fmt::format("expected {} entries ({}), got {}", count, what, node.size()));
-  std::vector<ex> v;
-  for (size_t i = 0; i < node.size(); ++i) v.push_back(io::parameter(node.at(i)));
-  return v;
-}
-
 int numberIn(const io::Node& node, int n, const char* what) {
   const long k = node.integer();
   if (k < 1 || k > n) throw InputError(node.path(), fmt::format("expected a {} number from 1 to {}, got {}", what, n, k));
@@ -104,7 +93,7 @@ std::vector<Contact> readContacts(const io::Node& list, const cartesian::Source&
     c.point = cartesian::readPoint(cn, s, /*withRows=*/false, /*ownFields=*/false);
     if (c.point.given && static_cast<int>(c.point.p.size()) != d)
       throw InputError(cn.childPath("p"), fmt::format("expected {} coordinates (a point of the {})", d, d == 2 ? "plane" : "space"));
-    c.F = entries(cn.at("F"), d, false, "the force in the base frame");
+    c.F = cartesian::readEntries(cn.at("F"), d, false, "the force in the base frame");
     out.push_back(std::move(c));
   }
   return out;
@@ -136,7 +125,7 @@ CollisionCase readCollisionCase(const io::Node& root) {
   const int n = c.source.dof();
   for (int i = 0; i < n; ++i) c.gains.push_back(core::sym(fmt::format("k{}", i + 1)));
   if (auto g = root.find("gains")) {
-    c.gains = entries(*g, n, true, "one per joint");
+    c.gains = cartesian::readEntries(*g, n, true, "one per joint");
     for (size_t i = 0; i < c.gains.size(); ++i) {  // r_dot = K (tau_ext - r) converges to tau_ext only for k_i > 0
       const ex k = c.common.values.subs(c.gains[i]).evalf();
       if (GiNaC::is_a<GiNaC::numeric>(k) && !(GiNaC::ex_to<GiNaC::numeric>(k).to_double() > 0))
@@ -146,7 +135,7 @@ CollisionCase readCollisionCase(const io::Node& root) {
     }
   }
   if (auto cs = root.find("contacts")) c.contacts = readContacts(*cs, c.source);
-  if (auto r = root.find("r")) c.r = entries(*r, n, false, "one per joint");
+  if (auto r = root.find("r")) c.r = cartesian::readEntries(*r, n, false, "one per joint");
   if (auto tau = root.find("tau")) {
     if (c.r) throw InputError(tau->path(), "give either r (the residual) or tau (the torque at a static equilibrium), not both");
     if (tau->json().is_object()) {
@@ -161,12 +150,12 @@ CollisionCase readCollisionCase(const io::Node& root) {
       if (law.point.given && static_cast<int>(law.point.p.size()) != d)
         throw InputError(pd.at("point").childPath("p"), fmt::format("expected {} coordinates", d));
       const char* axes = d == 2 ? "x and y" : "x, y and z";
-      law.pd = entries(pd.at("p_d"), d, false, axes);
-      law.kp = entries(pd.at("kp"), d, true, axes);
-      law.kd = pd.has("kd") ? entries(pd.at("kd"), d, true, axes) : std::vector<ex>(static_cast<size_t>(d), ex(0));
+      law.pd = cartesian::readEntries(pd.at("p_d"), d, false, axes);
+      law.kp = cartesian::readEntries(pd.at("kp"), d, true, axes);
+      law.kd = pd.has("kd") ? cartesian::readEntries(pd.at("kd"), d, true, axes) : std::vector<ex>(static_cast<size_t>(d), ex(0));
       c.cartesianPD = law;
     } else {
-      c.tau = entries(*tau, n, false, "one per joint");
+      c.tau = cartesian::readEntries(*tau, n, false, "one per joint");
     }
     if (c.common.qdot)
       for (size_t i = 0; i < c.common.qdot->size(); ++i)
@@ -226,8 +215,8 @@ CollisionCase readCollisionCase(const io::Node& root) {
     }
     if (auto t = sn->find("t_c")) c.simulation.tc = io::parameter(*t);
     if (auto t = sn->find("duration")) c.simulation.duration = io::parameter(*t);
-    if (auto k = sn->find("kp")) c.simulation.kp = entries(*k, n, true, "one per joint");
-    if (auto k = sn->find("kd")) c.simulation.kd = entries(*k, n, true, "one per joint");
+    if (auto k = sn->find("kp")) c.simulation.kp = cartesian::readEntries(*k, n, true, "one per joint");
+    if (auto k = sn->find("kd")) c.simulation.kd = cartesian::readEntries(*k, n, true, "one per joint");
   }
   return c;
 }

@@ -44,17 +44,6 @@ const io::Table& controlTable() {
   return t;
 }
 
-/// m entries (or one scalar for all where `oneForAll`), none a joint variable.
-std::vector<ex> taskEntries(const io::Node& node, int m, bool oneForAll, const char* what) {
-  if (oneForAll && !node.json().is_array()) return std::vector<ex>(static_cast<size_t>(m), io::parameter(node));
-  node.requireArray();
-  if (static_cast<int>(node.size()) != m)
-    throw InputError(node.path(), fmt::format("expected {} entries ({}), got {}", m, what, node.size()));
-  std::vector<ex> v;
-  for (size_t i = 0; i < node.size(); ++i) v.push_back(io::parameter(node.at(i)));
-  return v;
-}
-
 }  // namespace
 
 const io::Table& caseTable() {
@@ -84,11 +73,11 @@ TaskspaceCase readTaskspaceCase(const io::Node& root) {
     acc.tau.assign(static_cast<size_t>(n), ex(0));
     acc.force.assign(static_cast<size_t>(m), ex(0));
     if (auto tau = a->find("tau")) {
-      acc.tau = taskEntries(*tau, n, false, "one per joint");
+      acc.tau = cartesian::readEntries(*tau, n, false, "one per joint");
       acc.hasTau = true;
     }
     if (auto f = a->find("force")) {
-      acc.force = taskEntries(*f, m, false, "one per task row");
+      acc.force = cartesian::readEntries(*f, m, false, "one per task row");
       acc.hasForce = true;
     }
     if (auto r = a->find("at_rest")) acc.atRest = r->boolean();
@@ -100,14 +89,14 @@ TaskspaceCase readTaskspaceCase(const io::Node& root) {
     if (m != n)
       throw InputError(k->path(), fmt::format("Cartesian feedback linearization needs a square Jacobian (task of {} rows, {} joints)", m, n));
     Control law;
-    law.kp = taskEntries(k->at("kp"), m, true, "one per task row");
-    law.kd = taskEntries(k->at("kd"), m, true, "one per task row");
+    law.kp = cartesian::readEntries(k->at("kp"), m, true, "one per task row");
+    law.kd = cartesian::readEntries(k->at("kd"), m, true, "one per task row");
     for (int i = 0; i < m; ++i) law.pd.push_back(core::sym(fmt::format("pd{}", i + 1)));
     law.pdotd.assign(static_cast<size_t>(m), ex(0));
     law.pddotd.assign(static_cast<size_t>(m), ex(0));
-    if (auto v = k->find("p_d")) law.pd = taskEntries(*v, m, false, "one per task row");
-    if (auto v = k->find("pdot_d")) law.pdotd = taskEntries(*v, m, false, "one per task row");
-    if (auto v = k->find("pddot_d")) law.pddotd = taskEntries(*v, m, false, "one per task row");
+    if (auto v = k->find("p_d")) law.pd = cartesian::readEntries(*v, m, false, "one per task row");
+    if (auto v = k->find("pdot_d")) law.pdotd = cartesian::readEntries(*v, m, false, "one per task row");
+    if (auto v = k->find("pddot_d")) law.pddotd = cartesian::readEntries(*v, m, false, "one per task row");
     c.control = law;
   }
   return c;
@@ -136,11 +125,6 @@ Value matrixOf(const std::vector<ex>& cells, int rows, int cols, bool symmetric 
   return cols == 1 ? Value::exprVector(cells) : Value::exprMatrix(rows, cols, cells, symmetric);
 }
 
-std::vector<TrigPoly> constants(const std::vector<ex>& v, int n) {
-  std::vector<TrigPoly> out;
-  for (const auto& e : v) out.push_back(TrigPoly::constant(n, e));
-  return out;
-}
 
 void addPointSection(io::Report& rep, Context& x) {
   const std::string sec = "Task point";
@@ -223,7 +207,7 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
   const int n = x.n, m = x.m;
   const auto rest = [&](const TrigPoly& p) { return a.atRest ? cartesian::atRest(p, n) : p; };
   std::vector<TrigPoly> w(static_cast<size_t>(n));  // tau + J^T F - c - g
-  const std::vector<TrigPoly> F = constants(a.force, n), tau = constants(a.tau, n);
+  const std::vector<TrigPoly> F = cartesian::constants(a.force, n), tau = cartesian::constants(a.tau, n);
   for (int i = 0; i < n; ++i) {
     TrigPoly s = tau[static_cast<size_t>(i)] - rest(x.dyn.terms.c[static_cast<size_t>(i)]) - x.dyn.terms.g[static_cast<size_t>(i)];
     for (int r = 0; r < m; ++r) s = s + x.k.J(r, i) * F[static_cast<size_t>(r)];
@@ -286,7 +270,7 @@ void addAcceleration(io::Report& rep, Context& x, const Acceleration& a) {
 /// With a force only, at rest, 2 rows (3 for a DH point): is p_dd along F?  |p_dd x F| <= 1e-9 ||p_dd|| ||F||.
 void addParallelCheck(io::Report& rep, const Context& x, const Acceleration& a) {
   if (!(x.m == 2 || (x.m == 3 && x.c.source.dh)) || !a.hasForce || a.hasTau || !a.atRest) return;
-  const std::vector<TrigPoly> F = constants(a.force, x.n);
+  const std::vector<TrigPoly> F = cartesian::constants(a.force, x.n);
   const auto f = x.ev.vector(F);
   const auto Mn = x.ev.matrix(x.dyn.M);
   if (!f || !Mn || !x.J) return;
