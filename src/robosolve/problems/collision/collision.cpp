@@ -1,5 +1,6 @@
 #include "robosolve/problems/collision/collision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -436,12 +437,15 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
                     "about (1 - 1/e) tau_ext,i = 0.632 tau_ext,i while tau_ext is nearly constant"});
   rep.add(sec, Item{"/simulation/tau_ext_at_time_constant", "tau_ext,i(t_c + 1/k_i)", Value::numberVector(extAtTau), true, ""});
   rep.add(sec, Item{"/simulation/final_r", "r(T)", Value::numberVector(rT), true, ""});
-  rep.add(sec, Item{"/simulation/final_tau_ext", "tau_ext(T) = J_k^T F", Value::numberVector(extT), true, ""});
+  rep.add(sec, Item{"/simulation/final_tau_ext", "tau_ext(T)", Value::numberVector(extT), true, ""});
   rep.add(sec, Item{"/simulation/final_error", "||r(T) - tau_ext(T)||", Value::number((rT - extT).norm()), true, ""});
   rep.add(sec, Item{"/simulation/rhs_evaluations", "dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
   if (!opt.csv.empty()) files.push_back({opt.csv, residualCsv(sim), fmt::format("r(t) ({} samples)", sim.t.size())});
+  const bool anyP = std::count(c.source.prismatic.begin(), c.source.prismatic.end(), true) > 0;
+  const bool anyR = std::count(c.source.prismatic.begin(), c.source.prismatic.end(), false) > 0;
+  const std::string units = anyP && anyR ? "N m, N" : anyP ? "N" : "N m";
   if (!opt.plot.empty())
-    files.push_back({opt.plot, residualPlotSvg(sim, spec.tc, c.common.name.empty() ? "momentum residual" : c.common.name),
+    files.push_back({opt.plot, residualPlotSvg(sim, spec.tc, ct->point.given ? "J" : fmt::format("J_{}", ct->point.link + 1), units, c.common.name.empty() ? "momentum residual" : c.common.name),
                      "plot of r(t) against tau_ext(t)"});
 }
 

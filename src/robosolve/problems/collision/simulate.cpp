@@ -104,7 +104,8 @@ std::string residualCsv(const ResidualSimulation& sim) {
   return out;
 }
 
-std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std::string& title) {
+std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std::string& jacobian, const std::string& units,
+                            const std::string& title) {
   static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   const int n = sim.r.empty() ? 0 : static_cast<int>(sim.r.front().size());
@@ -119,7 +120,7 @@ std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std:
   m.right = 30;
   canvas.setView(0.0, sim.t.empty() ? 1.0 : sim.t.back(), lo - pad,
                  io::svg::withLegendRoom(lo - pad, hi + pad, 480 - m.top - m.bottom, 2 * n + 1), m);
-  canvas.axes({"t [s]", "r(t), tau_ext(t)", title, 8, 6, true});
+  canvas.axes({"t [s]", "r(t), tau_ext(t) [" + units + "]", title, 8, 6, true});
   canvas.setDocumentTitle(title);
   std::vector<std::pair<io::svg::Style, std::string>> legend;
   const io::svg::Style contact{"#555555", 1.0, "none", "2 3", 1.0};
@@ -135,7 +136,7 @@ std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std:
     canvas.polyline(ext, dashed);
     canvas.polyline(r, solid);
     legend.push_back({solid, fmt::format("r{}", i + 1)});
-    legend.push_back({dashed, fmt::format("tau_ext,{} = (J_k^T F)_{}", i + 1, i + 1)});
+    legend.push_back({dashed, fmt::format("tau_ext,{} = ({}^T F)_{}", i + 1, jacobian, i + 1)});
   }
   legend.push_back({contact, fmt::format("contact from t_c = {:.4g} s", tc)});
   canvas.legend(legend, 11.0);

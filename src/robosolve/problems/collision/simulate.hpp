@@ -39,7 +39,9 @@ ResidualSimulation simulateResidual(model::NumericModel& plant, const ResidualOb
                                     const ResidualSimulationSpec& spec);
 
 std::string residualCsv(const ResidualSimulation& sim);
-/// r_i(t) solid and tau_ext,i(t) dashed, the contact time marked.
-std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std::string& title);
+/// r_i(t) solid and tau_ext,i(t) dashed, the contact time marked; `jacobian` names J_k in the legend ("J_2").
+/// `units`: of the y axis ("N m", "N", "N m, N").
+std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std::string& jacobian, const std::string& units,
+                            const std::string& title);
 
 }  // namespace robosolve::collision
