@@ -47,7 +47,7 @@ TEST_CASE("M_p gives the kinetic energy of the point's motion: pdot^T M_p pdot =
     model::NumericWorkspace ws(chain.numeric);
     model::inertiaMatrix(chain.numeric, q, ws, M);  // the CAS-free M
     const Eigen::VectorXd pdot = J * qdot;
-    const double T = qdot.dot(M * qdot), Tp = pdot.dot(Mp * pdot);
+    const double T = (qdot.transpose() * M * qdot).value(), Tp = (pdot.transpose() * Mp * pdot).value();
     if (std::fabs(J.determinant()) < 1e-3) continue;  // near a singularity M_p is ill-conditioned
     CHECK(std::fabs(T - Tp) <= 1e-7 * std::max(1.0, std::fabs(T)));
     // the eigen-pairs belong to M_p, ascending, unit length
