@@ -14,6 +14,7 @@
 #include "robosolve/problems/acceleration/acceleration.hpp"
 #include "robosolve/problems/collision/collision.hpp"
 #include "robosolve/problems/constrained/constrained.hpp"
+#include "robosolve/problems/control/control.hpp"
 #include "robosolve/problems/inertia/inertia.hpp"
 #include "robosolve/problems/kinematics/kinematics.hpp"
 #include "robosolve/problems/pdgain/pdgain.hpp"
@@ -37,6 +38,7 @@ const std::vector<Kind*>& kinds() {
       &kinematics::kind(),
       &taskspace::kind(),
       &collision::kind(),
+      &control::kind(),
   };
   return all;
 }

@@ -1,0 +1,44 @@
+#include "robosolve/problems/control/control.hpp"
+
+#include "robosolve/io/format.hpp"
+#include "robosolve/problems/control/laws.hpp"
+#include "robosolve/problems/model_sections.hpp"
+
+namespace robosolve::control {
+
+problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
+  io::Report rep = problems::newReport("control", c.common);
+  rep.notes.push_back("law " + c.lawName);
+  if (c.law == Law::Force) {
+    solveForce(rep, c);
+  } else if (c.law == Law::Ibvs) {
+    solveIbvs(rep, c);
+  } else {
+    const JointContext x = jointContext(c);
+    cartesian::addSourceNotes(rep, c.joint->source);
+    if (c.common.q) rep.notes.push_back("state " + x.ev.qNote() + (c.joint->t ? ", t = " + io::formatText(*c.joint->t) : ""));
+    addModelAndErrors(rep, x, /*withErrors=*/c.law != Law::Energy);
+    switch (c.law) {
+      case Law::Fbl: solveFbl(rep, x); break;
+      case Law::Lyapunov: solveLyapunov(rep, x); break;
+      case Law::SlotineLi: solveSlotineLi(rep, x); break;
+      case Law::Energy: solveEnergy(rep, x); break;
+      default: break;
+    }
+  }
+  cartesian::requireFiniteNumbers(rep);
+  return problems::Solution{std::move(rep), {}};
+}
+
+namespace {
+std::vector<problems::Flag> controlFlags(ControlOptions&) { return {}; }
+}  // namespace
+
+problems::Kind& kind() {
+  static problems::KindOf<ControlCase, ControlOptions> k{
+      "control", "control laws: their terms, gains and values at a state", "docs/control.md", readControlCase, solveControl,
+      controlFlags, &caseTable()};
+  return k;
+}
+
+}  // namespace robosolve::control
