@@ -47,12 +47,8 @@ InputError shapeError(const io::Node& node, int n) {
   return InputError(node.path(), fmt::format("expected a scalar, {} entries or a {} x {} matrix", n, n, n));
 }
 
-// A pole: a real scalar, a string with I ("-1 + 2*I"), or [re, im].
+// A pole: a real scalar or a string with I ("-1 + 2*I").
 ex readPole(const io::Node& node) {
-  if (node.json().is_array()) {
-    if (node.size() != 2) throw InputError(node.path(), "expected a pole: a number, \"re + im*I\" or [re, im]");
-    return gainEntry(node.at(0)) + GiNaC::I * gainEntry(node.at(1));
-  }
   if (node.json().is_string()) {
     static const std::regex unit("\\bI\\b");
     const std::string text = node.json().get<std::string>();

@@ -312,7 +312,7 @@ const io::Table& caseTable() {
       io::Field{"law", io::String, "the control law"}.oneOfStrings(lawList()).required(),
       {"t", io::Scalar, "the instant where numbers are reported (with q, qdot)"},
       io::Field{"friction", io::Object, "viscous joint friction"}.of(frictionTable()),
-      {"desired", io::Object | io::ArrayOf,
+      {"desired", io::Any,
        "the desired motion {q, qdot, qddot} in t (joint-space laws), or the desired features [{u, v}, ...] (ibvs)"},
       {"kp", io::Scalar | io::ScalarArray | io::ScalarMatrix, "the proportional gain: a scalar (times I), a list (diagonal) or a matrix; force: the scalar kp"},
       {"kd", io::Scalar | io::ScalarArray | io::ScalarMatrix, "the derivative gain: a scalar, a list or a matrix"},
@@ -337,6 +337,7 @@ const io::Table& caseTable() {
 }
 
 ControlCase readControlCase(const io::Node& root) {
+  root.allowOnly(caseTable());
   ControlCase c;
   const io::Node lawNode = root.at("law");
   const std::string name = lawNode.string();

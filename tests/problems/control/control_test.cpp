@@ -1,0 +1,435 @@
+// control against independent routes: each law's torque put into the CAS-free dynamics M qdd + c + g = tau gives the
+// closed loop the law claims (the error polynomial, Vdot of its Lyapunov function, dT/dt = -gamma T), Mdot by finite
+// differences; the force loop against the eigenvalues of its state matrix; the interaction matrix against finite
+// differences of the projection.
+#include <cmath>
+#include <random>
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+
+#include "robosolve/model/numeric_dynamics.hpp"
+#include "support/planar_case.hpp"
+#include "support/random_robot.hpp"
+#include "support/solve_error.hpp"
+
+using namespace robosolve;
+using testing::matrixOf;
+using testing::randomVector;
+using testing::relativeError;
+
+namespace {
+
+/// The CAS-free model of a chain: M, c, g, qdd, and Mdot along qdot by central differences.
+struct Plant {
+  model::NumericRobot r;
+  Eigen::MatrixXd M(const Eigen::VectorXd& q) const {
+    model::NumericWorkspace ws(r);
+    Eigen::MatrixXd m;
+    model::inertiaMatrix(r, q, ws, m);
+    return m;
+  }
+  Eigen::VectorXd g(const Eigen::VectorXd& q) const {
+    model::NumericWorkspace ws(r);
+    Eigen::VectorXd v;
+    model::gravityVector(r, q, ws, v);
+    return v;
+  }
+  Eigen::VectorXd qdd(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& tau) const {
+    model::NumericWorkspace ws(r);
+    Eigen::VectorXd a;
+    model::forwardDynamics(r, q, dq, tau, ws, a);
+    return a;
+  }
+  Eigen::MatrixXd Mdot(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+    const double h = 1e-6;
+    return (M(q + h * dq) - M(q - h * dq)) / (2 * h);
+  }
+};
+
+nlohmann::json lawCase(const std::string& law, const model::NumericRobot& r, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
+  nlohmann::json c = testing::chainCase("control", r, q, dq);
+  c["law"] = law;
+  return c;
+}
+
+// The desired motion as numbers at the state: qd, dqd, ddqd in "values".
+void desiredValues(nlohmann::json& c, const Eigen::VectorXd& qd, const Eigen::VectorXd& dqd, const Eigen::VectorXd& ddqd) {
+  for (int i = 0; i < qd.size(); ++i) {
+    const std::string k = std::to_string(i + 1);
+    c["values"]["qd" + k] = qd[i];
+    c["values"]["dqd" + k] = dqd[i];
+    c["values"]["ddqd" + k] = ddqd[i];
+  }
+}
+
+struct Trial {
+  testing::RandomChain chain;
+  Eigen::VectorXd q, dq, qd, dqd, ddqd, kp, kd, fv;
+};
+
+Trial randomTrial(std::mt19937& rng, int trial) {
+  const int n = 2 + trial % 2;
+  Trial t{testing::randomChain(rng, n, /*allowPrismatic=*/trial % 3 == 0, /*absolute=*/trial % 4 == 1), {}, {}, {}, {}, {}, {}, {}, {}};
+  t.q = randomVector(rng, n, -2, 2);
+  t.dq = randomVector(rng, n, -1.5, 1.5);
+  t.qd = randomVector(rng, n, -2, 2);
+  t.dqd = randomVector(rng, n, -1, 1);
+  t.ddqd = randomVector(rng, n, -1, 1);
+  t.kp = randomVector(rng, n, 1, 20);
+  t.kd = randomVector(rng, n, 1, 10);
+  t.fv = randomVector(rng, n, 0, 2);
+  return t;
+}
+
+Eigen::VectorXd tauOf(const nlohmann::json& out) { return matrixOf(out["numeric"]["tau"]); }
+
+}  // namespace
+
+TEST_CASE("fbl put into the dynamics gives dde + Kd de + Kp e = 0 on random chains with friction", "[control]") {
+  std::mt19937 rng(25);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    nlohmann::json c = lawCase("fbl", t.chain.numeric, t.q, t.dq);
+    desiredValues(c, t.qd, t.dqd, t.ddqd);
+    c["kp"] = testing::vectorJson(t.kp);
+    c["kd"] = testing::vectorJson(t.kd);
+    c["friction"] = {{"viscous", testing::vectorJson(t.fv)}};
+    const Eigen::VectorXd tau = tauOf(testing::solvedJson(c));
+    const Plant p{t.chain.numeric};
+    // the robot with friction: M qdd + c + g = tau - Fv dq
+    const Eigen::VectorXd qdd = p.qdd(t.q, t.dq, tau - t.fv.cwiseProduct(t.dq));
+    const Eigen::VectorXd e = t.qd - t.q, de = t.dqd - t.dq, dde = t.ddqd - qdd;
+    CHECK((dde + t.kd.cwiseProduct(de) + t.kp.cwiseProduct(e)).norm() < 1e-8 * std::max(1.0, qdd.norm()));
+  }
+}
+
+TEST_CASE("lyapunov put into the dynamics gives Vdot = -de^T (Kd + Fv) de with Mdot by finite differences", "[control]") {
+  std::mt19937 rng(26);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    nlohmann::json c = lawCase("lyapunov", t.chain.numeric, t.q, t.dq);
+    desiredValues(c, t.qd, t.dqd, t.ddqd);
+    c["kp"] = testing::vectorJson(t.kp);
+    c["kd"] = testing::vectorJson(t.kd);
+    c["friction"] = {{"viscous", testing::vectorJson(t.fv)}};
+    const Eigen::VectorXd tau = tauOf(testing::solvedJson(c));
+    const Plant p{t.chain.numeric};
+    const Eigen::VectorXd qdd = p.qdd(t.q, t.dq, tau - t.fv.cwiseProduct(t.dq));
+    const Eigen::VectorXd e = t.qd - t.q, de = t.dqd - t.dq, dde = t.ddqd - qdd;
+    const Eigen::MatrixXd M = p.M(t.q), Mdot = p.Mdot(t.q, t.dq);
+    // V = 1/2 de^T M de + 1/2 e^T Kp e
+    const double Vdot = (de.transpose() * M * dde).value() + 0.5 * (de.transpose() * Mdot * de).value() + e.dot(t.kp.cwiseProduct(de));
+    const double claimed = -de.dot((t.kd + t.fv).cwiseProduct(de));
+    CHECK(std::fabs(Vdot - claimed) < 1e-6 * std::max(1.0, std::fabs(claimed) + M.norm()));
+  }
+}
+
+TEST_CASE("slotine_li put into the dynamics gives d/dt (1/2 s^T M s) = -s^T (Kd + Fv) s, in both gain forms", "[control]") {
+  std::mt19937 rng(27);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    const int n = static_cast<int>(t.q.size());
+    const bool fromKp = trial % 2 == 0;
+    nlohmann::json c = lawCase("slotine_li", t.chain.numeric, t.q, t.dq);
+    desiredValues(c, t.qd, t.dqd, t.ddqd);
+    c["kd"] = testing::vectorJson(t.kd);
+    Eigen::VectorXd lambda = t.kp;
+    if (fromKp) {
+      c["kp"] = testing::vectorJson(t.kp);
+      lambda = t.kp.cwiseQuotient(t.kd);
+    } else {
+      c["lambda"] = testing::vectorJson(t.kp / 5);
+      lambda = t.kp / 5;
+    }
+    c["friction"] = {{"viscous", testing::vectorJson(t.fv)}};
+    const nlohmann::json out = testing::solvedJson(c);
+    const Eigen::VectorXd tau = tauOf(out);
+    const Plant p{t.chain.numeric};
+    const Eigen::VectorXd qdd = p.qdd(t.q, t.dq, tau - t.fv.cwiseProduct(t.dq));
+    const Eigen::VectorXd e = t.qd - t.q, de = t.dqd - t.dq;
+    const Eigen::VectorXd dqr = t.dqd + lambda.cwiseProduct(e), ddqr = t.ddqd + lambda.cwiseProduct(de);
+    const Eigen::VectorXd s = dqr - t.dq, sdot = ddqr - qdd;
+    CHECK(relativeError(matrixOf(out["numeric"]["dqr"]), dqr) < 1e-9);
+    CHECK(relativeError(matrixOf(out["numeric"]["s"]), s) < 1e-9);
+    const Eigen::MatrixXd M = p.M(t.q), Mdot = p.Mdot(t.q, t.dq);
+    const double Vdot = (s.transpose() * M * sdot).value() + 0.5 * (s.transpose() * Mdot * s).value();
+    const double claimed = -s.dot((t.kd + t.fv).cwiseProduct(s));
+    CHECK(std::fabs(Vdot - claimed) < 1e-6 * std::max(1.0, std::fabs(claimed) + M.norm()));
+    (void)n;
+  }
+}
+
+TEST_CASE("the symbolic laws at random points equal the closed loops they claim (2R, symbolic parameters and gains)", "[control]") {
+  const nlohmann::json robot = nlohmann::json::parse(R"J({
+    "joints": [{"l": "l1", "m": "m1", "dc": "d1", "I": "I1"}, {"type": "P", "l": "l2", "m": "m2", "dc": "d2", "I": "I2"}],
+    "gravity": [0, "-g0"]})J");
+  std::mt19937 rng(28);
+  std::uniform_real_distribution<double> u(0.2, 2.0), angle(-3, 3);
+  for (const char* law : {"fbl", "lyapunov", "slotine_li"}) {
+    nlohmann::json c = {{"problem", "control"}, {"law", law}, {"robot", robot}, {"kd", {"kd1", "kd2"}},
+                        {"friction", {{"viscous", {"fv1", "fv2"}}}}};
+    if (std::string(law) == "slotine_li") c["lambda"] = {"la1", "la2"};
+    else c["kp"] = {"kp1", "kp2"};
+    const nlohmann::json s = testing::solvedJson(c)["symbolic"];
+    for (int trial = 0; trial < 40; ++trial) {
+      std::map<std::string, double> at;
+      for (const char* name : {"l1", "l2", "m1", "m2", "d1", "d2", "I1", "I2", "g0", "kp1", "kp2", "kd1", "kd2", "la1", "la2", "fv1",
+                               "fv2", "qd1", "qd2", "dqd1", "dqd2", "ddqd1", "ddqd2", "dq1", "dq2"})
+        at[name] = u(rng);
+      at["q1"] = angle(rng);
+      at["q2"] = u(rng);
+      const Eigen::VectorXd tau = testing::evaluateStrings(s["tau"], at);
+      Plant p;
+      p.r.gravity = {0, -at["g0"]};
+      p.r.joints = {{model::JointType::Revolute, at["l1"], 0, at["m1"], at["d1"], 0, at["I1"]},
+                    {model::JointType::Prismatic, at["l2"], 0, at["m2"], at["d2"], 0, at["I2"]}};
+      const Eigen::Vector2d q(at["q1"], at["q2"]), dq(at["dq1"], at["dq2"]), fv(at["fv1"], at["fv2"]);
+      const Eigen::Vector2d qd(at["qd1"], at["qd2"]), dqd(at["dqd1"], at["dqd2"]), ddqd(at["ddqd1"], at["ddqd2"]);
+      const Eigen::Vector2d kp(at["kp1"], at["kp2"]), kd(at["kd1"], at["kd2"]), la(at["la1"], at["la2"]);
+      const Eigen::VectorXd qdd = p.qdd(q, dq, tau - fv.cwiseProduct(dq));
+      const Eigen::Vector2d e = qd - q, de = dqd - dq;
+      const Eigen::MatrixXd M = p.M(q), Mdot = p.Mdot(q, dq);
+      if (std::string(law) == "fbl") {
+        CHECK((ddqd - qdd + kd.cwiseProduct(de) + kp.cwiseProduct(e)).norm() < 1e-8 * std::max(1.0, qdd.norm()));
+      } else if (std::string(law) == "lyapunov") {
+        const double Vdot = (de.transpose() * M * (ddqd - qdd)).value() + 0.5 * (de.transpose() * Mdot * de).value() +
+                            e.dot(kp.cwiseProduct(de));
+        CHECK(std::fabs(Vdot + de.dot((kd + fv).cwiseProduct(de))) < 1e-6 * std::max(1.0, M.norm()));
+      } else {
+        const Eigen::Vector2d s2 = dqd + la.cwiseProduct(e) - dq, sdot = ddqd + la.cwiseProduct(de) - qdd;
+        const double Vdot = (s2.transpose() * M * sdot).value() + 0.5 * (s2.transpose() * Mdot * s2).value();
+        CHECK(std::fabs(Vdot + s2.dot((kd + fv).cwiseProduct(s2))) < 1e-6 * std::max(1.0, M.norm()));
+        // tau_r at dqr, ddqr is tau - Kd s
+        std::map<std::string, double> r = at;
+        for (int i = 0; i < 2; ++i) {
+          r["dqr" + std::to_string(i + 1)] = dqd[i] + la[i] * e[i];
+          r["ddqr" + std::to_string(i + 1)] = ddqd[i] + la[i] * de[i];
+        }
+        CHECK(relativeError(testing::evaluateStrings(s["tau_r"], r), tau - kd.cwiseProduct(s2)) < 1e-9);
+      }
+    }
+  }
+}
+
+TEST_CASE("fbl gains from poles and from omega and zeta: Kp = p1 p2, Kd = -(p1 + p2); Kp = omega^2, Kd = 2 zeta omega", "[control]") {
+  nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "fbl",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]},
+    "poles": [[-2, -3], ["-1 + 2*I", "-1 - 2*I"]]})J");
+  nlohmann::json s = testing::solvedJson(c)["symbolic"];
+  CHECK(s["Kp"] == nlohmann::json::parse(R"([["6", "0"], ["0", "5"]])"));
+  CHECK(s["Kd"] == nlohmann::json::parse(R"([["5", "0"], ["0", "2"]])"));
+  c["poles"] = {"-1 + 2*I", "-1 - 2*I"};  // one pair for every joint
+  s = testing::solvedJson(c)["symbolic"];
+  CHECK(s["Kp"] == nlohmann::json::parse(R"([["5", "0"], ["0", "5"]])"));
+  c.erase("poles");
+  c["omega"] = {2, "w"};
+  c["zeta"] = 0.5;
+  s = testing::solvedJson(c)["symbolic"];
+  CHECK(s["Kp"][0][0] == "4");
+  CHECK(s["Kp"][1][1] == "w**2");
+  CHECK(s["Kd"][1][1] == "w");
+  CHECK(s["error_dynamics"][1] == "s**2+s*w+w**2");
+}
+
+TEST_CASE("energy, kinetic target: the torque gives dT/dt = -gamma T in the CAS-free dynamics", "[control]") {
+  std::mt19937 rng(29);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    nlohmann::json c = lawCase("energy", t.chain.numeric, t.q, t.dq);
+    c["target"] = "kinetic";
+    c["gamma"] = t.kp[0] / 4;
+    c["friction"] = {{"viscous", testing::vectorJson(t.fv)}};
+    const nlohmann::json out = testing::solvedJson(c);
+    const Plant p{t.chain.numeric};
+    const Eigen::VectorXd qdd = p.qdd(t.q, t.dq, tauOf(out) - t.fv.cwiseProduct(t.dq));
+    const Eigen::MatrixXd M = p.M(t.q), Mdot = p.Mdot(t.q, t.dq);
+    const double T = 0.5 * (t.dq.transpose() * M * t.dq).value();
+    const double Tdot = (t.dq.transpose() * M * qdd).value() + 0.5 * (t.dq.transpose() * Mdot * t.dq).value();
+    CHECK(std::fabs(Tdot + t.kp[0] / 4 * T) < 1e-6 * std::max(1.0, M.norm()));
+    CHECK(std::fabs(out["numeric"]["T"].get<double>() - T) < 1e-9 * std::max(1.0, T));
+  }
+}
+
+TEST_CASE("energy, max_decrease at rest: tau = g/2 minimizes Eddot = (tau - g)^T M^-1 tau; moving: Edot = dq^T tau", "[control]") {
+  std::mt19937 rng(30);
+  std::normal_distribution<double> step(0, 1);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    const int n = static_cast<int>(t.q.size());
+    const bool rest = trial % 2 == 0;
+    const Eigen::VectorXd dq = rest ? Eigen::VectorXd::Zero(n) : t.dq;
+    nlohmann::json c = lawCase("energy", t.chain.numeric, t.q, dq);
+    c["target"] = "max_decrease";
+    c["tau_max"] = testing::vectorJson(t.kp * 10);
+    const nlohmann::json out = testing::solvedJson(c);
+    const Eigen::VectorXd tau = tauOf(out);
+    const Plant p{t.chain.numeric};
+    const Eigen::MatrixXd Minv = p.M(t.q).inverse();
+    const Eigen::VectorXd g = p.g(t.q);
+    if (rest) {
+      CHECK(out["checks"]["regime"] == "at rest");
+      const auto Eddot = [&](const Eigen::VectorXd& u) { return ((u - g).transpose() * Minv * u).value(); };
+      CHECK(std::fabs(out["numeric"]["Eddot"].get<double>() - Eddot(tau)) < 1e-8 * std::max(1.0, g.squaredNorm()));
+      for (int k = 0; k < 20; ++k) {
+        Eigen::VectorXd d(n);
+        for (int i = 0; i < n; ++i) d[i] = step(rng);
+        CHECK(Eddot(tau + 0.1 * d) >= Eddot(tau) - 1e-12);
+      }
+      const Eigen::VectorXd qdd = Minv * (tau - g);  // Tddot = qdd^T M qdd at rest
+      CHECK(std::fabs(out["numeric"]["Tddot"].get<double>() - (qdd.transpose() * p.M(t.q) * qdd).value()) < 1e-8 * std::max(1.0, g.squaredNorm()));
+    } else {
+      CHECK(out["checks"]["regime"] == "moving");
+      CHECK(std::fabs(out["numeric"]["Edot"].get<double>() - dq.dot(tau)) < 1e-9);
+      CHECK(tau.cwiseAbs().isApprox(t.kp * 10));
+      CHECK(dq.dot(tau) < 0);
+    }
+  }
+}
+
+TEST_CASE("force: the stability verdict and the steady state agree with the closed loop's state matrix", "[control]") {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0.1, 5);
+  int stable = 0, unstable = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double m = u(rng), b = u(rng), k = 10 * u(rng), kp = u(rng) - 1, ki = trial % 4 == 0 ? 0.0 : 20 * u(rng) - 10;
+    const double ff = u(rng) - 1, fd = 3 * u(rng), x0 = u(rng) - 2;
+    const nlohmann::json c = {{"problem", "control"}, {"law", "force"}, {"system", {{"m", m}, {"b", b}, {"k", k}, {"x0", x0}}},
+                              {"kp", kp}, {"ki", ki}, {"ff", ff}, {"fd", fd}};
+    const nlohmann::json out = testing::solvedJson(c);
+    // states (y = x - x0, y', z = int (Fd - k y)): m y'' = -b y' - k y + ff Fd + kp (Fd - k y) + ki z
+    Eigen::Matrix3d A;
+    A << 0, 1, 0, (-k - kp * k) / m, -b / m, ki / m, -k, 0, 0;
+    const Eigen::Vector3d w(0, (ff + kp) * fd / m, fd);
+    const int dim = ki == 0 ? 2 : 3;
+    const Eigen::MatrixXd Ad = A.topLeftCorner(dim, dim);
+    const Eigen::VectorXcd ev = Ad.eigenvalues();
+    const double maxRe = ev.real().maxCoeff();
+    if (std::fabs(maxRe) < 1e-6) continue;  // marginal: no verdict to compare
+    const bool isStable = maxRe < 0;
+    CHECK(out["checks"]["stable"] == (isStable ? "yes" : "no"));
+    (isStable ? stable : unstable)++;
+    const Eigen::VectorXd eq = -Ad.fullPivLu().solve(w.head(dim));  // the equilibrium
+    const double Fc = k * eq[0];
+    CHECK(std::fabs(out["numeric"]["steady_state"]["Fc"].get<double>() - Fc) < 1e-8 * std::max(1.0, std::fabs(Fc)));
+    CHECK(std::fabs(out["numeric"]["steady_state"]["x"].get<double>() - (x0 + eq[0])) < 1e-8 * std::max(1.0, std::fabs(x0 + eq[0])));
+    CHECK(std::fabs(out["numeric"]["steady_state"]["error"].get<double>() - (fd - Fc)) < 1e-8 * std::max(1.0, std::fabs(fd)));
+  }
+  CHECK(stable > 20);
+  CHECK(unstable > 20);
+}
+
+TEST_CASE("ibvs: J times a camera twist is the feature rate by finite differences of the projection; null space twists give none",
+          "[control]") {
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<double> u(-1, 1), depth(0.5, 3), lam(0.5, 2);
+  for (int trial = 0; trial < 100; ++trial) {
+    const double f = lam(rng);
+    const int k = 1 + trial % 3;
+    std::vector<Eigen::Vector3d> P;
+    nlohmann::json features = nlohmann::json::array();
+    for (int i = 0; i < k; ++i) {
+      const Eigen::Vector3d p(u(rng), u(rng), depth(rng));
+      P.push_back(p);
+      features.push_back({{"u", f * p.x() / p.z()}, {"v", f * p.y() / p.z()}, {"Z", p.z()}});
+    }
+    Eigen::VectorXd twist(6);
+    for (int i = 0; i < 6; ++i) twist[i] = u(rng);
+    const nlohmann::json c = {{"problem", "control"}, {"law", "ibvs"}, {"focal", f}, {"features", features},
+                              {"twist", testing::vectorJson(twist)}};
+    const nlohmann::json out = testing::solvedJson(c);
+    // a point fixed in the world seen from a moving camera: Pdot = -V - Omega x P (camera frame)
+    Eigen::VectorXd rate(2 * k);
+    const double h = 1e-6;
+    for (int i = 0; i < k; ++i) {
+      const Eigen::Vector3d Pdot = -twist.head<3>() - twist.tail<3>().cross(P[i]);
+      const Eigen::Vector3d a = P[i] + h * Pdot, b = P[i] - h * Pdot;
+      rate[2 * i] = (f * a.x() / a.z() - f * b.x() / b.z()) / (2 * h);
+      rate[2 * i + 1] = (f * a.y() / a.z() - f * b.y() / b.z()) / (2 * h);
+    }
+    CHECK(relativeError(matrixOf(out["numeric"]["feature_rate"]), rate) < 1e-7);
+    const Eigen::MatrixXd J = matrixOf(out["numeric"]["J"]);
+    CHECK(out["numeric"]["rank"] == std::min(6, 2 * k));
+    if (out["numeric"].contains("null_space")) {
+      const Eigen::MatrixXd N = matrixOf(out["numeric"]["null_space"]);
+      CHECK(N.rows() == 6 - out["numeric"]["rank"].get<int>());
+      CHECK((J * N.transpose()).norm() < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("ibvs: the symbolic null space of a point's J is annihilated at random values, the command solves J V = k (s_d - s)",
+          "[control]") {
+  const nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "ibvs", "focal": "lam",
+    "features": [{"u": "u", "v": "v", "Z": "Z"}]})J");
+  const nlohmann::json s = testing::solvedJson(c)["symbolic"];
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> u(0.2, 2);
+  for (int trial = 0; trial < 30; ++trial) {
+    const std::map<std::string, double> at = {{"lam", u(rng)}, {"u", u(rng) - 1}, {"v", u(rng) - 1}, {"Z", u(rng)}};
+    const Eigen::MatrixXd J = testing::evaluateStrings(s["J"], at), N = testing::evaluateStrings(s["null_space"], at);
+    CHECK(N.rows() == 4);
+    CHECK((J * N.transpose()).norm() < 1e-9 * std::max(1.0, N.norm()));
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(N);
+    CHECK(svd.singularValues().minCoeff() > 1e-6);  // a basis: independent rows
+  }
+  const nlohmann::json three = nlohmann::json::parse(R"J({"problem": "control", "law": "ibvs", "focal": 1, "gain": 0.5,
+    "features": [{"u": 0.1, "v": 0.1, "Z": 2}, {"u": -0.1, "v": 0.1, "Z": 2}, {"u": 0, "v": -0.1, "Z": 1}],
+    "desired": [{"u": 0.2, "v": 0.2}, {"u": -0.2, "v": 0.2}, {"u": 0, "v": -0.2}]})J");
+  const nlohmann::json out = testing::solvedJson(three)["numeric"];
+  const Eigen::MatrixXd J = matrixOf(out["J"]);
+  const Eigen::VectorXd V = matrixOf(out["twist_command"]);
+  Eigen::VectorXd err(6);
+  err << 0.1, 0.1, -0.1, 0.1, 0, -0.1;
+  CHECK(out["rank"] == 6);
+  CHECK(relativeError(J * V, 0.5 * err) < 1e-9);
+}
+
+TEST_CASE("control errors name the field and say what is wrong", "[control]") {
+  const nlohmann::json base = nlohmann::json::parse(R"J({"problem": "control", "law": "fbl",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]},
+    "kp": 4, "kd": 4})J");
+  const auto error = [&](nlohmann::json patch, const std::vector<std::string>& erase = {}) {
+    nlohmann::json c = base;
+    for (const auto& k : erase) c.erase(k);
+    if (!patch.is_null()) c.merge_patch(patch);
+    return testing::solveError(c);
+  };
+  CHECK(error({{"law", "pid"}}).find("law: expected one of fbl, lyapunov, slotine_li") == 0);
+  CHECK(error({{"foo", 1}}).find("foo: unknown field") == 0);
+  CHECK(error({}, {"robot"}).find("robot: missing field") == 0);
+  CHECK(error({{"model", {{"M", {{1, 0}, {0, 1}}}}}}).find("give either \"robot\" or \"model\", not both") != std::string::npos);
+  CHECK(error({}, {"kp", "kd"}).find("kp: missing field (give \"kp\" and \"kd\", \"poles\" or \"omega\" and \"zeta\")") == 0);
+  CHECK(error({{"poles", {{-1, -2}, {-1, -2}}}}, {"kd"}).find("kp: give exactly one of") == 0);
+  CHECK(error({{"poles", {{-1, -2}, {-1, -2}}}}, {"kp"}).find("kd: not with \"poles\" or \"omega\"") == 0);
+  CHECK(error({{"poles", {{1, -2}, {-1, -2}}}}, {"kp", "kd"}) == "poles[0]: the poles must have negative real part");
+  CHECK(error({{"poles", {{"-1+2*I", "-1+2*I"}, {-1, -2}}}}, {"kp", "kd"}) == "poles[0]: complex poles must be conjugate");
+  CHECK(error({{"poles", {{-1, -2}, {-1, -2}, {-1, -2}}}}, {"kp", "kd"}) == "poles: expected 2 pairs of poles (one pair per joint)");
+  CHECK(error({{"omega", 2}}, {"kp", "kd"}) == "zeta: missing field (with omega)");
+  CHECK(error({{"kp", {1, 2, 3}}}) == "kp: expected a scalar, 2 entries or a 2 x 2 matrix");
+  CHECK(error({{"law", "slotine_li"}, {"lambda", 1}}).find("lambda: give exactly one of \"lambda\" or \"kp\"") == 0);
+  CHECK(error({{"law", "energy"}, {"target", "kinetic"}}, {"kp", "kd"}) == "gamma: missing field (dT/dt = -gamma T)");
+  CHECK(error({{"law", "energy"}, {"target", "x"}}, {"kp", "kd"}) == "target: expected \"kinetic\" or \"max_decrease\", got \"x\"");
+  CHECK(error({{"law", "energy"}, {"target", "max_decrease"}}, {"kp", "kd"}).find("tau_max: missing field") == 0);
+  CHECK(error({{"law", "energy"}, {"target", "max_decrease"}, {"tau_max", 1}, {"friction", {{"viscous", 1}}}}, {"kp", "kd"})
+            .find("friction: not with target \"max_decrease\"") == 0);
+  CHECK(error({{"law", "energy"}, {"target", "kinetic"}, {"gamma", 1}}).find("kd: not used by law energy") == 0);
+  CHECK(error({{"values", {{"q1", 1}}}}).find("values.q1: a joint or trajectory variable cannot be given a value") == 0);
+  CHECK(error({{"values", {{"t", 1}}}}).find("values.t: a joint or trajectory variable cannot be given a value") == 0);
+  CHECK(error({{"desired", {{"q", {"q1", 0}}}}}) == "desired.q[0]: q1 is not allowed here (the desired motion is a function of t)");
+  CHECK(error({{"robot", {{"joints", {{{"l", 1}}, {{"l", 1}, {"m", 1}}}}}}}).find("robot.joints[0].m") == 0);
+  const nlohmann::json force = {{"problem", "control"}, {"law", "force"}, {"system", {{"m", 1}, {"b", 1}}}, {"fd", 1}};
+  CHECK(testing::solveError(force) == "system.k: missing field");
+  nlohmann::json noFd = force;
+  noFd["system"]["k"] = 1;
+  noFd.erase("fd");
+  CHECK(testing::solveError(noFd) == "fd: missing field (the desired contact force)");
+  const nlohmann::json ibvs = {{"problem", "control"}, {"law", "ibvs"}, {"features", {{{"u", 0}, {"v", 0}, {"Z", -1}}}}};
+  CHECK(testing::solveError(ibvs) == "focal: missing field (the focal length lambda)");
+  nlohmann::json badZ = ibvs;
+  badZ["focal"] = 1;
+  CHECK(testing::solveError(badZ) == "features[0].Z: the depth must be positive");
+  badZ["features"][0]["Z"] = 1;
+  badZ["combine"] = "sum";
+  CHECK(testing::solveError(badZ) == "combine: expected \"stack\" or \"average\", got \"sum\"");
+}
