@@ -23,6 +23,7 @@ problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
       case Law::Lyapunov: solveLyapunov(rep, x); break;
       case Law::SlotineLi: solveSlotineLi(rep, x); break;
       case Law::Energy: solveEnergy(rep, x); break;
+      case Law::Impedance: solveImpedance(rep, x); break;
       default: break;
     }
   }

@@ -61,6 +61,12 @@ struct EnergyLaw {
   std::vector<ex> tauMax = {};
 };
 
+struct ImpedanceLaw {
+  std::optional<Gain> md;  // absent: M(q)
+  std::vector<ex> force;   // F (the symbols F1..Fn where not given)
+  bool forceGiven = false;
+};
+
 struct ForceLaw {
   ex m, b, k, x0 = 0;
   ex kp = 0, ki = 0, ff = 0, fd = 0;
@@ -85,6 +91,7 @@ struct ControlCase {
   std::optional<JointSpace> joint;
   std::optional<TrackingGains> gains;
   std::optional<EnergyLaw> energy;
+  std::optional<ImpedanceLaw> impedance;
   std::optional<ForceLaw> force;
   std::optional<IbvsLaw> ibvs;
 };

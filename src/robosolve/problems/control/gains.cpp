@@ -146,7 +146,7 @@ Gain inverseTimes(const Gain& kd, const Gain& kp) {
 TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core::Values& values) {
   TrackingGains g;
   const bool kp = root.has("kp"), kd = root.has("kd"), poles = root.has("poles"), omega = root.has("omega");
-  if (law == Law::Fbl) {
+  if (law == Law::Fbl || law == Law::Impedance) {
     if (kp + poles + omega == 0)
       throw InputError(root.childPath("kp"), "missing field (give \"kp\" and \"kd\", \"poles\" or \"omega\" and \"zeta\")");
     if (kp + poles + omega > 1)

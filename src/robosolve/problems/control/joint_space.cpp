@@ -8,8 +8,6 @@
 
 namespace robosolve::control {
 
-namespace {
-
 std::vector<ex> times(const std::vector<ex>& A, int n, const std::vector<ex>& v) {
   std::vector<ex> out;
   for (int i = 0; i < n; ++i) {
@@ -20,6 +18,8 @@ std::vector<ex> times(const std::vector<ex>& A, int n, const std::vector<ex>& v)
   }
   return out;
 }
+
+namespace {
 
 // The case's state with its instant: t is substituted like a value.
 io::CaseCommon withTime(const ControlCase& c) {

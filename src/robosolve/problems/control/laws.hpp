@@ -31,6 +31,8 @@ struct JointContext {
 
 JointContext jointContext(const ControlCase& c);
 std::vector<ex> plus(const std::vector<ex>& a, const std::vector<ex>& b);
+/// A (n x n, row-major) times v.
+std::vector<ex> times(const std::vector<ex>& A, int n, const std::vector<ex>& v);
 
 /// The model's sections (M, c, S, g), and the desired motion and errors with their values at the state.
 void addModelAndErrors(io::Report& rep, const JointContext& x, bool withErrors);
@@ -46,6 +48,7 @@ void solveFbl(io::Report& rep, const JointContext& x);
 void solveLyapunov(io::Report& rep, const JointContext& x);
 void solveSlotineLi(io::Report& rep, const JointContext& x);
 void solveEnergy(io::Report& rep, const JointContext& x);
+void solveImpedance(io::Report& rep, const JointContext& x);
 void solveForce(io::Report& rep, const ControlCase& c);
 void solveIbvs(io::Report& rep, const ControlCase& c);
 

@@ -77,6 +77,7 @@ const std::map<Law, std::vector<std::string>>& lawFields() {
   static const std::map<Law, std::vector<std::string>> fields = {
       {Law::Fbl, with({"kp", "kd", "poles", "omega", "zeta"})},
       {Law::Lyapunov, with({"kp", "kd"})},
+      {Law::Impedance, with({"kp", "kd", "poles", "omega", "zeta", "md", "force"})},
       {Law::SlotineLi, with({"kp", "kd", "lambda"})},
       {Law::Energy, {"robot", "model", "coordinates", "q", "qdot", "friction", "target", "gamma", "tau_max"}},
       {Law::Force, {"system", "kp", "ki", "ff", "fd"}},
@@ -240,6 +241,21 @@ EnergyLaw readEnergy(const io::Node& root, const JointSpace& js, const core::Val
   return e;
 }
 
+ImpedanceLaw readImpedance(const io::Node& root, const TrackingGains& gains, int n) {
+  ImpedanceLaw law;
+  if (auto md = root.find("md")) law.md = readGain(*md, n);
+  if (gains.from != "kp and kd" && (!law.md || !law.md->diagonal))
+    throw InputError(root.childPath("md"), "the desired inertia must be constant and diagonal to place poles (give \"md\", or \"kp\" and "
+                                           "\"kd\" directly)");
+  for (int i = 0; i < n; ++i) law.force.push_back(core::sym(fmt::format("F{}", i + 1)));
+  if (auto f = root.find("force")) {
+    io::requireJointEntries(*f, n);
+    for (int i = 0; i < n; ++i) law.force[static_cast<size_t>(i)] = parameterOf(f->at(static_cast<size_t>(i)));
+    law.forceGiven = true;
+  }
+  return law;
+}
+
 ForceLaw readForce(const io::Node& root) {
   ForceLaw f;
   const io::Node sys = root.at("system");
@@ -332,6 +348,8 @@ const io::Table& caseTable() {
       io::Field{"combine", io::String, "ibvs: stack the J_p (2k x 6) or average them"}.oneOfStrings({"stack", "average"}),
       {"twist", io::ScalarArray, "ibvs: a camera twist (V, Omega), 6 entries"},
       {"gain", io::Scalar, "ibvs: k in V = k J^# (s_d - s)"},
+      {"md", io::Scalar | io::ScalarArray | io::ScalarMatrix, "impedance: the desired inertia Md (constant; default M(q))"},
+      {"force", io::ScalarArray, "impedance: the external force F on the joints (default: the symbols F1..Fn)"},
   });
   return t;
 }
@@ -348,7 +366,7 @@ ControlCase readControlCase(const io::Node& root) {
   c.law = it->second;
   c.lawName = name;
   if (!lawFields().count(c.law))
-    throw InputError(lawNode.path(), "law \"" + name + "\" is not available yet (available: fbl, lyapunov, slotine_li, energy, force, ibvs)");
+    throw InputError(lawNode.path(), "law \"" + name + "\" is not available yet (available: fbl, lyapunov, slotine_li, energy, impedance, force, ibvs)");
   allowLawFields(root, c.law);
   checkValueNames(root);
   const bool jointSpace = c.law != Law::Force && c.law != Law::Ibvs;
@@ -366,6 +384,11 @@ ControlCase readControlCase(const io::Node& root) {
     case Law::SlotineLi:
       c.joint = readJointSpace(root, c.common);
       c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
+      break;
+    case Law::Impedance:
+      c.joint = readJointSpace(root, c.common);
+      c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
+      c.impedance = readImpedance(root, *c.gains, c.joint->source.dof());
       break;
     case Law::Energy:
       c.joint = readJointSpace(root, c.common);
