@@ -17,10 +17,14 @@
 #include <array>
 #include <functional>
 #include <optional>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "robosolve/core/expr.hpp"
+#include "robosolve/core/trig.hpp"
 
 namespace robosolve::pdgain {
 
@@ -103,6 +107,11 @@ struct TrigAlphaResult {
   int dimension = 0;             // number of search coordinates (summed over the blocks)
   int blocks = 1;                // independent diagonal blocks of H (each searched on its own variables)
 };
+
+/// dg/dq with the case's values as a numeric trigonometric matrix; nullopt (and the symbols without a
+/// value in `missing`) when a coefficient is not a number once the prismatic positions are factored out.
+std::optional<NumericTrigMatrix> numericMatrix(const core::TrigMatrix& H, const core::Values& values,
+                                               std::vector<std::string>& missing);
 
 /// max_q ||H(q)||_2 for every angle variable over the circle and every polynomial variable over its
 /// range. A square H that is block diagonal (after a permutation) with blocks on disjoint variables is

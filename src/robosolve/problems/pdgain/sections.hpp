@@ -31,11 +31,6 @@ std::string fmtNumber(double x);
 /// An expression without symbols (a robot given in numbers): printed as its number, the exact form in --steps.
 bool isPureNumber(const ex& e);
 
-/// dg/dq with the case's values as a numeric trigonometric matrix; nullopt (and the symbols without a
-/// value in `missing`) when a coefficient is not a number once the prismatic positions are factored out.
-std::optional<NumericTrigMatrix> numericMatrix(const core::TrigMatrix& H, const core::Values& values,
-                                               std::vector<std::string>& missing);
-
 /// U(q), g = (dU/dq)^T and dg/dq = d^2U/dq^2 (prismatic positions may sit in the coefficients).
 struct GravityModel {
   std::vector<bool> inCoef;  // q_p may appear in coefficients (prismatic joints)
