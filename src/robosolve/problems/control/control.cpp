@@ -17,13 +17,14 @@ problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
     const JointContext x = jointContext(c);
     cartesian::addSourceNotes(rep, c.joint->source);
     if (c.common.q) rep.notes.push_back("state " + x.ev.qNote() + (c.joint->t ? ", t = " + io::formatText(*c.joint->t) : ""));
-    addModelAndErrors(rep, x, /*withErrors=*/c.law != Law::Energy);
+    addModelAndErrors(rep, x, /*withErrors=*/c.law != Law::Energy && c.law != Law::IterativeGravity);
     switch (c.law) {
       case Law::Fbl: solveFbl(rep, x); break;
       case Law::Lyapunov: solveLyapunov(rep, x); break;
       case Law::SlotineLi: solveSlotineLi(rep, x); break;
       case Law::Energy: solveEnergy(rep, x); break;
       case Law::Impedance: solveImpedance(rep, x); break;
+      case Law::IterativeGravity: solveIterativeGravity(rep, x); break;
       default: break;
     }
   }

@@ -67,6 +67,12 @@ struct ImpedanceLaw {
   bool forceGiven = false;
 };
 
+struct IterativeGravityLaw {
+  std::vector<ex> qd, q0, u0;  // q0: where the first PD starts from rest (default 0); u0: u_{-1} (default 0)
+  std::string qdPath = "qd";
+  double tolerance = 0.01;
+};
+
 struct ForceLaw {
   ex m, b, k, x0 = 0;
   ex kp = 0, ki = 0, ff = 0, fd = 0;
@@ -92,6 +98,7 @@ struct ControlCase {
   std::optional<TrackingGains> gains;
   std::optional<EnergyLaw> energy;
   std::optional<ImpedanceLaw> impedance;
+  std::optional<IterativeGravityLaw> iterative;
   std::optional<ForceLaw> force;
   std::optional<IbvsLaw> ibvs;
 };

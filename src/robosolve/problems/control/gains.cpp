@@ -194,9 +194,9 @@ TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core
     return g;
   }
   if (!kp) throw InputError(root.childPath("kp"), "missing field (the proportional gain Kp)");
-  if (!kd) throw InputError(root.childPath("kd"), "missing field (with kp)");
+  if (!kd && law != Law::IterativeGravity) throw InputError(root.childPath("kd"), "missing field (with kp)");
   g.kp = readGain(root.at("kp"), n);
-  g.kd = readGain(root.at("kd"), n);
+  g.kd = kd ? readGain(root.at("kd"), n) : Gain::diagonalOf(std::vector<ex>(static_cast<size_t>(n), ex(0)));
   g.from = "kp and kd";
   return g;
 }

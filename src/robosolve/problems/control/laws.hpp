@@ -49,6 +49,7 @@ void solveLyapunov(io::Report& rep, const JointContext& x);
 void solveSlotineLi(io::Report& rep, const JointContext& x);
 void solveEnergy(io::Report& rep, const JointContext& x);
 void solveImpedance(io::Report& rep, const JointContext& x);
+void solveIterativeGravity(io::Report& rep, const JointContext& x);
 void solveForce(io::Report& rep, const ControlCase& c);
 void solveIbvs(io::Report& rep, const ControlCase& c);
 

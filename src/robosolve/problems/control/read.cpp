@@ -79,6 +79,7 @@ const std::map<Law, std::vector<std::string>>& lawFields() {
       {Law::Lyapunov, with({"kp", "kd"})},
       {Law::Impedance, with({"kp", "kd", "poles", "omega", "zeta", "md", "force"})},
       {Law::SlotineLi, with({"kp", "kd", "lambda"})},
+      {Law::IterativeGravity, {"robot", "model", "coordinates", "kp", "kd", "qd", "desired", "q0", "u0", "tolerance"}},
       {Law::Energy, {"robot", "model", "coordinates", "q", "qdot", "friction", "target", "gamma", "tau_max"}},
       {Law::Force, {"system", "kp", "ki", "ff", "fd"}},
       {Law::Ibvs, {"focal", "features", "combine", "twist", "desired", "gain"}},
@@ -256,6 +257,45 @@ ImpedanceLaw readImpedance(const io::Node& root, const TrackingGains& gains, int
   return law;
 }
 
+// A constant vector of n numbers-to-be (parameters allowed, evaluated with the values when solved).
+std::vector<ex> constantEntries(const io::Node& node, int n) {
+  io::requireJointEntries(node, n);
+  std::vector<ex> out;
+  for (int i = 0; i < n; ++i) out.push_back(parameterOf(node.at(static_cast<size_t>(i))));
+  return out;
+}
+
+IterativeGravityLaw readIterativeGravity(const io::Node& root, const JointSpace& js, const core::Values& values) {
+  const int n = js.source.dof();
+  const cartesian::Source& s = js.source;
+  if (s.given && !s.given->g) throw InputError(root.at("model").childPath("g"), "missing field (this law needs gravity)");
+  bool gravity = false;
+  for (const auto& e : s.model.terms.g) gravity = gravity || !e.isZero();
+  if (!s.given && !gravity) throw InputError(root.at("robot").childPath("gravity"), "missing field (this law needs gravity)");
+  IterativeGravityLaw law;
+  const bool qd = root.has("qd"), desired = root.has("desired");
+  if (qd == desired) throw InputError(root.childPath("qd"), qd ? "give either \"qd\" or \"desired\", not both" : "missing field (the desired configuration)");
+  if (qd) {
+    law.qd = constantEntries(root.at("qd"), n);
+  } else {
+    const io::Node d = root.at("desired");
+    d.requireObject();
+    d.allowOnly(std::vector<std::string>{"q"});
+    law.qd = constantEntries(d.at("q"), n);
+    law.qdPath = "desired.q";
+  }
+  law.q0.assign(static_cast<size_t>(n), ex(0));
+  law.u0.assign(static_cast<size_t>(n), ex(0));
+  if (auto v = root.find("q0")) law.q0 = constantEntries(*v, n);
+  if (auto v = root.find("u0")) law.u0 = constantEntries(*v, n);
+  if (auto t = root.find("tolerance")) {
+    const auto x = io::number(parameterOf(*t), values);
+    if (!x || !(*x > 0)) throw InputError(t->path(), "expected a positive number");
+    law.tolerance = *x;
+  }
+  return law;
+}
+
 ForceLaw readForce(const io::Node& root) {
   ForceLaw f;
   const io::Node sys = root.at("system");
@@ -348,6 +388,10 @@ const io::Table& caseTable() {
       io::Field{"combine", io::String, "ibvs: stack the J_p (2k x 6) or average them"}.oneOfStrings({"stack", "average"}),
       {"twist", io::ScalarArray, "ibvs: a camera twist (V, Omega), 6 entries"},
       {"gain", io::Scalar, "ibvs: k in V = k J^# (s_d - s)"},
+      {"qd", io::ScalarArray, "iterative_gravity: the desired configuration (or desired.q)"},
+      {"q0", io::ScalarArray, "iterative_gravity: the configuration the first PD starts from, at rest (default 0)"},
+      {"u0", io::ScalarArray, "iterative_gravity: the initial bias u_{-1} (default 0)"},
+      {"tolerance", io::Scalar, "iterative_gravity: i_min is the first step whose error bound is below it (default 0.01)"},
       {"md", io::Scalar | io::ScalarArray | io::ScalarMatrix, "impedance: the desired inertia Md (constant; default M(q))"},
       {"force", io::ScalarArray, "impedance: the external force F on the joints (default: the symbols F1..Fn)"},
   });
@@ -366,7 +410,7 @@ ControlCase readControlCase(const io::Node& root) {
   c.law = it->second;
   c.lawName = name;
   if (!lawFields().count(c.law))
-    throw InputError(lawNode.path(), "law \"" + name + "\" is not available yet (available: fbl, lyapunov, slotine_li, energy, impedance, force, ibvs)");
+    throw InputError(lawNode.path(), "law \"" + name + "\" is not available yet (available: fbl, lyapunov, slotine_li, energy, impedance, force, ibvs, iterative_gravity)");
   allowLawFields(root, c.law);
   checkValueNames(root);
   const bool jointSpace = c.law != Law::Force && c.law != Law::Ibvs;
@@ -389,6 +433,11 @@ ControlCase readControlCase(const io::Node& root) {
       c.joint = readJointSpace(root, c.common);
       c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
       c.impedance = readImpedance(root, *c.gains, c.joint->source.dof());
+      break;
+    case Law::IterativeGravity:
+      c.joint = readJointSpace(root, c.common);
+      c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
+      c.iterative = readIterativeGravity(root, *c.joint, c.common.values);
       break;
     case Law::Energy:
       c.joint = readJointSpace(root, c.common);
