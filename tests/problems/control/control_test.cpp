@@ -433,3 +433,143 @@ TEST_CASE("control errors name the field and say what is wrong", "[control]") {
   badZ["combine"] = "sum";
   CHECK(testing::solveError(badZ) == "combine: expected \"stack\" or \"average\", got \"sum\"");
 }
+
+TEST_CASE("adaptive: Y_r a + Y_K a_K = tau_r, rank Y_r = p, and the update law gives Vdot = -s^T (Kd + Fv) s for any a_hat",
+          "[control]") {
+  const nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "adaptive",
+    "robot": {"joints": [{"l": "l1", "m": "m1", "dc": "d1", "I": "I1"}, {"l": "l2", "m": "m2", "dc": "d2", "I": "I2"}],
+              "gravity": [0, "-g0"]},
+    "friction": {"viscous": ["fv1", "fv2"]}, "lambda": ["la1", "la2"], "kd": ["kd1", "kd2"]})J");
+  const nlohmann::json out = testing::solvedJson(c);
+  const nlohmann::json& s = out["symbolic"];
+  const int p = out["numeric"]["p"].get<int>();
+  CHECK(p == 6);  // the 2R's 4 base coefficients and the two viscous ones (lengths and gravity known)
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> u(0.2, 2.0), angle(-3, 3);
+  Eigen::MatrixXd stacked(0, p);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::map<std::string, double> at;
+    for (const char* name : {"l1", "l2", "m1", "m2", "d1", "d2", "I1", "I2", "g0", "kd1", "kd2", "la1", "la2", "fv1", "fv2", "qd1",
+                             "qd2", "dqd1", "dqd2", "ddqd1", "ddqd2", "dq1", "dq2", "dqr1", "dqr2", "ddqr1", "ddqr2"})
+      at[name] = u(rng);
+    at["q1"] = angle(rng);
+    at["q2"] = angle(rng);
+    const Eigen::MatrixXd Y = testing::evaluateStrings(s["Y_r"], at);
+    const Eigen::VectorXd a = testing::evaluateStrings(s["a"], at), known = testing::evaluateStrings(s["tau_known"], at);
+    CHECK(relativeError(Y * a + known, testing::evaluateStrings(s["tau_r"], at)) < 1e-9);
+    stacked.conservativeResize(stacked.rows() + 2, p);
+    stacked.bottomRows(2) = Y;
+    // the loop with a wrong estimate a_hat: tau = Y_r a_hat + Y_K a_K + Kd s at dqr = dqd + Lambda e, ddqr = ddqd + Lambda de
+    const Eigen::Vector2d q(at["q1"], at["q2"]), dq(at["dq1"], at["dq2"]), qd(at["qd1"], at["qd2"]), dqd(at["dqd1"], at["dqd2"]);
+    const Eigen::Vector2d ddqd(at["ddqd1"], at["ddqd2"]), la(at["la1"], at["la2"]), kd(at["kd1"], at["kd2"]), fv(at["fv1"], at["fv2"]);
+    const Eigen::Vector2d e = qd - q, de = dqd - dq, dqr = dqd + la.cwiseProduct(e), ddqr = ddqd + la.cwiseProduct(de), sv = dqr - dq;
+    std::map<std::string, double> ref = at;
+    for (int i = 0; i < 2; ++i) {
+      ref["dqr" + std::to_string(i + 1)] = dqr[i];
+      ref["ddqr" + std::to_string(i + 1)] = ddqr[i];
+    }
+    const Eigen::MatrixXd Yr = testing::evaluateStrings(s["Y_r"], ref);
+    const Eigen::VectorXd aTrue = testing::evaluateStrings(s["a"], ref), aHat = aTrue + randomVector(rng, p, -1, 1);
+    const Eigen::VectorXd tau = Yr * aHat + testing::evaluateStrings(s["tau_known"], ref) + kd.cwiseProduct(sv);
+    Plant plant;
+    plant.r.gravity = {0, -at["g0"]};
+    plant.r.joints = {{model::JointType::Revolute, at["l1"], 0, at["m1"], at["d1"], 0, at["I1"]},
+                      {model::JointType::Revolute, at["l2"], 0, at["m2"], at["d2"], 0, at["I2"]}};
+    const Eigen::VectorXd qdd = plant.qdd(q, dq, tau - fv.cwiseProduct(dq));
+    const Eigen::VectorXd aHatDot = testing::evaluateStrings(s["update"], ref);  // Gamma = I
+    const Eigen::MatrixXd M = plant.M(q), Mdot = plant.Mdot(q, dq);
+    const Eigen::VectorXd sdot = ddqr - qdd;
+    const double Vdot = (sv.transpose() * M * sdot).value() + 0.5 * (sv.transpose() * Mdot * sv).value() - (aTrue - aHat).dot(aHatDot);
+    CHECK(std::fabs(Vdot + sv.dot((kd + fv).cwiseProduct(sv))) < 1e-6 * std::max(1.0, M.norm() + aHat.norm()));
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(stacked);
+  lu.setThreshold(1e-9);
+  CHECK(lu.rank() == p);  // minimal: the columns of Y_r are independent functions
+  // known parameters named by the case
+  nlohmann::json k = c;
+  k["known"] = {"l1", "g0", "m2"};
+  CHECK(testing::solvedJson(k)["numeric"]["p"].get<int>() <= p);
+  k["known"] = {"zz"};
+  CHECK(testing::solveError(k) == "known[0]: zz does not appear in the model");
+}
+
+TEST_CASE("impedance put into the dynamics M qdd + c + g = tau + F gives the target impedance; F cancels with Md = M", "[control]") {
+  std::mt19937 rng(35);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Trial t = randomTrial(rng, trial);
+    const int n = static_cast<int>(t.q.size());
+    const bool shaped = trial % 2 == 0;
+    nlohmann::json c = lawCase("impedance", t.chain.numeric, t.q, t.dq);
+    desiredValues(c, t.qd, t.dqd, t.ddqd);
+    const Eigen::VectorXd md = randomVector(rng, n, 0.5, 3), F = randomVector(rng, n, -5, 5);
+    c["kp"] = testing::vectorJson(t.kp);
+    c["kd"] = testing::vectorJson(t.kd);
+    if (shaped) {
+      c["md"] = testing::vectorJson(md);
+      c["force"] = testing::vectorJson(F);
+    }
+    const nlohmann::json out = testing::solvedJson(c);
+    CHECK(out["checks"]["force_sensor"] == (shaped ? "needed" : "not needed"));
+    const Eigen::VectorXd tau = tauOf(out);  // without a sensor: a number with F left symbolic
+    const Plant p{t.chain.numeric};
+    const Eigen::VectorXd qdd = p.qdd(t.q, t.dq, tau + F);
+    const Eigen::MatrixXd Md = shaped ? Eigen::MatrixXd(md.asDiagonal()) : p.M(t.q);
+    const Eigen::VectorXd target = Md * (qdd - t.ddqd) + t.kd.cwiseProduct(t.dq - t.dqd) + t.kp.cwiseProduct(t.q - t.qd);
+    CHECK(relativeError(target, F) < 1e-8 * std::max(1.0, Md.norm()));
+  }
+}
+
+TEST_CASE("iterative_gravity: each q_i is an exact equilibrium, the errors contract by the ratio, alpha bounds ||dg/dq||", "[control]") {
+  std::mt19937 rng(36);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 2 + trial % 2;
+    auto chain = testing::randomChain(rng, n, /*allowPrismatic=*/false, /*absolute=*/trial % 3 == 1);
+    chain.numeric.gravity = {0, -9.81};
+    nlohmann::json c = {{"problem", "control"}, {"law", "iterative_gravity"}, {"robot", testing::robotJson(chain.numeric)},
+                        {"coordinates", chain.numeric.coordinates == model::Coordinates::Absolute ? "absolute" : "dh"}};
+    const Eigen::VectorXd qd = randomVector(rng, n, -2, 2), q0 = randomVector(rng, n, -2, 2);
+    const double kp = trial % 4 == 3 ? 5.0 : 400.0;
+    c["kp"] = kp;
+    c["qd"] = testing::vectorJson(qd);
+    c["q0"] = testing::vectorJson(q0);
+    nlohmann::json out;
+    try {
+      out = testing::solvedJson(c);
+    } catch (const UnsolvableError&) {  // a small Kp: the step's equilibrium may not be found
+      CHECK(kp < 100);
+      continue;
+    }
+    const nlohmann::json& num = out["numeric"];
+    const Plant p{chain.numeric};
+    const double alpha = num["alpha"].get<double>();
+    // alpha >= ||dg/dq|| at random q (dg/dq by central differences of the CAS-free g)
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::VectorXd q = randomVector(rng, n, -3.1, 3.1);
+      Eigen::MatrixXd H(n, n);
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd h = Eigen::VectorXd::Zero(n);
+        h[j] = 1e-6;
+        H.col(j) = (p.g(q + h) - p.g(q - h)) / 2e-6;
+      }
+      CHECK(H.jacobiSvd().singularValues()[0] <= alpha * (1 + 1e-6) + 1e-6);
+    }
+    CHECK(out["checks"]["converges"] == (kp > 2 * alpha ? "yes" : "no"));
+    const Eigen::MatrixXd Q = matrixOf(num["q"]), U = matrixOf(num["u"]), E = matrixOf(num["e"]);
+    Eigen::VectorXd uPrev = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < Q.rows(); ++i) {
+      const Eigen::VectorXd qi = Q.row(i).transpose();
+      CHECK(relativeError(p.g(qi), kp * (qd - qi) + uPrev) < 1e-8);
+      CHECK(relativeError(E.row(i).transpose(), qd - qi) < 1e-12);
+      uPrev = U.row(i).transpose();
+    }
+    if (kp > 2 * alpha) {
+      const double ratio = num["ratio"].get<double>();
+      for (int i = 1; i < E.rows(); ++i) CHECK(E.row(i).norm() <= ratio * E.row(i - 1).norm() * (1 + 1e-9) + 1e-12);
+      const int iMin = num["i_min"].get<int>();
+      const Eigen::VectorXd bounds = matrixOf(num["bounds"]);
+      CHECK(bounds[iMin] < 0.01);
+      if (iMin > 0) CHECK(bounds[iMin - 1] >= 0.01);
+      CHECK(Q.rows() == iMin + 1);
+    }
+  }
+}

@@ -22,6 +22,7 @@ problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
       case Law::Fbl: solveFbl(rep, x); break;
       case Law::Lyapunov: solveLyapunov(rep, x); break;
       case Law::SlotineLi: solveSlotineLi(rep, x); break;
+      case Law::Adaptive: solveAdaptive(rep, x); break;
       case Law::Energy: solveEnergy(rep, x); break;
       case Law::Impedance: solveImpedance(rep, x); break;
       case Law::IterativeGravity: solveIterativeGravity(rep, x); break;

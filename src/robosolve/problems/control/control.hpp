@@ -61,6 +61,10 @@ struct EnergyLaw {
   std::vector<ex> tauMax = {};
 };
 
+struct AdaptiveLaw {
+  std::optional<std::vector<core::symbol>> known;  // absent: lengths, offsets and gravity of a robot; none for a model
+};
+
 struct ImpedanceLaw {
   std::optional<Gain> md;  // absent: M(q)
   std::vector<ex> force;   // F (the symbols F1..Fn where not given)
@@ -97,6 +101,7 @@ struct ControlCase {
   std::optional<JointSpace> joint;
   std::optional<TrackingGains> gains;
   std::optional<EnergyLaw> energy;
+  std::optional<AdaptiveLaw> adaptive;
   std::optional<ImpedanceLaw> impedance;
   std::optional<IterativeGravityLaw> iterative;
   std::optional<ForceLaw> force;

@@ -175,7 +175,7 @@ TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core
       return g;
     }
   }
-  if (law == Law::SlotineLi) {
+  if (law == Law::SlotineLi || law == Law::Adaptive) {
     const bool lambda = root.has("lambda");
     if (!root.has("kd")) throw InputError(root.childPath("kd"), "missing field (the gain Kd of tau = tau_r + Kd s)");
     if (lambda == kp)

@@ -47,6 +47,7 @@ void addPositiveDefinite(io::Report& rep, const std::string& section, const Join
 void solveFbl(io::Report& rep, const JointContext& x);
 void solveLyapunov(io::Report& rep, const JointContext& x);
 void solveSlotineLi(io::Report& rep, const JointContext& x);
+void solveAdaptive(io::Report& rep, const JointContext& x);
 void solveEnergy(io::Report& rep, const JointContext& x);
 void solveImpedance(io::Report& rep, const JointContext& x);
 void solveIterativeGravity(io::Report& rep, const JointContext& x);

@@ -10,6 +10,7 @@
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/problems/control/control.hpp"
 #include "robosolve/problems/control/gains.hpp"
+#include "robosolve/problems/regressor/regressor.hpp"
 #include "robosolve/problems/trajectory/motion.hpp"
 
 namespace robosolve::control {
@@ -79,6 +80,7 @@ const std::map<Law, std::vector<std::string>>& lawFields() {
       {Law::Lyapunov, with({"kp", "kd"})},
       {Law::Impedance, with({"kp", "kd", "poles", "omega", "zeta", "md", "force"})},
       {Law::SlotineLi, with({"kp", "kd", "lambda"})},
+      {Law::Adaptive, with({"kp", "kd", "lambda", "known"})},
       {Law::IterativeGravity, {"robot", "model", "coordinates", "kp", "kd", "qd", "desired", "q0", "u0", "tolerance"}},
       {Law::Energy, {"robot", "model", "coordinates", "q", "qdot", "friction", "target", "gamma", "tau_max"}},
       {Law::Force, {"system", "kp", "ki", "ff", "fd"}},
@@ -388,6 +390,7 @@ const io::Table& caseTable() {
       io::Field{"combine", io::String, "ibvs: stack the J_p (2k x 6) or average them"}.oneOfStrings({"stack", "average"}),
       {"twist", io::ScalarArray, "ibvs: a camera twist (V, Omega), 6 entries"},
       {"gain", io::Scalar, "ibvs: k in V = k J^# (s_d - s)"},
+      {"known", io::StringArray, "adaptive: the dynamic parameters that are known (default: lengths, offsets, gravity)"},
       {"qd", io::ScalarArray, "iterative_gravity: the desired configuration (or desired.q)"},
       {"q0", io::ScalarArray, "iterative_gravity: the configuration the first PD starts from, at rest (default 0)"},
       {"u0", io::ScalarArray, "iterative_gravity: the initial bias u_{-1} (default 0)"},
@@ -409,8 +412,6 @@ ControlCase readControlCase(const io::Node& root) {
                                                  core::didYouMean(name, lawList())));
   c.law = it->second;
   c.lawName = name;
-  if (!lawFields().count(c.law))
-    throw InputError(lawNode.path(), "law \"" + name + "\" is not available yet (available: fbl, lyapunov, slotine_li, energy, impedance, force, ibvs, iterative_gravity)");
   allowLawFields(root, c.law);
   checkValueNames(root);
   const bool jointSpace = c.law != Law::Force && c.law != Law::Ibvs;
@@ -428,6 +429,12 @@ ControlCase readControlCase(const io::Node& root) {
     case Law::SlotineLi:
       c.joint = readJointSpace(root, c.common);
       c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
+      break;
+    case Law::Adaptive:
+      c.joint = readJointSpace(root, c.common);
+      c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
+      c.adaptive = AdaptiveLaw{};
+      if (auto k = root.find("known")) c.adaptive->known = regressor::readKnown(*k);
       break;
     case Law::Impedance:
       c.joint = readJointSpace(root, c.common);

@@ -65,6 +65,8 @@ Friction readFriction(const io::Node& node, int n, const core::Values& values) {
   return f;
 }
 
+}  // namespace
+
 std::vector<core::symbol> readKnown(const io::Node& node) {
   node.requireArray();
   std::vector<core::symbol> out;
@@ -78,6 +80,8 @@ std::vector<core::symbol> readKnown(const io::Node& node) {
   }
   return out;
 }
+
+namespace {
 
 Motion readMotion(const io::Node& node, int n) {
   node.allowOnly(motionTable());

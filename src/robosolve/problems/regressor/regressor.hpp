@@ -60,6 +60,9 @@ struct RegressorOptions {
 /// kinematic part of a last entry. Empty for a given model.
 std::vector<LinkParameters> linkParameters(const RegressorCase& c);
 
+/// "known": an array of parameter names (no joint variable), for the kinds that split known parameters off.
+std::vector<core::symbol> readKnown(const io::Node& node);
+
 /// The fields of a case (the reader checks them; the JSON Schema is generated from them).
 const io::Table& caseTable();
 RegressorCase readRegressorCase(const io::Node& root);
