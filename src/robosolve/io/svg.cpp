@@ -10,6 +10,12 @@
 #include "robosolve/core/text.hpp"
 
 namespace robosolve::io::svg {
+
+const std::string& seriesColour(std::size_t i) {
+  static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  return colours[i % colours.size()];
+}
 namespace {
 
 std::string num(double x) {

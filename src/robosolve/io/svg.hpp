@@ -26,6 +26,9 @@ struct TextStyle {
   std::string cls = "";            // the element's class attribute ("" = none): title, axis-label, ...
 };
 
+/// The colour of series i of a plot (joint i): eight distinct colours, repeated.
+const std::string& seriesColour(std::size_t i);
+
 struct Margins {
   double left = 60, right = 20, top = 30, bottom = 45;
 };

@@ -64,6 +64,19 @@ Source readSource(const io::Node& root, const io::CaseCommon& common, const std:
   return s;
 }
 
+std::unique_ptr<model::NumericModel> numericPlant(const Source& s, const core::Values& values) {
+  if (s.robot && !s.given) {
+    if (auto r = io::numericRobot(*s.robot, values)) return std::make_unique<model::PlanarNumericModel>(*r);
+  } else if (s.dh && !s.given) {
+    if (auto r = io::numericDHRobot(*s.dh, values)) return std::make_unique<model::DHNumericModel>(*r);
+  } else {
+    auto M = core::compile(s.model.M, values);
+    auto c = core::compileColumn(s.model.terms.c, values), g = core::compileColumn(s.model.terms.g, values);
+    if (M && c && g) return std::make_unique<model::CompiledNumericModel>(*M, *c, *g);
+  }
+  return nullptr;
+}
+
 const io::Table& pointTable() {
   static const io::Table t{"point", "a point of the chain: {\"link\": k, \"at\": s} or {\"p\": [expressions in q]}", {
       {"link", io::Integer, "the link (1..n) the point is on"},

@@ -6,6 +6,7 @@
 //   DH table {"link": k, "at": [x, y, z]}: p = 0T_k (at, 1), the origin of frame k by default; "axis" x, y or z;
 //   without a robot {"p": [expressions in q]};
 //   J = dp/dq,  J_dot = sum_k dJ/dq_k dq_k.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/model/dh_chain.hpp"
 #include "robosolve/model/dynamic_model.hpp"
+#include "robosolve/model/numeric_model.hpp"
 #include "robosolve/model/robot.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/given_model.hpp"
@@ -41,6 +43,9 @@ struct Source {
 /// Reads "robot" and/or "model" (both: the model's joints must be the robot's). Every mass is needed when the robot
 /// gives the dynamics. `kind` names the kind in the joint-count message of a symbolic DH model.
 Source readSource(const io::Node& root, const io::CaseCommon& common, const std::string& kind);
+/// The CAS-free plant of the source with these values: the robot's own numeric dynamics (planar chain, DH table), or
+/// the model's M, c, g compiled; null when a parameter has no number.
+std::unique_ptr<model::NumericModel> numericPlant(const Source& s, const core::Values& values);
 
 struct PointSpec {
   int link = 0;                   // 0-based

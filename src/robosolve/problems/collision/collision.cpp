@@ -389,16 +389,7 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
   if (!(spec.tc >= 0)) throw InputError("simulate.t_c", "expected t_c >= 0");
   if (!(spec.duration > spec.tc)) throw InputError("simulate.duration", "expected a duration longer than t_c");
   const core::Values& values = c.common.values;
-  std::unique_ptr<model::NumericModel> plant;
-  if (c.source.robot && !c.source.given) {
-    if (auto r = io::numericRobot(*c.source.robot, values)) plant = std::make_unique<model::PlanarNumericModel>(*r);
-  } else if (c.source.dh && !c.source.given) {
-    if (auto r = io::numericDHRobot(*c.source.dh, values)) plant = std::make_unique<model::DHNumericModel>(*r);
-  } else {
-    auto M = core::compile(x.dyn.M, values);
-    auto cc = core::compileColumn(x.dyn.terms.c, values), g = core::compileColumn(x.dyn.terms.g, values);
-    if (M && cc && g) plant = std::make_unique<model::CompiledNumericModel>(*M, *cc, *g);
-  }
+  const std::unique_ptr<model::NumericModel> plant = cartesian::numericPlant(c.source, values);
   const auto M = core::compile(x.dyn.M, values);
   const auto beta = core::compileColumn(t.beta, values);
   const auto J = core::compile(cartesian::pointKinematics(ct->point, c.source).J, values);

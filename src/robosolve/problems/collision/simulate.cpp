@@ -106,8 +106,6 @@ std::string residualCsv(const ResidualSimulation& sim) {
 
 std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std::string& jacobian, const std::string& units,
                             const std::string& title) {
-  static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   const int n = sim.r.empty() ? 0 : static_cast<int>(sim.r.front().size());
   double lo = 0, hi = 0;
   for (size_t k = 0; k < sim.t.size(); ++k) {
@@ -126,7 +124,7 @@ std::string residualPlotSvg(const ResidualSimulation& sim, double tc, const std:
   const io::svg::Style contact{"#555555", 1.0, "none", "2 3", 1.0};
   canvas.line(tc, canvas.ymin(), tc, canvas.ymax(), contact);
   for (int i = 0; i < n; ++i) {
-    const std::string& colour = colours[static_cast<size_t>(i) % colours.size()];
+    const std::string& colour = io::svg::seriesColour(static_cast<size_t>(i));
     const io::svg::Style solid{colour, 2.0, "none", "", 1.0}, dashed{colour, 1.2, "none", "6 4", 1.0};
     std::vector<Eigen::Vector2d> r, ext;
     for (size_t k = 0; k < sim.t.size(); ++k) {

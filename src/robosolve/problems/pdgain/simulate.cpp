@@ -141,8 +141,6 @@ std::string trajectoryCsv(const Simulation& sim) {
 
 std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, const std::vector<std::string>& units,
                               const std::string& title) {
-  static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   const int n = static_cast<int>(qd.size());
   double lo = qd.minCoeff(), hi = qd.maxCoeff();
   for (const auto& q : sim.q) {
@@ -165,7 +163,7 @@ std::string trajectoryPlotSvg(const Simulation& sim, const Eigen::VectorXd& qd, 
   canvas.setDocumentTitle(title);
   std::vector<std::pair<io::svg::Style, std::string>> legend;
   for (int i = 0; i < n; ++i) {
-    const std::string& colour = colours[static_cast<size_t>(i) % colours.size()];
+    const std::string& colour = io::svg::seriesColour(static_cast<size_t>(i));
     io::svg::Style solid{colour, 2.0, "none", "", 1.0}, dashed{colour, 1.2, "none", "6 4", 1.0};
     std::vector<Eigen::Vector2d> pts;
     pts.reserve(sim.t.size());
