@@ -3,6 +3,7 @@
 // differences; the force loop against the eigenvalues of its state matrix; the interaction matrix against finite
 // differences of the projection.
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <Eigen/Dense>
@@ -572,4 +573,96 @@ TEST_CASE("iterative_gravity: each q_i is an exact equilibrium, the errors contr
       CHECK(Q.rows() == iMin + 1);
     }
   }
+}
+
+namespace {
+
+nlohmann::json simulated(const nlohmann::json& c, const std::string& csv = "") {
+  // the kind's own flags, as the CLI sets them (and reset after the case)
+  problems::Kind* k = problems::findKind("control");
+  REQUIRE(k);
+  const auto set = [&](bool on) {
+    for (auto& f : k->flags()) {
+      if (f.name == "--simulate") *std::get<bool*>(f.target) = on && csv.empty();
+      if (f.name == "--csv") *std::get<std::string*>(f.target) = on ? csv : "";
+    }
+  };
+  set(true);
+  problems::Solution s;
+  try {
+    io::Node root(c, "");
+    s = k->solve(root, problems::CommonOptions{});
+  } catch (...) {
+    set(false);
+    throw;
+  }
+  set(false);
+  nlohmann::json out = io::toJson(s.report);
+  if (!csv.empty()) {
+    REQUIRE(s.files.size() == 1);
+    out["csv"] = s.files.front().content;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("--simulate: fbl follows the prescribed error dynamics, slotine_li and adaptive converge, a plant mismatch shows",
+          "[control]") {
+  const auto bundled = [](const std::string& name) {
+    std::ifstream in(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/control/" + name);
+    return nlohmann::json::parse(in);
+  };
+  nlohmann::json fbl = simulated(bundled("fbl-2r-poles.json"));
+  CHECK(fbl["numeric"]["simulation"]["max_model_deviation"].get<double>() < 1e-6);
+  // a heavier plant: fbl no longer follows the prescribed dynamics exactly
+  nlohmann::json heavy = bundled("fbl-2r-poles.json");
+  heavy["simulate"]["plant"] = {{"m2", 4}};
+  CHECK(simulated(heavy)["numeric"]["simulation"]["max_model_deviation"].get<double>() > 1e-3);
+  // slotine_li: converges with the model's own plant, a steady error with the mismatched one
+  nlohmann::json robust = bundled("slotine-li-2r-robust.json");
+  const double mismatched = simulated(robust)["numeric"]["simulation"]["max_error_last_tenth"].get<double>();
+  robust["simulate"].erase("plant");
+  const double matched = simulated(robust)["numeric"]["simulation"]["max_error_last_tenth"].get<double>();
+  CHECK(matched < 1e-4);
+  CHECK(mismatched > 100 * matched);
+  // adaptive: the error shrinks, a_hat stays bounded, also with a plant whose a differs from the law's values
+  nlohmann::json adaptive = bundled("adaptive-2r.json");
+  adaptive["simulate"]["plant"] = {{"m2", 3}, {"I1", 0.5}};
+  const nlohmann::json a = simulated(adaptive)["numeric"]["simulation"];
+  CHECK(a["max_error_last_tenth"].get<double>() < 0.05 * std::max(1.0, a["error_norm_initial"].get<double>()));
+  CHECK(a["a_hat_max_norm"].get<double>() < 100);
+  const nlohmann::json withCsv = simulated(bundled("adaptive-2r.json"), "/tmp/robosolve-control-test.csv");
+  const std::string csv = withCsv["csv"];
+  CHECK(csv.substr(0, csv.find('\n')) == "t,q1,q2,qd1,qd2,e1,e2,a_hat1,a_hat2,a_hat3,a_hat4");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1002);
+}
+
+TEST_CASE("--simulate errors name the field", "[control]") {
+  nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "lyapunov",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]}, "kp": 4, "kd": 4})J");
+  const auto error = [](const nlohmann::json& j) {
+    try {
+      simulated(j);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  CHECK(error(c) == "simulate.q0: missing field (the initial configuration; default the case's q)");
+  c["q"] = {0.5};
+  CHECK(error(c).find("desired") == 0);
+  c["values"] = {{"qd1", 0}, {"dqd1", 0}, {"ddqd1", 0}};
+  CHECK(error(c) == "(no error)");
+  c["simulate"] = {{"gamma", 2}};
+  CHECK(testing::solveError(c) == "simulate.gamma: applies to law adaptive");
+  c["simulate"] = {{"duration", 0}};
+  CHECK(error(c) == "simulate.duration: expected a duration in [0.001, 10000] s");
+  c["law"] = "energy";
+  c["target"] = "kinetic";
+  c["gamma"] = 1;
+  c.erase("kp");
+  c.erase("kd");
+  c.erase("simulate");
+  CHECK(error(c) == "law: --simulate runs the joint-space laws fbl, lyapunov, slotine_li and adaptive");
 }

@@ -12,10 +12,7 @@
 
 namespace robosolve::control {
 
-void solveAdaptive(io::Report& rep, const JointContext& x) {
-  solveSlotineLi(rep, x);  // tau at a_hat = a, tau_r, dqr, s
-  const std::string sec = "Adaptive law";
-  const AdaptiveLaw& law = *x.c.adaptive;
+regressor::Derived adaptiveRegressor(const JointContext& x) {
   const cartesian::Source& src = x.js.source;
   regressor::RegressorCase rc;
   rc.common = x.c.common;
@@ -23,9 +20,15 @@ void solveAdaptive(io::Report& rep, const JointContext& x) {
   rc.dh = src.dh;
   if (src.given) rc.given = *src.given;
   if (x.js.friction) rc.friction.viscous = x.js.fv;
-  rc.known = law.known;
+  rc.known = x.c.adaptive->known;
   rc.reference = true;
-  const regressor::Derived d = regressor::deriveRegressor(rc);
+  return regressor::deriveRegressor(rc);
+}
+
+void solveAdaptive(io::Report& rep, const JointContext& x) {
+  solveSlotineLi(rep, x);  // tau at a_hat = a, tau_r, dqr, s
+  const std::string sec = "Adaptive law";
+  const regressor::Derived d = adaptiveRegressor(x);
   const int n = x.n, p = d.p.rank();
   rep.section(sec).notes.push_back("tau_r = Y_r a + Y_K a_K; tau = Y_r a_hat + Y_K a_K + Kd s, a_hat' = Gamma Y_r^T s "
                                    "(Gamma > 0): Vdot = -s^T " + std::string(x.js.friction ? "(Kd + Fv)" : "Kd") + " s");

@@ -1,12 +1,13 @@
 #include "robosolve/problems/control/control.hpp"
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/io/format.hpp"
 #include "robosolve/problems/control/laws.hpp"
 #include "robosolve/problems/model_sections.hpp"
 
 namespace robosolve::control {
 
-problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
+problems::Solution solveControl(const ControlCase& c, const ControlOptions& opt) {
   io::Report rep = problems::newReport("control", c.common);
   rep.notes.push_back("law " + c.lawName);
   if (c.law == Law::Force) {
@@ -29,12 +30,29 @@ problems::Solution solveControl(const ControlCase& c, const ControlOptions&) {
       default: break;
     }
   }
-  cartesian::requireFiniteNumbers(rep);
-  return problems::Solution{std::move(rep), {}};
+  problems::Solution out{std::move(rep), {}};
+  const bool files = !opt.plot.empty() || !opt.csv.empty();
+  if ((opt.simulate || files) && !c.joint)
+    throw InputError("law", "--simulate runs the joint-space laws fbl, lyapunov, slotine_li and adaptive");
+  if (opt.simulate) {
+    addSimulation(out.report, out.files, jointContext(c), opt);
+  } else if (files) {
+    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
+      addSimulation(out.report, out.files, jointContext(c), opt);
+    } catch (const Error& e) {
+      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
+    }
+  }
+  cartesian::requireFiniteNumbers(out.report);
+  return out;
 }
 
 namespace {
-std::vector<problems::Flag> controlFlags(ControlOptions&) { return {}; }
+std::vector<problems::Flag> controlFlags(ControlOptions& o) {
+  return {{"--simulate", "simulate the closed loop of a joint-space law on the robot's own dynamics", &o.simulate, ""},
+          {"--plot", "plot the tracking error e(t) into this SVG file (implies --simulate)", &o.plot, "", ".svg"},
+          {"--csv", "write t, q, qd, e (and a_hat) into this CSV file (implies --simulate)", &o.csv, "", ".csv"}};
+}
 }  // namespace
 
 problems::Kind& kind() {

@@ -94,6 +94,14 @@ struct IbvsLaw {
   ex gain = 1;
 };
 
+/// "simulate": the closed loop's start, length, adaptation gain and the plant's own values (--simulate).
+struct SimulationFields {
+  std::optional<std::vector<ex>> q0, qdot0, aHat0;
+  std::optional<ex> duration;
+  std::optional<std::vector<ex>> gamma;  // Gamma: one entry for all, or one per coefficient (diagonal)
+  std::vector<std::pair<core::symbol, ex>> plant;  // values that differ for the simulated robot
+};
+
 struct ControlCase {
   io::CaseCommon common;
   Law law = Law::Fbl;
@@ -106,10 +114,14 @@ struct ControlCase {
   std::optional<IterativeGravityLaw> iterative;
   std::optional<ForceLaw> force;
   std::optional<IbvsLaw> ibvs;
+  SimulationFields simulation;
 };
 
 struct ControlOptions {
   bool steps = false;
+  bool simulate = false;  // the closed loop of a joint-space law (also implied by plot or csv)
+  std::string plot;       // SVG of e(t)
+  std::string csv;        // t, q, qd, e (, e_model, a_hat)
 };
 
 const io::Table& caseTable();

@@ -7,6 +7,8 @@
 #include "robosolve/io/report.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/control/control.hpp"
+#include "robosolve/problems/kind.hpp"
+#include "robosolve/problems/regressor/report.hpp"
 
 namespace robosolve::control {
 
@@ -48,6 +50,10 @@ void solveFbl(io::Report& rep, const JointContext& x);
 void solveLyapunov(io::Report& rep, const JointContext& x);
 void solveSlotineLi(io::Report& rep, const JointContext& x);
 void solveAdaptive(io::Report& rep, const JointContext& x);
+/// The regressor kind's minimal Y_r, a of tau_r = M ddqr + S dqr + g + Fv dqr with the case's known parameters.
+regressor::Derived adaptiveRegressor(const JointContext& x);
+/// --simulate: the closed loop of fbl, lyapunov, slotine_li or adaptive on the robot's own dynamics.
+void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, const JointContext& x, const ControlOptions& opt);
 void solveEnergy(io::Report& rep, const JointContext& x);
 void solveImpedance(io::Report& rep, const JointContext& x);
 void solveIterativeGravity(io::Report& rep, const JointContext& x);

@@ -67,6 +67,18 @@ const io::Table& featureTable() {
   return t;
 }
 
+const io::Table& simulationTable() {
+  static const io::Table t{"control.simulate", "the closed loop on the robot's own dynamics (--simulate)", {
+      {"q0", io::ScalarArray, "the initial configuration (default: the case's q)"},
+      {"qdot0", io::ScalarArray, "the initial velocity (default: the case's qdot, else 0)"},
+      {"duration", io::Scalar, "the simulated time [s] (default 5)"},
+      {"gamma", io::Scalar | io::ScalarArray, "adaptive: the adaptation gain Gamma, one for all or one per coefficient (default 1)"},
+      {"a_hat0", io::ScalarArray, "adaptive: the initial estimate of a (default 0)"},
+      io::Field{"plant", io::Map, "values of the simulated robot that differ from the law's (robustness)"}.entries(io::Scalar),
+  }};
+  return t;
+}
+
 // The fields each law takes besides the common ones (problem, name, description, values, expect, units).
 const std::map<Law, std::vector<std::string>>& lawFields() {
   static const std::vector<std::string> robot = {"robot", "model", "coordinates", "q", "qdot", "t", "friction", "desired"};
@@ -76,11 +88,11 @@ const std::map<Law, std::vector<std::string>>& lawFields() {
     return all;
   };
   static const std::map<Law, std::vector<std::string>> fields = {
-      {Law::Fbl, with({"kp", "kd", "poles", "omega", "zeta"})},
-      {Law::Lyapunov, with({"kp", "kd"})},
+      {Law::Fbl, with({"kp", "kd", "poles", "omega", "zeta", "simulate"})},
+      {Law::Lyapunov, with({"kp", "kd", "simulate"})},
       {Law::Impedance, with({"kp", "kd", "poles", "omega", "zeta", "md", "force"})},
-      {Law::SlotineLi, with({"kp", "kd", "lambda"})},
-      {Law::Adaptive, with({"kp", "kd", "lambda", "known"})},
+      {Law::SlotineLi, with({"kp", "kd", "lambda", "simulate"})},
+      {Law::Adaptive, with({"kp", "kd", "lambda", "known", "simulate"})},
       {Law::IterativeGravity, {"robot", "model", "coordinates", "kp", "kd", "qd", "desired", "q0", "u0", "tolerance"}},
       {Law::Energy, {"robot", "model", "coordinates", "q", "qdot", "friction", "target", "gamma", "tau_max"}},
       {Law::Force, {"system", "kp", "ki", "ff", "fd"}},
@@ -298,6 +310,40 @@ IterativeGravityLaw readIterativeGravity(const io::Node& root, const JointSpace&
   return law;
 }
 
+SimulationFields readSimulation(const io::Node& node, int n, Law law) {
+  node.requireObject();
+  node.allowOnly(simulationTable());
+  SimulationFields f;
+  if (auto v = node.find("q0")) f.q0 = constantEntries(*v, n);
+  if (auto v = node.find("qdot0")) f.qdot0 = constantEntries(*v, n);
+  if (auto v = node.find("duration")) f.duration = parameterOf(*v);
+  for (const char* key : {"gamma", "a_hat0"})
+    if (node.has(key) && law != Law::Adaptive) throw InputError(node.childPath(key), "applies to law adaptive");
+  if (auto v = node.find("gamma")) {
+    if (v->json().is_array()) {
+      f.gamma = std::vector<ex>{};
+      for (size_t i = 0; i < v->size(); ++i) f.gamma->push_back(parameterOf(v->at(i)));
+    } else {
+      f.gamma = std::vector<ex>{parameterOf(*v)};
+    }
+  }
+  if (auto v = node.find("a_hat0")) {
+    v->requireArray();
+    f.aHat0 = std::vector<ex>{};
+    for (size_t i = 0; i < v->size(); ++i) f.aHat0->push_back(parameterOf(v->at(i)));
+  }
+  if (auto pl = node.find("plant")) {
+    pl->requireObject();
+    for (auto it = pl->json().begin(); it != pl->json().end(); ++it) {
+      const std::string where = pl->childPath(it.key());
+      if (std::string why = core::parameterNameProblem(it.key()); !why.empty()) throw InputError(where, why);
+      if (core::isJointVariable(it.key()) || it.key() == "t") throw InputError(where, "a joint or trajectory variable is not a plant value");
+      f.plant.emplace_back(core::sym(it.key()), parameterOf(io::Node(it.value(), where)));
+    }
+  }
+  return f;
+}
+
 ForceLaw readForce(const io::Node& root) {
   ForceLaw f;
   const io::Node sys = root.at("system");
@@ -395,6 +441,7 @@ const io::Table& caseTable() {
       {"q0", io::ScalarArray, "iterative_gravity: the configuration the first PD starts from, at rest (default 0)"},
       {"u0", io::ScalarArray, "iterative_gravity: the initial bias u_{-1} (default 0)"},
       {"tolerance", io::Scalar, "iterative_gravity: i_min is the first step whose error bound is below it (default 0.01)"},
+      io::Field{"simulate", io::Object, "fbl, lyapunov, slotine_li, adaptive: the closed loop's start, length and plant"}.of(simulationTable()),
       {"md", io::Scalar | io::ScalarArray | io::ScalarMatrix, "impedance: the desired inertia Md (constant; default M(q))"},
       {"force", io::ScalarArray, "impedance: the external force F on the joints (default: the symbols F1..Fn)"},
   });
@@ -459,6 +506,7 @@ ControlCase readControlCase(const io::Node& root) {
     default:
       break;
   }
+  if (auto sim = root.find("simulate")) c.simulation = readSimulation(*sim, c.joint->source.dof(), c.law);
   return c;
 }
 
