@@ -607,7 +607,7 @@ nlohmann::json simulated(const nlohmann::json& c, const std::string& csv = "") {
 
 }  // namespace
 
-TEST_CASE("--simulate: fbl follows the prescribed error dynamics, slotine_li and adaptive converge, a plant mismatch shows",
+TEST_CASE("the simulated closed loop: fbl follows the prescribed error dynamics, slotine_li and adaptive converge, a plant mismatch shows",
           "[control]") {
   const auto bundled = [](const std::string& name) {
     std::ifstream in(std::string(ROBOSOLVE_SOURCE_DIR) + "/cases/control/" + name);
@@ -638,7 +638,7 @@ TEST_CASE("--simulate: fbl follows the prescribed error dynamics, slotine_li and
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1002);
 }
 
-TEST_CASE("--simulate errors name the field", "[control]") {
+TEST_CASE("simulation errors name the field", "[control]") {
   nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "lyapunov",
     "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]}, "kp": 4, "kd": 4})J");
   const auto error = [](const nlohmann::json& j) {
