@@ -6,6 +6,7 @@
 #include <variant>
 #include <vector>
 
+#include "robosolve/core/error.hpp"
 #include "robosolve/io/case.hpp"
 #include "robosolve/io/report.hpp"
 
@@ -104,5 +105,21 @@ class KindOf final : public Kind {
   const io::Table* table_;
   Options options_;
 };
+
+/// A kind's simulation: run when `simulate`, or when --plot or --csv ask for its files (then an error of the
+/// simulation is FileOptionError::simulationCannotRun: the answer holds without the files).
+template <class Run>
+void runSimulation(bool simulate, const std::string& plot, const std::string& csv, Run run) {
+  if (simulate) {
+    run();
+    return;
+  }
+  if (plot.empty() && csv.empty()) return;
+  try {
+    run();
+  } catch (const Error& e) {
+    throw FileOptionError::simulationCannotRun(plot.empty() ? "--csv" : "--plot", e);
+  }
+}
 
 }  // namespace robosolve::problems

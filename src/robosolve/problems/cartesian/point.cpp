@@ -319,6 +319,18 @@ void addResult(io::Report& rep, const std::string& section, const std::string& k
   }
 }
 
+double simulationNumber(const ex& e, const problems::Evaluator& ev, const std::string& path) {
+  const auto v = ev.value(e);
+  if (!v || !std::isfinite(*v)) throw InputError(path, "--simulate needs a number (with the case's values)");
+  return *v;
+}
+
+Eigen::VectorXd simulationVector(const std::vector<ex>& v, const problems::Evaluator& ev, const std::string& path) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) out[static_cast<Eigen::Index>(i)] = simulationNumber(v[i], ev, fmt::format("{}[{}]", path, i));
+  return out;
+}
+
 void requireFiniteNumbers(const io::Report& rep) {
   for (const auto& section : rep.sections)
     for (const auto& item : section.items)

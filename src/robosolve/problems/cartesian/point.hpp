@@ -103,6 +103,11 @@ void addFormulaAtState(io::Report& rep, const std::string& section, const std::s
 /// The entries of `shown` as numbers at the case's state (nullopt when one does not evaluate, or divides by 0 there).
 std::optional<io::Value> numbersAt(const io::Value& shown, const problems::Evaluator& ev);
 
+/// A number a simulation needs: InputError naming `path` when `e` is not a finite number with the case's values.
+double simulationNumber(const ex& e, const problems::Evaluator& ev, const std::string& path);
+/// The same entry by entry (paths `path`[i]).
+Eigen::VectorXd simulationVector(const std::vector<ex>& v, const problems::Evaluator& ev, const std::string& path);
+
 /// Every number of the report is a finite double: NumberOverflowError (which names the case's largest number)
 /// otherwise. A result of these kinds is never "none".
 void requireFiniteNumbers(const io::Report& rep);

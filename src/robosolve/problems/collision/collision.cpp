@@ -344,19 +344,6 @@ void addFault(io::Report& rep, const Context& x, const ResidualTerms& t) {
   if (const auto v = x.ev.value(f.uf)) rep.add(sec, Item{"/fault/r_steady", "r in steady state", Value::number(*v), true, ""});
 }
 
-/// A number of the simulation: InputError naming `path` when it is not one.
-double simulationNumber(const ex& e, const problems::Evaluator& ev, const std::string& path) {
-  const auto v = ev.value(e);
-  if (!v || !std::isfinite(*v)) throw InputError(path, "--simulate needs a number (with the case's values)");
-  return *v;
-}
-
-Eigen::VectorXd simulationVector(const std::vector<ex>& v, const problems::Evaluator& ev, const std::string& path) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i) out[static_cast<Eigen::Index>(i)] = simulationNumber(v[i], ev, fmt::format("{}[{}]", path, i));
-  return out;
-}
-
 /// The residual observed on the robot hit by a contact from t_c on (simulate.hpp): r(t) -> tau_ext(t).
 void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, const Context& x, const ResidualTerms& t,
                    const CollisionOptions& opt) {
@@ -370,21 +357,21 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
   if (!x.ev.hasQ()) throw InputError("q", "missing field: --simulate starts from a numeric q (and qdot, default 0)");
   ResidualSimulationSpec spec;
   spec.q0 = Eigen::Map<const Eigen::VectorXd>(x.ev.qNumbers()->data(), n);
-  spec.qdot0 = c.common.qdot ? simulationVector(*c.common.qdot, x.ev, "qdot") : Eigen::VectorXd::Zero(n);
-  spec.K = simulationVector(c.gains, x.ev, "gains");
+  spec.qdot0 = c.common.qdot ? cartesian::simulationVector(*c.common.qdot, x.ev, "qdot") : Eigen::VectorXd::Zero(n);
+  spec.K = cartesian::simulationVector(c.gains, x.ev, "gains");
   for (int i = 0; i < n; ++i)
     if (!(spec.K[i] > 0)) throw InputError("gains", fmt::format("--simulate needs positive gains, k{} = {}", i + 1, spec.K[i]));
-  spec.kp = c.simulation.kp ? simulationVector(*c.simulation.kp, x.ev, "simulate.kp") : Eigen::VectorXd::Zero(n);
-  spec.kd = c.simulation.kd ? simulationVector(*c.simulation.kd, x.ev, "simulate.kd") : Eigen::VectorXd::Zero(n);
-  spec.F = simulationVector(ct->F, x.ev, ct->path + ".F");
-  spec.tc = c.simulation.tc ? simulationNumber(*c.simulation.tc, x.ev, "simulate.t_c") : 0.2;
+  spec.kp = c.simulation.kp ? cartesian::simulationVector(*c.simulation.kp, x.ev, "simulate.kp") : Eigen::VectorXd::Zero(n);
+  spec.kd = c.simulation.kd ? cartesian::simulationVector(*c.simulation.kd, x.ev, "simulate.kd") : Eigen::VectorXd::Zero(n);
+  spec.F = cartesian::simulationVector(ct->F, x.ev, ct->path + ".F");
+  spec.tc = c.simulation.tc ? cartesian::simulationNumber(*c.simulation.tc, x.ev, "simulate.t_c") : 0.2;
   if (1 / spec.K.maxCoeff() < 1e-6)
     throw InputError("gains", fmt::format("--simulate: the residual's time constant 1/k = {:.3g} s is too short to integrate (at most "
                                           "k = 1e6)", 1 / spec.K.maxCoeff()));
   if (!c.simulation.duration && 6 / spec.K.minCoeff() > 1000)
     throw InputError("gains", fmt::format("--simulate: the residual's time constant 1/k = {:.3g} s: give simulate.duration",
                                           1 / spec.K.minCoeff()));
-  spec.duration = c.simulation.duration ? simulationNumber(*c.simulation.duration, x.ev, "simulate.duration")
+  spec.duration = c.simulation.duration ? cartesian::simulationNumber(*c.simulation.duration, x.ev, "simulate.duration")
                                         : spec.tc + 6 / spec.K.minCoeff();
   if (!(spec.tc >= 0)) throw InputError("simulate.t_c", "expected t_c >= 0");
   if (!(spec.duration > spec.tc)) throw InputError("simulate.duration", "expected a duration longer than t_c");
@@ -456,15 +443,7 @@ problems::Solution solveCollision(const CollisionCase& c, const CollisionOptions
   if (c.estimate && r) addEstimate(rep, x, *r);
   if (c.fault) addFault(rep, x, t);
   problems::Solution out{std::move(rep), {}};
-  if (opt.simulate) {
-    addSimulation(out.report, out.files, x, t, opt);
-  } else if (!opt.plot.empty() || !opt.csv.empty()) {
-    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
-      addSimulation(out.report, out.files, x, t, opt);
-    } catch (const Error& e) {
-      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
-    }
-  }
+  problems::runSimulation(opt.simulate, opt.plot, opt.csv, [&] { addSimulation(out.report, out.files, x, t, opt); });
   cartesian::requireFiniteNumbers(out.report);
   return out;
 }

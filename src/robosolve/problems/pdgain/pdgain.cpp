@@ -149,15 +149,7 @@ problems::Solution solveWithinBudget(const PdgainCase& c, const PdgainOptions& o
   addGainConditions(rep, sa, num, n);
   if (c.kp) addKpCheck(rep, c, sa, num);
   if (c.kd) addKdCheck(rep, c);
-  if (opt.simulate) {
-    addSimulationSection(rep, out.files, c, opt);
-  } else if (!opt.plot.empty() || !opt.csv.empty()) {
-    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
-      addSimulationSection(rep, out.files, c, opt);
-    } catch (const Error& e) {
-      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
-    }
-  }
+  problems::runSimulation(opt.simulate, opt.plot, opt.csv, [&] { addSimulationSection(rep, out.files, c, opt); });
   out.report = std::move(rep);
   return out;
 }
