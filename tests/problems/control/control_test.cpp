@@ -666,3 +666,95 @@ TEST_CASE("simulation errors name the field", "[control]") {
   c.erase("simulate");
   CHECK(error(c) == "law: --simulate runs the joint-space laws fbl, lyapunov, slotine_li and adaptive");
 }
+
+TEST_CASE("review fixes: Lambda's definiteness is its symmetric part's, a failing number is unstable, coupled gains give "
+          "det(s^2 I + Kd s + Kp), a symbolic rank-4 J has a closed-form null space", "[control]") {
+  const nlohmann::json sl = nlohmann::json::parse(R"J({"problem": "control", "law": "slotine_li",
+    "model": {"M": [["a1 + a2*q2^2", "a3"], ["a3", "a2"]], "g": ["a4*cos(q1)", 0], "joints": "RP"},
+    "kp": [[1, 3], [3, 10]], "kd": [1, 10], "values": {"a1": 2, "a2": 1, "a3": 0.1, "a4": 1}})J");
+  CHECK(testing::solvedJson(sl)["checks"]["Lambda_positive_definite"] == "no");  // Lambda = [[1, 3], [0.3, 1]]
+  const nlohmann::json force = {{"problem", "control"}, {"law", "force"}, {"system", {{"m", 2}, {"b", 4}, {"k", 500}}},
+                                {"kp", 1}, {"ki", 5}, {"fd", 10}};
+  const nlohmann::json f = testing::solvedJson(force);
+  CHECK(f["checks"]["stable"] == "no");
+  CHECK(f["symbolic"]["stability"] == nlohmann::json::array({"-1000 > 0"}));
+  const nlohmann::json fbl = nlohmann::json::parse(R"J({"problem": "control", "law": "fbl",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}, {"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]},
+    "kp": [[4, 1], [1, 3]], "kd": [[3, 0.5], [0.5, 2]]})J");
+  const std::string det = testing::solvedJson(fbl)["symbolic"]["error_dynamics"];
+  // det([[s^2 + 3 s + 4, s/2 + 1], [s/2 + 1, s^2 + 2 s + 3]]) at s = 1.5
+  const double s = 1.5, expected = (s * s + 3 * s + 4) * (s * s + 2 * s + 3) - (s / 2 + 1) * (s / 2 + 1);
+  CHECK(std::fabs(testing::evaluateString(det, {{"s", s}}) - expected) < 1e-12);
+  const nlohmann::json ibvs = nlohmann::json::parse(R"J({"problem": "control", "law": "ibvs", "focal": "lam",
+    "features": [{"u": "u1", "v": "v1", "Z": "Z1"}, {"u": "u2", "v": "v2", "Z": "Z2"}]})J");
+  const nlohmann::json out = testing::solvedJson(ibvs)["symbolic"];
+  REQUIRE(out.contains("null_space"));
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> u(0.3, 1.7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::map<std::string, double> at;
+    for (const char* name : {"lam", "u1", "v1", "Z1", "u2", "v2", "Z2"}) at[name] = u(rng);
+    const Eigen::MatrixXd J = testing::evaluateStrings(out["J"], at), N = testing::evaluateStrings(out["null_space"], at);
+    CHECK(N.rows() == 2);
+    CHECK((J * N.transpose()).norm() < 1e-8 * std::max(1.0, N.norm()));
+  }
+}
+
+TEST_CASE("iterative_gravity with a Kp below alpha still finds each step's equilibrium (several exist)", "[control]") {
+  const nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "iterative_gravity",
+    "robot": {"joints": [{"l": 0.6, "m": 2, "dc": 0.3, "I": 0.05}, {"l": 0.5, "m": 1, "dc": 0.4, "I": 0.02}], "gravity": [0, -9.81]},
+    "kp": [10, 12], "qd": [1, -0.5], "q0": [0.2, 0.1], "u0": [5, 1]})J");
+  const nlohmann::json out = testing::solvedJson(c);
+  CHECK(out["checks"]["converges"] == "no");
+  const Eigen::MatrixXd Q = matrixOf(out["numeric"]["q"]), U = matrixOf(out["numeric"]["u"]);
+  model::NumericRobot r;
+  r.gravity = {0, -9.81};
+  r.joints = {{model::JointType::Revolute, 0.6, 0, 2, 0.3, 0, 0.05}, {model::JointType::Revolute, 0.5, 0, 1, 0.4, 0, 0.02}};
+  const Plant p{r};
+  Eigen::VectorXd uPrev(2);
+  uPrev << 5, 1;
+  const Eigen::Vector2d qd(1, -0.5), kp(10, 12);
+  for (int i = 0; i < Q.rows(); ++i) {
+    const Eigen::VectorXd qi = Q.row(i).transpose();
+    CHECK(relativeError(p.g(qi), kp.cwiseProduct(qd - qi) + uPrev) < 1e-8);
+    uPrev = U.row(i).transpose();
+  }
+}
+
+TEST_CASE("control refuses degenerate inputs with their field", "[control]") {
+  const nlohmann::json robot = nlohmann::json::parse(R"J({"joints": [{"l": 1, "m": "m1", "dc": 0.5, "I": 0.1},
+    {"l": 1, "m": "m2", "dc": 0.5, "I": 0.1}], "gravity": [0, -9.81]})J");
+  const auto law = [&](const char* name, nlohmann::json extra) {
+    nlohmann::json c = {{"problem", "control"}, {"law", name}, {"robot", robot}, {"values", {{"m1", 2}, {"m2", 1}}}};
+    c.merge_patch(extra);
+    return testing::solveError(c);
+  };
+  CHECK(law("slotine_li", {{"kp", 1}, {"kd", 0}}) == "kd: the matrix is singular (det = 0): Lambda = Kd^-1 Kp needs Kd^-1");
+  CHECK(law("fbl", {{"omega", -2}, {"zeta", 1}}) == "omega: the natural frequency must be positive");
+  CHECK(law("fbl", {{"omega", 2}, {"zeta", 0}}).find("zeta: the damping ratio") == 0);
+  CHECK(law("impedance", {{"kp", 1}, {"kd", 1}, {"md", 0}}) == "md: the matrix is singular (det = 0): the law uses M Md^-1");
+  CHECK(law("impedance", {{"kp", 1}, {"kd", 1}, {"md", {-1, 1}}}) == "md: the desired inertia must be positive definite");
+  CHECK(law("energy", {{"target", "kinetic"}, {"gamma", -1}}) == "gamma: expected a positive decay rate (dT/dt = -gamma T)");
+  CHECK(law("iterative_gravity", {{"kp", 0}, {"qd", {0, 0}}}).find("kp: expected a positive definite Kp") == 0);
+  CHECK(law("lyapunov", {{"kp", 1}, {"kd", 1}, {"values", {{"m1", "t"}}}}) == "values.m1: t is the time of the desired motion, not a value");
+  nlohmann::json tRobot = robot;
+  tRobot["joints"][0]["l"] = "t";
+  CHECK(law("lyapunov", {{"kp", 1}, {"kd", 1}, {"robot", tRobot}}) == "robot: t is the time of the desired motion, not a parameter of the robot");
+  const auto force = [](nlohmann::json system, nlohmann::json extra = nlohmann::json::object()) {
+    nlohmann::json c = {{"problem", "control"}, {"law", "force"}, {"system", system}, {"fd", 1}};
+    c.merge_patch(extra);
+    return testing::solveError(c);
+  };
+  CHECK(force({{"m", 0}, {"b", 1}, {"k", 1}}) == "system.m: the mass must be positive");
+  CHECK(force({{"m", 1}, {"b", 1}, {"k", 0}}) == "system.k: the contact stiffness must be positive (Fc = k (x - x0))");
+  CHECK(force({{"m", 1}, {"b", 1}, {"k", 1}}, {{"kp", -1}}) == "kp: kp = -1 gives k (1 + kp) = 0: the loop has no stiffness");
+  const nlohmann::json ibvs = {{"problem", "control"}, {"law", "ibvs"}, {"focal", 1},
+                               {"features", {{{"u", 1e300}, {"v", 0.1}, {"Z", 2}}}}};
+  CHECK(testing::solveError<Error>(ibvs).find("features[0].u: the interaction matrix has entries beyond 1e12") == 0);
+  // a plant value must name a symbol of the robot's model
+  nlohmann::json sim = {{"problem", "control"}, {"law", "lyapunov"}, {"robot", robot}, {"values", {{"m1", 2}, {"m2", 1}}},
+                        {"kp", 4}, {"kd", 4}, {"q", {0, 0}}, {"desired", {{"q", {"sin(t)", 0}}}}, {"simulate", {{"plant", {{"M2", 4}}}}}};
+  CHECK_THROWS_WITH(simulated(sim), Catch::StartsWith("simulate.plant.M2: not a parameter of the robot's model"));
+  sim["simulate"]["plant"] = {{"m2", 1.5}};
+  CHECK(simulated(sim)["numeric"]["simulation"]["final_error"].size() == 2);
+}

@@ -41,7 +41,13 @@ void solveAdaptive(io::Report& rep, const JointContext& x) {
   for (const auto& u : d.unknowns) unknown.push_back(u.s.get_name());
   for (const auto& k : d.known) knownNames.push_back(k.get_name());
   rep.add(sec, io::Item{"/unknown", "unknown parameters", io::Value::textList(unknown), false,
-                        knownNames.empty() ? "nothing is known" : "known: " + core::join(knownNames, ", ")});
+                        knownNames.empty() ? (unknown.empty() ? "tau_r has no parameter" : "nothing is known")
+                                           : "known: " + core::join(knownNames, ", ")});
+  if (p == 0) {  // every coefficient known: tau = tau_r + Kd s, the Slotine-Li law above
+    rep.add(sec, io::Item{"/p", "p = dim a", io::Value::integer(0), true, "nothing to adapt: the law is the Slotine-Li law above"});
+    rep.add(sec, io::Item{"/tau_known", "Y_K a_K (tau_r with every unknown 0)", io::Value::exprVector(known), false, "= tau_r"});
+    return;
+  }
   cartesian::addResult(rep, sec, "a", "a (the adapted coefficients)", io::Value::exprVector(a), x.ev);
   rep.add(sec, io::Item{"/p", "p = dim a", io::Value::integer(p), true, "the minimal number of coefficients to adapt"});
   rep.add(sec, io::Item{"/Y_r", "Y_r(q, dq, dqr, ddqr)", io::Value::exprMatrix(n, p, Y), false, "one column per entry of a"});

@@ -34,15 +34,7 @@ problems::Solution solveControl(const ControlCase& c, const ControlOptions& opt)
   const bool files = !opt.plot.empty() || !opt.csv.empty();
   if ((opt.simulate || files) && !c.joint)
     throw InputError("law", "--simulate runs the joint-space laws fbl, lyapunov, slotine_li and adaptive");
-  if (opt.simulate) {
-    addSimulation(out.report, out.files, jointContext(c), opt);
-  } else if (files) {
-    try {  // --plot or --csv alone ask for the simulation: the answer holds without their files
-      addSimulation(out.report, out.files, jointContext(c), opt);
-    } catch (const Error& e) {
-      throw FileOptionError::simulationCannotRun(opt.plot.empty() ? "--csv" : "--plot", e);
-    }
-  }
+  problems::runSimulation(opt.simulate, opt.plot, opt.csv, [&] { addSimulation(out.report, out.files, jointContext(c), opt); });
   cartesian::requireFiniteNumbers(out.report);
   return out;
 }

@@ -67,6 +67,7 @@ struct AdaptiveLaw {
 
 struct ImpedanceLaw {
   std::optional<Gain> md;  // absent: M(q)
+  bool mdForGains = false; // no md, poles placed with the robot's constant diagonal M (K = M Kp, D = M Kd)
   std::vector<ex> force;   // F (the symbols F1..Fn where not given)
   bool forceGiven = false;
 };

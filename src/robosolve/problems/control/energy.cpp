@@ -4,6 +4,7 @@
 //   target "max_decrease" (|tau_j| <= tau_max_j): dE/dt = dq^T tau. Moving: tau_j = -tau_max_j sign(dq_j),
 //     Edot = -sum tau_max_j |dq_j|. At rest Edot = 0 for every tau and Eddot = qdd^T tau = (tau - g)^T M^-1 tau,
 //     least at tau = g/2: Eddot = -g^T M^-1 g / 4, with Tddot = qdd^T M qdd = g^T M^-1 g / 4, Uddot = Eddot - Tddot.
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -32,10 +33,9 @@ void kineticTarget(io::Report& rep, const JointContext& x, const EnergyLaw& law)
   for (int i = 0; i < x.n; ++i) T += x.dq[static_cast<size_t>(i)] * Mdq[static_cast<size_t>(i)];
   T = (T / 2).expand();
   cartesian::addResult(rep, sec, "T", "T = 1/2 dq^T M dq", io::Value::expr(T), x.ev);
-  if (const auto t = x.ev.value(T)) {
-    if (const auto gamma = x.ev.value(law.gamma))
-      rep.add(sec, io::Item{"/Tdot", "dT/dt = -gamma T at the state", io::Value::number(-*gamma * *t), true, ""});
-  }
+  const io::Value Tdot = io::Value::expr(-law.gamma * T);
+  if (auto v = cartesian::numbersAt(Tdot, x.ev)) rep.add(sec, io::Item{"/Tdot", "dT/dt = -gamma T at the state", *v, true, ""});
+  else cartesian::addFormulaAtState(rep, sec, "Tdot", "dT/dt = -gamma T", Tdot, x.ev);
 }
 
 void maxDecrease(io::Report& rep, const JointContext& x, const EnergyLaw& law) {
@@ -79,6 +79,26 @@ void maxDecrease(io::Report& rep, const JointContext& x, const EnergyLaw& law) {
     if (std::fabs(tau[i]) > tauMax[i]) over.push_back(fmt::format("joint {}: |g_{}/2| = {:.4g} > {:.4g}", i + 1, i + 1, std::fabs(tau[i]), tauMax[i]));
   rep.add(sec, io::Item{"/checks/feasible", "|tau_j| <= tau_max_j", io::Value::text(over.empty() ? "yes" : "no"), true,
                         over.empty() ? "" : "g/2 exceeds the bounds (" + core::join(over, "; ") + ")"});
+  if (!over.empty()) {  // the best torque within the bounds: min tau^T W tau - (W g)^T tau on the box (W = M^-1), by coordinates
+    const Eigen::MatrixXd W = lu.inverse();
+    const Eigen::MatrixXd Ws = (W + W.transpose()) / 2;
+    const Eigen::VectorXd Wg = Ws * *g;
+    Eigen::VectorXd t = tau.cwiseMax(-tauMax).cwiseMin(tauMax);
+    for (int sweep = 0; sweep < 10000; ++sweep) {
+      double moved = 0;
+      for (int j = 0; j < n; ++j) {
+        const double rest = Ws.row(j).dot(t) - Ws(j, j) * t[j];
+        const double next = std::clamp((Wg[j] - 2 * rest) / (2 * Ws(j, j)), -tauMax[j], tauMax[j]);
+        moved = std::max(moved, std::fabs(next - t[j]));
+        t[j] = next;
+      }
+      if (moved <= 1e-15 * std::max(1.0, tauMax.maxCoeff())) break;
+    }
+    const double best = ((t - *g).transpose() * Ws * t).value();
+    rep.add(sec, io::Item{"/tau_bounded", "the best tau with |tau_j| <= tau_max_j", io::Value::numberVector(t), true,
+                          "min (tau - g)^T M^-1 tau on the box"});
+    rep.add(sec, io::Item{"/Eddot_bounded", "Eddot there", io::Value::number(best), true, ""});
+  }
   if (g->isZero()) rep.section(sec).notes.push_back("g(q) = 0 (an equilibrium): tau = 0 keeps the robot at rest, Eddot = 0");
 }
 

@@ -27,12 +27,16 @@ void solveFbl(io::Report& rep, const JointContext& x) {
   rep.add(sec, io::Item{"/steps/tau_of_a", label, io::Value::exprVector(law(aSymbols)), false, "in the components a_i of a"});
   addTorque(rep, sec, x, law(a), label, /*printed=*/false);
   const std::string err = "Error dynamics";
+  const core::symbol& s = core::sym("s");
   if (!k.kp.diagonal || !k.kd.diagonal) {
-    rep.section(err).notes.push_back("dde + Kd de + Kp e = 0 couples the joints (a gain is not diagonal): det(s^2 I + Kd s + Kp) = 0 "
-                                     "gives its poles");
+    GiNaC::matrix P(static_cast<unsigned>(x.n), static_cast<unsigned>(x.n));
+    for (int i = 0; i < x.n; ++i)
+      for (int j = 0; j < x.n; ++j)
+        P(static_cast<unsigned>(i), static_cast<unsigned>(j)) = (i == j ? GiNaC::pow(s, 2) : ex(0)) + k.kd(i, j) * s + k.kp(i, j);
+    rep.add(err, io::Item{"/error_dynamics", "det(s^2 I + Kd s + Kp)", io::Value::expr(P.determinant().expand().collect(s)), false,
+                          "dde + Kd de + Kp e = 0 couples the joints (a gain is not diagonal): its poles are the roots"});
     return;
   }
-  const core::symbol& s = core::sym("s");
   std::vector<ex> poly;
   for (int i = 0; i < x.n; ++i) poly.push_back(GiNaC::pow(s, 2) + k.kd(i, i) * s + k.kp(i, i));
   rep.add(err, io::Item{"/error_dynamics", "s^2 + Kd_i s + Kp_i (joint by joint)", io::Value::exprVector(poly), false,

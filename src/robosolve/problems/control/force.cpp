@@ -33,13 +33,9 @@ void solveForce(io::Report& rep, const ControlCase& c) {
   const io::Value polyShown = io::Value::exprVector(poly);
   rep.add(sec, io::Item{"/char_poly", "characteristic polynomial (highest power first)", polyShown, false,
                         integral ? "m s^3 + b s^2 + k (1 + kp) s + k ki" : "m s^2 + b s + k (1 + kp)"});
-  const ex Fc = integral ? f.fd : ((f.ff + f.kp) * f.fd / (1 + f.kp)).normal();
-  const ex x = f.x0 + (Fc / f.k).normal();
-  const std::vector<std::pair<std::string, ex>> steady = {{"Fc", Fc}, {"F", Fc}, {"x", x}, {"error", (f.fd - Fc).normal()}};
-  const std::string ss = "Steady state";
-  rep.section(ss).notes.push_back(integral ? "the integral action leaves no error: Fc = F = Fd"
-                                           : "without integral action: Fc = (ff + kp) Fd / (1 + kp), F = Fc");
-  for (const auto& [key, v] : steady) rep.add(ss, io::Item{"/steady_state/" + key, key, io::Value::expr(v), false, ""});
+  ex inS = 0;
+  for (size_t i = 0; i < poly.size(); ++i) inS += poly[i] * GiNaC::pow(core::sym("s"), static_cast<int>(poly.size() - 1 - i));
+  rep.add(sec, io::Item{"/steps/char_poly_in_s", "the characteristic polynomial in s", io::Value::expr(inS), false, ""});
   // Routh conditions, in the case's symbols; those that hold as written (a positive number) are left out
   std::vector<ex> conditions = {f.m, f.b, poly[2]};
   if (integral) {
@@ -47,14 +43,27 @@ void solveForce(io::Report& rep, const ControlCase& c) {
     conditions.push_back((f.b * poly[2] - f.m * poly[3]).expand());
   }
   std::vector<std::string> routh;
+  bool failsAlways = false;  // a condition that is a number <= 0: unstable whatever the symbols
   for (const auto& e : conditions) {
     if (positiveNumber(e)) continue;
     const ex p = e.expand();
-    const GiNaC::numeric content = p.integer_content();  // 20000 - 1000 ki > 0 is 20 - ki > 0
+    const bool number = GiNaC::is_a<GiNaC::numeric>(p);
+    failsAlways = failsAlways || number;
+    const GiNaC::numeric content = number ? GiNaC::numeric(1) : p.integer_content();  // 20000 - 1000 ki > 0 is 20 - ki > 0
     routh.push_back(io::sympyString(content.is_positive() ? (p / content).expand() : p) + " > 0");
   }
-  rep.add(sec, io::Item{"/stability", "Routh conditions", io::Value::textList(routh.empty() ? std::vector<std::string>{} : routh), false,
-                        routh.empty() ? "every condition holds: every coefficient is a positive number" : ""});
+  rep.add(sec, io::Item{"/stability", "Routh conditions", io::Value::textList(routh), false,
+                        routh.empty()  ? "every condition holds: every coefficient is a positive number"
+                        : failsAlways ? "a condition is a number that is not positive: the loop is unstable"
+                                      : ""});
+  const ex Fc = integral ? f.fd : ((f.ff + f.kp) * f.fd / (1 + f.kp)).normal();
+  const ex x = f.x0 + (Fc / f.k).normal();
+  const std::vector<std::pair<std::string, ex>> steady = {{"Fc", Fc}, {"F", Fc}, {"x", x}, {"error", (f.fd - Fc).normal()}};
+  const std::string ss = "Steady state";
+  rep.section(ss).notes.push_back(std::string(integral ? "the integral action leaves no error: Fc = F = Fd"
+                                                       : "without integral action: Fc = (ff + kp) Fd / (1 + kp), F = Fc") +
+                                  (failsAlways ? " (not reached: the loop is unstable)" : ", when the loop is stable"));
+  for (const auto& [key, v] : steady) rep.add(ss, io::Item{"/steady_state/" + key, key, io::Value::expr(v), false, ""});
   // numbers with the case's values
   std::vector<double> coefficients;
   for (const auto& e : poly)

@@ -81,21 +81,37 @@ void gainsFromPoles(const io::Node& poles, int n, const core::Values& values, st
                              std::abs(GiNaC::imag(gap).to_double()) <= 1e-12 * scale;
       if ((!GiNaC::imag(a).is_zero() || !GiNaC::imag(b).is_zero()) && !conjugate)
         throw InputError(pair.path(), "complex poles must be conjugate");
-    } else if (p1.has(GiNaC::I) || p2.has(GiNaC::I)) {
-      if (!(p1 - p2.conjugate()).expand().is_zero()) throw InputError(pair.path(), "complex poles must be conjugate");
+    } else if (p1.has(GiNaC::I) || p2.has(GiNaC::I)) {  // conjugate for real symbols: I -> -I
+      if (!(p1 - p2.subs(GiNaC::I == -GiNaC::I)).expand().is_zero()) throw InputError(pair.path(), "complex poles must be conjugate");
     }
     kp.push_back((p1 * p2).expand());
     kd.push_back((-(p1 + p2)).expand());
   }
 }
 
-std::vector<ex> perJoint(const io::Node& node, int n) {
+// `positive`: a numeric entry must be > 0 (`what` in the message).
+std::vector<ex> perJoint(const io::Node& node, int n, const core::Values& values, const char* what = nullptr) {
   std::vector<ex> out;
-  for (const auto& e : io::jointEntries(node, n, {.oneForAll = true})) out.push_back(gainEntry(*e));
+  for (const auto& e : io::jointEntries(node, n, {.oneForAll = true})) {
+    out.push_back(gainEntry(*e));
+    if (what)
+      if (auto x = io::number(out.back(), values); x && !(*x > 0)) throw InputError(e->path(), std::string(what) + " must be positive");
+  }
   return out;
 }
 
+
 }  // namespace
+
+// A gain matrix that is inverted (Kd in Lambda = Kd^-1 Kp): not singular, symbolically or with the case's values.
+void requireInvertible(const Gain& k, const core::Values& values, const std::string& path, const char* why) {
+  GiNaC::matrix m(static_cast<unsigned>(k.n), static_cast<unsigned>(k.n));
+  for (int i = 0; i < k.n; ++i)
+    for (int j = 0; j < k.n; ++j) m(static_cast<unsigned>(i), static_cast<unsigned>(j)) = k(i, j);
+  const ex det = m.determinant().normal();
+  const auto v = io::number(det, values);
+  if (det.is_zero() || (v && *v == 0)) throw InputError(path, std::string("the matrix is singular (det = 0): ") + why);
+}
 
 Gain readGain(const io::Node& node, int n) {
   if (!node.json().is_array()) return Gain::diagonalOf(std::vector<ex>(static_cast<size_t>(n), gainEntry(node)));
@@ -163,7 +179,8 @@ TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core
     }
     if (omega) {
       if (!root.has("zeta")) throw InputError(root.childPath("zeta"), "missing field (with omega)");
-      const std::vector<ex> w = perJoint(root.at("omega"), n), z = perJoint(root.at("zeta"), n);
+      const std::vector<ex> w = perJoint(root.at("omega"), n, values, "the natural frequency"),
+                            z = perJoint(root.at("zeta"), n, values, "the damping ratio (zeta = 0: poles on the imaginary axis)");
       std::vector<ex> p, d;
       for (int i = 0; i < n; ++i) {
         p.push_back(GiNaC::pow(w[static_cast<size_t>(i)], 2));
@@ -187,6 +204,7 @@ TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core
       g.from = "lambda and kd";
     } else {
       g.kp = readGain(root.at("kp"), n);
+      requireInvertible(g.kd, values, root.childPath("kd"), "Lambda = Kd^-1 Kp needs Kd^-1");
       g.lambda = inverseTimes(g.kd, g.kp);
       g.lambdaFromKp = true;
       g.from = "kp and kd";

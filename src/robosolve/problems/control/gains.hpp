@@ -13,6 +13,8 @@ namespace robosolve::control {
 Gain readGain(const io::Node& node, int n);
 /// The gains of fbl (kp + kd, poles, or omega + zeta), lyapunov (kp, kd) and slotine_li (kd with lambda or kp).
 TrackingGains readTrackingGains(const io::Node& root, Law law, int n, const core::Values& values);
+/// InputError naming `path` when the gain matrix is singular, symbolically or with the case's values (`why` it is inverted).
+void requireInvertible(const Gain& k, const core::Values& values, const std::string& path, const char* why);
 /// Kd^-1 Kp (a diagonal ratio, or the matrix inverse).
 Gain inverseTimes(const Gain& kd, const Gain& kp);
 

@@ -68,7 +68,7 @@ std::optional<std::vector<std::vector<ex>>> symbolicNullSpace(const std::vector<
     if (rankOf(pr, c) == c.size()) pc = c;
   }
   const size_t r = pr.size();
-  if (r > 3) return std::nullopt;  // a 4 x 4 symbolic inverse and beyond: too long to read
+  if (r > 4) return std::nullopt;  // a 5 x 5 symbolic inverse and beyond: too long to read
   GiNaC::matrix A(static_cast<unsigned>(r), static_cast<unsigned>(r));
   for (size_t i = 0; i < r; ++i)
     for (size_t j = 0; j < r; ++j) A(static_cast<unsigned>(i), static_cast<unsigned>(j)) = J[static_cast<size_t>(pr[i] * 6 + pc[j])];
@@ -133,6 +133,10 @@ void solveIbvs(io::Report& rep, const ControlCase& c) {
   bool numeric = true;
   for (const auto& e : J) numeric = numeric && io::number(e, values).has_value();
   const Eigen::MatrixXd Jn = numbersOf(J, rows, at);
+  // beyond these magnitudes the SVD's rank and the pseudoinverse are rounding noise
+  if (!Jn.allFinite() || Jn.cwiseAbs().maxCoeff() > 1e12)
+    throw NumberOverflowError("the interaction matrix has entries beyond 1e12 (a depth Z near 0, a feature far off, or a focal "
+                              "length out of range)");
   if (numeric) rep.add(sec, io::Item{"/J", "J", io::Value::numberMatrix(Jn), true, ""});
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jn, Eigen::ComputeFullV);
   const double tol = 1e-9 * std::max(1.0, svd.singularValues().maxCoeff());
@@ -150,7 +154,8 @@ void solveIbvs(io::Report& rep, const ControlCase& c) {
       rep.add(sec, io::Item{"/null_space", "a basis of null(J)", io::Value::exprMatrix(static_cast<int>(basis->size()), 6, cells), false,
                             "one twist per row"});
     } else {
-      rep.section(sec).notes.push_back("null(J) is given with numbers for every symbol (its closed form is too long to read)");
+      rep.section(sec).notes.push_back("null(J) has no closed form here (rank above 4: too long to read): give every symbol a "
+                                       "number for a numeric basis");
     }
   }
   if (b.twist) {
@@ -169,6 +174,7 @@ void solveIbvs(io::Report& rep, const ControlCase& c) {
     std::vector<ex> err;
     for (size_t i = 0; i < s.size(); ++i) err.push_back((sd[i] - s[i]).normal());
     rep.add(law, io::Item{"/feature_error", "s_d - s", io::Value::exprVector(err), false, ""});
+    rep.add(law, io::Item{"/gain", "k", io::Value::expr(b.gain), false, "(1 when not given)"});
     const auto en = io::numbers(err, values);
     const auto gain = io::number(b.gain, values);
     if (!numeric || !en || !gain) {

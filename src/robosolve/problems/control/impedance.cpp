@@ -36,11 +36,12 @@ void solveImpedance(io::Report& rep, const JointContext& x) {
   rep.section(sec).notes.push_back("target Md (ddq - ddqd) + D (dq - dqd) + K (q - qd) = F, F the external force on the joints "
                                    "(M qdd + c + g" + std::string(x.js.friction ? " + Fv dq" : "") + " = tau + F)");
   // K = Md Kp, D = Md Kd when the gains come per unit desired mass (poles, omega and zeta)
-  const Gain K = k.from == "kp and kd" ? k.kp : Gain{n, cellsOf(matrixOf(law.md->cells, n).mul(matrixOf(k.kp.cells, n))), true};
-  const Gain D = k.from == "kp and kd" ? k.kd : Gain{n, cellsOf(matrixOf(law.md->cells, n).mul(matrixOf(k.kd.cells, n))), true};
+  const std::vector<ex>& unitMass = law.md ? law.md->cells : x.M;  // poles without md: the robot's constant diagonal M
+  const Gain K = k.from == "kp and kd" ? k.kp : Gain{n, cellsOf(matrixOf(unitMass, n).mul(matrixOf(k.kp.cells, n))), true};
+  const Gain D = k.from == "kp and kd" ? k.kd : Gain{n, cellsOf(matrixOf(unitMass, n).mul(matrixOf(k.kd.cells, n))), true};
   rep.add(sec, io::Item{"/Md", "Md", law.md ? law.md->value() : io::Value::exprMatrix(n, n, x.M, true), false,
                         law.md ? "" : "the robot's own M(q) (no inertia shaping)"});
-  rep.add(sec, io::Item{"/K", "K", K.value(), false, k.from == "kp and kd" ? "" : "Md Kp, Kp from the " + k.from});
+  rep.add(sec, io::Item{"/K", "K", K.value(), false, k.from == "kp and kd" ? "" : "Md Kp, Kp from the " + k.from + (law.md ? "" : " (Md = M, constant)")});
   rep.add(sec, io::Item{"/D", "D", D.value(), false, k.from == "kp and kd" ? "" : "Md Kd"});
   for (const auto& [key, G] : {std::pair{"K", &K}, std::pair{"D", &D}})
     if (auto v = cartesian::numbersAt(G->value(), x.ev)) rep.add(sec, io::Item{std::string("/") + key, key, *v, true, ""});
@@ -52,7 +53,6 @@ void solveImpedance(io::Report& rep, const JointContext& x) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) identity = identity && (MMd[static_cast<size_t>(i * n + j)] - (i == j ? 1 : 0)).normal().is_zero();
   }
-  if (!law.md) identity = true;
   std::vector<ex> F = law.force;
   const std::vector<ex> feedback = plus(D.times(x.de), K.times(x.e));
   std::vector<ex> tau = plus(plus(x.timesM(x.js.desired.ddq), x.cq), x.g);
@@ -69,7 +69,13 @@ void solveImpedance(io::Report& rep, const JointContext& x) {
                      : std::string("tau = M ddqd + c + g") + (x.js.friction ? " + Fv dq" : "") + " + M Md^-1 (D de + K e) + (M Md^-1 - I) F");
   rep.add(sec, io::Item{"/checks/force_sensor", "force sensor", io::Value::text(identity ? "not needed" : "needed"), true,
                         identity ? "M Md^-1 = I: F cancels out of the law" : "M Md^-1 != I: the law uses the measured F"});
-  // the equilibrium at rest: K (q - qd) = F
+  // the equilibrium at rest: K (q - qd) = F (none with a singular K: a pure damping target)
+  const ex detK = matrixOf(K.cells, n).determinant().normal();
+  const auto detKn = x.ev.value(detK);
+  if (detK.is_zero() || (detKn && *detKn == 0)) {
+    rep.section(sec).notes.push_back("K is singular: no unique rest position (a pure damping target in some direction)");
+    return;
+  }
   GiNaC::matrix Kinv = matrixOf(K.cells, n).inverse();
   std::vector<ex> eq;
   for (int i = 0; i < n; ++i) {

@@ -31,9 +31,9 @@ Eigen::VectorXd numbers(const std::vector<ex>& v, const problems::Evaluator& ev,
   return out;
 }
 
-/// q with g(q) + Kp q = b (Newton with step halving on the residual), from `start`.
-Eigen::VectorXd equilibrium(const core::CompiledMatrix& g, const pdgain::NumericTrigMatrix& H, const Eigen::MatrixXd& Kp,
-                            const Eigen::VectorXd& b, Eigen::VectorXd q) {
+/// q with g(q) + Kp q = b (Newton with step halving on the residual) from `start`; nullopt when it does not converge.
+std::optional<Eigen::VectorXd> newton(const core::CompiledMatrix& g, const pdgain::NumericTrigMatrix& H, const Eigen::MatrixXd& Kp,
+                                      const Eigen::VectorXd& b, Eigen::VectorXd q) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
   const auto residual = [&](const Eigen::VectorXd& x) {
     Eigen::MatrixXd gx;
@@ -55,9 +55,31 @@ Eigen::VectorXd equilibrium(const core::CompiledMatrix& g, const pdgain::Numeric
     q = next;
     r = rn;
   }
-  if (r.norm() > 1e-9 * std::max(1.0, b.norm()))
-    throw UnsolvableError("the equilibrium g(q) = Kp (qd - q) + u was not found (Newton did not converge): Kp is too small for this gravity");
+  if (!(r.norm() <= 1e-9 * std::max(1.0, b.norm()))) return std::nullopt;
   return q;
+}
+
+/// The equilibrium the robot settles at from `start`: Newton from there, else (Kp small: several equilibria) the
+/// nearest one found from a grid of starts around it.
+Eigen::VectorXd equilibrium(const core::CompiledMatrix& g, const pdgain::NumericTrigMatrix& H, const Eigen::MatrixXd& Kp,
+                            const Eigen::VectorXd& b, const Eigen::VectorXd& start) {
+  if (auto q = newton(g, H, Kp, b, start)) return *q;
+  const int n = static_cast<int>(start.size());
+  std::optional<Eigen::VectorXd> best;
+  const int per = n <= 3 ? 7 : 3;
+  long cells = 1;
+  for (int i = 0; i < n; ++i) cells *= per;
+  for (long k = 0; k < cells; ++k) {
+    Eigen::VectorXd q0 = start;
+    long rest = k;
+    for (int i = 0; i < n; ++i, rest /= per) q0[i] += -3.0 + 6.0 * static_cast<double>(rest % per) / (per - 1);
+    if (auto q = newton(g, H, Kp, b, q0))
+      if (!best || (*q - start).norm() < (*best - start).norm()) best = q;
+  }
+  if (!best)
+    throw InputError("kp", "the equilibrium g(q) = Kp (qd - q) + u of a step was not found (Newton from a grid of starts): "
+                           "Kp is too small for this gravity");
+  return *best;
 }
 
 }  // namespace
@@ -92,6 +114,9 @@ void solveIterativeGravity(io::Report& rep, const JointContext& x) {
   }
   const double alpha = found.search.alpha;
   const double kpMin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>((Kp + Kp.transpose()) / 2).eigenvalues().minCoeff();
+  if (!(kpMin > 0)) throw InputError("kp", fmt::format("expected a positive definite Kp (smallest eigenvalue {:.4g})", kpMin));
+  if (kpMin > 1e12 * std::max(1.0, found.search.upperBound))
+    throw InputError("kp", "Kp is more than 1e12 times alpha: every step lands at qd within rounding (give a smaller Kp)");
   rep.add(sec, io::Item{"/alpha", "alpha = max ||dg/dq||", io::Value::number(alpha), true,
                         fmt::format("certified: ||dg/dq|| <= {:.6g} for every q", found.search.upperBound)});
   rep.add(sec, io::Item{"/kp_eig_min", "smallest eigenvalue of Kp", io::Value::number(kpMin), true, ""});

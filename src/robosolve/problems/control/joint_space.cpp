@@ -76,9 +76,12 @@ void addModelAndErrors(io::Report& rep, const JointContext& x, bool withErrors) 
   rep.add(sec, io::Item{"/qd", "qd", io::Value::exprVector(x.js.desired.q), false, x.js.desired.inTime ? "in t" : ""});
   rep.add(sec, io::Item{"/dqd", "dqd", io::Value::exprVector(x.js.desired.dq), false, ""});
   rep.add(sec, io::Item{"/ddqd", "ddqd", io::Value::exprVector(x.js.desired.ddq), false, ""});
-  for (const auto& [key, v, label] : {std::tuple{"e", &x.e, "e = qd - q"}, {"de", &x.de, "de = dqd - dq"}})
+  for (const auto& [key, v, label] : {std::tuple{"e", &x.e, "e = qd - q"}, {"de", &x.de, "de = dqd - dq"}}) {
     if (auto at = cartesian::numbersAt(io::Value::exprVector(*v), x.ev))
       rep.add(sec, io::Item{std::string("/") + key, std::string(label) + " at the state", *at, true, ""});
+    else
+      cartesian::addFormulaAtState(rep, sec, key, label, io::Value::exprVector(*v), x.ev);
+  }
   if (x.js.desired.inTime && !x.js.t && x.ev.qGiven())
     rep.section(sec).notes.push_back("the desired motion depends on t: give \"t\" for its values at the state");
 }
@@ -108,10 +111,12 @@ void addPositiveDefinite(io::Report& rep, const std::string& section, const Join
       if (!v) return;
       K(i, j) = *v;
     }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
+  // x^T K x > 0 for every x != 0: the symmetric part's eigenvalues (K = Kd^-1 Kp need not be symmetric)
+  const bool symmetric = (K - K.transpose()).norm() <= 1e-12 * std::max(1.0, K.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig((K + K.transpose()) / 2);
   const double smallest = eig.eigenvalues().minCoeff();
   rep.add(section, io::Item{"/checks/" + key, label + " positive definite", io::Value::text(smallest > 0 ? "yes" : "no"), true,
-                            fmt::format("smallest eigenvalue {:.4g}", smallest)});
+                            fmt::format("smallest eigenvalue {:.4g}{}", smallest, symmetric ? "" : " of its symmetric part")});
 }
 
 }  // namespace robosolve::control

@@ -207,6 +207,15 @@ JointSpace readJointSpace(const io::Node& root, const io::CaseCommon& common) {
   problems::robotOrModel(root, /*bothAllowed=*/false);
   JointSpace js{cartesian::readSource(root, common, "control"), {}, false, {}, std::nullopt};
   const int n = js.source.dof();
+  // t is the time of the desired motion: a model that depends on it would be differentiated as if constant
+  const core::symbol& t = trajectory::timeSymbol();
+  for (const auto& [s, v] : common.values.map)
+    if (v.has(t)) throw InputError(root.at("values").childPath(GiNaC::ex_to<core::symbol>(s).get_name()), "t is the time of the desired motion, not a value");
+  const problems::Presenter pr = js.source.presenter();
+  bool inTime = false;
+  for (const auto& e : js.source.model.M.data) inTime = inTime || pr.expr(e).has(t);
+  for (const auto& e : js.source.model.terms.g) inTime = inTime || pr.expr(e).has(t);
+  if (inTime) throw InputError(js.source.given ? "model" : "robot", "t is the time of the desired motion, not a parameter of the robot");
   js.fv.assign(static_cast<size_t>(n), ex(0));
   if (auto f = root.find("friction")) {
     js.fv = readFriction(*f, n, common.values);
@@ -242,6 +251,8 @@ EnergyLaw readEnergy(const io::Node& root, const JointSpace& js, const core::Val
     if (root.has("tau_max")) throw InputError(root.childPath("tau_max"), "applies to target \"max_decrease\"");
     if (!root.has("gamma")) throw InputError(root.childPath("gamma"), "missing field (dT/dt = -gamma T)");
     e.gamma = parameterOf(root.at("gamma"));
+    if (auto g = io::number(e.gamma, values); g && !(*g > 0))
+      throw InputError(root.childPath("gamma"), "expected a positive decay rate (dT/dt = -gamma T)");
     return e;
   }
   if (root.has("gamma")) throw InputError(root.childPath("gamma"), "applies to target \"kinetic\" (dT/dt = -gamma T)");
@@ -256,10 +267,25 @@ EnergyLaw readEnergy(const io::Node& root, const JointSpace& js, const core::Val
   return e;
 }
 
-ImpedanceLaw readImpedance(const io::Node& root, const TrackingGains& gains, int n) {
+ImpedanceLaw readImpedance(const io::Node& root, const TrackingGains& gains, const JointSpace& js, const core::Values& values) {
+  const int n = js.source.dof();
   ImpedanceLaw law;
-  if (auto md = root.find("md")) law.md = readGain(*md, n);
-  if (gains.from != "kp and kd" && (!law.md || !law.md->diagonal))
+  if (auto md = root.find("md")) {
+    law.md = readGain(*md, n);
+    requireInvertible(*law.md, values, md->path(), "the law uses M Md^-1");
+    for (int i = 0; i < n; ++i)
+      if (auto v = io::number((*law.md)(i, i), values); v && !(*v > 0))
+        throw InputError(md->path(), "the desired inertia must be positive definite");
+  }
+  // the robot's own M for poles when it is constant and diagonal (a Cartesian PP robot)
+  bool constantDiagonalM = true;
+  const model::DynamicModel& dyn = js.source.model;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      constantDiagonalM = constantDiagonalM && (i == j ? cartesian::isConstantInQ(dyn.M(i, j), js.source.prismatic) : dyn.M(i, j).isZero());
+  if (gains.from != "kp and kd" && !law.md && constantDiagonalM) {
+    law.mdForGains = true;
+  } else if (gains.from != "kp and kd" && (!law.md || !law.md->diagonal))
     throw InputError(root.childPath("md"), "the desired inertia must be constant and diagonal to place poles (give \"md\", or \"kp\" and "
                                            "\"kd\" directly)");
   for (int i = 0; i < n; ++i) law.force.push_back(core::sym(fmt::format("F{}", i + 1)));
@@ -285,7 +311,9 @@ IterativeGravityLaw readIterativeGravity(const io::Node& root, const JointSpace&
   if (s.given && !s.given->g) throw InputError(root.at("model").childPath("g"), "missing field (this law needs gravity)");
   bool gravity = false;
   for (const auto& e : s.model.terms.g) gravity = gravity || !e.isZero();
-  if (!s.given && !gravity) throw InputError(root.at("robot").childPath("gravity"), "missing field (this law needs gravity)");
+  const bool gravityGiven = s.robot ? s.robot->gravity.has_value() : s.dh ? s.dh->gravity.has_value() : true;
+  if (!s.given && !gravityGiven) throw InputError(root.at("robot").childPath("gravity"), "missing field (this law needs gravity)");
+  if (!gravity) throw InputError(s.given ? "model.g" : "robot", "g(q) = 0 for every q (massless links?): there is no gravity to compensate");
   IterativeGravityLaw law;
   const bool qd = root.has("qd"), desired = root.has("desired");
   if (qd == desired) throw InputError(root.childPath("qd"), qd ? "give either \"qd\" or \"desired\", not both" : "missing field (the desired configuration)");
@@ -304,7 +332,7 @@ IterativeGravityLaw readIterativeGravity(const io::Node& root, const JointSpace&
   if (auto v = root.find("u0")) law.u0 = constantEntries(*v, n);
   if (auto t = root.find("tolerance")) {
     const auto x = io::number(parameterOf(*t), values);
-    if (!x || !(*x > 0)) throw InputError(t->path(), "expected a positive number");
+    if (!x || !(*x >= 1e-12)) throw InputError(t->path(), "expected a positive number, at least 1e-12");
     law.tolerance = *x;
   }
   return law;
@@ -344,7 +372,7 @@ SimulationFields readSimulation(const io::Node& node, int n, Law law) {
   return f;
 }
 
-ForceLaw readForce(const io::Node& root) {
+ForceLaw readForce(const io::Node& root, const core::Values& values) {
   ForceLaw f;
   const io::Node sys = root.at("system");
   sys.requireObject();
@@ -357,6 +385,13 @@ ForceLaw readForce(const io::Node& root) {
   f.fd = parameterOf(root.at("fd"));
   for (auto [key, dst] : {std::pair{"kp", &f.kp}, {"ki", &f.ki}, {"ff", &f.ff}})
     if (auto v = root.find(key)) *dst = parameterOf(*v);
+  if (auto m = io::number(f.m, values); m && !(*m > 0)) throw InputError(sys.childPath("m"), "the mass must be positive");
+  if (auto b = io::number(f.b, values); b && !(*b >= 0)) throw InputError(sys.childPath("b"), "the damping must be nonnegative");
+  if (auto k = io::number(f.k, values); k && !(*k > 0))
+    throw InputError(sys.childPath("k"), "the contact stiffness must be positive (Fc = k (x - x0))");
+  if (f.k.is_zero()) throw InputError(sys.childPath("k"), "the contact stiffness must be positive (Fc = k (x - x0))");
+  if (auto s = io::number(1 + f.kp, values); (s && *s == 0) || (1 + f.kp).is_zero())
+    throw InputError(root.childPath("kp"), "kp = -1 gives k (1 + kp) = 0: the loop has no stiffness");
   return f;
 }
 
@@ -486,7 +521,7 @@ ControlCase readControlCase(const io::Node& root) {
     case Law::Impedance:
       c.joint = readJointSpace(root, c.common);
       c.gains = readTrackingGains(root, c.law, c.joint->source.dof(), c.common.values);
-      c.impedance = readImpedance(root, *c.gains, c.joint->source.dof());
+      c.impedance = readImpedance(root, *c.gains, *c.joint, c.common.values);
       break;
     case Law::IterativeGravity:
       c.joint = readJointSpace(root, c.common);
@@ -498,7 +533,7 @@ ControlCase readControlCase(const io::Node& root) {
       c.energy = readEnergy(root, *c.joint, c.common.values);
       break;
     case Law::Force:
-      c.force = readForce(root);
+      c.force = readForce(root, c.common.values);
       break;
     case Law::Ibvs:
       c.ibvs = readIbvs(root, c.common.values);

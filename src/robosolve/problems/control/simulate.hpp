@@ -23,7 +23,7 @@ struct LawSimulationSpec {
   Eigen::MatrixXd Kp, Kd, Lambda, Gamma;
   Eigen::VectorXd fv, plantFv, aHat0;
   double absTol = 1e-9, relTol = 1e-9;
-  long maxEvaluations = 2'000'000;
+  long maxEvaluations = 200'000;  // about 3 s for a 3-joint chain: a stiff or diverging loop stops there
 };
 
 /// What the law computes with.

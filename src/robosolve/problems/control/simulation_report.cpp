@@ -1,5 +1,6 @@
 // --simulate for the joint-space laws: the numbers of the closed loop (simulate.hpp) and its files.
 #include <cmath>
+#include <set>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -14,22 +15,13 @@ namespace robosolve::control {
 
 namespace {
 
-double number(const ex& e, const problems::Evaluator& ev, const std::string& path) {
-  const auto v = ev.value(e);
-  if (!v || !std::isfinite(*v)) throw InputError(path, "--simulate needs a number (with the case's values)");
-  return *v;
-}
-
-Eigen::VectorXd vectorOf(const std::vector<ex>& v, const problems::Evaluator& ev, const std::string& path) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i) out[static_cast<Eigen::Index>(i)] = number(v[i], ev, fmt::format("{}[{}]", path, i));
-  return out;
-}
+using cartesian::simulationNumber;
+using cartesian::simulationVector;
 
 Eigen::MatrixXd matrixOf(const Gain& k, const problems::Evaluator& ev, const std::string& path) {
   Eigen::MatrixXd m(k.n, k.n);
   for (int i = 0; i < k.n; ++i)
-    for (int j = 0; j < k.n; ++j) m(i, j) = number(k(i, j), ev, path);
+    for (int j = 0; j < k.n; ++j) m(i, j) = simulationNumber(k(i, j), ev, path);
   return m;
 }
 
@@ -44,19 +36,28 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
     throw InputError("law", "--simulate runs the joint-space laws fbl, lyapunov, slotine_li and adaptive");
   const core::Values& values = c.common.values;
   LawSimulationSpec spec;
-  if (f.q0) spec.q0 = vectorOf(*f.q0, x.ev, "simulate.q0");
-  else if (c.common.q) spec.q0 = vectorOf(*c.common.q, x.ev, "q");
+  if (f.q0) spec.q0 = simulationVector(*f.q0, x.ev, "simulate.q0");
+  else if (c.common.q) spec.q0 = simulationVector(*c.common.q, x.ev, "q");
   else throw InputError("simulate.q0", "missing field (the initial configuration; default the case's q)");
-  spec.qdot0 = f.qdot0 ? vectorOf(*f.qdot0, x.ev, "simulate.qdot0") : c.common.qdot ? vectorOf(*c.common.qdot, x.ev, "qdot")
+  spec.qdot0 = f.qdot0 ? simulationVector(*f.qdot0, x.ev, "simulate.qdot0") : c.common.qdot ? simulationVector(*c.common.qdot, x.ev, "qdot")
                                                                                     : Eigen::VectorXd::Zero(n);
-  if (f.duration) spec.duration = number(*f.duration, x.ev, "simulate.duration");
+  if (f.duration) spec.duration = simulationNumber(*f.duration, x.ev, "simulate.duration");
   if (!(spec.duration >= 1e-3 && spec.duration <= 1e4)) throw InputError("simulate.duration", "expected a duration in [0.001, 10000] s");
   const TrackingGains& k = *c.gains;
   spec.Kp = matrixOf(k.kp, x.ev, "kp");
   spec.Kd = matrixOf(k.kd, x.ev, "kd");
   if (k.lambda) spec.Lambda = matrixOf(*k.lambda, x.ev, k.lambdaFromKp ? "kp" : "lambda");
-  spec.fv = vectorOf(x.js.fv, x.ev, "friction.viscous");
-  // the plant: the case's values, with simulate.plant's in their place
+  spec.fv = simulationVector(x.js.fv, x.ev, "friction.viscous");
+  // the plant: the case's values, with simulate.plant's in their place (each a symbol of the robot's model)
+  std::set<std::string> modelSymbols;
+  for (const auto* v : {&x.M, &x.g, &x.js.fv})
+    for (const auto& e : *v)
+      for (const auto& s : core::freeSymbols(e)) modelSymbols.insert(s.get_name());
+  for (const auto& [s, v] : f.plant)
+    if (!modelSymbols.count(s.get_name()))
+      throw InputError("simulate.plant." + s.get_name(),
+                       "not a parameter of the robot's model (a plant value replaces a symbol of M, g or the friction; a number "
+                       "written in the robot cannot change)");
   core::Values plantValues = values;
   for (const auto& [s, v] : f.plant) plantValues.map[s] = values.subs(v);
   const std::unique_ptr<model::NumericModel> plant = cartesian::numericPlant(x.js.source, plantValues);
@@ -95,13 +96,13 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
     if (f.gamma) {
       if (f.gamma->size() != 1 && static_cast<int>(f.gamma->size()) != p)
         throw InputError("simulate.gamma", fmt::format("expected one entry or {} (one per coefficient of a)", p));
-      for (int b = 0; b < p; ++b) spec.Gamma(b, b) = number((*f.gamma)[f.gamma->size() == 1 ? 0 : static_cast<size_t>(b)], x.ev, "simulate.gamma");
+      for (int b = 0; b < p; ++b) spec.Gamma(b, b) = simulationNumber((*f.gamma)[f.gamma->size() == 1 ? 0 : static_cast<size_t>(b)], x.ev, "simulate.gamma");
       if (!(spec.Gamma.diagonal().minCoeff() > 0)) throw InputError("simulate.gamma", "the adaptation gain must be positive");
     }
     spec.aHat0 = Eigen::VectorXd::Zero(p);
     if (f.aHat0) {
       if (static_cast<int>(f.aHat0->size()) != p) throw InputError("simulate.a_hat0", fmt::format("expected {} entries (one per coefficient of a)", p));
-      spec.aHat0 = vectorOf(*f.aHat0, x.ev, "simulate.a_hat0");
+      spec.aHat0 = simulationVector(*f.aHat0, x.ev, "simulate.a_hat0");
     }
   }
   LawSimulation sim;
