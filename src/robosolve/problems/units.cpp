@@ -24,6 +24,13 @@ std::string inertiaUnit(bool pi, bool pj) {
 
 }  // namespace
 
+std::string axisUnit(const std::string& quantity, const std::vector<bool>& prismatic) {
+  const bool anyP = std::count(prismatic.begin(), prismatic.end(), true) > 0;
+  const bool anyR = std::count(prismatic.begin(), prismatic.end(), false) > 0;
+  if (anyP && anyR) return jointUnit(false, quantity) + ", " + jointUnit(true, quantity);
+  return jointUnit(anyP, quantity);
+}
+
 std::vector<std::string> unitsOf(const std::string& key, const io::Value& v, const std::vector<bool>& prismatic,
                                  const std::string& problem) {
   if (v.kind != io::Value::Kind::Number) return {};

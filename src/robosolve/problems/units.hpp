@@ -13,6 +13,10 @@ namespace robosolve::problems {
 std::vector<std::string> unitsOf(const std::string& key, const io::Value& v, const std::vector<bool>& prismatic,
                                  const std::string& problem);
 
+/// The unit of a per-joint quantity ("q", "qdot", "qddot", "force", ...) for these joints, for a plot's axis: "rad", "N m",
+/// or both kinds ("N m, N", revolute first) when the joints are mixed.
+std::string axisUnit(const std::string& quantity, const std::vector<bool>& prismatic);
+
 /// Every numeric result of r that has a unit gets it (Item::units), for the text and LaTeX printers.
 void attachUnits(io::Report& r);
 

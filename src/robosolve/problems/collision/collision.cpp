@@ -15,6 +15,7 @@
 #include "robosolve/io/dh_table.hpp"
 #include "robosolve/io/robot.hpp"
 #include "robosolve/problems/collision/simulate.hpp"
+#include "robosolve/problems/units.hpp"
 #include "robosolve/model/kinematics.hpp"
 #include "robosolve/problems/common.hpp"
 #include "robosolve/problems/model_sections.hpp"
@@ -419,9 +420,7 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
   rep.add(sec, Item{"/simulation/final_error", "||r(T) - tau_ext(T)||", Value::number((rT - extT).norm()), true, ""});
   rep.add(sec, Item{"/simulation/rhs_evaluations", "dynamics evaluations", Value::integer(sim.rhsEvaluations), true, ""});
   if (!opt.csv.empty()) files.push_back({opt.csv, residualCsv(sim), fmt::format("r(t) ({} samples)", sim.t.size())});
-  const bool anyP = std::count(c.source.prismatic.begin(), c.source.prismatic.end(), true) > 0;
-  const bool anyR = std::count(c.source.prismatic.begin(), c.source.prismatic.end(), false) > 0;
-  const std::string units = anyP && anyR ? "N m, N" : anyP ? "N" : "N m";
+  const std::string units = problems::axisUnit("force", c.source.prismatic);
   if (!opt.plot.empty())
     files.push_back({opt.plot, residualPlotSvg(sim, spec.tc, ct->point.given ? "J" : fmt::format("J_{}", ct->point.link + 1), units, c.common.name.empty() ? "momentum residual" : c.common.name),
                      "plot of r(t) against tau_ext(t)"});
