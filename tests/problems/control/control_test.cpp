@@ -399,7 +399,7 @@ TEST_CASE("control errors name the field and say what is wrong", "[control]") {
   CHECK(error({{"law", "pid"}}).find("law: expected one of fbl, lyapunov, slotine_li") == 0);
   CHECK(error({{"foo", 1}}).find("foo: unknown field") == 0);
   CHECK(error({}, {"robot"}).find("robot: missing field") == 0);
-  CHECK(error({{"model", {{"M", {{1, 0}, {0, 1}}}}}}).find("give either \"robot\" or \"model\", not both") != std::string::npos);
+  CHECK(error({{"model", {{"M", {{1, 0}, {0, 1}}}}}}) == "robot: give either \"robot\" (planar chain) or \"model\" ({\"M\", \"g\"}), not both");
   CHECK(error({}, {"kp", "kd"}).find("kp: missing field (give \"kp\" and \"kd\", \"poles\" or \"omega\" and \"zeta\")") == 0);
   CHECK(error({{"poles", {{-1, -2}, {-1, -2}}}}, {"kd"}).find("kp: give exactly one of") == 0);
   CHECK(error({{"poles", {{-1, -2}, {-1, -2}}}}, {"kp"}).find("kd: not with \"poles\" or \"omega\"") == 0);

@@ -204,6 +204,8 @@ std::vector<std::string> desiredValueNames(int n) {
 }
 
 JointSpace readJointSpace(const io::Node& root, const io::CaseCommon& common) {
+  if (root.has("robot") && root.has("model"))
+    throw InputError(root.childPath("robot"), "give either \"robot\" (planar chain) or \"model\" ({\"M\", \"g\"}), not both");
   problems::robotOrModel(root, /*bothAllowed=*/false);
   JointSpace js{cartesian::readSource(root, common, "control"), {}, false, {}, std::nullopt};
   const int n = js.source.dof();

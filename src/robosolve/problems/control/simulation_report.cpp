@@ -155,9 +155,7 @@ void addSimulation(io::Report& rep, std::vector<problems::OutputFile>& files, co
                                    "a_hat need not reach it: s -> 0 does not require it"});
   }
   rep.add(sec, io::Item{"/simulation/rhs_evaluations", "dynamics evaluations", io::Value::integer(sim.rhsEvaluations), true, ""});
-  const bool anyP = std::count(x.js.source.prismatic.begin(), x.js.source.prismatic.end(), true) > 0;
-  const bool anyR = std::count(x.js.source.prismatic.begin(), x.js.source.prismatic.end(), false) > 0;
-  const std::string units = anyP && anyR ? "rad, m" : anyP ? "m" : "rad";
+  const std::string units = problems::axisUnit("q", x.js.source.prismatic);
   if (!opt.csv.empty())
     files.push_back({opt.csv, lawCsv(sim, c.law == Law::Adaptive, c.law == Law::Fbl), fmt::format("the closed loop ({} samples)", sim.t.size())});
   if (!opt.plot.empty())
