@@ -1,9 +1,10 @@
 // Every bundled case has a golden result (tests/golden/<case>.json, written by scripts/update-golden.sh):
-// numbers must agree to 1e-9, strings (the symbolic ones included) byte for byte.
+// numbers must agree to 1e-9, strings (the symbolic ones included) byte for byte but for the last digits of floats.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <filesystem>
+#include <regex>
 
 #include <nlohmann/json.hpp>
 
@@ -42,6 +43,28 @@ bool sameExpression(const std::string& a, const std::string& b) {
   }
 }
 
+// A float inside a formula (cos(0.5) evaluated at a state) is summed in GiNaC's term order, which follows the order
+// in which symbols were made: its last of 20 digits may move between builds. The same text with its floats equal to
+// 1e-12 relative is the same result.
+bool sameUpToFloatDigits(const std::string& a, const std::string& b) {
+  static const std::regex number(R"([0-9]+\.[0-9]+(e[-+]?[0-9]+)?)");
+  const auto split = [](const std::string& s, std::vector<double>& floats) {
+    std::string skeleton;
+    std::size_t last = 0;
+    for (auto it = std::sregex_iterator(s.begin(), s.end(), number); it != std::sregex_iterator(); ++it) {
+      skeleton += s.substr(last, static_cast<std::size_t>(it->position()) - last) + "#";
+      floats.push_back(std::stod(it->str()));
+      last = static_cast<std::size_t>(it->position() + it->length());
+    }
+    return skeleton + s.substr(last);
+  };
+  std::vector<double> fa, fb;
+  if (split(a, fa) != split(b, fb) || fa.empty()) return false;
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    if (std::fabs(fa[i] - fb[i]) > 1e-12 * std::max(1.0, std::fabs(fb[i]))) return false;
+  return true;
+}
+
 void compare(const json& got, const json& want, const std::string& where, std::vector<std::string>& diffs) {
   if (want.is_number() && got.is_number()) {
     // Numbers to 1e-9; an instant located by a search (the t of a smooth extremum, and the state there) is
@@ -61,7 +84,7 @@ void compare(const json& got, const json& want, const std::string& where, std::v
     // printing changed
     const std::string& a = got.get_ref<const std::string&>();
     const std::string& b = want.get_ref<const std::string&>();
-    if (a != b)
+    if (a != b && !sameUpToFloatDigits(a, b))
       diffs.push_back(where + ": \"" + a + "\" != \"" + b + "\"" +
                       (sameExpression(a, b) ? " (the same expression, printed otherwise)" : ""));
   } else if (want.is_array()) {

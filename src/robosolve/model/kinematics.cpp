@@ -3,6 +3,12 @@
 #include "robosolve/core/budget.hpp"
 
 namespace robosolve::model {
+
+ex LinkAngle::expression() const {
+  ex phi = offset;
+  for (size_t j = 0; j < coeffs.size(); ++j) phi += coeffs[j] * core::q(static_cast<int>(j));
+  return phi;
+}
 namespace {
 
 ex jointTravel(const Robot& robot, int k) {

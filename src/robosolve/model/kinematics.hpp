@@ -18,6 +18,8 @@ using core::TrigPoly;
 struct LinkAngle {
   core::AngleCoeffs coeffs;
   ex offset = 0;
+  /// phi_k as an expression in q1..qn.
+  ex expression() const;
 };
 
 struct Phasor {

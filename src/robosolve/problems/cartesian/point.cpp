@@ -215,13 +215,9 @@ PointKinematics pointKinematics(const PointSpec& spec, const Source& s) {
   for (const auto& r : rows) k.p.push_back(pr.expr(r));
   if (spec.angle) {  // phi_k = a . q + offset: a constant row of J
     const model::LinkAngle phi = model::linkAngles(*s.robot)[static_cast<size_t>(spec.link)];
-    ex value = phi.offset;
     std::vector<TrigPoly> row;
-    for (int j = 0; j < n; ++j) {
-      value += phi.coeffs[static_cast<size_t>(j)] * core::q(j);
-      row.push_back(TrigPoly::constant(n, phi.coeffs[static_cast<size_t>(j)]));
-    }
-    k.p.push_back(value);
+    for (int j = 0; j < n; ++j) row.push_back(TrigPoly::constant(n, phi.coeffs[static_cast<size_t>(j)]));
+    k.p.push_back(phi.expression());
     J = core::stackRows(J, core::rowMatrix(row));
   }
   k.J = J;

@@ -272,9 +272,7 @@ void addEstimate(io::Report& rep, const Context& x, const Eigen::VectorXd& r) {
   }
   const model::Robot& robot = *c.source.robot;
   const model::LinkAngle phi = model::linkAngles(robot)[static_cast<size_t>(link)];
-  ex phiEx = phi.offset;
-  for (int j = 0; j < x.n; ++j) phiEx += phi.coeffs[static_cast<size_t>(j)] * core::q(j);
-  const auto phiN = x.ev.value(phiEx);
+  const auto phiN = x.ev.value(phi.expression());
   cartesian::PointSpec at0, at1;
   at0.link = at1.link = link;
   at0.at = 0;
