@@ -758,3 +758,21 @@ TEST_CASE("control refuses degenerate inputs with their field", "[control]") {
   sim["simulate"]["plant"] = {{"m2", 1.5}};
   CHECK(simulated(sim)["numeric"]["simulation"]["final_error"].size() == 2);
 }
+
+TEST_CASE("the desired motion may use its own symbols qd_i; ibvs takes the desired features stacked as s_d", "[control]") {
+  const nlohmann::json c = nlohmann::json::parse(R"J({"problem": "control", "law": "fbl",
+    "robot": {"joints": [{"l": 1, "m": 1, "dc": 0.5, "I": 0.1}]}, "kp": 4, "kd": 4,
+    "desired": {"q": ["qd1 + sin(t)"]}})J");
+  const nlohmann::json s = testing::solvedJson(c)["symbolic"];
+  CHECK(testing::evaluateString(s["dqd"][0], {{"t", 0.3}}) == Approx(std::cos(0.3)));
+  const nlohmann::json a = nlohmann::json::parse(R"J({"problem": "control", "law": "ibvs", "focal": 1, "gain": 0.5,
+    "features": [{"u": 0.1, "v": 0.1, "Z": 2}, {"u": -0.1, "v": 0.1, "Z": 2}, {"u": 0, "v": -0.1, "Z": 1}],
+    "desired": [0.2, 0.2, -0.2, 0.2, 0, -0.2]})J");
+  nlohmann::json b = a;
+  b["desired"] = nlohmann::json::parse(R"([{"u": 0.2, "v": 0.2}, {"u": -0.2, "v": 0.2}, {"u": 0, "v": -0.2}])");
+  CHECK(relativeError(matrixOf(testing::solvedJson(a)["numeric"]["twist_command"]),
+                      matrixOf(testing::solvedJson(b)["numeric"]["twist_command"])) < 1e-15);
+  nlohmann::json bad = a;
+  bad["desired"] = {0.2, 0.2};
+  CHECK(testing::solveError(bad) == "desired: expected 6 entries (u_1, v_1, ... one pair per feature), got 2");
+}

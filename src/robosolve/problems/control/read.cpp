@@ -136,8 +136,8 @@ std::vector<ex> desiredEntries(const io::Node& node, int n) {
   for (int i = 0; i < n; ++i) {
     const io::Node e = node.at(static_cast<size_t>(i));
     const ex v = e.scalar();
-    for (const auto& s : core::freeSymbols(v))
-      if (core::isJointVariable(s.get_name()))
+    for (const auto& s : core::freeSymbols(v))  // the desired motion's own symbols qd_i are allowed
+      if (core::isJointVariable(s.get_name()) && core::splitIndexed(s.get_name()).stem != "qd")
         throw InputError(e.path(), s.get_name() + " is not allowed here (the desired motion is a function of t)");
     out.push_back(v);
   }
@@ -433,7 +433,16 @@ IbvsLaw readIbvs(const io::Node& root, const core::Values& values) {
     b.twist = v;
   }
   if (auto d = root.find("desired")) {
-    b.desired = readFeatures(*d, false, values);
+    // [{u, v}, ...] or the stacked s_d = [u_1, v_1, u_2, v_2, ...]
+    if (d->json().is_array() && d->size() > 0 && !d->at(0).json().is_object()) {
+      if (d->size() != 2 * b.features.size())
+        throw InputError(d->path(), fmt::format("expected {} entries (u_1, v_1, ... one pair per feature), got {}", 2 * b.features.size(), d->size()));
+      std::vector<Feature> sd;
+      for (size_t i = 0; i < b.features.size(); ++i) sd.push_back(Feature{parameterOf(d->at(2 * i)), parameterOf(d->at(2 * i + 1)), 1});
+      b.desired = sd;
+    } else {
+      b.desired = readFeatures(*d, false, values);
+    }
     if (b.desired->size() != b.features.size())
       throw InputError(d->path(), fmt::format("expected {} desired features (one per feature), got {}", b.features.size(), b.desired->size()));
   }
