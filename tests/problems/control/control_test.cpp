@@ -201,6 +201,11 @@ TEST_CASE("the symbolic laws at random points equal the closed loops they claim 
         const Eigen::Vector2d s2 = dqd + la.cwiseProduct(e) - dq, sdot = ddqd + la.cwiseProduct(de) - qdd;
         const double Vdot = (s2.transpose() * M * sdot).value() + 0.5 * (s2.transpose() * Mdot * s2).value();
         CHECK(std::fabs(Vdot + s2.dot((kd + fv).cwiseProduct(s2))) < 1e-6 * std::max(1.0, M.norm()));
+        // the closed loop itself: M s_dot + (S + Fv + Kd) s = 0, with the case's S(q, dq) (Mdot - 2S skew-symmetric)
+        const Eigen::MatrixXd S = testing::evaluateStrings(s["S"], at);
+        CHECK(((Mdot - 2 * S) + (Mdot - 2 * S).transpose()).norm() < 1e-5 * std::max(1.0, M.norm()));
+        const Eigen::Vector2d loop = M * sdot + (S + Eigen::Matrix2d(fv.asDiagonal()) + Eigen::Matrix2d(kd.asDiagonal())) * s2;
+        CHECK(loop.norm() < 1e-8 * std::max(1.0, M.norm() * sdot.norm()));
         // tau_r at dqr, ddqr is tau - Kd s
         std::map<std::string, double> r = at;
         for (int i = 0; i < 2; ++i) {
